@@ -1,0 +1,16 @@
+"""Physics and numerics of an elastically mounted wing in a flow.
+
+Modules, one concern each:
+
+- :mod:`solver.lattice`   rectangular vortex-ring lattice, camber lines, spacing
+- :mod:`solver.kernels`   numba Biot--Savart kernels (regularised vortex segments)
+- :mod:`solver.wake`      shed, free-convected wake with a far-wake policy
+- :mod:`solver.loads`     Katz & Plotkin pressure-difference loads
+- :mod:`solver.uvlm`      public UVLM API: :class:`RectangularWing`, :func:`steady`,
+  :func:`prescribed`, and the time stepper :class:`UnsteadyVLM`
+- :mod:`solver.io`        netCDF writing with CF attributes and provenance
+
+``solver`` never imports ``analysis`` or snakemake.
+"""
+
+__version__ = "0.1.0"
