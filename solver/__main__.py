@@ -1,0 +1,48 @@
+"""Command-line entry point: ``python -m solver <command> ...``.
+
+Each command lives in its own module that exposes ``register(subparsers)``; the
+module registers its parser and sets ``func`` (called with the parsed namespace,
+returning an exit code).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+# Modules that contribute sub-commands, in the order they appear in --help.
+COMMAND_MODULES = ("solver.cli_uvlm", "solver.cli_simulate")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="python -m solver",
+        description="UVLM aerodynamics and the aeroelastic wing of Ghommem et al. (2012). "
+        "SI units throughout: m, s, kg, rad unless an option says degrees.",
+    )
+    subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for name in COMMAND_MODULES:
+        try:
+            module = importlib.import_module(name)
+        except ModuleNotFoundError as err:  # a command module not written yet
+            if err.name != name:
+                raise
+            continue
+        module.register(subparsers)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except ValueError as err:
+        # Bad input: a one-line message naming the argument, no traceback.
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
