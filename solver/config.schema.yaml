@@ -1,0 +1,361 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+$id: "urn:wingflutter:config.schema.yaml"
+title: Run configuration of the elastically mounted wing (Ghommem et al. 2012)
+description: >-
+  Every key of config/config.yaml, with its type, unit (the `units` annotation, CF
+  style), default, valid range and meaning. This file is the single place where keys
+  are declared: solver.parameters reads types, ranges and defaults from it, and
+  config/config.yaml is generated from it (python -m solver.parameters --write-defaults).
+  Table 1 values are those of MODEL.md §2. Keys marked "UVLM setting" are read by the
+  vortex-lattice model only; their defaults are placeholders until the UVLM convergence
+  study fixes them.
+type: object
+additionalProperties: false
+properties:
+  # ---------------------------------------------------------------- run settings
+  U:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 100
+    default: 24.0
+    units: m s-1
+    description: Free-stream speed. Upper limit keeps the incompressible UVLM valid (Mach < 0.3).
+  t_end:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 100000
+    default: 20.0
+    units: s
+    description: End time of a run (the run starts at t = 0). The CLI option --t-end overrides it.
+  aero:
+    type: string
+    enum: [uvlm, strip, none]
+    default: uvlm
+    units: "1"
+    description: >-
+      Aerodynamic model. uvlm = 3-D unsteady vortex lattice (the paper's model);
+      strip = 2-D strip theory with Jones' Wagner approximation (cheap stand-in);
+      none = aerodynamics off (free vibration in vacuum).
+  # ---------------------------------------------------------------- flow and geometry
+  rho:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 10
+    default: 1.225
+    units: kg m-3
+    description: Air density (Table 1).
+  chord:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 100
+    default: 0.27
+    units: m
+    description: Wing chord c = 2b (Table 1).
+  span:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1000
+    default: 1.3
+    units: m
+    description: >-
+      Full wing span (Table 1's 1.3 m read as the full span; the UVLM models one half
+      with its mirror image about the root plane). Loads are totals over this span.
+  x_ea:
+    type: number
+    minimum: 0
+    maximum: 100
+    default: 0.0675
+    units: m
+    description: >-
+      Elastic-axis position, measured from the leading edge along the chord; must not
+      exceed the chord. Not given in the paper. Placeholder 0.25 c until the calibration
+      (python -m solver calibrate --divergence-speed 19.0) fixes it.
+  # ---------------------------------------------------------------- structure (Table 1)
+  x_alpha:
+    type: number
+    minimum: -2
+    maximum: 2
+    default: 0.331
+    units: "1"
+    description: Nondimensional distance (CG - EA)/b, positive when the centre of gravity is aft of the elastic axis.
+  m_wing:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 10000
+    default: 2.049
+    units: kg
+    description: Mass of the wing alone, mW.
+  m_total:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 10000
+    default: 12.387
+    units: kg
+    description: Mass of the wing and its supports, mT (plunging mass); must be at least m_wing.
+  I_alpha:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 10000
+    default: 0.0558
+    units: kg m2
+    description: Mass moment of inertia about the elastic axis.
+  c_h:
+    type: number
+    minimum: 0
+    maximum: 1000000
+    default: 27.43
+    units: kg s-1
+    description: Plunge viscous damping coefficient.
+  c_alpha:
+    type: number
+    minimum: 0
+    maximum: 1000000
+    default: 0.036
+    units: kg m2 s-1
+    description: Pitch viscous damping coefficient.
+  k_h0:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1.0e+9
+    default: 2844.4
+    units: N m-1
+    description: Plunge stiffness polynomial kh(h) = k_h0 + k_h1 h + ... + k_h4 h^4, constant term (Table 1).
+  k_h1:
+    type: number
+    minimum: 0
+    maximum: 1.0e+12
+    default: 0.0
+    units: N m-2
+    description: Plunge stiffness polynomial, coefficient of h. Negative (softening) coefficients are refused.
+  k_h2:
+    type: number
+    minimum: 0
+    maximum: 1.0e+12
+    default: 0.0
+    units: N m-3
+    description: Plunge stiffness polynomial, coefficient of h^2 (restoring force k_h2 h^3).
+  k_h3:
+    type: number
+    minimum: 0
+    maximum: 1.0e+12
+    default: 0.0
+    units: N m-4
+    description: Plunge stiffness polynomial, coefficient of h^3.
+  k_h4:
+    type: number
+    minimum: 0
+    maximum: 1.0e+12
+    default: 0.0
+    units: N m-5
+    description: Plunge stiffness polynomial, coefficient of h^4.
+  k_alpha0:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1.0e+9
+    default: 6.833
+    units: N m rad-1
+    description: Pitch stiffness polynomial k_alpha(alpha) = k_alpha0 + k_alpha1 alpha + ... + k_alpha4 alpha^4, constant term (Table 1).
+  k_alpha1:
+    type: number
+    minimum: 0
+    maximum: 1.0e+12
+    default: 0.0
+    units: N m rad-2
+    description: Pitch stiffness polynomial, coefficient of alpha. Negative (softening) coefficients are refused.
+  k_alpha2:
+    type: number
+    minimum: 0
+    maximum: 1.0e+12
+    default: 500.0
+    units: N m rad-3
+    description: Pitch stiffness polynomial, coefficient of alpha^2 (cubic spring, restoring moment k_alpha2 alpha^3); Table 1 baseline, swept in the paper's §4.2.
+  k_alpha3:
+    type: number
+    minimum: 0
+    maximum: 1.0e+12
+    default: 0.0
+    units: N m rad-4
+    description: Pitch stiffness polynomial, coefficient of alpha^3.
+  k_alpha4:
+    type: number
+    minimum: 0
+    maximum: 1.0e+12
+    default: 0.0
+    units: N m rad-5
+    description: Pitch stiffness polynomial, coefficient of alpha^4.
+  # ---------------------------------------------------------------- initial condition
+  initial_state:
+    type: object
+    additionalProperties: false
+    description: Initial structural state at t = 0 (the flow starts impulsively, no wake).
+    properties:
+      h:
+        type: number
+        minimum: -10
+        maximum: 10
+        default: 0.0
+        units: m
+        description: Initial plunge, positive down.
+      h_dot:
+        type: number
+        minimum: -100
+        maximum: 100
+        default: 0.0
+        units: m s-1
+        description: Initial plunge rate.
+      alpha:
+        type: number
+        minimum: -1.5707963267948966
+        maximum: 1.5707963267948966
+        default: 0.01
+        units: rad
+        description: Initial pitch, positive nose up. Its sign selects the upper or lower branch.
+      alpha_dot:
+        type: number
+        minimum: -100
+        maximum: 100
+        default: 0.0
+        units: rad s-1
+        description: Initial pitch rate.
+  # ---------------------------------------------------------------- gust (Eq. 14)
+  gust:
+    type: object
+    additionalProperties: false
+    description: >-
+      One-minus-cosine streamwise gust convected with the flow (MODEL.md §5). Its front
+      is at x_f(t) = U (t - front_time); a point at x sees
+      U_G = amplitude U / 2 (1 - cos(2 pi (x_f - x) / wavelength)) while
+      0 <= x_f - x <= wavelength, else 0.
+    properties:
+      amplitude:
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.0
+        units: "1"
+        description: Peak gust speed as a fraction of U (U_gust / U); 0 switches the gust off.
+      wavelength_chords:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1000
+        default: 0.4
+        units: "1"
+        description: Spatial wavelength xG in chords (the paper's 0.4 c).
+      front_time:
+        type: number
+        minimum: 0
+        maximum: 100000
+        default: 5.0
+        units: s
+        description: Time at which the gust front reaches the leading edge (x = 0).
+  # ---------------------------------------------------------------- numerics
+  numerics:
+    type: object
+    additionalProperties: false
+    description: Time stepping and the strong-coupling corrector (MODEL.md §4).
+    properties:
+      dt_factor:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
+        default: 1.0
+        units: "1"
+        description: Time step dt = dt_factor c / (lattice.n_chord U), i.e. dt_factor chordwise panels of wake per step.
+      corrector_tol:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.01
+        default: 1.0e-9
+        units: "1"
+        description: Absolute corrector tolerance |y^k - y^(k-1)| on every state component (in its own SI unit), Eq. 11.
+      corrector_max_iter:
+        type: integer
+        minimum: 1
+        maximum: 10000
+        default: 50
+        units: "1"
+        description: Corrector iterations after which the step counts as diverged and the run stops, marked failed.
+  # ---------------------------------------------------------------- strip model
+  strip:
+    type: object
+    additionalProperties: false
+    description: Settings of the Wagner strip-theory model (aero = strip).
+    properties:
+      lift_slope:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 20
+        default: 6.283185307179586
+        units: rad-1
+        description: Sectional lift-curve slope of the circulatory lift (2 pi for thin-airfoil theory).
+      finite_span_factor:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 1.0
+        units: "1"
+        description: Optional 3-D correction multiplying the circulatory lift (1 = pure 2-D strip theory).
+  # ---------------------------------------------------------------- UVLM lattice
+  lattice:
+    type: object
+    additionalProperties: false
+    description: Vortex-ring lattice on the wing (UVLM settings).
+    properties:
+      n_chord:
+        type: integer
+        minimum: 1
+        maximum: 200
+        default: 4
+        units: "1"
+        description: UVLM setting. Chordwise panels; also sets the time step through numerics.dt_factor.
+      n_span:
+        type: integer
+        minimum: 1
+        maximum: 2000
+        default: 14
+        units: "1"
+        description: UVLM setting (placeholder default). Spanwise panels across the whole span; even when symmetric.
+      camber:
+        type: string
+        pattern: "^(flat|NACA[0-9]{4,5})$"
+        default: flat
+        units: "1"
+        description: UVLM setting. Mean line, flat or NACA 4-/5-digit (e.g. NACA23012).
+      spacing:
+        type: string
+        enum: [uniform, cosine]
+        default: uniform
+        units: "1"
+        description: UVLM setting (placeholder default). Panel spacing.
+      symmetric:
+        type: boolean
+        default: true
+        units: "1"
+        description: UVLM setting. Half-span lattice with its mirror image (true) or a full-span lattice.
+  # ---------------------------------------------------------------- UVLM wake
+  wake:
+    type: object
+    additionalProperties: false
+    description: Wake model and far-wake policy (UVLM settings).
+    properties:
+      free_rows:
+        type: integer
+        minimum: 0
+        maximum: 1000000
+        default: 40
+        units: "1"
+        description: UVLM setting (placeholder default). Newest wake rows that move with the local velocity (free wake).
+      frozen_rows:
+        type: integer
+        minimum: 0
+        maximum: 1000000
+        default: 160
+        units: "1"
+        description: UVLM setting (placeholder default). Rows after the free ones, convected with the free stream; older rows are dropped.
+      core_radius_fraction:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.01
+        units: "1"
+        description: UVLM setting (placeholder default). Vortex core radius of the regularised Biot-Savart kernel, as a fraction of the chord.

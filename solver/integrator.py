@@ -1,0 +1,293 @@
+"""Hamming's fourth-order predictor--corrector, exactly as MODEL.md §4 (paper Eq. 5--13).
+
+A reusable integrator for ``y' = f(t, y)`` with a fixed step ``dt``. It knows nothing
+about wings: the coupled run (:mod:`solver.coupled`) passes a right-hand side that asks
+the aerodynamic model for loads at the trial state, plus two hooks (``begin_step`` and
+``accept``) that let the aerodynamic model hold and then advance its wake.
+
+Scheme, with ``i`` the index of the newest accepted value ``y(i)`` at ``t(i)``:
+
+==========  =========================================  ==================================================
+step        predictor ``p``                            corrector ``y^k(i+1)`` (``fn = f(t(i+1), y^{k-1})``)
+==========  =========================================  ==================================================
+i = 0       Euler ``y(i) + dt f(i)``                   modified Euler ``y(i) + dt/2 (fn + f(i))``
+i = 1       AB2 ``y(i) + dt/2 (3f(i) - f(i-1))``       AM2 ``y(i) + dt/12 (5fn + 8f(i) - f(i-1))``
+i = 2       AB3 ``y(i) + dt/12 (23f(i) - 16f(i-1)      AM3 ``y(i) + dt/24 (9fn + 19f(i) - 5f(i-1)
+            + 5f(i-2))``                               + f(i-2))``
+i >= 3      Hamming (Eq. 7) ``y(i-3) + 4dt/3           Hamming (Eq. 10) ``(9y(i) - y(i-2)
+            (2f(i) - f(i-1) + 2f(i-2))``,              + 3dt (fn + 2f(i) - f(i-1)))/8``
+            modifier (Eq. 8) ``m = p + 112/9 te(i)``
+==========  =========================================  ==================================================
+
+"Two-step" and "three-step" Adams--Moulton are read as the k-step formulas that use the
+k past values available at that point (orders 3 and 4); the Euler/modified-Euler pair is
+the one-step member of the same family. The corrector is iterated from ``y^0 = p`` (``m``
+in the Hamming phase, Eq. 9) until ``|y^k - y^{k-1}| < tol`` in every component (Eq. 11,
+an absolute test, as in the paper); past ``max_iter`` iterations the step fails with
+:class:`CorrectorDidNotConverge`. In the Hamming phase the truncation error
+``te(i+1) = 9/121 (y^k - p)`` (Eq. 12) is removed from the converged value (Eq. 13); in
+the start-up steps there is no such estimate and ``te`` stays zero, so the first
+Hamming step uses ``te = 0`` as the paper says.
+
+``f(i)`` in the formulas is ``f(t(i), y(i))`` at the *final* value ``y(i)`` (the paper's
+definition under Eq. 7), so every accepted step ends with one more evaluation at the
+final value; it is the one the coupled run records as the step's loads. A step
+therefore costs ``iterations + 1`` evaluations.
+
+Accuracy (measured in ``tests/unit/test_integrator.py``): the Hamming phase with the
+truncation-error correction and a converged corrector has local error O(dt^6), so from
+exact starting values the global error is O(dt^5). The first start-up step
+(modified Euler, local error ``dt^3 y'''/12``) is a one-time O(dt^3) error that no
+later step removes, so the scheme as a whole converges at order 3 on a fixed interval.
+For the aeroelastic runs this is a perturbation of the initial condition of order
+1e-7 rad at the default step; attractors (LCO amplitudes, static branches) do not
+depend on it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+RHS = Callable[[float, np.ndarray], np.ndarray]
+
+#: Hamming's modifier and truncation-error coefficients (Eq. 8, Eq. 12).
+MODIFIER_COEFFICIENT = 112.0 / 9.0
+TRUNCATION_COEFFICIENT = 9.0 / 121.0
+#: Number of start-up steps before Hamming's formulas take over.
+STARTUP_STEPS = 3
+
+
+class IntegrationFailure(RuntimeError):
+    """A time step could not be completed. ``time`` (s) is the time of the failed step."""
+
+    reason = "integration failed"
+
+    def __init__(self, time: float, detail: str = ""):
+        self.time = float(time)
+        self.detail = detail
+        message = f"{self.reason} at t={self.time:.6g} s"
+        super().__init__(message + (f" ({detail})" if detail else ""))
+
+    @property
+    def status(self) -> str:
+        """The run-file status word for this failure, e.g. ``failed: ... at t=1.2 s``."""
+        return f"failed: {self.reason} at t={self.time:.6g} s"
+
+
+class CorrectorDidNotConverge(IntegrationFailure):
+    """The corrector iteration reached ``max_iter`` without meeting ``tol`` (Eq. 11)."""
+
+    reason = "corrector did not converge"
+
+    def __init__(self, time: float, iterations: int, residual: float):
+        self.iterations = int(iterations)
+        self.residual = float(residual)
+        super().__init__(time, f"{iterations} iterations, last max |y^k - y^(k-1)| = {residual:.3g}")
+
+
+class NonFiniteState(IntegrationFailure):
+    """The right-hand side or the state became NaN or infinite."""
+
+    reason = "non-finite state"
+
+
+@dataclass
+class HammingHistory:
+    """Everything the scheme carries from one step to the next.
+
+    Rows are newest first: ``y[0] = y(i)``, ``y[1] = y(i-1)``, ``y[2] = y(i-2)``,
+    ``y[3] = y(i-3)``; ``f[0] = f(i)``, ``f[1] = f(i-1)``, ``f[2] = f(i-2)``. Rows older
+    than the start are zero until filled. ``te`` is the newest truncation-error estimate
+    (zero during start-up). The time is ``t0 + step * dt``, recomputed from integers so
+    that it never accumulates round-off and a restored run sees the same floats.
+    """
+
+    t0: float
+    dt: float
+    step: int
+    y: np.ndarray
+    f: np.ndarray
+    te: np.ndarray
+
+    @property
+    def time(self) -> float:
+        """Time of the newest value ``y(i)`` (s)."""
+        return self.t0 + self.step * self.dt
+
+    @property
+    def current(self) -> np.ndarray:
+        """The newest value ``y(i)`` (a view; copy before changing it)."""
+        return self.y[0]
+
+    def copy(self) -> "HammingHistory":
+        return HammingHistory(self.t0, self.dt, self.step, self.y.copy(), self.f.copy(), self.te.copy())
+
+
+def _no_begin(t_new: float) -> None:
+    return None
+
+
+def _no_accept(t: float, y: np.ndarray, f: np.ndarray) -> None:
+    return None
+
+
+class HammingIntegrator:
+    """Fixed-step Hamming predictor--corrector for ``y' = rhs(t, y)``.
+
+    Parameters
+    ----------
+    rhs:
+        ``rhs(t, y) -> dy/dt`` (float64 array of the same length as ``y``). It may be
+        called several times at the same ``t`` with different trial ``y`` and must not
+        keep state between those calls.
+    dt:
+        Time step (s), > 0.
+    tol:
+        Absolute corrector tolerance on every component (Eq. 11), > 0.
+    max_iter:
+        Maximum corrector iterations per step, >= 1.
+    begin_step:
+        ``begin_step(t_new)``, called once per time level before its first evaluation
+        (including ``t0`` in :meth:`start`). A place for per-step work that does not
+        depend on the trial state.
+    accept:
+        ``accept(t, y, f)``, called once per time level with the final value and its
+        right-hand side, after the last evaluation at exactly that ``(t, y)``.
+    """
+
+    def __init__(
+        self,
+        rhs: RHS,
+        dt: float,
+        *,
+        tol: float = 1e-9,
+        max_iter: int = 50,
+        begin_step: Callable[[float], None] | None = None,
+        accept: Callable[[float, np.ndarray, np.ndarray], None] | None = None,
+    ):
+        if not (np.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt must be a finite number > 0 (s); got {dt!r}")
+        if not (np.isfinite(tol) and tol > 0):
+            raise ValueError(f"tol must be a finite number > 0; got {tol!r}")
+        if int(max_iter) != max_iter or max_iter < 1:
+            raise ValueError(f"max_iter must be an integer >= 1; got {max_iter!r}")
+        self.rhs = rhs
+        self.dt = float(dt)
+        self.tol = float(tol)
+        self.max_iter = int(max_iter)
+        self.begin_step = begin_step or _no_begin
+        self.accept = accept or _no_accept
+
+    # -- evaluation with a finiteness guard -------------------------------------------
+    def _evaluate(self, t: float, y: np.ndarray) -> np.ndarray:
+        f = np.asarray(self.rhs(t, y), dtype=np.float64)
+        if f.shape != y.shape:
+            raise ValueError(f"rhs returned shape {f.shape}, expected {y.shape}")
+        if not np.all(np.isfinite(f)):
+            raise NonFiniteState(t, "right-hand side is not finite")
+        return f
+
+    def start(self, t0: float, y0: np.ndarray) -> HammingHistory:
+        """History at ``t0`` holding ``y0`` and ``f(t0, y0)``."""
+        y0 = np.array(y0, dtype=np.float64).ravel()
+        if not np.all(np.isfinite(y0)):
+            raise ValueError(f"initial state must be finite; got {y0}")
+        t0 = float(t0)
+        self.begin_step(t0)
+        f0 = self._evaluate(t0, y0)
+        self.accept(t0, y0, f0)
+        n = y0.size
+        y = np.zeros((4, n))
+        f = np.zeros((3, n))
+        y[0] = y0
+        f[0] = f0
+        return HammingHistory(t0, self.dt, 0, y, f, np.zeros(n))
+
+    def step(self, history: HammingHistory) -> tuple[HammingHistory, int]:
+        """Advance one step. Returns the new history (the input is not changed) and the
+        number of corrector iterations used."""
+        dt = self.dt
+        i = history.step
+        t_new = history.t0 + (i + 1) * dt
+        y_i, y_im1, y_im2, y_im3 = history.y
+        f_i, f_im1, f_im2 = history.f
+
+        if i == 0:  # Euler / modified Euler
+            predicted = y_i + dt * f_i
+
+            def correct(f_new: np.ndarray) -> np.ndarray:
+                return y_i + dt / 2.0 * (f_new + f_i)
+
+        elif i == 1:  # Adams-Bashforth 2 / Adams-Moulton 2
+            predicted = y_i + dt / 2.0 * (3.0 * f_i - f_im1)
+
+            def correct(f_new: np.ndarray) -> np.ndarray:
+                return y_i + dt / 12.0 * (5.0 * f_new + 8.0 * f_i - f_im1)
+
+        elif i == 2:  # Adams-Bashforth 3 / Adams-Moulton 3
+            predicted = y_i + dt / 12.0 * (23.0 * f_i - 16.0 * f_im1 + 5.0 * f_im2)
+
+            def correct(f_new: np.ndarray) -> np.ndarray:
+                return y_i + dt / 24.0 * (9.0 * f_new + 19.0 * f_i - 5.0 * f_im1 + f_im2)
+
+        else:  # Hamming: predictor (7), corrector (10)
+            predicted = y_im3 + (4.0 * dt / 3.0) * (2.0 * f_i - f_im1 + 2.0 * f_im2)
+
+            def correct(f_new: np.ndarray) -> np.ndarray:
+                return (9.0 * y_i - y_im2 + 3.0 * dt * (f_new + 2.0 * f_i - f_im1)) / 8.0
+
+        hamming = i >= STARTUP_STEPS
+        # Eq. 8-9: the modifier only changes the first guess of the corrector.
+        trial = predicted + MODIFIER_COEFFICIENT * history.te if hamming else predicted
+
+        self.begin_step(t_new)
+        residual = np.inf
+        for iteration in range(1, self.max_iter + 1):
+            corrected = correct(self._evaluate(t_new, trial))
+            change = np.abs(corrected - trial)
+            residual = float(change.max())
+            if np.all(change < self.tol):  # Eq. 11, every component
+                break
+            trial = corrected
+        else:
+            raise CorrectorDidNotConverge(t_new, self.max_iter, residual)
+
+        if hamming:
+            te_new = TRUNCATION_COEFFICIENT * (corrected - predicted)  # Eq. 12
+            y_new = corrected - te_new  # Eq. 13
+        else:
+            te_new = np.zeros_like(corrected)
+            y_new = corrected
+        if not np.all(np.isfinite(y_new)):
+            raise NonFiniteState(t_new, "state is not finite")
+        f_new = self._evaluate(t_new, y_new)  # f(i+1) at the final value
+        self.accept(t_new, y_new, f_new)
+
+        y = np.empty_like(history.y)
+        y[0] = y_new
+        y[1:] = history.y[:-1]
+        f = np.empty_like(history.f)
+        f[0] = f_new
+        f[1:] = history.f[:-1]
+        return HammingHistory(history.t0, dt, i + 1, y, f, te_new), iteration
+
+    def integrate(self, t0: float, y0: np.ndarray, n_steps: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Convenience driver: ``n_steps`` steps from ``(t0, y0)``.
+
+        Returns ``t`` (n_steps+1,), ``y`` (n_steps+1, n) and the corrector iterations per
+        step (n_steps+1,; 0 for the initial value).
+        """
+        if int(n_steps) != n_steps or n_steps < 0:
+            raise ValueError(f"n_steps must be an integer >= 0; got {n_steps!r}")
+        history = self.start(t0, y0)
+        ys = np.empty((int(n_steps) + 1, history.y.shape[1]))
+        iterations = np.zeros(int(n_steps) + 1, dtype=np.int64)
+        ys[0] = history.current
+        for n in range(1, int(n_steps) + 1):
+            history, iterations[n] = self.step(history)
+            ys[n] = history.current
+        t = history.t0 + np.arange(int(n_steps) + 1) * self.dt
+        return t, ys, iterations

@@ -1,0 +1,175 @@
+"""Biot--Savart kernels for straight vortex segments (numba).
+
+Core model: **Vatistas n = 2** (Bagai--Leishman) regularisation. A segment of
+circulation ``G`` from ``A`` to ``B`` induces at ``P``
+
+    v = G / (4 pi) * (r1 x r2) * [r0 . (r1/|r1| - r2/|r2|)] / sqrt(|r1 x r2|^4 + rc^4 |r0|^4)
+
+with ``r0 = B - A``, ``r1 = P - A``, ``r2 = P - B``. Since ``|r1 x r2| = d |r0|`` for the
+perpendicular distance ``d``, this is the singular Biot--Savart law times
+``d^2 / sqrt(d^4 + rc^4)``: the factor is 1 - O((rc/d)^4) away from the core, so it
+changes the far field far less than a Rankine cut-off or a Scully (n = 1) core of the
+same radius, and it removes the 1/d singularity so free-wake roll-up stays bounded.
+``rc`` must be > 0: with it, the kernel needs no branches (points on a segment's line
+or at its end points give exactly zero), which lets LLVM vectorise the point loop.
+
+Symmetry: with ``mirror=True`` each segment is accompanied by its image about the
+plane ``y = 0``, with the end points mirrored and the circulation negated (a mirror
+reverses the handedness of a vortex); this is the port half of a symmetric wing.
+
+Determinism: each output point accumulates its segments in index order, one thread
+per block of points, no fast-math: outputs are bit-identical run to run and for any
+thread count.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+__all__ = [
+    "induced_velocity",
+    "ring_influence",
+    "lattice_segments",
+]
+
+FOUR_PI = 4.0 * math.pi
+# Added to |r|^2 before the square root: far below one ulp of any real distance, it
+# only turns 0/0 at a segment's end point into 0 * large = 0.
+_TINY2 = 1e-300
+_BLOCK = 16  # points per inner (vectorised) loop
+
+
+@numba.njit(cache=True, parallel=True)
+def _induced_velocity(px, py, pz, ax, ay, az, bx, by, bz, g, rc, mirror, ux, uy, uz):
+    n_points = px.size
+    n_segments = g.size
+    rc4 = rc**4
+    n_blocks = (n_points + _BLOCK - 1) // _BLOCK
+    for block in numba.prange(n_blocks):
+        start = block * _BLOCK
+        stop = min(start + _BLOCK, n_points)
+        m = stop - start
+        sx = np.zeros(_BLOCK)
+        sy = np.zeros(_BLOCK)
+        sz = np.zeros(_BLOCK)
+        qx = px[start:stop]
+        qy = py[start:stop]
+        qz = pz[start:stop]
+        n_images = 2 if mirror else 1
+        for s in range(n_segments):
+            for image in range(n_images):
+                sign = 1.0 if image == 0 else -1.0
+                x0 = ax[s]
+                y0 = sign * ay[s]
+                z0 = az[s]
+                x1 = bx[s]
+                y1 = sign * by[s]
+                z1 = bz[s]
+                strength = sign * g[s] / FOUR_PI
+                r0x = x1 - x0
+                r0y = y1 - y0
+                r0z = z1 - z0
+                l2 = r0x * r0x + r0y * r0y + r0z * r0z
+                core = rc4 * l2 * l2
+                for k in range(m):
+                    r1x = qx[k] - x0
+                    r1y = qy[k] - y0
+                    r1z = qz[k] - z0
+                    r2x = qx[k] - x1
+                    r2y = qy[k] - y1
+                    r2z = qz[k] - z1
+                    cx = r1y * r2z - r1z * r2y
+                    cy = r1z * r2x - r1x * r2z
+                    cz = r1x * r2y - r1y * r2x
+                    c2 = cx * cx + cy * cy + cz * cz
+                    inv1 = 1.0 / math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z + _TINY2)
+                    inv2 = 1.0 / math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z + _TINY2)
+                    dot = r0x * (r1x * inv1 - r2x * inv2) + r0y * (r1y * inv1 - r2y * inv2) \
+                        + r0z * (r1z * inv1 - r2z * inv2)
+                    f = strength * dot / math.sqrt(c2 * c2 + core)
+                    sx[k] += f * cx
+                    sy[k] += f * cy
+                    sz[k] += f * cz
+        for k in range(m):
+            ux[start + k] = sx[k]
+            uy[start + k] = sy[k]
+            uz[start + k] = sz[k]
+
+
+def induced_velocity(points: np.ndarray, a: np.ndarray, b: np.ndarray, strength: np.ndarray,
+                     core_radius: float, mirror: bool) -> np.ndarray:
+    """Velocity (m/s) induced at ``points`` (n, 3) by segments ``a -> b`` (s, 3) of circulation
+    ``strength`` (s,) (m^2/s), Vatistas n = 2 core of radius ``core_radius`` (m, > 0).
+
+    Returns an (n, 3) array. ``mirror`` adds the image of every segment about ``y = 0``.
+    """
+    if not core_radius > 0.0:
+        raise ValueError(f"core_radius must be > 0 m, got {core_radius!r}")
+    p = np.ascontiguousarray(np.asarray(points, dtype=np.float64).reshape(-1, 3).T)
+    a = np.ascontiguousarray(np.asarray(a, dtype=np.float64).reshape(-1, 3).T)
+    b = np.ascontiguousarray(np.asarray(b, dtype=np.float64).reshape(-1, 3).T)
+    g = np.ascontiguousarray(strength, dtype=np.float64).ravel()
+    out = np.empty_like(p)
+    _induced_velocity(p[0], p[1], p[2], a[0], a[1], a[2], b[0], b[1], b[2], g,
+                      float(core_radius), bool(mirror), out[0], out[1], out[2])
+    return out.T.reshape(np.shape(points))
+
+
+def lattice_segments(nodes: np.ndarray, gamma: np.ndarray, symmetric: bool,
+                     legs: str = "all") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Net vortex segments of a ring lattice.
+
+    ``nodes`` (R+1, N+1, 3) are ring corners, ``gamma`` (R, N) ring circulations; ring
+    ``(i, j)`` runs ``nodes[i,j] -> nodes[i,j+1] -> nodes[i+1,j+1] -> nodes[i+1,j]``.
+    Shared edges are merged: a spanwise edge at row ``i`` carries
+    ``gamma[i,j] - gamma[i-1,j]``, a chordwise edge at column ``j`` carries
+    ``gamma[i,j-1] - gamma[i,j]`` (zero outside the lattice). This halves the segment
+    count against four legs per ring. For a symmetric lattice the root column
+    (``y = 0``) is dropped: its edge cancels exactly against its image.
+
+    ``legs="trailing"`` keeps only the chordwise (trailing) legs and the rear edge of
+    the last row (the trailing-edge line, where the wing meets its wake): what Katz &
+    Plotkin's induced-drag downwash needs from the wing. Returns ``(a, b, strength)``.
+    """
+    n_rows, n_cols = gamma.shape
+    padded = np.zeros((n_rows + 2, n_cols + 2))
+    padded[1:-1, 1:-1] = gamma
+    if legs not in ("all", "trailing"):
+        raise ValueError(f"legs must be 'all' or 'trailing', got {legs!r}")
+    rows = slice(None) if legs == "all" else slice(-1, None)
+    span_g = (padded[1:, 1:-1] - padded[:-1, 1:-1])[rows]       # (R+1, N) or (1, N)
+    parts_a = [nodes[rows, :-1].reshape(-1, 3)]
+    parts_b = [nodes[rows, 1:].reshape(-1, 3)]
+    parts_g = [span_g.ravel()]
+    chord_g = padded[1:-1, :-1] - padded[1:-1, 1:]             # (R, N+1)
+    first = 1 if symmetric else 0
+    parts_a.append(nodes[:-1, first:].reshape(-1, 3))
+    parts_b.append(nodes[1:, first:].reshape(-1, 3))
+    parts_g.append(chord_g[:, first:].ravel())
+    return np.concatenate(parts_a), np.concatenate(parts_b), np.concatenate(parts_g)
+
+
+def ring_influence(points: np.ndarray, normals: np.ndarray, nodes: np.ndarray, core_radius: float,
+                   symmetric: bool, legs: str = "all") -> np.ndarray:
+    """Normal velocity at ``points`` per unit circulation of each ring of a lattice.
+
+    Returns ``A`` of shape (n_points, R*N) with ``A[p, r] = v_r(points[p]) . normals[p]``,
+    ring ``r = i*N + j`` in row-major order. Built once per rigid lattice. ``legs`` as in
+    :func:`lattice_segments`.
+    """
+    n_rows, n_cols = nodes.shape[0] - 1, nodes.shape[1] - 1
+    pts = np.asarray(points).reshape(-1, 3)
+    nrm = np.asarray(normals).reshape(-1, 3)
+    matrix = np.empty((pts.shape[0], n_rows * n_cols))
+    unit = np.zeros((n_rows, n_cols))
+    for r in range(n_rows * n_cols):
+        unit.flat[r] = 1.0
+        a, b, g = lattice_segments(nodes, unit, symmetric, legs)
+        keep = g != 0.0
+        v = induced_velocity(pts, a[keep], b[keep], g[keep], core_radius, symmetric)
+        matrix[:, r] = np.einsum("ij,ij->i", v, nrm)
+        unit.flat[r] = 0.0
+    return matrix

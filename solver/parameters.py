@@ -1,0 +1,605 @@
+"""Typed, validated parameters of the wing and of a run, loaded from and dumped to YAML.
+
+Every key is declared once, in the JSON Schema (draft 2020-12) ``solver/config.schema.yaml``,
+with its type, unit, default, valid range and description. This module reads the
+defaults and ranges from there, so code, schema and ``config/config.yaml`` cannot drift
+apart (``config/config.yaml`` is generated: ``python -m solver.parameters
+--write-defaults config/config.yaml``; a test checks they agree).
+
+Objects
+-------
+:class:`Parameters`
+    The physical model: Table 1, the elastic axis ``x_ea``, the span, the stiffness
+    polynomials, plus the numerical settings and the pass-through sections for the
+    strip model, the UVLM lattice and the UVLM wake.
+:class:`RunConfig`
+    A whole config file: the :class:`Parameters` plus the run settings ``U``, ``t_end``,
+    ``aero``, ``initial_state`` and ``gust``.
+
+Bad input (unknown key, wrong type, non-finite number, value out of range) raises
+``ValueError`` naming the key path and its valid range, before any work is done.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+from dataclasses import dataclass, field
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Iterable, Mapping
+
+import jsonschema
+import numpy as np
+import yaml
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .gust import OneMinusCosineGust
+
+SCHEMA_RESOURCE = "config.schema.yaml"
+
+#: Top-level keys that describe a run rather than the wing.
+RUN_KEYS = ("U", "t_end", "aero", "initial_state", "gust")
+
+
+# ----------------------------------------------------------------------------- YAML
+class _Loader(yaml.SafeLoader):
+    """Safe loader that also reads YAML 1.2 floats such as ``1e-9`` as numbers
+    (PyYAML's YAML 1.1 resolver would read them as strings)."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+        |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+        |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+        |[-+]?\.(?:inf|Inf|INF)
+        |\.(?:nan|NaN|NAN))$""",
+        re.X,
+    ),
+    list("-+0123456789."),
+)
+
+
+def load_yaml(text: str) -> Any:
+    """Parse YAML text with the project's loader (safe; YAML 1.2 floats)."""
+    return yaml.load(text, Loader=_Loader)  # noqa: S506 - _Loader is a SafeLoader
+
+
+# ----------------------------------------------------------------------------- schema
+@lru_cache(maxsize=1)
+def config_schema() -> dict:
+    """The config JSON Schema (a dict), read from the package data."""
+    text = resources.files("solver").joinpath(SCHEMA_RESOURCE).read_text(encoding="utf-8")
+    return load_yaml(text)
+
+
+def _node(path: str) -> dict:
+    """Schema node of a dotted key path (``""`` is the root)."""
+    node = config_schema()
+    if path:
+        for part in path.split("."):
+            node = node["properties"][part]
+    return node
+
+
+def _default(path: str) -> Any:
+    return _node(path)["default"]
+
+
+def default_mapping(node: dict | None = None) -> dict:
+    """Nested mapping of every key's default, in schema order."""
+    node = config_schema() if node is None else node
+    out: dict[str, Any] = {}
+    for key, sub in node["properties"].items():
+        out[key] = default_mapping(sub) if sub.get("type") == "object" else sub["default"]
+    return out
+
+
+def _fmt_number(value: float) -> str:
+    return repr(float(value)) if isinstance(value, float) else str(value)
+
+
+def valid_range(path: str) -> str:
+    """Human-readable valid range of a leaf key, with its unit, e.g. ``(0, 100] m s-1``."""
+    node = _node(path)
+    kind = node.get("type")
+    units = node.get("units", "1")
+    suffix = "" if units in ("1", "") else f" {units}"
+    if "enum" in node:
+        return "one of " + ", ".join(str(v) for v in node["enum"])
+    if kind == "boolean":
+        return "true or false"
+    if kind == "string":
+        return f"a string matching {node['pattern']}" if "pattern" in node else "a string"
+    if kind == "object":
+        return "a mapping with keys " + ", ".join(node["properties"])
+    if "minimum" in node:
+        low = f"[{_fmt_number(node['minimum'])}"
+    elif "exclusiveMinimum" in node:
+        low = f"({_fmt_number(node['exclusiveMinimum'])}"
+    else:
+        low = "(-inf"
+    if "maximum" in node:
+        high = f"{_fmt_number(node['maximum'])}]"
+    elif "exclusiveMaximum" in node:
+        high = f"{_fmt_number(node['exclusiveMaximum'])})"
+    else:
+        high = "inf)"
+    what = "an integer in " if kind == "integer" else ""
+    return f"{what}{low}, {high}{suffix}"
+
+
+@lru_cache(maxsize=None)
+def _leaf_validator(path: str) -> jsonschema.Draft202012Validator:
+    return jsonschema.Draft202012Validator(_node(path))
+
+
+def _bad(path: str, value: Any, problem: str) -> ValueError:
+    return ValueError(f"config key '{path}': {value!r} {problem}; valid: {valid_range(path)}")
+
+
+def check_value(path: str, value: Any) -> Any:
+    """Validate one leaf value against the schema and return it coerced to its type
+    (``float`` for numbers, ``int`` for integers)."""
+    node = _node(path)
+    kind = node.get("type")
+    if isinstance(value, np.generic):
+        value = value.item()
+    if kind in ("number", "integer"):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise _bad(path, value, "is not a number")
+        if not math.isfinite(value):
+            raise _bad(path, value, "is not finite")
+    if not _leaf_validator(path).is_valid(value):
+        if kind == "integer" and float(value) != int(value):
+            raise _bad(path, value, "is not an integer")
+        if kind == "boolean":
+            raise _bad(path, value, "is not true/false")
+        if kind == "string" and not isinstance(value, str):
+            raise _bad(path, value, "is not a string")
+        raise _bad(path, value, "is out of range" if kind in ("number", "integer") else "is not valid")
+    if kind == "number":
+        return float(value)
+    if kind == "integer":
+        return int(value)
+    return value
+
+
+def validate_mapping(mapping: Any, path: str = "") -> dict:
+    """Check a (possibly partial) nested mapping against the schema node at ``path``;
+    return a new mapping with coerced values. Raises ``ValueError`` on the first problem
+    (unknown key, wrong type, non-finite, out of range), naming the key path."""
+    node = _node(path)
+    where = f"'{path}'" if path else "the config"
+    if not isinstance(mapping, Mapping):
+        raise ValueError(f"config key {where}: expected a mapping, got {mapping!r}; valid: {valid_range(path)}"
+                         if path else f"the config must be a mapping of keys to values, got {mapping!r}")
+    properties = node["properties"]
+    out: dict[str, Any] = {}
+    for key, value in mapping.items():
+        key_path = f"{path}.{key}" if path else str(key)
+        if key not in properties:
+            raise ValueError(
+                f"unknown config key '{key_path}'; valid keys in {where}: " + ", ".join(properties)
+            )
+        if properties[key].get("type") == "object":
+            out[key] = validate_mapping(value, key_path)
+        else:
+            out[key] = check_value(key_path, value)
+    return out
+
+
+def merge(base: Mapping, changes: Mapping) -> dict:
+    """Deep copy of ``base`` updated by ``changes`` (nested mappings merged key by key)."""
+    out = {k: (merge(v, {}) if isinstance(v, Mapping) else v) for k, v in base.items()}
+    for key, value in changes.items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
+            out[key] = merge(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+# ----------------------------------------------------------------------------- --set parsing
+_INT = re.compile(r"^[-+]?[0-9]+$")
+
+
+def parse_scalar(text: str) -> Any:
+    """A command-line value: integer, float (``1e-9``, ``nan`` included, so that they
+    are refused with a clear message), ``true``/``false``, else the string itself."""
+    text = text.strip()
+    if _INT.match(text):
+        return int(text)
+    try:
+        return float(text)
+    except ValueError:
+        pass
+    if text.lower() in ("true", "false"):
+        return text.lower() == "true"
+    return text
+
+
+def parse_overrides(overrides: Iterable[str] | Mapping[str, Any]) -> dict:
+    """``["U=24", "gust.amplitude=0.1"]`` or ``{"gust.amplitude": 0.1}`` -> nested mapping."""
+    items: list[tuple[str, Any]] = []
+    if isinstance(overrides, Mapping):
+        items = list(overrides.items())
+    else:
+        for item in overrides:
+            if "=" not in item:
+                raise ValueError(f"--set expects KEY=VALUE (e.g. U=24 or gust.amplitude=0.1); got {item!r}")
+            key, text = item.split("=", 1)
+            items.append((key.strip(), parse_scalar(text)))
+    nested: dict[str, Any] = {}
+    for key, value in items:
+        parts = key.split(".")
+        if not all(parts):
+            raise ValueError(f"--set key {key!r} is not a dotted key path such as gust.amplitude")
+        target = nested
+        for part in parts[:-1]:
+            existing = target.setdefault(part, {})
+            if not isinstance(existing, dict):
+                raise ValueError(f"config key '{part}' is set both as a value and as a section")
+            target = existing
+        target[parts[-1]] = value
+    return nested
+
+
+# ----------------------------------------------------------------------------- dataclasses
+class _Section:
+    """Mixin: validate fields against the schema node ``_path`` after construction."""
+
+    _path: str = ""
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):  # type: ignore[arg-type]
+            value = getattr(self, f.name)
+            if dataclasses.is_dataclass(value):
+                continue
+            path = f"{self._path}.{f.name}" if self._path else f.name
+            object.__setattr__(self, f.name, check_value(path, value))
+
+    def to_mapping(self) -> dict:
+        out: dict[str, Any] = {}
+        for f in dataclasses.fields(self):  # type: ignore[arg-type]
+            value = getattr(self, f.name)
+            out[f.name] = value.to_mapping() if isinstance(value, _Section) else value
+        return out
+
+    def replace(self, **changes: Any):
+        """A copy with some fields changed (validated)."""
+        return dataclasses.replace(self, **changes)  # type: ignore[type-var]
+
+
+@dataclass(frozen=True, kw_only=True)
+class NumericalSettings(_Section):
+    """Time step and corrector settings (schema section ``numerics``)."""
+
+    _path = "numerics"
+    #: dt = dt_factor c / (n_chord U) (1)
+    dt_factor: float = _default("numerics.dt_factor")
+    #: absolute corrector tolerance on every state component (SI units of the component)
+    corrector_tol: float = _default("numerics.corrector_tol")
+    #: iterations after which the corrector counts as diverged (1)
+    corrector_max_iter: int = _default("numerics.corrector_max_iter")
+
+
+@dataclass(frozen=True, kw_only=True)
+class StripSettings(_Section):
+    """Wagner strip-theory settings (schema section ``strip``)."""
+
+    _path = "strip"
+    #: sectional lift-curve slope (1/rad)
+    lift_slope: float = _default("strip.lift_slope")
+    #: 3-D correction factor on the circulatory lift (1)
+    finite_span_factor: float = _default("strip.finite_span_factor")
+
+
+@dataclass(frozen=True, kw_only=True)
+class LatticeSettings(_Section):
+    """UVLM lattice settings (schema section ``lattice``); passed through to the UVLM."""
+
+    _path = "lattice"
+    n_chord: int = _default("lattice.n_chord")
+    n_span: int = _default("lattice.n_span")
+    camber: str = _default("lattice.camber")
+    spacing: str = _default("lattice.spacing")
+    symmetric: bool = _default("lattice.symmetric")
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.symmetric and self.n_span % 2:
+            raise ValueError(
+                f"config key 'lattice.n_span': {self.n_span} is odd; a symmetric lattice "
+                "(lattice.symmetric = true) needs an even n_span"
+            )
+
+
+@dataclass(frozen=True, kw_only=True)
+class WakeSettings(_Section):
+    """UVLM wake settings (schema section ``wake``); passed through to the UVLM."""
+
+    _path = "wake"
+    free_rows: int = _default("wake.free_rows")
+    frozen_rows: int = _default("wake.frozen_rows")
+    core_radius_fraction: float = _default("wake.core_radius_fraction")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Parameters(_Section):
+    """The physical model of the wing and the numerical settings (SI units).
+
+    Table 1 (MODEL.md §2) is the default. The stiffness polynomials are
+    ``kh(h) = k_h0 + k_h1 h + ... + k_h4 h^4`` and
+    ``k_alpha(alpha) = k_alpha0 + ... + k_alpha4 alpha^4``; restoring force
+    ``kh(h) h`` and moment ``k_alpha(alpha) alpha``.
+    """
+
+    _path = ""
+    rho: float = _default("rho")  #: air density (kg m-3)
+    chord: float = _default("chord")  #: chord c = 2b (m)
+    span: float = _default("span")  #: full span (m)
+    x_ea: float = _default("x_ea")  #: elastic axis from the leading edge (m)
+    x_alpha: float = _default("x_alpha")  #: (CG - EA)/b (1)
+    m_wing: float = _default("m_wing")  #: wing mass mW (kg)
+    m_total: float = _default("m_total")  #: wing + supports mT (kg)
+    I_alpha: float = _default("I_alpha")  #: inertia about the EA (kg m2)
+    c_h: float = _default("c_h")  #: plunge damping (kg s-1)
+    c_alpha: float = _default("c_alpha")  #: pitch damping (kg m2 s-1)
+    k_h0: float = _default("k_h0")  #: N m-1
+    k_h1: float = _default("k_h1")  #: N m-2
+    k_h2: float = _default("k_h2")  #: N m-3
+    k_h3: float = _default("k_h3")  #: N m-4
+    k_h4: float = _default("k_h4")  #: N m-5
+    k_alpha0: float = _default("k_alpha0")  #: N m rad-1
+    k_alpha1: float = _default("k_alpha1")  #: N m rad-2
+    k_alpha2: float = _default("k_alpha2")  #: N m rad-3
+    k_alpha3: float = _default("k_alpha3")  #: N m rad-4
+    k_alpha4: float = _default("k_alpha4")  #: N m rad-5
+    numerics: NumericalSettings = field(default_factory=NumericalSettings)
+    strip: StripSettings = field(default_factory=StripSettings)
+    lattice: LatticeSettings = field(default_factory=LatticeSettings)
+    wake: WakeSettings = field(default_factory=WakeSettings)
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        for name, cls in (("numerics", NumericalSettings), ("strip", StripSettings),
+                          ("lattice", LatticeSettings), ("wake", WakeSettings)):
+            if not isinstance(getattr(self, name), cls):
+                raise ValueError(f"config key '{name}': expected a {cls.__name__}, got {getattr(self, name)!r}")
+        if self.x_ea > self.chord:
+            raise ValueError(f"config key 'x_ea': {self.x_ea!r} is out of range; valid: [0, chord = {self.chord!r}] m")
+        if self.m_total < self.m_wing:
+            raise ValueError(
+                f"config key 'm_total': {self.m_total!r} is out of range; valid: >= m_wing = {self.m_wing!r} kg"
+            )
+        coupling = self.m_wing * self.x_alpha * self.semi_chord
+        if coupling**2 >= self.m_total * self.I_alpha:
+            limit = math.sqrt(self.m_total * self.I_alpha) / (self.m_wing * self.semi_chord)
+            raise ValueError(
+                f"config key 'x_alpha': {self.x_alpha!r} makes the mass matrix singular; "
+                f"valid: |x_alpha| < sqrt(m_total I_alpha)/(m_wing b) = {limit:.6g}"
+            )
+
+    # -- derived quantities ------------------------------------------------------------
+    @property
+    def semi_chord(self) -> float:
+        """b = c/2 (m)."""
+        return 0.5 * self.chord
+
+    @property
+    def area(self) -> float:
+        """Planform area c x span (m2), the reference area of CL and CM."""
+        return self.chord * self.span
+
+    @property
+    def elastic_axis_a(self) -> float:
+        """Theodorsen's ``a``: elastic axis aft of mid-chord in semi-chords (1)."""
+        return self.x_ea / self.semi_chord - 1.0
+
+    @property
+    def k_h(self) -> tuple[float, ...]:
+        """Plunge stiffness coefficients ``(k_h0, ..., k_h4)``."""
+        return (self.k_h0, self.k_h1, self.k_h2, self.k_h3, self.k_h4)
+
+    @property
+    def k_alpha(self) -> tuple[float, ...]:
+        """Pitch stiffness coefficients ``(k_alpha0, ..., k_alpha4)``."""
+        return (self.k_alpha0, self.k_alpha1, self.k_alpha2, self.k_alpha3, self.k_alpha4)
+
+    def time_step(self, U: float) -> float:
+        """dt = dt_factor c / (n_chord U) (s)."""
+        U = check_value("U", U)
+        return self.numerics.dt_factor * self.chord / (self.lattice.n_chord * U)
+
+    # -- mappings ----------------------------------------------------------------------
+    @classmethod
+    def from_mapping(cls, mapping: Mapping[str, Any]) -> "Parameters":
+        """From a (possibly partial) nested mapping of parameter keys; missing keys take
+        their defaults. Run keys (U, gust, ...) are refused: use :class:`RunConfig`."""
+        for key in mapping:
+            if key in RUN_KEYS:
+                raise ValueError(f"config key '{key}' is a run setting, not a parameter; use RunConfig")
+        values = validate_mapping(mapping)
+        full = merge({k: v for k, v in default_mapping().items() if k not in RUN_KEYS}, values)
+        return cls._build(full)
+
+    @classmethod
+    def _build(cls, full: Mapping[str, Any]) -> "Parameters":
+        sections = {"numerics": NumericalSettings, "strip": StripSettings,
+                    "lattice": LatticeSettings, "wake": WakeSettings}
+        kwargs = {k: (sections[k](**v) if k in sections else v) for k, v in full.items() if k not in RUN_KEYS}
+        return cls(**kwargs)
+
+    def updated(self, changes: Mapping[str, Any] | Iterable[str]) -> "Parameters":
+        """A copy with dotted-key changes, e.g. ``{"k_alpha2": 300, "numerics.dt_factor": 0.5}``."""
+        return Parameters.from_mapping(merge(self.to_mapping(), parse_overrides(changes)))
+
+
+@dataclass(frozen=True, kw_only=True)
+class InitialCondition(_Section):
+    """Initial structural state (schema section ``initial_state``)."""
+
+    _path = "initial_state"
+    h: float = _default("initial_state.h")  #: m, positive down
+    h_dot: float = _default("initial_state.h_dot")  #: m s-1
+    alpha: float = _default("initial_state.alpha")  #: rad, nose up
+    alpha_dot: float = _default("initial_state.alpha_dot")  #: rad s-1
+
+    def vector(self) -> np.ndarray:
+        """``[h, h_dot, alpha, alpha_dot]``."""
+        return np.array([self.h, self.h_dot, self.alpha, self.alpha_dot], dtype=np.float64)
+
+    @classmethod
+    def from_vector(cls, x: Iterable[float]) -> "InitialCondition":
+        values = [float(v) for v in np.asarray(list(x), dtype=float).ravel()]
+        if len(values) != 4:
+            raise ValueError(f"initial_state must have 4 components [h, h_dot, alpha, alpha_dot]; got {len(values)}")
+        return cls(h=values[0], h_dot=values[1], alpha=values[2], alpha_dot=values[3])
+
+
+@dataclass(frozen=True, kw_only=True)
+class GustSettings(_Section):
+    """One-minus-cosine gust settings (schema section ``gust``)."""
+
+    _path = "gust"
+    amplitude: float = _default("gust.amplitude")  #: fraction of U
+    wavelength_chords: float = _default("gust.wavelength_chords")  #: in chords
+    front_time: float = _default("gust.front_time")  #: s
+
+    def build(self, chord: float, U: float) -> "OneMinusCosineGust | None":
+        """The gust field for this chord (m) and speed (m/s); ``None`` when the amplitude is 0."""
+        from .gust import OneMinusCosineGust
+
+        if self.amplitude == 0.0:
+            return None
+        return OneMinusCosineGust(
+            amplitude=self.amplitude, wavelength=self.wavelength_chords * chord, front_time=self.front_time, U=U
+        )
+
+
+@dataclass(frozen=True, kw_only=True)
+class RunConfig(_Section):
+    """A whole config file: the run settings and the :class:`Parameters`."""
+
+    _path = ""
+    U: float = _default("U")  #: free-stream speed (m s-1)
+    t_end: float = _default("t_end")  #: end time (s)
+    aero: str = _default("aero")  #: uvlm | strip | none
+    initial_state: InitialCondition = field(default_factory=InitialCondition)
+    gust: GustSettings = field(default_factory=GustSettings)
+    parameters: Parameters = field(default_factory=Parameters)
+
+    def to_mapping(self) -> dict:
+        """The nested mapping in config-file layout (run keys and parameters side by side)."""
+        run = {"U": self.U, "t_end": self.t_end, "aero": self.aero,
+               "initial_state": self.initial_state.to_mapping(), "gust": self.gust.to_mapping()}
+        params = self.parameters.to_mapping()
+        ordered = {}
+        for key in config_schema()["properties"]:
+            ordered[key] = run[key] if key in run else params[key]
+        return ordered
+
+    @classmethod
+    def from_mapping(cls, mapping: Mapping[str, Any]) -> "RunConfig":
+        """From a (possibly partial) config mapping; missing keys take their defaults."""
+        full = merge(default_mapping(), validate_mapping(mapping))
+        return cls(
+            U=full["U"], t_end=full["t_end"], aero=full["aero"],
+            initial_state=InitialCondition(**full["initial_state"]),
+            gust=GustSettings(**full["gust"]),
+            parameters=Parameters._build(full),
+        )
+
+    @classmethod
+    def load(cls, path: str | Path | None = None,
+             overrides: Iterable[str] | Mapping[str, Any] = ()) -> "RunConfig":
+        """Read a YAML config (``None``: the schema defaults) and apply ``--set``-style overrides."""
+        mapping: Any = {}
+        if path is not None:
+            path = Path(path)
+            if not path.is_file():
+                raise ValueError(f"config file {str(path)!r} does not exist")
+            try:
+                mapping = load_yaml(path.read_text(encoding="utf-8"))
+            except yaml.YAMLError as err:
+                raise ValueError(f"config file {str(path)!r} is not valid YAML: {err}".splitlines()[0]) from None
+            if mapping is None:
+                mapping = {}
+            if not isinstance(mapping, Mapping):
+                raise ValueError(f"config file {str(path)!r} must hold a mapping of keys to values")
+        # validate the file first so that its errors name its own keys, then the overrides
+        validate_mapping(mapping)
+        return cls.from_mapping(merge(mapping, parse_overrides(overrides)))
+
+    def dump(self, path: str | Path) -> Path:
+        """Write this config as YAML, with the schema's descriptions as comments."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(render_yaml(self.to_mapping()), encoding="utf-8")
+        return path
+
+
+# ----------------------------------------------------------------------------- YAML output
+def _yaml_scalar(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        text = repr(value)
+        if "e" in text and "." not in text.split("e")[0]:  # 1e-09 -> 1.0e-09 (readable by YAML 1.1 too)
+            mantissa, exponent = text.split("e")
+            text = f"{mantissa}.0e{exponent}"
+        return text
+    if isinstance(value, int):
+        return str(value)
+    return yaml.safe_dump(value, default_style=None).strip().removesuffix("...").strip()
+
+
+def render_yaml(mapping: Mapping[str, Any]) -> str:
+    """Config YAML with one comment line per key: unit, valid range, description."""
+    lines = [
+        "# Run configuration of the elastically mounted wing (Ghommem et al. 2012).",
+        "# Generated from solver/config.schema.yaml (python -m solver.parameters --write-defaults).",
+        "# Every key: unit, valid range and meaning in the comment above it. SI units.",
+    ]
+
+    def emit(node: dict, values: Mapping[str, Any], path: str, indent: str) -> None:
+        for key, sub in node["properties"].items():
+            key_path = f"{path}.{key}" if path else key
+            description = " ".join(str(sub.get("description", "")).split())
+            if sub.get("type") == "object":
+                lines.append("")
+                lines.append(f"{indent}# {key}: {description}")
+                lines.append(f"{indent}{key}:")
+                emit(sub, values[key], key_path, indent + "  ")
+            else:
+                lines.append(f"{indent}# {description} Valid: {valid_range(key_path)}.")
+                lines.append(f"{indent}{key}: {_yaml_scalar(values[key])}")
+
+    emit(config_schema(), mapping, "", "")
+    return "\n".join(lines) + "\n"
+
+
+def default_config_yaml() -> str:
+    """The text of ``config/config.yaml``: every key at its schema default."""
+    return render_yaml(default_mapping())
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m solver.parameters --write-defaults PATH``: (re)generate the default config."""
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="python -m solver.parameters", description=main.__doc__)
+    parser.add_argument("--write-defaults", metavar="PATH", required=True,
+                        help="write the schema defaults as YAML to PATH (e.g. config/config.yaml)")
+    args = parser.parse_args(argv)
+    Path(args.write_defaults).write_text(default_config_yaml(), encoding="utf-8")
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())

@@ -1,0 +1,457 @@
+"""Unsteady vortex lattice method (UVLM) for a rigid thin wing: public API.
+
+- :class:`RectangularWing` (from :mod:`solver.lattice`): the lattice.
+- :class:`UnsteadyVLM`: the time stepper. ``solve`` gives the loads at a trial wing
+  position without changing anything; ``advance`` accepts a step (sheds and convects
+  the wake). This split is what the strongly coupled aeroelastic integrator needs.
+- :func:`steady`: steady polar with a straight semi-infinite wake.
+- :func:`prescribed`: a run with prescribed motion ``motion(t) -> (h, h_dot, alpha, alpha_dot)``.
+
+Frames and signs (SI): inertial frame with the free stream ``U`` along +x, ``y`` along
+the span, ``z`` up; origin at the root leading edge of the undeflected wing. Plunge
+``h`` is positive **down** (the wing's z is ``-h``); pitch ``alpha`` is positive **nose
+up**, a rotation about +y through the pivot (elastic axis) at ``x = pivot`` m from the
+leading edge. Lift is positive up; moments are positive nose up (about +y).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable, Sequence
+
+import numpy as np
+import scipy.linalg
+import xarray as xr
+
+from .kernels import induced_velocity, lattice_segments, ring_influence
+from .lattice import RectangularWing
+from .loads import integrate_loads, panel_pressure
+from .wake import UNTRUNCATED_FREE, Wake, WakeSettings
+
+__all__ = [
+    "RectangularWing", "WakeSettings", "Kinematics", "UnsteadyVLM", "SolutionDiverged",
+    "steady", "prescribed",
+]
+
+ExternalVelocity = Callable[[np.ndarray, float], np.ndarray]
+"""``(points (n, 3) m, t s) -> velocity (n, 3) m/s`` added to the free stream (e.g. a gust)."""
+
+
+class SolutionDiverged(RuntimeError):
+    """The UVLM produced non-finite values; carries the step, time (s) and cause."""
+
+    def __init__(self, step: int, time: float, cause: str):
+        super().__init__(f"UVLM diverged at step {step}, t = {time:.6g} s: {cause}")
+        self.step, self.time, self.cause = step, time, cause
+
+
+@dataclass(frozen=True)
+class Kinematics:
+    """Rigid-body state of the wing: plunge ``h`` (m, down), ``h_dot`` (m/s), pitch
+    ``alpha`` (rad, nose up), ``alpha_dot`` (rad/s)."""
+
+    h: float = 0.0
+    h_dot: float = 0.0
+    alpha: float = 0.0
+    alpha_dot: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("h", "h_dot", "alpha", "alpha_dot"):
+            value = getattr(self, name)
+            if not math.isfinite(value):
+                raise ValueError(f"{name} must be finite, got {value!r}")
+
+
+def _check_finite_positive(name: str, value: float) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
+            or not math.isfinite(value) or value <= 0:
+        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+    return float(value)
+
+
+@dataclass
+class Placement:
+    """Inertial positions and velocities of the lattice at one wing state (m, m/s)."""
+
+    ring_nodes: np.ndarray       # (nc+1, ny, 3)
+    control_points: np.ndarray   # (nc, nh, 3)
+    normals: np.ndarray          # (nc, nh, 3)
+    chord_tangent: np.ndarray
+    span_tangent: np.ndarray
+    force_points: np.ndarray     # bound-vortex mid-points
+    body_velocity: np.ndarray    # (nc, nh, 3) velocity of the control points
+    body_z: np.ndarray           # (3,) body z axis
+    moment_point: np.ndarray     # (3,)
+
+    @property
+    def trailing_edge(self) -> np.ndarray:
+        return self.ring_nodes[-1]
+
+
+@dataclass
+class Solution:
+    """Result of :meth:`UnsteadyVLM.solve` at one trial wing state."""
+
+    time: float
+    kinematics: Kinematics
+    placement: Placement
+    gamma: np.ndarray            # (nc, nh) ring circulations (m^2/s)
+    wake_velocity: np.ndarray    # (nc, nh, 3) wake-induced velocity at the control points
+    pressure: np.ndarray         # (nc, nh) pressure jump (Pa)
+    lift: float                  # N
+    drag: float                  # N (induced, with leading-edge suction)
+    normal_force: float          # N
+    moment: float                # N m about the moment point, nose up
+
+
+class UnsteadyVLM:
+    """Time-stepping UVLM on a rigid wing with a free wake.
+
+    Parameters
+    ----------
+    wing : RectangularWing
+    U : float
+        Free-stream speed (m/s), along +x.
+    dt : float
+        Time step (s); the wake rows are ``U dt`` long.
+    rho : float
+        Air density (kg/m^3).
+    pivot : float
+        Pitch axis, m from the leading edge (the elastic axis). Default: quarter chord.
+    moment_point : float
+        Moment reference, m from the leading edge, moving with the wing. Default: ``pivot``.
+    wake : WakeSettings
+        Far-wake policy and vortex core (see :mod:`solver.wake`).
+    external_velocity : callable, optional
+        ``(points, t) -> velocity`` added to the free stream at control points and wake
+        nodes (a gust).
+    """
+
+    def __init__(self, wing: RectangularWing, *, U: float, dt: float, rho: float = 1.225,
+                 pivot: float | None = None, moment_point: float | None = None,
+                 wake: WakeSettings | None = None, external_velocity: ExternalVelocity | None = None):
+        if not isinstance(wing, RectangularWing):
+            raise ValueError(f"wing must be a RectangularWing, got {type(wing).__name__}")
+        self.wing = wing
+        self.U = _check_finite_positive("U", U)
+        self.dt = _check_finite_positive("dt", dt)
+        self.rho = _check_finite_positive("rho", rho)
+        self.pivot = 0.25 * wing.chord if pivot is None else float(pivot)
+        self.moment_point = self.pivot if moment_point is None else float(moment_point)
+        for name, value in (("pivot", self.pivot), ("moment_point", self.moment_point)):
+            if not math.isfinite(value):
+                raise ValueError(f"{name} must be finite (m from the leading edge), got {value!r}")
+        self.settings = wake if wake is not None else WakeSettings()
+        if not isinstance(self.settings, WakeSettings):
+            raise ValueError(f"wake must be a WakeSettings, got {type(self.settings).__name__}")
+        self.core_radius = self.settings.core_for(wing.smallest_panel_side)
+        self.external_velocity = external_velocity
+        self.symmetric = wing.symmetric
+
+        # Body-frame geometry that the rigid motion only rotates and translates.
+        panel = wing.panel_nodes
+        ring = wing.ring_nodes
+        chord_vec = 0.5 * ((panel[1:, :-1] - panel[:-1, :-1]) + (panel[1:, 1:] - panel[:-1, 1:]))
+        span_vec = 0.5 * ((panel[:-1, 1:] - panel[:-1, :-1]) + (panel[1:, 1:] - panel[1:, :-1]))
+        self._chord_length = np.linalg.norm(chord_vec, axis=-1)
+        self._span_length = np.linalg.norm(span_vec, axis=-1)
+        self._chord_tangent = chord_vec / self._chord_length[..., None]
+        self._span_tangent = span_vec / self._span_length[..., None]
+        self._force_points = 0.5 * (ring[:-1, :-1] + ring[:-1, 1:])
+
+        # The wing's own influence is invariant under rigid motion: factor it once.
+        cps, normals = wing.control_points, wing.normals
+        self._influence = ring_influence(cps, normals, ring, self.core_radius, self.symmetric)
+        self._lu = scipy.linalg.lu_factor(self._influence)
+        self._trailing_wash = ring_influence(cps, normals, ring, self.core_radius, self.symmetric,
+                                             legs="trailing")
+
+        self.wake = Wake(ring.shape[1])
+        self.gamma_previous = np.zeros((wing.n_chord, wing.n_half))
+        self.time = 0.0
+        self.step = 0
+
+    # ------------------------------------------------------------------ geometry
+    def placement(self, kin: Kinematics) -> Placement:
+        """Inertial lattice at wing state ``kin``."""
+        ca, sa = math.cos(kin.alpha), math.sin(kin.alpha)
+        rotation = np.array([[ca, 0.0, sa], [0.0, 1.0, 0.0], [-sa, 0.0, ca]])
+        pivot = np.array([self.pivot, 0.0, 0.0])
+        shift = pivot + np.array([0.0, 0.0, -kin.h])
+
+        def move(points: np.ndarray) -> np.ndarray:
+            return (points - pivot) @ rotation.T + shift
+
+        def turn(vectors: np.ndarray) -> np.ndarray:
+            return vectors @ rotation.T
+
+        w = self.wing
+        cps = move(w.control_points)
+        arm = cps - shift  # from the pivot
+        # Rigid-body velocity: plunge (down is -z) plus omega x r with omega = (0, alpha_dot, 0).
+        velocity = np.empty_like(cps)
+        velocity[..., 0] = kin.alpha_dot * arm[..., 2]
+        velocity[..., 1] = 0.0
+        velocity[..., 2] = -kin.h_dot - kin.alpha_dot * arm[..., 0]
+        return Placement(
+            ring_nodes=move(w.ring_nodes), control_points=cps, normals=turn(w.normals),
+            chord_tangent=turn(self._chord_tangent), span_tangent=turn(self._span_tangent),
+            force_points=move(self._force_points), body_velocity=velocity,
+            body_z=rotation[:, 2].copy(), moment_point=move(np.array([self.moment_point, 0.0, 0.0])),
+        )
+
+    def _external(self, points: np.ndarray, t: float) -> np.ndarray:
+        if self.external_velocity is None:
+            return np.zeros_like(points)
+        flat = points.reshape(-1, 3)
+        v = np.asarray(self.external_velocity(flat, t), dtype=float)
+        if v.shape != flat.shape:
+            raise ValueError(f"external_velocity must return shape {flat.shape}, got {v.shape}")
+        return v.reshape(points.shape)
+
+    def _free_stream(self, points: np.ndarray, t: float) -> np.ndarray:
+        v = self._external(points, t)
+        v[..., 0] += self.U
+        return v
+
+    def _wake_lattice(self, placement: Placement) -> tuple[np.ndarray, np.ndarray]:
+        return self.wake.lattice(placement.trailing_edge)
+
+    def _lattice_velocity(self, points: np.ndarray, nodes: np.ndarray, gamma: np.ndarray) -> np.ndarray:
+        if gamma.size == 0 or points.size == 0:
+            return np.zeros_like(points)
+        a, b, g = lattice_segments(nodes, gamma, self.symmetric)
+        return induced_velocity(points, a, b, g, self.core_radius, self.symmetric)
+
+    # ------------------------------------------------------------------ solve
+    def solve(self, t: float, kin: Kinematics, *, wake_velocity: np.ndarray | None = None,
+              _influence_lu=None, _steady_wake: tuple | None = None) -> Solution:
+        """Bound circulation and loads at time ``t`` (s) with the wing at ``kin``.
+
+        Does not change the solver. ``wake_velocity`` (nc, nh, 3), if given, is used
+        instead of recomputing the wake-induced velocity at the control points (the
+        coupled integrator reuses it within a step).
+        """
+        pl = self.placement(kin)
+        if _steady_wake is not None:
+            # The steady wake's influence is in the (augmented) matrix, not the RHS.
+            wake_velocity = np.zeros_like(pl.control_points)
+        elif wake_velocity is None:
+            nodes, gamma_w = self._wake_lattice(pl)
+            wake_velocity = self._lattice_velocity(pl.control_points, nodes, gamma_w)
+        kinematic = self._free_stream(pl.control_points, t) - pl.body_velocity
+        q = kinematic + wake_velocity
+        rhs = -np.einsum("ijk,ijk->ij", q, pl.normals).ravel()
+        gamma = scipy.linalg.lu_solve(_influence_lu or self._lu, rhs, check_finite=False).reshape(self.gamma_previous.shape)
+        gamma_previous = gamma if _steady_wake is not None else self.gamma_previous
+        if _steady_wake is not None:
+            # A steady wake carries the trailing-edge circulation to infinity.
+            nodes, _ = _steady_wake
+            gamma_w = gamma[-1:].copy()
+            wake_velocity = self._lattice_velocity(pl.control_points, nodes, gamma_w)
+            q = kinematic + wake_velocity
+        dp = panel_pressure(gamma, gamma_previous, self.dt, q, pl.chord_tangent, pl.span_tangent,
+                            self._chord_length, self._span_length, self.rho, self.symmetric)
+        wash = (self._trailing_wash @ gamma.ravel()).reshape(gamma.shape) \
+            + np.einsum("ijk,ijk->ij", wake_velocity, pl.normals)
+        totals = integrate_loads(dp, gamma, gamma_previous, self.dt, wash, pl.normals, pl.body_z,
+                                 self.wing.areas, self._span_length, pl.force_points, pl.moment_point,
+                                 self.rho, self.symmetric)
+        if not (np.all(np.isfinite(gamma)) and all(math.isfinite(v) for v in totals.values())):
+            raise SolutionDiverged(self.step, t, "non-finite circulation or loads "
+                                   f"(max |velocity| at the control points = {np.max(np.abs(q)):.3g} m/s)")
+        return Solution(time=t, kinematics=kin, placement=pl, gamma=gamma, wake_velocity=wake_velocity,
+                        pressure=dp, **totals)
+
+    # ------------------------------------------------------------------ advance
+    def advance(self, solution: Solution) -> None:
+        """Accept ``solution`` as the state at its time: convect the wake over one step
+        and shed the trailing-edge circulation into a new row."""
+        t = solution.time
+        pl = solution.placement
+        wake_nodes, wake_gamma = self._wake_lattice(pl)          # TE line first
+        n_nodes = wake_nodes.shape[0]
+        free = n_nodes if self.settings.free_rows is None else min(n_nodes, self.settings.free_rows + 1)
+        velocity = self._free_stream(wake_nodes, t)
+        if free:
+            # Everything induces: the wing rings and the wake rows, merged into one lattice.
+            all_nodes = np.concatenate((pl.ring_nodes, wake_nodes[1:]), axis=0)
+            all_gamma = np.concatenate((solution.gamma, wake_gamma), axis=0)
+            velocity[:free] += self._lattice_velocity(wake_nodes[:free], all_nodes, all_gamma)
+        moved = wake_nodes + self.dt * velocity
+        if not np.all(np.isfinite(moved)):
+            raise SolutionDiverged(self.step, t, "non-finite wake node positions")
+        if self.symmetric:
+            moved[:, 0, 1] = 0.0  # root nodes stay on the mirror plane
+        self.wake.shed(moved, solution.gamma[-1].copy(), self.settings)
+        self.gamma_previous = solution.gamma.copy()
+        self.time = t + self.dt
+        self.step += 1
+
+    # ------------------------------------------------------------------ checks / state
+    def circulation_budget(self, solution: Solution) -> tuple[np.ndarray, np.ndarray]:
+        """Per spanwise strip: (bound circulation, wake circulation), m^2/s.
+
+        Bound: the spanwise bound vortices on the wing (K&P rings, all but the
+        trailing-edge line). Wake: every spanwise vortex from the trailing-edge line
+        back, i.e. the vorticity shed so far plus the starting vortex. Kelvin's theorem
+        says they sum to zero.
+        """
+        nodes, gamma_w = self._wake_lattice(solution.placement)
+        wing_nodes = solution.placement.ring_nodes
+        all_nodes = np.concatenate((wing_nodes, nodes[1:]), axis=0)
+        all_gamma = np.concatenate((solution.gamma, gamma_w), axis=0)
+        n_y = wing_nodes.shape[1]
+        n_span_segments = (all_gamma.shape[0] + 1) * (n_y - 1)
+        _, _, g = lattice_segments(all_nodes, all_gamma, self.symmetric)
+        span = g[:n_span_segments].reshape(all_gamma.shape[0] + 1, n_y - 1)
+        nc = self.wing.n_chord
+        return span[:nc].sum(axis=0), span[nc:].sum(axis=0)
+
+    def get_state(self) -> dict:
+        """Everything that changes in time, for a bit-identical restore."""
+        return {"time": self.time, "step": self.step, "gamma_previous": self.gamma_previous.copy(),
+                **{f"wake_{k}": v for k, v in self.wake.get_state().items()}}
+
+    def set_state(self, state: dict) -> None:
+        self.time = float(state["time"])
+        self.step = int(state["step"])
+        self.gamma_previous = np.array(state["gamma_previous"], dtype=float)
+        self.wake.set_state({k[5:]: v for k, v in state.items() if k.startswith("wake_")})
+
+
+# ---------------------------------------------------------------------------
+# Steady polar
+# ---------------------------------------------------------------------------
+
+def _as_angles(name: str, alpha) -> np.ndarray:
+    arr = np.atleast_1d(np.asarray(alpha, dtype=float))
+    if arr.ndim != 1 or arr.size == 0 or not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be a finite scalar or 1-D array of angles in rad, got {alpha!r}")
+    if np.any(np.abs(arr) >= math.pi / 2):
+        raise ValueError(f"{name} must lie in (-pi/2, pi/2) rad, got {alpha!r}")
+    return arr
+
+
+def _coefficient_attrs(ds: xr.Dataset, wing: RectangularWing, U: float, rho: float) -> None:
+    ds["CL"].attrs.update(units="1", long_name="lift coefficient L / (q c b)")
+    ds["CDi"].attrs.update(units="1", long_name="induced drag coefficient, with leading-edge suction")
+    ds["CM"].attrs.update(units="1", long_name="pitching moment coefficient M / (q c^2 b), nose up")
+    ds["CN"].attrs.update(units="1", long_name="normal force coefficient N / (q c b)")
+    ds.attrs.update(chord=wing.chord, span=wing.span, n_chord=wing.n_chord, n_span=wing.n_span,
+                    camber=wing.camber, spacing=str(wing.spacing), symmetric=int(wing.symmetric),
+                    aspect_ratio=wing.aspect_ratio, U=U, rho=rho, Conventions="CF-1.10")
+
+
+def steady(wing: RectangularWing, alpha, U: float = 1.0, rho: float = 1.225, x_ref: float | None = None,
+           core_radius: float | None = None) -> xr.Dataset:
+    """Steady loads at angles ``alpha`` (rad, scalar or 1-D array).
+
+    The wake is one straight row of rings per spanwise strip from the trailing edge
+    along the free stream to 10^3 spans downstream, carrying the trailing-edge
+    circulation (the steady Kutta condition), solved together with the wing.
+    ``x_ref``: moment reference, m from the leading edge (default quarter chord).
+
+    Returns a Dataset over ``alpha`` (rad) with ``CL``, ``CDi``, ``CM``, ``CN``.
+    """
+    angles = _as_angles("alpha", alpha)
+    U = _check_finite_positive("U", U)
+    x_ref = 0.25 * wing.chord if x_ref is None else float(x_ref)
+    stepper = UnsteadyVLM(wing, U=U, dt=1.0, rho=rho, pivot=x_ref, moment_point=x_ref,
+                          wake=WakeSettings(core_radius=core_radius))
+    q_area = 0.5 * rho * U**2 * wing.area
+    out = {k: np.empty(angles.size) for k in ("CL", "CDi", "CM", "CN")}
+    far = 1e3 * wing.span
+    for n, a in enumerate(angles):
+        kin = Kinematics(alpha=float(a))
+        pl = stepper.placement(kin)
+        te = pl.trailing_edge
+        nodes = np.stack((te, te + np.array([far, 0.0, 0.0])))
+        # The wake row of strip j carries G_TE,j: add its influence to the TE rings' columns.
+        wake_matrix = ring_influence(pl.control_points, pl.normals, nodes, stepper.core_radius, wing.symmetric)
+        matrix = stepper._influence.copy()
+        matrix[:, -wing.n_half:] += wake_matrix
+        sol = stepper.solve(0.0, kin, _influence_lu=scipy.linalg.lu_factor(matrix),
+                            _steady_wake=(nodes, None))
+        out["CL"][n] = sol.lift / q_area
+        out["CDi"][n] = sol.drag / q_area
+        out["CM"][n] = sol.moment / (q_area * wing.chord)
+        out["CN"][n] = sol.normal_force / q_area
+    ds = xr.Dataset({k: ("alpha", v) for k, v in out.items()}, coords={"alpha": angles})
+    ds["alpha"].attrs.update(units="rad", long_name="angle of attack")
+    _coefficient_attrs(ds, wing, U, rho)
+    ds.attrs["x_ref"] = x_ref
+    return ds
+
+
+# ---------------------------------------------------------------------------
+# Prescribed motion
+# ---------------------------------------------------------------------------
+
+Motion = Callable[[float], Sequence[float]]
+
+
+def prescribed(wing: RectangularWing, motion: Motion, U: float, dt: float, t_end: float, *,
+               rho: float = 1.225, pivot: float | None = None, x_ref: float | None = None,
+               free_rows: int | None = WakeSettings.free_rows, max_rows: int | None = WakeSettings.max_rows,
+               core_radius: float | None = None, external_velocity: ExternalVelocity | None = None,
+               progress: Callable[[int, int], None] | None = None) -> xr.Dataset:
+    """Run the UVLM with prescribed rigid motion.
+
+    ``motion(t)`` returns ``(h, h_dot, alpha, alpha_dot)`` in m, m/s, rad, rad/s at time
+    ``t`` (s). Loads are computed at ``t = 0, dt, ..., t_end``; the wing starts
+    impulsively at ``t = 0`` with no wake. ``pivot``: pitch axis, ``x_ref``: moment
+    reference, both m from the leading edge (defaults: quarter chord). The wake
+    settings (``free_rows``, ``max_rows``, ``core_radius``) default to the values of the
+    convergence study (``docs/wake-convergence.md``); ``free_rows=None,
+    max_rows=None`` is an untruncated free wake.
+
+    Returns a Dataset over ``time`` (s) with ``CL``, ``CDi``, ``CM``, ``CN``, ``lift`` (N),
+    ``moment`` (N m), ``h`` (m), ``alpha`` (rad), ``wake_rows``.
+    """
+    dt = _check_finite_positive("dt", dt)
+    t_end = _check_finite_positive("t_end", t_end)
+    if not callable(motion):
+        raise ValueError("motion must be a callable t -> (h, h_dot, alpha, alpha_dot)")
+    n_steps = int(round(t_end / dt))
+    if n_steps < 1:
+        raise ValueError(f"t_end must be at least one time step dt = {dt} s, got {t_end}")
+    stepper = UnsteadyVLM(wing, U=U, dt=dt, rho=rho, pivot=pivot, moment_point=x_ref,
+                          wake=WakeSettings(free_rows=free_rows, max_rows=max_rows, core_radius=core_radius),
+                          external_velocity=external_velocity)
+    n = n_steps + 1
+    record = {k: np.empty(n) for k in ("CL", "CDi", "CM", "CN", "lift", "moment", "h", "alpha", "wake_rows")}
+    q_area = 0.5 * stepper.rho * stepper.U**2 * wing.area
+    times = np.arange(n) * dt
+    for step, t in enumerate(times):
+        values = tuple(float(v) for v in motion(float(t)))
+        if len(values) != 4:
+            raise ValueError("motion(t) must return four numbers (h, h_dot, alpha, alpha_dot)")
+        kin = Kinematics(*values)
+        sol = stepper.solve(float(t), kin)
+        record["CL"][step] = sol.lift / q_area
+        record["CDi"][step] = sol.drag / q_area
+        record["CM"][step] = sol.moment / (q_area * wing.chord)
+        record["CN"][step] = sol.normal_force / q_area
+        record["lift"][step] = sol.lift
+        record["moment"][step] = sol.moment
+        record["h"][step] = kin.h
+        record["alpha"][step] = kin.alpha
+        record["wake_rows"][step] = stepper.wake.n_rows
+        if step < n - 1:
+            stepper.advance(sol)
+        if progress is not None:
+            progress(step + 1, n)
+    ds = xr.Dataset({k: ("time", v) for k, v in record.items()}, coords={"time": times})
+    ds["time"].attrs.update(units="s", long_name="time", standard_name="time")
+    ds["lift"].attrs.update(units="N", long_name="lift, positive up")
+    ds["moment"].attrs.update(units="N m", long_name="pitching moment about x_ref, nose up")
+    ds["h"].attrs.update(units="m", long_name="plunge displacement, positive down")
+    ds["alpha"].attrs.update(units="rad", long_name="pitch angle, nose up")
+    ds["wake_rows"].attrs.update(units="1", long_name="wake rows present during the solve")
+    _coefficient_attrs(ds, wing, stepper.U, stepper.rho)
+    ds.attrs.update(dt=dt, t_end=t_end, pivot=stepper.pivot, x_ref=stepper.moment_point,
+                    free_rows=-1 if free_rows is None else free_rows,
+                    max_rows=-1 if max_rows is None else max_rows, core_radius=stepper.core_radius)
+    return ds

@@ -1,0 +1,1 @@
+"""Shared fixtures. Numba's on-disk cache makes the kernels compile once per machine."""
