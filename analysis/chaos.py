@@ -1,0 +1,507 @@
+"""Chaos diagnostics: Benettin's largest Lyapunov exponent, twin-trajectory separation, 0-1 test.
+
+The Lyapunov and twin-trajectory functions talk to a system only through two small
+protocols, :class:`Dynamics` and :class:`State`. The reference systems of
+:mod:`analysis.models` (Lorenz flow, Henon and logistic maps) implement them, and so will
+the coupled-wing solver's state (wing, wake and integrator history), so the code path
+verified on the reference systems is the one the wing uses.
+
+Distances between states are measured in a weighted Euclidean norm
+``||v||_w = sqrt(sum((w_i v_i)**2))``: the wing's state mixes metres, radians and wake
+coordinates, so ``w_i`` is the reciprocal of a characteristic scale of component ``i``
+(zero excludes a component from the distance; it is still perturbed and renormalised).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Protocol, Sequence, TypeVar, runtime_checkable
+
+import numpy as np
+import xarray as xr
+
+__all__ = [
+    "State",
+    "Dynamics",
+    "weighted_norm",
+    "LyapunovEstimate",
+    "benettin_lyapunov",
+    "twin_separation",
+    "run_separation",
+    "SeparationFit",
+    "separation_exponent",
+    "ZeroOneResult",
+    "zero_one_test",
+]
+
+
+# --------------------------------------------------------------------------- protocols
+
+StateT = TypeVar("StateT", bound="State")
+
+
+@runtime_checkable
+class State(Protocol):
+    """A complete, restartable state of a dynamical system.
+
+    ``time`` is the system time (s for flows, iteration count for maps). ``vector()``
+    returns a flat float64 view of the *full* state (for the wing: structure, wake and
+    integrator history), used only to measure and to set distances. ``with_vector(v)``
+    returns a new state, otherwise identical to this one, whose full state is ``v``
+    (same shape as ``vector()``).
+    """
+
+    time: float
+
+    def copy(self) -> "State": ...
+
+    def vector(self) -> np.ndarray: ...  # flat float64 view of the full state (for distances)
+
+    def with_vector(self, v: np.ndarray) -> "State": ...  # a new state whose full state is v
+
+
+@runtime_checkable
+class Dynamics(Protocol[StateT]):
+    """Something that advances a :class:`State` in time.
+
+    ``advance`` returns a new state and leaves its argument untouched. For flows
+    ``duration`` is in seconds (or the system's time unit); for maps it is the number of
+    iterations.
+    """
+
+    def advance(self, state: StateT, duration: float) -> StateT: ...  # returns a new state
+
+
+# --------------------------------------------------------------------------- norms
+
+def _check_weights(weights: np.ndarray | Sequence[float] | None, size: int) -> np.ndarray | None:
+    if weights is None:
+        return None
+    w = np.asarray(weights, dtype=np.float64)
+    if w.shape != (size,):
+        raise ValueError(f"weights must have shape ({size},) like the state vector, got {w.shape}")
+    if not np.all(np.isfinite(w)) or np.any(w < 0) or not np.any(w > 0):
+        raise ValueError("weights must be finite, >= 0, and not all zero")
+    return w
+
+
+def weighted_norm(v: np.ndarray, weights: np.ndarray | None = None) -> float:
+    """Weighted Euclidean norm ``sqrt(sum((w_i v_i)**2))`` of a state difference.
+
+    ``weights`` (1 / unit of each component, e.g. 1/m for plunge, 1/rad for pitch) default
+    to all ones, the plain Euclidean norm.
+    """
+    v = np.asarray(v, dtype=np.float64).ravel()
+    if weights is None:
+        return float(np.sqrt(np.dot(v, v)))
+    wv = np.asarray(weights, dtype=np.float64) * v
+    return float(np.sqrt(np.dot(wv, wv)))
+
+
+def _initial_offset(
+    perturbation: float | np.ndarray, size: int, weights: np.ndarray | None, seed: int
+) -> np.ndarray:
+    """Offset vector of weighted size ``perturbation`` (random direction), or the given vector."""
+    if np.ndim(perturbation) == 0:
+        d0 = float(perturbation)  # type: ignore[arg-type]
+        if not (math.isfinite(d0) and d0 > 0):
+            raise ValueError(f"perturbation must be a positive finite size, got {perturbation!r}")
+        rng = np.random.default_rng(seed)
+        direction = rng.standard_normal(size)
+        if weights is not None:
+            direction[weights == 0] = 0.0
+        return direction * (d0 / weighted_norm(direction, weights))
+    offset = np.asarray(perturbation, dtype=np.float64).ravel()
+    if offset.shape != (size,):
+        raise ValueError(f"perturbation vector must have shape ({size},) like the state vector, got {offset.shape}")
+    if not np.all(np.isfinite(offset)) or weighted_norm(offset, weights) == 0:
+        raise ValueError("perturbation vector must be finite with a non-zero (weighted) norm")
+    return offset
+
+
+# --------------------------------------------------------------------------- Benettin
+
+@dataclass(frozen=True)
+class LyapunovEstimate:
+    """Largest Lyapunov exponent by Benettin's method.
+
+    ``exponent`` is the overall estimate (total log growth / total time), in 1/s for flows
+    whose time unit is s (1/iteration for maps); with equal segments it equals the mean of
+    ``segment_exponents``. ``std`` is the standard deviation over segments and
+    ``standard_error`` = ``std / sqrt(n_segments)``.
+    """
+
+    exponent: float
+    std: float
+    standard_error: float
+    segment_exponents: np.ndarray = field(repr=False)
+    n_renormalisations: int
+    renormalisation_interval: float
+    perturbation_size: float
+
+    def as_dict(self) -> dict:
+        """Plain-number summary (JSON-serialisable)."""
+        return {
+            "exponent": self.exponent,
+            "std": self.std,
+            "standard_error": self.standard_error,
+            "segment_exponents": self.segment_exponents.tolist(),
+            "n_renormalisations": self.n_renormalisations,
+            "renormalisation_interval": self.renormalisation_interval,
+            "perturbation_size": self.perturbation_size,
+        }
+
+
+def benettin_lyapunov(
+    dynamics: Dynamics,
+    state: State,
+    *,
+    renormalisation_interval: float,
+    n_renormalisations: int,
+    perturbation: float | np.ndarray = 1e-8,
+    weights: np.ndarray | Sequence[float] | None = None,
+    transient: float = 0.0,
+    alignment: int = 10,
+    n_segments: int = 10,
+    seed: int = 0,
+) -> LyapunovEstimate:
+    """Largest Lyapunov exponent by Benettin's two-trajectory method.
+
+    A twin state is started at ``state + offset`` (weighted size ``d0``). Both are
+    advanced by ``renormalisation_interval`` (s for flows, iterations for maps); the
+    separation ``d`` (weighted norm) is recorded as ``ln(d / d0)`` and the twin is pulled
+    back along the separation to size ``d0`` (periodic renormalisation). The exponent is
+    ``sum ln(d/d0) / (n * interval)``.
+
+    Parameters
+    ----------
+    dynamics, state
+        Any system satisfying :class:`Dynamics` / :class:`State` (wing or reference model).
+    renormalisation_interval
+        Time between renormalisations (> 0; s, or iterations for maps). Choose it so that
+        ``d0 * exp(lambda * interval)`` stays well inside the linear regime.
+    n_renormalisations
+        Number of renormalisations that are averaged (after ``alignment``), >= n_segments.
+    perturbation
+        Either the size ``d0`` (> 0, in the weighted norm) of an offset in a random
+        direction (reproducible from ``seed``), or the offset vector itself (same shape as
+        ``state.vector()``; e.g. ``1e-6`` in the plunge component only).
+    weights
+        Per-component weights of the norm (1/unit of each component); default all ones.
+    transient
+        Time (s or iterations) the reference is advanced before the twin is created, to
+        land on the attractor. Default 0.
+    alignment
+        Renormalisations performed but not averaged, so the offset turns into the most
+        unstable direction first. Default 10.
+    n_segments
+        The averaged renormalisations are split into this many consecutive segments; the
+        spread of the segment exponents gives ``std``. Default 10.
+    seed
+        Seed of the random perturbation direction (deterministic output).
+
+    Raises
+    ------
+    ValueError
+        For invalid settings, before any integration.
+    FloatingPointError
+        If the separation becomes zero or non-finite (perturbation below round-off, or a
+        diverging system).
+    """
+    interval = float(renormalisation_interval)
+    if not (math.isfinite(interval) and interval > 0):
+        raise ValueError(f"renormalisation_interval must be > 0, got {renormalisation_interval!r}")
+    if int(n_segments) != n_segments or n_segments < 2:
+        raise ValueError(f"n_segments must be an integer >= 2, got {n_segments!r}")
+    if int(n_renormalisations) != n_renormalisations or n_renormalisations < n_segments:
+        raise ValueError(
+            f"n_renormalisations must be an integer >= n_segments ({n_segments}), got {n_renormalisations!r}"
+        )
+    if int(alignment) != alignment or alignment < 0:
+        raise ValueError(f"alignment must be an integer >= 0, got {alignment!r}")
+    if not (math.isfinite(transient) and transient >= 0):
+        raise ValueError(f"transient must be >= 0, got {transient!r}")
+
+    reference = state.copy()
+    size = reference.vector().size
+    w = _check_weights(weights, size)
+    offset = _initial_offset(perturbation, size, w, seed)
+    d0 = weighted_norm(offset, w)
+
+    if transient > 0:
+        reference = dynamics.advance(reference, transient)
+    twin = reference.with_vector(reference.vector() + offset)
+
+    log_growth = np.empty(int(n_renormalisations))
+    for step in range(int(alignment) + int(n_renormalisations)):
+        reference = dynamics.advance(reference, interval)
+        twin = dynamics.advance(twin, interval)
+        difference = twin.vector() - reference.vector()
+        distance = weighted_norm(difference, w)
+        if not (math.isfinite(distance) and distance > 0):
+            raise FloatingPointError(
+                f"twin separation became {distance!r} at time {reference.time!r}: "
+                "the perturbation is below round-off or the system diverged"
+            )
+        if step >= alignment:
+            log_growth[step - alignment] = math.log(distance / d0)
+        # Pull the twin back along the separation: the direction is kept, the size reset.
+        twin = reference.with_vector(reference.vector() + difference * (d0 / distance))
+
+    segments = np.array_split(log_growth, int(n_segments))
+    segment_exponents = np.array([s.sum() / (s.size * interval) for s in segments])
+    std = float(np.std(segment_exponents, ddof=1))
+    return LyapunovEstimate(
+        exponent=float(log_growth.sum() / (log_growth.size * interval)),
+        std=std,
+        standard_error=std / math.sqrt(n_segments),
+        segment_exponents=segment_exponents,
+        n_renormalisations=int(n_renormalisations),
+        renormalisation_interval=interval,
+        perturbation_size=d0,
+    )
+
+
+# --------------------------------------------------------------------------- twin trajectories
+
+def _separation_dataarray(time: np.ndarray, distance: np.ndarray, time_units: str) -> xr.DataArray:
+    return xr.DataArray(
+        distance,
+        dims="time",
+        coords={"time": ("time", time, {"units": time_units, "long_name": "time"})},
+        name="separation",
+        attrs={"units": "1", "long_name": "weighted distance between twin trajectories"},
+    )
+
+
+def twin_separation(
+    dynamics: Dynamics,
+    state: State,
+    perturbation: float | np.ndarray,
+    *,
+    duration: float,
+    sample_interval: float,
+    weights: np.ndarray | Sequence[float] | None = None,
+    seed: int = 0,
+    time_units: str = "s",
+) -> xr.DataArray:
+    """Separation ``d(t)`` of two trajectories started ``perturbation`` apart, never renormalised.
+
+    This is the paper's Fig. 10 (there ``d0 = 1e-6`` in plunge: pass the offset vector).
+    ``perturbation`` is an offset vector (shape of ``state.vector()``) or a size in the
+    weighted norm (random direction from ``seed``). Both trajectories are advanced by
+    ``sample_interval`` (s, or iterations) up to ``duration``; the result is a DataArray
+    over ``time`` (time since the start, same unit as ``state.time``) in the weighted
+    norm (units of the weighted state: 1 when weights are reciprocal scales). Fit the
+    exponent with :func:`separation_exponent`. ``time_units`` labels the time
+    coordinate (CF ``units``): "s" for the wing, "1" for dimensionless models.
+    """
+    if not (math.isfinite(sample_interval) and sample_interval > 0):
+        raise ValueError(f"sample_interval must be > 0, got {sample_interval!r}")
+    if not (math.isfinite(duration) and duration >= sample_interval):
+        raise ValueError(f"duration must be >= sample_interval ({sample_interval}), got {duration!r}")
+    reference = state.copy()
+    size = reference.vector().size
+    w = _check_weights(weights, size)
+    offset = _initial_offset(perturbation, size, w, seed)
+    twin = reference.with_vector(reference.vector() + offset)
+    n = int(math.floor(duration / sample_interval + 1e-9))
+    time = np.arange(n + 1) * float(sample_interval)
+    distance = np.empty(n + 1)
+    distance[0] = weighted_norm(offset, w)
+    for i in range(1, n + 1):
+        reference = dynamics.advance(reference, sample_interval)
+        twin = dynamics.advance(twin, sample_interval)
+        distance[i] = weighted_norm(twin.vector() - reference.vector(), w)
+    return _separation_dataarray(time, distance, time_units)
+
+
+def run_separation(
+    reference: xr.Dataset,
+    twin: xr.Dataset,
+    variables: Sequence[str] = ("h", "h_dot", "alpha", "alpha_dot"),
+    weights: Sequence[float] | None = None,
+) -> xr.DataArray:
+    """Separation ``d(t)`` between two run datasets on the same time grid (Fig. 10 from two runs).
+
+    ``d(t) = sqrt(sum_i (w_i (x_i^twin - x_i^ref))**2)`` over ``variables`` (default the
+    structural state h [m], h_dot [m/s], alpha [rad], alpha_dot [rad/s]; weights 1/unit,
+    default 1). The runs must share the time coordinate exactly; only the common span
+    before either run failed is used.
+    """
+    for name in variables:
+        for label, ds in (("reference", reference), ("twin", twin)):
+            if name not in ds:
+                raise ValueError(f"{label} run has no variable {name!r}; it has {sorted(ds.data_vars)}")
+    n = min(reference.sizes["time"], twin.sizes["time"])
+    t_ref = reference["time"].values[:n]
+    t_twin = twin["time"].values[:n]
+    if not np.array_equal(t_ref, t_twin):
+        raise ValueError("reference and twin must share the same time samples (same dt and start)")
+    w = np.ones(len(variables)) if weights is None else np.asarray(weights, dtype=float)
+    if w.shape != (len(variables),):
+        raise ValueError(f"weights must have one entry per variable ({len(variables)}), got {w.shape}")
+    total = np.zeros(n)
+    for name, weight in zip(variables, w):
+        diff = np.asarray(twin[name].values[:n], dtype=float) - np.asarray(reference[name].values[:n], dtype=float)
+        total += (weight * diff) ** 2
+    units = reference["time"].attrs.get("units", "s")
+    return _separation_dataarray(t_ref - t_ref[0], np.sqrt(total), units)
+
+
+@dataclass(frozen=True)
+class SeparationFit:
+    """Exponential growth rate of a separation ``d(t)`` over an automatically found region.
+
+    ``exponent`` (1/s, or 1/iteration) is the least-squares slope of ``ln d`` over
+    ``[t_start, t_end]``; ``uncertainty`` its standard error, inflated for the
+    autocorrelation of the residuals (``n_eff = n (1 - r1) / (1 + r1)``). ``growth`` is
+    the fitted rise of ``ln d`` across the region (nepers), ``r_squared`` the fit quality.
+    ``exponent`` is NaN, with ``reason`` saying why, when no growth region exists.
+    """
+
+    exponent: float
+    uncertainty: float
+    t_start: float
+    t_end: float
+    n_points: int
+    growth: float
+    r_squared: float
+    reason: str = ""
+
+
+def separation_exponent(
+    separation: xr.DataArray,
+    *,
+    floor_margin: float = 10.0,
+    saturation_margin: float = 10.0,
+    min_growth: float = 10.0,
+) -> SeparationFit:
+    """Fit ``ln d(t) = a + lambda t`` over the linear region of ``ln d``, found automatically.
+
+    The region is bounded by levels of ``d``: it ends where ``d`` first reaches
+    ``max(d) / saturation_margin`` (saturation at the attractor's size) and starts at the
+    last time before that at which ``d`` is still within ``floor_margin`` of its lowest
+    value (the initial plateau while the offset aligns with the unstable direction).
+    Defaults, one decade from each end, keep both bends out of the fit. If the region
+    spans less than ``min_growth`` (factor in d) or fewer than 5 samples, the exponent is
+    NaN and ``reason`` says so (e.g. a periodic response, whose separation does not grow
+    exponentially).
+
+    ``separation`` is a DataArray over ``time`` (s), e.g. from :func:`twin_separation`
+    or :func:`run_separation`.
+    """
+    for name, value in (("floor_margin", floor_margin), ("saturation_margin", saturation_margin),
+                        ("min_growth", min_growth)):
+        if not (math.isfinite(value) and value >= 1.0):
+            raise ValueError(f"{name} must be a factor >= 1, got {value!r}")
+    if separation.ndim != 1 or "time" not in separation.dims:
+        raise ValueError("separation must be a 1-D DataArray over 'time'")
+    t = np.asarray(separation["time"].values, dtype=float)
+    d = np.asarray(separation.values, dtype=float)
+    if not np.all(np.isfinite(d)) or np.any(d <= 0):
+        raise ValueError("separation must be finite and > 0 at every sample")
+    nan_fit = dict(exponent=math.nan, uncertainty=math.nan, t_start=math.nan, t_end=math.nan,
+                   n_points=0, growth=math.nan, r_squared=math.nan)
+    y = np.log(d)
+    i_end = int(np.argmax(y >= y.max() - math.log(saturation_margin)))
+    if i_end < 4:
+        return SeparationFit(**nan_fit, reason="separation saturates at once: no growth region")
+    floor = y[: i_end + 1].min()
+    low = np.nonzero(y[:i_end] <= floor + math.log(floor_margin))[0]
+    i_start = int(low[-1]) if low.size else 0
+    ts, ys = t[i_start : i_end + 1], y[i_start : i_end + 1]
+    if ys.size < 5 or ys[-1] - ys[0] < math.log(min_growth):
+        return SeparationFit(**nan_fit, reason=(
+            f"separation grows by less than a factor {min_growth:g} between its floor and "
+            "saturation: no exponential-growth region"))
+    slope, intercept = np.polyfit(ts, ys, 1)
+    residual = ys - (intercept + slope * ts)
+    n = ys.size
+    r1 = float(np.corrcoef(residual[:-1], residual[1:])[0, 1]) if n > 3 and np.std(residual) > 0 else 0.0
+    r1 = min(max(r1, 0.0), 0.99)
+    n_eff = max(n * (1 - r1) / (1 + r1), 3.0)
+    sxx = np.sum((ts - ts.mean()) ** 2)
+    sigma2 = np.sum(residual**2) / (n - 2)
+    stderr = math.sqrt(sigma2 / sxx * n / n_eff)
+    r_squared = 1.0 - np.sum(residual**2) / np.sum((ys - ys.mean()) ** 2)
+    return SeparationFit(
+        exponent=float(slope), uncertainty=stderr, t_start=float(ts[0]), t_end=float(ts[-1]),
+        n_points=int(n), growth=float(slope * (ts[-1] - ts[0])), r_squared=float(r_squared),
+    )
+
+
+# --------------------------------------------------------------------------- 0-1 test
+
+@dataclass(frozen=True)
+class ZeroOneResult:
+    """Gottwald-Melbourne 0-1 test: ``K`` near 0 for regular, near 1 for chaotic dynamics.
+
+    ``K`` is the median of the per-frequency correlations ``K_c`` (dimensionless) over the
+    frequencies ``c`` (rad per sample).
+    """
+
+    K: float
+    K_c: np.ndarray = field(repr=False)
+    c: np.ndarray = field(repr=False)
+    n_points: int = 0
+
+
+def zero_one_test(
+    values: np.ndarray | Sequence[float],
+    *,
+    n_frequencies: int = 100,
+    c_range: tuple[float, float] = (math.pi / 5, 4 * math.pi / 5),
+    n_cut_fraction: float = 0.1,
+    seed: int = 0,
+) -> ZeroOneResult:
+    """Gottwald-Melbourne 0-1 test for chaos (correlation method, Gottwald & Melbourne 2009).
+
+    ``values`` is an observable sampled once per Poincare crossing (any unit; not an
+    oversampled time series, which reads as regular). For each of ``n_frequencies``
+    frequencies ``c`` drawn (reproducibly, from ``seed``) in ``c_range`` (rad/sample; the
+    default (pi/5, 4pi/5) keeps away from the resonances at c = 0 and pi that period-1
+    and period-2 data would hit), the translation variables
+    ``p(n) = sum phi(j) cos(jc)``, ``q(n) = sum phi(j) sin(jc)`` give the mean square
+    displacement ``M_c(n)``, for n up to ``n_cut_fraction * N``; the bounded oscillatory
+    term ``E[phi]^2 (1 - cos nc) / (1 - cos c)`` is subtracted and ``K_c`` is the
+    correlation of the result with ``n``.
+
+    Apply it only after a periodicity check has failed: on exactly periodic data the
+    subtracted displacement is round-off and ``K_c`` is meaningless (it can read 1).
+    """
+    phi = np.asarray(values, dtype=np.float64).ravel()
+    if phi.size < 50:
+        raise ValueError(f"values must hold at least 50 points for the 0-1 test, got {phi.size}")
+    if not np.all(np.isfinite(phi)):
+        raise ValueError("values must be finite")
+    if int(n_frequencies) != n_frequencies or n_frequencies < 1:
+        raise ValueError(f"n_frequencies must be an integer >= 1, got {n_frequencies!r}")
+    lo, hi = c_range
+    if not (0 < lo < hi < math.pi):
+        raise ValueError(f"c_range must satisfy 0 < low < high < pi, got {c_range!r}")
+    if not (0 < n_cut_fraction <= 0.5):
+        raise ValueError(f"n_cut_fraction must be in (0, 0.5], got {n_cut_fraction!r}")
+    n_total = phi.size
+    n_cut = max(int(n_total * n_cut_fraction), 3)
+    rng = np.random.default_rng(seed)
+    cs = np.sort(rng.uniform(lo, hi, int(n_frequencies)))
+    j = np.arange(1, n_total + 1)
+    lags = np.arange(1, n_cut + 1)
+    mean_phi = phi.mean()
+    # Only the first n_total - n_cut points start a displacement, so every lag averages
+    # over the same number of terms.
+    n_avg = n_total - n_cut
+    K_c = np.empty(cs.size)
+    for i, c in enumerate(cs):
+        p = np.cumsum(phi * np.cos(j * c))
+        q = np.cumsum(phi * np.sin(j * c))
+        msd = np.array([np.mean((p[m : m + n_avg] - p[:n_avg]) ** 2 + (q[m : m + n_avg] - q[:n_avg]) ** 2)
+                        for m in lags])
+        modified = msd - mean_phi**2 * (1 - np.cos(lags * c)) / (1 - np.cos(c))
+        if np.std(modified) == 0:
+            K_c[i] = 0.0
+        else:
+            K_c[i] = np.corrcoef(lags, modified)[0, 1]
+    return ZeroOneResult(K=float(np.median(K_c)), K_c=K_c, c=cs, n_points=n_total)
