@@ -1,0 +1,259 @@
+"""Regime classification: fixed point, period-k, period>=k, aperiodic, or why not.
+
+The order of the tests is part of the method:
+
+1. ``check_run``: a failed run is "failed"; NaNs in a run marked ok raise ``ValueError``.
+2. The transient cut; too few samples left is "too short".
+3. Fixed point: the state stays in a narrow band about its final value
+   (:func:`analysis.transients.fixed_point_settling`); a run that decays to zero lands
+   here, never in period-1 (its section points would converge too).
+4. Poincare section; fewer than ``min_points`` crossings is "too short".
+5. Periodicity (:func:`find_period`): the smallest k <= k_max with
+   ``|P(i+k) - P(i)| < tol`` for all settled points, cross-checked: every phase of the
+   k-cycle must be compact (no slow drift hiding under the step-to-step test) and the
+   settled points must form at most k clusters.
+6. Otherwise the running mean must have stopped drifting, else "unsettled"; then the
+   0-1 test (only now, since on periodic data it can read K ~ 1): K above the threshold
+   is "aperiodic"; otherwise, or with too few points for the test, the honest statement
+   is "period>=k" with k one more than the largest period that could be tested.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import xarray as xr
+from scipy.cluster.hierarchy import fcluster, linkage
+
+from .chaos import zero_one_test
+from .poincare import poincare_section
+from .runs import check_run
+from .settings import AnalysisSettings
+from .transients import NOT_SETTLED, Settling, cut_transient, fixed_point_settling, running_mean_settling
+
+__all__ = ["Classification", "PeriodSearch", "find_period", "count_clusters", "section_tolerance",
+           "classify_response", "MIN_SAMPLES", "REGIMES"]
+
+#: Fewest samples left after the transient cut for any classification.
+MIN_SAMPLES = 16
+
+#: Regime words (``period-k`` and ``period≥k`` carry their k).
+REGIMES = ("fixed point", "period-k", "period≥k", "aperiodic", "unsettled", "too short", "failed")
+
+_MAX_CLUSTER_POINTS = 1024  # single-linkage on more points costs O(n^2) memory for no new information
+
+
+@dataclass(frozen=True)
+class Classification:
+    """What a response is, and the evidence.
+
+    regime
+        "fixed point", "period-k", "period≥k", "aperiodic", "unsettled", "too short" or
+        "failed".
+    period_number
+        k for "period-k", 0 for "fixed point", -1 otherwise.
+    period
+        Orbit period (s): the mean time between section points k crossings apart
+        (NaN unless periodic).
+    settling
+        Where the response was judged settled and by which criterion.
+    n_points
+        Settled section points (0 for a fixed point).
+    n_clusters
+        Clusters among the settled section points (-1 when not computed).
+    max_period_tested
+        Largest k the number of points allowed testing (0 if none).
+    zero_one_K
+        0-1 test K (NaN when not applied).
+    reason
+        A sentence explaining the result (why too short, failed, unsettled, ...).
+    section
+        The Poincare section after the transient cut (dim ``crossing``), or None.
+    """
+
+    regime: str
+    period_number: int = -1
+    period: float = math.nan
+    settling: Settling = NOT_SETTLED
+    n_points: int = 0
+    n_clusters: int = -1
+    max_period_tested: int = 0
+    zero_one_K: float = math.nan
+    reason: str = ""
+    section: xr.Dataset | None = field(default=None, repr=False)
+
+    @property
+    def settled_section(self) -> xr.Dataset | None:
+        """The settled section points (from ``settling.index`` on), or None."""
+        if self.section is None or not self.settling.settled or self.period_number == 0:
+            return None
+        return self.section.isel(crossing=slice(self.settling.index, None))
+
+    def as_dict(self) -> dict:
+        """Plain-value summary (JSON-serialisable)."""
+        return {
+            "regime": self.regime, "period_number": self.period_number, "period": self.period,
+            "settled": self.settling.settled, "settling_time": self.settling.time,
+            "settling_criterion": self.settling.criterion, "n_points": self.n_points,
+            "n_clusters": self.n_clusters, "max_period_tested": self.max_period_tested,
+            "zero_one_K": self.zero_one_K, "reason": self.reason,
+        }
+
+
+@dataclass(frozen=True)
+class PeriodSearch:
+    """Result of :func:`find_period`: ``period`` (k, or None), first settled point, clusters."""
+
+    period: int | None
+    start: int
+    n_clusters: int
+    max_period_tested: int
+
+
+def section_tolerance(record: xr.Dataset, variables: tuple[str, ...], rel_tol: float) -> np.ndarray:
+    """Recurrence tolerance per variable: ``rel_tol`` x its peak-to-peak range over ``record``.
+
+    Units of each variable. A variable that never changes gets tolerance 1 (its points
+    are identical, so any positive tolerance is met).
+    """
+    tol = np.empty(len(variables))
+    for i, name in enumerate(variables):
+        x = np.asarray(record[name].values, dtype=np.float64)
+        tol[i] = max(rel_tol * float(np.ptp(x)), 1e-12 * float(np.max(np.abs(x))))
+    tol[tol == 0] = 1.0
+    return tol
+
+
+def count_clusters(points: np.ndarray, tol: np.ndarray) -> int:
+    """Clusters among section points: single linkage, points within ``tol`` (max-norm) join.
+
+    ``points`` (n, m), ``tol`` (m,) in the columns' units. Uses the last 1024 points.
+    """
+    p = np.asarray(points, dtype=np.float64)
+    if p.ndim == 1:
+        p = p[:, None]
+    p = p[-_MAX_CLUSTER_POINTS:] / np.asarray(tol, dtype=np.float64)
+    if p.shape[0] < 2:
+        return int(p.shape[0])
+    labels = fcluster(linkage(p, method="single", metric="chebyshev"), t=1.0, criterion="distance")
+    return int(labels.max())
+
+
+def find_period(
+    points: np.ndarray, tol: np.ndarray, *, k_max: int = 64, min_cycles: int = 4, min_points: int = 8
+) -> PeriodSearch:
+    """Smallest period k of a sequence of section points, with the first settled point.
+
+    For k = 1, 2, ...: the settled tail starts after the last i with
+    ``max_c |P(i+k)_c - P(i)_c| / tol_c >= 1``; k is accepted if the tail holds at least
+    ``max(min_points, min_cycles k)`` points, each of its k phases stays within ``tol``
+    of the phase median (no slow drift), and it forms at most k clusters. k stops at
+    ``k_max`` or where the points are too few to test it (``max_period_tested``).
+
+    ``points`` (n, m) in the columns' units; ``tol`` (m,) the tolerances.
+    """
+    p = np.asarray(points, dtype=np.float64)
+    if p.ndim == 1:
+        p = p[:, None]
+    tol = np.asarray(tol, dtype=np.float64)
+    if tol.shape != (p.shape[1],) or not np.all(tol > 0):
+        raise ValueError(f"tol must hold {p.shape[1]} positive tolerances, got {tol!r}")
+    scaled = p / tol
+    n = scaled.shape[0]
+    tested = 0
+    for k in range(1, int(k_max) + 1):
+        need = max(int(min_points), int(min_cycles) * k)
+        if n < need:
+            break
+        tested = k
+        step = np.max(np.abs(scaled[k:] - scaled[:-k]), axis=1)
+        bad = np.nonzero(step >= 1.0)[0]
+        start = int(bad[-1]) + 1 if bad.size else 0
+        if n - start < need:
+            continue
+        tail = scaled[start:]
+        compact = all(
+            np.max(np.abs(tail[phase::k] - np.median(tail[phase::k], axis=0))) < 1.0 for phase in range(k)
+        )
+        if not compact:
+            continue
+        clusters = count_clusters(tail, np.ones(tail.shape[1]))
+        if clusters > k:
+            continue
+        return PeriodSearch(k, start, clusters, tested)
+    return PeriodSearch(None, -1, -1, tested)
+
+
+def classify_response(ds: xr.Dataset, settings: AnalysisSettings | None = None) -> Classification:
+    """Classify the long-time response of a run (or of any dataset over ``time``).
+
+    ``settings`` (default :class:`AnalysisSettings`) names the section and state
+    variables, so the same code classifies the wing (``alpha_dot = 0``, state
+    ``alpha, h, h_dot``) and reference systems (e.g. Rossler with ``x_dot = 0``, state
+    ``x, y, z``). See the module docstring for the order of the tests.
+
+    Raises ``ValueError`` for malformed input (missing variables, NaN in a run marked ok);
+    a failed, too short, or unsettled run is a result, not an error.
+    """
+    s = settings if settings is not None else AnalysisSettings()
+    state = tuple(s.section_state)
+    needed = tuple(dict.fromkeys(state + (s.section_variable,)))
+    problem = check_run(ds, needed)
+    if problem is not None:
+        return Classification("failed", reason=problem)
+    record = cut_transient(ds, s.transient)
+    n_samples = record.sizes["time"]
+    if n_samples < MIN_SAMPLES:
+        return Classification("too short", reason=(
+            f"{n_samples} samples remain after the {s.transient:g} s transient cut; need at least {MIN_SAMPLES}"))
+    time = np.asarray(record["time"].values, dtype=np.float64)
+    fixed = fixed_point_settling(time, {v: record[v].values for v in state},
+                                 rel_tol=s.fixed_point_rel_tol, window=s.fixed_point_window)
+    if fixed.settled:
+        return Classification("fixed point", period_number=0, settling=fixed, reason=fixed.detail)
+
+    section = poincare_section(record, variable=s.section_variable, direction=s.section_direction,
+                               level=s.section_level, state=state)
+    n = section.sizes["crossing"]
+    if n < s.min_points:
+        return Classification("too short", section=section, reason=(
+            f"the response still moves but only {n} section crossings follow the transient cut; "
+            f"need at least {s.min_points}"))
+    points = np.column_stack([section[v].values for v in state])
+    tol = section_tolerance(record, state, s.recurrence_rel_tol)
+    crossing_times = section["time"].values
+    search = find_period(points, tol, k_max=s.k_max, min_cycles=s.min_cycles, min_points=s.min_points)
+    if search.period is not None:
+        k = search.period
+        settled_times = crossing_times[search.start:]
+        period = float(np.mean(settled_times[k:] - settled_times[:-k]))
+        settling = Settling(True, float(crossing_times[search.start]), search.start, "Poincare recurrence",
+                            f"|P(i+{k}) - P(i)| < {s.recurrence_rel_tol:g} x range from crossing {search.start} on")
+        return Classification(
+            f"period-{k}", period_number=k, period=period, settling=settling, n_points=n - search.start,
+            n_clusters=search.n_clusters, max_period_tested=search.max_period_tested, section=section,
+            reason=f"{n - search.start} settled section points repeat every {k} crossing(s)")
+
+    drift = running_mean_settling(points, tol, n_windows=s.stationarity_windows, z=s.stationarity_z)
+    bound = f"period≥{search.max_period_tested + 1}"
+    if not drift.settled:
+        return Classification("unsettled", section=section, max_period_tested=search.max_period_tested,
+                              reason=drift.detail + "; lengthen the run or the transient cut")
+    settling = Settling(True, float(crossing_times[drift.index]), drift.index, drift.criterion, drift.detail)
+    settled = points[drift.index:]
+    n_settled = settled.shape[0]
+    common = dict(settling=settling, n_points=n_settled, section=section, max_period_tested=search.max_period_tested,
+                  n_clusters=count_clusters(settled, tol))
+    if n_settled < s.zero_one_min_points:
+        return Classification(bound, reason=(
+            f"no period <= {search.max_period_tested} in {n_settled} settled section points, too few "
+            f"(< {s.zero_one_min_points}) for the 0-1 test"), **common)
+    K = zero_one_test(settled[:, 0], n_frequencies=s.zero_one_frequencies, seed=s.seed).K
+    if K > s.zero_one_threshold:
+        return Classification("aperiodic", zero_one_K=K, reason=(
+            f"no period <= {search.max_period_tested}; 0-1 test K = {K:.3f} > {s.zero_one_threshold:g}"), **common)
+    return Classification(bound, zero_one_K=K, reason=(
+        f"no period <= {search.max_period_tested}, but the 0-1 test reads regular (K = {K:.3f}): "
+        "a longer period or quasi-periodic motion"), **common)
