@@ -53,8 +53,8 @@ class WakeSettings:
         wake nodes that pass close to a segment bounded.
     """
 
-    free_rows: int | None = 40
-    max_rows: int | None = 200
+    free_rows: int | None = 10
+    max_rows: int | None = 160
     core_radius: float | None = None
 
     def __post_init__(self) -> None:

@@ -72,6 +72,7 @@ def main() -> None:
     ref = run(None, None, t_end=t_end)
     rows = []
     cases = [(fr, mr) for fr in (10, 20, 40, 80) for mr in (80, 160, 320, None) if mr is None or mr > fr]
+    cases += [(0, 80), (2, 40), (5, 20), (5, 40), (5, 80), (10, 20), (10, 40), (20, 40)]
     for fr, mr in cases:
         res = run(fr, mr, t_end=t_end)
         rows.append({"free_rows": fr, "max_rows": mr, "err_CL": error(res, ref, "CL", t_from),

@@ -1,0 +1,155 @@
+"""UVLM speed benchmark (issue 2 §5), our code and PteraSoftware 5.1 in one run.
+
+The case: chord 0.27 m, span 1.3 m, 4 x 13 panels over the full span (odd, so no
+mirror image), flat plate, U = 20 m/s, pitch 5 deg +- 2 deg at 5 Hz about the quarter
+chord, dt = c / (4 U).
+
+1. Ours with an untruncated free wake, 200 and 400 steps: wall time per step.
+2. Ours with the default far-wake policy at 400 and 4000 steps.
+3. Interaction throughput of our kernel on the step-400 wake against a minimal
+   direct-sum kernel (plain numba prange, singular Biot-Savart, no symmetry) timed on
+   the same points and segments.
+4. PteraSoftware (its own venv, benchmarks/.venv-ptera) on the same case, as a
+   subprocess of this script, so both codes see the same machine state.
+
+Writes benchmarks/out/uvlm_speed.json. Run:
+    python benchmarks/uvlm_speed.py [--skip-ptera] [--steps 400]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+
+from solver.kernels import induced_velocity, lattice_segments
+from solver.uvlm import Kinematics, RectangularWing, UnsteadyVLM, WakeSettings
+
+HERE = Path(__file__).resolve().parent
+OUT = HERE / "out"
+C, SPAN, U = 0.27, 1.3, 20.0
+DT = C / (4 * U)
+OMEGA = 2 * math.pi * 5.0
+
+
+def kinematics(t: float) -> Kinematics:
+    a0, a1 = math.radians(5), math.radians(2)
+    return Kinematics(alpha=a0 + a1 * math.sin(OMEGA * t), alpha_dot=a1 * OMEGA * math.cos(OMEGA * t))
+
+
+def run_ours(steps: int, wake: WakeSettings):
+    wing = RectangularWing(C, SPAN, 4, 13, symmetric=False)
+    vlm = UnsteadyVLM(wing, U=U, dt=DT, wake=wake)
+    q_area = 0.5 * vlm.rho * U**2 * wing.area
+    step_wall, cl = [], []
+    for n in range(steps):
+        t = n * DT
+        start = time.perf_counter()
+        sol = vlm.solve(t, kinematics(t))
+        vlm.advance(sol)
+        step_wall.append(time.perf_counter() - start)
+        cl.append(sol.lift / q_area)
+    return vlm, np.array(step_wall), np.array(cl)
+
+
+def mean_last_cycle(cl: np.ndarray) -> float:
+    t = np.arange(cl.size) * DT
+    t0 = t[-1] - 0.2
+    grid = np.linspace(t0, t[-1], 2001)
+    return float(np.trapezoid(np.interp(grid, t, cl), grid) / 0.2)
+
+
+@numba.njit(parallel=True, cache=True)
+def _minimal(p, a, b, g, out):
+    """Textbook direct sum: one point per iteration, all segments, no core, no symmetry."""
+    for i in numba.prange(p.shape[0]):
+        vx = vy = vz = 0.0
+        for s in range(a.shape[0]):
+            r1 = p[i] - a[s]
+            r2 = p[i] - b[s]
+            r0 = b[s] - a[s]
+            cx = r1[1] * r2[2] - r1[2] * r2[1]
+            cy = r1[2] * r2[0] - r1[0] * r2[2]
+            cz = r1[0] * r2[1] - r1[1] * r2[0]
+            c2 = cx * cx + cy * cy + cz * cz + 1e-30
+            n1 = math.sqrt(r1[0] ** 2 + r1[1] ** 2 + r1[2] ** 2) + 1e-30
+            n2 = math.sqrt(r2[0] ** 2 + r2[1] ** 2 + r2[2] ** 2) + 1e-30
+            f = g[s] / (4 * math.pi) / c2 * (r0[0] * (r1[0] / n1 - r2[0] / n2) + r0[1] * (r1[1] / n1 - r2[1] / n2)
+                                             + r0[2] * (r1[2] / n1 - r2[2] / n2))
+            vx += f * cx
+            vy += f * cy
+            vz += f * cz
+        out[i, 0], out[i, 1], out[i, 2] = vx, vy, vz
+
+
+def throughput(vlm: UnsteadyVLM, repeats: int = 7):
+    sol = vlm.solve(vlm.time, kinematics(vlm.time))
+    nodes, gamma = vlm.wake.lattice(sol.placement.trailing_edge)
+    all_nodes = np.concatenate((sol.placement.ring_nodes, nodes[1:]))
+    all_gamma = np.concatenate((sol.gamma, gamma))
+    a, b, g = lattice_segments(all_nodes, all_gamma, False)
+    points = nodes.reshape(-1, 3)
+    pairs = points.shape[0] * g.size
+    out = np.empty_like(points)
+    _minimal(points, a, b, g, out)
+    ours = induced_velocity(points, a, b, g, vlm.core_radius, False)
+    t_ours, t_min = [], []
+    for _ in range(repeats):
+        s = time.perf_counter(); induced_velocity(points, a, b, g, vlm.core_radius, False); t_ours.append(time.perf_counter() - s)
+        s = time.perf_counter(); _minimal(points, a, b, g, out); t_min.append(time.perf_counter() - s)
+    return {"points": points.shape[0], "segments": int(g.size), "pairs": pairs,
+            "ours_pairs_per_s": pairs / float(np.median(t_ours)), "minimal_pairs_per_s": pairs / float(np.median(t_min)),
+            "max_relative_difference": float(np.max(np.abs(ours - out)) / np.max(np.abs(out))),
+            "threads": numba.get_num_threads()}
+
+
+def per_step_summary(step_wall: np.ndarray, at=(50, 100, 200, 396)):
+    return {str(k): float(np.median(step_wall[k - 2:k + 3])) for k in at if k + 3 <= step_wall.size}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=400)
+    parser.add_argument("--long-steps", type=int, default=4000)
+    parser.add_argument("--skip-ptera", action="store_true")
+    args = parser.parse_args()
+    OUT.mkdir(exist_ok=True)
+    run_ours(5, WakeSettings(free_rows=None, max_rows=None))  # compile / load the numba cache
+    result = {"case": {"chord": C, "span": SPAN, "lattice": "4x13 full span", "U": U, "dt": DT,
+                       "motion": "alpha = 5 + 2 sin(2 pi 5 t) deg about c/4"}, "machine": {"cpus": numba.config.NUMBA_NUM_THREADS}}
+    for steps in (200, args.steps):
+        vlm, wall, cl = run_ours(steps, WakeSettings(free_rows=None, max_rows=None))
+        result[f"ours_free_{steps}"] = {"per_step_s": per_step_summary(wall), "total_s": float(wall.sum()),
+                                        "step_wall_s": wall.tolist(), "mean_CL_last_cycle": mean_last_cycle(cl)}
+        print(f"ours untruncated {steps}: total {wall.sum():.2f} s, per step {per_step_summary(wall)}", flush=True)
+    result["throughput"] = throughput(vlm)
+    print("throughput", result["throughput"], flush=True)
+    for steps in (args.steps, args.long_steps):
+        _, wall, cl = run_ours(steps, WakeSettings())
+        result[f"ours_default_{steps}"] = {"median_last_100_s": float(np.median(wall[-100:])),
+                                           "median_steps_300_400_s": float(np.median(wall[300:400])),
+                                           "total_s": float(wall.sum()), "mean_CL_last_cycle": mean_last_cycle(cl)}
+        print(f"ours default policy {steps}: {result[f'ours_default_{steps}']}", flush=True)
+    if not args.skip_ptera:
+        python = HERE / ".venv-ptera" / "bin" / "python"
+        for steps in (200, args.steps):
+            path = OUT / f"ptera_{steps}.json"
+            subprocess.run([str(python), str(HERE / "ptera_case.py"), "--steps", str(steps), "--out", str(path)],
+                           check=True)
+            peer = json.loads(path.read_text())
+            result[f"ptera_{steps}"] = {"per_step_s": per_step_summary(np.array(peer["step_wall_s"])),
+                                        "total_s": float(np.sum(peer["step_wall_s"])),
+                                        "mean_CL_last_cycle": peer["mean_CL_last_cycle"]}
+            print(f"ptera {steps}: {result[f'ptera_{steps}']}", flush=True)
+    (OUT / "uvlm_speed.json").write_text(json.dumps(result, indent=1))
+
+
+if __name__ == "__main__":
+    sys.exit(main())
