@@ -355,8 +355,8 @@ class SeparationFit:
     """Exponential growth rate of a separation ``d(t)`` over an automatically found region.
 
     ``exponent`` (1/s, or 1/iteration) is the least-squares slope of ``ln d`` over
-    ``[t_start, t_end]``; ``uncertainty`` its standard error, inflated for the
-    autocorrelation of the residuals (``n_eff = n (1 - r1) / (1 + r1)``). ``growth`` is
+    ``[t_start, t_end]``; ``uncertainty`` its standard error, with the number of
+    independent residuals reduced by their integrated autocorrelation time. ``growth`` is
     the fitted rise of ``ln d`` across the region (nepers), ``r_squared`` the fit quality.
     ``exponent`` is NaN, with ``reason`` saying why, when no growth region exists.
     """
@@ -369,6 +369,25 @@ class SeparationFit:
     growth: float
     r_squared: float
     reason: str = ""
+
+
+def _autocorrelation_time(residual: np.ndarray) -> float:
+    """Integrated autocorrelation time (samples) by Geyer's initial positive sequence.
+
+    ``1 + 2 sum rho_k`` over lags up to the first non-positive autocorrelation: white
+    residuals give 1, a smooth wiggle about its own width, so the slope's standard error
+    is not understated for correlated residuals nor overstated for oscillating ones.
+    """
+    r = residual - residual.mean()
+    variance = float(np.dot(r, r))
+    if variance == 0:
+        return 1.0
+    n = r.size
+    spectrum = np.fft.rfft(r, 2 * n)
+    rho = np.fft.irfft(spectrum * np.conj(spectrum))[:n] / variance
+    positive = np.nonzero(rho[1:] <= 0)[0]
+    last = int(positive[0]) if positive.size else n - 1
+    return float(max(1.0, 1.0 + 2.0 * rho[1 : last + 1].sum()))
 
 
 def separation_exponent(
@@ -419,12 +438,10 @@ def separation_exponent(
     slope, intercept = np.polyfit(ts, ys, 1)
     residual = ys - (intercept + slope * ts)
     n = ys.size
-    r1 = float(np.corrcoef(residual[:-1], residual[1:])[0, 1]) if n > 3 and np.std(residual) > 0 else 0.0
-    r1 = min(max(r1, 0.0), 0.99)
-    n_eff = max(n * (1 - r1) / (1 + r1), 3.0)
+    n_eff = n / _autocorrelation_time(residual)
     sxx = np.sum((ts - ts.mean()) ** 2)
     sigma2 = np.sum(residual**2) / (n - 2)
-    stderr = math.sqrt(sigma2 / sxx * n / n_eff)
+    stderr = math.sqrt(sigma2 / sxx * n / max(n_eff, 3.0))
     r_squared = 1.0 - np.sum(residual**2) / np.sum((ys - ys.mean()) ** 2)
     return SeparationFit(
         exponent=float(slope), uncertainty=stderr, t_start=float(ts[0]), t_end=float(ts[-1]),

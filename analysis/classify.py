@@ -9,9 +9,10 @@ The order of the tests is part of the method:
    here, never in period-1 (its section points would converge too).
 4. Poincare section; fewer than ``min_points`` crossings is "too short".
 5. Periodicity (:func:`find_period`): the smallest k <= k_max with
-   ``|P(i+k) - P(i)| < tol`` for all settled points, cross-checked: every phase of the
-   k-cycle must be compact (no slow drift hiding under the step-to-step test) and the
-   settled points must form at most k clusters.
+   ``|P(i+k) - P(i)| < tol`` for all settled points, cross-checked: every settled point
+   must lie within tol of the final point of its phase of the k-cycle (no slow drift
+   hiding under the step-to-step test) and the settled points must form at most k
+   clusters.
 6. Otherwise the running mean must have stopped drifting, else "unsettled"; then the
    0-1 test (only now, since on periodic data it can read K ~ 1): K above the threshold
    is "aperiodic"; otherwise, or with too few points for the test, the honest statement
@@ -147,9 +148,10 @@ def find_period(
     """Smallest period k of a sequence of section points, with the first settled point.
 
     For k = 1, 2, ...: the settled tail starts after the last i with
-    ``max_c |P(i+k)_c - P(i)_c| / tol_c >= 1``; k is accepted if the tail holds at least
-    ``max(min_points, min_cycles k)`` points, each of its k phases stays within ``tol``
-    of the phase median (no slow drift), and it forms at most k clusters. k stops at
+    ``max_c |P(i+k)_c - P(i)_c| / tol_c >= 1`` and after the last point farther than
+    ``tol`` from the final point of its phase (so a drift slower than ``tol`` per cycle
+    is not taken for a period); k is accepted if the tail holds at least
+    ``max(min_points, min_cycles k)`` points and forms at most k clusters. k stops at
     ``k_max`` or where the points are too few to test it (``max_period_tested``).
 
     ``points`` (n, m) in the columns' units; ``tol`` (m,) the tolerances.
@@ -171,14 +173,17 @@ def find_period(
         step = np.max(np.abs(scaled[k:] - scaled[:-k]), axis=1)
         bad = np.nonzero(step >= 1.0)[0]
         start = int(bad[-1]) + 1 if bad.size else 0
+        # Compactness: every settled point must lie within tol of the final point of its
+        # phase, so a drift slower than tol per cycle cannot pass as a period.
+        index = np.arange(n)
+        final_of_phase = n - k + (index - n) % k
+        deviation = np.max(np.abs(scaled - scaled[final_of_phase]), axis=1)
+        far = np.nonzero(deviation >= 1.0)[0]
+        if far.size:
+            start = max(start, int(far[-1]) + 1)
         if n - start < need:
             continue
         tail = scaled[start:]
-        compact = all(
-            np.max(np.abs(tail[phase::k] - np.median(tail[phase::k], axis=0))) < 1.0 for phase in range(k)
-        )
-        if not compact:
-            continue
         clusters = count_clusters(tail, np.ones(tail.shape[1]))
         if clusters > k:
             continue

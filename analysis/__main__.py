@@ -1,0 +1,230 @@
+"""Command-line entry points: ``python -m analysis <command> ...``.
+
+Commands (``--help`` on each lists its options with units):
+
+- ``summarise --runs A.nc B.nc ... --out S.nc``  many runs -> one summary over the sweep dims
+- ``classify RUN.nc``                             regime and numbers of one run, as JSON
+- ``poincare RUN.nc --out P.nc``                  Poincare section points of one run
+- ``spectrum RUN.nc --out F.nc``                  power spectrum of one run, lines in the attributes
+- ``separation REF.nc TWIN.nc --out D.nc``        twin-run separation d(t) and its fitted exponent
+- ``lyapunov --model lorenz``                     Benettin's exponent of a reference system, as JSON
+
+Analysis settings are changed with ``--set name=value`` (see ``analysis.settings``),
+e.g. ``--set transient=5 --set k_max=32``. Bad input gives a one-line error and exit 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from typing import Any, Sequence
+
+import numpy as np
+import xarray as xr
+
+from solver.io import provenance, write_dataset
+
+from .chaos import benettin_lyapunov, run_separation, separation_exponent
+from .models import HenonMap, LogisticMap, LorenzFlow, VectorState
+from .poincare import poincare_section
+from .response import analyse_run
+from .settings import AnalysisSettings
+from .summary import SWEEP_DIMS, summarise_runs
+from .transients import cut_transient
+
+
+def _settings(pairs: Sequence[str] | None) -> AnalysisSettings:
+    values: dict[str, str] = {}
+    for pair in pairs or ():
+        if "=" not in pair:
+            raise ValueError(f"--set needs name=value, got {pair!r}")
+        key, value = pair.split("=", 1)
+        values[key.strip()] = value.strip()
+    return AnalysisSettings.from_strings(values)
+
+
+def _open(path: str) -> xr.Dataset:
+    try:
+        return xr.open_dataset(path)
+    except FileNotFoundError:
+        raise ValueError(f"run file not found: {path}") from None
+
+
+def _json_safe(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_safe(v) for v in value]
+    if isinstance(value, (np.floating, float)):
+        return None if not math.isfinite(float(value)) else float(value)
+    if isinstance(value, np.integer):
+        return int(value)
+    return value
+
+
+def _attrs(settings: AnalysisSettings, **extra: Any) -> dict:
+    return provenance(parameters={"analysis": settings.as_dict(), **extra})
+
+
+def cmd_summarise(args: argparse.Namespace) -> int:
+    settings = _settings(args.set)
+    summary = summarise_runs(args.runs, settings, dims=args.dims, parallel=args.parallel)
+    attrs = _attrs(settings, n_runs=len(args.runs))
+    summary.attrs.update({k: v for k, v in attrs.items() if k not in ("title", "sweep_dims")})
+    write_dataset(summary, args.out)
+    print(f"wrote {args.out}: {dict(summary.sizes)}", file=sys.stderr)
+    return 0
+
+
+def cmd_classify(args: argparse.Namespace) -> int:
+    settings = _settings(args.set)
+    with _open(args.run) as ds:
+        result = analyse_run(ds.load(), settings)
+    text = json.dumps(_json_safe({"run": args.run, **result.as_dict()}), indent=2, ensure_ascii=False)
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as handle:
+            handle.write(text + "\n")
+    print(text)
+    return 0
+
+
+def cmd_poincare(args: argparse.Namespace) -> int:
+    settings = _settings(args.set)
+    with _open(args.run) as ds:
+        record = cut_transient(ds.load(), settings.transient)
+    section = poincare_section(record, variable=settings.section_variable, direction=settings.section_direction,
+                               level=settings.section_level, state=settings.section_state)
+    section.attrs.update(_attrs(settings, run=args.run))
+    write_dataset(section, args.out)
+    print(f"wrote {args.out}: {section.sizes['crossing']} crossings", file=sys.stderr)
+    return 0
+
+
+def cmd_spectrum(args: argparse.Namespace) -> int:
+    settings = _settings(args.set)
+    with _open(args.run) as ds:
+        result = analyse_run(ds.load(), settings)
+    if result.spectrum is None:
+        raise ValueError(f"no spectrum for a run whose regime is {result.classification.regime!r} "
+                         f"({result.classification.reason})")
+    spectrum = result.spectrum.copy()
+    lines = result.spectral
+    spectrum.attrs.update(_attrs(settings, run=args.run))
+    spectrum.attrs.update({
+        "regime": result.classification.regime,
+        "dominant_frequency": lines.dominant_frequency,
+        "dominant_amplitude": lines.dominant_amplitude,
+        "resolved": int(lines.resolved),
+        "resolution_message": lines.message,
+        **{f"level_{k.replace('/', '_over_')}_dB": v for k, v in lines.levels.items()},
+    })
+    write_dataset(spectrum, args.out)
+    print(f"wrote {args.out}: f0 = {lines.dominant_frequency:.6g} Hz; {lines.message}", file=sys.stderr)
+    return 0
+
+
+def cmd_separation(args: argparse.Namespace) -> int:
+    with _open(args.reference) as reference, _open(args.twin) as twin:
+        distance = run_separation(reference.load(), twin.load(), args.variables, args.weights)
+    fit = separation_exponent(distance)
+    out = distance.to_dataset()
+    out.attrs.update(provenance(parameters={"reference": args.reference, "twin": args.twin,
+                                            "variables": list(args.variables)}))
+    out.attrs.update({"exponent": fit.exponent, "exponent_uncertainty": fit.uncertainty,
+                      "fit_t_start": fit.t_start, "fit_t_end": fit.t_end, "fit_r_squared": fit.r_squared,
+                      "fit_note": fit.reason or "least-squares slope of ln d over the automatic linear region"})
+    write_dataset(out, args.out)
+    print(f"wrote {args.out}: exponent {fit.exponent:.4g} +- {fit.uncertainty:.2g} 1/s "
+          f"over [{fit.t_start:.4g}, {fit.t_end:.4g}] s {fit.reason}", file=sys.stderr)
+    return 0
+
+
+_MODELS = {
+    "lorenz": (lambda: LorenzFlow(), (1.0, 1.0, 1.0), 1.0, 20.0),
+    "henon": (lambda: HenonMap(), (0.1, 0.1), 10, 100),
+    "logistic": (lambda: LogisticMap(), (0.3,), 1, 100),
+}
+
+
+def cmd_lyapunov(args: argparse.Namespace) -> int:
+    make, initial, interval, transient = _MODELS[args.model]
+    estimate = benettin_lyapunov(
+        make(), VectorState(0.0, initial), renormalisation_interval=args.interval or interval,
+        n_renormalisations=args.n, perturbation=args.perturbation, transient=transient,
+        n_segments=args.segments)
+    print(json.dumps(_json_safe({"model": args.model, **estimate.as_dict()}), indent=2))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``python -m analysis`` argument parser."""
+    parser = argparse.ArgumentParser(
+        prog="python -m analysis",
+        description="Response analysis of coupled-wing runs: regimes, LCO peaks, spectra, Poincare sections, "
+        "chaos diagnostics. SI units: s, m, rad, Hz.")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    set_help = "change an analysis setting, e.g. transient=5 (s), k_max=32; repeatable"
+
+    p = sub.add_parser("summarise", aliases=["summarize"], help="many run files -> one summary dataset")
+    p.add_argument("--runs", nargs="+", required=True, metavar="RUN.nc", help="run files (netCDF)")
+    p.add_argument("--out", required=True, metavar="SUMMARY.nc", help="summary file to write (atomic)")
+    p.add_argument("--dims", nargs="+", choices=SWEEP_DIMS, default=None,
+                   help="sweep dimensions (default U plus those that vary)")
+    p.add_argument("--parallel", action="store_true", help="open and reduce the runs in parallel (dask)")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    p.set_defaults(func=cmd_summarise)
+
+    p = sub.add_parser("classify", help="regime and numbers of one run, printed as JSON")
+    p.add_argument("run", metavar="RUN.nc")
+    p.add_argument("--json", metavar="OUT.json", help="also write the JSON here")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    p.set_defaults(func=cmd_classify)
+
+    p = sub.add_parser("poincare", help="Poincare section points of one run (after the transient cut)")
+    p.add_argument("run", metavar="RUN.nc")
+    p.add_argument("--out", required=True, metavar="SECTION.nc")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    p.set_defaults(func=cmd_poincare)
+
+    p = sub.add_parser("spectrum", help="power spectrum of one run's pitch; lines (Hz, dB) in the attributes")
+    p.add_argument("run", metavar="RUN.nc")
+    p.add_argument("--out", required=True, metavar="SPECTRUM.nc")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    p.set_defaults(func=cmd_spectrum)
+
+    p = sub.add_parser("separation", help="separation d(t) of two runs from nearby initial states, fitted exponent (1/s)")
+    p.add_argument("reference", metavar="REF.nc")
+    p.add_argument("twin", metavar="TWIN.nc")
+    p.add_argument("--out", required=True, metavar="SEPARATION.nc")
+    p.add_argument("--variables", nargs="+", default=["h", "h_dot", "alpha", "alpha_dot"],
+                   help="state variables in the distance (default h h_dot alpha alpha_dot)")
+    p.add_argument("--weights", nargs="+", type=float, default=None,
+                   help="one weight per variable, 1/unit (default 1)")
+    p.set_defaults(func=cmd_separation)
+
+    p = sub.add_parser("lyapunov", help="Benettin's largest Lyapunov exponent of a reference system (JSON)")
+    p.add_argument("--model", choices=sorted(_MODELS), required=True)
+    p.add_argument("--n", type=int, default=2000, help="renormalisations averaged (default 2000)")
+    p.add_argument("--interval", type=float, default=None,
+                   help="time (or iterations) between renormalisations (default: 1 Lorenz, 10 Henon, 1 logistic)")
+    p.add_argument("--perturbation", type=float, default=1e-8, help="initial separation (default 1e-8)")
+    p.add_argument("--segments", type=int, default=10, help="segments for the s.d. (default 10)")
+    p.set_defaults(func=cmd_lyapunov)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit code (2 for bad input)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except ValueError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
