@@ -67,26 +67,27 @@ def mean_last_cycle(cl: np.ndarray) -> float:
 
 
 @numba.njit(parallel=True, cache=True)
-def _minimal(p, a, b, g, out):
-    """Textbook direct sum: one point per iteration, all segments, no core, no symmetry."""
-    for i in numba.prange(p.shape[0]):
+def _minimal(px, py, pz, ax, ay, az, bx, by, bz, g, ux, uy, uz):
+    """Textbook direct sum: one point per parallel iteration, all segments in turn,
+    scalar arithmetic, singular kernel, no symmetry. What a plain numba loop gets."""
+    for i in numba.prange(px.size):
         vx = vy = vz = 0.0
-        for s in range(a.shape[0]):
-            r1 = p[i] - a[s]
-            r2 = p[i] - b[s]
-            r0 = b[s] - a[s]
-            cx = r1[1] * r2[2] - r1[2] * r2[1]
-            cy = r1[2] * r2[0] - r1[0] * r2[2]
-            cz = r1[0] * r2[1] - r1[1] * r2[0]
+        for s in range(g.size):
+            r1x, r1y, r1z = px[i] - ax[s], py[i] - ay[s], pz[i] - az[s]
+            r2x, r2y, r2z = px[i] - bx[s], py[i] - by[s], pz[i] - bz[s]
+            cx = r1y * r2z - r1z * r2y
+            cy = r1z * r2x - r1x * r2z
+            cz = r1x * r2y - r1y * r2x
             c2 = cx * cx + cy * cy + cz * cz + 1e-30
-            n1 = math.sqrt(r1[0] ** 2 + r1[1] ** 2 + r1[2] ** 2) + 1e-30
-            n2 = math.sqrt(r2[0] ** 2 + r2[1] ** 2 + r2[2] ** 2) + 1e-30
-            f = g[s] / (4 * math.pi) / c2 * (r0[0] * (r1[0] / n1 - r2[0] / n2) + r0[1] * (r1[1] / n1 - r2[1] / n2)
-                                             + r0[2] * (r1[2] / n1 - r2[2] / n2))
+            n1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z) + 1e-30
+            n2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z) + 1e-30
+            f = g[s] / (4 * math.pi) / c2 * ((bx[s] - ax[s]) * (r1x / n1 - r2x / n2)
+                                             + (by[s] - ay[s]) * (r1y / n1 - r2y / n2)
+                                             + (bz[s] - az[s]) * (r1z / n1 - r2z / n2))
             vx += f * cx
             vy += f * cy
             vz += f * cz
-        out[i, 0], out[i, 1], out[i, 2] = vx, vy, vz
+        ux[i], uy[i], uz[i] = vx, vy, vz
 
 
 def throughput(vlm: UnsteadyVLM, repeats: int = 7):
@@ -97,13 +98,19 @@ def throughput(vlm: UnsteadyVLM, repeats: int = 7):
     a, b, g = lattice_segments(all_nodes, all_gamma, False)
     points = nodes.reshape(-1, 3)
     pairs = points.shape[0] * g.size
-    out = np.empty_like(points)
-    _minimal(points, a, b, g, out)
+    soa = [np.ascontiguousarray(x.T) for x in (points, a, b)]
+    out = np.empty_like(soa[0])
+
+    def minimal():
+        _minimal(*soa[0], *soa[1], *soa[2], g, *out)
+
+    minimal()
     ours = induced_velocity(points, a, b, g, vlm.core_radius, False)
     t_ours, t_min = [], []
     for _ in range(repeats):
         s = time.perf_counter(); induced_velocity(points, a, b, g, vlm.core_radius, False); t_ours.append(time.perf_counter() - s)
-        s = time.perf_counter(); _minimal(points, a, b, g, out); t_min.append(time.perf_counter() - s)
+        s = time.perf_counter(); minimal(); t_min.append(time.perf_counter() - s)
+    out = out.T
     return {"points": points.shape[0], "segments": int(g.size), "pairs": pairs,
             "ours_pairs_per_s": pairs / float(np.median(t_ours)), "minimal_pairs_per_s": pairs / float(np.median(t_min)),
             "max_relative_difference": float(np.max(np.abs(ours - out)) / np.max(np.abs(out))),

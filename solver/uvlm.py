@@ -218,6 +218,21 @@ class UnsteadyVLM:
     def _wake_lattice(self, placement: Placement) -> tuple[np.ndarray, np.ndarray]:
         return self.wake.lattice(placement.trailing_edge)
 
+    def wake_velocity(self, placement: Placement, rows: str = "all") -> np.ndarray:
+        """Velocity (m/s) the wake induces at the control points of ``placement``.
+
+        ``rows``: ``"all"``, ``"newest"`` (the row attached to the trailing edge, which
+        moves with the wing) or ``"older"`` (every other row; fixed within a step).
+        """
+        nodes, gamma = self._wake_lattice(placement)
+        if rows == "newest":
+            nodes, gamma = nodes[:2], gamma[:1]
+        elif rows == "older":
+            nodes, gamma = nodes[1:], gamma[1:]
+        elif rows != "all":
+            raise ValueError(f"rows must be 'all', 'newest' or 'older', got {rows!r}")
+        return self._lattice_velocity(placement.control_points, nodes, gamma)
+
     def _lattice_velocity(self, points: np.ndarray, nodes: np.ndarray, gamma: np.ndarray) -> np.ndarray:
         if gamma.size == 0 or points.size == 0:
             return np.zeros_like(points)
@@ -226,20 +241,20 @@ class UnsteadyVLM:
 
     # ------------------------------------------------------------------ solve
     def solve(self, t: float, kin: Kinematics, *, wake_velocity: np.ndarray | None = None,
-              _influence_lu=None, _steady_wake: tuple | None = None) -> Solution:
+              placement: Placement | None = None, _influence_lu=None, _steady_wake: tuple | None = None) -> Solution:
         """Bound circulation and loads at time ``t`` (s) with the wing at ``kin``.
 
         Does not change the solver. ``wake_velocity`` (nc, nh, 3), if given, is used
         instead of recomputing the wake-induced velocity at the control points (the
-        coupled integrator reuses it within a step).
+        coupled integrator reuses part of it within a step); ``placement``, if given,
+        must be ``self.placement(kin)``.
         """
-        pl = self.placement(kin)
+        pl = self.placement(kin) if placement is None else placement
         if _steady_wake is not None:
             # The steady wake's influence is in the (augmented) matrix, not the RHS.
             wake_velocity = np.zeros_like(pl.control_points)
         elif wake_velocity is None:
-            nodes, gamma_w = self._wake_lattice(pl)
-            wake_velocity = self._lattice_velocity(pl.control_points, nodes, gamma_w)
+            wake_velocity = self.wake_velocity(pl)
         kinematic = self._free_stream(pl.control_points, t) - pl.body_velocity
         q = kinematic + wake_velocity
         rhs = -np.einsum("ijk,ijk->ij", q, pl.normals).ravel()

@@ -1,4 +1,8 @@
-"""Verification cases shared by the tests and docs/studies/verification.py (one definition each)."""
+"""Classical verification cases of the UVLM, shared by the tests and docs/studies/verification.py.
+
+Each returns the UVLM result next to what theory says, nondimensional (chord 1 m,
+U = 1 m/s), so that a user can rerun any check of docs/verification.md.
+"""
 
 from __future__ import annotations
 

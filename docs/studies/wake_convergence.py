@@ -83,5 +83,32 @@ def main() -> None:
                                                           indent=1))
 
 
+
+
+def plot() -> None:
+    """docs/figures/wake_convergence.png from wake_convergence.json."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    data = json.loads((HERE / "wake_convergence.json").read_text())
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for fr in sorted({r["free_rows"] for r in data["rows"]}):
+        rows = sorted((r for r in data["rows"] if r["free_rows"] == fr and r["max_rows"] is not None),
+                      key=lambda r: r["max_rows"])
+        if rows:
+            ax.loglog([r["max_rows"] for r in rows], [100 * r["err_CL"] for r in rows], "o-", label=f"{fr} free rows")
+    ax.axhline(0.5, color="k", ls="--", label="0.5 % requirement")
+    ax.set_xlabel("rows kept (max_rows); one row = U dt = c/4")
+    ax.set_ylabel("max |CL - CL_ref| / max |CL_ref|  (%)")
+    ax.set_title("Far-wake policy vs untruncated free wake, U = 24 m/s, f = 2.2 Hz")
+    ax.legend()
+    fig.tight_layout()
+    OUT.mkdir(exist_ok=True)
+    fig.savefig(OUT / "wake_convergence.png", dpi=120)
+
+
 if __name__ == "__main__":
     main()
+    plot()

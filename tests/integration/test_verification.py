@@ -12,7 +12,7 @@ from solver.theory import (KUSSNER_TABLE, THEODORSEN_TABLE, WAGNER_TABLE, helmbo
                            theodorsen)
 from solver.uvlm import RectangularWing, prescribed
 
-from .cases import TWO_D_SPAN, first_harmonic, gust_2d, heave_2d, impulsive_start, lift_slope
+from solver.verification import TWO_D_SPAN, first_harmonic, gust_2d, heave_2d, impulsive_start, lift_slope
 
 LATTICES = [(4, 16), (8, 32), (16, 64)]
 
