@@ -342,20 +342,20 @@ properties:
         type: integer
         minimum: 0
         maximum: 1000000
-        default: 40
+        default: 10
         units: "1"
-        description: UVLM setting (placeholder default). Newest wake rows that move with the local velocity (free wake).
-      frozen_rows:
+        description: UVLM setting. Newest wake rows that move with the local velocity (free wake); default from the wake convergence study (docs/wake-convergence.md).
+      max_rows:
         type: integer
-        minimum: 0
+        minimum: 1
         maximum: 1000000
         default: 160
         units: "1"
-        description: UVLM setting (placeholder default). Rows after the free ones, convected with the free stream; older rows are dropped.
+        description: UVLM setting. Wake rows kept in total; rows older than free_rows are convected with the free stream (and the gust), rows beyond max_rows are dropped. Default from the wake convergence study.
       core_radius_fraction:
         type: number
         exclusiveMinimum: 0
         maximum: 1
-        default: 0.01
+        default: 0.05
         units: "1"
-        description: UVLM setting (placeholder default). Vortex core radius of the regularised Biot-Savart kernel, as a fraction of the chord.
+        description: UVLM setting. Vatistas (n = 2) core radius of every vortex segment, as a fraction of the lattice's smallest panel side.

@@ -100,7 +100,7 @@ def default_mapping(node: dict | None = None) -> dict:
 
 
 def _fmt_number(value: float) -> str:
-    return repr(float(value)) if isinstance(value, float) else str(value)
+    return f"{value:g}"
 
 
 def valid_range(path: str) -> str:
@@ -325,7 +325,7 @@ class WakeSettings(_Section):
 
     _path = "wake"
     free_rows: int = _default("wake.free_rows")
-    frozen_rows: int = _default("wake.frozen_rows")
+    max_rows: int = _default("wake.max_rows")
     core_radius_fraction: float = _default("wake.core_radius_fraction")
 
 

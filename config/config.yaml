@@ -1,0 +1,107 @@
+# Run configuration of the elastically mounted wing (Ghommem et al. 2012).
+# Generated from solver/config.schema.yaml (python -m solver.parameters --write-defaults).
+# Every key: unit, valid range and meaning in the comment above it. SI units.
+# Free-stream speed. Upper limit keeps the incompressible UVLM valid (Mach < 0.3). Valid: (0, 100] m s-1.
+U: 24.0
+# End time of a run (the run starts at t = 0). The CLI option --t-end overrides it. Valid: (0, 100000] s.
+t_end: 20.0
+# Aerodynamic model. uvlm = 3-D unsteady vortex lattice (the paper's model); strip = 2-D strip theory with Jones' Wagner approximation (cheap stand-in); none = aerodynamics off (free vibration in vacuum). Valid: one of uvlm, strip, none.
+aero: uvlm
+# Air density (Table 1). Valid: (0, 10] kg m-3.
+rho: 1.225
+# Wing chord c = 2b (Table 1). Valid: (0, 100] m.
+chord: 0.27
+# Full wing span (Table 1's 1.3 m read as the full span; the UVLM models one half with its mirror image about the root plane). Loads are totals over this span. Valid: (0, 1000] m.
+span: 1.3
+# Elastic-axis position, measured from the leading edge along the chord; must not exceed the chord. Not given in the paper. Placeholder 0.25 c until the calibration (python -m solver calibrate --divergence-speed 19.0) fixes it. Valid: [0, 100] m.
+x_ea: 0.0675
+# Nondimensional distance (CG - EA)/b, positive when the centre of gravity is aft of the elastic axis. Valid: [-2, 2].
+x_alpha: 0.331
+# Mass of the wing alone, mW. Valid: (0, 10000] kg.
+m_wing: 2.049
+# Mass of the wing and its supports, mT (plunging mass); must be at least m_wing. Valid: (0, 10000] kg.
+m_total: 12.387
+# Mass moment of inertia about the elastic axis. Valid: (0, 10000] kg m2.
+I_alpha: 0.0558
+# Plunge viscous damping coefficient. Valid: [0, 1e+06] kg s-1.
+c_h: 27.43
+# Pitch viscous damping coefficient. Valid: [0, 1e+06] kg m2 s-1.
+c_alpha: 0.036
+# Plunge stiffness polynomial kh(h) = k_h0 + k_h1 h + ... + k_h4 h^4, constant term (Table 1). Valid: (0, 1e+09] N m-1.
+k_h0: 2844.4
+# Plunge stiffness polynomial, coefficient of h. Negative (softening) coefficients are refused. Valid: [0, 1e+12] N m-2.
+k_h1: 0.0
+# Plunge stiffness polynomial, coefficient of h^2 (restoring force k_h2 h^3). Valid: [0, 1e+12] N m-3.
+k_h2: 0.0
+# Plunge stiffness polynomial, coefficient of h^3. Valid: [0, 1e+12] N m-4.
+k_h3: 0.0
+# Plunge stiffness polynomial, coefficient of h^4. Valid: [0, 1e+12] N m-5.
+k_h4: 0.0
+# Pitch stiffness polynomial k_alpha(alpha) = k_alpha0 + k_alpha1 alpha + ... + k_alpha4 alpha^4, constant term (Table 1). Valid: (0, 1e+09] N m rad-1.
+k_alpha0: 6.833
+# Pitch stiffness polynomial, coefficient of alpha. Negative (softening) coefficients are refused. Valid: [0, 1e+12] N m rad-2.
+k_alpha1: 0.0
+# Pitch stiffness polynomial, coefficient of alpha^2 (cubic spring, restoring moment k_alpha2 alpha^3); Table 1 baseline, swept in the paper's §4.2. Valid: [0, 1e+12] N m rad-3.
+k_alpha2: 500.0
+# Pitch stiffness polynomial, coefficient of alpha^3. Valid: [0, 1e+12] N m rad-4.
+k_alpha3: 0.0
+# Pitch stiffness polynomial, coefficient of alpha^4. Valid: [0, 1e+12] N m rad-5.
+k_alpha4: 0.0
+
+# initial_state: Initial structural state at t = 0 (the flow starts impulsively, no wake).
+initial_state:
+  # Initial plunge, positive down. Valid: [-10, 10] m.
+  h: 0.0
+  # Initial plunge rate. Valid: [-100, 100] m s-1.
+  h_dot: 0.0
+  # Initial pitch, positive nose up. Its sign selects the upper or lower branch. Valid: [-1.5708, 1.5708] rad.
+  alpha: 0.01
+  # Initial pitch rate. Valid: [-100, 100] rad s-1.
+  alpha_dot: 0.0
+
+# gust: One-minus-cosine streamwise gust convected with the flow (MODEL.md §5). Its front is at x_f(t) = U (t - front_time); a point at x sees U_G = amplitude U / 2 (1 - cos(2 pi (x_f - x) / wavelength)) while 0 <= x_f - x <= wavelength, else 0.
+gust:
+  # Peak gust speed as a fraction of U (U_gust / U); 0 switches the gust off. Valid: [0, 1).
+  amplitude: 0.0
+  # Spatial wavelength xG in chords (the paper's 0.4 c). Valid: (0, 1000].
+  wavelength_chords: 0.4
+  # Time at which the gust front reaches the leading edge (x = 0). Valid: [0, 100000] s.
+  front_time: 5.0
+
+# numerics: Time stepping and the strong-coupling corrector (MODEL.md §4).
+numerics:
+  # Time step dt = dt_factor c / (lattice.n_chord U), i.e. dt_factor chordwise panels of wake per step. Valid: (0, 100].
+  dt_factor: 1.0
+  # Absolute corrector tolerance |y^k - y^(k-1)| on every state component (in its own SI unit), Eq. 11. Valid: (0, 0.01].
+  corrector_tol: 1.0e-09
+  # Corrector iterations after which the step counts as diverged and the run stops, marked failed. Valid: an integer in [1, 10000].
+  corrector_max_iter: 50
+
+# strip: Settings of the Wagner strip-theory model (aero = strip).
+strip:
+  # Sectional lift-curve slope of the circulatory lift (2 pi for thin-airfoil theory). Valid: (0, 20] rad-1.
+  lift_slope: 6.283185307179586
+  # Optional 3-D correction multiplying the circulatory lift (1 = pure 2-D strip theory). Valid: (0, 1].
+  finite_span_factor: 1.0
+
+# lattice: Vortex-ring lattice on the wing (UVLM settings).
+lattice:
+  # UVLM setting. Chordwise panels; also sets the time step through numerics.dt_factor. Valid: an integer in [1, 200].
+  n_chord: 4
+  # UVLM setting (placeholder default). Spanwise panels across the whole span; even when symmetric. Valid: an integer in [1, 2000].
+  n_span: 14
+  # UVLM setting. Mean line, flat or NACA 4-/5-digit (e.g. NACA23012). Valid: a string matching ^(flat|NACA[0-9]{4,5})$.
+  camber: flat
+  # UVLM setting (placeholder default). Panel spacing. Valid: one of uniform, cosine.
+  spacing: uniform
+  # UVLM setting. Half-span lattice with its mirror image (true) or a full-span lattice. Valid: true or false.
+  symmetric: true
+
+# wake: Wake model and far-wake policy (UVLM settings).
+wake:
+  # UVLM setting. Newest wake rows that move with the local velocity (free wake); default from the wake convergence study (docs/wake-convergence.md). Valid: an integer in [0, 1e+06].
+  free_rows: 10
+  # UVLM setting. Wake rows kept in total; rows older than free_rows are convected with the free stream (and the gust), rows beyond max_rows are dropped. Default from the wake convergence study. Valid: an integer in [1, 1e+06].
+  max_rows: 160
+  # UVLM setting. Vatistas (n = 2) core radius of every vortex segment, as a fraction of the lattice's smallest panel side. Valid: (0, 1].
+  core_radius_fraction: 0.05
