@@ -183,15 +183,23 @@ class WagnerStrip(AerodynamicModel):
         return (self.U + gust_speed(self.gust_point, t, *self._gust_args),
                 gust_speed_rate(self.gust_point, t, *self._gust_args))
 
-    def loads(self, t: float, x: np.ndarray, z: np.ndarray) -> tuple[float, float, np.ndarray]:
-        h, h_dot, alpha, alpha_dot = float(x[0]), float(x[1]), float(x[2]), float(x[3])
-        z1, z2 = float(z[0]), float(z[1])
+    def _circulatory(self, V: float, x: np.ndarray, z: np.ndarray) -> tuple[float, np.ndarray]:
         b, a = self.b, self.a
-        V, V_rate = self._flow(t)
-        downwash = h_dot + V * alpha + b * (0.5 - a) * alpha_dot
+        downwash = float(x[1]) + V * float(x[2]) + b * (0.5 - a) * float(x[3])
+        z1, z2 = float(z[0]), float(z[1])
         effective = self.phi0 * downwash + JONES_A[0] * JONES_B[0] * z1 + JONES_A[1] * JONES_B[1] * z2
         z_rate = np.array([(V / b) * (downwash - JONES_B[0] * z1), (V / b) * (downwash - JONES_B[1] * z2)])
-        lift_c = self.rho * V * b * self.lift_slope * effective * self.span
+        return self.rho * V * b * self.lift_slope * effective * self.span, z_rate
+
+    def circulatory_lift(self, t: float, x: np.ndarray, z: np.ndarray) -> float:
+        """The circulatory (Wagner) part ``L_c`` of the lift (N) at time ``t`` (s)."""
+        return self._circulatory(self._flow(t)[0], x, z)[0]
+
+    def loads(self, t: float, x: np.ndarray, z: np.ndarray) -> tuple[float, float, np.ndarray]:
+        h, h_dot, alpha, alpha_dot = float(x[0]), float(x[1]), float(x[2]), float(x[3])
+        b, a = self.b, self.a
+        V, V_rate = self._flow(t)
+        lift_c, z_rate = self._circulatory(V, x, z)
         moment_c = self.ac_arm * lift_c
         m = self._m_nc
         lift_rest = lift_c + m * (V * alpha_dot + V_rate * alpha)

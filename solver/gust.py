@@ -81,15 +81,16 @@ class OneMinusCosineGust:
 
     def __post_init__(self) -> None:
         checks = (
-            ("amplitude", self.amplitude, 0.0 <= self.amplitude < 1.0, "[0, 1) (fraction of U)"),
-            ("wavelength", self.wavelength, self.wavelength > 0.0, "> 0 m"),
-            ("front_time", self.front_time, True, "a finite time in s"),
-            ("U", self.U, self.U > 0.0, "> 0 m/s"),
+            ("amplitude", lambda v: 0.0 <= v < 1.0, "[0, 1) (fraction of U)"),
+            ("wavelength", lambda v: v > 0.0, "> 0 m"),
+            ("front_time", lambda v: True, "a finite time in s"),
+            ("U", lambda v: v > 0.0, "> 0 m/s"),
         )
-        for name, value, ok, valid in checks:
+        for name, in_range, valid in checks:
+            value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
                 raise ValueError(f"gust {name}: {value!r} is not a number; valid: {valid}")
-            if not (math.isfinite(value) and ok):
+            if not (math.isfinite(value) and in_range(value)):
                 raise ValueError(f"gust {name}: {value!r} is out of range; valid: {valid}")
             object.__setattr__(self, name, float(value))
 
