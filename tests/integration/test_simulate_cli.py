@@ -1,0 +1,95 @@
+"""``python -m solver simulate`` end to end (strip model: the UVLM has its own tests)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from solver.__main__ import main
+
+REPO = Path(__file__).resolve().parents[2]
+CONFIG = str(REPO / "config" / "config.yaml")
+
+
+def test_documented_command_in_a_fresh_process(tmp_path):
+    out = tmp_path / "runs" / "U16.nc"
+    cmd = [sys.executable, "-m", "solver", "simulate", "--config", CONFIG, "--set", "U=16", "--set", "k_alpha2=500",
+           "--set", "gust.amplitude=0.1", "--set", "gust.front_time=0.2", "--t-end", "0.5", "--aero", "strip",
+           "--out", str(out)]
+    done = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert "simulate: t = " in done.stderr and "%" in done.stderr and "ETA" in done.stderr
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["status"] == "ok" and float(ds.U) == 16.0 and float(ds.gust_amplitude) == 0.1
+        assert ds.attrs["command"].startswith("python -m solver simulate --config")
+        assert ds.time.values[-1] == pytest.approx(0.5, abs=ds.attrs["dt"])
+    assert [p.name for p in out.parent.iterdir()] == ["U16.nc"]  # no temporary file left
+
+
+def test_bad_input_in_a_fresh_process_prints_one_line_and_writes_nothing(tmp_path):
+    out = tmp_path / "bad.nc"
+    cmd = [sys.executable, "-m", "solver", "simulate", "--set", "gust.amplitude=1.5", "--aero", "strip",
+           "--out", str(out)]
+    done = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO, timeout=120)
+    assert done.returncode == 2
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "'gust.amplitude'" in lines[0] and "[0, 1)" in lines[0]
+    assert "Traceback" not in done.stderr and not out.exists()
+
+
+@pytest.mark.parametrize("args, key", [
+    (["--set", "U=0"], "'U'"),
+    (["--set", "U=abc"], "'U'"),
+    (["--set", "m_total=-3"], "'m_total'"),
+    (["--set", "k_alpha2=-1"], "'k_alpha2'"),
+    (["--set", "numerics.nope=1"], "'numerics.nope'"),
+    (["--t-end", "nan"], "'t_end'"),
+    (["--t-end", "-2"], "'t_end'"),
+    (["--config", "/nonexistent/config.yaml"], "does not exist"),
+])
+def test_bad_input_exit_code_2(args, key, tmp_path, capsys):
+    out = tmp_path / "x.nc"
+    code = main(["simulate", "--aero", "strip", "--quiet", "--t-end", "0.1", "--out", str(out), *args])
+    err = capsys.readouterr().err
+    assert code == 2 and key in err and len(err.strip().splitlines()) == 1
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_quiet_is_silent(tmp_path, capsys):
+    code = main(["simulate", "--aero", "strip", "--quiet", "--t-end", "0.1", "--set", "U=15",
+                 "--out", str(tmp_path / "q.nc")])
+    captured = capsys.readouterr()
+    assert code == 0 and captured.err == "" and captured.out == ""
+
+
+def test_failed_run_writes_a_file_marked_failed(tmp_path, capsys):
+    out = tmp_path / "f.nc"
+    code = main(["simulate", "--aero", "strip", "--quiet", "--t-end", "0.2", "--set", "numerics.corrector_max_iter=1",
+                 "--set", "numerics.corrector_tol=1e-15", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 1 and "corrector did not converge" in err
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["status"].startswith("failed: corrector did not converge at t=")
+
+
+def test_checkpoint_and_resume_match_an_uninterrupted_run(tmp_path, capsys):
+    base = ["simulate", "--aero", "strip", "--quiet", "--set", "U=17", "--set", "gust.amplitude=0.08",
+            "--set", "gust.front_time=0.1"]
+    assert main([*base, "--t-end", "0.6", "--out", str(tmp_path / "full.nc")]) == 0
+    assert main([*base, "--t-end", "0.25", "--checkpoint", str(tmp_path / "c.npz"),
+                 "--out", str(tmp_path / "part.nc")]) == 0
+    assert main(["simulate", "--quiet", "--resume", str(tmp_path / "c.npz"), "--t-end", "0.6",
+                 "--out", str(tmp_path / "resumed.nc")]) == 0
+    with xr.open_dataset(tmp_path / "full.nc") as a, xr.open_dataset(tmp_path / "resumed.nc") as b:
+        for name in ("h", "alpha", "lift", "moment", "corrector_iterations"):
+            np.testing.assert_array_equal(a[name].values, b[name].values)
+        assert b.attrs["gust.amplitude"] == 0.08
+    # a checkpoint fixes the configuration
+    code = main(["simulate", "--quiet", "--resume", str(tmp_path / "c.npz"), "--set", "U=18",
+                 "--out", str(tmp_path / "no.nc")])
+    assert code == 2 and "--resume" in capsys.readouterr().err
