@@ -83,18 +83,23 @@ def static_response(
 ) -> tuple[float, float, int]:
     """Mean pitch (rad) and plunge (m) over ``[t_start, t_end]`` (s), and the branch sign.
 
-    Means are trapezoidal time averages. ``branch_sign`` is the sign of the mean pitch,
+    Means are trapezoidal time averages over exactly that span (end values interpolated
+    between samples). ``branch_sign`` is the sign of the mean pitch,
     0 when ``|mean alpha| <= zero_tol`` (rad).
     """
     time = np.asarray(record["time"].values, dtype=np.float64)
-    inside = (time >= t_start - 1e-12) & (time <= t_end + 1e-12)
-    if inside.sum() < 2:
-        raise ValueError(f"averaging window [{t_start}, {t_end}] s holds fewer than 2 samples")
-    t = time[inside]
+    if not (time[0] <= t_start < t_end <= time[-1]):
+        raise ValueError(f"averaging window [{t_start}, {t_end}] s must lie inside the record "
+                         f"[{time[0]}, {time[-1]}] s")
+    inside = (time > t_start) & (time < t_end)
+    # The window ends exactly at t_start and t_end (section crossings, between samples):
+    # end values by linear interpolation, whose error enters only over a fraction of a step.
+    t = np.concatenate([[t_start], time[inside], [t_end]])
     means = []
     for name in ("alpha", "h"):
-        x = np.asarray(record[name].values, dtype=np.float64)[inside]
-        means.append(float(np.trapezoid(x, t) / (t[-1] - t[0])))
+        values = np.asarray(record[name].values, dtype=np.float64)
+        x = np.concatenate([np.interp([t_start], time, values), values[inside], np.interp([t_end], time, values)])
+        means.append(float(np.trapezoid(x, t) / (t_end - t_start)))
     mean_alpha, mean_h = means
     sign = 0 if abs(mean_alpha) <= zero_tol else int(np.sign(mean_alpha))
     return mean_alpha, mean_h, sign
@@ -106,8 +111,8 @@ def response_spectrum(
     """Spectrum of ``settings.spectrum_variable`` over the settled record, and its lines.
 
     Periodic: one Hann periodogram over the largest whole number of orbit periods.
-    Aperiodic or period>=k: Welch with segments of ``resolution_cycles`` cycles of the
-    mean crossing frequency, if at least two such segments fit (else one periodogram over
+    Aperiodic or period>=k: Welch with segments of 1.02 ``resolution_cycles`` cycles of
+    the mean crossing frequency, if at least two such segments fit (else one periodogram over
     the record, flagged as too short when it does not resolve ``f0/40``).
     None for fixed points, unsettled, failed or too short runs.
     """
@@ -127,7 +132,8 @@ def response_spectrum(
     else:
         crossings = classification.section["time"].values[settling.index:]
         crossing_frequency = 1.0 / float(np.mean(np.diff(crossings)))
-        segment = settings.resolution_cycles / crossing_frequency
+        # 2 % longer than the bare requirement, since f0 may differ from the crossing rate
+        segment = 1.02 * settings.resolution_cycles / crossing_frequency
         record_length = float(time[-1] - time[0])
         if record_length >= 1.5 * segment:  # at least two half-overlapping segments
             spectrum = power_spectrum(time, values, method="welch", segment_length=segment,

@@ -61,7 +61,7 @@ def power_spectrum(
         whole number of periods of the record, so every harmonic of ``1/period`` lies on
         a bin. Ignored by Welch.
     segment_length
-        Welch segment length (s); default the whole record.
+        Welch segment length (s, rounded up to whole samples); default the whole record.
     units, long_name
         Of the signal, for the attributes.
 
@@ -109,7 +109,7 @@ def power_spectrum(
         n_segments = 1
         extra = {"periods_in_window": periods_used}
     else:
-        nperseg = t.size if segment_length is None else int(round(segment_length / dt))
+        nperseg = t.size if segment_length is None else int(math.ceil(segment_length / dt - 1e-9))
         if nperseg < 16 or nperseg > t.size:
             raise ValueError(
                 f"segment_length must give 16..{t.size} samples (record {t.size * dt:g} s), got {segment_length!r}")

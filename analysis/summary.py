@@ -199,13 +199,14 @@ def summarise_runs(
     def reduce(ds: xr.Dataset) -> xr.Dataset:
         source = str(ds.encoding.get("source", ""))
         try:
-            return run_summary(ds, s, source=source)
+            # one read per file: the reduction touches each variable many times
+            return run_summary(ds.load(), s, source=source)
         except ValueError as err:
             raise ValueError(f"{source}: {err}") from err
 
     with xr.open_mfdataset(files, combine="nested", concat_dim="run", preprocess=reduce, parallel=parallel,
                            data_vars="all", coords="all", compat="equals", join="exact",
-                           combine_attrs="drop") as combined:
+                           combine_attrs="override") as combined:
         runs = combined.load()
 
     sweep = {name: runs[name].values for name in SWEEP_DIMS}
