@@ -13,8 +13,8 @@ rho: 1.225
 chord: 0.27
 # Full wing span (Table 1's 1.3 m read as the full span; the UVLM models one half with its mirror image about the root plane). Loads are totals over this span. Valid: (0, 1000] m.
 span: 1.3
-# Elastic-axis position, measured from the leading edge along the chord; must not exceed the chord. Not given in the paper. Placeholder 0.25 c until the calibration (python -m solver calibrate --divergence-speed 19.0) fixes it. Valid: [0, 100] m.
-x_ea: 0.0675
+# Elastic-axis position, measured from the leading edge along the chord; must not exceed the chord. Not given in the paper: calibrated so that the steady-aeroelastic divergence speed on the default lattice is the paper's U_s = 19.0 m/s (python -m solver calibrate --divergence-speed 19.0), i.e. 0.3175 c, behind the aerodynamic centre at 0.2375 c. The NATA rig's 0.158 c would put it ahead of the aerodynamic centre, where the wing cannot diverge. Valid: [0, 100] m.
+x_ea: 0.08572188
 # Nondimensional distance (CG - EA)/b, positive when the centre of gravity is aft of the elastic axis. Valid: [-2, 2].
 x_alpha: 0.331
 # Mass of the wing alone, mW. Valid: (0, 10000] kg.

@@ -12,7 +12,7 @@ import importlib
 import sys
 
 # Modules that contribute sub-commands, in the order they appear in --help.
-COMMAND_MODULES = ("solver.cli_uvlm", "solver.cli_simulate")
+COMMAND_MODULES = ("solver.cli_uvlm", "solver.cli_simulate", "solver.cli_calibrate")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -64,12 +64,15 @@ properties:
     type: number
     minimum: 0
     maximum: 100
-    default: 0.0675
+    default: 0.08572188
     units: m
     description: >-
       Elastic-axis position, measured from the leading edge along the chord; must not
-      exceed the chord. Not given in the paper. Placeholder 0.25 c until the calibration
-      (python -m solver calibrate --divergence-speed 19.0) fixes it.
+      exceed the chord. Not given in the paper: calibrated so that the steady-aeroelastic
+      divergence speed on the default lattice is the paper's U_s = 19.0 m/s
+      (python -m solver calibrate --divergence-speed 19.0), i.e. 0.3175 c, behind the
+      aerodynamic centre at 0.2375 c. The NATA rig's 0.158 c would put it ahead of the
+      aerodynamic centre, where the wing cannot diverge.
   # ---------------------------------------------------------------- structure (Table 1)
   x_alpha:
     type: number

@@ -1,0 +1,120 @@
+"""The UVLM behind the :class:`~solver.aero.AerodynamicModel` interface (strong coupling).
+
+Per time level the coupled integrator calls ``begin_step``, then ``loads`` at every
+trial state of the corrector, then ``accept`` with the final state (``docs/coupling.md``).
+
+What is held within a step, and why it may be:
+
+- the wake (geometry and circulations): it is shed and convected once per accepted
+  step, in ``accept``, with the converged state (MODEL.md §4);
+- the velocity that the wake's *older* rows (all but the newest) induce at the control
+  points: computed at the first trial state of the step and reused by every
+  corrector iteration. Those rows do not move within a step; only the control points
+  do, by the corrector's tiny updates, and the induced field is smooth there.
+  ``tests/unit/test_aero_uvlm.py`` shows the reuse changes the converged loads by
+  less than the corrector tolerance.
+
+What is recomputed per trial state: the wing's placement and body velocity, the
+newest wake row (its front edge is the trailing edge, which moves with the trial
+state), the bound circulation (one LU back-substitution; the wing's own influence
+matrix is factored once) and the loads.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .aero import AerodynamicModel
+from .integrator import NonFiniteState
+from .parameters import Parameters
+from .uvlm import Kinematics, RectangularWing, Solution, SolutionDiverged, UnsteadyVLM
+from .wake import WakeSettings
+
+
+def wing_from(params: Parameters) -> RectangularWing:
+    """The lattice of the configured wing."""
+    lat = params.lattice
+    return RectangularWing(params.chord, params.span, lat.n_chord, lat.n_span, camber=lat.camber,
+                           spacing=lat.spacing, symmetric=lat.symmetric)
+
+
+def wake_settings_from(params: Parameters, wing: RectangularWing) -> WakeSettings:
+    """The UVLM wake policy of the configured wake section."""
+    w = params.wake
+    return WakeSettings(free_rows=w.free_rows, max_rows=w.max_rows,
+                        core_radius=w.core_radius_fraction * wing.smallest_panel_side)
+
+
+class UVLMAero(AerodynamicModel):
+    """3-D UVLM loads on the elastically mounted wing.
+
+    Parameters
+    ----------
+    params : Parameters
+        Wing, lattice, wake and time-step settings; the pivot and moment reference is
+        the elastic axis ``params.x_ea`` (m from the leading edge).
+    U : float
+        Free-stream speed (m/s).
+    gust : object with ``velocity(points, t)``, optional
+        External velocity field (e.g. :class:`~solver.gust.OneMinusCosineGust`) seen by
+        the control points and the wake nodes.
+    reuse_wake_velocity : bool
+        Hold the older wake rows' induced velocity within a step (default). ``False``
+        recomputes it at every trial state (used to verify the shortcut).
+    """
+
+    n_states = 0
+    name = "uvlm"
+
+    def __init__(self, params: Parameters, *, U: float, gust=None, reuse_wake_velocity: bool = True):
+        self.params = params
+        self.wing = wing_from(params)
+        self.vlm = UnsteadyVLM(self.wing, U=U, dt=params.time_step(U), rho=params.rho, pivot=params.x_ea,
+                               moment_point=params.x_ea, wake=wake_settings_from(params, self.wing),
+                               external_velocity=None if gust is None else gust.velocity)
+        self.reuse_wake_velocity = reuse_wake_velocity
+        self._older_rows_velocity: np.ndarray | None = None
+        self._last: Solution | None = None
+
+    @property
+    def dt(self) -> float:
+        return self.vlm.dt
+
+    def begin_step(self, t_new: float) -> None:
+        self._older_rows_velocity = None
+
+    def solve(self, t: float, x: np.ndarray) -> Solution:
+        """Full UVLM solution at a trial state (does not change the wake)."""
+        kin = Kinematics(float(x[0]), float(x[1]), float(x[2]), float(x[3]))
+        placement = self.vlm.placement(kin)
+        if self._older_rows_velocity is None or not self.reuse_wake_velocity:
+            self._older_rows_velocity = self.vlm.wake_velocity(placement, rows="older")
+        velocity = self._older_rows_velocity + self.vlm.wake_velocity(placement, rows="newest")
+        return self.vlm.solve(t, kin, wake_velocity=velocity, placement=placement)
+
+    def loads(self, t: float, x: np.ndarray, z: np.ndarray) -> tuple[float, float, np.ndarray]:
+        try:
+            self._last = self.solve(t, x)
+        except (SolutionDiverged, ValueError) as err:
+            # A non-finite trial state (ValueError from Kinematics) or non-finite loads:
+            # the coupled run stops and marks its output failed at this time.
+            raise NonFiniteState(t, str(err)) from err
+        return self._last.lift, self._last.moment, np.zeros(0)
+
+    def accept(self, t: float, x: np.ndarray, z: np.ndarray) -> None:
+        last = self._last
+        same = last is not None and last.time == t and np.array_equal(
+            [last.kinematics.h, last.kinematics.h_dot, last.kinematics.alpha, last.kinematics.alpha_dot], x)
+        try:
+            self.vlm.advance(last if same else self.solve(t, x))
+        except SolutionDiverged as err:
+            raise NonFiniteState(t, str(err)) from err
+        self._older_rows_velocity = None
+
+    def get_state(self) -> dict:
+        return self.vlm.get_state()
+
+    def set_state(self, state: dict) -> None:
+        self.vlm.set_state(state)
+        self._older_rows_velocity = None
+        self._last = None

@@ -1,0 +1,75 @@
+"""The UVLM behind the aerodynamic-model interface: calibration, strong coupling, failures."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from solver import Parameters, simulate
+from solver.aero_uvlm import UVLMAero
+from solver.calibration import calibrate_elastic_axis, divergence_speed, static_branch
+
+
+def test_default_elastic_axis_is_the_calibrated_one():
+    # Issue 3 §1: the stored default reproduces U_s = 19.0 m/s to 1e-4 c.
+    params = Parameters()
+    calibrated = calibrate_elastic_axis(params, 19.0)
+    assert abs(params.x_ea - calibrated) < 1e-4 * params.chord
+    assert divergence_speed(params) == pytest.approx(19.0, rel=1e-4)
+
+
+def test_divergence_speed_moves_the_right_way_with_the_elastic_axis():
+    # Moving the axis aft adds aerodynamic pitch stiffness: divergence comes earlier.
+    params = Parameters()
+    aft = params.replace(x_ea=params.x_ea + 0.01 * params.chord)
+    assert divergence_speed(aft) < divergence_speed(params)
+    ahead = params.replace(x_ea=0.158 * params.chord)  # the NATA rig's axis: ahead of the a.c.
+    assert divergence_speed(ahead) == float("inf")
+
+
+def test_linear_static_branch_matches_the_papers_consistency_check():
+    # MODEL.md §6: with U_s = 19 m/s, linear aerodynamics give alpha_s(32) ~ 0.157 rad
+    # (q/q_s - 1 = (32/19)^2 - 1, alpha_s^2 = k_alpha0 (q/q_s - 1)/k_alpha2).
+    alpha, h = static_branch(Parameters(), 32.0)
+    expected = np.sqrt(6.833 * ((32 / 19) ** 2 - 1) / 500)
+    assert alpha == pytest.approx(expected, rel=1e-3)
+    assert h < 0  # lift up pulls the wing up; h is positive down
+
+
+def test_calibrate_cli_prints_the_value():
+    out = subprocess.run([sys.executable, "-m", "solver", "calibrate", "--divergence-speed", "19.0"],
+                         capture_output=True, text=True, check=True)
+    result = json.loads(out.stdout)
+    assert result["divergence_speed_check"] == pytest.approx(19.0, rel=1e-9)
+    assert result["x_ea"] == pytest.approx(Parameters().x_ea, abs=1e-4 * 0.27)
+
+
+def test_reusing_the_older_wake_rows_within_a_step_is_below_the_corrector_tolerance():
+    # Issue 3 §2: the shortcut (older rows' induced velocity held within a step) against
+    # recomputing it at every trial state, over 0.3 s at 24 m/s.
+    params = Parameters()
+    tol = params.numerics.corrector_tol
+    runs = [simulate(params, U=24.0, t_end=0.3, aero=UVLMAero(params, U=24.0, reuse_wake_velocity=reuse))
+            for reuse in (True, False)]
+    assert all(r.attrs["status"] == "ok" for r in runs)
+    for name in ("h", "h_dot", "alpha", "alpha_dot"):
+        assert np.max(np.abs(runs[0][name].values - runs[1][name].values)) < tol, name
+    lift = runs[1]["lift"].values
+    assert np.max(np.abs(runs[0]["lift"].values - lift)) < 1e-6 * np.max(np.abs(lift))
+
+
+def test_non_finite_gust_marks_the_run_failed_with_its_time():
+    class BadGust:
+        def velocity(self, points, t):
+            v = np.zeros_like(points)
+            if t > 0.05:
+                v[:, 0] = np.nan
+            return v
+
+    params = Parameters()
+    ds = simulate(params, U=24.0, t_end=0.2, aero=UVLMAero(params, U=24.0, gust=BadGust()))
+    assert ds.attrs["status"].startswith("failed")
+    assert "non-finite" in ds.attrs["status"]
+    assert float(ds.time[-1]) <= 0.06
