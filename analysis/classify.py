@@ -21,6 +21,7 @@ The order of the tests is part of the method:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -35,7 +36,7 @@ from .settings import AnalysisSettings
 from .transients import NOT_SETTLED, Settling, cut_transient, fixed_point_settling, running_mean_settling
 
 __all__ = ["Classification", "PeriodSearch", "find_period", "count_clusters", "section_tolerance",
-           "classify_response", "MIN_SAMPLES", "REGIMES"]
+           "classify_response", "classify_points", "MIN_SAMPLES", "REGIMES"]
 
 #: Fewest samples left after the transient cut for any classification.
 MIN_SAMPLES = 16
@@ -221,14 +222,37 @@ def classify_response(ds: xr.Dataset, settings: AnalysisSettings | None = None) 
 
     section = poincare_section(record, variable=s.section_variable, direction=s.section_direction,
                                level=s.section_level, state=state)
-    n = section.sizes["crossing"]
-    if n < s.min_points:
-        return Classification("too short", section=section, reason=(
-            f"the response still moves but only {n} section crossings follow the transient cut; "
-            f"need at least {s.min_points}"))
     points = np.column_stack([section[v].values for v in state])
     tol = section_tolerance(record, state, s.recurrence_rel_tol)
-    crossing_times = section["time"].values
+    result = classify_points(points, tol, s, times=section["time"].values)
+    if result.regime == "too short":
+        result = dataclasses.replace(result, reason=(
+            f"the response still moves but only {points.shape[0]} section crossings follow the transient cut; "
+            f"need at least {s.min_points}"))
+    return dataclasses.replace(result, section=section)
+
+
+def classify_points(
+    points: np.ndarray, tol: np.ndarray, settings: AnalysisSettings | None = None, *, times: np.ndarray | None = None
+) -> Classification:
+    """Classify a sequence of section points (steps 5 and 6 of the module docstring).
+
+    ``points`` (n, m) are successive Poincare points (units per column) or the iterates of
+    a map, ``tol`` (m,) the recurrence tolerance per column (same units), ``times`` (n,)
+    their times (s; default the index, for maps). The 0-1 test uses the first column.
+    Returns "period-k", "period≥k", "aperiodic", "unsettled" or "too short" (fewer than
+    ``settings.min_points`` points); never "fixed point", which needs the time series.
+    """
+    s = settings if settings is not None else AnalysisSettings()
+    points = np.asarray(points, dtype=np.float64)
+    if points.ndim == 1:
+        points = points[:, None]
+    n = points.shape[0]
+    crossing_times = np.arange(n, dtype=np.float64) if times is None else np.asarray(times, dtype=np.float64)
+    if crossing_times.shape != (n,):
+        raise ValueError(f"times must hold one time per point ({n}), got shape {crossing_times.shape}")
+    if n < s.min_points:
+        return Classification("too short", reason=f"only {n} section points; need at least {s.min_points}")
     search = find_period(points, tol, k_max=s.k_max, min_cycles=s.min_cycles, min_points=s.min_points)
     if search.period is not None:
         k = search.period
@@ -238,18 +262,18 @@ def classify_response(ds: xr.Dataset, settings: AnalysisSettings | None = None) 
                             f"|P(i+{k}) - P(i)| < {s.recurrence_rel_tol:g} x range from crossing {search.start} on")
         return Classification(
             f"period-{k}", period_number=k, period=period, settling=settling, n_points=n - search.start,
-            n_clusters=search.n_clusters, max_period_tested=search.max_period_tested, section=section,
+            n_clusters=search.n_clusters, max_period_tested=search.max_period_tested,
             reason=f"{n - search.start} settled section points repeat every {k} crossing(s)")
 
     drift = running_mean_settling(points, tol, n_windows=s.stationarity_windows, z=s.stationarity_z)
     bound = f"period≥{search.max_period_tested + 1}"
     if not drift.settled:
-        return Classification("unsettled", section=section, max_period_tested=search.max_period_tested,
+        return Classification("unsettled", max_period_tested=search.max_period_tested,
                               reason=drift.detail + "; lengthen the run or the transient cut")
     settling = Settling(True, float(crossing_times[drift.index]), drift.index, drift.criterion, drift.detail)
     settled = points[drift.index:]
     n_settled = settled.shape[0]
-    common = dict(settling=settling, n_points=n_settled, section=section, max_period_tested=search.max_period_tested,
+    common = dict(settling=settling, n_points=n_settled, max_period_tested=search.max_period_tested,
                   n_clusters=count_clusters(settled, tol))
     if n_settled < s.zero_one_min_points:
         return Classification(bound, reason=(
@@ -261,4 +285,4 @@ def classify_response(ds: xr.Dataset, settings: AnalysisSettings | None = None) 
             f"no period <= {search.max_period_tested}; 0-1 test K = {K:.3f} > {s.zero_one_threshold:g}"), **common)
     return Classification(bound, zero_one_K=K, reason=(
         f"no period <= {search.max_period_tested}, but the 0-1 test reads regular (K = {K:.3f}): "
-        "a longer period or quasi-periodic motion"), **common)
+        "a longer period, quasi-periodic motion, or an accumulation point of period doublings"), **common)

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from analysis.classify import classify_response, count_clusters, find_period
+from analysis.classify import classify_points, classify_response, count_clusters, find_period
 from analysis.models import synthetic_run
 from analysis.settings import AnalysisSettings
 from analysis.transients import cut_transient, fixed_point_settling, running_mean_settling
@@ -51,6 +51,36 @@ def test_slow_drift_under_the_step_tolerance_is_not_a_period():
 def test_quasi_periodic_sequence_has_no_period():
     points = np.cos(2 * np.pi * 0.5 * (math.sqrt(5) - 1) * np.arange(300))[:, None]  # golden rotation
     assert find_period(points, np.array([1e-3])).period is None
+
+
+def _logistic_orbit(r, n=3000, skip=20000, x=0.3):
+    for _ in range(skip):
+        x = r * x * (1 - x)
+    orbit = np.empty(n)
+    for i in range(n):
+        x = r * x * (1 - x)
+        orbit[i] = x
+    return orbit
+
+
+@pytest.mark.parametrize("r, regime", [
+    (3.2, "period-2"), (3.5, "period-4"), (3.56, "period-8"),
+    # Feigenbaum's accumulation point r_inf: periods 2^n without end. Splittings shrink by
+    # alpha = 2.50 per doubling, so max |P(i+64) - P(i)| is still 4.1e-3 x range (measured;
+    # 1.6e-3 at 128, 6.5e-4 at 256), above the 1e-3 tolerance: no period <= 64 is found,
+    # the 0-1 test reads regular (zero Lyapunov exponent), and the answer is the lower
+    # bound, not a forced period.
+    (3.5699456718695445, "period≥65"),
+    (3.9, "aperiodic"),
+])
+def test_logistic_map_cascade_and_accumulation_point(r, regime):
+    orbit = _logistic_orbit(r)
+    result = classify_points(orbit, np.array([1e-3 * np.ptp(orbit)]))
+    assert result.regime == regime
+    if regime == "period≥65":
+        assert result.zero_one_K < 0.1
+    if regime == "aperiodic":
+        assert result.zero_one_K > 0.9
 
 
 def test_count_clusters():
