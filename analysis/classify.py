@@ -216,7 +216,8 @@ def classify_response(ds: xr.Dataset, settings: AnalysisSettings | None = None) 
             f"{n_samples} samples remain after the {s.transient:g} s transient cut; need at least {MIN_SAMPLES}"))
     time = np.asarray(record["time"].values, dtype=np.float64)
     fixed = fixed_point_settling(time, {v: record[v].values for v in state},
-                                 rel_tol=s.fixed_point_rel_tol, window=s.fixed_point_window)
+                                 rel_tol=s.fixed_point_rel_tol, window=s.fixed_point_window,
+                                 floor=s.fixed_point_floor)
     if fixed.settled:
         return Classification("fixed point", period_number=0, settling=fixed, reason=fixed.detail)
 

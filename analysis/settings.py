@@ -52,7 +52,12 @@ class AnalysisSettings:
         state variable moves by less than this fraction of its largest excursion from its
         final value over the analysed record (a decaying transient has fallen 1000-fold).
     fixed_point_window
-        1; 0.2. Final fraction of the analysed record used by the fixed-point test.
+        1; 0.2. Final fraction of the analysed record used by the fixed-point test. Inside
+        the band the residual motion must also be dying out (its late half moving less
+        than 0.95 of its early half), so a small limit cycle is not called a fixed point.
+    fixed_point_floor
+        1; 1e-6. Residual motion below this fraction of the excursion is numerical noise
+        (corrector tolerance, wake truncation) and counts as a fixed point, decaying or not.
     stationarity_windows
         1; 8. Non-periodic section points are split into this many consecutive windows;
         the response is settled from the first window whose mean and every later window's
@@ -92,6 +97,7 @@ class AnalysisSettings:
     min_points: int = 8
     fixed_point_rel_tol: float = 1e-3
     fixed_point_window: float = 0.2
+    fixed_point_floor: float = 1e-6
     stationarity_windows: int = 8
     stationarity_z: float = 4.0
     zero_one_min_points: int = 200
@@ -123,6 +129,10 @@ class AnalysisSettings:
         _integer("min_points", self.min_points, 3, 10_000)
         _real("fixed_point_rel_tol", self.fixed_point_rel_tol, 0.0, 0.5, low_open=True)
         _real("fixed_point_window", self.fixed_point_window, 0.0, 1.0, low_open=True)
+        _real("fixed_point_floor", self.fixed_point_floor, 0.0, 0.5)
+        if self.fixed_point_floor >= self.fixed_point_rel_tol:
+            raise ValueError(f"fixed_point_floor ({self.fixed_point_floor:g}) must be below "
+                             f"fixed_point_rel_tol ({self.fixed_point_rel_tol:g})")
         _integer("stationarity_windows", self.stationarity_windows, 3, 1000)
         _real("stationarity_z", self.stationarity_z, 0.0, 100.0, low_open=True)
         _integer("zero_one_min_points", self.zero_one_min_points, 50, 10**9)

@@ -47,6 +47,13 @@ class Settling:
 
 NOT_SETTLED = Settling(False, math.nan, -1, "none")
 
+# A fixed point's residual motion must shrink across the final window: its late half may
+# keep at most this fraction of the early half's peak-to-peak range. Passing the band test
+# needs ~7 e-foldings over the record, so a genuine decay shrinks by far more (e^-0.7 over
+# half of a 20 % window) while a limit cycle keeps a ratio of 1.
+_DECAY_RATIO = 0.95
+
+
 
 def cut_transient(ds: xr.Dataset, transient: float) -> xr.Dataset:
     """The run without its first ``transient`` seconds (``time >= time[0] + transient``).
@@ -63,15 +70,19 @@ def cut_transient(ds: xr.Dataset, transient: float) -> xr.Dataset:
 
 
 def fixed_point_settling(
-    time: np.ndarray, series: Mapping[str, np.ndarray], *, rel_tol: float, window: float
+    time: np.ndarray, series: Mapping[str, np.ndarray], *, rel_tol: float, window: float, floor: float = 1e-6
 ) -> Settling:
     """Settled at a fixed point when every series stays in a band about its final value.
 
     For each series ``x`` the band half-width is ``rel_tol`` times its largest excursion
     from the final value, ``max |x - x[-1]|``, over the whole record (units of ``x``).
     The response is a fixed point if, over the final ``window`` fraction of the record,
-    every series stays inside its band; it has settled from the first sample after the
-    last excursion outside any band. A constant series is inside its band trivially.
+    every series stays inside its band and its residual motion is dying out (the late half
+    of the window moves less than 0.95 of the early half), so a small limit cycle after a
+    large transient is not taken for a fixed point; motion below ``floor`` times the
+    excursion counts as numerical noise, decaying or not. It has
+    settled from the first sample after the last excursion outside any band. A constant
+    series is inside its band trivially.
     """
     t = np.asarray(time, dtype=np.float64)
     if t.size < 2:
@@ -86,6 +97,14 @@ def fixed_point_settling(
         outside = deviation > band
         if outside[in_window].any():
             return Settling(False, math.nan, -1, "none", f"{name} still moves in the final window")
+        # Inside the band, yet a fixed point only if the motion is dying out: a small limit
+        # cycle after a large transient keeps its amplitude across the window.
+        window_values = x[in_window]
+        half = window_values.size // 2
+        early, late = np.ptp(window_values[:half]), np.ptp(window_values[half:])
+        if half >= 2 and late > max(_DECAY_RATIO * early, floor * deviation.max()):
+            return Settling(False, math.nan, -1, "none",
+                            f"{name} keeps a small oscillation in the final window (not decaying)")
         if outside.any():
             last_outside = max(last_outside, int(np.nonzero(outside)[0][-1]))
     first = last_outside + 1

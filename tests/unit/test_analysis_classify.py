@@ -153,6 +153,19 @@ def test_run_that_decays_to_zero_is_a_fixed_point_not_period_one():
     assert result.settling.time == pytest.approx(math.log(1e3) / 0.8, abs=0.5)
 
 
+def test_small_lco_after_a_large_transient_is_not_a_fixed_point():
+    # The LCO (2e-4 rad) is below 1e-3 of the 0.5 rad start-up excursion, so it sits
+    # inside the fixed-point band; its amplitude does not decay, so it is a period-1 LCO.
+    t = np.arange(0.0, 30.0, 2e-3)
+    alpha = 0.5 * np.exp(-t) + 2e-4 * np.cos(W * t)
+    alpha_dot = -0.5 * np.exp(-t) - 2e-4 * W * np.sin(W * t)
+    result = classify_response(_run(alpha, alpha_dot, t))
+    assert result.regime == "period-1"
+    # ... unless it is declared numerical noise: a floor of 1e-3 x 0.5 rad > its 4e-4 rad
+    noise = AnalysisSettings(fixed_point_floor=1e-3, fixed_point_rel_tol=1e-2)
+    assert classify_response(_run(alpha, alpha_dot, t), noise).regime == "fixed point"
+
+
 def test_slow_decay_is_unsettled_not_periodic():
     # Decay rate 0.003 /s: section points move ~3e-5 rad per cycle, below the 4e-5 rad
     # recurrence tolerance, but they drift by 1.2e-3 rad over the run. Neither
