@@ -161,8 +161,9 @@ def test_small_lco_after_a_large_transient_is_not_a_fixed_point():
     alpha_dot = -0.5 * np.exp(-t) - 2e-4 * W * np.sin(W * t)
     result = classify_response(_run(alpha, alpha_dot, t))
     assert result.regime == "period-1"
-    # ... unless it is declared numerical noise: a floor of 1e-3 x 0.5 rad > its 4e-4 rad
-    noise = AnalysisSettings(fixed_point_floor=1e-3, fixed_point_rel_tol=1e-2)
+    # ... unless declared numerical noise: its largest relative motion is h_dot's,
+    # 5.5e-4 m/s peak-to-peak over a 0.05 m/s excursion (1.1 %), so a 2 % floor covers it
+    noise = AnalysisSettings(fixed_point_floor=2e-2, fixed_point_rel_tol=5e-2)
     assert classify_response(_run(alpha, alpha_dot, t), noise).regime == "fixed point"
 
 
