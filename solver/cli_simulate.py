@@ -55,6 +55,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--resume", metavar="PATH", type=Path, default=None,
                         help="continue the run saved in this checkpoint; its config is used, so "
                              "--config and --set are refused; --t-end may extend the run")
+    parser.add_argument("--threads", metavar="N", type=int, default=1,
+                        help="numba threads for the Biot-Savart kernels (default 1: a sweep runs one job "
+                             "per core, and oversubscribed parallel kernels are many times slower)")
     parser.set_defaults(func=run)
 
 
@@ -85,6 +88,11 @@ def run(args: argparse.Namespace) -> int:
     from .coupled import simulate, write_run
 
     settings = _run_settings(args)  # every ValueError here: exit 2, nothing written
+    if args.threads < 1:
+        raise ValueError(f"--threads must be an integer >= 1; got {args.threads}")
+    import numba
+
+    numba.set_num_threads(min(args.threads, numba.config.NUMBA_NUM_THREADS))
     if not args.checkpoint_every > 0:
         raise ValueError(f"--checkpoint-every must be > 0 s; got {args.checkpoint_every}")
     if args.out.is_dir():

@@ -42,61 +42,80 @@ _TINY2 = 1e-300
 _BLOCK = 16  # points per inner (vectorised) loop
 
 
+@numba.njit(cache=True, inline="always")
+def _block(start, stop, px, py, pz, ax, ay, az, bx, by, bz, g, rc4, mirror, ux, uy, uz):
+    """Velocity at points ``start:stop``; the innermost loop runs over the block's points
+    so that LLVM vectorises across points without reordering any point's sum."""
+    m = stop - start
+    sx = np.zeros(_BLOCK)
+    sy = np.zeros(_BLOCK)
+    sz = np.zeros(_BLOCK)
+    qx = px[start:stop]
+    qy = py[start:stop]
+    qz = pz[start:stop]
+    n_images = 2 if mirror else 1
+    for s in range(g.size):
+        for image in range(n_images):
+            sign = 1.0 if image == 0 else -1.0
+            x0 = ax[s]
+            y0 = sign * ay[s]
+            z0 = az[s]
+            x1 = bx[s]
+            y1 = sign * by[s]
+            z1 = bz[s]
+            strength = sign * g[s] / FOUR_PI
+            r0x = x1 - x0
+            r0y = y1 - y0
+            r0z = z1 - z0
+            l2 = r0x * r0x + r0y * r0y + r0z * r0z
+            core = rc4 * l2 * l2
+            for k in range(m):
+                r1x = qx[k] - x0
+                r1y = qy[k] - y0
+                r1z = qz[k] - z0
+                r2x = qx[k] - x1
+                r2y = qy[k] - y1
+                r2z = qz[k] - z1
+                cx = r1y * r2z - r1z * r2y
+                cy = r1z * r2x - r1x * r2z
+                cz = r1x * r2y - r1y * r2x
+                c2 = cx * cx + cy * cy + cz * cz
+                inv1 = 1.0 / math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z + _TINY2)
+                inv2 = 1.0 / math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z + _TINY2)
+                dot = r0x * (r1x * inv1 - r2x * inv2) + r0y * (r1y * inv1 - r2y * inv2) \
+                    + r0z * (r1z * inv1 - r2z * inv2)
+                f = strength * dot / math.sqrt(c2 * c2 + core)
+                sx[k] += f * cx
+                sy[k] += f * cy
+                sz[k] += f * cz
+    for k in range(m):
+        ux[start + k] = sx[k]
+        uy[start + k] = sy[k]
+        uz[start + k] = sz[k]
+
+
 @numba.njit(cache=True, parallel=True)
-def _induced_velocity(px, py, pz, ax, ay, az, bx, by, bz, g, rc, mirror, ux, uy, uz):
-    n_points = px.size
-    n_segments = g.size
-    rc4 = rc**4
-    n_blocks = (n_points + _BLOCK - 1) // _BLOCK
+def _induced_velocity_parallel(px, py, pz, ax, ay, az, bx, by, bz, g, rc, mirror, ux, uy, uz):
+    n_blocks = (px.size + _BLOCK - 1) // _BLOCK
     for block in numba.prange(n_blocks):
         start = block * _BLOCK
-        stop = min(start + _BLOCK, n_points)
-        m = stop - start
-        sx = np.zeros(_BLOCK)
-        sy = np.zeros(_BLOCK)
-        sz = np.zeros(_BLOCK)
-        qx = px[start:stop]
-        qy = py[start:stop]
-        qz = pz[start:stop]
-        n_images = 2 if mirror else 1
-        for s in range(n_segments):
-            for image in range(n_images):
-                sign = 1.0 if image == 0 else -1.0
-                x0 = ax[s]
-                y0 = sign * ay[s]
-                z0 = az[s]
-                x1 = bx[s]
-                y1 = sign * by[s]
-                z1 = bz[s]
-                strength = sign * g[s] / FOUR_PI
-                r0x = x1 - x0
-                r0y = y1 - y0
-                r0z = z1 - z0
-                l2 = r0x * r0x + r0y * r0y + r0z * r0z
-                core = rc4 * l2 * l2
-                for k in range(m):
-                    r1x = qx[k] - x0
-                    r1y = qy[k] - y0
-                    r1z = qz[k] - z0
-                    r2x = qx[k] - x1
-                    r2y = qy[k] - y1
-                    r2z = qz[k] - z1
-                    cx = r1y * r2z - r1z * r2y
-                    cy = r1z * r2x - r1x * r2z
-                    cz = r1x * r2y - r1y * r2x
-                    c2 = cx * cx + cy * cy + cz * cz
-                    inv1 = 1.0 / math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z + _TINY2)
-                    inv2 = 1.0 / math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z + _TINY2)
-                    dot = r0x * (r1x * inv1 - r2x * inv2) + r0y * (r1y * inv1 - r2y * inv2) \
-                        + r0z * (r1z * inv1 - r2z * inv2)
-                    f = strength * dot / math.sqrt(c2 * c2 + core)
-                    sx[k] += f * cx
-                    sy[k] += f * cy
-                    sz[k] += f * cz
-        for k in range(m):
-            ux[start + k] = sx[k]
-            uy[start + k] = sy[k]
-            uz[start + k] = sz[k]
+        _block(start, min(start + _BLOCK, px.size), px, py, pz, ax, ay, az, bx, by, bz, g, rc**4, mirror, ux, uy, uz)
+
+
+@numba.njit(cache=True)
+def _induced_velocity_serial(px, py, pz, ax, ay, az, bx, by, bz, g, rc, mirror, ux, uy, uz):
+    n_blocks = (px.size + _BLOCK - 1) // _BLOCK
+    for block in range(n_blocks):
+        start = block * _BLOCK
+        _block(start, min(start + _BLOCK, px.size), px, py, pz, ax, ay, az, bx, by, bz, g, rc**4, mirror, ux, uy, uz)
+
+
+#: Below this many point-segment pairs a call runs on one thread: starting the thread
+#: pool costs more than the work (measured: ~30 us per parallel launch on 2 cores).
+#: With ``numba.set_num_threads(1)`` (what a sweep job uses, one job per core) every
+#: call is serial: oversubscribed parallel regions are many times slower.
+#: Both paths do the same arithmetic in the same order, so results are bit-identical.
+PARALLEL_THRESHOLD = 20_000
 
 
 def induced_velocity(points: np.ndarray, a: np.ndarray, b: np.ndarray, strength: np.ndarray,
@@ -113,8 +132,10 @@ def induced_velocity(points: np.ndarray, a: np.ndarray, b: np.ndarray, strength:
     b = np.ascontiguousarray(np.asarray(b, dtype=np.float64).reshape(-1, 3).T)
     g = np.ascontiguousarray(strength, dtype=np.float64).ravel()
     out = np.empty_like(p)
-    _induced_velocity(p[0], p[1], p[2], a[0], a[1], a[2], b[0], b[1], b[2], g,
-                      float(core_radius), bool(mirror), out[0], out[1], out[2])
+    parallel = numba.get_num_threads() > 1 and p.shape[1] * g.size > PARALLEL_THRESHOLD
+    kernel = _induced_velocity_parallel if parallel else _induced_velocity_serial
+    kernel(p[0], p[1], p[2], a[0], a[1], a[2], b[0], b[1], b[2], g,
+           float(core_radius), bool(mirror), out[0], out[1], out[2])
     return out.T.reshape(np.shape(points))
 
 

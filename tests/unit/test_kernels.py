@@ -58,6 +58,22 @@ def test_mirror_equals_explicit_image():
     np.testing.assert_allclose(induced_velocity(pts, a, b, g, 1e-3, True), explicit, rtol=1e-13, atol=1e-15)
 
 
+def test_serial_and_parallel_paths_are_bit_identical():
+    from solver import kernels
+
+    rng = np.random.default_rng(4)
+    pts = rng.normal(size=(50, 3))
+    a, b, g = rng.normal(size=(30, 3)), rng.normal(size=(30, 3)), rng.normal(size=30)
+    serial = induced_velocity(pts, a, b, g, 0.01, True)  # 1500 pairs: below the threshold
+    old = kernels.PARALLEL_THRESHOLD
+    try:
+        kernels.PARALLEL_THRESHOLD = 0
+        parallel = induced_velocity(pts, a, b, g, 0.01, True)
+    finally:
+        kernels.PARALLEL_THRESHOLD = old
+    assert np.array_equal(serial, parallel)
+
+
 def test_bit_identical_for_any_thread_count():
     rng = np.random.default_rng(2)
     pts = rng.normal(size=(301, 3))
