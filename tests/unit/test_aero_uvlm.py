@@ -73,3 +73,12 @@ def test_non_finite_gust_marks_the_run_failed_with_its_time():
     assert ds.attrs["status"].startswith("failed")
     assert "non-finite" in ds.attrs["status"]
     assert float(ds.time[-1]) <= 0.06
+
+
+def test_divergence_speed_converges_under_lattice_refinement():
+    # Issue 3 §5: one refinement level (twice the panels each way) moves U_s by < 2 %.
+    # Measured (docs/first-look.md): 19.000, 19.048, 19.106, 19.145 m/s for 4x14 ... 32x112.
+    params = Parameters()
+    coarse = divergence_speed(params)
+    fine = divergence_speed(params.updated({"lattice.n_chord": 8, "lattice.n_span": 28}))
+    assert abs(fine - coarse) / coarse < 0.02
