@@ -93,9 +93,12 @@ class _LinearFlow:
 
     def __init__(self, matrix):
         self.matrix = matrix
+        self._propagators = {}
 
     def advance(self, state, duration):
-        v = expm(self.matrix * duration) @ state.vector()
+        if duration not in self._propagators:
+            self._propagators[duration] = expm(self.matrix * duration)
+        v = self._propagators[duration] @ state.vector()
         return _LinearState(state.time + duration, v[:2], v[2:])
 
 
