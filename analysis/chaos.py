@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Protocol, Sequence, TypeVar, runtime_checkable
+from typing import Callable, Protocol, Sequence, TypeVar, Union, runtime_checkable
 
 import numpy as np
 import xarray as xr
@@ -75,15 +75,35 @@ class Dynamics(Protocol[StateT]):
 
 # --------------------------------------------------------------------------- norms
 
-def _check_weights(weights: np.ndarray | Sequence[float] | None, size: int) -> np.ndarray | None:
+#: Weights of the norm: fixed per-component weights, or a function of the reference state
+#: giving them (for states whose vector changes length, like a growing wake).
+Weights = Union[np.ndarray, Sequence[float], Callable[[State], np.ndarray], None]
+
+
+def _check_weights(weights: Weights, size: int, state: State | None = None) -> np.ndarray | None:
     if weights is None:
         return None
+    if callable(weights):
+        if state is None:  # pragma: no cover - internal misuse
+            raise ValueError("callable weights need a state")
+        weights = weights(state)
     w = np.asarray(weights, dtype=np.float64)
     if w.shape != (size,):
         raise ValueError(f"weights must have shape ({size},) like the state vector, got {w.shape}")
     if not np.all(np.isfinite(w)) or np.any(w < 0) or not np.any(w > 0):
         raise ValueError("weights must be finite, >= 0, and not all zero")
     return w
+
+
+def _current_weights(weights: Weights, fixed: np.ndarray | None, size: int, state: State) -> np.ndarray | None:
+    """The weights for a state vector of ``size``: re-evaluated if callable, else ``fixed``."""
+    if callable(weights):
+        return _check_weights(weights, size, state)
+    if fixed is not None and fixed.size != size:
+        raise ValueError(
+            f"weights must have shape ({size},): the state vector changed length from {fixed.size} to {size} "
+            f"at time {state.time!r}; pass weights as a function of the state")
+    return fixed
 
 
 def weighted_norm(v: np.ndarray, weights: np.ndarray | None = None) -> float:
@@ -160,7 +180,7 @@ def benettin_lyapunov(
     renormalisation_interval: float,
     n_renormalisations: int,
     perturbation: float | np.ndarray = 1e-8,
-    weights: np.ndarray | Sequence[float] | None = None,
+    weights: Weights = None,
     transient: float = 0.0,
     alignment: int = 10,
     n_segments: int = 10,
@@ -189,6 +209,10 @@ def benettin_lyapunov(
         ``state.vector()``; e.g. ``1e-6`` in the plunge component only).
     weights
         Per-component weights of the norm (1/unit of each component); default all ones.
+        Or a function ``weights(state) -> array`` evaluated on the reference state at
+        every renormalisation, for states whose vector changes length (a wake that grows
+        row by row until the far-wake policy caps it); it may use the solver's
+        ``vector_layout()``.
     transient
         Time (s or iterations) the reference is advanced before the twin is created, to
         land on the attractor. Default 0.
@@ -223,14 +247,19 @@ def benettin_lyapunov(
     if not (math.isfinite(transient) and transient >= 0):
         raise ValueError(f"transient must be >= 0, got {transient!r}")
 
+    # Fixed weights and an offset vector are checked against the state before any work.
+    size = state.vector().size
+    if not callable(weights):
+        _check_weights(weights, size)
+    if np.ndim(perturbation) != 0:
+        _initial_offset(perturbation, size, None, seed)
     reference = state.copy()
-    size = reference.vector().size
-    w = _check_weights(weights, size)
-    offset = _initial_offset(perturbation, size, w, seed)
-    d0 = weighted_norm(offset, w)
-
     if transient > 0:
         reference = dynamics.advance(reference, transient)
+    size = reference.vector().size
+    w = _check_weights(weights, size, reference)
+    offset = _initial_offset(perturbation, size, w, seed)
+    d0 = weighted_norm(offset, w)
     twin = reference.with_vector(reference.vector() + offset)
 
     log_growth = np.empty(int(n_renormalisations))
@@ -238,6 +267,7 @@ def benettin_lyapunov(
         reference = dynamics.advance(reference, interval)
         twin = dynamics.advance(twin, interval)
         difference = twin.vector() - reference.vector()
+        w = _current_weights(weights, w, difference.size, reference)
         distance = weighted_norm(difference, w)
         if not (math.isfinite(distance) and distance > 0):
             raise FloatingPointError(
@@ -282,7 +312,7 @@ def twin_separation(
     *,
     duration: float,
     sample_interval: float,
-    weights: np.ndarray | Sequence[float] | None = None,
+    weights: Weights = None,
     seed: int = 0,
     time_units: str = "s",
 ) -> xr.DataArray:
@@ -290,7 +320,8 @@ def twin_separation(
 
     This is the paper's Fig. 10 (there ``d0 = 1e-6`` in plunge: pass the offset vector).
     ``perturbation`` is an offset vector (shape of ``state.vector()``) or a size in the
-    weighted norm (random direction from ``seed``). Both trajectories are advanced by
+    weighted norm (random direction from ``seed``); ``weights`` as in
+    :func:`benettin_lyapunov` (an array, or a function of the reference state). Both trajectories are advanced by
     ``sample_interval`` (s, or iterations) up to ``duration``; the result is a DataArray
     over ``time`` (time since the start, same unit as ``state.time``) in the weighted
     norm (units of the weighted state: 1 when weights are reciprocal scales). Fit the
@@ -303,7 +334,7 @@ def twin_separation(
         raise ValueError(f"duration must be >= sample_interval ({sample_interval}), got {duration!r}")
     reference = state.copy()
     size = reference.vector().size
-    w = _check_weights(weights, size)
+    w = _check_weights(weights, size, reference)
     offset = _initial_offset(perturbation, size, w, seed)
     twin = reference.with_vector(reference.vector() + offset)
     n = int(math.floor(duration / sample_interval + 1e-9))
@@ -313,7 +344,9 @@ def twin_separation(
     for i in range(1, n + 1):
         reference = dynamics.advance(reference, sample_interval)
         twin = dynamics.advance(twin, sample_interval)
-        distance[i] = weighted_norm(twin.vector() - reference.vector(), w)
+        difference = twin.vector() - reference.vector()
+        w = _current_weights(weights, w, difference.size, reference)
+        distance[i] = weighted_norm(difference, w)
     return _separation_dataarray(time, distance, time_units)
 
 

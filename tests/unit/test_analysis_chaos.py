@@ -127,6 +127,51 @@ def test_benettin_on_a_composite_state_with_weights():
     assert estimate.exponent == pytest.approx(0.3, abs=1e-6)
 
 
+class _GrowingWakeState:
+    """An unstable oscillator (exponent 0.2) that sheds one 'wake' value per step, up to 50.
+
+    Like the wing's wake before the far-wake policy caps it, the vector grows with time.
+    """
+
+    def __init__(self, time, structure, wake):
+        self.time, self.structure, self.wake = float(time), np.array(structure, float), np.array(wake, float)
+
+    def copy(self):
+        return _GrowingWakeState(self.time, self.structure, self.wake)
+
+    def vector(self):
+        return np.concatenate([self.structure, self.wake])
+
+    def with_vector(self, v):
+        return _GrowingWakeState(self.time, v[:2], v[2:])
+
+
+class _SheddingFlow:
+    step = 0.1
+    propagator = expm(0.1 * np.array([[0.2, 3.0], [-3.0, 0.2]]))  # growth 0.2, rotation 3 rad/s
+
+    def advance(self, state, duration):
+        structure, wake = state.structure, state.wake
+        for _ in range(int(round(duration / self.step))):
+            structure = self.propagator @ structure
+            wake = np.concatenate([[structure[0]], wake])[:50]
+        return _GrowingWakeState(state.time + duration, structure, wake)
+
+
+def test_benettin_with_weights_of_a_growing_state():
+    # The wake holds past structure values, so it grows at the structure's rate: exponent
+    # 0.2 exactly (rotation makes ln d oscillate; over whole rotation periods 2 pi / 3 s it
+    # cancels, and 50 renormalisations of 2.1 s leave a bounded-term error ~1/T).
+    weights = lambda state: np.concatenate([[1.0, 1.0], np.full(state.wake.size, 0.1)])  # noqa: E731
+    start = _GrowingWakeState(0.0, [0.0, 0.0], [])
+    estimate = benettin_lyapunov(_SheddingFlow(), start, renormalisation_interval=2.1, n_renormalisations=50,
+                                 alignment=5, n_segments=5, weights=weights, perturbation=1e-6)
+    assert estimate.exponent == pytest.approx(0.2, abs=0.01)
+    with pytest.raises(ValueError, match="weights must have shape"):  # fixed weights cannot follow the growth
+        benettin_lyapunov(_SheddingFlow(), start, renormalisation_interval=2.1, n_renormalisations=50,
+                          weights=[1.0, 1.0], perturbation=1e-6)
+
+
 def test_benettin_reports_bad_settings_and_collapse():
     lorenz, start = LorenzFlow(), VectorState(0.0, (1.0, 1.0, 1.0))
     for kwargs, word in [({"renormalisation_interval": 0.0}, "renormalisation_interval"),
