@@ -70,9 +70,7 @@ def _attrs(settings: AnalysisSettings, **extra: Any) -> dict:
 
 def cmd_summarise(args: argparse.Namespace) -> int:
     settings = _settings(args.set)
-    summary = summarise_runs(args.runs, settings, dims=args.dims, parallel=args.parallel)
-    attrs = _attrs(settings, n_runs=len(args.runs))
-    summary.attrs.update({k: v for k, v in attrs.items() if k not in ("title", "sweep_dims")})
+    summary = summarise_runs(args.runs, settings, dims=args.dims, parallel=args.parallel)  # provenance included
     write_dataset(summary, args.out)
     print(f"wrote {args.out}: {dict(summary.sizes)}", file=sys.stderr)
     return 0

@@ -143,6 +143,13 @@ def test_duplicates_bad_dims_and_corrupt_runs(tmp_path, sweep):
         summarise_runs([sweep[0], bad])
 
 
+def test_parallel_reduction_gives_the_same_summary(sweep):
+    serial, parallel = summarise_runs(sweep), summarise_runs(sweep, parallel=True)
+    for name in ("history",):  # the summary's own creation time may differ by a second
+        serial.attrs.pop(name), parallel.attrs.pop(name)
+    xr.testing.assert_identical(serial, parallel)
+
+
 def test_summary_keeps_only_max_points(sweep):
     summary = summarise_runs(sweep[:2], AnalysisSettings(max_points=10))
     assert summary.sizes["crossing"] == 10
