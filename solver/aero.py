@@ -40,17 +40,7 @@ import numpy as np
 from .gust import OneMinusCosineGust, gust_speed, gust_speed_rate
 from .parameters import Parameters, check_value
 from .structure import Structure
-
-#: Jones' approximation of Wagner's function, phi(s) = 1 - A1 e^{-b1 s} - A2 e^{-b2 s},
-#: s = U t / b (R.T. Jones 1940; the constants quoted in issue 2 §4b).
-JONES_A = (0.165, 0.335)
-JONES_B = (0.0455, 0.3)
-
-
-def wagner_jones(s: np.ndarray | float) -> np.ndarray | float:
-    """Jones' approximation of Wagner's indicial lift function at ``s = U t / b`` (1)."""
-    return 1.0 - JONES_A[0] * np.exp(-JONES_B[0] * np.asarray(s)) - JONES_A[1] * np.exp(-JONES_B[1] * np.asarray(s))
-
+from .theory import JONES_A, JONES_B, wagner_jones  # noqa: F401  (wagner_jones re-exported)
 
 class AerodynamicModel(abc.ABC):
     """Loads on the wing for a given structural state; see the module docstring for the call order.

@@ -10,7 +10,7 @@ import numpy as np
 from scipy.special import hankel2
 
 __all__ = [
-    "WAGNER_TABLE", "KUSSNER_TABLE", "THEODORSEN_TABLE",
+    "WAGNER_TABLE", "KUSSNER_TABLE", "THEODORSEN_TABLE", "JONES_A", "JONES_B",
     "wagner_jones", "kussner", "theodorsen", "helmbold_lift_slope", "heave_lift_coefficient",
 ]
 
@@ -22,10 +22,16 @@ KUSSNER_TABLE = {1.0: 0.417, 2.0: 0.551, 4.0: 0.695, 10.0: 0.856}
 THEODORSEN_TABLE = {0.1: 0.8319 - 0.1723j, 0.2: 0.7276 - 0.1886j, 0.3: 0.6650 - 0.1793j, 0.5: 0.5979 - 0.1507j}
 
 
+#: Jones' approximation of Wagner's function, phi(s) = 1 - A1 e^{-b1 s} - A2 e^{-b2 s}
+#: (R.T. Jones 1940): amplitudes and exponents.
+JONES_A = (0.165, 0.335)
+JONES_B = (0.0455, 0.3)
+
+
 def wagner_jones(s):
     """Jones' approximation of Wagner's function, ``1 - 0.165 e^{-0.0455 s} - 0.335 e^{-0.3 s}``."""
     s = np.asarray(s, dtype=float)
-    return 1.0 - 0.165 * np.exp(-0.0455 * s) - 0.335 * np.exp(-0.3 * s)
+    return 1.0 - JONES_A[0] * np.exp(-JONES_B[0] * s) - JONES_A[1] * np.exp(-JONES_B[1] * s)
 
 
 def kussner(s):

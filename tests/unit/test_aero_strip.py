@@ -156,7 +156,8 @@ def test_divergence_speed_matches_the_static_formula():
 
 
 def test_flutter_boundary_is_where_the_eigenvalues_cross():
-    p = Parameters()  # x_ea = c/4: no divergence (lift acts at the axis), flutter instead
+    # x_ea = c/4: no divergence (the strip lift acts at the axis), flutter instead.
+    p = Parameters().replace(x_ea=0.25 * Parameters().chord)
     boundary = strip_stability_boundary(p)
     assert boundary.kind == "flutter" and 1.0 < boundary.frequency < 3.0
     assert strip_eigenvalues(p, 0.999 * boundary.speed).real.max() < 0

@@ -150,10 +150,11 @@ def test_gust_acts_only_after_its_front_reaches_the_wing():
     t = calm.time.values
     before = t <= front + 0.25 * PARAMS.chord / U  # the strip model sees the gust at c/4
     np.testing.assert_array_equal(gusty.lift.values[before], calm.lift.values[before])
-    # the gust lasts wavelength/U = 6.8 ms, 1.6 steps: a kick of ~0.2 N (lift ~2 N, V^2 up
-    # to 1.21x), then a lasting change of the motion
+    # the gust lasts wavelength/U = 6.8 ms, 1.6 steps, so at least one step samples the
+    # gust between 20 % and 80 % of its length, where 1 - cos >= 0.35: V^2 rises by >= 7 %
+    # there. Expect a kick of more than 5 % of the lift, then a lasting change of the motion.
     after = np.abs(gusty.lift.values[~before] - calm.lift.values[~before])
-    assert after.max() > 0.1 and np.all(after > 0)
+    assert after.max() > 0.05 * np.abs(calm.lift.values[~before][:3]).max() and np.all(after > 0)
     assert float(gusty.gust_amplitude) == 0.1 and gusty.attrs["gust.front_time"] == front
 
 
@@ -218,14 +219,17 @@ def test_coupled_code_reproduces_the_strip_model_flutter_speed():
     decaying (growth rates at 0.99 and 1.01 U_F, interpolated linearly). Small initial
     pitch (1e-4 rad) keeps the cubic spring's effect ~1e-6. Requirement: 0.5 %; the
     interpolation error of a smooth growth rate over +-1 % is ~1e-4 of U_F."""
-    boundary = strip_stability_boundary(PARAMS)
+    # x_ea = c/4: the strip model then flutters (with the calibrated axis it diverges first).
+    params = PARAMS.replace(x_ea=0.25 * PARAMS.chord)
+    boundary = strip_stability_boundary(params)
+    assert boundary.kind == "flutter"
     speeds = np.array([0.99, 1.01]) * boundary.speed
     rates = []
     for speed in speeds:
-        ds = simulate(PARAMS, U=speed, t_end=10.0, aero="strip", initial_state=[0.0, 0.0, 1e-4, 0.0])
+        ds = simulate(params, U=speed, t_end=10.0, aero="strip", initial_state=[0.0, 0.0, 1e-4, 0.0])
         rates.append(_growth_rate(ds))
         # and the rate itself is the eigenvalue's real part (decay of the other modes is fast)
-        assert rates[-1] == pytest.approx(strip_eigenvalues(PARAMS, speed).real.max(), abs=2e-3)
+        assert rates[-1] == pytest.approx(strip_eigenvalues(params, speed).real.max(), abs=2e-3)
     assert rates[0] < 0 < rates[1]
     coupled_speed = speeds[0] - rates[0] * (speeds[1] - speeds[0]) / (rates[1] - rates[0])
     print(f"flutter speed: model {boundary.speed:.5f} m/s, coupled {coupled_speed:.5f} m/s, "

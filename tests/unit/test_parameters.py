@@ -65,7 +65,7 @@ def test_table1_values():
     for key, value in table1.items():
         assert getattr(p, key) == value, key
     assert p.k_h == (2844.4, 0, 0, 0, 0) and p.k_alpha == (6.833, 0, 500.0, 0, 0)
-    assert p.x_ea == pytest.approx(0.25 * p.chord)  # placeholder until calibrated
+    assert 0.0 < p.x_ea < p.chord  # calibrated to U_s = 19 m/s: tests/unit/test_aero_uvlm.py
 
 
 def test_round_trip_through_yaml(tmp_path):
