@@ -19,7 +19,10 @@ reverses the handedness of a vortex); this is the port half of a symmetric wing.
 
 Determinism: each output point accumulates its segments in index order, one thread
 per block of points, no fast-math: outputs are bit-identical run to run and for any
-thread count.
+thread count. ``error_model="numpy"`` drops numba's Python-style zero-division checks
+(the kernel never divides by zero: every denominator is a square root of a sum that
+includes a positive term), and without those branches LLVM vectorises the point loop,
+about twice as fast; IEEE results are unchanged (tests/unit/test_kernels.py).
 """
 
 from __future__ import annotations
@@ -36,13 +39,13 @@ __all__ = [
 ]
 
 FOUR_PI = 4.0 * math.pi
-# Added to |r|^2 before the square root: far below one ulp of any real distance, it
-# only turns 0/0 at a segment's end point into 0 * large = 0.
+# Added under each square root: far below one ulp of any real value there, it only turns
+# 0/0 (a point at a segment's end, a zero-length segment) into 0 * large = 0.
 _TINY2 = 1e-300
 _BLOCK = 16  # points per inner (vectorised) loop
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _block(start, stop, px, py, pz, ax, ay, az, bx, by, bz, g, rc4, mirror, ux, uy, uz):
     """Velocity at points ``start:stop``; the innermost loop runs over the block's points
     so that LLVM vectorises across points without reordering any point's sum."""
@@ -84,7 +87,7 @@ def _block(start, stop, px, py, pz, ax, ay, az, bx, by, bz, g, rc4, mirror, ux, 
                 inv2 = 1.0 / math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z + _TINY2)
                 dot = r0x * (r1x * inv1 - r2x * inv2) + r0y * (r1y * inv1 - r2y * inv2) \
                     + r0z * (r1z * inv1 - r2z * inv2)
-                f = strength * dot / math.sqrt(c2 * c2 + core)
+                f = strength * dot / math.sqrt(c2 * c2 + core + _TINY2)
                 sx[k] += f * cx
                 sy[k] += f * cy
                 sz[k] += f * cz
@@ -94,7 +97,7 @@ def _block(start, stop, px, py, pz, ax, ay, az, bx, by, bz, g, rc4, mirror, ux, 
         uz[start + k] = sz[k]
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, parallel=True, error_model="numpy")
 def _induced_velocity_parallel(px, py, pz, ax, ay, az, bx, by, bz, g, rc, mirror, ux, uy, uz):
     n_blocks = (px.size + _BLOCK - 1) // _BLOCK
     for block in numba.prange(n_blocks):
@@ -102,7 +105,7 @@ def _induced_velocity_parallel(px, py, pz, ax, ay, az, bx, by, bz, g, rc, mirror
         _block(start, min(start + _BLOCK, px.size), px, py, pz, ax, ay, az, bx, by, bz, g, rc**4, mirror, ux, uy, uz)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _induced_velocity_serial(px, py, pz, ax, ay, az, bx, by, bz, g, rc, mirror, ux, uy, uz):
     n_blocks = (px.size + _BLOCK - 1) // _BLOCK
     for block in range(n_blocks):
