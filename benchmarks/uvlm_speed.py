@@ -138,6 +138,13 @@ def main() -> None:
         print(f"ours untruncated {steps}: total {wall.sum():.2f} s, per step {per_step_summary(wall)}", flush=True)
     result["throughput"] = throughput(vlm)
     print("throughput", result["throughput"], flush=True)
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)  # PteraSoftware runs on one thread here (3/4 of a 2-thread pool)
+    result["throughput_1_thread"] = throughput(vlm)
+    _, wall, _ = run_ours(args.steps, WakeSettings(free_rows=None, max_rows=None))
+    result[f"ours_free_{args.steps}_1_thread"] = {"per_step_s": per_step_summary(wall), "total_s": float(wall.sum())}
+    print("ours untruncated, 1 thread", result[f"ours_free_{args.steps}_1_thread"], flush=True)
+    numba.set_num_threads(threads)
     for steps in (args.steps, args.long_steps):
         _, wall, cl = run_ours(steps, WakeSettings())
         result[f"ours_default_{steps}"] = {"median_last_100_s": float(np.median(wall[-100:])),

@@ -34,6 +34,7 @@ import numpy as np
 
 __all__ = [
     "induced_velocity",
+    "lattice_velocity",
     "ring_influence",
     "lattice_segments",
 ]
@@ -197,3 +198,156 @@ def ring_influence(points: np.ndarray, normals: np.ndarray, nodes: np.ndarray, c
         matrix[:, r] = np.einsum("ij,ij->i", v, nrm)
         unit.flat[r] = 0.0
     return matrix
+
+
+# ---------------------------------------------------------------------------
+# Lattice kernel: the same law, with the per-node work shared between segments
+# ---------------------------------------------------------------------------
+#
+# In a ring lattice every node ends up to four segments. The generic kernel computes
+# P - A, P - B and their inverse lengths for every segment; here they are computed once
+# per node and point, row by row, and reused by the spanwise segments of the row and the
+# chordwise segments between it and the previous row. That halves the square roots and
+# divisions, which bound the kernel's speed. The arithmetic of each segment term is the
+# generic kernel's; only the order of the sum differs (rows, then spanwise before
+# chordwise), so results agree with it to round-off (tests/unit/test_kernels.py).
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _lattice_block(start, stop, px, py, pz, nx, ny, nz, span_g, chord_g, first_col, rc4, mirror, ux, uy, uz):
+    m = stop - start
+    n_rows = nx.shape[0]
+    n_cols = nx.shape[1]
+    sx = np.zeros(_BLOCK)
+    sy = np.zeros(_BLOCK)
+    sz = np.zeros(_BLOCK)
+    # Per-node vectors P - N and 1/|P - N| for the current and the previous row.
+    cur = np.empty((4, n_cols, _BLOCK))
+    prev = np.empty((4, n_cols, _BLOCK))
+    qx = px[start:stop]
+    qy = py[start:stop]
+    qz = pz[start:stop]
+    n_images = 2 if mirror else 1
+    for image in range(n_images):
+        sign = 1.0 if image == 0 else -1.0
+        for i in range(n_rows):
+            for j in range(n_cols):
+                x0 = nx[i, j]
+                y0 = sign * ny[i, j]
+                z0 = nz[i, j]
+                for k in range(m):
+                    rx = qx[k] - x0
+                    ry = qy[k] - y0
+                    rz = qz[k] - z0
+                    cur[0, j, k] = rx
+                    cur[1, j, k] = ry
+                    cur[2, j, k] = rz
+                    cur[3, j, k] = 1.0 / math.sqrt(rx * rx + ry * ry + rz * rz + _TINY2)
+            # Spanwise segments of row i: node (i, j) -> (i, j + 1).
+            for j in range(n_cols - 1):
+                strength = sign * span_g[i, j] / FOUR_PI
+                if strength == 0.0:
+                    continue
+                r0x = nx[i, j + 1] - nx[i, j]
+                r0y = sign * (ny[i, j + 1] - ny[i, j])
+                r0z = nz[i, j + 1] - nz[i, j]
+                l2 = r0x * r0x + r0y * r0y + r0z * r0z
+                core = rc4 * l2 * l2
+                for k in range(m):
+                    r1x = cur[0, j, k]
+                    r1y = cur[1, j, k]
+                    r1z = cur[2, j, k]
+                    r2x = cur[0, j + 1, k]
+                    r2y = cur[1, j + 1, k]
+                    r2z = cur[2, j + 1, k]
+                    inv1 = cur[3, j, k]
+                    inv2 = cur[3, j + 1, k]
+                    cx = r1y * r2z - r1z * r2y
+                    cy = r1z * r2x - r1x * r2z
+                    cz = r1x * r2y - r1y * r2x
+                    c2 = cx * cx + cy * cy + cz * cz
+                    dot = r0x * (r1x * inv1 - r2x * inv2) + r0y * (r1y * inv1 - r2y * inv2) \
+                        + r0z * (r1z * inv1 - r2z * inv2)
+                    f = strength * dot / math.sqrt(c2 * c2 + core + _TINY2)
+                    sx[k] += f * cx
+                    sy[k] += f * cy
+                    sz[k] += f * cz
+            # Chordwise segments between rows i - 1 and i: node (i - 1, j) -> (i, j).
+            if i > 0:
+                for j in range(first_col, n_cols):
+                    strength = sign * chord_g[i - 1, j] / FOUR_PI
+                    if strength == 0.0:
+                        continue
+                    r0x = nx[i, j] - nx[i - 1, j]
+                    r0y = sign * (ny[i, j] - ny[i - 1, j])
+                    r0z = nz[i, j] - nz[i - 1, j]
+                    l2 = r0x * r0x + r0y * r0y + r0z * r0z
+                    core = rc4 * l2 * l2
+                    for k in range(m):
+                        r1x = prev[0, j, k]
+                        r1y = prev[1, j, k]
+                        r1z = prev[2, j, k]
+                        r2x = cur[0, j, k]
+                        r2y = cur[1, j, k]
+                        r2z = cur[2, j, k]
+                        inv1 = prev[3, j, k]
+                        inv2 = cur[3, j, k]
+                        cx = r1y * r2z - r1z * r2y
+                        cy = r1z * r2x - r1x * r2z
+                        cz = r1x * r2y - r1y * r2x
+                        c2 = cx * cx + cy * cy + cz * cz
+                        dot = r0x * (r1x * inv1 - r2x * inv2) + r0y * (r1y * inv1 - r2y * inv2) \
+                            + r0z * (r1z * inv1 - r2z * inv2)
+                        f = strength * dot / math.sqrt(c2 * c2 + core + _TINY2)
+                        sx[k] += f * cx
+                        sy[k] += f * cy
+                        sz[k] += f * cz
+            prev, cur = cur, prev
+    for k in range(m):
+        ux[start + k] = sx[k]
+        uy[start + k] = sy[k]
+        uz[start + k] = sz[k]
+
+
+@numba.njit(cache=True, parallel=True, error_model="numpy")
+def _lattice_velocity_parallel(px, py, pz, nx, ny, nz, span_g, chord_g, first_col, rc, mirror, ux, uy, uz):
+    n_blocks = (px.size + _BLOCK - 1) // _BLOCK
+    for block in numba.prange(n_blocks):
+        start = block * _BLOCK
+        _lattice_block(start, min(start + _BLOCK, px.size), px, py, pz, nx, ny, nz, span_g, chord_g, first_col,
+                       rc**4, mirror, ux, uy, uz)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _lattice_velocity_serial(px, py, pz, nx, ny, nz, span_g, chord_g, first_col, rc, mirror, ux, uy, uz):
+    n_blocks = (px.size + _BLOCK - 1) // _BLOCK
+    for block in range(n_blocks):
+        start = block * _BLOCK
+        _lattice_block(start, min(start + _BLOCK, px.size), px, py, pz, nx, ny, nz, span_g, chord_g, first_col,
+                       rc**4, mirror, ux, uy, uz)
+
+
+def lattice_velocity(points: np.ndarray, nodes: np.ndarray, gamma: np.ndarray, core_radius: float,
+                     symmetric: bool) -> np.ndarray:
+    """Velocity (m/s) induced at ``points`` (..., 3) by a ring lattice: ``nodes``
+    (R+1, N+1, 3), ring circulations ``gamma`` (R, N), Vatistas n = 2 core ``core_radius``
+    (m, > 0); ``symmetric`` adds the mirror image about ``y = 0`` (and drops the root
+    column's chordwise edges, which cancel against it). The same velocity as
+    :func:`induced_velocity` on :func:`lattice_segments`, about twice as fast."""
+    if not core_radius > 0.0:
+        raise ValueError(f"core_radius must be > 0 m, got {core_radius!r}")
+    n_rows, n_cols = gamma.shape
+    padded = np.zeros((n_rows + 2, n_cols + 2))
+    padded[1:-1, 1:-1] = gamma
+    span_g = np.ascontiguousarray(padded[1:, 1:-1] - padded[:-1, 1:-1])   # (R+1, N)
+    chord_g = np.ascontiguousarray(padded[1:-1, :-1] - padded[1:-1, 1:])  # (R, N+1)
+    p = np.ascontiguousarray(np.asarray(points, dtype=np.float64).reshape(-1, 3).T)
+    n = np.asarray(nodes, dtype=np.float64)
+    nx, ny, nz = (np.ascontiguousarray(n[..., c]) for c in range(3))
+    out = np.empty_like(p)
+    pairs = p.shape[1] * (span_g.size + chord_g.size)
+    parallel = numba.get_num_threads() > 1 and pairs > PARALLEL_THRESHOLD
+    kernel = _lattice_velocity_parallel if parallel else _lattice_velocity_serial
+    kernel(p[0], p[1], p[2], nx, ny, nz, span_g, chord_g, 1 if symmetric else 0, float(core_radius),
+           bool(symmetric), out[0], out[1], out[2])
+    return out.T.reshape(np.shape(points))

@@ -24,7 +24,7 @@ import numpy as np
 import scipy.linalg
 import xarray as xr
 
-from .kernels import induced_velocity, lattice_segments, ring_influence
+from .kernels import lattice_segments, lattice_velocity, ring_influence
 from .lattice import RectangularWing
 from .loads import integrate_loads, panel_pressure
 from .wake import UNTRUNCATED_FREE, Wake, WakeSettings
@@ -236,8 +236,7 @@ class UnsteadyVLM:
     def _lattice_velocity(self, points: np.ndarray, nodes: np.ndarray, gamma: np.ndarray) -> np.ndarray:
         if gamma.size == 0 or points.size == 0:
             return np.zeros_like(points)
-        a, b, g = lattice_segments(nodes, gamma, self.symmetric)
-        return induced_velocity(points, a, b, g, self.core_radius, self.symmetric)
+        return lattice_velocity(points, nodes, gamma, self.core_radius, self.symmetric)
 
     # ------------------------------------------------------------------ solve
     def solve(self, t: float, kin: Kinematics, *, wake_velocity: np.ndarray | None = None,

@@ -6,7 +6,7 @@ import numba
 import numpy as np
 import pytest
 
-from solver.kernels import induced_velocity, lattice_segments, ring_influence
+from solver.kernels import induced_velocity, lattice_segments, lattice_velocity, ring_influence
 
 
 def test_finite_segment_matches_closed_form():
@@ -120,3 +120,19 @@ def test_influence_matrix_columns_are_ring_velocities():
 def test_core_radius_must_be_positive():
     with pytest.raises(ValueError, match="core_radius"):
         induced_velocity(np.zeros((1, 3)), np.zeros((1, 3)), np.ones((1, 3)), np.ones(1), 0.0, False)
+
+
+@pytest.mark.parametrize("symmetric", [True, False])
+def test_lattice_kernel_equals_the_generic_kernel_on_merged_segments(symmetric):
+    # Same law, per-node work shared: equal to round-off (the sum's order differs).
+    rng = np.random.default_rng(5)
+    rows, cols = 30, 7
+    grid = np.stack([*np.meshgrid(np.arange(rows + 1) * 0.07, np.arange(cols + 1) * 0.1, indexing="ij"),
+                     np.zeros((rows + 1, cols + 1))], -1)
+    nodes = grid + rng.normal(scale=0.01, size=grid.shape)
+    nodes[:, 0, 1] = 0.0  # on the mirror plane
+    gamma = rng.normal(size=(rows, cols))
+    points = np.concatenate([rng.uniform(0, 2, size=(40, 3)), nodes[:3].reshape(-1, 3)])  # incl. nodes themselves
+    generic = induced_velocity(points, *lattice_segments(nodes, gamma, symmetric), 0.003, symmetric)
+    lattice = lattice_velocity(points, nodes, gamma, 0.003, symmetric)
+    np.testing.assert_allclose(lattice, generic, rtol=0, atol=1e-13 * np.max(np.abs(generic)))
