@@ -6,9 +6,10 @@ chord, dt = c / (4 U).
 
 1. Ours with an untruncated free wake, 200 and 400 steps: wall time per step.
 2. Ours with the default far-wake policy at 400 and 4000 steps.
-3. Interaction throughput of our kernel on the step-400 wake against a minimal
-   direct-sum kernel (plain numba prange, singular Biot-Savart, no symmetry) timed on
-   the same points and segments.
+3. Interaction throughput of our lattice kernel (and of our generic segment kernel) on
+   the step-400 wake against a minimal direct-sum kernel (plain numba prange, singular
+   Biot-Savart, no symmetry) timed on the same points and segments, with 2 threads and
+   with 1.
 4. PteraSoftware (its own venv, benchmarks/.venv-ptera) on the same case, as a
    subprocess of this script, so both codes see the same machine state.
 
@@ -29,7 +30,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from solver.kernels import induced_velocity, lattice_segments
+from solver.kernels import induced_velocity, lattice_segments, lattice_velocity
 from solver.uvlm import Kinematics, RectangularWing, UnsteadyVLM, WakeSettings
 
 HERE = Path(__file__).resolve().parent
@@ -105,14 +106,17 @@ def throughput(vlm: UnsteadyVLM, repeats: int = 7):
         _minimal(*soa[0], *soa[1], *soa[2], g, *out)
 
     minimal()
-    ours = induced_velocity(points, a, b, g, vlm.core_radius, False)
-    t_ours, t_min = [], []
+    ours = lattice_velocity(points, all_nodes, all_gamma, vlm.core_radius, False)
+    t_ours, t_generic, t_min = [], [], []
     for _ in range(repeats):
-        s = time.perf_counter(); induced_velocity(points, a, b, g, vlm.core_radius, False); t_ours.append(time.perf_counter() - s)
+        s = time.perf_counter(); lattice_velocity(points, all_nodes, all_gamma, vlm.core_radius, False); t_ours.append(time.perf_counter() - s)
+        s = time.perf_counter(); induced_velocity(points, a, b, g, vlm.core_radius, False); t_generic.append(time.perf_counter() - s)
         s = time.perf_counter(); minimal(); t_min.append(time.perf_counter() - s)
     out = out.T
     return {"points": points.shape[0], "segments": int(g.size), "pairs": pairs,
-            "ours_pairs_per_s": pairs / float(np.median(t_ours)), "minimal_pairs_per_s": pairs / float(np.median(t_min)),
+            "ours_pairs_per_s": pairs / float(np.median(t_ours)),
+            "generic_kernel_pairs_per_s": pairs / float(np.median(t_generic)),
+            "minimal_pairs_per_s": pairs / float(np.median(t_min)),
             "max_relative_difference": float(np.max(np.abs(ours - out)) / np.max(np.abs(out))),
             "threads": numba.get_num_threads()}
 

@@ -87,5 +87,32 @@ def main() -> None:
     print("\n".join(lines))
 
 
+
+
+def plot(t_end: float = 20.0) -> None:
+    """docs/figures/first_look.png: alpha(t) and h(t) at every speed (alpha0 = +0.01 rad)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(SPEEDS), 2, figsize=(10, 1.6 * len(SPEEDS)), sharex=True)
+    for row, U in enumerate(SPEEDS):
+        path = run_file(U, 1, t_end)
+        if not path.exists():
+            continue
+        ds = xr.open_dataset(path)
+        axes[row, 0].plot(ds.time, ds.alpha, lw=0.6)
+        axes[row, 1].plot(ds.time, ds.h, lw=0.6, color="k")
+        axes[row, 0].set_ylabel(f"{U:g} m/s\nalpha (rad)")
+        axes[row, 1].set_ylabel("h (m, down)")
+    for ax in axes[-1]:
+        ax.set_xlabel("t (s)")
+    fig.suptitle("First look: UVLM wing, alpha0 = +0.01 rad (cf. the paper's Fig. 6)")
+    fig.tight_layout()
+    fig.savefig(ROOT / "docs" / "figures" / "first_look.png", dpi=100)
+
+
 if __name__ == "__main__":
     main()
+    plot()
