@@ -1,0 +1,621 @@
+"""Static equilibria: scaled residuals, pseudo-arclength continuation, branch points, branch switching.
+
+A static problem is ``F(x, p) = 0`` with unknowns ``x`` (n) and one parameter ``p`` (for
+the wing: ``x = [h, alpha]``, ``p = U``). :class:`StaticProblem` carries the residual and
+the characteristic scales of the unknowns and of the parameter; everything below works in
+the scaled variables ``u = x / x_scale``, ``s = p / p_scale`` with the residual rows
+divided by ``x_scale`` as well, so that the Jacobian is of order one in every entry
+(the wing's plunge is millimetres, its pitch tenths of a radian and its speed tens of
+m/s: unscaled, Newton and the arclength norm would see only the speed).
+
+Continuation (:func:`continue_branch`) is Keller's pseudo-arclength method: tangent
+predictor, Newton corrector on ``[F(y); t . (y - y_pred)] = 0``, step-size control. Two
+test functions are monitored between consecutive points:
+
+- ``det [[F_u, F_s], [t^T]]`` (the augmented Jacobian): it changes sign at a simple
+  branch point (pitchfork, transcritical), not at a fold;
+- ``t_s``, the parameter component of the tangent: it changes sign at a fold.
+
+A sign change is located by Brent's method (bisection safeguarded by secant steps) on
+the arclength inside the step, to ``locate_tol`` in the scaled arclength.
+:func:`switch_branch` starts the bifurcating branch at a branch point along the kernel
+direction of ``[F_u, F_s]`` orthogonal to the current branch's tangent, on both sides
+(for the wing's pitchfork these are the two mirror branches, ``alpha -> -alpha``).
+
+The wing's static residual (:func:`wing_static_problem`) is the steady aeroelastic
+balance of Eq. 1 with steady loads::
+
+    F_h     = (k_h(h) h + L(alpha, U)) / k_h0           (m)
+    F_alpha = (k_alpha(alpha) alpha - M(alpha, U)) / k_alpha0   (rad)
+
+with ``L``, ``M`` (moment about the elastic axis) from the steady UVLM
+(:func:`solver.uvlm.steady`, the configured lattice) or from the Wagner strip model at
+its steady state (lag states at rest, circulatory lift at the quarter chord). Dividing
+by the linear stiffness makes the rows displacements; dividing again by the unknowns'
+scales makes them of order one. Stability of the equilibria is not decided here (a static
+Jacobian sees only divergence): :mod:`analysis.stability` linearises the coupled
+one-step map at each equilibrium.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+import numpy as np
+import scipy.optimize
+
+__all__ = [
+    "StaticProblem",
+    "BranchPoint",
+    "Branch",
+    "NewtonFailure",
+    "static_jacobian",
+    "solve_equilibrium",
+    "continue_branch",
+    "switch_branch",
+    "wing_static_problem",
+    "pitchfork_normal_form",
+]
+
+StaticResidual = Callable[[np.ndarray, float], np.ndarray]
+
+
+class NewtonFailure(RuntimeError):
+    """Newton's method did not converge (carries the last scaled residual norm)."""
+
+    def __init__(self, message: str, residual: float):
+        super().__init__(f"{message} (last scaled residual {residual:.3g})")
+        self.residual = residual
+
+
+@dataclass(frozen=True)
+class StaticProblem:
+    """``F(x, p) = 0`` with its scales.
+
+    Attributes
+    ----------
+    residual:
+        ``F(x, p)`` (n,) in the units of the unknowns (each row is a displacement-like
+        residual: a force divided by its stiffness, or ``dx/dt`` for an ODE).
+    x_scale:
+        Characteristic size of each unknown (its unit), > 0.
+    p_scale:
+        Characteristic size of the parameter (its unit), > 0.
+    names, units:
+        Names and units of the unknowns (for datasets and messages).
+    parameter, parameter_units:
+        Name and unit of the parameter.
+    mirror:
+        Optional symmetry ``x -> S x`` with ``F(S x, p) = S F(x, p)`` (the wing's
+        ``(h, alpha) -> (-h, -alpha)``); used to report, not to compute.
+    """
+
+    residual: StaticResidual
+    x_scale: np.ndarray
+    p_scale: float
+    names: tuple[str, ...]
+    units: tuple[str, ...]
+    parameter: str = "p"
+    parameter_units: str = "1"
+    mirror: Callable[[np.ndarray], np.ndarray] | None = None
+
+    def __post_init__(self) -> None:
+        scale = np.asarray(self.x_scale, dtype=np.float64).ravel()
+        if scale.size == 0 or not np.all(np.isfinite(scale)) or np.any(scale <= 0):
+            raise ValueError(f"x_scale must be finite scales > 0, one per unknown; got {self.x_scale!r}")
+        object.__setattr__(self, "x_scale", scale)
+        if not (math.isfinite(self.p_scale) and self.p_scale > 0):
+            raise ValueError(f"p_scale must be a finite scale > 0; got {self.p_scale!r}")
+        if len(self.names) != scale.size or len(self.units) != scale.size:
+            raise ValueError(f"names and units need one entry per unknown ({scale.size}); "
+                             f"got {len(self.names)} names, {len(self.units)} units")
+
+    @property
+    def n(self) -> int:
+        """Number of unknowns."""
+        return int(self.x_scale.size)
+
+    # -- scaled form -----------------------------------------------------------------------
+    def scaled_residual(self, y: np.ndarray) -> np.ndarray:
+        """Residual rows divided by ``x_scale`` at the scaled point ``y = (u, s)``."""
+        x = y[:-1] * self.x_scale
+        r = np.asarray(self.residual(x, float(y[-1] * self.p_scale)), dtype=np.float64)
+        if r.shape != (self.n,):
+            raise ValueError(f"residual returned shape {r.shape}, expected ({self.n},)")
+        return r / self.x_scale
+
+    def to_scaled(self, x: np.ndarray, p: float) -> np.ndarray:
+        return np.concatenate([np.asarray(x, dtype=np.float64) / self.x_scale, [p / self.p_scale]])
+
+    def from_scaled(self, y: np.ndarray) -> tuple[np.ndarray, float]:
+        return y[:-1] * self.x_scale, float(y[-1] * self.p_scale)
+
+
+def static_jacobian(problem: StaticProblem, y: np.ndarray, step: float = 1e-6) -> np.ndarray:
+    """Central-difference Jacobian ``[F_u, F_s]`` (n x (n+1)) of the scaled residual at ``y``.
+
+    ``step`` is in scaled units (1e-6: truncation ~1e-12 of an O(1) Jacobian, round-off
+    ~1e-10 relative for a residual computed to ~1e-16)."""
+    n1 = y.size
+    J = np.empty((n1 - 1, n1))
+    for j in range(n1):
+        e = np.zeros(n1)
+        e[j] = step
+        J[:, j] = (problem.scaled_residual(y + e) - problem.scaled_residual(y - e)) / (2 * step)
+    return J
+
+
+def _tangent(J: np.ndarray, previous: np.ndarray | None) -> np.ndarray:
+    """Unit kernel vector of ``J`` (n x (n+1)), oriented along ``previous`` (or +s)."""
+    if previous is None:
+        _, _, vt = np.linalg.svd(J)
+        t = vt[-1]
+        if t[-1] < 0:
+            t = -t
+        return t / np.linalg.norm(t)
+    A = np.vstack([J, previous])
+    rhs = np.zeros(J.shape[1])
+    rhs[-1] = 1.0
+    try:
+        t = np.linalg.solve(A, rhs)
+    except np.linalg.LinAlgError:
+        # Exactly at a branch point the kernel is 2-D and A is singular: keep the part of
+        # the previous tangent that lies in the kernel.
+        _, _, vt = np.linalg.svd(J)
+        kernel = vt[-2:]
+        t = kernel.T @ (kernel @ previous)
+    return t / np.linalg.norm(t)
+
+
+def _newton(problem: StaticProblem, y0: np.ndarray, *, normal: np.ndarray | None, anchor: np.ndarray | None,
+            tol: float, max_iter: int, fixed_parameter: bool = False) -> tuple[np.ndarray, int]:
+    """Newton on ``F = 0`` plus one scalar condition.
+
+    ``fixed_parameter``: the condition is ``s = s0`` (plain Newton in ``u``); otherwise it
+    is the hyperplane ``normal . (y - anchor) = 0`` (pseudo-arclength)."""
+    y = y0.copy()
+    residual = math.inf
+    for iteration in range(1, max_iter + 1):
+        F = problem.scaled_residual(y)
+        condition = 0.0 if fixed_parameter else float(normal @ (y - anchor))
+        residual = float(max(np.max(np.abs(F)), abs(condition)))
+        if not math.isfinite(residual):
+            break
+        if residual < tol:
+            return y, iteration - 1
+        J = static_jacobian(problem, y)
+        if fixed_parameter:
+            delta = np.linalg.solve(J[:, :-1], -F)
+            y[:-1] += delta
+        else:
+            A = np.vstack([J, normal])
+            delta = np.linalg.solve(A, -np.concatenate([F, [condition]]))
+            y += delta
+    raise NewtonFailure(f"Newton did not converge in {max_iter} iterations", residual)
+
+
+def solve_equilibrium(problem: StaticProblem, x0: Sequence[float], p: float, *, tol: float = 1e-12,
+                      max_iter: int = 30) -> np.ndarray:
+    """The equilibrium ``x`` (units of the unknowns) near ``x0`` at fixed parameter ``p``
+    (Newton on the scaled residual; ``tol`` on its max-norm)."""
+    y, _ = _newton(problem, problem.to_scaled(np.asarray(x0, dtype=np.float64), p), normal=None, anchor=None,
+                   tol=tol, max_iter=max_iter, fixed_parameter=True)
+    return problem.from_scaled(y)[0]
+
+
+@dataclass(frozen=True)
+class BranchPoint:
+    """A located bifurcation on a branch.
+
+    ``kind``: ``"branch point"`` (det of the augmented Jacobian changes sign: pitchfork or
+    transcritical) or ``"fold"`` (the tangent's parameter component changes sign).
+    ``x``, ``p`` in the problem's units; ``tangent`` (scaled, unit) of the branch there;
+    ``null_vector`` (scaled, unit): for a branch point the kernel direction of
+    ``[F_u, F_s]`` orthogonal to ``tangent`` (the bifurcating branch's direction).
+    """
+
+    kind: str
+    x: np.ndarray
+    p: float
+    tangent: np.ndarray
+    null_vector: np.ndarray | None = None
+
+
+@dataclass
+class Branch:
+    """Points of one continued branch, in the problem's units, in continuation order.
+
+    ``x`` (n_points, n), ``p`` (n_points,), ``tangents`` (scaled, unit), ``det_jx`` the
+    determinant of the scaled ``F_u`` (its sign flips at every static bifurcation),
+    ``bifurcations`` the located :class:`BranchPoint` s, ``label`` a name.
+    """
+
+    x: np.ndarray
+    p: np.ndarray
+    tangents: np.ndarray
+    det_jx: np.ndarray
+    bifurcations: list[BranchPoint] = field(default_factory=list)
+    label: str = ""
+
+    def interpolate(self, p: float) -> np.ndarray | None:
+        """Linear interpolation of ``x`` at parameter ``p`` along the branch (the first
+        segment that brackets ``p``), or ``None`` if the branch does not reach it."""
+        for k in range(len(self.p) - 1):
+            a, b = self.p[k], self.p[k + 1]
+            if min(a, b) <= p <= max(a, b) and a != b:
+                w = (p - a) / (b - a)
+                return (1 - w) * self.x[k] + w * self.x[k + 1]
+        return None
+
+
+def _augmented_det(J: np.ndarray, t: np.ndarray) -> float:
+    return float(np.linalg.det(np.vstack([J, t])))
+
+
+def _corrected_at(problem: StaticProblem, y_a: np.ndarray, t_a: np.ndarray, sigma: float, tol: float,
+                  max_iter: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Point at arclength ``sigma`` from ``y_a`` along ``t_a`` (corrected), its Jacobian and tangent."""
+    anchor = y_a + sigma * t_a
+    y, _ = _newton(problem, anchor, normal=t_a, anchor=anchor, tol=tol, max_iter=max_iter)
+    J = static_jacobian(problem, y)
+    return y, J, _tangent(J, t_a)
+
+
+def _locate(problem: StaticProblem, y_a: np.ndarray, t_a: np.ndarray, sigma_b: float, which: str,
+            tol: float, locate_tol: float, max_iter: int) -> BranchPoint:
+    def test(sigma: float) -> float:
+        if sigma == 0.0:
+            y, J, t = y_a, static_jacobian(problem, y_a), t_a
+        else:
+            y, J, t = _corrected_at(problem, y_a, t_a, sigma, tol, max_iter)
+        return _augmented_det(J, t) if which == "branch point" else float(t[-1])
+
+    sigma = scipy.optimize.brentq(test, 0.0, sigma_b, xtol=locate_tol, rtol=4 * np.finfo(float).eps)
+    y, J, t = _corrected_at(problem, y_a, t_a, sigma, tol, max_iter) if sigma else (
+        y_a, static_jacobian(problem, y_a), t_a)
+    null = None
+    if which == "branch point":
+        _, _, vt = np.linalg.svd(J)
+        kernel = vt[-2:]                     # the 2-D (near-)kernel at a simple branch point
+        proj = kernel.T @ (kernel @ t)       # the tangent's part in it
+        candidates = [v - (v @ proj) / (proj @ proj) * proj for v in kernel]
+        null = max(candidates, key=np.linalg.norm)
+        null = null / np.linalg.norm(null)
+    x, p = problem.from_scaled(y)
+    return BranchPoint(kind=which, x=x, p=p, tangent=t, null_vector=null)
+
+
+def continue_branch(
+    problem: StaticProblem,
+    x0: Sequence[float],
+    p0: float,
+    *,
+    p_min: float,
+    p_max: float,
+    step: float = 0.05,
+    max_step: float = 0.2,
+    min_step: float = 1e-6,
+    max_points: int = 400,
+    direction: float = 1.0,
+    tangent: np.ndarray | None = None,
+    tol: float = 1e-11,
+    locate_tol: float = 1e-10,
+    max_iter: int = 12,
+    label: str = "",
+) -> Branch:
+    """Pseudo-arclength continuation from the equilibrium near ``(x0, p0)`` until ``p``
+    leaves ``[p_min, p_max]`` or ``max_points`` points are made.
+
+    ``step``, ``max_step``, ``min_step``: arclength steps in the scaled variables (a step
+    of 0.1 moves the speed by about 0.1 ``p_scale`` on a flat branch). ``direction``: +1 to
+    start towards increasing ``p`` (ignored when ``tangent``, a scaled start tangent, is
+    given). ``tol``: Newton tolerance on the scaled residual's max-norm. Branch points
+    and folds between points are located to ``locate_tol`` in scaled arclength.
+    """
+    for name, value in (("p_min", p_min), ("p_max", p_max), ("step", step), ("max_step", max_step)):
+        if not math.isfinite(value):
+            raise ValueError(f"{name} must be finite; got {value!r}")
+    if not p_min < p_max:
+        raise ValueError(f"need p_min < p_max; got {p_min}, {p_max}")
+    if not (0 < min_step <= step <= max_step):
+        raise ValueError(f"need 0 < min_step <= step <= max_step; got {min_step}, {step}, {max_step}")
+    if direction not in (1.0, -1.0, 1, -1):
+        raise ValueError(f"direction must be +1 or -1; got {direction!r}")
+    y0 = problem.to_scaled(np.asarray(x0, dtype=np.float64), p0)
+    if tangent is None:
+        y, _ = _newton(problem, y0, normal=None, anchor=None, tol=tol, max_iter=max_iter, fixed_parameter=True)
+        J = static_jacobian(problem, y)
+        t = _tangent(J, None) * float(direction)
+    else:
+        t = np.asarray(tangent, dtype=np.float64) / np.linalg.norm(tangent)
+        y, _ = _newton(problem, y0, normal=t, anchor=y0, tol=tol, max_iter=max_iter)
+        J = static_jacobian(problem, y)
+        t = _tangent(J, t)
+    points, tangents, dets = [y.copy()], [t.copy()], [float(np.linalg.det(J[:, :-1]))]
+    bifurcations: list[BranchPoint] = []
+    aug = _augmented_det(J, t)
+    ds = step
+    s_min, s_max = p_min / problem.p_scale, p_max / problem.p_scale
+    while len(points) < max_points:
+        predicted = y + ds * t
+        try:
+            y_new, iterations = _newton(problem, predicted, normal=t, anchor=predicted, tol=tol, max_iter=max_iter)
+        except (NewtonFailure, np.linalg.LinAlgError):
+            ds *= 0.5
+            if ds < min_step:
+                break
+            continue
+        J_new = static_jacobian(problem, y_new)
+        t_new = _tangent(J_new, t)
+        aug_new = _augmented_det(J_new, t_new)
+        sigma_b = float(t @ (y_new - y))
+        if np.sign(aug_new) != np.sign(aug) and aug != 0.0:
+            bifurcations.append(_locate(problem, y, t, sigma_b, "branch point", tol, locate_tol, max_iter))
+        if np.sign(t_new[-1]) != np.sign(t[-1]) and t[-1] != 0.0:
+            bifurcations.append(_locate(problem, y, t, sigma_b, "fold", tol, locate_tol, max_iter))
+        y, t, aug = y_new, t_new, aug_new
+        points.append(y.copy())
+        tangents.append(t.copy())
+        dets.append(float(np.linalg.det(J_new[:, :-1])))
+        if not s_min <= y[-1] <= s_max:
+            break
+        if iterations <= 3:
+            ds = min(1.3 * ds, max_step)
+    Y = np.array(points)
+    return Branch(x=Y[:, :-1] * problem.x_scale, p=Y[:, -1] * problem.p_scale, tangents=np.array(tangents),
+                  det_jx=np.array(dets), bifurcations=bifurcations, label=label)
+
+
+def switch_branch(problem: StaticProblem, point: BranchPoint, *, p_min: float, p_max: float, step: float = 0.02,
+                  labels: tuple[str, str] = ("+", "-"), **options) -> tuple[Branch, Branch]:
+    """The bifurcating branch at a simple branch point, continued on both sides.
+
+    Start: ``y_bp +- step * phi`` (``phi`` the point's ``null_vector``), corrected on the
+    hyperplane ``phi . (y - y_bp) = +-step``, then :func:`continue_branch` with the start
+    tangent ``+-phi``. ``options`` go to :func:`continue_branch`."""
+    if point.kind != "branch point" or point.null_vector is None:
+        raise ValueError(f"point must be a located branch point with a null vector; got kind {point.kind!r}")
+    y_bp = problem.to_scaled(point.x, point.p)
+    branches = []
+    for sign, label in zip((1.0, -1.0), labels):
+        phi = sign * point.null_vector
+        start = y_bp + step * phi
+        y, _ = _newton(problem, start, normal=phi, anchor=start, tol=options.get("tol", 1e-11),
+                       max_iter=options.get("max_iter", 12))
+        x, p = problem.from_scaled(y)
+        branch = continue_branch(problem, x, p, p_min=p_min, p_max=p_max, tangent=phi, label=label,
+                                 step=step, **{k: v for k, v in options.items() if k != "step"})
+        # prepend the branch point itself so the branch starts where it bifurcates
+        branch.x = np.vstack([point.x, branch.x])
+        branch.p = np.concatenate([[point.p], branch.p])
+        branch.tangents = np.vstack([phi, branch.tangents])
+        branch.det_jx = np.concatenate([[0.0], branch.det_jx])
+        branches.append(branch)
+    return branches[0], branches[1]
+
+
+# --------------------------------------------------------------------------- reference problem
+def pitchfork_normal_form(p0: float = 1.0) -> StaticProblem:
+    """``dx/dt = (p - p0) x - x^3``: branches ``x = 0`` and ``x = +-sqrt(p - p0)``, a
+    supercritical pitchfork at ``p0``."""
+    return StaticProblem(residual=lambda x, p: np.array([(p - p0) * x[0] - x[0] ** 3]),
+                         x_scale=np.array([1.0]), p_scale=1.0, names=("x",), units=("1",),
+                         parameter="p", mirror=lambda x: -x)
+
+
+# --------------------------------------------------------------------------- the wing
+def _polynomial(coefficients: Sequence[float], value: float) -> float:
+    result = 0.0
+    for c in reversed(tuple(coefficients)):
+        result = result * value + c
+    return result
+
+
+def steady_loads_function(params, aero: str = "uvlm") -> Callable[[float, float], tuple[float, float]]:
+    """``(alpha rad, U m/s) -> (lift N, moment N m about the elastic axis)`` of the steady
+    wing at rest: the steady UVLM on the configured lattice (``aero="uvlm"``), or the
+    Wagner strip model with its lag states at rest (``aero="strip"``). Steady loads do
+    not depend on the plunge (a rigid translation)."""
+    if aero == "uvlm":
+        from solver.aero_uvlm import wing_from
+        from solver.uvlm import steady
+
+        wing = wing_from(params)
+        cache: dict[float, tuple[float, float]] = {}
+
+        def coefficients(alpha: float) -> tuple[float, float]:
+            # CL, CM of the steady potential flow do not depend on U: cache them by alpha,
+            # the finite differences in U then cost nothing.
+            if alpha not in cache:
+                if len(cache) > 4096:
+                    cache.clear()
+                ds = steady(wing, [alpha], U=1.0, rho=params.rho, x_ref=params.x_ea)
+                cache[alpha] = (float(ds.CL[0]), float(ds.CM[0]))
+            return cache[alpha]
+
+        def loads(alpha: float, U: float) -> tuple[float, float]:
+            CL, CM = coefficients(float(alpha))
+            q_area = 0.5 * params.rho * U * U * wing.area
+            return CL * q_area, CM * q_area * wing.chord
+
+        return loads
+    if aero == "strip":
+        from solver.aero import JONES_B, WagnerStrip
+
+        models: dict[float, WagnerStrip] = {}
+
+        def loads(alpha: float, U: float) -> tuple[float, float]:
+            model = models.get(U)
+            if model is None:
+                if len(models) > 64:
+                    models.clear()
+                model = models[U] = WagnerStrip(params, U=U)
+            # At rest the downwash is Q = U alpha and the lag states sit at z_j = Q / beta_j.
+            downwash = U * alpha
+            z = np.array([downwash / JONES_B[0], downwash / JONES_B[1]])
+            lift = model.circulatory_lift(0.0, np.array([0.0, 0.0, alpha, 0.0]), z)
+            return lift, model.ac_arm * lift
+
+        return loads
+    raise ValueError(f"aero must be 'uvlm' or 'strip' for steady loads; got {aero!r}")
+
+
+def wing_static_problem(params, aero: str = "uvlm", *, h_scale: float = 0.01, alpha_scale: float = 0.1,
+                        U_scale: float = 10.0) -> StaticProblem:
+    """The wing's steady aeroelastic balance (module docstring) as a :class:`StaticProblem`
+    in ``x = [h (m, down), alpha (rad, nose up)]`` and ``p = U`` (m/s).
+
+    Scales (defaults: 0.01 m, 0.1 rad, 10 m/s) are the sizes of the paper's static
+    deflections and of its speed range."""
+    for name, value in (("h_scale", h_scale), ("alpha_scale", alpha_scale), ("U_scale", U_scale)):
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a finite scale > 0; got {value!r}")
+    loads = steady_loads_function(params, aero)
+    k_h, k_alpha = params.k_h, params.k_alpha
+
+    def residual(x: np.ndarray, U: float) -> np.ndarray:
+        h, alpha = float(x[0]), float(x[1])
+        if not U > 0:
+            raise NewtonFailure(f"speed left the physical range (U = {U} m/s)", math.inf)
+        lift, moment = loads(alpha, U)
+        return np.array([(_polynomial(k_h, h) * h + lift) / k_h[0],
+                         (_polynomial(k_alpha, alpha) * alpha - moment) / k_alpha[0]])
+
+    return StaticProblem(residual=residual, x_scale=np.array([h_scale, alpha_scale]), p_scale=U_scale,
+                         names=("h", "alpha"), units=("m", "rad"), parameter="U", parameter_units="m s-1",
+                         mirror=lambda x: -np.asarray(x))
+
+
+# --------------------------------------------------------------------------- the wing's branches
+#: Branch labels of the wing's equilibria dataset, in order.
+WING_BRANCHES = ("trivial", "upper", "lower")
+
+
+@dataclass
+class WingBranches:
+    """The wing's continued branches: ``trivial`` (``alpha = 0``), ``upper`` (nose up,
+    ``alpha > 0``) and ``lower``; ``pitchfork`` the located branch point (or ``None``)."""
+
+    problem: StaticProblem
+    branches: dict[str, Branch]
+    pitchfork: BranchPoint | None
+
+    def equilibrium(self, branch: str, U: float) -> np.ndarray | None:
+        """``[h, alpha]`` on ``branch`` at speed ``U`` (Newton from the interpolated branch),
+        or ``None`` where the branch does not exist."""
+        if branch == "trivial":
+            return np.zeros(2)
+        line = self.branches.get(branch)
+        if line is None or self.pitchfork is None or U <= self.pitchfork.p:
+            return None
+        guess = line.interpolate(U)
+        if guess is None:
+            return None
+        return solve_equilibrium(self.problem, guess, U)
+
+
+def wing_branches(params, aero: str = "uvlm", *, U_min: float = 5.0, U_max: float = 40.0,
+                  U_start: float | None = None, step: float = 0.05) -> WingBranches:
+    """Continue the wing's trivial branch from ``U_start`` (default ``U_min``) to ``U_max``
+    (m/s), locate the pitchfork and switch onto both mirror branches."""
+    problem = wing_static_problem(params, aero)
+    trivial = continue_branch(problem, [0.0, 0.0], U_min if U_start is None else U_start, p_min=U_min,
+                              p_max=U_max, step=step, label="trivial")
+    points = [b for b in trivial.bifurcations if b.kind == "branch point"]
+    branches = {"trivial": trivial}
+    pitchfork = points[0] if points else None
+    if pitchfork is not None:
+        upper, lower = switch_branch(problem, pitchfork, p_min=U_min, p_max=U_max, labels=("upper", "lower"))
+        if upper.x[-1, 1] < 0:  # name the branches by the sign of their pitch
+            upper, lower = lower, upper
+            upper.label, lower.label = "upper", "lower"
+        branches.update(upper=upper, lower=lower)
+    return WingBranches(problem=problem, branches=branches, pitchfork=pitchfork)
+
+
+def wing_equilibria(params, aero: str = "uvlm", speeds: Sequence[float] = tuple(range(10, 35, 2)), *,
+                    stability: bool = True, mirror_lower: bool | None = None, n_modes: int = 4,
+                    n_eigs: int = 6, log: Callable[[str], None] | None = None, command: str | None = None):
+    """The equilibria dataset (``results/analysis/equilibria.nc``) on the speed grid ``speeds`` (m/s).
+
+    Dims ``U``, ``branch`` (``trivial``, ``upper``, ``lower``) and ``mode`` (the ``n_modes``
+    leading eigenvalues by real part). Variables: ``alpha`` (rad), ``h`` (m) of the steady
+    equilibria (continuation); ``alpha_map``, ``h_map``: the fixed point of the coupled
+    one-step map where the stability was computed (its wake is the solver's unsteady,
+    fixed-length one, so it differs slightly from the steady one); ``stable``;
+    ``spectral_radius`` (one step); ``eigenvalue_real`` (1/s), ``eigenvalue_imag``
+    (rad/s), ``frequency`` (Hz). ``mirror_lower`` (default: for the UVLM) copies the
+    upper branch's spectra to the lower one instead of computing them (the flat wing is
+    mirror-symmetric, ``(h, alpha) -> (-h, -alpha)``, so the spectra are equal).
+    """
+    import xarray as xr
+
+    from solver.io import provenance
+
+    from .stability import wing_spectrum
+
+    speeds = np.asarray(sorted(float(u) for u in speeds))
+    if speeds.size == 0 or np.any(~np.isfinite(speeds)) or np.any(speeds <= 0):
+        raise ValueError(f"speeds must be finite speeds > 0 m/s; got {speeds!r}")
+    if mirror_lower is None:
+        mirror_lower = aero == "uvlm"
+    found = wing_branches(params, aero, U_min=min(5.0, float(speeds[0])), U_max=float(speeds[-1]) + 1.0)
+    shape = (speeds.size, len(WING_BRANCHES))
+    data = {name: np.full(shape, np.nan) for name in ("alpha", "h", "alpha_map", "h_map", "spectral_radius")}
+    stable = np.full(shape, -1, dtype=np.int8)
+    eig = np.full(shape + (n_modes,), np.nan, dtype=complex)
+    for i, U in enumerate(speeds):
+        for j, branch in enumerate(WING_BRANCHES):
+            x = found.equilibrium(branch, float(U))
+            if x is None:
+                continue
+            data["h"][i, j], data["alpha"][i, j] = x
+            if not stability:
+                continue
+            if branch == "lower" and mirror_lower and np.isfinite(data["alpha"][i, 1]):
+                for name in ("alpha_map", "h_map"):
+                    data[name][i, j] = -data[name][i, 1]
+                data["spectral_radius"][i, j] = data["spectral_radius"][i, 1]
+                stable[i, j], eig[i, j] = stable[i, 1], eig[i, 1]
+                continue
+            spectrum, info = wing_spectrum(params, float(U), aero=aero, x_guess=x, n_eigs=n_eigs,
+                                           tol=1e-6)
+            lead = spectrum.leading(n_modes)
+            eig[i, j, :lead.size] = lead
+            data["h_map"][i, j], data["alpha_map"][i, j] = info.x[0], info.x[2]
+            data["spectral_radius"][i, j] = spectrum.spectral_radius
+            stable[i, j] = int(spectrum.stable)
+            if log:
+                log(f"{aero} U = {U:g} m/s {branch}: alpha = {x[1]:.6g} rad, stable = {spectrum.stable}, "
+                    f"leading {np.round(lead[:2], 4)} 1/s ({spectrum.method}, {spectrum.evaluations} maps)")
+    ds = xr.Dataset(
+        {
+            "alpha": (("U", "branch"), data["alpha"], {"units": "rad", "long_name": "pitch of the static equilibrium (steady loads), nose up"}),
+            "h": (("U", "branch"), data["h"], {"units": "m", "long_name": "plunge of the static equilibrium (steady loads), positive down"}),
+            "alpha_map": (("U", "branch"), data["alpha_map"], {"units": "rad", "long_name": "pitch at the fixed point of the coupled one-step map (unsteady fixed-length wake)"}),
+            "h_map": (("U", "branch"), data["h_map"], {"units": "m", "long_name": "plunge at the fixed point of the coupled one-step map"}),
+            "stable": (("U", "branch"), stable, {"units": "1", "long_name": "linear stability of the equilibrium (all one-step multipliers inside the unit circle)",
+                                                  "flag_values": np.array([-1, 0, 1], dtype=np.int8),
+                                                  "flag_meanings": "not_computed unstable stable"}),
+            "spectral_radius": (("U", "branch"), data["spectral_radius"], {"units": "1", "long_name": "largest |multiplier| of the one-step map"}),
+            "eigenvalue_real": (("U", "branch", "mode"), eig.real, {"units": "s-1", "long_name": "real part of the leading eigenvalues lambda = ln(mu)/dt (growth rate)"}),
+            "eigenvalue_imag": (("U", "branch", "mode"), eig.imag, {"units": "rad s-1", "long_name": "imaginary part of the leading eigenvalues (angular frequency)"}),
+            "frequency": (("U", "branch", "mode"), np.abs(eig.imag) / (2 * math.pi), {"units": "Hz", "long_name": "frequency of the leading eigenvalues"}),
+        },
+        coords={
+            "U": ("U", speeds, {"units": "m s-1", "long_name": "free-stream speed"}),
+            "branch": ("branch", np.array(WING_BRANCHES), {"long_name": "equilibrium branch: trivial (alpha = 0), upper (alpha > 0), lower (alpha < 0)"}),
+            "mode": ("mode", np.arange(n_modes), {"units": "1", "long_name": "rank of the eigenvalue by decreasing real part (complex pairs once)"}),
+        },
+    )
+    attrs = provenance(parameters={"aero": aero, **params.to_mapping()}, command=command)
+    attrs.update(title="Static equilibria of the elastically mounted wing and their linear stability",
+                 aero_model=aero,
+                 pitchfork_speed=float(found.pitchfork.p) if found.pitchfork else math.nan,
+                 pitchfork_speed_long_name="U_s from the steady continuation (m s-1)",
+                 stability_method="eigenvalues of the linearised coupled one-step map (analysis.stability)",
+                 lower_branch_spectra="mirrored from the upper branch" if mirror_lower else "computed")
+    ds.attrs.update(attrs)
+    return ds, found
