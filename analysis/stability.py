@@ -386,7 +386,7 @@ def locate_crossing(margin: Callable[[float], tuple[float, complex]], low: float
         raise ValueError(f"need finite low < high; got {low!r}, {high!r}")
     if not (math.isfinite(tol) and tol > 0):
         raise ValueError(f"tol must be > 0; got {tol!r}")
-    points = sorted(set([low, high, *(grid or ())]))
+    points = sorted(set([low, high, *([] if grid is None else [float(g) for g in grid])]))
     cache: dict[float, tuple[float, complex]] = {}
 
     def value(p: float) -> float:

@@ -1,0 +1,501 @@
+"""Periodic orbits by Poincare-section shooting, their Floquet multipliers, and their bifurcations.
+
+A periodic orbit of period ``T`` through a point ``x`` of the section ``x_s = level`` is a
+zero of the *shooting residual*::
+
+    r(x, T) = Phi_T(x) - x = 0,        x_s - level = 0,
+
+with ``Phi_T`` the system advanced by ``T``; the section row is the phase condition
+(the Poincare section of the response analysis, ``alpha_dot = 0`` for the wing). The
+unknowns are scaled (``x_i / scale_i``, :func:`analysis.stability.state_scales`) and so
+are the residual rows, so one tolerance fits all components.
+
+Period maps (:class:`FlowPeriodMap`, :class:`SteppedPeriodMap`)
+    ``Phi_T`` needs ``T`` as a continuous unknown. A flow whose ``advance`` takes any
+    duration gives it directly. The coupled wing steps with a fixed ``dt`` (and its
+    wake is made of rows ``U dt`` long), so :class:`SteppedPeriodMap` instead keeps the
+    number of steps per period ``N`` fixed and sets the time step to ``dt = T / N``
+    (``numerics.dt_factor`` changes by less than ``1/(2N)``): a periodic orbit is then
+    an exact fixed point of the discrete map ``Phi^N`` of the full solver state
+    (structure, Hamming history, wake).
+
+Solvers (:func:`shoot`)
+    ``method="dense"``: Newton on the bordered system
+    ``[[M - I, dPhi/dT], [e_s^T, 0]]`` with ``M = dPhi_T/dx`` by central differences.
+    ``method="newton-picard"`` (Lust, Roose, Spence & Champneys, SIAM J. Sci. Comput. 19,
+    1998) for large states: ``M`` is never formed. An orthonormal basis ``V`` of its
+    dominant invariant subspace (the multipliers that are not small: the trivial one,
+    the structural ones) is kept by one subspace-iteration step per Newton step (the
+    basis comes from ARPACK at the start). Newton is done in ``V`` (a small bordered
+    system with ``V^T M V``), Picard iteration (``dq <- Q r + Q M dq``, contracting with
+    the small multipliers) in its complement.
+
+Floquet multipliers (:func:`floquet_multipliers`) are the eigenvalues of ``M`` at the
+converged orbit (dense LAPACK or ARPACK); one of them is the trivial ``1`` (the phase
+direction). :func:`orbit_bifurcation` reads the others: a real multiplier through
+``-1`` is a period doubling, through ``+1`` a fold (or symmetry breaking), a complex
+pair through the unit circle a Neimark--Sacker bifurcation. :func:`locate_period_doubling`
+brackets and refines (Brent) where the most negative multiplier passes ``-1``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Callable, Sequence
+
+import numpy as np
+import scipy.sparse.linalg
+
+from .chaos import Dynamics, State
+from .stability import Crossing, active_mask, locate_crossing, state_scales
+
+__all__ = [
+    "FlowPeriodMap",
+    "SteppedPeriodMap",
+    "PeriodicOrbit",
+    "ShootingFailure",
+    "shoot",
+    "floquet_multipliers",
+    "orbit_bifurcation",
+    "approach_orbit",
+    "locate_period_doubling",
+    "wing_period_map",
+    "wing_orbit",
+]
+
+
+class ShootingFailure(RuntimeError):
+    """Newton (or Newton--Picard) shooting did not converge."""
+
+
+# --------------------------------------------------------------------------- period maps
+class _PeriodMapBase:
+    def __init__(self, template: State, scales: np.ndarray | None, mask: np.ndarray | None):
+        self.template = template
+        self.base = template.vector()
+        self.mask = active_mask(template) if mask is None else np.asarray(mask, dtype=bool)
+        self.scales = state_scales(template) if scales is None else np.asarray(scales, dtype=np.float64)
+        if self.scales.shape != self.base.shape or self.mask.shape != self.base.shape:
+            raise ValueError("scales and mask must have the shape of the template's vector()")
+        self.active_scales = self.scales[self.mask]
+        self.evaluations = 0
+
+    @property
+    def size(self) -> int:
+        return int(self.mask.sum())
+
+    def scaled(self, state: State) -> np.ndarray:
+        """Scaled active coordinates of a state."""
+        return state.vector()[self.mask] / self.active_scales
+
+    def full_state(self, x: np.ndarray) -> State:
+        """The template with its active entries set from the scaled ``x``."""
+        full = self.base.copy()
+        full[self.mask] = np.asarray(x, dtype=np.float64) * self.active_scales
+        return self.template.with_vector(full)
+
+    def __call__(self, x: np.ndarray, period: float) -> np.ndarray:  # pragma: no cover - overridden
+        raise NotImplementedError
+
+
+class FlowPeriodMap(_PeriodMapBase):
+    """``Phi_T(x)`` of a dynamics whose ``advance`` takes any duration (scaled, active)."""
+
+    def __init__(self, dynamics: Dynamics, template: State, *, scales: np.ndarray | None = None,
+                 mask: np.ndarray | None = None):
+        super().__init__(template, scales, mask)
+        self.dynamics = dynamics
+
+    def __call__(self, x: np.ndarray, period: float) -> np.ndarray:
+        self.evaluations += 1
+        return self.scaled(self.dynamics.advance(self.full_state(x), float(period)))
+
+
+class SteppedPeriodMap(_PeriodMapBase):
+    """``Phi^N`` of a fixed-step dynamics with its step set to ``T / N``.
+
+    ``dynamics_for(dt)`` builds the dynamics stepping with (about) ``dt``; its own
+    ``dt`` attribute is used exactly. ``retime(state, dt)`` returns the state marked with
+    step ``dt`` (for the solver: ``history.dt``)."""
+
+    def __init__(self, dynamics_for: Callable[[float], Any], template: State, steps: int,
+                 retime: Callable[[State, float], State], *, scales: np.ndarray | None = None,
+                 mask: np.ndarray | None = None):
+        if not (isinstance(steps, (int, np.integer)) and steps >= 2):
+            raise ValueError(f"steps must be an integer >= 2; got {steps!r}")
+        super().__init__(template, scales, mask)
+        self.dynamics_for, self.steps, self.retime = dynamics_for, int(steps), retime
+        self._cache: dict[float, Any] = {}
+
+    def dynamics(self, period: float):
+        """The dynamics stepping ``period / steps`` (cached)."""
+        dt = float(period) / self.steps
+        if dt not in self._cache:
+            if len(self._cache) > 8:
+                self._cache.clear()
+            self._cache[dt] = self.dynamics_for(dt)
+        return self._cache[dt]
+
+    def state_at(self, x: np.ndarray, period: float) -> State:
+        dynamics = self.dynamics(period)
+        return self.retime(self.full_state(x), dynamics.dt)
+
+    def __call__(self, x: np.ndarray, period: float) -> np.ndarray:
+        dynamics = self.dynamics(period)
+        state = self.retime(self.full_state(x), dynamics.dt)
+        self.evaluations += 1
+        return self.scaled(dynamics.advance(state, self.steps * dynamics.dt))
+
+
+# --------------------------------------------------------------------------- orbits
+@dataclass
+class PeriodicOrbit:
+    """A converged periodic orbit.
+
+    ``x``: scaled active coordinates of its point on the section; ``period`` (s, or the
+    flow's time unit); ``multipliers``: Floquet multipliers found (decreasing ``|mu|``;
+    all of them for ``dense``, the leading ones otherwise); ``residual``: scaled
+    max-norm of the shooting residual; ``iterations`` (Newton); ``method``;
+    ``evaluations`` of the period map; ``parameter``: the continuation parameter, if any.
+    """
+
+    x: np.ndarray
+    period: float
+    multipliers: np.ndarray
+    residual: float
+    iterations: int
+    method: str
+    evaluations: int
+    parameter: float | None = None
+    subspace: np.ndarray | None = field(default=None, repr=False)
+
+    def nontrivial(self) -> np.ndarray:
+        """The multipliers without the trivial one (the real one closest to 1)."""
+        mu = self.multipliers
+        if mu.size == 0:
+            return mu
+        k = int(np.argmin(np.abs(mu - 1.0)))
+        return np.delete(mu, k)
+
+    @property
+    def trivial_multiplier(self) -> complex:
+        mu = self.multipliers
+        return complex(mu[int(np.argmin(np.abs(mu - 1.0)))])
+
+    @property
+    def stable(self) -> bool:
+        """All nontrivial multipliers inside the unit circle."""
+        rest = self.nontrivial()
+        return bool(rest.size == 0 or np.max(np.abs(rest)) < 1.0)
+
+    def as_dict(self) -> dict[str, Any]:
+        rest = self.nontrivial()
+        return {"period": self.period, "frequency": 1.0 / self.period, "residual": self.residual,
+                "iterations": self.iterations, "method": self.method, "evaluations": self.evaluations,
+                "trivial_multiplier": [self.trivial_multiplier.real, self.trivial_multiplier.imag],
+                "multipliers_real": rest.real.tolist(), "multipliers_imag": rest.imag.tolist(),
+                "multipliers_modulus": np.abs(rest).tolist(), "stable": self.stable,
+                "bifurcation": orbit_bifurcation(self)}
+
+
+def orbit_bifurcation(orbit: PeriodicOrbit, imag_tol: float = 1e-6) -> str:
+    """What the leading nontrivial multiplier says: ``stable``, or the instability it
+    marks once outside the unit circle: ``period doubling`` (real, < -1), ``fold`` (real,
+    > +1: a fold or a symmetry-breaking bifurcation of cycles), ``Neimark-Sacker``
+    (complex pair)."""
+    rest = orbit.nontrivial()
+    if rest.size == 0:
+        return "stable"
+    k = int(np.argmax(np.abs(rest)))
+    mu = rest[k]
+    if abs(mu) < 1.0:
+        return "stable"
+    if abs(mu.imag) > imag_tol:
+        return "Neimark-Sacker"
+    return "period doubling" if mu.real < 0 else "fold"
+
+
+def _jvp(period_map, x: np.ndarray, T: float, d: np.ndarray, base: np.ndarray, epsilon: float) -> np.ndarray:
+    """Forward-difference ``M d`` (``base = Phi_T(x)``)."""
+    norm = float(np.linalg.norm(d))
+    if norm == 0.0:
+        return np.zeros_like(d)
+    e = epsilon / norm
+    return (period_map(x + e * d, T) - base) / e
+
+
+def _dense_monodromy(period_map, x: np.ndarray, T: float, epsilon: float) -> tuple[np.ndarray, np.ndarray]:
+    """Central-difference ``M = dPhi_T/dx`` and ``dPhi_T/dT``."""
+    n = x.size
+    M = np.empty((n, n))
+    for j in range(n):
+        e = np.zeros(n)
+        e[j] = epsilon
+        M[:, j] = (period_map(x + e, T) - period_map(x - e, T)) / (2 * epsilon)
+    dT = epsilon * max(1.0, abs(T))
+    b = (period_map(x, T + dT) - period_map(x, T - dT)) / (2 * dT)
+    return M, b
+
+
+def floquet_multipliers(period_map, x: np.ndarray, period: float, *, method: str = "auto", n_eigs: int = 8,
+                        dense_limit: int = 200, epsilon: float = 1e-6, tol: float = 1e-8,
+                        seed: int = 0) -> np.ndarray:
+    """Eigenvalues of ``M = dPhi_T/dx`` at ``(x, T)``, decreasing in modulus: all of them
+    (``dense``, central differences) or the ``n_eigs`` largest (``arnoldi``, forward
+    differences, ARPACK tolerance ``tol``)."""
+    n = x.size
+    if method == "auto":
+        method = "dense" if n <= dense_limit else "arnoldi"
+    if method == "dense":
+        M, _ = _dense_monodromy(period_map, x, period, epsilon)
+        mu = np.linalg.eigvals(M)
+    elif method == "arnoldi":
+        base = period_map(x, period)
+        op = scipy.sparse.linalg.LinearOperator((n, n), dtype=np.float64,
+                                                matvec=lambda d: _jvp(period_map, x, period, d, base, epsilon))
+        mu = scipy.sparse.linalg.eigs(op, k=n_eigs, which="LM", ncv=min(n - 1, max(2 * n_eigs + 2, 16)),
+                                      tol=tol, v0=np.random.default_rng(seed).standard_normal(n),
+                                      return_eigenvectors=False)
+    else:
+        raise ValueError(f"method must be 'auto', 'dense' or 'arnoldi'; got {method!r}")
+    return mu[np.argsort(-np.abs(mu))]
+
+
+def _orthonormal_real(vectors: np.ndarray, size: int) -> np.ndarray:
+    """Real orthonormal basis (columns) of the span of complex ``vectors`` (at most ``size``)."""
+    parts = []
+    for k in range(vectors.shape[1]):
+        v = vectors[:, k]
+        parts.append(v.real)
+        if np.linalg.norm(v.imag) > 1e-12 * np.linalg.norm(v.real):
+            parts.append(v.imag)
+    Q, R = np.linalg.qr(np.array(parts).T)
+    keep = np.abs(np.diag(R)) > 1e-10 * np.max(np.abs(np.diag(R)))
+    return Q[:, keep][:, :size]
+
+
+def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: float = 0.0, tol: float = 1e-10,
+          max_iter: int = 25, method: str = "auto", dense_limit: int = 200, epsilon: float = 1e-6,
+          subspace: int = 6, picard: int = 2, basis: np.ndarray | None = None, floquet: bool = True,
+          n_multipliers: int = 8, parameter: float | None = None, log: Callable[[str], None] | None = None
+          ) -> PeriodicOrbit:
+    """Newton (or Newton--Picard) shooting for the orbit through the section
+    ``x[section] = level`` near ``(x0, period0)`` (module docstring).
+
+    ``x0`` in the period map's scaled active coordinates; ``tol`` on the scaled max-norm of
+    the residual. ``method``: ``dense``, ``newton-picard`` or ``auto`` (dense up to
+    ``dense_limit`` unknowns). ``subspace``: size of the Newton subspace, ``picard``:
+    Picard iterations per step in its complement, ``basis``: a starting basis
+    (e.g. from a nearby orbit). ``floquet``: compute the multipliers at the end
+    (``n_multipliers`` of them for large states). ``log``: progress messages.
+    """
+    x = np.array(x0, dtype=np.float64)
+    T = float(period0)
+    n = x.size
+    if not (0 <= section < n):
+        raise ValueError(f"section must index the state (0 <= section < {n}); got {section!r}")
+    if not (math.isfinite(T) and T > 0):
+        raise ValueError(f"period0 must be a finite period > 0; got {period0!r}")
+    if method == "auto":
+        method = "dense" if n <= dense_limit else "newton-picard"
+    if method not in ("dense", "newton-picard"):
+        raise ValueError(f"method must be 'auto', 'dense' or 'newton-picard'; got {method!r}")
+    start_evaluations = period_map.evaluations
+    residual = math.inf
+    V = basis
+    iteration = 0
+    for iteration in range(max_iter + 1):
+        image = period_map(x, T)
+        r = image - x
+        g = x[section] - level
+        residual = float(max(np.max(np.abs(r)), abs(g)))
+        if log:
+            log(f"shoot {method}: iteration {iteration}, T = {T:.10g}, residual {residual:.3e}")
+        if not math.isfinite(residual):
+            raise ShootingFailure(f"shooting diverged (non-finite residual) at iteration {iteration}")
+        if residual < tol:
+            break
+        if iteration == max_iter:
+            raise ShootingFailure(f"shooting did not converge in {max_iter} iterations (residual {residual:.3g})")
+        if method == "dense":
+            M, b = _dense_monodromy(period_map, x, T, epsilon)
+            A = np.zeros((n + 1, n + 1))
+            A[:n, :n] = M - np.eye(n)
+            A[:n, n] = b
+            A[n, section] = 1.0
+            delta = np.linalg.solve(A, -np.concatenate([r, [g]]))
+            x = x + delta[:n]
+            T = T + float(delta[n])
+            continue
+        # ---- Newton--Picard
+        if V is None:
+            op = scipy.sparse.linalg.LinearOperator((n, n), dtype=np.float64,
+                                                    matvec=lambda d: _jvp(period_map, x, T, d, image, epsilon))
+            _, vecs = scipy.sparse.linalg.eigs(op, k=subspace, which="LM", ncv=min(n - 1, 2 * subspace + 4),
+                                               tol=1e-4, v0=np.random.default_rng(0).standard_normal(n))
+            V = _orthonormal_real(vecs, subspace + 1)
+        W = np.column_stack([_jvp(period_map, x, T, V[:, k], image, epsilon) for k in range(V.shape[1])])
+        dT = epsilon * max(1.0, abs(T))
+        b = (period_map(x, T + dT) - image) / dT
+        S = V.T @ W
+        # Picard in the complement: dq = Q r + Q M dq  (from (M - I) dx = -r, Q-projected)
+        def project(v: np.ndarray) -> np.ndarray:
+            return v - V @ (V.T @ v)
+
+        q_r = project(r)
+        dq = q_r.copy()
+        M_dq = np.zeros(n)
+        for _ in range(max(1, picard)):
+            M_dq = _jvp(period_map, x, T, dq, image, epsilon)
+            dq = q_r + project(M_dq)
+        M_dq = _jvp(period_map, x, T, dq, image, epsilon)
+        p = V.shape[1]
+        A = np.zeros((p + 1, p + 1))
+        A[:p, :p] = S - np.eye(p)
+        A[:p, p] = V.T @ b
+        A[p, :p] = V[section, :]
+        rhs = np.concatenate([-(V.T @ r) - V.T @ M_dq, [-g - dq[section]]])
+        sol = np.linalg.solve(A, rhs)
+        x = x + V @ sol[:p] + dq
+        T = T + float(sol[p])
+        # one subspace-iteration step: V <- orth(M V)
+        V, _ = np.linalg.qr(W)
+    multipliers = np.zeros(0, dtype=complex)
+    if floquet:
+        multipliers = floquet_multipliers(period_map, x, T, method="dense" if method == "dense" else "arnoldi",
+                                          n_eigs=n_multipliers, epsilon=epsilon, dense_limit=dense_limit)
+    return PeriodicOrbit(x=x, period=T, multipliers=multipliers, residual=residual, iterations=iteration,
+                         method=method, evaluations=period_map.evaluations - start_evaluations,
+                         parameter=parameter, subspace=V)
+
+
+# --------------------------------------------------------------------------- initial guesses
+def approach_orbit(dynamics: Dynamics, state: State, *, section: int, level: float = 0.0, direction: int = -1,
+                   sample: float, transient: float, returns: int | None = None, max_returns: int = 8,
+                   repeat_tol: float = 0.02, max_time: float | None = None,
+                   components: slice = slice(0, 4)) -> tuple[State, float, int]:
+    """March ``state`` (in steps of ``sample``) past ``transient``, then collect crossings of
+    ``vector()[section] = level`` in ``direction`` (-1: downwards, e.g. pitch maxima).
+
+    The section point of each crossing is the linear interpolation of
+    ``vector()[components]`` (default the structural state). With ``returns=None`` the
+    number of crossings per period is the smallest ``k <= max_returns`` for which the
+    section points repeat (``max |P(i+k) - P(i)| < repeat_tol`` times the range of the
+    motion, over ``2 max_returns + 1`` crossings); otherwise ``k = returns``. Returns the sampled state
+    nearest the last crossing, the period of ``k`` returns (time between crossings) and
+    ``k``. ``max_time`` (default ``10 transient + 1000 sample``) bounds the march.
+    Raises :class:`ShootingFailure` if the motion decays (no crossings, or section points
+    that do not move) or does not repeat."""
+    if direction not in (-1, 1):
+        raise ValueError(f"direction must be -1 or +1; got {direction!r}")
+    if returns is not None and not (isinstance(returns, (int, np.integer)) and returns >= 1):
+        raise ValueError(f"returns must be an integer >= 1 or None; got {returns!r}")
+    limit = max_time if max_time is not None else 10.0 * transient + 1000.0 * sample
+    needed = (returns + 1) if returns is not None else (2 * max_returns + 1)
+    current = state
+    for _ in range(int(round(transient / sample))):
+        current = dynamics.advance(current, sample)
+    v_old = current.vector()
+    g_old = float(v_old[section] - level)
+    times: list[float] = []
+    points: list[np.ndarray] = []
+    nearest: State = current
+    low, high = v_old[components].copy(), v_old[components].copy()
+    t = transient
+    while t < limit and len(times) < needed:
+        nxt = dynamics.advance(current, sample)
+        t += sample
+        v = nxt.vector()
+        low, high = np.minimum(low, v[components]), np.maximum(high, v[components])
+        g = float(v[section] - level)
+        if (direction < 0 and g_old > 0 >= g) or (direction > 0 and g_old < 0 <= g):
+            frac = g_old / (g_old - g)
+            times.append(t - sample + frac * sample)
+            points.append((1 - frac) * v_old[components] + frac * v[components])
+            nearest = current if abs(g_old) < abs(g) else nxt
+        current, g_old, v_old = nxt, g, v
+    if len(times) < needed:
+        raise ShootingFailure(f"found {len(times)} section crossings by t = {limit:g}; need {needed} "
+                              "(the motion decays or the section is not crossed)")
+    P = np.array(points)
+    spread = float(np.max(high - low))  # the size of the motion, the scale of the repeat test
+    if spread <= 1e-12 * max(1.0, float(np.max(np.abs(P)))):
+        raise ShootingFailure("the state does not move: the motion has settled on an equilibrium")
+    if returns is None:
+        for k in range(1, max_returns + 1):
+            if float(np.max(np.abs(P[k:] - P[:-k]))) < repeat_tol * spread:
+                returns = k
+                break
+        else:
+            raise ShootingFailure(f"the section points do not repeat within {max_returns} returns (aperiodic?)")
+    # the last k returns: the period and the state nearest the last crossing
+    return nearest, times[-1] - times[-1 - returns], returns
+
+
+def locate_period_doubling(orbit_at: Callable[[float], PeriodicOrbit], low: float, high: float, *,
+                           tol: float = 1e-6, grid: Sequence[float] | None = None) -> Crossing:
+    """Parameter where the most negative real nontrivial multiplier of ``orbit_at(p)``
+    passes ``-1`` (going down) in ``[low, high]``, by :func:`analysis.stability.locate_crossing`
+    on the test function ``-1 - mu_min`` (< 0 before the doubling)."""
+    def margin(p: float) -> tuple[float, complex]:
+        rest = orbit_at(p).nontrivial()
+        real = rest[np.abs(rest.imag) <= 1e-9 * np.maximum(1.0, np.abs(rest))].real
+        mu = float(np.min(real)) if real.size else math.inf
+        return -1.0 - mu, complex(mu)
+
+    crossing = locate_crossing(margin, low, high, tol=tol, grid=grid)
+    return crossing
+
+
+# --------------------------------------------------------------------------- the wing
+def _retime(state, dt: float):
+    new = state.copy()
+    new.history.dt = float(dt)
+    return new
+
+
+def wing_period_map(params, U: float, template, steps: int, aero: str = "uvlm", *,
+                    corrector_tol: float = 1e-12, scales: np.ndarray | None = None) -> SteppedPeriodMap:
+    """:class:`SteppedPeriodMap` of the coupled wing at ``U`` (m/s) with ``steps`` steps per
+    period: the time step ``T / steps`` is set through ``numerics.dt_factor``."""
+    from solver import CoupledDynamics
+
+    n_chord, chord = params.lattice.n_chord, params.chord
+
+    def dynamics_for(dt: float):
+        factor = dt * n_chord * U / chord
+        tight = params.updated({"numerics.dt_factor": factor, "numerics.corrector_tol": corrector_tol})
+        return CoupledDynamics(tight, U=U, aero=aero)
+
+    return SteppedPeriodMap(dynamics_for, template, steps, _retime, scales=scales)
+
+
+#: Index of ``alpha_dot`` in the solver State's vector (``history.y[0]`` comes first).
+ALPHA_DOT_INDEX = 3
+
+
+def wing_orbit(params, U: float, *, aero: str = "uvlm", initial_state: Sequence[float] = (0.0, 0.0, 0.01, 0.0),
+               transient: float = 8.0, returns: int | None = None, start=None, tol: float = 1e-9,
+               method: str = "auto", subspace: int = 6, n_multipliers: int = 8,
+               log: Callable[[str], None] | None = None) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
+    """The wing's LCO at ``U`` on the section ``alpha_dot = 0`` (downward: pitch maxima).
+
+    Time-marches from ``initial_state`` (or the solver ``State`` ``start``) for
+    ``transient`` seconds, estimates the period of ``returns`` section crossings (default:
+    found from the repeating section points, :func:`approach_orbit`), and shoots on the
+    discrete map with ``N = round(T / dt)`` steps per period.
+    Returns the orbit and its period map."""
+    from .stability import wing_dynamics
+
+    dynamics = wing_dynamics(params, U, aero)
+    state = dynamics.initial_state(list(initial_state)) if start is None else start
+    near, period, _ = approach_orbit(dynamics, state, section=ALPHA_DOT_INDEX, direction=-1, sample=dynamics.dt,
+                                     transient=transient if start is None else 0.0, returns=returns,
+                                     max_time=transient + 40.0)
+    steps = int(round(period / dynamics.dt))
+    period_map = wing_period_map(params, U, near, steps, aero)
+    x0 = period_map.scaled(near)
+    orbit = shoot(period_map, x0, period, section=ALPHA_DOT_INDEX, tol=tol, method=method, subspace=subspace,
+                  n_multipliers=n_multipliers, parameter=U, log=log)
+    return orbit, period_map

@@ -1,0 +1,128 @@
+"""Periodic orbits by shooting, Floquet multipliers, period doublings (analysis.periodic).
+
+Reference values: the van der Pol-type oscillator x'' - (p - x^2) x' + x = 0 at p = 0.2 has
+period 6.298877 and Floquet multipliers (1, 0.282827); the Rossler system (a = b = 0.2)
+doubles its period at c = 2.832445 and 3.837358 (the issue's values). The flows are RK4
+with steps of 1e-3 (van der Pol) and 2e-3 (Rossler): global errors ~1e-11 and ~1e-10 on
+these orbits, far below the tolerances, so what is tested is the shooting itself.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from analysis.bifurcation_models import RosslerFlow, VanDerPolType
+from analysis.models import VectorState
+from analysis.periodic import (
+    FlowPeriodMap, PeriodicOrbit, ShootingFailure, approach_orbit, locate_period_doubling, orbit_bifurcation,
+    shoot,
+)
+
+
+def _orbit(flow, start, *, section, direction, returns=None, transient=200.0, method="auto", **options):
+    near, period, k = approach_orbit(flow, VectorState(0.0, start), section=section, direction=direction,
+                                     sample=0.01, transient=transient, returns=returns)
+    period_map = FlowPeriodMap(flow, near)
+    return shoot(period_map, period_map.scaled(near), period, section=section, method=method, **options), k
+
+
+def test_van_der_pol_period_and_floquet_multipliers():
+    orbit, k = _orbit(VanDerPolType(0.2), [0.5, 0.0], section=1, direction=-1, transient=60.0, tol=1e-12)
+    assert k == 1
+    assert orbit.period == pytest.approx(6.298877, abs=1e-5)
+    np.testing.assert_allclose(np.sort(orbit.multipliers.real)[::-1], [1.0, 0.282827], atol=1e-5)
+    assert orbit.stable and orbit_bifurcation(orbit) == "stable"
+    # the orbit's section point really returns to itself after one period
+    period_map = FlowPeriodMap(VanDerPolType(0.2), VectorState(0.0, orbit.x))
+    np.testing.assert_allclose(period_map(orbit.x, orbit.period), orbit.x, atol=1e-11)
+
+
+def _rossler_doubling(c_start: float, low: float, high: float, returns: int) -> float:
+    first, k = _orbit(RosslerFlow(c_start), [1.0, 1.0, 0.0], section=1, direction=1, transient=300.0,
+                      returns=returns, tol=1e-11)
+    assert k == returns
+    orbits = {c_start: first}
+
+    def orbit_at(c: float) -> PeriodicOrbit:
+        nearest = orbits[min(orbits, key=lambda q: abs(q - c))]   # natural-parameter continuation
+        period_map = FlowPeriodMap(RosslerFlow(c), VectorState(0.0, nearest.x))
+        orbits[c] = shoot(period_map, nearest.x, nearest.period, section=1, tol=1e-11, parameter=c)
+        return orbits[c]
+
+    crossing = locate_period_doubling(orbit_at, low, high, tol=1e-7, grid=np.linspace(low, high, 5)[1:-1])
+    after = orbit_at(crossing.high + 1e-3)
+    assert orbit_bifurcation(after) == "period doubling"
+    return crossing.speed
+
+
+def test_rossler_first_two_period_doublings():
+    # period-1 from c = 2.7 (stable), period-2 (two section returns) from c = 3.5 (stable)
+    assert _rossler_doubling(2.7, 2.7, 2.95, returns=1) == pytest.approx(2.832445, abs=1e-4)
+    assert _rossler_doubling(3.5, 3.5, 3.95, returns=2) == pytest.approx(3.837358, abs=1e-4)
+
+
+class VanDerPolWithModes:
+    """The van der Pol-type oscillator driving decaying modes ``z_k' = -kappa_k z_k + x^2``
+    (one-way coupling): its multipliers are van der Pol's plus ``exp(-kappa_k T)``. Numpy RK4."""
+
+    def __init__(self, p: float = 0.2, kappa=(0.7, 1.5, 3.0, 6.0, 12.0, 25.0, 40.0, 60.0), max_step: float = 0.02):
+        self.p, self.kappa, self.max_step = p, np.asarray(kappa), max_step
+
+    def rhs(self, u: np.ndarray) -> np.ndarray:
+        x, v = u[0], u[1]
+        return np.concatenate([[v, (self.p - x * x) * v - x], -self.kappa * u[2:] + x * x])
+
+    def advance(self, state: VectorState, duration: float) -> VectorState:
+        n = max(1, int(np.ceil(duration / self.max_step - 1e-9)))
+        h = duration / n
+        u = state.values.copy()
+        for _ in range(n):
+            k1 = self.rhs(u)
+            k2 = self.rhs(u + 0.5 * h * k1)
+            k3 = self.rhs(u + 0.5 * h * k2)
+            k4 = self.rhs(u + h * k3)
+            u = u + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        return VectorState(state.time + duration, u)
+
+
+def test_newton_picard_agrees_with_dense_newton():
+    # Same period map, two solvers: dense Newton on the bordered (n+1) system, and
+    # Newton--Picard with a 3-vector subspace (multipliers 1, 0.28, 0.012) and Picard
+    # iteration on the rest (multipliers <= exp(-1.5 T) = 8e-5). Both converge to 1e-11.
+    flow = VanDerPolWithModes()
+    start = VectorState(0.0, np.concatenate([[0.9, 0.0], np.zeros(8)]))
+    near, period, _ = approach_orbit(flow, start, section=1, direction=-1, sample=0.02, transient=60.0, returns=1)
+    period_map = FlowPeriodMap(flow, near)
+    x0 = period_map.scaled(near)
+    dense = shoot(period_map, x0, period, section=1, method="dense", tol=1e-11)
+    picard = shoot(period_map, x0, period, section=1, method="newton-picard", subspace=3, tol=1e-11,
+                   n_multipliers=4)
+    assert picard.period == pytest.approx(dense.period, abs=1e-9)
+    np.testing.assert_allclose(picard.x, dense.x, atol=1e-9)
+    np.testing.assert_allclose(picard.multipliers[:3], dense.multipliers[:3], atol=1e-6)
+    T = dense.period
+    expected = sorted([1.0, float(np.sort(dense.multipliers.real)[-2]), *np.exp(-flow.kappa * T)], reverse=True)
+    np.testing.assert_allclose(np.sort(dense.multipliers.real)[::-1][:4], expected[:4], atol=1e-7)
+
+
+def test_orbit_bifurcation_labels():
+    def orbit(*mu):
+        return PeriodicOrbit(x=np.zeros(2), period=1.0, multipliers=np.array([1.0, *mu], dtype=complex),
+                             residual=0.0, iterations=0, method="dense", evaluations=0)
+
+    assert orbit_bifurcation(orbit(0.5)) == "stable"
+    assert orbit_bifurcation(orbit(-1.2)) == "period doubling"
+    assert orbit_bifurcation(orbit(1.3)) == "fold"
+    assert orbit_bifurcation(orbit(0.9 + 0.6j, 0.9 - 0.6j)) == "Neimark-Sacker"
+    assert not orbit(-1.2).stable and orbit(0.5).stable
+
+
+def test_a_decaying_motion_has_no_orbit():
+    # van der Pol with p < 0: the origin is a stable focus, the section points stop moving
+    with pytest.raises(ShootingFailure):
+        approach_orbit(VanDerPolType(-0.5), VectorState(0.0, [0.5, 0.0]), section=1, direction=-1,
+                       sample=0.01, transient=100.0, max_time=200.0)
+    with pytest.raises(ValueError, match="direction"):
+        approach_orbit(VanDerPolType(0.2), VectorState(0.0, [0.5, 0.0]), section=1, direction=0, sample=0.01,
+                       transient=1.0)
