@@ -70,8 +70,8 @@ gust:
 
 # numerics: Time stepping and the strong-coupling corrector (MODEL.md §4).
 numerics:
-  # Time step dt = dt_factor c / (lattice.n_chord U), i.e. dt_factor chordwise panels of wake per step. Valid: (0, 100].
-  dt_factor: 1.0
+  # Time step dt = dt_factor c / (lattice.n_chord U), i.e. dt_factor chordwise panels of wake per step. Default 0.5 from the coupled convergence study (docs/first-look.md): at 24 m/s from alpha0 = 0.01 rad, dt_factor 1 lands on a different attractor (the large symmetric LCO) than 0.5 and 0.25, which agree (2.144 and 2.154 Hz). Valid: (0, 100].
+  dt_factor: 0.5
   # Absolute corrector tolerance |y^k - y^(k-1)| on every state component (in its own SI unit), Eq. 11. Valid: (0, 0.01].
   corrector_tol: 1.0e-09
   # Corrector iterations after which the step counts as diverged and the run stops, marked failed. Valid: an integer in [1, 10000].

@@ -261,9 +261,14 @@ properties:
         type: number
         exclusiveMinimum: 0
         maximum: 100
-        default: 1.0
+        default: 0.5
         units: "1"
-        description: Time step dt = dt_factor c / (lattice.n_chord U), i.e. dt_factor chordwise panels of wake per step.
+        description: >-
+          Time step dt = dt_factor c / (lattice.n_chord U), i.e. dt_factor chordwise panels
+          of wake per step. Default 0.5 from the coupled convergence study
+          (docs/first-look.md): at 24 m/s from alpha0 = 0.01 rad, dt_factor 1 lands on a
+          different attractor (the large symmetric LCO) than 0.5 and 0.25, which agree
+          (2.144 and 2.154 Hz).
       corrector_tol:
         type: number
         exclusiveMinimum: 0

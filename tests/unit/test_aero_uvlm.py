@@ -48,16 +48,23 @@ def test_calibrate_cli_prints_the_value():
 
 def test_reusing_the_older_wake_rows_within_a_step_is_below_the_corrector_tolerance():
     # Issue 3 §2: the shortcut (older rows' induced velocity held within a step) against
-    # recomputing it at every trial state, over 0.3 s at 24 m/s.
+    # recomputing it at every trial state. From the same accepted states along a 0.3 s
+    # run at 24 m/s, one step each way: the converged states differ by less than the
+    # corrector tolerance (each is only defined to within it), the loads to 1e-6.
+    from solver import CoupledDynamics
+
     params = Parameters()
     tol = params.numerics.corrector_tol
-    runs = [simulate(params, U=24.0, t_end=0.3, aero=UVLMAero(params, U=24.0, reuse_wake_velocity=reuse))
-            for reuse in (True, False)]
-    assert all(r.attrs["status"] == "ok" for r in runs)
-    for name in ("h", "h_dot", "alpha", "alpha_dot"):
-        assert np.max(np.abs(runs[0][name].values - runs[1][name].values)) < tol, name
-    lift = runs[1]["lift"].values
-    assert np.max(np.abs(runs[0]["lift"].values - lift)) < 1e-6 * np.max(np.abs(lift))
+    fast, exact = (CoupledDynamics(params, U=24.0, aero=UVLMAero(params, U=24.0, reuse_wake_velocity=reuse))
+                   for reuse in (True, False))
+    state = fast.initial_state([0.0, 0.0, 0.01, 0.0])
+    for _ in range(6):
+        state = fast.advance(state, 35 * fast.dt)
+        a, _ = fast.step(state)
+        b, _ = exact.step(state)
+        assert np.max(np.abs(a.structural - b.structural)) < tol
+        lift_a, lift_b = fast.accepted_loads[0], exact.accepted_loads[0]
+        assert abs(lift_a - lift_b) < 1e-6 * abs(lift_b) + 1e-9
 
 
 def test_non_finite_gust_marks_the_run_failed_with_its_time():
