@@ -47,6 +47,20 @@ _BLOCK = 16  # points per inner (vectorised) loop
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
+def _pair(r0x, r0y, r0z, r1x, r1y, r1z, inv1, r2x, r2y, r2z, inv2, strength, core):
+    """One segment's velocity at one point: the law of the module docstring, given
+    ``r0 = B - A``, ``r1 = P - A``, ``r2 = P - B``, the inverse lengths of ``r1`` and ``r2``,
+    ``strength = G / (4 pi)`` and ``core = rc^4 |r0|^4``. Every kernel calls this."""
+    cx = r1y * r2z - r1z * r2y
+    cy = r1z * r2x - r1x * r2z
+    cz = r1x * r2y - r1y * r2x
+    c2 = cx * cx + cy * cy + cz * cz
+    dot = r0x * (r1x * inv1 - r2x * inv2) + r0y * (r1y * inv1 - r2y * inv2) + r0z * (r1z * inv1 - r2z * inv2)
+    f = strength * dot / math.sqrt(c2 * c2 + core + _TINY2)
+    return f * cx, f * cy, f * cz
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _block(start, stop, px, py, pz, ax, ay, az, bx, by, bz, g, rc4, mirror, ux, uy, uz):
     """Velocity at points ``start:stop``; the innermost loop runs over the block's points
     so that LLVM vectorises across points without reordering any point's sum."""
@@ -80,18 +94,12 @@ def _block(start, stop, px, py, pz, ax, ay, az, bx, by, bz, g, rc4, mirror, ux, 
                 r2x = qx[k] - x1
                 r2y = qy[k] - y1
                 r2z = qz[k] - z1
-                cx = r1y * r2z - r1z * r2y
-                cy = r1z * r2x - r1x * r2z
-                cz = r1x * r2y - r1y * r2x
-                c2 = cx * cx + cy * cy + cz * cz
                 inv1 = 1.0 / math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z + _TINY2)
                 inv2 = 1.0 / math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z + _TINY2)
-                dot = r0x * (r1x * inv1 - r2x * inv2) + r0y * (r1y * inv1 - r2y * inv2) \
-                    + r0z * (r1z * inv1 - r2z * inv2)
-                f = strength * dot / math.sqrt(c2 * c2 + core + _TINY2)
-                sx[k] += f * cx
-                sy[k] += f * cy
-                sz[k] += f * cz
+                vx, vy, vz = _pair(r0x, r0y, r0z, r1x, r1y, r1z, inv1, r2x, r2y, r2z, inv2, strength, core)
+                sx[k] += vx
+                sy[k] += vy
+                sz[k] += vz
     for k in range(m):
         ux[start + k] = sx[k]
         uy[start + k] = sy[k]
@@ -254,24 +262,12 @@ def _lattice_block(start, stop, px, py, pz, nx, ny, nz, span_g, chord_g, first_c
                 l2 = r0x * r0x + r0y * r0y + r0z * r0z
                 core = rc4 * l2 * l2
                 for k in range(m):
-                    r1x = cur[0, j, k]
-                    r1y = cur[1, j, k]
-                    r1z = cur[2, j, k]
-                    r2x = cur[0, j + 1, k]
-                    r2y = cur[1, j + 1, k]
-                    r2z = cur[2, j + 1, k]
-                    inv1 = cur[3, j, k]
-                    inv2 = cur[3, j + 1, k]
-                    cx = r1y * r2z - r1z * r2y
-                    cy = r1z * r2x - r1x * r2z
-                    cz = r1x * r2y - r1y * r2x
-                    c2 = cx * cx + cy * cy + cz * cz
-                    dot = r0x * (r1x * inv1 - r2x * inv2) + r0y * (r1y * inv1 - r2y * inv2) \
-                        + r0z * (r1z * inv1 - r2z * inv2)
-                    f = strength * dot / math.sqrt(c2 * c2 + core + _TINY2)
-                    sx[k] += f * cx
-                    sy[k] += f * cy
-                    sz[k] += f * cz
+                    vx, vy, vz = _pair(r0x, r0y, r0z, cur[0, j, k], cur[1, j, k], cur[2, j, k], cur[3, j, k],
+                                       cur[0, j + 1, k], cur[1, j + 1, k], cur[2, j + 1, k], cur[3, j + 1, k],
+                                       strength, core)
+                    sx[k] += vx
+                    sy[k] += vy
+                    sz[k] += vz
             # Chordwise segments between rows i - 1 and i: node (i - 1, j) -> (i, j).
             if i > 0:
                 for j in range(first_col, n_cols):
@@ -284,24 +280,12 @@ def _lattice_block(start, stop, px, py, pz, nx, ny, nz, span_g, chord_g, first_c
                     l2 = r0x * r0x + r0y * r0y + r0z * r0z
                     core = rc4 * l2 * l2
                     for k in range(m):
-                        r1x = prev[0, j, k]
-                        r1y = prev[1, j, k]
-                        r1z = prev[2, j, k]
-                        r2x = cur[0, j, k]
-                        r2y = cur[1, j, k]
-                        r2z = cur[2, j, k]
-                        inv1 = prev[3, j, k]
-                        inv2 = cur[3, j, k]
-                        cx = r1y * r2z - r1z * r2y
-                        cy = r1z * r2x - r1x * r2z
-                        cz = r1x * r2y - r1y * r2x
-                        c2 = cx * cx + cy * cy + cz * cz
-                        dot = r0x * (r1x * inv1 - r2x * inv2) + r0y * (r1y * inv1 - r2y * inv2) \
-                            + r0z * (r1z * inv1 - r2z * inv2)
-                        f = strength * dot / math.sqrt(c2 * c2 + core + _TINY2)
-                        sx[k] += f * cx
-                        sy[k] += f * cy
-                        sz[k] += f * cz
+                        vx, vy, vz = _pair(r0x, r0y, r0z, prev[0, j, k], prev[1, j, k], prev[2, j, k],
+                                           prev[3, j, k], cur[0, j, k], cur[1, j, k], cur[2, j, k], cur[3, j, k],
+                                           strength, core)
+                        sx[k] += vx
+                        sy[k] += vy
+                        sz[k] += vz
             prev, cur = cur, prev
     for k in range(m):
         ux[start + k] = sx[k]

@@ -63,10 +63,31 @@ def error(res, ref, name, t_from):
     return float(np.max(np.abs(other - ref[name][sel])) / np.max(np.abs(ref[name][sel])))
 
 
+def default_lattice_check(t_end: float = 2.5) -> list[dict]:
+    """The chosen policy on the default 4 x 14 lattice at the default dt_factor 0.5 (a row
+    is then c/8): 160 rows kept against 320 and 640 (the untruncated reference of the main
+    study showed 320 rows at c/4 within 0.008 % of it, so 640 rows at c/8 stands in for it)."""
+    ref = run(10, 640, dt_factor=0.5, t_end=t_end, n_span=14)
+    t_from = t_end - 2 / F
+    rows = []
+    for mr in (80, 160, 320):
+        res = run(10, mr, dt_factor=0.5, t_end=t_end, n_span=14)
+        rows.append({"free_rows": 10, "max_rows": mr, "dt_factor": 0.5, "lattice": "4x14", "reference_max_rows": 640,
+                     "err_CL": error(res, ref, "CL", t_from), "err_CM": error(res, ref, "CM", t_from)})
+        print(rows[-1], flush=True)
+    return rows
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--t-end", type=float, default=2.5)
+    parser.add_argument("--default-check-only", action="store_true")
     args = parser.parse_args()
+    if args.default_check_only:
+        data = json.loads((HERE / "wake_convergence.json").read_text())
+        data["default_lattice_check"] = default_lattice_check(args.t_end)
+        (HERE / "wake_convergence.json").write_text(json.dumps(data, indent=1))
+        return
     t_end = args.t_end
     t_from = t_end - 2 / F
     ref = run(None, None, t_end=t_end)
@@ -79,7 +100,8 @@ def main() -> None:
                      "err_CM": error(res, ref, "CM", t_from), "wall_s": float(res["wall"])})
         print(rows[-1], flush=True)
     print("reference wall", float(ref["wall"]))
-    (HERE / "wake_convergence.json").write_text(json.dumps({"reference_wall_s": float(ref["wall"]), "rows": rows},
+    (HERE / "wake_convergence.json").write_text(json.dumps({"reference_wall_s": float(ref["wall"]), "rows": rows,
+                                                           "default_lattice_check": default_lattice_check(t_end)},
                                                           indent=1))
 
 
