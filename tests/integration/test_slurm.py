@@ -125,7 +125,7 @@ TINY_SNAKEFILE = textwrap.dedent("""\
 def test_profile_runs_array_jobs_and_reports_a_failed_job(slurm_cluster, tmp_path):
     (tmp_path / "Snakefile").write_text(TINY_SNAKEFILE)
     targets = [f"out/point_{n}.txt" for n in (1, 2, 3)] + ["out/broken.nc"]
-    done = _run([sys.executable, "-m", "snakemake", "--workflow-profile", str(PROFILE), *targets], 150, cwd=tmp_path)
+    done = _run([sys.executable, "-m", "snakemake", "--workflow-profile", str(PROFILE), *targets], 240, cwd=tmp_path)
     log = done.stdout + done.stderr
     assert done.returncode == 1, f"expected the run to fail on rule broken (rc {done.returncode}):\n{log[-3000:]}"
 
@@ -183,13 +183,17 @@ def test_quick_workflow_on_slurm_equals_a_local_run(slurm_cluster, tmp_path):
 
     local_dir, slurm_dir = _workflow_copy(tmp_path / "local"), _workflow_copy(tmp_path / "slurm")
     snakemake = [sys.executable, "-m", "snakemake", SLURM_TARGET]
+    # Hard limits (timeout -s KILL) of 420 s guard against a hung scheduler, not a budget. Measured
+    # on this 2-core machine while others loaded it ~4x: 3.5 min for the SLURM run. Expected on an
+    # idle one (jobs' CPU times plus the poll schedule: each of the 3 stages seen at the 20 s poll):
+    # about a minute.
     # The local run (default profile, 2 cores) goes on while the SLURM run waits on the scheduler.
-    local = subprocess.Popen(["timeout", "-s", "KILL", "240", *snakemake, "--cores", "2",
+    local = subprocess.Popen(["timeout", "-s", "KILL", "420", *snakemake, "--cores", "2",
                               "--configfile", "config/quick.yaml"], cwd=local_dir, stdin=subprocess.DEVNULL,
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
         on_slurm = _run([*snakemake, "--workflow-profile", str(PROFILE), "--configfile", "config/quick.yaml"],
-                        240, cwd=slurm_dir)
+                        420, cwd=slurm_dir)
     finally:
         local_log = local.communicate()[0]
     slurm_log = on_slurm.stdout + on_slurm.stderr
