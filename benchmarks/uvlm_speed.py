@@ -5,7 +5,8 @@ mirror image), flat plate, U = 20 m/s, pitch 5 deg +- 2 deg at 5 Hz about the qu
 chord, dt = c / (4 U).
 
 1. Ours with an untruncated free wake, 200 and 400 steps: wall time per step.
-2. Ours with the default far-wake policy at 400 and 4000 steps.
+2. Ours with the default far-wake policy at 400 and 4000 steps, on one thread (as a
+   sweep job runs).
 3. Interaction throughput of our lattice kernel (and of our generic segment kernel) on
    the step-400 wake against a minimal direct-sum kernel (plain numba prange, singular
    Biot-Savart, no symmetry) timed on the same points and segments, with 2 threads and
@@ -149,6 +150,8 @@ def main() -> None:
     result[f"ours_free_{args.steps}_1_thread"] = {"per_step_s": per_step_summary(wall), "total_s": float(wall.sum())}
     print("ours untruncated, 1 thread", result[f"ours_free_{args.steps}_1_thread"], flush=True)
     numba.set_num_threads(threads)
+    # The default policy as a sweep job runs it: one thread (one job per core).
+    numba.set_num_threads(1)
     for steps in (args.steps, args.long_steps):
         _, wall, cl = run_ours(steps, WakeSettings())
         result[f"ours_default_{steps}"] = {"median_last_100_s": float(np.median(wall[-100:])),
