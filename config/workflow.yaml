@@ -1,0 +1,78 @@
+# Workflow settings: the sweeps, the analysis settings, batching and figure choices.
+# Declared (type, unit, valid range, meaning) in workflow/schemas/config.schema.yaml; the
+# physics and numerics of every run are config/config.yaml (solver/config.schema.yaml).
+# `snakemake --cores 2` reads both; `--configfile FILE` overrides any key of either
+# (config/quick.yaml is such a file). A test keeps these values equal to the schema defaults.
+
+batching:
+  # Runs per job (1 = one job and one file results/runs/AERO/NAME.nc per run).
+  runs_per_job: 1
+
+analysis:
+  # Response-analysis settings (analysis.settings.AnalysisSettings), passed to every
+  # `python -m analysis` command.
+  transient: 0.0              # s
+  recurrence_rel_tol: 0.001   # fraction of each section variable's range
+  fixed_point_rel_tol: 0.001
+  k_max: 64
+  min_cycles: 4
+  resolution_cycles: 40.0
+  zero_one_min_points: 200
+  max_points: 512
+
+sweeps:
+  bifurcation:                # both branches; Figs. 6, 7, 8, 11 and the orbit diagram
+    U: {start: 15.0, stop: 33.0, step: 0.5}   # m/s
+    branches: [1, -1]         # sign of the initial pitch (magnitude: |initial_state.alpha|)
+    t_end: 20.0               # s
+    refine_step: 0.1          # m/s between neighbouring speeds whose responses differ; 0 = off
+    extended_t_end: 40.0      # s, for the refined points and the coarse runs not settled by t_end
+  dynamics:                   # Fig. 9
+    U: [24.0, 25.0, 26.0, 27.0]
+    t_end: 100.0
+  twins:                      # Fig. 10: reference + a run with h0 larger by plunge_offset
+    U: [27.0]
+    plunge_offset: 1.0e-6     # m
+    t_end: 20.0
+  lyapunov:                   # twin-separation exponent against U (beyond the paper)
+    U: {start: 22.0, stop: 32.0, step: 1.0}
+  gust:                       # Figs. 13-16 and the jump map; amplitudes as fractions of U
+    cases:
+      - {U: 19.0, amplitudes: [0.05, 0.08, 0.10]}
+      - {U: 21.0, amplitudes: [0.05, 0.10, 0.13]}
+      - {U: 22.0, amplitudes: [0.05, 0.08, 0.10]}
+      - {U: 24.0, amplitudes: [0.03, 0.05, 0.10]}
+    jump_map:
+      U: [20.0, 21.0, 22.0, 23.0, 24.0]
+      amplitudes: [0.03, 0.06, 0.09, 0.12, 0.15]
+    t_end: 20.0
+  stiffness:                  # Figs. 17-19; k_alpha2 in N m/rad^3
+    U: [22.0, 24.0]
+    k_alpha2: [100.0, 250.0, 500.0, 750.0, 1000.0, 1500.0, 2000.0]
+    t_end: 20.0
+  wake:                       # Fig. 3 (always UVLM): static deflection and oscillating wing
+    U: [20.0, 24.0]
+    t_end: 10.0
+  equilibria:                 # static equilibria and their stability (issue 5): Fig. 7, R1-R3, R8
+    U: {start: 15.0, stop: 33.0, step: 2.0}
+  polar:                      # Fig. 4 (steady UVLM)
+    aspect_ratio: 1.7
+    camber: NACA23012
+    n_chord: 8
+    n_span: 32
+    alpha_deg: [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]
+  heave:                      # Fig. 5 (prescribed plunge, UVLM)
+    aspect_ratio: 4.0
+    n_chord: 4
+    n_span: 13
+    alpha_deg: 5.0
+    plunge_amplitude: 0.1     # fraction of the chord
+    reduced_frequencies: [0.1, 0.3, 0.5]
+    periods: 2
+
+figures:
+  time_history_U: [18.0, 20.0, 22.0, 24.0]   # Fig. 6 (bifurcation points)
+  lco_U: [18.0, 25.0]                         # Fig. 8 range
+  decay_U: 32.0                               # Fig. 11 (a bifurcation point)
+  stiffness_history_U: 22.0                   # Fig. 17 (a stiffness speed)
+  dpi: 150

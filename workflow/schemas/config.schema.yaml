@@ -1,0 +1,428 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: Workflow settings of the wingflutter pipeline (sweeps, analysis, batching, figures)
+description: >-
+  The keys that the Snakemake workflow adds to the run configuration. The run
+  configuration itself (U, t_end, aero, Table 1, x_ea, numerics, strip, lattice, wake,
+  initial_state, gust) is declared once, in solver/config.schema.yaml, read from
+  config/config.yaml and validated by solver.parameters; it is the base of every run.
+  This schema declares only what the workflow adds. Where a workflow value stands for a
+  solver quantity (a speed, an end time, a gust amplitude, a cubic stiffness, an aerodynamic
+  model, a camber line) it references the solver's declaration with $ref, so its unit and
+  valid range are the solver's. Defaults are config/workflow.yaml (a test keeps the two
+  equal). Every leaf carries a `units` annotation (CF style, "1" for none).
+type: object
+additionalProperties: false
+properties:
+  # -------------------------------------------------------------- batching
+  batching:
+    type: object
+    additionalProperties: false
+    description: How grid points are grouped into jobs.
+    properties:
+      runs_per_job:
+        type: integer
+        minimum: 1
+        maximum: 10000
+        default: 1
+        units: "1"
+        description: >-
+          Runs of the sweeps simulated one after the other in one job (one Python process,
+          one scheduler job). 1 = one job per run, files results/runs/AERO/NAME.nc. Above 1,
+          the runs of each sweep with the same model and end time are grouped about that many
+          per job (at most twice that), written to results/runs/AERO/batch~ID/NAME.nc; the
+          groups are cut where a run's name hashes to 0 modulo runs_per_job, so adding or
+          removing a grid point regroups only its own batch, and a batch is rerun as a
+          whole. Use it for short runs, whose process start-up (about 1.5 s) or scheduler
+          latency would otherwise dominate.
+  # -------------------------------------------------------------- analysis
+  analysis:
+    type: object
+    additionalProperties: false
+    description: >-
+      Response-analysis settings (analysis.settings.AnalysisSettings, whose docstring gives
+      the reasons for each default), passed to every `python -m analysis` command as
+      --set NAME=VALUE. A test keeps these defaults equal to AnalysisSettings().
+    properties:
+      transient:
+        type: number
+        minimum: 0
+        maximum: 100000
+        default: 0.0
+        units: s
+        description: Time cut from the start of every run before anything is measured (the settling detection works on what is left).
+      recurrence_rel_tol:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        default: 0.001
+        units: "1"
+        description: Tolerance of the Poincare-map recurrence |P(i+k) - P(i)|, as a fraction of each section variable's range.
+      fixed_point_rel_tol:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        default: 0.001
+        units: "1"
+        description: A response is a fixed point when its final window moves by less than this fraction of its largest excursion.
+      k_max:
+        type: integer
+        minimum: 1
+        maximum: 1024
+        default: 64
+        units: "1"
+        description: Largest period k tested in the Poincare map.
+      min_cycles:
+        type: integer
+        minimum: 2
+        maximum: 100
+        default: 4
+        units: "1"
+        description: Repetitions of a k-cycle needed before a period-k claim.
+      resolution_cycles:
+        type: number
+        minimum: 1
+        maximum: 10000
+        default: 40.0
+        units: "1"
+        description: The spectral record (or Welch segment) must span this many cycles of the fundamental (frequency resolution f0 / resolution_cycles).
+      zero_one_min_points:
+        type: integer
+        minimum: 50
+        maximum: 1000000000
+        default: 200
+        units: "1"
+        description: Fewest settled Poincare points for the 0-1 test of chaos.
+      max_points:
+        type: integer
+        minimum: 1
+        maximum: 10000000
+        default: 512
+        units: "1"
+        description: Poincare points kept per run in the summaries (the orbit diagram draws them).
+  # -------------------------------------------------------------- sweeps
+  sweeps:
+    type: object
+    additionalProperties: false
+    description: >-
+      The grids of runs. Every run takes the run configuration (config/config.yaml) and
+      changes only the keys named here. The branch of a run is the sign of its initial
+      pitch, whose magnitude is the configuration's |initial_state.alpha|; sweeps other than
+      the bifurcation sweep run on the upper branch (+). A run needed by several sweeps is
+      simulated once (its file name holds everything that varies, floats rounded to 10
+      significant digits).
+    properties:
+      bifurcation:
+        type: object
+        additionalProperties: false
+        description: Speed sweep on both branches (Figs. 6, 7, 8, 11, the orbit diagram).
+        properties:
+          U:
+            $ref: "#/$defs/speed_grid"
+            default: {start: 15.0, stop: 33.0, step: 0.5}
+          branches:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: integer, enum: [1, -1]}
+            default: [1, -1]
+            units: "1"
+            description: Signs of the initial pitch (+1 upper branch, -1 lower branch).
+          t_end:
+            $ref: "#/$defs/end_time"
+            default: 20.0
+          refine_step:
+            type: number
+            minimum: 0
+            maximum: 100
+            default: 0.1
+            units: m s-1
+            description: >-
+              Spacing of the points added between two neighbouring speeds of the coarse grid
+              whose responses differ (regime, period or branch sign), on both branches. 0
+              switches the refinement off.
+          extended_t_end:
+            $ref: "#/$defs/end_time"
+            default: 40.0
+            description: >-
+              End time (s) of the refined points and of the coarse runs that have not
+              settled (or were too short to classify) by t_end; at least t_end.
+          aero:
+            $ref: "#/$defs/aero"
+      dynamics:
+        type: object
+        additionalProperties: false
+        description: Long runs for the 4 x 4 panel of Fig. 9 (time history, phase portrait, spectrum, Poincare section).
+        properties:
+          U:
+            $ref: "#/$defs/speed_list"
+            default: [24.0, 25.0, 26.0, 27.0]
+          t_end:
+            $ref: "#/$defs/end_time"
+            default: 100.0
+          aero:
+            $ref: "#/$defs/aero"
+      twins:
+        type: object
+        additionalProperties: false
+        description: >-
+          Twin runs for the separation growth of Fig. 10 and the Lyapunov sweep: a reference
+          run and one whose initial plunge is larger by plunge_offset.
+        properties:
+          U:
+            $ref: "#/$defs/speed_list"
+            default: [27.0]
+          plunge_offset:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 0.01
+            default: 1.0e-6
+            units: m
+            description: Initial plunge offset d0 of the twin run (the paper's 1e-6).
+          t_end:
+            $ref: "#/$defs/end_time"
+            default: 20.0
+          aero:
+            $ref: "#/$defs/aero"
+      lyapunov:
+        type: object
+        additionalProperties: false
+        description: >-
+          Speeds of the twin-separation exponent against U (beyond the paper), with the
+          twins' offset and end time; the twins' own speeds are included.
+        properties:
+          U:
+            $ref: "#/$defs/speed_grid"
+            default: {start: 22.0, stop: 32.0, step: 1.0}
+      gust:
+        type: object
+        additionalProperties: false
+        description: >-
+          Gust runs on the upper branch (Figs. 13-16) and the jump map over U x amplitude
+          (beyond the paper: did the gust move the wing to the other branch?). The gust's
+          wavelength and front time are the run configuration's gust section. A run
+          without gust is added at every speed, as the reference.
+        properties:
+          cases:
+            type: array
+            minItems: 1
+            description: The paper's gust cases, one entry per speed.
+            items:
+              type: object
+              additionalProperties: false
+              required: [U, amplitudes]
+              properties:
+                U:
+                  $ref: "#/$defs/speed"
+                amplitudes:
+                  $ref: "#/$defs/amplitude_list"
+            default:
+              - {U: 19.0, amplitudes: [0.05, 0.08, 0.10]}
+              - {U: 21.0, amplitudes: [0.05, 0.10, 0.13]}
+              - {U: 22.0, amplitudes: [0.05, 0.08, 0.10]}
+              - {U: 24.0, amplitudes: [0.03, 0.05, 0.10]}
+          jump_map:
+            type: object
+            additionalProperties: false
+            required: [U, amplitudes]
+            description: Grid of the gust jump map.
+            properties:
+              U:
+                $ref: "#/$defs/speed_grid"
+              amplitudes:
+                $ref: "#/$defs/amplitude_list"
+            default:
+              U: [20.0, 21.0, 22.0, 23.0, 24.0]
+              amplitudes: [0.03, 0.06, 0.09, 0.12, 0.15]
+          t_end:
+            $ref: "#/$defs/end_time"
+            default: 20.0
+          aero:
+            $ref: "#/$defs/aero"
+      stiffness:
+        type: object
+        additionalProperties: false
+        description: Cubic pitch stiffness sweep (Figs. 17-19).
+        properties:
+          U:
+            $ref: "#/$defs/speed_list"
+            default: [22.0, 24.0]
+          k_alpha2:
+            description: Cubic pitch stiffness values, a list or an inclusive range {start, stop, step}.
+            oneOf:
+              - type: array
+                minItems: 1
+                items: {$ref: "../../solver/config.schema.yaml#/properties/k_alpha2"}
+              - type: object
+                additionalProperties: false
+                required: [start, stop, step]
+                properties:
+                  start: {$ref: "../../solver/config.schema.yaml#/properties/k_alpha2"}
+                  stop: {$ref: "../../solver/config.schema.yaml#/properties/k_alpha2"}
+                  step: {type: number, exclusiveMinimum: 0, maximum: 1.0e+12, units: N m rad-3}
+            default: [100.0, 250.0, 500.0, 750.0, 1000.0, 1500.0, 2000.0]
+          t_end:
+            $ref: "#/$defs/end_time"
+            default: 20.0
+          aero:
+            $ref: "#/$defs/aero"
+      wake:
+        type: object
+        additionalProperties: false
+        description: >-
+          UVLM runs (always aero = uvlm) whose final wake is drawn in Fig. 3: one below the
+          Hopf speed (static deflection), one above (oscillating).
+        properties:
+          U:
+            $ref: "#/$defs/speed_list"
+            default: [20.0, 24.0]
+          t_end:
+            $ref: "#/$defs/end_time"
+            default: 10.0
+      equilibria:
+        type: object
+        additionalProperties: false
+        description: >-
+          Speeds of the static equilibria and their linear stability (issue 5's
+          `python -m analysis equilibria`, with the bifurcation sweep's aerodynamic model):
+          the unstable branches of Fig. 7 and the stability column of the reproduction table.
+          Each speed costs one or two eigenvalue problems of the coupled one-step map.
+        properties:
+          U:
+            $ref: "#/$defs/speed_grid"
+            default: {start: 15.0, stop: 33.0, step: 2.0}
+      polar:
+        type: object
+        additionalProperties: false
+        description: Steady UVLM polar of Fig. 4 (python -m solver polar).
+        properties:
+          aspect_ratio:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1000
+            default: 1.7
+            units: "1"
+            description: Span / chord of the wing.
+          camber:
+            $ref: "../../solver/config.schema.yaml#/properties/lattice/properties/camber"
+            default: NACA23012
+          n_chord:
+            $ref: "../../solver/config.schema.yaml#/properties/lattice/properties/n_chord"
+            default: 8
+          n_span:
+            $ref: "../../solver/config.schema.yaml#/properties/lattice/properties/n_span"
+            default: 32
+          alpha_deg:
+            type: array
+            minItems: 1
+            items: {type: number, minimum: -30, maximum: 30}
+            default: [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]
+            units: deg
+            description: Angles of attack.
+      heave:
+        type: object
+        additionalProperties: false
+        description: Plunging-wing UVLM runs of Fig. 5 (python -m solver prescribed).
+        properties:
+          aspect_ratio:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1000
+            default: 4.0
+            units: "1"
+            description: Span / chord of the wing.
+          n_chord:
+            $ref: "../../solver/config.schema.yaml#/properties/lattice/properties/n_chord"
+            default: 4
+          n_span:
+            $ref: "../../solver/config.schema.yaml#/properties/lattice/properties/n_span"
+            default: 13
+          alpha_deg:
+            type: number
+            minimum: -30
+            maximum: 30
+            default: 5.0
+            units: deg
+            description: Mean angle of attack.
+          plunge_amplitude:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 10
+            default: 0.1
+            units: "1"
+            description: Plunge amplitude as a fraction of the chord.
+          reduced_frequencies:
+            type: array
+            minItems: 1
+            items: {type: number, exclusiveMinimum: 0, maximum: 10}
+            default: [0.1, 0.3, 0.5]
+            units: "1"
+            description: Reduced frequencies k = omega c / (2 U).
+          periods:
+            type: integer
+            minimum: 1
+            maximum: 100
+            default: 2
+            units: "1"
+            description: Periods run; the last one is drawn.
+  # -------------------------------------------------------------- figures
+  figures:
+    type: object
+    additionalProperties: false
+    description: Which runs the figures draw (speeds must be points of the named sweep).
+    properties:
+      time_history_U:
+        $ref: "#/$defs/speed_list"
+        default: [18.0, 20.0, 22.0, 24.0]
+        description: Speeds of Fig. 6 (bifurcation sweep points, upper branch).
+      lco_U:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {$ref: "#/$defs/speed"}
+        default: [18.0, 25.0]
+        description: Speed range [low, high] of Fig. 8 (LCO peak amplitudes).
+      decay_U:
+        $ref: "#/$defs/speed"
+        default: 32.0
+        description: Speed of Fig. 11 (a bifurcation sweep point).
+      stiffness_history_U:
+        $ref: "#/$defs/speed"
+        default: 22.0
+        description: Speed of Fig. 17 (a stiffness sweep speed).
+      dpi:
+        type: integer
+        minimum: 50
+        maximum: 600
+        default: 150
+        units: "1"
+        description: Resolution of the PNG figures (the PDFs are vector graphics).
+$defs:
+  speed:
+    $ref: "../../solver/config.schema.yaml#/properties/U"
+  end_time:
+    $ref: "../../solver/config.schema.yaml#/properties/t_end"
+  aero:
+    $ref: "../../solver/config.schema.yaml#/properties/aero"
+    description: Aerodynamic model of this sweep's runs (default the run configuration's aero).
+  speed_list:
+    type: array
+    minItems: 1
+    items: {$ref: "#/$defs/speed"}
+    units: m s-1
+  speed_grid:
+    description: Speeds, a list or an inclusive range {start, stop, step}.
+    units: m s-1
+    oneOf:
+      - $ref: "#/$defs/speed_list"
+      - type: object
+        additionalProperties: false
+        required: [start, stop, step]
+        properties:
+          start: {$ref: "#/$defs/speed"}
+          stop: {$ref: "#/$defs/speed"}
+          step: {type: number, exclusiveMinimum: 0, maximum: 100, units: m s-1}
+  amplitude_list:
+    type: array
+    minItems: 1
+    items: {$ref: "../../solver/config.schema.yaml#/properties/gust/properties/amplitude"}
+    units: "1"
