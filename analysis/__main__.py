@@ -8,6 +8,9 @@ Commands (``--help`` on each lists its options with units):
 - ``spectrum RUN.nc --out F.nc``                  power spectrum of one run, lines in the attributes
 - ``separation REF.nc TWIN.nc --out D.nc``        twin-run separation d(t) and its fitted exponent
 - ``lyapunov --model lorenz``                     Benettin's exponent of a reference system, as JSON
+- ``figure KIND --out FIG.png ...``               one workflow figure, PNG and PDF (analysis.figures)
+- ``plan-refinement``, ``lyapunov-table``, ``reproduce``   the workflow's sweep refinement, twin-separation
+  table and reproduction table R1-R14 (analysis.reproduction)
 
 Analysis settings are changed with ``--set name=value`` (see ``analysis.settings``),
 e.g. ``--set transient=5 --set k_max=32``. Bad input gives a one-line error and exit 2.
@@ -210,6 +213,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--perturbation", type=float, default=1e-8, help="initial separation (default 1e-8)")
     p.add_argument("--segments", type=int, default=10, help="segments for the s.d. (default 10)")
     p.set_defaults(func=cmd_lyapunov)
+
+    # The workflow's figures and reproduction table (issue 6): figure, plan-refinement,
+    # lyapunov-table, reproduce (figures imports matplotlib only when it draws).
+    from . import figures, reproduction
+
+    figures.register(sub, set_help)
+    reproduction.register(sub, set_help)
     return parser
 
 

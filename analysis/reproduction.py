@@ -1,0 +1,678 @@
+"""The paper's results R1-R14 (MODEL.md §6) against ours, and the sweep refinement they share.
+
+From the workflow's aggregates (``results/analysis/*.nc``, made by :func:`analysis.summary.summarise_runs`):
+
+- :func:`response_labels` - one label per speed of a branch (regime, period, sign of the static offset);
+- :func:`refinement_plan` - the speeds to add between neighbouring points whose labels differ,
+  and the runs to lengthen because they had not settled (the workflow's ``plan_bifurcation``);
+- :func:`bifurcation_speeds` - pitchfork, Hopf, period-doubling and chaos-onset speeds read
+  from the time-marched sweep (with brackets), for the table and the figures;
+- :func:`separation_table` - the twin-separation exponent over U (``results/analysis/lyapunov.nc``);
+- :func:`reproduction_table` - the rows of ``results/reproduction.csv`` / ``.md``.
+
+Units: speeds m/s, angles rad, plunge m (positive down; the paper's static values are
+magnitudes), frequencies Hz, exponents 1/s. Where the machinery for a value is missing
+(e.g. the stability analysis of issue 5), the table says "not available".
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterable, Sequence
+
+import numpy as np
+import xarray as xr
+
+__all__ = [
+    "SpeedEstimate",
+    "response_labels",
+    "refinement_plan",
+    "bifurcation_speeds",
+    "separation_table",
+    "gust_outcomes",
+    "reproduction_table",
+    "write_table",
+]
+
+#: Regimes that say nothing yet about the long-time response.
+UNKNOWN_REGIMES = ("unsettled", "too short", "no run")
+
+
+def _canonical(value: float) -> float:
+    """10 significant digits, as in the workflow's file names (so 15 + 7 * 0.1 is 15.7)."""
+    value = float(f"{float(value):.10g}")
+    return 0.0 if value == 0 else value
+
+
+def _label(regime: str, period_number: int, branch_sign: int) -> str | None:
+    if regime in UNKNOWN_REGIMES:
+        return None
+    if regime == "failed":
+        return "failed"
+    if period_number == 0:
+        return f"fixed point, sign {branch_sign:+d}" if branch_sign else "fixed point, trivial"
+    if period_number > 0:
+        return f"period-{period_number}, sign {branch_sign:+d}" if branch_sign else f"period-{period_number}, symmetric"
+    return "not periodic"
+
+
+def response_labels(summary: xr.Dataset, branch: float) -> list[tuple[float, str | None]]:
+    """``[(U, label), ...]`` of one branch, sorted by U; label None where the run is unsettled,
+    too short or missing. The label joins the regime (fixed point / period-k / not periodic /
+    failed) with the sign of the settled mean pitch, so a pitchfork, a Hopf bifurcation, a
+    period doubling and a change of branch all change it."""
+    if "branch" in summary.dims:
+        summary = summary.sel(branch=branch)
+    out = []
+    for U in summary["U"].values:
+        row = summary.sel(U=U)
+        out.append((float(U), _label(str(row["regime"].values), int(row["period_number"].values),
+                                     int(row["branch_sign"].values))))
+    return out
+
+
+def refinement_plan(summary: xr.Dataset, step: float) -> dict:
+    """Where to refine a coarse speed sweep and which runs to lengthen.
+
+    Between two neighbouring speeds of a branch whose labels (:func:`response_labels`)
+    differ, or where either is unknown (not settled), speeds ``step`` apart are added
+    (strictly inside the interval, 10 significant digits). Runs that are unsettled or too
+    short are listed for lengthening. ``step = 0`` adds no speeds.
+
+    Returns ``{"refine_U": [...], "extend": [[U, branch], ...], "boundaries": [...], "step": step}``.
+    """
+    if not (math.isfinite(step) and step >= 0):
+        raise ValueError(f"step must be a speed >= 0 m/s, got {step!r}")
+    branches = summary["branch"].values.tolist() if "branch" in summary.dims else [float(summary["branch"].values)]
+    refine: set[float] = set()
+    extend: list[list[float]] = []
+    boundaries = []
+    for branch in branches:
+        labels = response_labels(summary, branch)
+        for U, label in labels:
+            if label is None:
+                extend.append([U, int(branch)])
+        for (U0, a), (U1, b) in zip(labels, labels[1:]):
+            if a is not None and a == b:
+                continue
+            boundaries.append({"branch": int(branch), "between": [U0, U1], "from": a, "to": b})
+            if step > 0:
+                count = int(math.floor((U1 - U0) / step - 0.5))
+                refine.update(_canonical(U0 + j * step) for j in range(1, count + 1))
+    coarse = {_canonical(u) for u in summary["U"].values}
+    return {"refine_U": sorted(refine - coarse), "extend": extend, "boundaries": boundaries, "step": step}
+
+
+@dataclass(frozen=True)
+class SpeedEstimate:
+    """A speed (m/s) read from a sweep: ``value`` with the bracket ``[low, high]`` of the
+    neighbouring grid points that enclose it, and how it was obtained."""
+
+    value: float
+    low: float
+    high: float
+    method: str
+
+    @property
+    def found(self) -> bool:
+        return math.isfinite(self.value)
+
+    def as_dict(self) -> dict:
+        return {"value": self.value, "low": self.low, "high": self.high, "method": self.method}
+
+
+NOT_FOUND = SpeedEstimate(math.nan, math.nan, math.nan, "not found in the sweep")
+
+
+def _branch_rows(summary: xr.Dataset, branch: float = 1.0) -> xr.Dataset:
+    if "branch" in summary.dims:
+        if branch not in summary["branch"].values:
+            branch = float(summary["branch"].values[0])
+        return summary.sel(branch=branch)
+    return summary
+
+
+def _first(U: np.ndarray, mask: np.ndarray, after: float = -math.inf) -> int | None:
+    hits = np.nonzero(mask & (U > after))[0]
+    return int(hits[0]) if hits.size else None
+
+
+def bifurcation_speeds(summary: xr.Dataset, branch: float = 1.0) -> dict[str, SpeedEstimate]:
+    """Bifurcation speeds of one branch of a time-marched speed sweep (``bifurcation.nc``).
+
+    - ``pitchfork`` (R1): the static deflection starts. Near a supercritical pitchfork
+      ``alpha_s^2`` is linear in the dynamic pressure, so a straight-line fit of
+      ``mean_alpha^2`` against ``U^2`` over the static fixed points extrapolated to zero
+      gives the speed (needs two such points inside their bracket, else the bracket's middle).
+    - ``hopf`` (R2): the static branch starts to oscillate. Near a supercritical Hopf the
+      squared LCO amplitude is linear in U; a fit over the first (up to three) periodic
+      points gives the speed, else the bracket's middle.
+    - ``period_2``, ``period_4`` (R6): first speeds with period 2 and 4 (bracket middles).
+    - ``aperiodic`` (R7): first speed whose response is not periodic.
+    - ``restabilisation`` (R8): first speed past the Hopf speed at which the response is a
+      fixed point again.
+    """
+    rows = _branch_rows(summary, branch)
+    U = np.asarray(rows["U"].values, dtype=float)
+    period = np.asarray(rows["period_number"].values, dtype=int)
+    regime = np.asarray(rows["regime"].values).astype(str)
+    sign = np.asarray(rows["branch_sign"].values, dtype=int)
+    known = ~np.isin(regime, UNKNOWN_REGIMES + ("failed",))
+    fixed_trivial = known & (period == 0) & (sign == 0)
+    fixed_static = known & (period == 0) & (sign != 0)
+    periodic = known & (period > 0)
+    out: dict[str, SpeedEstimate] = {}
+
+    def bracket(index: int | None, before: np.ndarray, method: str) -> SpeedEstimate:
+        if index is None:
+            return NOT_FOUND
+        earlier = np.nonzero(before[:index])[0]
+        low = float(U[earlier[-1]]) if earlier.size else math.nan
+        high = float(U[index])
+        value = 0.5 * (low + high) if math.isfinite(low) else high
+        return SpeedEstimate(value, low, high, method if math.isfinite(low) else "first grid point (no point before)")
+
+    i_static = _first(U, fixed_static | (periodic & (sign != 0)))
+    pitchfork = bracket(i_static, fixed_trivial, "middle of the bracket")
+    if i_static is not None:
+        mean_alpha = np.asarray(rows["mean_alpha"].values, dtype=float)
+        static = np.nonzero(fixed_static)[0]
+        if static.size >= 2:
+            slope, intercept = np.polyfit(U[static] ** 2, mean_alpha[static] ** 2, 1)
+            if slope > 0 and intercept < 0:
+                estimate = math.sqrt(-intercept / slope)
+                if (not math.isfinite(pitchfork.low) or pitchfork.low - 1e-9 <= estimate) and estimate <= pitchfork.high + 1e-9:
+                    pitchfork = SpeedEstimate(estimate, pitchfork.low, pitchfork.high,
+                                              f"alpha_s^2 linear in U^2 over {static.size} static points")
+    out["pitchfork"] = pitchfork
+
+    i_hopf = _first(U, periodic & (sign != 0)) if i_static is not None else None
+    hopf = bracket(i_hopf, fixed_static, "middle of the bracket")
+    if i_hopf is not None and math.isfinite(hopf.low):
+        amplitude = 0.5 * (np.asarray(rows["alpha_max"].values, dtype=float) - np.asarray(rows["alpha_min"].values, dtype=float))
+        lco = [i for i in range(i_hopf, min(i_hopf + 3, U.size)) if periodic[i] and sign[i] != 0]
+        if len(lco) >= 2:
+            slope, intercept = np.polyfit(U[lco], amplitude[lco] ** 2, 1)
+            if slope > 0:
+                estimate = -intercept / slope
+                if hopf.low - 1e-9 <= estimate <= hopf.high + 1e-9:
+                    hopf = SpeedEstimate(estimate, hopf.low, hopf.high,
+                                         f"LCO amplitude^2 linear in U over {len(lco)} points")
+    out["hopf"] = hopf
+    out["period_2"] = bracket(_first(U, known & (period == 2)), known & (period == 1), "middle of the bracket")
+    out["period_4"] = bracket(_first(U, known & (period == 4)), known & (period == 2), "middle of the bracket")
+    out["aperiodic"] = bracket(_first(U, known & (period < 0)), periodic, "middle of the bracket")
+    after = hopf.high if hopf.found else math.inf
+    i_rest = _first(U, known & (period == 0), after=after)
+    out["restabilisation"] = bracket(i_rest, known & (period != 0) & (U > after - 1e-9), "middle of the bracket") \
+        if i_rest is not None else NOT_FOUND
+    return out
+
+
+# ----------------------------------------------------------------------------- twin separations
+def separation_table(pairs: Sequence[tuple[str, str]]) -> xr.Dataset:
+    """Twin-separation exponents over U from ``(reference run, twin run)`` file pairs.
+
+    For each pair, ``d(t)`` over the structural state (:func:`analysis.chaos.run_separation`)
+    and the slope of ``ln d`` over its automatically found linear region
+    (:func:`analysis.chaos.separation_exponent`). Where ``d`` is not positive at every sample
+    (both runs settled onto the same fixed point to the last bit) or does not grow, the
+    exponent is NaN and ``note`` says why. Dims ``U``.
+    """
+    from .chaos import run_separation, separation_exponent
+
+    if not pairs:
+        raise ValueError("pairs must hold at least one (reference, twin) pair")
+    rows = []
+    for reference_path, twin_path in pairs:
+        with xr.open_dataset(reference_path) as reference, xr.open_dataset(twin_path) as twin:
+            reference, twin = reference.load(), twin.load()
+        U = float(reference["U"].values)
+        if float(twin["U"].values) != U:
+            raise ValueError(f"{reference_path} and {twin_path} are at different speeds")
+        d = run_separation(reference, twin)
+        row = {"U": U, "exponent": math.nan, "uncertainty": math.nan, "t_start": math.nan, "t_end": math.nan,
+               "r_squared": math.nan, "d0": float(d.values[0]), "d_max": float(np.max(d.values)),
+               "note": "", "reference": str(reference_path), "twin": str(twin_path)}
+        positive = d.where(d > 0, drop=True)
+        if positive.size < d.size:
+            row["note"] = "the separation reaches 0 (both runs on the same state to the last bit)"
+        else:
+            fit = separation_exponent(d)
+            row.update(exponent=fit.exponent, uncertainty=fit.uncertainty, t_start=fit.t_start,
+                       t_end=fit.t_end, r_squared=fit.r_squared, note=fit.reason or "exponential growth fitted")
+        rows.append(row)
+    rows.sort(key=lambda r: r["U"])
+    units = {"exponent": ("s-1", "largest Lyapunov exponent estimate: slope of ln d(t) over its linear region"),
+             "uncertainty": ("s-1", "standard error of the exponent"),
+             "t_start": ("s", "start of the fitted region"), "t_end": ("s", "end of the fitted region"),
+             "r_squared": ("1", "coefficient of determination of the fit"),
+             "d0": ("1", "initial separation (SI units of the state, unweighted)"),
+             "d_max": ("1", "largest separation"),
+             "note": ("1", "how the exponent was obtained or why it is missing"),
+             "reference": ("1", "reference run file"), "twin": ("1", "twin run file")}
+    data = {}
+    for name, (unit, long_name) in units.items():
+        values = [r[name] for r in rows]
+        data[name] = ("U", np.array(values, dtype=object if isinstance(values[0], str) else float),
+                      {"units": unit, "long_name": long_name})
+    ds = xr.Dataset(data, coords={"U": ("U", [r["U"] for r in rows], {"units": "m s-1", "long_name": "free-stream speed"})})
+    for name in ("note", "reference", "twin"):
+        ds[name] = ds[name].astype(str)
+    ds.attrs["title"] = "Twin-run separation exponents against the free-stream speed"
+    return ds
+
+
+# ----------------------------------------------------------------------------- gusts
+def gust_outcomes(gust: xr.Dataset) -> xr.Dataset:
+    """Per (U, gust_amplitude): did the gust move the wing to the other static branch?
+
+    ``outcome``: 1 jumped to the other branch (settled branch sign opposite to the no-gust
+    run's at that speed), 0 stayed, 2 settled elsewhere (another regime or a sign of 0),
+    -1 unknown (no run, not settled, or no usable reference). ``reference_sign`` is the
+    no-gust run's settled branch sign.
+    """
+    if "gust_amplitude" not in gust.dims:
+        raise ValueError("the gust summary needs a gust_amplitude dimension")
+    if 0.0 not in gust["gust_amplitude"].values:
+        raise ValueError("the gust summary needs the no-gust reference (gust_amplitude = 0)")
+    sign = gust["branch_sign"].astype(int)
+    regime = gust["regime"].astype(str)
+    reference = gust.sel(gust_amplitude=0.0)
+    ref_sign = reference["branch_sign"].astype(int)
+    ref_known = ~reference["regime"].astype(str).isin(UNKNOWN_REGIMES + ("failed",))
+    known = ~regime.isin(UNKNOWN_REGIMES + ("failed",))
+    outcome = xr.where(sign == ref_sign, 0, xr.where((sign == -ref_sign) & (sign != 0), 1, 2))
+    outcome = xr.where(known & ref_known & (ref_sign != 0), outcome, -1).astype(np.int8)
+    outcome.attrs = {"units": "1", "long_name": "gust outcome: 1 jumped branch, 0 stayed, 2 settled elsewhere, -1 unknown"}
+    ref_sign = ref_sign.astype(np.int8)
+    ref_sign.attrs = {"units": "1", "long_name": "settled branch sign without gust"}
+    return xr.Dataset({"outcome": outcome, "reference_sign": ref_sign})
+
+
+# ----------------------------------------------------------------------------- the table
+@dataclass
+class Row:
+    """One row of the reproduction table."""
+
+    result: str
+    quantity: str
+    paper: str
+    ours: str
+    stability: str = "not available"
+    difference: str = ""
+    note: str = ""
+
+    FIELDS = ("result", "quantity", "paper", "ours", "stability", "difference", "note")
+
+    def as_dict(self) -> dict:
+        return {name: getattr(self, name) for name in self.FIELDS}
+
+
+def _fmt(value: float, digits: int = 4) -> str:
+    return "n/a" if value is None or not math.isfinite(value) else f"{value:.{digits}g}"
+
+
+def _difference(ours: float, paper: float, unit: str) -> str:
+    if not (math.isfinite(ours) and math.isfinite(paper)):
+        return "n/a"
+    delta = ours - paper
+    relative = f" ({100 * delta / paper:+.1f} %)" if paper else ""
+    return f"{delta:+.3g} {unit}{relative}".replace("  ", " ")
+
+
+def _at(summary: xr.Dataset, U: float, **selection) -> tuple[xr.Dataset | None, float]:
+    """The summary row nearest to speed U (m/s) and the speed used."""
+    if summary is None or summary.sizes.get("U", 0) == 0:
+        return None, math.nan
+    for dim, value in selection.items():
+        if dim in summary.dims:
+            if value not in summary[dim].values:
+                return None, math.nan
+            summary = summary.sel({dim: value})
+    row = summary.sel(U=U, method="nearest")
+    return row, float(row["U"].values)
+
+
+def _speed_text(estimate: SpeedEstimate) -> str:
+    if not estimate.found:
+        return "not found in the sweep"
+    if math.isfinite(estimate.low):
+        return f"{estimate.value:.4g} m/s (between {estimate.low:g} and {estimate.high:g}; {estimate.method})"
+    return f"{estimate.value:.4g} m/s ({estimate.method})"
+
+
+def _used(U_used: float, U_wanted: float) -> str:
+    return "" if U_used == U_wanted else f" (nearest speed in the sweep: {U_used:g} m/s)"
+
+
+def _equilibria_speeds(equilibria: xr.Dataset | None) -> dict[str, float]:
+    """Bifurcation speeds from issue 5's ``equilibria.nc``: the pitchfork speed of the steady
+    continuation (attribute ``pitchfork_speed``), and the Hopf speed and frequency read from
+    where the upper static branch turns unstable on its speed grid (the middle of that
+    bracket; ``python -m analysis stability --locate hopf`` refines it to 0.01 m/s)."""
+    if equilibria is None:
+        return {}
+    out: dict[str, float] = {}
+    for name in ("pitchfork_speed", "U_s"):
+        if name in equilibria.attrs and math.isfinite(float(equilibria.attrs[name])):
+            out["pitchfork"] = float(equilibria.attrs[name])
+            break
+    if "branch" in equilibria.dims and "upper" in equilibria["branch"].values and "stable" in equilibria:
+        upper = equilibria.sel(branch="upper")
+        stable = np.asarray(upper["stable"].values).astype(int)
+        U = np.asarray(upper["U"].values, dtype=float)
+        exists = np.isfinite(np.asarray(upper["alpha"].values, dtype=float))
+        for i in range(1, U.size):
+            if exists[i - 1] and exists[i] and stable[i - 1] == 1 and stable[i] == 0:
+                out["hopf"] = 0.5 * (U[i - 1] + U[i])
+                out["hopf_bracket_low"], out["hopf_bracket_high"] = float(U[i - 1]), float(U[i])
+                if "frequency" in upper:
+                    out["hopf_frequency"] = float(np.asarray(upper["frequency"].values)[i, 0])
+                break
+    return out
+
+
+def _equilibrium_at(equilibria: xr.Dataset | None, U: float) -> str:
+    """The upper static equilibrium nearest to U, in words, for the R3/R8 rows."""
+    if equilibria is None or "branch" not in equilibria.dims or "upper" not in equilibria["branch"].values:
+        return "not available"
+    row = equilibria.sel(branch="upper").sel(U=U, method="nearest")
+    alpha, h = float(row["alpha"]), float(row["h"])
+    if not math.isfinite(alpha):
+        return f"no upper equilibrium at {float(row['U']):g} m/s"
+    flag = {1: "stable", 0: "unstable", -1: "stability not computed"}[int(row["stable"])]
+    return f"{abs(alpha):.4g} rad / {abs(h):.4g} m, {flag}{_used(float(row['U']), U)}"
+
+
+def _jumps(gust: xr.Dataset | None, outcomes: xr.Dataset | None, U: float) -> tuple[str, dict[float, int], float]:
+    """Outcome per gust amplitude at the sweep speed nearest to U."""
+    if gust is None or outcomes is None:
+        return "no gust runs", {}, math.nan
+    row = outcomes.sel(U=U, method="nearest")
+    used = float(row["U"].values)
+    amplitudes = [a for a in row["gust_amplitude"].values if a > 0 and int(row["outcome"].sel(gust_amplitude=a)) != -1]
+    result = {float(a): int(row["outcome"].sel(gust_amplitude=a)) for a in amplitudes}
+    words = {0: "no jump", 1: "jump", 2: "settles elsewhere"}
+    text = "; ".join(f"{100 * a:g} %: {words[o]}" for a, o in result.items()) or "no settled gust run"
+    return text, result, used
+
+
+def reproduction_table(
+    bifurcation: xr.Dataset,
+    dynamics: xr.Dataset | None = None,
+    gust: xr.Dataset | None = None,
+    stiffness: xr.Dataset | None = None,
+    lyapunov: xr.Dataset | None = None,
+    equilibria: xr.Dataset | None = None,
+    twin_U: float = 27.0,
+) -> list[Row]:
+    """The rows R1-R14 (MODEL.md §6): paper value, ours from time marching, ours from the
+    stability machinery where ``equilibria`` is given, and the difference."""
+    speeds = bifurcation_speeds(bifurcation, 1.0)
+    stability = _equilibria_speeds(equilibria)
+    eq_note = "" if equilibria is not None else "stability machinery (issue 5) not run"
+    rows: list[Row] = []
+
+    def stab(key: str, paper: float) -> tuple[str, str]:
+        if key not in stability:
+            return "not available", ""
+        return f"{stability[key]:.4g} m/s", _difference(stability[key], paper, "m/s")
+
+    s_text, s_diff = stab("pitchfork", 19.0)
+    rows.append(Row("R1", "static (pitchfork) bifurcation speed U_s", "19 m/s", _speed_text(speeds["pitchfork"]),
+                    s_text, _difference(speeds["pitchfork"].value, 19.0, "m/s") + (f"; stability {s_diff}" if s_diff else ""),
+                    "x_ea is calibrated so that the steady UVLM diverges at 19 m/s" + (f"; {eq_note}" if eq_note else "")))
+    h_text, h_diff = stab("hopf", 21.4)
+    if "hopf" in stability:
+        h_text = (f"{stability['hopf']:.4g} m/s (upper branch stable at {stability['hopf_bracket_low']:g}, "
+                  f"unstable at {stability['hopf_bracket_high']:g})")
+    rows.append(Row("R2", "Hopf speed U_H of the static branches", "21.4 m/s", _speed_text(speeds["hopf"]), h_text,
+                    _difference(speeds["hopf"].value, 21.4, "m/s") + (f"; stability {h_diff}" if h_diff else ""),
+                    "both branches are in bifurcation.nc (branch = +1, -1)"))
+
+    row, used = _at(bifurcation, 22.0, branch=1.0)
+    if row is not None:
+        a, h = abs(float(row["mean_alpha"])), abs(float(row["mean_h"]))
+        rows.append(Row("R3", "mean pitch / plunge magnitude at 22 m/s", "0.057 rad / 0.0058 m",
+                        f"{_fmt(a)} rad / {_fmt(h)} m ({row['regime'].values}){_used(used, 22.0)}",
+                        _equilibrium_at(equilibria, 22.0),
+                        f"{_difference(a, 0.057, 'rad')} / {_difference(h, 0.0058, 'm')}",
+                        "the plunge magnitude needs S C_La ~ 0.95 m2 (MODEL.md §6); expect the largest gap there"))
+
+    upper = _branch_rows(bifurcation, 1.0)
+    if speeds["hopf"].found:
+        past = upper.where((upper["U"] > speeds["hopf"].value) & (upper["U"] <= 25.0) & (upper["branch_sign"] != 0), drop=True)
+        past = past.where(np.isfinite(past["mean_alpha"]), drop=True) if past.sizes.get("U", 0) else past
+        if past.sizes.get("U", 0) >= 2:
+            Us = past["U"].values
+            slope_a = float(np.polyfit(Us, np.abs(past["mean_alpha"].values), 1)[0])
+            slope_h = float(np.polyfit(Us, np.abs(past["mean_h"].values), 1)[0])
+            agrees = slope_a < 0 < slope_h
+            rows.append(Row("R4", "beyond U_H: |mean pitch| falls, |mean plunge| rises with U", "trend",
+                            f"d|alpha|/dU = {slope_a:+.3g} rad/(m/s), d|h|/dU = {slope_h:+.3g} m/(m/s) over "
+                            f"{Us.min():g}-{Us.max():g} m/s", "not available", "agrees" if agrees else "differs"))
+        else:
+            rows.append(Row("R4", "beyond U_H: |mean pitch| falls, |mean plunge| rises with U", "trend",
+                            "fewer than 2 settled points between U_H and 25 m/s", difference="n/a"))
+    else:
+        rows.append(Row("R4", "beyond U_H: |mean pitch| falls, |mean plunge| rises with U", "trend",
+                        "no Hopf bifurcation found in the sweep", difference="n/a"))
+
+    source = dynamics if dynamics is not None else bifurcation
+    row, used = _at(source, 24.0, branch=1.0)
+    if row is not None:
+        f = float(row["frequency"])
+        levels = ", ".join(f"{k} {float(row[v]):.3g} dB" for k, v in (("2f", "level_2f"), ("3f", "level_3f"))
+                           if math.isfinite(float(row[v])))
+        f_text, f_diff = ("not available", "")
+        if "hopf_frequency" in stability:
+            f_text = f"Hopf frequency {stability['hopf_frequency']:.4g} Hz"
+        rows.append(Row("R5", "24 m/s: period-1 LCO, dominant frequency with harmonics", "period-1, 2.2 Hz",
+                        f"{row['regime'].values}, {_fmt(f)} Hz{'; ' + levels if levels else ''}{_used(used, 24.0)}",
+                        f_text, _difference(f, 2.2, "Hz")))
+    for U, paper_k in ((25.0, 2), (26.0, 4)):
+        row, used = _at(source, U, branch=1.0)
+        if row is None:
+            continue
+        k = int(row["period_number"])
+        key = "period_2" if paper_k == 2 else "period_4"
+        stab_text = f"onset {stability[key]:.4g} m/s" if key in stability else "not available"
+        rows.append(Row("R6", f"period at {U:g} m/s (first period-{paper_k} speed)", f"period {paper_k}",
+                        f"{row['regime'].values}{_used(used, U)}; first period-{paper_k} speed: {_speed_text(speeds[key])}",
+                        stab_text, "agrees" if k == paper_k else "differs"))
+    if lyapunov is not None and lyapunov.sizes.get("U", 0):
+        lrow = lyapunov.sel(U=twin_U, method="nearest")
+        lam, err = float(lrow["exponent"]), float(lrow["uncertainty"])
+        used = float(lrow["U"])
+        regime_text = ""
+        row, _ = _at(source, used, branch=1.0)
+        if row is not None:
+            regime_text = f"; regime {row['regime'].values}, 0-1 K = {_fmt(float(row['zero_one_K']), 3)}"
+        window = (f" over {float(lrow['t_start']):.3g}-{float(lrow['t_end']):.3g} s"
+                  if math.isfinite(lam) else f" ({lrow['note'].values})")
+        rows.append(Row("R7", f"twin separation from d0 = 1e-6 m at {twin_U:g} m/s grows exponentially", "lambda > 0 (7-15 s)",
+                        f"lambda = {_fmt(lam, 3)} +- {_fmt(err, 2)} 1/s{window}{regime_text}{_used(used, twin_U)}",
+                        "not available", "agrees" if math.isfinite(lam) and lam - 2 * err > 0 else "differs"))
+    row, used = _at(bifurcation, 32.0, branch=1.0)
+    if row is not None:
+        a, h = abs(float(row["mean_alpha"])), abs(float(row["mean_h"]))
+        rows.append(Row("R8", "32 m/s: static equilibrium again", "0.157 rad / 0.032 m",
+                        f"{row['regime'].values}: {_fmt(a)} rad / {_fmt(h)} m{_used(used, 32.0)}",
+                        _equilibrium_at(equilibria, 32.0),
+                        f"{_difference(a, 0.157, 'rad')} / {_difference(h, 0.032, 'm')}",
+                        "issue 8 (basins) shows which initial states reach it"))
+
+    outcomes = gust_outcomes(gust) if gust is not None else None
+    paper_jumps = {"R9": (19.0, "no lasting effect (5, 8, 10 %)", {0.05: 0, 0.08: 0, 0.10: 0}),
+                   "R10": (21.0, "jump only near 13 % (5, 10 %: no jump)", {0.05: 0, 0.10: 0, 0.13: 1}),
+                   "R11": (22.0, "jump at about 10 % (5, 8 %: no jump)", {0.05: 0, 0.08: 0, 0.10: 1})}
+    for result, (U, paper_text, expected) in paper_jumps.items():
+        text, got, used = _jumps(gust, outcomes, U)
+        compared = [a for a in expected if a in got]
+        agree = compared and all((got[a] == 1) == (expected[a] == 1) for a in compared)
+        rows.append(Row(result, f"gust at {U:g} m/s", paper_text, text + _used(used, U), "not available",
+                        ("agrees" if agree else "differs") if compared else "n/a"))
+    smallest = {}
+    for U in (22.0, 24.0):
+        _, got, used = _jumps(gust, outcomes, U)
+        jumping = [a for a, o in got.items() if o == 1]
+        smallest[U] = (min(jumping) if jumping else math.nan, used)
+    s22, s24 = smallest[22.0][0], smallest[24.0][0]
+    rows.append(Row("R12", "gust at 24 m/s jumps at lower amplitudes than at 22 m/s", "3, 5, 10 %: lower than 22 m/s",
+                    f"smallest jumping amplitude: 24 m/s {_fmt(100 * s24, 3)} %, 22 m/s {_fmt(100 * s22, 3)} %",
+                    "not available",
+                    "agrees" if math.isfinite(s24) and (not math.isfinite(s22) or s24 < s22) else "differs"))
+    if gust is not None:
+        regime = gust["period_number"].astype(int)
+        reference = regime.sel(gust_amplitude=0.0)
+        known = ~gust["regime"].astype(str).isin(UNKNOWN_REGIMES + ("failed",)) & (gust["gust_amplitude"] > 0)
+        same = int(((regime == reference) & known).sum())
+        total = int(known.sum())
+        rows.append(Row("R13", "a gust changes mean values, not the regime", "trend",
+                        f"{same} of {total} settled gust runs keep the no-gust period number", "not available",
+                        "agrees" if total and same == total else "differs" if total else "n/a",
+                        "a branch jump keeps the regime (mirror image)"))
+
+    if stiffness is not None and "k_alpha2" in stiffness.dims and stiffness.sizes["k_alpha2"] >= 2:
+        parts, verdicts, magnitudes = [], [], {}
+        for U in stiffness["U"].values:
+            srow = stiffness.sel(U=U)
+            k = srow["k_alpha2"].values
+            mean = np.abs(srow["mean_alpha"].values)
+            amplitude = 0.5 * (srow["alpha_max"].values - srow["alpha_min"].values)
+            ok = np.isfinite(mean)
+            if ok.sum() < 2:
+                parts.append(f"{U:g} m/s: too few settled runs")
+                continue
+            slope_mean = float(np.polyfit(k[ok], mean[ok], 1)[0])
+            okA = np.isfinite(amplitude)
+            slope_amp = float(np.polyfit(k[okA], amplitude[okA], 1)[0]) if okA.sum() >= 2 else math.nan
+            magnitudes[float(U)] = float(np.nanmax(mean) - np.nanmin(mean))
+            verdicts.append(slope_mean < 0 and (not math.isfinite(slope_amp) or slope_amp <= 0))
+            parts.append(f"{U:g} m/s: d|alpha_s|/dk = {slope_mean:+.3g}, dA/dk = {_fmt(slope_amp, 3)} rad/(N m rad-3)")
+        more = ""
+        if 22.0 in magnitudes and 24.0 in magnitudes:
+            more = "; the change is larger at 24 m/s" if magnitudes[24.0] > magnitudes[22.0] else "; the change is larger at 22 m/s"
+        rows.append(Row("R14", "larger k_alpha2 lowers static deflections and LCO amplitudes, more at 24 than 22 m/s",
+                        "trend", "; ".join(parts) + more, "not available",
+                        "agrees" if verdicts and all(verdicts) and "larger at 24" in more else "differs"))
+    return rows
+
+
+def write_table(rows: Iterable[Row], csv_path: str | Path, md_path: str | Path, *, header: str = "") -> None:
+    """Write the rows as CSV (one column per field) and as a Markdown table."""
+    rows = list(rows)
+    csv_path, md_path = Path(csv_path), Path(md_path)
+    csv_path.parent.mkdir(parents=True, exist_ok=True)
+    with open(csv_path, "w", newline="", encoding="utf-8") as handle:
+        writer = csv.DictWriter(handle, fieldnames=Row.FIELDS)
+        writer.writeheader()
+        for row in rows:
+            writer.writerow(row.as_dict())
+    titles = ("#", "what", "paper", "ours (time marching)", "ours (stability)", "difference", "note")
+    lines = [header.rstrip() + "\n" if header else "", "| " + " | ".join(titles) + " |",
+             "|" + "---|" * len(titles)]
+    for row in rows:
+        cells = [str(v).replace("|", "\\|").replace("\n", " ") for v in row.as_dict().values()]
+        lines.append("| " + " | ".join(cells) + " |")
+    md_path.write_text("\n".join(line for line in lines if line is not None) + "\n", encoding="utf-8")
+
+
+def plan_to_json(plan: dict) -> str:
+    """The refinement plan as JSON (NaN-free)."""
+    return json.dumps(plan, indent=1, sort_keys=True)
+
+
+# ----------------------------------------------------------------------------- command line
+def _open_optional(path: str | None) -> xr.Dataset | None:
+    if path is None:
+        return None
+    try:
+        with xr.open_dataset(path) as ds:
+            return ds.load()
+    except FileNotFoundError:
+        raise ValueError(f"file not found: {path}") from None
+
+
+def cmd_plan_refinement(args) -> int:
+    """``plan-refinement``: the refinement plan of a coarse bifurcation summary, as JSON."""
+    summary = _open_optional(args.summary)
+    plan = refinement_plan(summary, args.step)
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.out).write_text(plan_to_json(plan) + "\n", encoding="utf-8")
+    print(f"wrote {args.out}: {len(plan['refine_U'])} speeds to add, {len(plan['extend'])} runs to lengthen",
+          file=__import__("sys").stderr)
+    return 0
+
+
+def cmd_lyapunov_table(args) -> int:
+    """``lyapunov-table``: twin-separation exponents over U from run pairs."""
+    from solver.io import provenance, write_dataset
+
+    if len(args.pairs) % 2:
+        raise ValueError(f"--pairs needs REFERENCE TWIN pairs; got {len(args.pairs)} files")
+    pairs = list(zip(args.pairs[0::2], args.pairs[1::2]))
+    for path in args.pairs:
+        if not Path(path).is_file():
+            raise ValueError(f"run file not found: {path}")
+    table = separation_table(pairs)
+    table.attrs.update(provenance(parameters={"pairs": [list(p) for p in pairs]}))
+    write_dataset(table, args.out)
+    print(f"wrote {args.out}: {table.sizes['U']} speeds", file=__import__("sys").stderr)
+    return 0
+
+
+def cmd_reproduce(args) -> int:
+    """``reproduce``: results/reproduction.csv and .md from the aggregates."""
+    bifurcation = _open_optional(args.bifurcation)
+    rows = reproduction_table(bifurcation, _open_optional(args.dynamics), _open_optional(args.gust),
+                              _open_optional(args.stiffness), _open_optional(args.lyapunov),
+                              _open_optional(args.equilibria), twin_U=args.twin_U)
+    header = ("Reproduction of Ghommem et al. (2012), results R1-R14 of MODEL.md §6. "
+              f"Aerodynamic model of the sweep: {bifurcation.attrs.get('aero_model', _aero_of(bifurcation))}. "
+              "Made by `python -m analysis reproduce` (the workflow's `reproduction` rule).")
+    write_table(rows, args.csv, args.md, header=header)
+    print(f"wrote {args.csv} and {args.md}: {len(rows)} rows", file=__import__("sys").stderr)
+    return 0
+
+
+def _aero_of(summary: xr.Dataset) -> str:
+    """The aerodynamic model of the runs of a summary (from their stored parameters)."""
+    try:
+        parameters = np.asarray(summary["parameters"].values).reshape(-1)
+        models = {json.loads(str(p)).get("aero", "?") for p in parameters if str(p)}
+        return ", ".join(sorted(models)) or "unknown"
+    except (KeyError, ValueError):
+        return "unknown"
+
+
+def register(sub, set_help: str) -> None:
+    """Add ``plan-refinement``, ``lyapunov-table`` and ``reproduce`` to ``python -m analysis``."""
+    p = sub.add_parser("plan-refinement", help="speeds to add around the bifurcations of a coarse sweep, runs to lengthen (JSON)")
+    p.add_argument("--summary", required=True, metavar="COARSE.nc", help="summary with dims U, branch")
+    p.add_argument("--step", type=float, required=True, help="spacing of the added speeds in m/s (0: none)")
+    p.add_argument("--out", required=True, metavar="PLAN.json")
+    p.set_defaults(func=cmd_plan_refinement)
+
+    p = sub.add_parser("lyapunov-table", help="twin-separation exponents (1/s) against U from run pairs")
+    p.add_argument("--pairs", nargs="+", required=True, metavar="RUN.nc", help="REFERENCE TWIN [REFERENCE TWIN ...]")
+    p.add_argument("--out", required=True, metavar="LYAPUNOV.nc")
+    p.set_defaults(func=cmd_lyapunov_table)
+
+    p = sub.add_parser("reproduce", help="the table R1-R14: the paper's values against ours (CSV and Markdown)")
+    p.add_argument("--bifurcation", required=True, metavar="BIFURCATION.nc")
+    p.add_argument("--dynamics", metavar="DYNAMICS.nc")
+    p.add_argument("--gust", metavar="GUST.nc")
+    p.add_argument("--stiffness", metavar="STIFFNESS.nc")
+    p.add_argument("--lyapunov", metavar="LYAPUNOV.nc")
+    p.add_argument("--equilibria", metavar="EQUILIBRIA.nc", help="issue 5's equilibria (optional)")
+    p.add_argument("--twin-U", type=float, default=27.0, help="speed of the twin runs of R7 in m/s (default 27)")
+    p.add_argument("--csv", required=True, metavar="TABLE.csv")
+    p.add_argument("--md", required=True, metavar="TABLE.md")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help + " (recorded only)")
+    p.set_defaults(func=cmd_reproduce)
