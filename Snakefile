@@ -1,0 +1,48 @@
+# The wingflutter workflow: config grids -> runs -> aggregates -> figures, the reproduction
+# table and an HTML report.
+#
+#   snakemake --cores 2                                   the full default (config/*.yaml)
+#   snakemake --cores 2 --configfile config/quick.yaml    the same DAG on tiny grids (minutes)
+#   snakemake -n                                          what would run, and why
+#   snakemake --report results/report.html                self-contained report
+#
+# The default profile (profiles/default -> workflow/profiles/default) sets rerun-incomplete,
+# keep-going and quiet shell commands. Stages: workflow/rules/{simulate,analyse,figures,report}.smk.
+
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+configfile: "config/config.yaml"      # the run configuration (solver/config.schema.yaml)
+configfile: "config/workflow.yaml"    # sweeps, analysis, batching (workflow/schemas/config.schema.yaml)
+
+
+include: "workflow/rules/common.smk"
+
+
+report: "workflow/report/workflow.rst"
+
+
+AGGREGATES = [f"results/analysis/{name}.nc" for name in ("bifurcation", "dynamics", "gust", "stiffness", "lyapunov")]
+if EQUILIBRIA:
+    AGGREGATES.append("results/analysis/equilibria.nc")
+
+
+rule all:
+    """Every figure (PNG and PDF), every aggregate, the reproduction table and the config."""
+    default_target: True
+    input:
+        AGGREGATES,
+        lambda wc: FIGURE_FILES,
+        "results/reproduction.csv",
+        "results/reproduction.md",
+        "results/config.yaml",
+
+
+localrules: all, effective_config, docs_figures, equilibria
+
+
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/analyse.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/report.smk"

@@ -1,0 +1,150 @@
+# Stage 2: run files -> aggregates with sweep dims (results/analysis/*.nc), by
+# `python -m analysis summarise` (xarray.open_mfdataset, dask) and friends.
+#
+# The bifurcation sweep is refined where it found something: the coarse grid is
+# summarised, a checkpoint (plan_bifurcation) lists the speeds between neighbouring
+# points whose responses differ and the runs that had not settled, and the final
+# bifurcation.nc holds the coarse, extended and refined runs together.
+
+
+rule summarise_bifurcation_coarse:
+    """The coarse bifurcation sweep (both branches), input of the refinement plan."""
+    input:
+        runs=[run_target(r) for r in BIF_COARSE],
+        sources=ANALYSIS_SOURCES,
+    output:
+        "results/analysis/bifurcation_coarse.nc",
+    params:
+        runs=files(BIF_COARSE),
+        settings=ANALYSIS_SETTINGS,
+    log:
+        "results/logs/summarise/bifurcation_coarse.log",
+    benchmark:
+        "results/benchmarks/summarise/bifurcation_coarse.tsv"
+    shell:
+        "python -m analysis summarise --runs {params.runs} --dims U branch {params.settings}"
+        " --out {output} > {log} 2>&1"
+
+
+checkpoint plan_bifurcation:
+    """Speeds to add (refine_step apart) between neighbouring coarse speeds whose responses
+    differ, and the coarse runs to lengthen because they had not settled."""
+    input:
+        summary="results/analysis/bifurcation_coarse.nc",
+        sources=ANALYSIS_SOURCES,
+    output:
+        PLAN_FILE,
+    params:
+        step=BIF["refine_step"],
+    log:
+        "results/logs/plan_bifurcation.log",
+    shell:
+        "python -m analysis plan-refinement --summary {input.summary} --step {params.step}"
+        " --out {output} > {log} 2>&1"
+
+
+def final_bifurcation_runs(wildcards=None) -> list:
+    return bifurcation_runs(checkpoints.plan_bifurcation.get().output[0])
+
+
+rule summarise_bifurcation:
+    """results/analysis/bifurcation.nc: dims U x branch, every bifurcation run."""
+    input:
+        runs=lambda wc: [run_target(r) for r in final_bifurcation_runs()],
+        sources=ANALYSIS_SOURCES,
+    output:
+        "results/analysis/bifurcation.nc",
+    params:
+        runs=lambda wc: files(final_bifurcation_runs()),
+        settings=ANALYSIS_SETTINGS,
+    log:
+        "results/logs/summarise/bifurcation.log",
+    benchmark:
+        "results/benchmarks/summarise/bifurcation.tsv"
+    shell:
+        "python -m analysis summarise --runs {params.runs} --dims U branch {params.settings}"
+        " --out {output} > {log} 2>&1"
+
+
+for _name, _runs, _dims in (("dynamics", DYNAMICS, ["U"]),
+                            ("gust", GUST_RUNS, ["U", "gust_amplitude"]),
+                            ("stiffness", STIFFNESS, ["U", "k_alpha2"])):
+
+    rule:
+        name:
+            f"summarise_{_name}"
+        input:
+            runs=[run_target(r) for r in _runs],
+            sources=ANALYSIS_SOURCES,
+        output:
+            f"results/analysis/{_name}.nc",
+        params:
+            runs=files(_runs),
+            dims=" ".join(_dims),
+            settings=ANALYSIS_SETTINGS,
+        log:
+            f"results/logs/summarise/{_name}.log",
+        benchmark:
+            f"results/benchmarks/summarise/{_name}.tsv"
+        shell:
+            "python -m analysis summarise --runs {params.runs} --dims {params.dims} {params.settings}"
+            " --out {output} > {log} 2>&1"
+
+
+_PAIRS = [r for U in LYAPUNOV_U for r in TWINS[U]]
+
+
+rule lyapunov_table:
+    """results/analysis/lyapunov.nc: the twin-separation exponent (1/s) against U."""
+    input:
+        runs=[run_target(r) for r in _PAIRS],
+        sources=ANALYSIS_SOURCES,
+    output:
+        "results/analysis/lyapunov.nc",
+    params:
+        pairs=files(_PAIRS),
+    log:
+        "results/logs/lyapunov_table.log",
+    benchmark:
+        "results/benchmarks/lyapunov_table.tsv"
+    shell:
+        "python -m analysis lyapunov-table --pairs {params.pairs} --out {output} > {log} 2>&1"
+
+
+# Issue 5 (equilibrium branches and their stability) provides `python -m analysis equilibria`.
+# `snakemake --cores 2 equilibria` makes only this. It is part of the default target (and
+# Fig. 7 draws the unstable branches dashed) when that entry point exists (EQUILIBRIA).
+rule equilibria:
+    input:
+        "results/analysis/equilibria.nc",
+
+
+def _parameter_options(aero: str) -> str:
+    """The run configuration's changes as `--param KEY=VALUE` (parameters only, no run keys)."""
+    changes = {k: v for k, v in base_overrides(aero, 0.0).items() if k.split(".")[0] not in solver_parameters.RUN_KEYS}
+    return quoted(a for k, v in sorted(changes.items()) for a in ("--param", f"{k}={_value_text(v)}"))
+
+
+rule equilibria_file:
+    """Static equilibria on the trivial and both mirror branches, with the linear stability
+    of each (issue 5's machinery), on the speeds of sweeps.equilibria."""
+    input:
+        warm=WARM_MARKER,
+        sources=SOLVER_SOURCES + ANALYSIS_SOURCES,
+    output:
+        "results/analysis/equilibria.nc",
+    params:
+        speeds=" ".join(number_text(u) for u in EQUILIBRIA_U),
+        aero=_aero("bifurcation"),
+        parameters=_parameter_options(_aero("bifurcation")),
+    log:
+        "results/logs/equilibria.log",
+    benchmark:
+        "results/benchmarks/equilibria.tsv"
+    threads: 1
+    resources:
+        runtime=240,
+        mem_mb=4000,
+    shell:
+        "python -m analysis equilibria --aero {params.aero} --speeds {params.speeds} {params.parameters}"
+        " --out {output} > {log} 2>&1"

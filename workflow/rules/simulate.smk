@@ -1,0 +1,169 @@
+# Stage 1: runs. Every job calls `python -m solver ...`; none computes anything itself.
+#
+# simulate          one coupled-wing run per job: results/runs/AERO/NAME.nc
+# simulate_batch    batching.runs_per_job > 1: that many runs in one process and one job,
+#                   results/runs/AERO/batch~ID/NAME.nc
+# simulate_wake     a UVLM run that also saves its final state (wake geometry) for Fig. 3
+# uvlm_polar, uvlm_heave   the UVLM alone (Figs. 4 and 5)
+# warm_numba_cache  compiles the numba kernels once, before the fan-out
+
+
+rule warm_numba_cache:
+    """Compile (or load) the numba kernels once, so that parallel jobs do not compile them
+    side by side (numba's on-disk cache beside the solver sources; cache=True kernels)."""
+    input:
+        SOLVER_SOURCES,
+    output:
+        WARM_MARKER,
+    log:
+        "results/logs/warm_numba_cache.log",
+    benchmark:
+        "results/benchmarks/warm_numba_cache.tsv"
+    params:
+        scratch="results/.cache/warm",
+    shell:
+        "mkdir -p {params.scratch} && ("
+        " python -m solver simulate --quiet --aero uvlm --t-end 0.02 --set gust.amplitude=0.05"
+        " --set gust.front_time=0 --out {params.scratch}/uvlm.nc"
+        " && python -m solver simulate --quiet --aero strip --t-end 0.02 --set gust.amplitude=0.05"
+        " --set gust.front_time=0 --out {params.scratch}/strip.nc"
+        " && python -m solver polar --aspect-ratio 2 --n-chord 2 --n-span 4 --alpha 0,2"
+        " --out {params.scratch}/polar.nc"
+        " && python -m solver prescribed --quiet --aspect-ratio 2 --n-chord 2 --n-span 4"
+        " --plunge-amplitude 0.1 --reduced-frequency 0.3 --t-end 0.5 --out {params.scratch}/heave.nc"
+        " ) > {log} 2>&1 && rm -rf {params.scratch} && date -u > {output}"
+
+
+rule simulate:
+    """One coupled-wing run. Exit code 1 (the run failed, e.g. the corrector diverged) is a
+    result, not an error: the file is written with status "failed: ..." and the analysis
+    reports it as such. The solver writes atomically, so a killed job leaves no file."""
+    input:
+        warm=WARM_MARKER,
+        sources=SOLVER_SOURCES,
+    output:
+        "results/runs/{aero}/{name}.nc",
+    wildcard_constraints:
+        aero="uvlm|strip|none",
+        name=RUN_NAME_PATTERN,
+    params:
+        arguments=lambda wc, output: quoted(simulate_arguments(Run.parse(wc.aero, wc.name), output[0])),
+    log:
+        "results/logs/simulate/{aero}/{name}.log",
+    benchmark:
+        "results/benchmarks/simulate/{aero}/{name}.tsv"
+    threads: 1
+    resources:
+        runtime=lambda wc: runtime_minutes([Run.parse(wc.aero, wc.name)]),
+        mem_mb=1000,
+    shell:
+        "python -m solver {params.arguments} > {log} 2>&1 || [ $? -eq 1 ]"
+
+
+def _batch_arguments(wildcards, output) -> str:
+    runs = BATCHES[(wildcards.aero, wildcards.batch)]
+    jobs = [quoted(simulate_arguments(r, f"{output[0]}/{r.name}.nc")) for r in runs]
+    return quoted(["--out-dir", output[0]] + [a for job in jobs for a in ("--job", job)])
+
+
+rule simulate_batch:
+    """batching.runs_per_job runs of one sweep, one after the other in one process
+    (workflow/scripts/simulate_batch.py calls the solver's own command line for each)."""
+    input:
+        warm=WARM_MARKER,
+        sources=SOLVER_SOURCES,
+        driver="workflow/scripts/simulate_batch.py",
+    output:
+        directory("results/runs/{aero}/batch~{batch}"),
+    wildcard_constraints:
+        aero="uvlm|strip|none",
+        batch="[0-9a-f]{10}",
+    params:
+        arguments=_batch_arguments,
+    log:
+        "results/logs/simulate/{aero}/batch~{batch}.log",
+    benchmark:
+        "results/benchmarks/simulate/{aero}/batch~{batch}.tsv"
+    threads: 1
+    resources:
+        runtime=lambda wc: runtime_minutes(BATCHES[(wc.aero, wc.batch)]),
+        mem_mb=1000,
+    shell:
+        "python {input.driver} {params.arguments} > {log} 2>&1"
+
+
+rule simulate_wake:
+    """A UVLM run that also writes its final solver state (the wake geometry) for Fig. 3."""
+    input:
+        warm=WARM_MARKER,
+        sources=SOLVER_SOURCES,
+    output:
+        run="results/runs/wake/{name}.nc",
+        state="results/runs/wake/{name}.state.npz",
+    wildcard_constraints:
+        name=RUN_NAME_PATTERN,
+    params:
+        arguments=lambda wc, output: quoted(simulate_arguments(
+            Run.parse("uvlm", wc.name), output.run, ("--checkpoint", output.state))),
+    log:
+        "results/logs/simulate/wake/{name}.log",
+    benchmark:
+        "results/benchmarks/simulate/wake/{name}.tsv"
+    threads: 1
+    resources:
+        runtime=lambda wc: runtime_minutes([Run.parse("uvlm", wc.name)]),
+        mem_mb=1000,
+    shell:
+        "python -m solver {params.arguments} > {log} 2>&1 || [ $? -eq 1 ]"
+
+
+POLAR = SWEEPS["polar"]
+HEAVE = SWEEPS["heave"]
+HEAVE_K = sorted({canonical(k) for k in HEAVE["reduced_frequencies"]})
+
+
+def _lattice_options(n_chord: int, n_span: int) -> str:
+    options = f"--n-chord {n_chord} --n-span {n_span}"
+    return options + (" --full-span" if n_span % 2 else "")
+
+
+rule uvlm_polar:
+    """Steady UVLM polar of a rectangular wing (Fig. 4)."""
+    input:
+        warm=WARM_MARKER,
+        sources=SOLVER_SOURCES,
+    output:
+        "results/runs/uvlm-alone/polar.nc",
+    params:
+        options=(f"--aspect-ratio {POLAR['aspect_ratio']} --camber {POLAR['camber']} "
+                 + _lattice_options(POLAR["n_chord"], POLAR["n_span"])
+                 + " --alpha " + ",".join(number_text(a) for a in POLAR["alpha_deg"])),
+    log:
+        "results/logs/uvlm_polar.log",
+    benchmark:
+        "results/benchmarks/uvlm_polar.tsv"
+    shell:
+        "python -m solver polar {params.options} --out {output} > {log} 2>&1"
+
+
+rule uvlm_heave:
+    """UVLM of a plunging rectangular wing at reduced frequency k (Fig. 5)."""
+    input:
+        warm=WARM_MARKER,
+        sources=SOLVER_SOURCES,
+    output:
+        "results/runs/uvlm-alone/heave_k~{k}.nc",
+    wildcard_constraints:
+        k=_FLOAT,
+    params:
+        options=(f"--aspect-ratio {HEAVE['aspect_ratio']} "
+                 + _lattice_options(HEAVE["n_chord"], HEAVE["n_span"])
+                 + f" --alpha {HEAVE['alpha_deg']} --plunge-amplitude {HEAVE['plunge_amplitude']}"
+                 + f" --periods {HEAVE['periods']}"),
+    log:
+        "results/logs/uvlm_heave/k~{k}.log",
+    benchmark:
+        "results/benchmarks/uvlm_heave/k~{k}.tsv"
+    shell:
+        "python -m solver prescribed --quiet {params.options} --reduced-frequency {wildcards.k}"
+        " --out {output} > {log} 2>&1"
