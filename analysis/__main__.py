@@ -11,6 +11,8 @@ Commands (``--help`` on each lists its options with units):
 - ``figure KIND --out FIG.png ...``               one workflow figure, PNG and PDF (analysis.figures)
 - ``plan-refinement``, ``lyapunov-table``, ``reproduce``   the workflow's sweep refinement, twin-separation
   table and reproduction table R1-R14 (analysis.reproduction)
+- ``equilibria``, ``stability``, ``floquet``       static branches and their stability, bifurcation
+  speeds, periodic orbits and Floquet multipliers (analysis.cli_stability)
 
 Analysis settings are changed with ``--set name=value`` (see ``analysis.settings``),
 e.g. ``--set transient=5 --set k_max=32``. Bad input gives a one-line error and exit 2.
@@ -220,6 +222,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     figures.register(sub, set_help)
     reproduction.register(sub, set_help)
+
+    # Equilibria, stability and periodic orbits (issue 5): equilibria, stability, floquet.
+    from .cli_stability import register as register_stability
+
+    register_stability(sub)
     return parser
 
 

@@ -536,8 +536,8 @@ def wing_branches(params, aero: str = "uvlm", *, U_min: float = 5.0, U_max: floa
 
 
 def wing_equilibria(params, aero: str = "uvlm", speeds: Sequence[float] = tuple(range(10, 35, 2)), *,
-                    stability: bool = True, mirror_lower: bool | None = None, n_modes: int = 4,
-                    n_eigs: int = 6, log: Callable[[str], None] | None = None, command: str | None = None):
+                    stability: bool = True, mirror_lower: bool | None = None, n_modes: int = 3,
+                    n_eigs: int = 4, log: Callable[[str], None] | None = None, command: str | None = None):
     """The equilibria dataset (``results/analysis/equilibria.nc``) on the speed grid ``speeds`` (m/s).
 
     Dims ``U``, ``branch`` (``trivial``, ``upper``, ``lower``) and ``mode`` (the ``n_modes``
@@ -619,3 +619,52 @@ def wing_equilibria(params, aero: str = "uvlm", speeds: Sequence[float] = tuple(
                  lower_branch_spectra="mirrored from the upper branch" if mirror_lower else "computed")
     ds.attrs.update(attrs)
     return ds, found
+
+
+def locate_wing_bifurcations(ds, params, aero: str = "uvlm", *, tol: float = 0.01, found: WingBranches | None = None,
+                             log: Callable[[str], None] | None = None) -> dict[str, dict]:
+    """Refine the bifurcation speeds bracketed by an equilibria dataset's ``stable`` flags
+    (:func:`wing_equilibria`) to ``tol`` m/s with :func:`analysis.stability.wing_crossing`,
+    and store them as attributes of ``ds``: ``pitchfork_speed_map`` (the trivial branch's
+    real multiplier through +1), ``trivial_flutter_speed`` (a complex pair of the trivial
+    branch; NaN if none in the grid), ``hopf_speed`` and ``hopf_frequency`` (the static
+    branches lose stability through a complex pair), ``restabilisation_speed`` (they regain
+    it). Returns the crossings as dicts."""
+    from .stability import wing_crossing
+
+    U = ds["U"].values.astype(float)
+    results: dict[str, dict] = {}
+
+    def bracket(branch: str, kind: str, direction: int) -> tuple[float, float] | None:
+        stable = ds["stable"].sel(branch=branch).values.astype(int)
+        growth_kind = ds["eigenvalue_imag"].sel(branch=branch).values[:, 0]
+        for i in range(1, U.size):
+            a, b = stable[i - 1], stable[i]
+            if min(a, b) < 0:
+                continue
+            lost, regained = (a == 1 and b == 0), (a == 0 and b == 1)
+            complex_there = abs(growth_kind[i if lost else i - 1]) > 1e-6
+            if direction == 1 and lost and complex_there == (kind == "complex"):
+                return float(U[i - 1]), float(U[i])
+            if direction == -1 and regained and kind == "complex":
+                return float(U[i - 1]), float(U[i])
+        return None
+
+    targets = {"pitchfork_speed_map": ("trivial", "real", 1), "trivial_flutter_speed": ("trivial", "complex", 1),
+               "hopf_speed": ("upper", "complex", 1), "restabilisation_speed": ("upper", "complex", -1)}
+    for name, (branch, kind, direction) in targets.items():
+        span = bracket(branch, kind, direction)
+        if span is None:
+            ds.attrs[name] = math.nan
+            ds.attrs[f"{name}_note"] = f"no {kind} crossing on the {branch} branch in the speed grid"
+            continue
+        crossing = wing_crossing(params, aero=aero, branch=branch, kind=kind, low=span[0], high=span[1], tol=tol,
+                                 direction=direction, branches=found, log=log)
+        results[name] = crossing.as_dict()
+        ds.attrs[name] = crossing.speed
+        ds.attrs[f"{name}_bracket"] = np.array([crossing.low, crossing.high])
+        if kind == "complex":
+            ds.attrs[name.replace("_speed", "_frequency")] = crossing.frequency
+        ds.attrs[f"{name}_note"] = (f"{kind} eigenvalue of the {branch} branch's one-step map through the unit "
+                                    f"circle, located to {tol} m/s (m s-1; frequency in Hz)")
+    return results

@@ -62,6 +62,8 @@ __all__ = [
     "locate_period_doubling",
     "wing_period_map",
     "wing_orbit",
+    "continue_wing_orbit",
+    "locate_wing_period_doubling",
 ]
 
 
@@ -327,6 +329,8 @@ def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: fl
             delta = np.linalg.solve(A, -np.concatenate([r, [g]]))
             x = x + delta[:n]
             T = T + float(delta[n])
+            if not T > 0:
+                raise ShootingFailure(f"the period left the physical range (T = {T:.4g}) at iteration {iteration}")
             continue
         # ---- Newton--Picard
         if V is None:
@@ -359,6 +363,8 @@ def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: fl
         sol = np.linalg.solve(A, rhs)
         x = x + V @ sol[:p] + dq
         T = T + float(sol[p])
+        if not T > 0:
+            raise ShootingFailure(f"the period left the physical range (T = {T:.4g}) at iteration {iteration}")
         # one subspace-iteration step: V <- orth(M V)
         V, _ = np.linalg.qr(W)
     multipliers = np.zeros(0, dtype=complex)
@@ -499,3 +505,40 @@ def wing_orbit(params, U: float, *, aero: str = "uvlm", initial_state: Sequence[
     orbit = shoot(period_map, x0, period, section=ALPHA_DOT_INDEX, tol=tol, method=method, subspace=subspace,
                   n_multipliers=n_multipliers, parameter=U, log=log)
     return orbit, period_map
+
+
+def continue_wing_orbit(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, U: float, *,
+                        aero: str = "uvlm", tol: float = 1e-9, method: str = "auto", subspace: int = 6,
+                        n_multipliers: int = 8, log: Callable[[str], None] | None = None
+                        ) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
+    """The orbit at a new speed ``U`` (m/s) from a converged one (natural-parameter
+    continuation): the previous orbit's state and period start the shooting, with the same
+    steps per period, and its Newton subspace is reused. Unstable orbits are followed too."""
+    template = period_map.state_at(orbit.x, orbit.period)
+    new_map = wing_period_map(params, U, template, period_map.steps, aero)
+    new = shoot(new_map, new_map.scaled(template), orbit.period, section=ALPHA_DOT_INDEX, tol=tol, method=method,
+                subspace=subspace, basis=orbit.subspace if method != "dense" else None,
+                n_multipliers=n_multipliers, parameter=U, log=log)
+    return new, new_map
+
+
+def locate_wing_period_doubling(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, low: float, high: float,
+                                *, aero: str = "uvlm", tol: float = 0.01, grid: Sequence[float] | None = None,
+                                log: Callable[[str], None] | None = None, **options) -> tuple[Crossing, dict]:
+    """Speed (m/s) in ``[low, high]`` where the wing's orbit branch through ``orbit``
+    (found at a speed in the bracket or near it) doubles its period, to ``tol`` m/s.
+    Returns the crossing and the orbits computed, by speed."""
+    orbits: dict[float, tuple[PeriodicOrbit, SteppedPeriodMap]] = {float(orbit.parameter): (orbit, period_map)}
+
+    def orbit_at(U: float) -> PeriodicOrbit:
+        nearest = min(orbits, key=lambda q: abs(q - U))
+        if nearest != U:
+            orbits[U] = continue_wing_orbit(*orbits[nearest], params, U, aero=aero, log=log, **options)
+        found = orbits[U][0]
+        if log:
+            log(f"{aero} orbit U = {U:.6g} m/s: T = {found.period:.8g} s, multipliers "
+                f"{np.round(found.nontrivial()[:3], 5)}")
+        return found
+
+    crossing = locate_period_doubling(orbit_at, low, high, tol=tol, grid=grid)
+    return crossing, {U: o for U, (o, _) in orbits.items()}

@@ -322,7 +322,7 @@ def linear_stability(dynamics: Dynamics, state: State, *, dt: float | None = Non
         mu, vectors = np.linalg.eig(J)
         order = np.argsort(-np.abs(mu))
         mu, vectors = mu[order], vectors[:, order]
-        with np.errstate(divide="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore"):  # mu = 0: the nilpotent history rows
             lam = np.log(mu.astype(complex)) / dt
         return Spectrum(multipliers=mu, eigenvalues=lam, dt=dt, steps=1, method="dense", size=n,
                         fixed_point_residual=one.fixed_point_residual(), evaluations=one.evaluations,
@@ -678,14 +678,18 @@ def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, j
 
 
 def wing_spectrum(params, U: float, *, aero: str = "uvlm", x_guess: Sequence[float] = (0.0, 0.0),
-                  method: str = "auto", steps: int | None = None, n_eigs: int = 10, tol: float = 1e-7):
+                  method: str = "auto", steps: int | None = None, n_eigs: int = 4, ncv: int | None = 12,
+                  tol: float = 1e-7):
     """Equilibrium near ``x_guess = (h, alpha)`` at speed ``U`` and its :class:`Spectrum`.
     Returns ``(spectrum, info)`` (:class:`EquilibriumInfo`). ``steps`` for Arnoldi
-    default to a quarter of the shortest structural period."""
+    default to a quarter of the shortest structural period; ``n_eigs`` and ``ncv`` (Arnoldi
+    basis, at least ``2 n_eigs + 1``) go to :func:`linear_stability` (measured on the UVLM at
+    22 m/s: 4 eigenvalues with a 12-vector basis converge in ~30 maps, 8 with 20 in ~110)."""
     dynamics = wing_dynamics(params, U, aero)
     state, info = wing_equilibrium_state(dynamics, x_guess)
     m = structural_steps(dynamics) if steps is None else steps
-    spectrum = linear_stability(dynamics, state, steps=m, method=method, n_eigs=n_eigs, tol=tol)
+    spectrum = linear_stability(dynamics, state, steps=m, method=method, n_eigs=n_eigs, tol=tol,
+                                ncv=None if ncv is None else max(ncv, 2 * n_eigs + 1))
     return spectrum, info
 
 

@@ -1,0 +1,208 @@
+"""``python -m analysis equilibria | stability | floquet``: branches, spectra, bifurcation speeds, orbits.
+
+- ``equilibria --aero uvlm --speeds 10 12 ... --out results/analysis/equilibria.nc``
+  continuation of the steady equilibria, the pitchfork, both mirror branches, and the
+  one-step-map stability of each equilibrium on the speed grid (``--no-stability`` skips it;
+  ``--locate`` refines the bifurcation speeds the grid brackets, as attributes).
+- ``stability --aero uvlm --U 22 --branch upper``: the leading eigenvalues (JSON).
+  ``stability --aero uvlm --locate pitchfork|flutter|hopf|restabilisation --low 18 --high 20``:
+  the speed where the branch loses (regains) stability, to ``--tol`` m/s (JSON).
+- ``floquet --system vdp --p 0.2`` / ``--system rossler --c 2.5 [--pd LOW HIGH] [--returns 2]`` /
+  ``--system wing --U 24 [--aero uvlm]``: a periodic orbit by shooting, its period and
+  Floquet multipliers (JSON); ``--pd`` locates a period doubling in the range.
+
+Parameters of the wing are changed with ``--param KEY=VALUE`` (dotted config keys, e.g.
+``--param k_alpha2=300``). Progress goes to stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from typing import Any, Sequence
+
+import numpy as np
+
+from solver.io import write_dataset
+
+#: (branch, eigenvalue kind, direction) of each ``stability --locate`` target.
+LOCATE = {
+    "pitchfork": ("trivial", "real", 1),
+    "flutter": ("trivial", "complex", 1),
+    "hopf": ("upper", "complex", 1),
+    "restabilisation": ("upper", "complex", -1),
+}
+
+
+def _log(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)
+
+
+def _json_safe(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {str(k): _json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return [_json_safe(v) for v in value]
+    if isinstance(value, (complex, np.complexfloating)):
+        return [_json_safe(value.real), _json_safe(value.imag)]
+    if isinstance(value, (float, np.floating)):
+        return None if not math.isfinite(float(value)) else float(value)
+    if isinstance(value, (np.integer, np.bool_)):
+        return value.item()
+    return value
+
+
+def _emit(result: dict, path: str | None) -> None:
+    text = json.dumps(_json_safe(result), indent=2)
+    if path:
+        with open(path, "w", encoding="utf-8") as handle:
+            handle.write(text + "\n")
+    print(text)
+
+
+def _params(pairs: Sequence[str] | None):
+    from solver import Parameters
+
+    params = Parameters()
+    return params.updated(list(pairs)) if pairs else params
+
+
+def cmd_equilibria(args: argparse.Namespace) -> int:
+    from .equilibria import wing_equilibria
+
+    params = _params(args.param)
+    speeds = args.speeds or list(np.arange(args.U_min, args.U_max + 1e-9, args.dU))
+    ds, found = wing_equilibria(params, args.aero, speeds, stability=not args.no_stability,
+                                mirror_lower=False if args.all_branches else None, log=_log)
+    if args.locate:
+        if args.no_stability:
+            raise ValueError("--locate needs the stability (drop --no-stability)")
+        from .equilibria import locate_wing_bifurcations
+
+        locate_wing_bifurcations(ds, params, args.aero, tol=args.tol, found=found, log=_log)
+    write_dataset(ds, args.out)
+    _log(f"wrote {args.out}: {dict(ds.sizes)}; pitchfork at U_s = {ds.attrs['pitchfork_speed']:.6g} m/s")
+    return 0
+
+
+def cmd_stability(args: argparse.Namespace) -> int:
+    from .stability import wing_crossing, wing_spectrum
+
+    params = _params(args.param)
+    if args.locate:
+        branch, kind, direction = LOCATE[args.locate]
+        if args.low is None or args.high is None:
+            raise ValueError("--locate needs --low and --high (m/s)")
+        crossing = wing_crossing(params, aero=args.aero, branch=branch, kind=kind, low=args.low, high=args.high,
+                                 grid=args.grid, tol=args.tol, direction=direction, log=_log)
+        _emit({"aero": args.aero, "target": args.locate, "branch": branch, "kind": kind, "tol": args.tol,
+               **crossing.as_dict()}, args.json)
+        return 0
+    if args.U is None:
+        raise ValueError("give --U (m/s), or --locate with --low/--high")
+    from .equilibria import wing_branches
+
+    x = np.zeros(2)
+    if args.branch != "trivial":
+        x = wing_branches(params, args.aero, U_max=args.U + 1.0).equilibrium(args.branch, args.U)
+        if x is None:
+            raise ValueError(f"branch {args.branch!r} does not exist at U = {args.U} m/s")
+    spectrum, info = wing_spectrum(params, args.U, aero=args.aero, x_guess=x, n_eigs=args.n_eigs)
+    _emit({"aero": args.aero, "U": args.U, "branch": args.branch, "h_map": info.x[0], "alpha_map": info.x[2],
+           **spectrum.as_dict()}, args.json)
+    return 0
+
+
+def cmd_floquet(args: argparse.Namespace) -> int:
+    from .bifurcation_models import RosslerFlow, VanDerPolType
+    from .models import VectorState
+    from .periodic import FlowPeriodMap, approach_orbit, locate_period_doubling, shoot, wing_orbit
+
+    if args.system == "wing":
+        if args.U is None:
+            raise ValueError("--system wing needs --U (m/s)")
+        orbit, _ = wing_orbit(_params(args.param), args.U, aero=args.aero,
+                              transient=8.0 if args.transient is None else args.transient,
+                              returns=args.returns, log=_log)
+        _emit({"system": "wing", "aero": args.aero, "U": args.U, **orbit.as_dict()}, args.json)
+        return 0
+    if args.system == "vdp":
+        make, value, section, direction, start = (lambda p: VanDerPolType(p)), args.p, 1, -1, [0.5, 0.0]
+    else:
+        make, value, section, direction, start = (lambda c: RosslerFlow(c)), args.c, 1, 1, [1.0, 1.0, 0.0]
+    flow = make(value)
+    near, period, _ = approach_orbit(flow, VectorState(0.0, start), section=section, direction=direction,
+                                     sample=0.01, transient=args.transient or 300.0, returns=args.returns)
+    period_map = FlowPeriodMap(flow, near)
+    orbit = shoot(period_map, period_map.scaled(near), period, section=section, tol=1e-11, parameter=value)
+    result = {"system": args.system, "parameter": value, **orbit.as_dict()}
+    if args.pd:
+        orbits = {value: orbit}
+
+        def orbit_at(p: float):
+            nearest = orbits[min(orbits, key=lambda q: abs(q - p))]
+            pm = FlowPeriodMap(make(p), VectorState(0.0, nearest.x))
+            orbits[p] = shoot(pm, nearest.x, nearest.period, section=section, tol=1e-11, parameter=p)
+            return orbits[p]
+
+        crossing = locate_period_doubling(orbit_at, args.pd[0], args.pd[1], tol=args.tol,
+                                          grid=list(np.linspace(args.pd[0], args.pd[1], 6)[1:-1]))
+        result["period_doubling"] = crossing.as_dict()
+    _emit(result, args.json)
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``equilibria``, ``stability`` and ``floquet`` to ``python -m analysis``."""
+    param_help = "wing parameter change KEY=VALUE (dotted config keys), repeatable"
+
+    p = sub.add_parser("equilibria", help="static branches (continuation, pitchfork, branch switching) "
+                                          "and their one-step-map stability -> netCDF")
+    p.add_argument("--aero", choices=("uvlm", "strip"), default="uvlm")
+    p.add_argument("--speeds", nargs="+", type=float, metavar="U", help="speeds (m/s); default the U range")
+    p.add_argument("--U-min", dest="U_min", type=float, default=10.0, help="m/s (default 10)")
+    p.add_argument("--U-max", dest="U_max", type=float, default=34.0, help="m/s (default 34)")
+    p.add_argument("--dU", type=float, default=2.0, help="m/s (default 2)")
+    p.add_argument("--no-stability", action="store_true", help="branches only, no spectra")
+    p.add_argument("--all-branches", action="store_true",
+                   help="compute the lower branch's spectra too (default for uvlm: mirror the upper branch)")
+    p.add_argument("--locate", action="store_true",
+                   help="also refine the pitchfork, trivial-branch flutter, Hopf and restabilisation speeds "
+                        "bracketed by the grid (attributes; a few spectra each)")
+    p.add_argument("--tol", type=float, default=0.01, help="bracket width of --locate (m/s, default 0.01)")
+    p.add_argument("--param", action="append", metavar="KEY=VALUE", help=param_help)
+    p.add_argument("--out", default="results/analysis/equilibria.nc", metavar="FILE.nc")
+    p.set_defaults(func=cmd_equilibria)
+
+    p = sub.add_parser("stability", help="leading eigenvalues of an equilibrium, or a bifurcation speed (JSON)")
+    p.add_argument("--aero", choices=("uvlm", "strip"), default="uvlm")
+    p.add_argument("--U", type=float, help="speed (m/s)")
+    p.add_argument("--branch", choices=("trivial", "upper", "lower"), default="trivial")
+    p.add_argument("--n-eigs", dest="n_eigs", type=int, default=4, help="eigenvalues for Arnoldi (default 4)")
+    p.add_argument("--locate", choices=sorted(LOCATE), help="bifurcation speed to locate")
+    p.add_argument("--low", type=float, help="lower end of the speed bracket (m/s)")
+    p.add_argument("--high", type=float, help="upper end of the speed bracket (m/s)")
+    p.add_argument("--grid", nargs="+", type=float, help="speeds inside the bracket to scan first (m/s)")
+    p.add_argument("--tol", type=float, default=0.01, help="bracket width of the located speed (m/s, default 0.01)")
+    p.add_argument("--param", action="append", metavar="KEY=VALUE", help=param_help)
+    p.add_argument("--json", metavar="OUT.json", help="also write the JSON here")
+    p.set_defaults(func=cmd_stability)
+
+    p = sub.add_parser("floquet", help="periodic orbit by shooting, period and Floquet multipliers (JSON)")
+    p.add_argument("--system", choices=("wing", "vdp", "rossler"), required=True)
+    p.add_argument("--U", type=float, help="wing speed (m/s)")
+    p.add_argument("--aero", choices=("uvlm", "strip"), default="uvlm")
+    p.add_argument("--p", type=float, default=0.2, help="van der Pol-type parameter (default 0.2)")
+    p.add_argument("--c", type=float, default=2.5, help="Rossler c (a = b = 0.2; default 2.5)")
+    p.add_argument("--returns", type=int, default=None,
+                   help="section returns per period (period-k orbit; default: found from the repeating section points)")
+    p.add_argument("--transient", type=float, default=None,
+                   help="time marched before shooting (wing default 8 s, flows 300)")
+    p.add_argument("--pd", nargs=2, type=float, metavar=("LOW", "HIGH"),
+                   help="locate a period doubling of the orbit's branch in this parameter range (flows)")
+    p.add_argument("--tol", type=float, default=1e-7, help="parameter tolerance of --pd (default 1e-7)")
+    p.add_argument("--param", action="append", metavar="KEY=VALUE", help=param_help)
+    p.add_argument("--json", metavar="OUT.json", help="also write the JSON here")
+    p.set_defaults(func=cmd_floquet)

@@ -1,0 +1,111 @@
+"""Equilibria, stability and periodic orbits on the coupled wing itself (issue 5's wing checks).
+
+- UVLM (the default lattice; the default wake in the slow variant): the pitchfork speed of the steady continuation lies
+  inside the time-marching onset bracket, and the trivial branch past it is flagged
+  unstable by the linearised coupled one-step map (Arnoldi on the full state, ~5000
+  entries), with the growth rate the time marching shows.
+- Strip model: Newton--Picard shooting on the stepped period map finds the LCO as a fixed
+  point of the discrete map of the whole solver state.
+- The command-line entry points.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import solver
+from analysis.__main__ import main
+from analysis.equilibria import continue_branch, wing_static_problem
+from analysis.periodic import orbit_bifurcation, wing_orbit
+from analysis.stability import linear_stability, structural_steps, wing_dynamics, wing_equilibrium_state
+
+PARAMS = solver.Parameters()
+
+
+@pytest.mark.parametrize("wake_rows", [40, pytest.param(None, marks=pytest.mark.slow)])
+def test_uvlm_pitchfork_matches_time_marching_and_the_trivial_branch_is_unstable_past_it(wake_rows):
+    # wake_rows = 40: the wake kept for 5 chords instead of 20 (a third of the cost). It moves
+    # the discrete system's own divergence from 19.008 to ~19.08 m/s (measured), well inside
+    # the 1 m/s sweep bracket; None: the default settings (slow, ~1 min on a quiet machine).
+    params = PARAMS if wake_rows is None else PARAMS.updated({"wake.max_rows": wake_rows})
+    problem = wing_static_problem(params, "uvlm")
+    trivial = continue_branch(problem, [0.0, 0.0], 17.0, p_min=17.0, p_max=21.0)
+    (point,) = [b for b in trivial.bifurcations if b.kind == "branch point"]
+    U_s = point.p
+    # Time marching from alpha0 = 1e-3 rad at the two speeds of a 1 m/s sweep around it:
+    # below, the motion decays; above, it grows (onto a static branch).
+    below, above = 18.5, 19.5
+    assert below < U_s < above
+    alpha0 = 1e-3
+    decay = solver.simulate(params, U=below, t_end=1.2, initial_state=[0, 0, alpha0, 0], aero="uvlm")
+    growth = solver.simulate(params, U=above, t_end=1.6, initial_state=[0, 0, alpha0, 0], aero="uvlm")
+    assert abs(float(decay.alpha[-1])) < 0.1 * alpha0
+    assert float(growth.alpha[-1]) > 2 * alpha0
+    t, a = growth.time.values, growth.alpha.values
+    late = t > 1.0
+    marching_rate = np.polyfit(t[late], np.log(np.abs(a[late])), 1)[0]
+    # The trivial branch at 19.5 m/s from the one-step map: a real multiplier outside the unit circle.
+    dynamics = wing_dynamics(params, above, "uvlm")
+    state, info = wing_equilibrium_state(dynamics, (0.0, 0.0))
+    assert info.steps >= params.wake.max_rows  # the wake has its full, fixed length
+    spectrum = linear_stability(dynamics, state, steps=structural_steps(dynamics), n_eigs=2, ncv=8, tol=1e-6)
+    assert not spectrum.stable
+    rate, lam = spectrum.growth("real")
+    assert rate > 0 and lam.imag == 0
+    # The slope of ln|alpha| over 1.0-1.6 s carries the slowly decaying plunge pair
+    # (-0.9 +- 13.8i 1/s, small in alpha); measured 3 % apart, 10 % allowed.
+    assert marching_rate == pytest.approx(rate, rel=0.1)
+
+
+def test_strip_wing_lco_by_newton_picard_on_the_stepped_map():
+    # At 24 m/s the strip wing settles on a large symmetric LCO (time marching). Shooting
+    # on the discrete map with the step tuned to T / N must find it as an exact fixed point
+    # of Phi^N, with the trivial multiplier 1 (the phase direction; ARPACK tol 1e-8 and
+    # forward differences: ~1e-5) and the others inside the unit circle (it attracts).
+    # (dt_factor 1: the strip model's Hamming error is ~1e-7 either way, and half the steps)
+    params = PARAMS.updated({"numerics.dt_factor": 1.0})
+    orbit, period_map = wing_orbit(params, 24.0, aero="strip", initial_state=(0.0, 0.0, 0.3, 0.0), transient=4.0,
+                                   method="newton-picard", n_multipliers=5)
+    assert orbit.method == "newton-picard" and orbit.residual < 1e-9
+    dt_default = params.time_step(24.0)
+    assert abs(orbit.period - period_map.steps * dt_default) < 0.5 * dt_default   # dt changed by < half a step per period
+    assert abs(orbit.trivial_multiplier - 1.0) < 1e-4
+    assert orbit.stable and orbit_bifurcation(orbit) == "stable"
+    state = period_map.state_at(orbit.x, orbit.period)
+    alpha, alpha_dot = state.vector()[2], state.vector()[3]
+    assert abs(alpha_dot) < 1e-9 * 1.0 / period_map.active_scales[3] and alpha > 0.25   # on the section, at a pitch maximum
+
+
+def test_cli_equilibria_writes_the_dataset(tmp_path):
+    out = tmp_path / "equilibria.nc"
+    assert main(["equilibria", "--aero", "strip", "--speeds", "14", "18", "22", "--out", str(out)]) == 0
+    with xr.open_dataset(out) as ds:
+        assert dict(ds.sizes) == {"U": 3, "branch": 3, "mode": 3}
+        assert list(ds.branch.values) == ["trivial", "upper", "lower"]
+        for name in ("alpha", "h", "stable", "eigenvalue_real", "eigenvalue_imag", "frequency"):
+            assert "units" in ds[name].attrs and "long_name" in ds[name].attrs
+        assert ds.attrs["pitchfork_speed"] == pytest.approx(solver.strip_stability_boundary(PARAMS).speed, rel=1e-8)
+        assert ds.attrs["git_commit"] and ds.attrs["aero_model"] == "strip"
+        stable = ds.stable.sel(branch="trivial").values
+        assert list(stable) == [1, 0, 0]              # the zero solution loses stability at U_s = 16.7 m/s
+        assert np.isnan(ds.alpha.sel(U=14.0, branch="upper"))
+        assert ds.alpha.sel(U=18.0, branch="upper") > 0 > ds.alpha.sel(U=18.0, branch="lower")
+        # the static branch is stable just past U_s and has lost stability (Hopf near 18.2 m/s) by 22 m/s
+        assert int(ds.stable.sel(U=18.0, branch="upper")) == 1 and int(ds.stable.sel(U=22.0, branch="upper")) == 0
+
+
+def test_cli_stability_and_floquet_json(tmp_path, capsys):
+    path = tmp_path / "s.json"
+    assert main(["stability", "--aero", "strip", "--U", "22", "--branch", "upper", "--json", str(path)]) == 0
+    result = json.loads(path.read_text())
+    assert result["stable"] is False and result["leading_eigenvalues_real_per_s"][0] > 0
+    assert result["leading_frequencies_Hz"][0] > 1.0
+    capsys.readouterr()
+    assert main(["floquet", "--system", "vdp", "--p", "0.2", "--transient", "60"]) == 0
+    orbit = json.loads(capsys.readouterr().out)
+    assert orbit["period"] == pytest.approx(6.298877, abs=1e-5) and orbit["stable"] is True
+    assert main(["stability", "--locate", "pitchfork"]) == 2   # no bracket: a one-line error
