@@ -1,0 +1,307 @@
+"""The Snakemake workflow (issue 6 §5): the whole quick DAG, reruns, a killed job, bad configs.
+
+The quick DAG (config/quick.yaml: strip-model sweeps, two short UVLM wake runs and the
+UVLM-alone figures) runs once, in a copy of the repository in a temporary directory;
+the other checks are dry runs (``snakemake -n``) on that copy, so that they stay cheap.
+The killed-job check uses a second copy and two long strip runs in one batch.
+"""
+
+from __future__ import annotations
+
+import atexit
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+REPO = Path(__file__).resolve().parents[2]
+QUICK = ["--configfile", "config/quick.yaml"]
+#: Hard bound on one Snakemake call; the quick DAG takes 1.5-4 min on the shared 2-core machine.
+TIMEOUT = 900
+
+FIGURES = ["fig03_wake", "fig04_polar", "fig05_heave", "fig06_time_histories", "fig07_bifurcation",
+           "fig08_lco_amplitudes", "fig09_dynamics", "fig10_separation", "fig11_decay", "fig13_gust_U16.5",
+           "fig14_gust_U18.0", "fig15_gust_U19.5", "fig16_gust_U21.0", "fig17_stiffness_histories",
+           "fig18_stiffness_means", "fig19_stiffness_amplitudes", "orbit_diagram", "lyapunov_exponent",
+           "gust_jump_map"]
+
+#: Documented contents of the aggregates (Snakefile, docs: dims and the variables a reader uses).
+SUMMARY_VARIABLES = {"regime", "period_number", "mean_alpha", "mean_h", "branch_sign", "alpha_max",
+                     "alpha_min", "h_max", "h_min", "frequency", "settling_time", "poincare_alpha",
+                     "poincare_count", "status"}
+AGGREGATES = {
+    "bifurcation": ({"U", "branch"}, SUMMARY_VARIABLES),
+    "dynamics": ({"U"}, SUMMARY_VARIABLES),
+    "gust": ({"U", "gust_amplitude"}, SUMMARY_VARIABLES),
+    "stiffness": ({"U", "k_alpha2"}, SUMMARY_VARIABLES),
+    "lyapunov": ({"U"}, {"exponent", "uncertainty", "t_start", "t_end", "note"}),
+}
+
+
+def _copy_repository(target: Path) -> Path:
+    """The project's files without results, Snakemake state, git data or caches."""
+    ignore = shutil.ignore_patterns("results", ".snakemake", ".git", "*.egg-info", ".pytest_cache",
+                                    ".hypothesis", ".venv*", "cache", "out")
+    shutil.copytree(REPO, target, symlinks=True, ignore=ignore)
+    return target
+
+
+def _environment() -> dict:
+    """The environment of the Snakemake calls, with a `scontrol` that fails at once first on
+    PATH. The SLURM executor plugin runs `scontrol show config` whenever Snakemake starts
+    (with a 10 s timeout); on a machine with SLURM installed but no controller running (e.g.
+    after the SLURM tests) that adds about 9 s to every call. These tests use the local
+    executor only, which never calls SLURM."""
+    shim = Path(os.environ.get("TMPDIR", "/tmp")) / f"wingflutter-no-slurm-{os.getpid()}"
+    shim.mkdir(exist_ok=True)
+    atexit.register(shutil.rmtree, shim, ignore_errors=True)
+    stub = shim / "scontrol"
+    if not stub.exists():
+        stub.write_text("#!/bin/sh\nexit 1\n", encoding="utf-8")
+        stub.chmod(0o755)
+    return {**os.environ, "PATH": f"{shim}{os.pathsep}{os.environ.get('PATH', '')}"}
+
+
+ENVIRONMENT = _environment()
+
+
+def snakemake(workdir: Path, *args: str, timeout: float = TIMEOUT, check: bool = True) -> subprocess.CompletedProcess:
+    """Run Snakemake in ``workdir`` (its default workflow profile applies)."""
+    result = subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=workdir, capture_output=True,
+                            text=True, timeout=timeout, env=ENVIRONMENT)
+    if check and result.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed ({result.returncode}):\n"
+                             f"{result.stdout[-4000:]}\n{result.stderr[-6000:]}")
+    return result
+
+
+def planned_jobs(output: str) -> dict[str, int]:
+    """Job counts per rule from a dry run's "Job stats" table ({} when nothing is to be done)."""
+    counts: dict[str, int] = {}
+    if "Job stats:" not in output:
+        return counts
+    table = output.split("Job stats:", 1)[1]
+    for line in table.splitlines()[3:]:
+        match = re.fullmatch(r"\s*(\S+)\s+(\d+)\s*", line)
+        if match is None:
+            break
+        if match.group(1) != "total":
+            counts[match.group(1)] = int(match.group(2))
+    return counts
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory) -> Path:
+    """A copy of the repository after a complete quick-DAG run."""
+    workdir = _copy_repository(tmp_path_factory.mktemp("workflow") / "repo")
+    snakemake(workdir, "--cores", "2", *QUICK)
+    return workdir
+
+
+def test_quick_dag_makes_every_figure_and_table(quick):
+    for name in FIGURES:
+        for suffix, magic in ((".png", b"\x89PNG"), (".pdf", b"%PDF")):
+            path = quick / "results" / "figures" / f"{name}{suffix}"
+            assert path.is_file(), f"missing {path.name}"
+            assert path.read_bytes()[:4] == magic, f"{path.name} is not a {suffix} file"
+    with open(quick / "results" / "reproduction.csv", encoding="utf-8") as handle:
+        rows = list(__import__("csv").DictReader(handle))
+    assert {f"R{i}" for i in range(1, 15)} <= {row["result"] for row in rows}
+    assert set(rows[0]) == {"result", "quantity", "paper", "ours", "stability", "difference", "note"}
+    assert "| R7 |" in (quick / "results" / "reproduction.md").read_text(encoding="utf-8")
+    config = yaml.safe_load((quick / "results" / "config.yaml").read_text(encoding="utf-8"))
+    assert config["run_configuration"]["aero"] == "strip" and config["batching"]["runs_per_job"] == 6
+
+
+def test_report_is_one_self_contained_html_with_every_figure_and_caption(quick):
+    snakemake(quick, "--report", "results/report.html", *QUICK)
+    html = (quick / "results" / "report.html").read_text(encoding="utf-8")
+    for name in FIGURES:
+        assert f"{name}.png" in html, name
+    # captions are rendered with the config's values (Jinja), not left as templates
+    assert "free wake at the end of UVLM runs at U = [20.0, 24.0] m/s" in html
+    assert "{{ snakemake" not in html
+
+
+@pytest.mark.parametrize("name", sorted(AGGREGATES))
+def test_aggregates_have_the_documented_dims_and_variables(quick, name):
+    dims, variables = AGGREGATES[name]
+    with xr.open_dataset(quick / "results" / "analysis" / f"{name}.nc") as ds:
+        assert dims <= set(ds.dims), f"{name}.nc dims {dict(ds.sizes)}"
+        assert variables <= set(ds.variables), f"{name}.nc lacks {variables - set(ds.variables)}"
+        first = float(ds["U"].values[0])
+        assert float(ds.sel(U=first)["U"]) == first  # selectable by speed
+
+
+def test_bifurcation_sweep_is_refined_between_differing_responses(quick):
+    """The plan adds points between neighbouring coarse speeds whose labels differ, on both
+    branches, and names in the files have no float noise (15 + i * 0.75 is exact here)."""
+    plan = yaml.safe_load((quick / "results" / "analysis" / "bifurcation_plan.json").read_text())
+    with xr.open_dataset(quick / "results" / "analysis" / "bifurcation.nc") as ds:
+        speeds = set(np.round(ds["U"].values, 9).tolist())
+        assert set(ds["branch"].values.tolist()) == {-1.0, 1.0}
+        coarse = {15.0 + 1.5 * i for i in range(7)}
+        assert coarse <= speeds
+        assert set(plan["refine_U"]) <= speeds and plan["refine_U"], plan
+        assert speeds - coarse == set(plan["refine_U"])
+    names = [p.name for p in (quick / "results" / "runs").rglob("U~*.nc")]
+    assert names and not [n for n in names if re.search(r"\d{11,}", n)], "unrounded floats in file names"
+
+
+def test_second_run_does_nothing(quick):
+    result = snakemake(quick, "-n", *QUICK)
+    assert "Nothing to be done" in result.stdout + result.stderr, planned_jobs(result.stdout)
+
+
+def test_changing_a_solver_file_reruns_the_simulations(quick):
+    """An edit of one solver source reruns the numba warm-up, every simulation and what
+    depends on them. (Snakemake 9 compares checksums of small inputs, so a bare `touch`
+    that changes nothing does not; an edit does.)"""
+    source = quick / "solver" / "structure.py"
+    text, before = source.read_bytes(), source.stat()
+    try:
+        source.write_bytes(text + b"\n# an edit\n")
+        jobs = planned_jobs(snakemake(quick, "-n", *QUICK).stdout)
+    finally:
+        source.write_bytes(text)
+        os.utime(source, ns=(before.st_atime_ns, before.st_mtime_ns))
+    # every batch known before the refinement checkpoint (the refined runs end at 15 s)
+    static = [d for d in (quick / "results" / "runs" / "strip").glob("batch~*")
+              if not list(d.glob("*_T~15.0.nc"))]
+    assert jobs.get("warm_numba_cache") == 1, jobs
+    assert jobs.get("simulate_batch") == len(static) >= 5, (len(static), jobs)
+    for rule, count in (("simulate_wake", 2), ("uvlm_polar", 1), ("uvlm_heave", 2), ("summarise_bifurcation_coarse", 1)):
+        assert jobs.get(rule) == count, (rule, jobs)
+
+
+def test_a_config_change_reruns_only_what_it_changes(quick, tmp_path):
+    """One more stiffness value: its batch, the stiffness aggregate and what draws it; not
+    the bifurcation, gust or dynamics sweeps."""
+    extra = tmp_path / "more-stiffness.yaml"
+    extra.write_text("sweeps:\n  stiffness:\n    k_alpha2: [250.0, 500.0, 1000.0, 2000.0]\n", encoding="utf-8")
+    jobs = planned_jobs(snakemake(quick, "-n", *QUICK, str(extra)).stdout)
+    assert 1 <= jobs.get("simulate_batch", 0) <= 2, jobs
+    assert jobs.get("summarise_stiffness") == 1
+    for untouched in ("summarise_bifurcation", "summarise_gust", "summarise_dynamics", "warm_numba_cache",
+                      "figure_fig09_dynamics", "simulate", "simulate_wake"):
+        assert untouched not in jobs, jobs
+
+
+KILL_CONFIG = """\
+batching: {runs_per_job: 50}
+sweeps:
+  stiffness: {U: [18.0], k_alpha2: [400.0, 600.0], t_end: 150.0}
+"""
+
+
+def test_a_killed_batch_leaves_no_complete_looking_output_and_is_rerun(tmp_path):
+    """Kill Snakemake (and its job) after the first of two runs of a batch is written. The
+    batch folder is then marked incomplete: without --rerun-incomplete Snakemake refuses to
+    trust it; the default profile's rerun-incomplete recovers. No run file is ever partial:
+    the solver writes through a temporary '.part' file and a rename."""
+    workdir = _copy_repository(tmp_path / "repo")
+    (workdir / "kill.yaml").write_text(KILL_CONFIG, encoding="utf-8")
+    config = [*QUICK, "kill.yaml"]  # last: --configfile takes every argument after it
+    plan = snakemake(workdir, "-n", "-p", "results/analysis/stiffness.nc", *config).stdout
+    # the batch of the two 150 s runs: the one job whose command line names them
+    blocks = [b for b in re.split(r"\n(?=(?:local)?rule )", plan) if b.startswith("rule simulate_batch")]
+    targets = [re.search(r"results/runs/strip/batch~[0-9a-f]{10}", b).group(0) for b in blocks
+               if b.count("T~150.0.nc") == 2]
+    assert len(targets) == 1, plan[-3000:]
+    target = targets[0]
+    process = subprocess.Popen([sys.executable, "-m", "snakemake", "--cores", "1", target, *config], cwd=workdir,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
+                               env=ENVIRONMENT)
+    folder = workdir / target
+    try:
+        deadline = time.monotonic() + 300  # the numba warm-up runs first
+        while not list(folder.glob("*.nc")):
+            assert process.poll() is None, "the batch finished before it could be killed"
+            assert time.monotonic() < deadline, "the first run of the batch never appeared"
+            time.sleep(0.1)
+    finally:
+        os.killpg(process.pid, signal.SIGKILL)
+        process.wait(timeout=30)
+    written = sorted(folder.glob("*.nc"))
+    assert len(written) == 1, written  # one finished run, the other was killed mid-way
+    with xr.open_dataset(written[0]) as ds:  # what is there is complete
+        assert ds.attrs["status"] == "ok" and float(ds["time"].values[-1]) > 149.9
+    refused = snakemake(workdir, "-n", "--workflow-profile", "none", target, *config, check=False)
+    assert refused.returncode != 0 and "incomplete" in (refused.stdout + refused.stderr).lower()
+    snakemake(workdir, "--unlock", *config)  # the killed Snakemake left its lock
+    snakemake(workdir, "--cores", "1", target, *config)  # the default profile: rerun-incomplete
+    finished = sorted(folder.glob("*.nc"))
+    assert len(finished) == 2 and not list(folder.glob(".*.part"))
+    for path in finished:
+        with xr.open_dataset(path) as ds:
+            assert ds.attrs["status"] == "ok" and float(ds["time"].values[-1]) > 149.9
+
+
+# ----------------------------------------------------------------------------- bad configs
+BAD_CONFIGS = {
+    "unknown key": ("sweeps:\n  bifurcation:\n    t_ned: 20\n", "unknown config key 'sweeps.bifurcation.t_ned'"),
+    "negative U": ("U: -3.0\n", "config key 'U': -3.0 is out of range; valid: (0, 100] m s-1"),
+    "gust amplitude >= 1": ("sweeps:\n  gust:\n    cases:\n      - {U: 19.0, amplitudes: [0.05, 1.0]}\n",
+                            "config key 'sweeps.gust.cases[0].amplitudes[1]': 1.0 is out of range; valid: [0, 1)"),
+    "empty grid": ("sweeps:\n  stiffness:\n    k_alpha2: []\n", "config key 'sweeps.stiffness.k_alpha2': the grid is empty"),
+    "t_end <= 0": ("sweeps:\n  twins:\n    t_end: 0.0\n",
+                   "config key 'sweeps.twins.t_end': 0.0 is out of range; valid: (0, 100000] s"),
+    "a non-number": ("sweeps:\n  dynamics:\n    t_end: long\n",
+                     "config key 'sweeps.dynamics.t_end': 'long' is not a number; valid: (0, 100000] s"),
+}
+
+
+@pytest.fixture(scope="module")
+def bare_copy(tmp_path_factory) -> Path:
+    return _copy_repository(tmp_path_factory.mktemp("badconfig") / "repo")
+
+
+@pytest.mark.parametrize("case", sorted(BAD_CONFIGS))
+def test_a_bad_config_fails_before_any_job_naming_the_key_and_range(bare_copy, case, tmp_path):
+    text, message = BAD_CONFIGS[case]
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text, encoding="utf-8")
+    result = snakemake(bare_copy, "-n", *QUICK, str(bad), check=False, timeout=120)
+    output = result.stdout + result.stderr
+    assert result.returncode != 0
+    assert message in output, output[-3000:]
+    assert "Job stats" not in output and not (bare_copy / "results").exists()
+
+
+# ----------------------------------------------------------------------------- config files
+def _schema_defaults(node: dict):
+    """The defaults of a schema node: its own, or its properties' (keys without one, such as
+    a sweep's optional `aero`, are left out)."""
+    if "default" in node:
+        return node["default"]
+    out = {}
+    for key, sub in node.get("properties", {}).items():
+        value = _schema_defaults(sub)
+        if value is not None:
+            out[key] = value
+    return out or None
+
+
+def test_workflow_yaml_holds_the_schema_defaults():
+    """config/workflow.yaml is the documented default: every value equals the schema's."""
+    schema = yaml.safe_load((REPO / "workflow" / "schemas" / "config.schema.yaml").read_text(encoding="utf-8"))
+    values = yaml.safe_load((REPO / "config" / "workflow.yaml").read_text(encoding="utf-8"))
+    assert values == _schema_defaults(schema)
+
+
+def test_analysis_defaults_are_those_of_analysis_settings():
+    """The workflow's analysis keys are AnalysisSettings fields with its defaults (one truth)."""
+    from analysis import AnalysisSettings
+
+    values = yaml.safe_load((REPO / "config" / "workflow.yaml").read_text(encoding="utf-8"))["analysis"]
+    defaults = AnalysisSettings()
+    assert {key: getattr(defaults, key) for key in values} == values
