@@ -38,6 +38,8 @@ checkpoint plan_bifurcation:
         step=BIF["refine_step"],
     log:
         "results/logs/plan_bifurcation.log",
+    benchmark:
+        "results/benchmarks/plan_bifurcation.tsv"
     shell:
         "python -m analysis plan-refinement --summary {input.summary} --step {params.step}"
         " --out {output} > {log} 2>&1"
