@@ -325,8 +325,14 @@ def _difference(ours: float, paper: float, unit: str) -> str:
     return f"{delta:+.3g} {unit}{relative}".replace("  ", " ")
 
 
-def _at(summary: xr.Dataset, U: float, **selection) -> tuple[xr.Dataset | None, float]:
-    """The summary row nearest to speed U (m/s) and the speed used."""
+#: Farthest sweep speed (m/s) that stands in for a speed the paper names (the sweep's own
+#: spacing is 0.5 m/s; a row further away than this would compare different states).
+NEAREST_SPEED = 1.0
+
+
+def _at(summary: xr.Dataset | None, U: float, **selection) -> tuple[xr.Dataset | None, float]:
+    """The summary row nearest to speed U (m/s) and the speed used; (None, nan) when the
+    summary has no speed within NEAREST_SPEED of U."""
     if summary is None or summary.sizes.get("U", 0) == 0:
         return None, math.nan
     for dim, value in selection.items():
@@ -335,7 +341,24 @@ def _at(summary: xr.Dataset, U: float, **selection) -> tuple[xr.Dataset | None, 
                 return None, math.nan
             summary = summary.sel({dim: value})
     row = summary.sel(U=U, method="nearest")
-    return row, float(row["U"].values)
+    used = float(row["U"].values)
+    if abs(used - U) > NEAREST_SPEED:
+        return None, math.nan
+    return row, used
+
+
+def _first_at(sources, U: float, **selection) -> tuple[xr.Dataset | None, float]:
+    """:func:`_at` in the first summary that has a run near U."""
+    for summary in sources:
+        row, used = _at(summary, U, **selection)
+        if row is not None:
+            return row, used
+    return None, math.nan
+
+
+def _missing(result: str, quantity: str, paper: str, U: float) -> "Row":
+    return Row(result, quantity, paper, f"no run within {NEAREST_SPEED:g} m/s of {U:g} m/s in the sweeps",
+               difference="n/a")
 
 
 def _speed_text(estimate: SpeedEstimate) -> str:
@@ -382,6 +405,8 @@ def _equilibrium_at(equilibria: xr.Dataset | None, U: float) -> str:
     if equilibria is None or "branch" not in equilibria.dims or "upper" not in equilibria["branch"].values:
         return "not available"
     row = equilibria.sel(branch="upper").sel(U=U, method="nearest")
+    if abs(float(row["U"]) - U) > NEAREST_SPEED:
+        return f"no equilibrium computed within {NEAREST_SPEED:g} m/s of {U:g} m/s"
     alpha, h = float(row["alpha"]), float(row["h"])
     if not math.isfinite(alpha):
         return f"no upper equilibrium at {float(row['U']):g} m/s"
@@ -395,6 +420,8 @@ def _jumps(gust: xr.Dataset | None, outcomes: xr.Dataset | None, U: float) -> tu
         return "no gust runs", {}, math.nan
     row = outcomes.sel(U=U, method="nearest")
     used = float(row["U"].values)
+    if abs(used - U) > NEAREST_SPEED:
+        return f"no gust run within {NEAREST_SPEED:g} m/s of {U:g} m/s", {}, math.nan
     amplitudes = [a for a in row["gust_amplitude"].values if a > 0 and int(row["outcome"].sel(gust_amplitude=a)) != -1]
     result = {float(a): int(row["outcome"].sel(gust_amplitude=a)) for a in amplitudes}
     words = {0: "no jump", 1: "jump", 2: "settles elsewhere"}
@@ -436,7 +463,9 @@ def reproduction_table(
                     "both branches are in bifurcation.nc (branch = +1, -1)"))
 
     row, used = _at(bifurcation, 22.0, branch=1.0)
-    if row is not None:
+    if row is None:
+        rows.append(_missing("R3", "mean pitch / plunge magnitude at 22 m/s", "0.057 rad / 0.0058 m", 22.0))
+    else:
         a, h = abs(float(row["mean_alpha"])), abs(float(row["mean_h"]))
         rows.append(Row("R3", "mean pitch / plunge magnitude at 22 m/s", "0.057 rad / 0.0058 m",
                         f"{_fmt(a)} rad / {_fmt(h)} m ({row['regime'].values}){_used(used, 22.0)}",
@@ -463,9 +492,11 @@ def reproduction_table(
         rows.append(Row("R4", "beyond U_H: |mean pitch| falls, |mean plunge| rises with U", "trend",
                         "no Hopf bifurcation found in the sweep", difference="n/a"))
 
-    source = dynamics if dynamics is not None else bifurcation
-    row, used = _at(source, 24.0, branch=1.0)
-    if row is not None:
+    sources = (dynamics, bifurcation)  # the long runs first
+    row, used = _first_at(sources, 24.0, branch=1.0)
+    if row is None:
+        rows.append(_missing("R5", "24 m/s: period-1 LCO, dominant frequency with harmonics", "period-1, 2.2 Hz", 24.0))
+    else:
         f = float(row["frequency"])
         levels = ", ".join(f"{k} {float(row[v]):.3g} dB" for k, v in (("2f", "level_2f"), ("3f", "level_3f"))
                            if math.isfinite(float(row[v])))
@@ -476,8 +507,9 @@ def reproduction_table(
                         f"{row['regime'].values}, {_fmt(f)} Hz{'; ' + levels if levels else ''}{_used(used, 24.0)}",
                         f_text, _difference(f, 2.2, "Hz")))
     for U, paper_k in ((25.0, 2), (26.0, 4)):
-        row, used = _at(source, U, branch=1.0)
+        row, used = _first_at(sources, U, branch=1.0)
         if row is None:
+            rows.append(_missing("R6", f"period at {U:g} m/s", f"period {paper_k}", U))
             continue
         k = int(row["period_number"])
         key = "period_2" if paper_k == 2 else "period_4"
@@ -490,7 +522,7 @@ def reproduction_table(
         lam, err = float(lrow["exponent"]), float(lrow["uncertainty"])
         used = float(lrow["U"])
         regime_text = ""
-        row, _ = _at(source, used, branch=1.0)
+        row, _ = _first_at(sources, used, branch=1.0)
         if row is not None:
             regime_text = f"; regime {row['regime'].values}, 0-1 K = {_fmt(float(row['zero_one_K']), 3)}"
         window = (f" over {float(lrow['t_start']):.3g}-{float(lrow['t_end']):.3g} s"
@@ -499,7 +531,9 @@ def reproduction_table(
                         f"lambda = {_fmt(lam, 3)} +- {_fmt(err, 2)} 1/s{window}{regime_text}{_used(used, twin_U)}",
                         "not available", "agrees" if math.isfinite(lam) and lam - 2 * err > 0 else "differs"))
     row, used = _at(bifurcation, 32.0, branch=1.0)
-    if row is not None:
+    if row is None:
+        rows.append(_missing("R8", "32 m/s: static equilibrium again", "0.157 rad / 0.032 m", 32.0))
+    else:
         a, h = abs(float(row["mean_alpha"])), abs(float(row["mean_h"]))
         rows.append(Row("R8", "32 m/s: static equilibrium again", "0.157 rad / 0.032 m",
                         f"{row['regime'].values}: {_fmt(a)} rad / {_fmt(h)} m{_used(used, 32.0)}",
@@ -526,6 +560,7 @@ def reproduction_table(
     rows.append(Row("R12", "gust at 24 m/s jumps at lower amplitudes than at 22 m/s", "3, 5, 10 %: lower than 22 m/s",
                     f"smallest jumping amplitude: 24 m/s {_fmt(100 * s24, 3)} %, 22 m/s {_fmt(100 * s22, 3)} %",
                     "not available",
+                    "n/a (no jump at either speed)" if not (math.isfinite(s24) or math.isfinite(s22)) else
                     "agrees" if math.isfinite(s24) and (not math.isfinite(s22) or s24 < s22) else "differs"))
     if gust is not None:
         regime = gust["period_number"].astype(int)
