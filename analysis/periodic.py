@@ -27,8 +27,9 @@ Solvers (:func:`shoot`)
     dominant invariant subspace (the multipliers that are not small: the trivial one,
     the structural ones) is kept by one subspace-iteration step per Newton step (the
     basis comes from ARPACK at the start). Newton is done in ``V`` (a small bordered
-    system with ``V^T M V``), Picard iteration (``dq <- Q r + Q M dq``, contracting with
-    the small multipliers) in its complement.
+    system with ``V^T M V``), Picard iteration (``dq <- Q (r + b dT) + Q M dq``, contracting
+    with the small multipliers; the period's part ``b = dPhi/dT`` solved separately, since
+    for the wing a change of ``T`` stretches every wake row) in its complement.
 
 Floquet multipliers (:func:`floquet_multipliers`) are the eigenvalues of ``M`` at the
 converged orbit (dense LAPACK or ARPACK); one of them is the trivial ``1`` (the phase
@@ -343,25 +344,30 @@ def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: fl
         dT = epsilon * max(1.0, abs(T))
         b = (period_map(x, T + dT) - image) / dT
         S = V.T @ W
-        # Picard in the complement: dq = Q r + Q M dq  (from (M - I) dx = -r, Q-projected)
+        # Picard in the complement. Q-projecting (M - I) dx + b dT = -r (with Q M V ~ 0) gives
+        # dq = (I - QMQ)^-1 Q (r + b dT) = dq_r + dT dq_b: two Picard solves. The dT part
+        # matters for the wing: a change of T changes dt and with it every wake row's length.
         def project(v: np.ndarray) -> np.ndarray:
             return v - V @ (V.T @ v)
 
-        q_r = project(r)
-        dq = q_r.copy()
-        M_dq = np.zeros(n)
-        for _ in range(max(1, picard)):
-            M_dq = _jvp(period_map, x, T, dq, image, epsilon)
-            dq = q_r + project(M_dq)
-        M_dq = _jvp(period_map, x, T, dq, image, epsilon)
+        def picard_solve(rhs_vector: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            q = project(rhs_vector)
+            d = q.copy()
+            for _ in range(max(1, picard)):
+                d = q + project(_jvp(period_map, x, T, d, image, epsilon))
+            return d, _jvp(period_map, x, T, d, image, epsilon)
+
+        dq_r, M_dq_r = picard_solve(r)
+        dq_b, M_dq_b = picard_solve(b)
         p = V.shape[1]
         A = np.zeros((p + 1, p + 1))
         A[:p, :p] = S - np.eye(p)
-        A[:p, p] = V.T @ b
+        A[:p, p] = V.T @ (b + M_dq_b)
         A[p, :p] = V[section, :]
-        rhs = np.concatenate([-(V.T @ r) - V.T @ M_dq, [-g - dq[section]]])
+        A[p, p] = dq_b[section]
+        rhs = np.concatenate([-(V.T @ r) - V.T @ M_dq_r, [-g - dq_r[section]]])
         sol = np.linalg.solve(A, rhs)
-        x = x + V @ sol[:p] + dq
+        x = x + V @ sol[:p] + dq_r + sol[p] * dq_b
         T = T + float(sol[p])
         if not T > 0:
             raise ShootingFailure(f"the period left the physical range (T = {T:.4g}) at iteration {iteration}")
