@@ -52,7 +52,6 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Sequence
 
 import numpy as np
-import scipy.linalg
 import scipy.optimize
 import scipy.sparse.linalg
 

@@ -10,7 +10,7 @@ import pytest
 import solver
 from analysis.bifurcation_models import lee_price_wong_parameters
 from analysis.stability import (
-    active_mask, first_lyapunov_coefficient, hopf_amplitude_fit, linear_stability, locate_crossing,
+    active_mask, first_lyapunov_coefficient, hopf_amplitude_fit, locate_crossing,
     state_scales, structural_steps, wing_dynamics, wing_equilibrium_state, wing_spectrum,
 )
 
