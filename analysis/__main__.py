@@ -29,6 +29,8 @@ from typing import Any, Sequence
 import numpy as np
 import xarray as xr
 
+from solver.cli import run
+
 from solver.io import provenance, write_dataset
 
 from .chaos import benettin_lyapunov, run_separation, separation_exponent
@@ -232,13 +234,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code (2 for bad input)."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    try:
-        return int(args.func(args) or 0)
-    except ValueError as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 2
+    return run(build_parser(), argv)
 
 
 if __name__ == "__main__":

@@ -11,6 +11,8 @@ import argparse
 import importlib
 import sys
 
+from .cli import run
+
 # Modules that contribute sub-commands, in the order they appear in --help.
 COMMAND_MODULES = ("solver.cli_uvlm", "solver.cli_simulate", "solver.cli_calibrate")
 
@@ -28,14 +30,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    try:
-        return int(args.func(args) or 0)
-    except ValueError as err:
-        # Bad input: a one-line message naming the argument, no traceback.
-        print(f"error: {err}", file=sys.stderr)
-        return 2
+    return run(build_parser(), argv)
 
 
 if __name__ == "__main__":
