@@ -1,9 +1,10 @@
 """Summary datasets: many run files reduced to one dataset over the sweep dimensions.
 
-:func:`summarise_runs` opens the run files with ``xarray.open_mfdataset`` (dask-backed,
-optionally in parallel), reducing each file to its numbers with :func:`run_summary` as
-the ``preprocess`` step, concatenates them along a ``run`` dimension (``combine="nested"``,
-``join="exact"`` on the padded ``crossing`` index, which every reduced run shares) and
+:func:`summarise_runs` reduces each run file to its numbers with :func:`run_summary`
+(one ``dask.delayed`` task per file when ``parallel``: dask's threads, or the workers of
+an active ``dask.distributed`` client), concatenates them along a ``run`` dimension
+(``xarray.combine_nested``, ``join="exact"`` on the padded ``crossing`` index, which
+every reduced run shares) and
 unstacks ``run`` into the sweep dimensions ``U``, ``branch``, ``gust_amplitude``,
 ``k_alpha2`` (``U`` always; the others where they vary). A sweep need not be a full grid
 (the paper's gust amplitudes differ per speed): combinations without a run are filled
@@ -22,6 +23,7 @@ from __future__ import annotations
 
 import math
 import os
+import threading
 from pathlib import Path
 from typing import Iterable, Sequence
 
@@ -160,6 +162,23 @@ def _paths(paths: Iterable[str | os.PathLike]) -> list[str]:
     return out
 
 
+# The HDF5 library under netCDF4 is not thread-safe, and xarray's own locks do not cover
+# opening and closing a file (pydata/xarray#9779: segfaults with dask threads). Each
+# process therefore opens, reads and closes one file at a time; only the reduction, which
+# is numpy and scipy, runs side by side. Worker processes each have their own lock.
+_READ_LOCK = threading.Lock()
+
+
+def _reduce_file(path: str, settings: AnalysisSettings) -> xr.Dataset:
+    """Read one run file whole and reduce it with :func:`run_summary` (a dask task)."""
+    with _READ_LOCK, xr.open_dataset(path) as ds:
+        run = ds.load()
+    try:
+        return run_summary(run, settings, source=path)
+    except ValueError as err:
+        raise ValueError(f"{path}: {err}") from err
+
+
 def summarise_runs(
     paths: Sequence[str | os.PathLike],
     settings: AnalysisSettings | None = None,
@@ -180,7 +199,8 @@ def summarise_runs(
         Default: ``U`` plus every other one that takes more than one value; the rest
         stay scalar coordinates (they must then be equal in all runs).
     parallel
-        Open and reduce the files in parallel with dask (``open_mfdataset(parallel=True)``).
+        Reduce the files in parallel, one dask task per file (the active dask scheduler:
+        threads, or a ``dask.distributed`` client's workers).
 
     Returns
     -------
@@ -196,18 +216,14 @@ def summarise_runs(
         if unknown or len(set(dims)) != len(dims) or not dims:
             raise ValueError(f"dims must be distinct names from {SWEEP_DIMS}, got {list(dims)}")
 
-    def reduce(ds: xr.Dataset) -> xr.Dataset:
-        source = str(ds.encoding.get("source", ""))
-        try:
-            # one read per file: the reduction touches each variable many times
-            return run_summary(ds.load(), s, source=source)
-        except ValueError as err:
-            raise ValueError(f"{source}: {err}") from err
+    if parallel:
+        import dask
 
-    with xr.open_mfdataset(files, combine="nested", concat_dim="run", preprocess=reduce, parallel=parallel,
-                           data_vars="all", coords="all", compat="equals", join="exact",
-                           combine_attrs="override") as combined:
-        runs = combined.load()
+        reduced = list(dask.compute(*(dask.delayed(_reduce_file)(f, s) for f in files)))
+    else:
+        reduced = [_reduce_file(f, s) for f in files]
+    runs = xr.combine_nested(reduced, concat_dim="run", data_vars="all", coords="all", compat="equals",
+                             join="exact", combine_attrs="override")
 
     sweep = {name: runs[name].values for name in SWEEP_DIMS}
     if dims is None:

@@ -150,6 +150,24 @@ def test_parallel_reduction_gives_the_same_summary(sweep):
     xr.testing.assert_identical(serial, parallel)
 
 
+
+_THREAD_STRESS = """
+import sys, dask
+from analysis.summary import summarise_runs
+with dask.config.set(scheduler="threads", num_workers=8):
+    for _ in range(8):
+        summarise_runs(sys.argv[1:], parallel=True)
+"""
+
+
+def test_parallel_reads_survive_many_threads(sweep):
+    # HDF5 is not thread-safe: dask threads opening netCDF files side by side segfaulted
+    # (CI, and pydata/xarray#9779); without the read lock this loop crashed within a few
+    # repetitions on the 2-core machine. In a subprocess, so a crash fails one test.
+    done = subprocess.run([sys.executable, "-c", _THREAD_STRESS, *map(str, sweep)],
+                          cwd=REPO, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+
 def test_summary_keeps_only_max_points(sweep):
     summary = summarise_runs(sweep[:2], AnalysisSettings(max_points=10))
     assert summary.sizes["crossing"] == 10

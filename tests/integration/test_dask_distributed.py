@@ -1,8 +1,8 @@
 """The sweep summary on a ``dask.distributed`` cluster equals the threaded scheduler's.
 
 On a cluster the aggregation runs as ``summarise_runs(paths, parallel=True)`` inside a
-``dask.distributed.Client``: ``open_mfdataset(parallel=True)`` turns each file's open and
-reduction into a dask task, and an active client is dask's default scheduler, so the tasks
+``dask.distributed.Client``: ``parallel=True`` turns each file's read and reduction into
+a dask task, and an active client is dask's default scheduler, so the tasks
 run on the client's workers (README, "Running on a cluster"). ``LocalCluster`` stands in for
 ``dask_jobqueue.SLURMCluster``: both are ``distributed`` clusters of separate worker
 processes, so the reduction has to survive pickling to another process either way.
@@ -69,7 +69,7 @@ def test_local_cluster_summary_is_identical_to_the_threaded_scheduler(run_files)
     workers_used = {task["worker"] for task in tasks.data}
 
     # The reduction really ran on the cluster's workers, not in this process: at least one
-    # task per file reached a worker (an open, a reduction, a close each).
+    # task per file reached a worker.
     assert len(tasks.data) >= len(run_files)
     assert workers_used and workers_used <= worker_addresses
 

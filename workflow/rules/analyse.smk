@@ -1,5 +1,5 @@
 # Stage 2: run files -> aggregates with sweep dims (results/analysis/*.nc), by
-# `python -m analysis summarise` (xarray.open_mfdataset, dask) and friends.
+# `python -m analysis summarise` (one dask task per run file) and friends.
 #
 # The bifurcation sweep is refined where it found something: the coarse grid is
 # summarised, a checkpoint (plan_bifurcation) lists the speeds between neighbouring
