@@ -5,9 +5,11 @@
 #   snakemake --cores 2 --configfile config/quick.yaml    the same DAG on tiny grids (minutes)
 #   snakemake -n                                          what would run, and why
 #   snakemake --report results/report.html                self-contained report
+#   snakemake --cores 2 basins                            basin maps (issue 8; not part of all)
 #
 # The default profile (profiles/default -> workflow/profiles/default) sets rerun-incomplete,
-# keep-going and quiet shell commands. Stages: workflow/rules/{simulate,analyse,figures,report}.smk.
+# keep-going and quiet shell commands. Stages: workflow/rules/{simulate,analyse,figures,report}.smk;
+# the basin maps: workflow/rules/basins.smk.
 
 from snakemake.utils import min_version
 
@@ -39,10 +41,11 @@ rule all:
         "results/config.yaml",
 
 
-localrules: all, effective_config, docs_figures, equilibria
+localrules: all, basins, effective_config, docs_figures, equilibria
 
 
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analyse.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/basins.smk"

@@ -3,6 +3,8 @@
 Commands (``--help`` on each lists its options with units):
 
 - ``summarise --runs A.nc B.nc ... --out S.nc``  many runs -> one summary over the sweep dims
+- ``basins --runs A.nc B.nc ... --out B.nc``     basin-sweep runs -> attractor map over U x alpha0 x h0
+- ``basins-table --basins B.nc --csv --md``      R2 and R8 in the light of the basin map
 - ``classify RUN.nc``                             regime and numbers of one run, as JSON
 - ``poincare RUN.nc --out P.nc``                  Poincare section points of one run
 - ``spectrum RUN.nc --out F.nc``                  power spectrum of one run, lines in the attributes
@@ -80,6 +82,31 @@ def cmd_summarise(args: argparse.Namespace) -> int:
     summary = summarise_runs(args.runs, settings, dims=args.dims, parallel=args.parallel)  # provenance included
     write_dataset(summary, args.out)
     print(f"wrote {args.out}: {dict(summary.sizes)}", file=sys.stderr)
+    return 0
+
+
+def cmd_basins(args: argparse.Namespace) -> int:
+    from .basins import IC_AXES, basin_map
+
+    axes = [next((k for k, v in IC_AXES.items() if v[0] == name), name) for name in args.axes]
+    basins = basin_map(args.runs, _settings(args.set), axes=axes, match_tol=args.match_tol)
+    write_dataset(basins, args.out)
+    counts = {float(U): int((basins["attractor_label"].sel(U=U) != "").sum()) for U in basins["U"].values}
+    print(f"wrote {args.out}: {dict(basins.sizes)}; attractors per speed {counts}", file=sys.stderr)
+    return 0
+
+
+def cmd_basins_table(args: argparse.Namespace) -> int:
+    from .basins import basin_rows
+    from .reproduction import write_table
+
+    with _open(args.basins) as ds:
+        basins = ds.load()
+    rows = basin_rows(basins)
+    header = ("R2 and R8 of Ghommem et al. (2012) in the light of the basin maps "
+              f"({args.basins}; `python -m analysis basins-table`, the workflow's `basins` target).")
+    write_table(rows, args.csv, args.md, header=header)
+    print(f"wrote {args.csv} and {args.md}: {len(rows)} rows", file=sys.stderr)
     return 0
 
 
@@ -180,6 +207,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--parallel", action="store_true", help="open and reduce the runs in parallel (dask)")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
     p.set_defaults(func=cmd_summarise)
+
+    p = sub.add_parser("basins", help="basin-sweep run files -> attractor labels over U and the initial conditions")
+    p.add_argument("--runs", nargs="+", required=True, metavar="RUN.nc", help="run files (netCDF)")
+    p.add_argument("--out", required=True, metavar="BASINS.nc", help="basin map to write (atomic)")
+    p.add_argument("--axes", nargs="+", default=["alpha0", "h0"],
+                   choices=["alpha0", "h0", "alpha_dot0", "h_dot0"],
+                   help="initial-condition dims of the grid (default alpha0 h0)")
+    p.add_argument("--match-tol", type=float, default=0.02,
+                   help="same attractor when section points agree within this fraction of the range (default 0.02)")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    p.set_defaults(func=cmd_basins)
+
+    p = sub.add_parser("basins-table", help="rows R2 and R8 of the reproduction table from a basin map (CSV, Markdown)")
+    p.add_argument("--basins", required=True, metavar="BASINS.nc")
+    p.add_argument("--csv", required=True, metavar="TABLE.csv")
+    p.add_argument("--md", required=True, metavar="TABLE.md")
+    p.set_defaults(func=cmd_basins_table)
 
     p = sub.add_parser("classify", help="regime and numbers of one run, printed as JSON")
     p.add_argument("run", metavar="RUN.nc")

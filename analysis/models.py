@@ -29,6 +29,7 @@ __all__ = [
     "LogisticMap",
     "rossler_rhs",
     "rossler_run",
+    "duffing_run",
     "synthetic_run",
 ]
 
@@ -192,6 +193,43 @@ def rossler_run(
     )
     return ds
 
+
+
+def duffing_run(
+    x0: float,
+    v0: float,
+    *,
+    delta: float = 0.5,
+    t_end: float = 60.0,
+    dt: float = 0.05,
+    coupling: float = -0.1,
+    U: float = 1.0,
+) -> xr.Dataset:
+    """The damped double-well Duffing oscillator ``x'' + delta x' - x + x^3 = 0`` from
+    ``(x0, v0)``, laid out as a wing run: ``alpha = x``, ``alpha_dot = x'``, and a slaved
+    plunge ``h = coupling x`` so that both wing variables move. DOP853 (rtol 1e-10) with
+    dense output every ``dt``.
+
+    Every start except the stable manifolds of the saddle at 0 settles on ``x = +1`` or
+    ``x = -1``: a system with known basins (two interleaved spiral bands) for testing basin
+    maps. The initial state is stored as the run attributes ``initial_state.alpha`` and
+    ``initial_state.alpha_dot`` (and ``initial_state.h``), as the solver stores them.
+    """
+    if not (t_end > 0 and dt > 0 and t_end / dt >= 10 and delta > 0):
+        raise ValueError(f"need t_end > 0, dt > 0, t_end/dt >= 10 and delta > 0; got {t_end!r}, {dt!r}, {delta!r}")
+
+    def rhs(t, u):
+        return (u[1], -delta * u[1] + u[0] - u[0] ** 3)
+
+    sol = solve_ivp(rhs, (0.0, t_end), [x0, v0], method="DOP853", rtol=1e-10, atol=1e-12, dense_output=True)
+    if not sol.success:  # pragma: no cover - DOP853 on a smooth flow
+        raise RuntimeError(f"Duffing integration failed: {sol.message}")
+    time = np.arange(int(math.floor(t_end / dt + 1e-9)) + 1) * dt
+    x, v = sol.sol(time)
+    attrs = {"initial_state.alpha": float(x0), "initial_state.alpha_dot": float(v0),
+             "initial_state.h": coupling * float(x0), "initial_state.h_dot": coupling * float(v0),
+             "system": "Duffing double well", "delta": delta}
+    return synthetic_run(time, h=coupling * x, h_dot=coupling * v, alpha=x, alpha_dot=v, U=U, attrs=attrs)
 
 _RUN_VARIABLES = {
     "h": ("m", "plunge displacement (positive down)"),

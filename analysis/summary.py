@@ -150,7 +150,8 @@ def run_summary(ds: xr.Dataset, settings: AnalysisSettings | None = None, *, sou
     return xr.Dataset(data, coords=coords)
 
 
-def _paths(paths: Iterable[str | os.PathLike]) -> list[str]:
+def run_paths(paths: Iterable[str | os.PathLike]) -> list[str]:
+    """Run files as strings; ValueError when none, one is missing, or one is named twice."""
     out = [str(p) for p in paths]
     if not out:
         raise ValueError("paths must name at least one run file")
@@ -210,7 +211,7 @@ def summarise_runs(
         ``ValueError`` naming both files. ``ds.sel(U=25)`` selects a speed.
     """
     s = settings if settings is not None else AnalysisSettings()
-    files = _paths(paths)
+    files = run_paths(paths)
     if dims is not None:
         unknown = [d for d in dims if d not in SWEEP_DIMS]
         if unknown or len(set(dims)) != len(dims) or not dims:

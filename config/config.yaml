@@ -76,6 +76,16 @@ numerics:
   corrector_tol: 1.0e-09
   # Corrector iterations after which the step counts as diverged and the run stops, marked failed. Valid: an integer in [1, 10000].
   corrector_max_iter: 50
+  # Stop the run before t_end once it has settled onto a fixed point or a periodic orbit (solver/settling.py states the rule); the run's status stays ok and its settle_stop attribute says when and why it stopped. Meant for basin maps: many runs whose end state is all that matters. Off for time histories. The workflow sets it per run (on for the basins sweep only), whatever this file says. Valid: true or false.
+  settle_stop: false
+  # Early stop: relative tolerance. A fixed point moves by less than this fraction of its excursion over the last quarter of the run; a periodic orbit's section points repeat within this fraction of the range of alpha and of h. Ten times tighter than the response analysis' 1e-3, so the shortened record classifies as the full one would. Valid: (0, 0.1].
+  settle_tolerance: 0.0001
+  # Early stop: orbits (repetitions of a period-k cycle) whose section points must repeat. At least the response analysis' min_cycles (4), so its period test can confirm the orbit on the shortened record. Valid: an integer in [2, 1000].
+  settle_cycles: 10
+  # Early stop: shortest fixed-point window (the window is the last quarter of the run when that is longer); about two periods of the slower structural mode (pitch in vacuo, sqrt(k_alpha0 / I_alpha) / 2 pi = 1.76 Hz). Valid: (0, 10000] s.
+  settle_window: 1.0
+  # Early stop: no stop before this time, so that the impulsive start and the starting vortex have passed. Valid: [0, 100000] s.
+  settle_min_time: 3.0
 
 # strip: Settings of the Wagner strip-theory model (aero = strip).
 strip:

@@ -47,6 +47,11 @@ sweeps:
     t_end: 0.25
   equilibria:
     U: [15.0, 18.0, 21.0, 24.0]
+  basins:             # `snakemake --cores 2 basins --configfile config/quick.yaml`: 16 strip runs
+    U: [17.0, 22.5]
+    alpha0: [-0.2, -0.05, 0.05, 0.2]
+    h0: [0.0, 0.02]
+    t_end: 15.0
   polar:
     n_chord: 4
     n_span: 8

@@ -55,6 +55,12 @@ sweeps:
     t_end: 10.0
   equilibria:                 # static equilibria and their stability (issue 5): Fig. 7, R1-R3, R8
     U: {start: 15.0, stop: 33.0, step: 2.0}
+  basins:                     # basin maps (issue 8): `snakemake --cores 2 basins` only, not part of `all`
+    U: [24.0, 27.0, 30.0, 32.0]
+    alpha0: {start: -0.3, stop: 0.3, step: 0.06}    # rad, 11 values
+    h0: {start: -0.04, stop: 0.04, step: 0.008}     # m, 11 values
+    t_end: 20.0               # s, longest run; runs stop early once settled
+    match_tol: 0.02
   polar:                      # Fig. 4 (steady UVLM)
     aspect_ratio: 1.7
     camber: NACA23012

@@ -283,6 +283,57 @@ properties:
         default: 50
         units: "1"
         description: Corrector iterations after which the step counts as diverged and the run stops, marked failed.
+      settle_stop:
+        type: boolean
+        default: false
+        units: "1"
+        description: >-
+          Stop the run before t_end once it has settled onto a fixed point or a periodic
+          orbit (solver/settling.py states the rule); the run's status stays ok and its
+          settle_stop attribute says when and why it stopped. Meant for basin maps: many
+          runs whose end state is all that matters. Off for time histories. The workflow
+          sets it per run (on for the basins sweep only), whatever this file says.
+      settle_tolerance:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.1
+        default: 1.0e-4
+        units: "1"
+        description: >-
+          Early stop: relative tolerance. A fixed point moves by less than this fraction
+          of its excursion over the last quarter of the run; a periodic orbit's section
+          points repeat within this fraction of the range of alpha and of h. Ten times
+          tighter than the response analysis' 1e-3, so the shortened record classifies
+          as the full one would.
+      settle_cycles:
+        type: integer
+        minimum: 2
+        maximum: 1000
+        default: 10
+        units: "1"
+        description: >-
+          Early stop: orbits (repetitions of a period-k cycle) whose section points must
+          repeat. At least the response analysis' min_cycles (4), so its period test can
+          confirm the orbit on the shortened record.
+      settle_window:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10000
+        default: 1.0
+        units: s
+        description: >-
+          Early stop: shortest fixed-point window (the window is the last quarter of
+          the run when that is longer); about two periods of the slower
+          structural mode (pitch in vacuo, sqrt(k_alpha0 / I_alpha) / 2 pi = 1.76 Hz).
+      settle_min_time:
+        type: number
+        minimum: 0
+        maximum: 100000
+        default: 3.0
+        units: s
+        description: >-
+          Early stop: no stop before this time, so that the impulsive start and the
+          starting vortex have passed.
   # ---------------------------------------------------------------- strip model
   strip:
     type: object

@@ -39,6 +39,7 @@ from .gust import OneMinusCosineGust
 from .integrator import HammingHistory, HammingIntegrator, IntegrationFailure
 from .io import provenance, write_dataset
 from .parameters import RUN_KEYS, InitialCondition, Parameters, check_value, default_mapping
+from .settling import SettleDetector
 from .structure import Structure
 
 #: Names of the structural state components, in state-vector order.
@@ -616,6 +617,9 @@ def simulate(
     meta = {"format": CHECKPOINT_FORMAT, "config": json.loads(json.dumps(run_map)), "gust": _gust_exact(gust)}
     status = "ok"
     wall_last_checkpoint = _time.monotonic()
+    numerics = params.numerics
+    settle = (SettleDetector(numerics.settle_tolerance, numerics.settle_cycles, numerics.settle_window,
+                             numerics.settle_min_time, dynamics.dt) if numerics.settle_stop else None)
 
     if start_state is None:
         state = dynamics.initial_state(x0, t0=0.0)
@@ -639,6 +643,8 @@ def simulate(
             records.append(history.time, history.y[0], dynamics.accepted_loads, iterations)
             if reporter:
                 reporter.update(history.time)
+            if settle is not None and settle.update(records.time, records.x, records.count):
+                break
             if checkpoint_path is not None and _time.monotonic() - wall_last_checkpoint >= checkpoint_every:
                 _save_checkpoint(checkpoint_path, State(history, _copy_aero(dynamics.aero.get_state()),
                                                         dynamics.aero_name), records, meta)
@@ -660,6 +666,8 @@ def simulate(
         aero_model=dynamics.aero_name, dt=dynamics.dt, steps=int(history.step),
         initial_time=float(t0 if start_state is None or resumed is not None else start_state.time),
     )
+    if settle is not None:
+        attrs["settle_stop"] = settle.reason or f"not settled by t_end={t_end:g} s"
     return _dataset(records, params, U, gust.amplitude if gust is not None else 0.0, status, attrs)
 
 

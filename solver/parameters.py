@@ -286,6 +286,16 @@ class NumericalSettings(_Section):
     corrector_tol: float = _default("numerics.corrector_tol")
     #: iterations after which the corrector counts as diverged (1)
     corrector_max_iter: int = _default("numerics.corrector_max_iter")
+    #: stop once settled onto a fixed point or periodic orbit (solver.settling)
+    settle_stop: bool = _default("numerics.settle_stop")
+    #: early-stop tolerance on alpha (rad) and h (m)
+    settle_tolerance: float = _default("numerics.settle_tolerance")
+    #: early stop: orbits that must repeat (1)
+    settle_cycles: int = _default("numerics.settle_cycles")
+    #: early stop: fixed-point window (s)
+    settle_window: float = _default("numerics.settle_window")
+    #: early stop: no stop before this time (s)
+    settle_min_time: float = _default("numerics.settle_min_time")
 
 
 @dataclass(frozen=True, kw_only=True)

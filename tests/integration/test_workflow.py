@@ -183,6 +183,33 @@ def test_changing_a_solver_file_reruns_the_simulations(quick):
         assert jobs.get(rule) == count, (rule, jobs)
 
 
+
+def test_basins_target_on_the_quick_config(quick):
+    """`snakemake basins` (not part of `all`): the quick grid's runs stop early once settled,
+    and the map, its figures and the R2/R8 table exist with the documented dims."""
+    snakemake(quick, "--cores", "2", "basins", *QUICK)
+    settings = yaml.safe_load((quick / "config" / "quick.yaml").read_text(encoding="utf-8"))["sweeps"]["basins"]
+    with xr.open_dataset(quick / "results" / "analysis" / "basins.nc") as basins:
+        assert basins["label"].dims == ("U", "alpha0", "h0")
+        assert basins["U"].values.tolist() == settings["U"]
+        assert basins["alpha0"].values.tolist() == settings["alpha0"]
+        for name in ("label", "attractor", "mean_alpha", "alpha_amplitude", "settling_time", "end_time",
+                     "attractor_label", "attractor_fraction"):
+            assert name in basins, name
+        labels = set(np.asarray(basins["label"].values).astype(str).ravel())
+        assert "no run" not in labels and "failed" not in labels, labels
+        # early stop: most runs end before t_end, and every run that stopped says so
+        early = basins["end_time"] < settings["t_end"] - 0.01
+        assert (basins["stopped_early"] == early.astype(int)).all()
+        assert float(early.mean()) >= 0.5
+    for U in settings["U"]:
+        assert (quick / "results" / "figures" / f"basins_U{U!r}.png").is_file()
+    assert (quick / "results" / "figures" / "basin_fractions.pdf").is_file()
+    table = (quick / "results" / "reproduction_basins.md").read_text(encoding="utf-8")
+    assert "| R8 (basins) |" in table and "| R2 (basins) |" in table
+    again = snakemake(quick, "-n", "basins", *QUICK)
+    assert "Nothing to be done" in again.stdout + again.stderr
+
 def test_a_config_change_reruns_only_what_it_changes(quick, tmp_path):
     """One more stiffness value: its batch, the stiffness aggregate and what draws it; not
     the bifurcation, gust or dynamics sweeps."""

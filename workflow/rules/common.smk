@@ -142,7 +142,9 @@ def grid_values(spec, path: str) -> list[float]:
             raise ConfigError(f"config key '{path}': start {start:g} > stop {stop:g} gives an empty grid; "
                               "valid: start <= stop")
         count = int(math.floor((stop - start) / step + 1e-9)) + 1
+        # start + i*step may miss 0 by round-off (-0.3 + 5 * 0.06 = 5.6e-17): snap it
         values = [start + i * step for i in range(count)]
+        values = [0.0 if abs(v) < 1e-9 * step else v for v in values]
     else:
         values = [float(v) for v in spec]
     return sorted({canonical(v) for v in values})
@@ -195,7 +197,8 @@ BASE_FLAT = _flat(BASE.to_mapping())
 DEFAULT_FLAT = _flat(solver_parameters.default_mapping())
 
 #: Keys every run sets itself (they are in its file name or its own options).
-PER_RUN_KEYS = ("U", "t_end", "aero", "initial_state.alpha", "initial_state.h", "gust.amplitude", "k_alpha2")
+PER_RUN_KEYS = ("U", "t_end", "aero", "initial_state.alpha", "initial_state.h", "gust.amplitude", "k_alpha2",
+                "numerics.settle_stop")
 PITCH0 = abs(BASE.initial_state.alpha)
 PLUNGE0 = BASE.initial_state.h
 if PITCH0 == 0:
@@ -209,7 +212,9 @@ class Run:
     """One coupled-wing run: what varies between runs; the rest is the run configuration.
 
     Units: U m/s, alpha0 rad (its sign is the branch), h0 m, gust (fraction of U),
-    k_alpha2 N m/rad^3, t_end s. Floats are canonical (10 significant digits).
+    k_alpha2 N m/rad^3, t_end s. Floats are canonical (10 significant digits). ``settle``
+    runs stop early once settled (numerics.settle_stop; the basin sweep), and their names
+    end in ``_settle``.
     """
 
     aero: str
@@ -219,15 +224,18 @@ class Run:
     gust: float
     k_alpha2: float
     t_end: float
+    settle: bool = False
 
     def __post_init__(self):
-        for f in dataclasses.fields(self)[1:]:
+        for f in dataclasses.fields(self)[1:-1]:
             object.__setattr__(self, f.name, canonical(getattr(self, f.name)))
+        object.__setattr__(self, "settle", bool(self.settle))
 
     @property
     def name(self) -> str:
         return (f"U~{number_text(self.U)}_a0~{number_text(self.alpha0)}_h0~{number_text(self.h0)}"
-                f"_g~{number_text(self.gust)}_k2~{number_text(self.k_alpha2)}_T~{number_text(self.t_end)}")
+                f"_g~{number_text(self.gust)}_k2~{number_text(self.k_alpha2)}_T~{number_text(self.t_end)}"
+                + ("_settle" if self.settle else ""))
 
     @property
     def branch(self) -> int:
@@ -238,17 +246,18 @@ class Run:
         match = RUN_NAME_RE.fullmatch(name)
         if match is None:
             raise ValueError(f"not a run name: {name!r}")
-        return cls(aero, *(float(match.group(k)) for k in ("U", "a0", "h0", "g", "k2", "T")))
+        return cls(aero, *(float(match.group(k)) for k in ("U", "a0", "h0", "g", "k2", "T")),
+                   settle=bool(match.group("settle")))
 
     def with_(self, **changes) -> "Run":
         return dataclasses.replace(self, **changes)
 
 
 _FLOAT = r"[-+0-9.eE]+"
-RUN_NAME_PATTERN = (f"U~{_FLOAT}_a0~{_FLOAT}_h0~{_FLOAT}_g~{_FLOAT}_k2~{_FLOAT}_T~{_FLOAT}")
+RUN_NAME_PATTERN = (f"U~{_FLOAT}_a0~{_FLOAT}_h0~{_FLOAT}_g~{_FLOAT}_k2~{_FLOAT}_T~{_FLOAT}(?:_settle)?")
 RUN_NAME_RE = re.compile(
     rf"U~(?P<U>{_FLOAT})_a0~(?P<a0>{_FLOAT})_h0~(?P<h0>{_FLOAT})_g~(?P<g>{_FLOAT})"
-    rf"_k2~(?P<k2>{_FLOAT})_T~(?P<T>{_FLOAT})")
+    rf"_k2~(?P<k2>{_FLOAT})_T~(?P<T>{_FLOAT})(?P<settle>_settle)?")
 
 
 def _value_text(value) -> str:
@@ -281,6 +290,8 @@ def simulate_arguments(run: Run, out: str, extra: tuple = ()) -> list[str]:
     settings = base_overrides(run.aero, run.gust)
     settings.update({"U": run.U, "initial_state.alpha": run.alpha0, "initial_state.h": run.h0,
                      "gust.amplitude": run.gust, "k_alpha2": run.k_alpha2})
+    if run.settle:
+        settings["numerics.settle_stop"] = True
     argv = ["simulate", "--quiet", "--aero", run.aero, "--t-end", number_text(run.t_end)]
     for key in sorted(settings):
         argv += ["--set", f"{key}={_value_text(settings[key])}"]
@@ -368,13 +379,22 @@ EQUILIBRIA_U = grid_values(SWEEPS["equilibria"]["U"], "sweeps.equilibria.U")
 WAKE_RUNS = [upper("uvlm", U, SWEEPS["wake"]["t_end"])
              for U in grid_values(SWEEPS["wake"]["U"], "sweeps.wake.U")]
 
+BASINS = SWEEPS["basins"]
+BASIN_U = grid_values(BASINS["U"], "sweeps.basins.U")
+BASIN_ALPHA0 = grid_values(BASINS["alpha0"], "sweeps.basins.alpha0")
+BASIN_H0 = grid_values(BASINS["h0"], "sweeps.basins.h0")
+#: The basin sweep (`basins` target only): every speed x initial pitch x initial plunge,
+#: rates zero, stopped early once settled.
+BASIN_RUNS = [Run(_aero("basins"), U, a0, h0, GUST0, K2_0, float(BASINS["t_end"]), settle=True)
+              for U in BASIN_U for a0 in BASIN_ALPHA0 for h0 in BASIN_H0]
+
 #: Every run known before any job, each with the first sweep that needs it (batches are made
 #: per sweep, so that a change of one sweep does not regroup another's runs). The bifurcation
 #: refinement adds more runs after its checkpoint.
 SWEEP_OF: dict = {}
 for _sweep, _runs in (("bifurcation", BIF_COARSE), ("dynamics", DYNAMICS),
                       ("twins", [r for pair in TWINS.values() for r in pair]), ("gust", GUST_RUNS),
-                      ("stiffness", STIFFNESS)):
+                      ("stiffness", STIFFNESS), ("basins", BASIN_RUNS)):
     for _run in _runs:
         SWEEP_OF.setdefault(_run, _sweep)
 STATIC_RUNS = sorted(SWEEP_OF)

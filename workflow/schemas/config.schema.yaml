@@ -290,6 +290,65 @@ properties:
           U:
             $ref: "#/$defs/speed_grid"
             default: {start: 15.0, stop: 33.0, step: 2.0}
+      basins:
+        type: object
+        additionalProperties: false
+        description: >-
+          Basin maps (issue 8), the `basins` target only (`snakemake --cores 2 basins`), not
+          part of `all`: at each speed, one run from every initial pitch x initial plunge of
+          the grid, rates zero, each stopped early once settled (numerics.settle_stop; the
+          rule is in solver/settling.py, its tolerances in config/config.yaml). Cost: about
+          len(U) x len(alpha0) x len(h0) runs of at most t_end; with the UVLM about 2-3 s of
+          wall time per simulated second at 24-32 m/s on one core (docs/performance.md).
+        properties:
+          U:
+            $ref: "#/$defs/speed_list"
+            default: [24.0, 27.0, 30.0, 32.0]
+          alpha0:
+            description: Initial pitch values (rad), a list or an inclusive range {start, stop, step}.
+            units: rad
+            oneOf:
+              - type: array
+                minItems: 1
+                items: {$ref: "../../solver/config.schema.yaml#/properties/initial_state/properties/alpha"}
+              - type: object
+                additionalProperties: false
+                required: [start, stop, step]
+                properties:
+                  start: {$ref: "../../solver/config.schema.yaml#/properties/initial_state/properties/alpha"}
+                  stop: {$ref: "../../solver/config.schema.yaml#/properties/initial_state/properties/alpha"}
+                  step: {type: number, exclusiveMinimum: 0, maximum: 3.2, units: rad}
+            default: {start: -0.3, stop: 0.3, step: 0.06}
+          h0:
+            description: Initial plunge values (m, positive down), a list or an inclusive range {start, stop, step}.
+            units: m
+            oneOf:
+              - type: array
+                minItems: 1
+                items: {$ref: "../../solver/config.schema.yaml#/properties/initial_state/properties/h"}
+              - type: object
+                additionalProperties: false
+                required: [start, stop, step]
+                properties:
+                  start: {$ref: "../../solver/config.schema.yaml#/properties/initial_state/properties/h"}
+                  stop: {$ref: "../../solver/config.schema.yaml#/properties/initial_state/properties/h"}
+                  step: {type: number, exclusiveMinimum: 0, maximum: 20, units: m}
+            default: {start: -0.04, stop: 0.04, step: 0.008}
+          t_end:
+            $ref: "#/$defs/end_time"
+            default: 20.0
+            description: Longest run (s); runs that settle earlier stop there.
+          match_tol:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 0.5
+            default: 0.02
+            units: "1"
+            description: >-
+              Two runs with the same label are one attractor when their settled Poincare
+              points agree within this fraction of the speed's range (analysis.basins).
+          aero:
+            $ref: "#/$defs/aero"
       polar:
         type: object
         additionalProperties: false

@@ -1,0 +1,144 @@
+"""The early-stop rule of basin runs (solver.settling, numerics.settle_stop)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from analysis.response import analyse_run
+from solver import Parameters
+from solver.coupled import simulate
+from solver.parameters import RunConfig
+from solver.settling import SettleDetector
+
+OMEGA = 2 * math.pi * 2.2  # rad/s, the wing's LCO frequency
+DT = 1e-3
+
+
+def _states(alpha, alpha_dot, h=None, h_dot=None):
+    """Rows [h, h_dot, alpha, alpha_dot] (the solver's record layout)."""
+    h = -0.1 * alpha if h is None else h
+    h_dot = -0.1 * alpha_dot if h_dot is None else h_dot
+    return np.column_stack([h, h_dot, alpha, alpha_dot])
+
+
+def _first_stop(detector, time, x):
+    for n in range(2, time.size + 1):
+        if detector.update(time, x, n):
+            return n
+    return None
+
+
+def test_period_two_orbit_stops_after_the_required_repetitions():
+    t = np.arange(0, 30, DT)
+    # a period-2 orbit: fundamental plus a subharmonic
+    alpha = 0.05 + 0.03 * np.cos(OMEGA * t) + 0.006 * np.cos(OMEGA * t / 2)
+    alpha_dot = -0.03 * OMEGA * np.sin(OMEGA * t) - 0.003 * OMEGA * np.sin(OMEGA * t / 2)
+    detector = SettleDetector(1e-4, 10, 1.0, 3.0, DT)
+    n = _first_stop(detector, t, _states(alpha, alpha_dot))
+    assert n is not None and detector.reason.startswith("period-2")
+    # 2 x 10 repeating points plus the 2 they are compared with, at one crossing per 1/2.2 s
+    # (the first at t ~ 0.45 s): no stop before the 22nd crossing
+    assert t[n - 1] >= 21 / 2.2
+    assert t[n - 1] < 21 / 2.2 + 2.0
+
+
+def test_section_points_are_located_to_order_dt4():
+    """Pitch maxima of a sinusoid sampled 100 times per cycle: the Hermite estimate of the
+    maximum value is exact to ~ (omega dt)^4 A, far below the default 1e-4 tolerance."""
+    dt = 1 / (2.2 * 100)
+    t = np.arange(0, 10, dt) + 0.3 * dt  # crossings fall between samples
+    alpha = 0.2 * np.cos(OMEGA * t)
+    alpha_dot = -0.2 * OMEGA * np.sin(OMEGA * t)
+    detector = SettleDetector(1e-4, 10, 1.0, 100.0, dt)
+    detector.update(t, _states(alpha, alpha_dot), t.size)
+    values = np.array([p[1] for p in detector.points])
+    times = np.array([p[0] for p in detector.points])
+    assert values.size >= 20
+    # Hermite error bound for the value: A (omega dt)^4 / 384 (the fourth derivative of the
+    # cubic's remainder); measured 5.7e-9 rad here, bound 8e-9
+    assert np.max(np.abs(values - 0.2)) < 0.2 * (OMEGA * dt) ** 4 / 384
+    # maxima at t = k / 2.2 (cos peaks); the crossing time is O(dt^3): (omega dt)^3 / omega
+    # is 1.8e-5 s here, measured 1.3e-7 s
+    assert np.max(np.abs(times - np.round(times * 2.2) / 2.2)) < (OMEGA * dt) ** 3 / OMEGA
+
+
+def test_a_slowly_decaying_oscillation_is_not_taken_for_an_orbit():
+    """Successive maxima of a lightly damped oscillation differ by A (1 - r) per cycle, under
+    the tolerance once A is small; the drift test over `cycles` orbits still sees it decay,
+    so the detector waits until the motion has gone (then it is a fixed point)."""
+    t = np.arange(0, 200, DT)
+    sigma = 0.05  # 1/s: the amplitude falls by 2.2 % per cycle
+    alpha = 0.02 + 0.05 * np.exp(-sigma * t) * np.cos(OMEGA * t)
+    alpha_dot = np.gradient(alpha, DT)
+    detector = SettleDetector(1e-4, 10, 1.0, 3.0, DT)
+    n = _first_stop(detector, t, _states(alpha, alpha_dot))
+    assert n is not None
+    amplitude = 0.05 * math.exp(-sigma * t[n - 1])
+    # stopped only when what is left moves by less than 1e-4 of the excursion (0.05 rad):
+    # 2 x amplitude <= 1e-4 x 0.05 within the quarter-run window, or a drift under the
+    # tolerance over 10 orbits (amplitude x (1 - exp(-sigma 10 T)) <= 1e-4 x 0.1)
+    assert amplitude < 1e-4 * 0.1 / (1 - math.exp(-sigma * 10 / 2.2)) + 1e-12
+
+
+def test_aperiodic_motion_never_stops():
+    t = np.arange(0, 60, DT)
+    # quasi-periodic: two incommensurate frequencies
+    alpha = 0.05 * np.cos(OMEGA * t) + 0.02 * np.cos(math.sqrt(2) * OMEGA * t)
+    alpha_dot = -0.05 * OMEGA * np.sin(OMEGA * t) - 0.02 * math.sqrt(2) * OMEGA * np.sin(math.sqrt(2) * OMEGA * t)
+    detector = SettleDetector(1e-4, 10, 1.0, 3.0, DT)
+    assert _first_stop(detector, t, _states(alpha, alpha_dot)) is None
+
+
+def test_no_stop_before_min_time():
+    t = np.arange(0, 10, DT)
+    x = np.zeros((t.size, 4))  # at rest from the start
+    detector = SettleDetector(1e-4, 10, 1.0, 3.0, DT)
+    n = _first_stop(detector, t, x)
+    assert n is not None and 3.0 <= t[n - 1] < 3.0 + 1.0 / 20 + DT
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("numerics.settle_tolerance", 0.0, "numerics.settle_tolerance"),
+    ("numerics.settle_cycles", 1, "numerics.settle_cycles"),
+    ("numerics.settle_window", -1.0, "numerics.settle_window"),
+])
+def test_bad_settings_are_refused_naming_the_key(key, value, message):
+    with pytest.raises(ValueError, match=message):
+        RunConfig.load(None, [f"{key}={value}"])
+
+
+# ---------------------------------------------------------------- on the coupled wing
+STRIP_SPEEDS = {15.0: "fixed point", 23.0: "period-1"}  # strip model: rest, large symmetric LCO
+
+
+@pytest.mark.parametrize("U", sorted(STRIP_SPEEDS))
+def test_a_stopped_strip_run_classifies_as_the_full_run(U):
+    params = Parameters().updated({"numerics.settle_stop": True})
+    stopped = simulate(params, U=U, t_end=40.0, aero="strip", initial_state=[0.0, 0.0, 0.05, 0.0])
+    full = simulate(Parameters(), U=U, t_end=40.0, aero="strip", initial_state=[0.0, 0.0, 0.05, 0.0])
+    assert "stopped at" in stopped.attrs["settle_stop"] and stopped.attrs["status"] == "ok"
+    assert float(stopped["time"][-1]) < 0.5 * float(full["time"][-1])
+    # the shortened record is the beginning of the full one, bit for bit
+    n = stopped.sizes["time"]
+    np.testing.assert_array_equal(stopped["alpha"].values, full["alpha"].values[:n])
+    a, b = analyse_run(stopped), analyse_run(full)
+    assert a.classification.regime == b.classification.regime == STRIP_SPEEDS[U]
+    assert a.mean_alpha == pytest.approx(b.mean_alpha, abs=1e-3 * 0.05)
+    if STRIP_SPEEDS[U] == "period-1":
+        assert a.amplitudes["alpha_max"] == pytest.approx(b.amplitudes["alpha_max"], rel=1e-4)
+        assert a.frequency == pytest.approx(b.frequency, rel=1e-3)
+
+
+def test_a_resumed_run_stops_where_the_uninterrupted_one_does(tmp_path):
+    params = Parameters().updated({"numerics.settle_stop": True})
+    start = [0.0, 0.0, 0.05, 0.0]
+    whole = simulate(params, U=23.0, t_end=40.0, aero="strip", initial_state=start)
+    checkpoint = tmp_path / "run.npz"
+    simulate(params, U=23.0, t_end=4.0, aero="strip", initial_state=start, checkpoint=checkpoint)
+    resumed = simulate(params, U=23.0, t_end=40.0, aero="strip", resume=checkpoint)
+    xr.testing.assert_equal(whole[["alpha", "h"]], resumed[["alpha", "h"]])
+    assert whole.attrs["settle_stop"] == resumed.attrs["settle_stop"]
