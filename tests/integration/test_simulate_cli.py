@@ -93,3 +93,23 @@ def test_checkpoint_and_resume_match_an_uninterrupted_run(tmp_path, capsys):
     code = main(["simulate", "--quiet", "--resume", str(tmp_path / "c.npz"), "--set", "U=18",
                  "--out", str(tmp_path / "no.nc")])
     assert code == 2 and "--resume" in capsys.readouterr().err
+
+
+def test_a_batch_computes_what_the_single_runs_do(tmp_path):
+    """`simulate-batch` runs each `simulate` line through the same entry point: the files
+    equal those of separate calls, and each records its own command line."""
+    jobs = [f"simulate --quiet --aero strip --t-end 1 --set U={U} --out {tmp_path / 'batch' / f'U{U}.nc'}"
+            for U in (16, 20)]
+    assert main(["simulate-batch", "--out-dir", str(tmp_path / "batch"), *[a for j in jobs for a in ("--job", j)]]) == 0
+    for U in (16, 20):
+        single = tmp_path / f"single{U}.nc"
+        assert main(["simulate", "--quiet", "--aero", "strip", "--t-end", "1", "--set", f"U={U}", "--out", str(single)]) == 0
+        with xr.open_dataset(single) as a, xr.open_dataset(tmp_path / "batch" / f"U{U}.nc") as b:
+            xr.testing.assert_equal(a[["alpha", "h", "lift"]], b[["alpha", "h", "lift"]])  # bit-identical values
+            assert b.attrs["command"].endswith(f"U{U}.nc") and f"U={U}" in b.attrs["command"]
+
+
+def test_a_batch_refuses_a_job_that_is_not_simulate(tmp_path, capsys):
+    assert main(["simulate-batch", "--out-dir", str(tmp_path / "b"), "--job", "polar --out x.nc"]) == 2
+    assert "--job must be a `simulate ...` argument list" in capsys.readouterr().err
+    assert not (tmp_path / "b").exists()

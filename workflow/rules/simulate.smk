@@ -68,11 +68,10 @@ def _batch_arguments(wildcards, output) -> str:
 
 rule simulate_batch:
     """batching.runs_per_job runs of one sweep, one after the other in one process
-    (workflow/scripts/simulate_batch.py calls the solver's own command line for each)."""
+    (`python -m solver simulate-batch` runs the solver's own command line for each)."""
     input:
         warm=WARM_MARKER,
         sources=SOLVER_SOURCES,
-        driver="workflow/scripts/simulate_batch.py",
     output:
         directory("results/runs/{aero}/batch~{batch}"),
     wildcard_constraints:
@@ -89,7 +88,7 @@ rule simulate_batch:
         runtime=lambda wc: runtime_minutes(BATCHES[(wc.aero, wc.batch)]),
         mem_mb=1000,
     shell:
-        "python {input.driver} {params.arguments} > {log} 2>&1"
+        "python -m solver simulate-batch {params.arguments} > {log} 2>&1"
 
 
 rule simulate_wake:
