@@ -351,7 +351,13 @@ def basin_context(basins: xr.Dataset, U: float) -> str:
     for label, share in attractor_fractions(basins)[float(row["U"])].items():
         mask = np.isin(labels, ("not settled", "failed")) if label == "not settled / failed" else labels == label
         parts.append(f"{label} {100 * share:.0f} % ({_where(row, mask & with_run)})")
-    return f"{float(row['U']):g} m/s, {int(with_run.sum())} initial states: " + "; ".join(parts)
+    text = f"{float(row['U']):g} m/s, {int(with_run.sum())} initial states: " + "; ".join(parts)
+    grids = np.meshgrid(*(row[d].values for d in row["label"].dims), indexing="ij")
+    at_origin = np.all([grid == 0 for grid in grids], axis=0)
+    if at_origin.any() and (labels == "rest").sum() == at_origin.sum() and set(labels[at_origin]) == {"rest"}:
+        text += (" (rest only from the zero start: the trivial equilibrium itself, which nothing perturbs "
+                 "since a flat wing at zero incidence carries no load, stable or not)")
+    return text
 
 
 def basin_rows(basins: xr.Dataset) -> list:

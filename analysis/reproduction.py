@@ -539,7 +539,7 @@ def reproduction_table(
                         f"{row['regime'].values}: {_fmt(a)} rad / {_fmt(h)} m{_used(used, 32.0)}",
                         _equilibrium_at(equilibria, 32.0),
                         f"{_difference(a, 0.157, 'rad')} / {_difference(h, 0.032, 'm')}",
-                        "issue 8 (basins) shows which initial states reach it"))
+                        "which initial states reach it: results/reproduction_basins.md (snakemake basins, docs/basins.md)"))
 
     outcomes = gust_outcomes(gust) if gust is not None else None
     paper_jumps = {"R9": (19.0, "no lasting effect (5, 8, 10 %)", {0.05: 0, 0.08: 0, 0.10: 0}),
