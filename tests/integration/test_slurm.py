@@ -147,11 +147,9 @@ QUICK_CONFIG = REPO / "config" / "quick.yaml"
 SNAKEFILE = REPO / "Snakefile"
 #: What the workflow needs in its working directory (it reads config/ and its rules relative to it).
 WORKFLOW_TREE = ("Snakefile", "config", "workflow", "profiles", "solver", "analysis")
-#: The stiffness aggregate: the numba warm-up, the runs it needs as one array job of run batches,
-#: and the summary -- each kind of job of the DAG's fan-out/fan-in, 3 stages, 5 jobs. The whole
-#: quick DAG (42 jobs) through a 2-core cluster costs one snakemake start-up per job and a status
-#: poll per stage: minutes more than this test's budget (about 3 minutes for all of this module).
-SLURM_TARGET = "results/analysis/stiffness.nc"
+#: The whole quick DAG (the default target): the numba warm-up, run batches as array jobs, the
+#: refinement checkpoint and its runs, every aggregate, figure group and table.
+SLURM_TARGET = "all"
 #: Global attributes and per-run variables that say when, where and by which command a file was
 #: made (solver.io.provenance; analysis.summary.PROVENANCE_ATTRIBUTES): they may differ.
 PROVENANCE_KEYS = ("Conventions", "source", "solver_version", "git_commit", "command", "history", "source_file")
@@ -178,36 +176,36 @@ def _without_provenance(ds):
 
 @pytest.mark.skipif(not (SNAKEFILE.exists() and QUICK_CONFIG.exists()),
                     reason="the workflow (Snakefile, config/quick.yaml; issue 6) is not in the tree yet")
-def test_quick_workflow_on_slurm_equals_a_local_run(slurm_cluster, tmp_path):
+def test_quick_workflow_on_slurm_equals_a_local_run(slurm_cluster, quick_workflow, tmp_path):
     import xarray as xr
 
-    local_dir, slurm_dir = _workflow_copy(tmp_path / "local"), _workflow_copy(tmp_path / "slurm")
-    snakemake = [sys.executable, "-m", "snakemake", SLURM_TARGET]
-    # Hard limits (timeout -s KILL) of 420 s guard against a hung scheduler, not a budget. Measured
-    # on this 2-core machine while others loaded it ~4x: 3.5 min for the SLURM run. Expected on an
-    # idle one (jobs' CPU times plus the poll schedule: each of the 3 stages seen at the 20 s poll):
-    # about a minute.
-    # The local run (default profile, 2 cores) goes on while the SLURM run waits on the scheduler.
-    local = subprocess.Popen(["timeout", "-s", "KILL", "420", *snakemake, "--cores", "2",
-                              "--configfile", "config/quick.yaml"], cwd=local_dir, stdin=subprocess.DEVNULL,
-                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    try:
-        on_slurm = _run([*snakemake, "--workflow-profile", str(PROFILE), "--configfile", "config/quick.yaml"],
-                        420, cwd=slurm_dir)
-    finally:
-        local_log = local.communicate()[0]
+    # The local side is the session's quick-DAG run (`--cores 2`, default profile), which the
+    # workflow tests inspect too; here only the SLURM run is paid for.
+    local_dir, slurm_dir = quick_workflow, _workflow_copy(tmp_path / "slurm")
+    # A hard limit (timeout -s KILL) of 900 s guards against a hung scheduler, not a budget
+    # (measured times: docs/performance.md, "SLURM").
+    on_slurm = _run([sys.executable, "-m", "snakemake", SLURM_TARGET, "--workflow-profile", str(PROFILE),
+                     "--configfile", "config/quick.yaml"], 900, cwd=slurm_dir)
     slurm_log = on_slurm.stdout + on_slurm.stderr
-    assert local.returncode == 0, f"local run failed (rc {local.returncode}):\n{local_log[-3000:]}"
     assert on_slurm.returncode == 0, f"SLURM run failed (rc {on_slurm.returncode}):\n{slurm_log[-3000:]}"
     assert "SLURM run ID" in slurm_log, slurm_log[:2000]  # it did go through the executor plugin
     assert re.search(r"Submitted array job", slurm_log), "the runs were not submitted as job arrays"
 
-    local_files = sorted(p.relative_to(local_dir) for p in (local_dir / "results").rglob("*.nc"))
+    # every file of the SLURM run, and no fewer than the local `all` made (the workflow tests
+    # may add more to their copy later, e.g. the basin maps)
     slurm_files = sorted(p.relative_to(slurm_dir) for p in (slurm_dir / "results").rglob("*.nc"))
+    local_files = sorted(p.relative_to(local_dir) for p in (local_dir / "results").rglob("*.nc")
+                         if "basins" not in p.name and "_settle" not in p.name)
     assert slurm_files == local_files
     # not trivially equal: the runs of the sweep and its aggregates are there
-    assert sum(1 for p in local_files if p.parts[1] == "runs") >= 6  # 2 speeds x 3 stiffnesses, and batch-mates
-    assert Path(SLURM_TARGET) in local_files
+    assert sum(1 for p in local_files if p.parts[1] == "runs") >= 30
+    for name in ("bifurcation", "dynamics", "gust", "stiffness", "lyapunov", "equilibria"):
+        assert Path(f"results/analysis/{name}.nc") in local_files, name
+    for table in ("reproduction.csv", "reproduction.md"):
+        assert (slurm_dir / "results" / table).read_text() == (local_dir / "results" / table).read_text()
+    figures = sorted(p.name for p in (slurm_dir / "results" / "figures").glob("*.png"))
+    assert figures == sorted(p.name for p in (local_dir / "results" / "figures").glob("*.png")
+                             if not p.name.startswith("basin")) and len(figures) >= 19
     for relative in local_files:
         with xr.open_dataset(local_dir / relative) as here, xr.open_dataset(slurm_dir / relative) as there:
             # Bit-identical, not close: the same commands on the same inputs with deterministic

@@ -8,10 +8,8 @@ The killed-job check uses a second copy and two long strip runs in one batch.
 
 from __future__ import annotations
 
-import atexit
 import os
 import re
-import shutil
 import signal
 import subprocess
 import sys
@@ -23,10 +21,7 @@ import pytest
 import xarray as xr
 import yaml
 
-REPO = Path(__file__).resolve().parents[2]
-QUICK = ["--configfile", "config/quick.yaml"]
-#: Hard bound on one Snakemake call; the quick DAG takes 1.5-4 min on the shared 2-core machine.
-TIMEOUT = 900
+from .workflow_run import ENVIRONMENT, QUICK, REPO, copy_repository, snakemake
 
 FIGURES = ["fig03_wake", "fig04_polar", "fig05_heave", "fig06_time_histories", "fig07_bifurcation",
            "fig08_lco_amplitudes", "fig09_dynamics", "fig10_separation", "fig11_decay", "fig13_gust_U16.5",
@@ -47,43 +42,6 @@ AGGREGATES = {
 }
 
 
-def _copy_repository(target: Path) -> Path:
-    """The project's files without results, Snakemake state, git data or caches."""
-    ignore = shutil.ignore_patterns("results", ".snakemake", ".git", "*.egg-info", ".pytest_cache",
-                                    ".hypothesis", ".venv*", "cache", "out")
-    shutil.copytree(REPO, target, symlinks=True, ignore=ignore)
-    return target
-
-
-def _environment() -> dict:
-    """The environment of the Snakemake calls, with a `scontrol` that fails at once first on
-    PATH. The SLURM executor plugin runs `scontrol show config` whenever Snakemake starts
-    (with a 10 s timeout); on a machine with SLURM installed but no controller running (e.g.
-    after the SLURM tests) that adds about 9 s to every call. These tests use the local
-    executor only, which never calls SLURM."""
-    shim = Path(os.environ.get("TMPDIR", "/tmp")) / f"wingflutter-no-slurm-{os.getpid()}"
-    shim.mkdir(exist_ok=True)
-    atexit.register(shutil.rmtree, shim, ignore_errors=True)
-    stub = shim / "scontrol"
-    if not stub.exists():
-        stub.write_text("#!/bin/sh\nexit 1\n", encoding="utf-8")
-        stub.chmod(0o755)
-    return {**os.environ, "PATH": f"{shim}{os.pathsep}{os.environ.get('PATH', '')}"}
-
-
-ENVIRONMENT = _environment()
-
-
-def snakemake(workdir: Path, *args: str, timeout: float = TIMEOUT, check: bool = True) -> subprocess.CompletedProcess:
-    """Run Snakemake in ``workdir`` (its default workflow profile applies)."""
-    result = subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=workdir, capture_output=True,
-                            text=True, timeout=timeout, env=ENVIRONMENT)
-    if check and result.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed ({result.returncode}):\n"
-                             f"{result.stdout[-4000:]}\n{result.stderr[-6000:]}")
-    return result
-
-
 def planned_jobs(output: str) -> dict[str, int]:
     """Job counts per rule from a dry run's "Job stats" table ({} when nothing is to be done)."""
     counts: dict[str, int] = {}
@@ -100,11 +58,9 @@ def planned_jobs(output: str) -> dict[str, int]:
 
 
 @pytest.fixture(scope="module")
-def quick(tmp_path_factory) -> Path:
-    """A copy of the repository after a complete quick-DAG run."""
-    workdir = _copy_repository(tmp_path_factory.mktemp("workflow") / "repo")
-    snakemake(workdir, "--cores", "2", *QUICK)
-    return workdir
+def quick(quick_workflow) -> Path:
+    """A copy of the repository after a complete quick-DAG run (tests/integration/conftest.py)."""
+    return quick_workflow
 
 
 def test_quick_dag_makes_every_figure_and_table(quick):
@@ -235,7 +191,7 @@ def test_a_killed_batch_leaves_no_complete_looking_output_and_is_rerun(tmp_path)
     batch folder is then marked incomplete: without --rerun-incomplete Snakemake refuses to
     trust it; the default profile's rerun-incomplete recovers. No run file is ever partial:
     the solver writes through a temporary '.part' file and a rename."""
-    workdir = _copy_repository(tmp_path / "repo")
+    workdir = copy_repository(tmp_path / "repo")
     (workdir / "kill.yaml").write_text(KILL_CONFIG, encoding="utf-8")
     config = [*QUICK, "kill.yaml"]  # last: --configfile takes every argument after it
     plan = snakemake(workdir, "-n", "-p", "results/analysis/stiffness.nc", *config).stdout
@@ -289,7 +245,7 @@ BAD_CONFIGS = {
 
 @pytest.fixture(scope="module")
 def bare_copy(tmp_path_factory) -> Path:
-    return _copy_repository(tmp_path_factory.mktemp("badconfig") / "repo")
+    return copy_repository(tmp_path_factory.mktemp("badconfig") / "repo")
 
 
 @pytest.mark.parametrize("case", sorted(BAD_CONFIGS))
