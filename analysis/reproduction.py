@@ -375,9 +375,10 @@ def _used(U_used: float, U_wanted: float) -> str:
 
 def _equilibria_speeds(equilibria: xr.Dataset | None) -> dict[str, float]:
     """Bifurcation speeds from issue 5's ``equilibria.nc``: the pitchfork speed of the steady
-    continuation (attribute ``pitchfork_speed``), and the Hopf speed and frequency read from
-    where the upper static branch turns unstable on its speed grid (the middle of that
-    bracket; ``python -m analysis stability --locate hopf`` refines it to 0.01 m/s)."""
+    continuation (attribute ``pitchfork_speed``), and the Hopf speed and frequency where the
+    upper static branch turns unstable: located by bisection when the file was made with
+    ``--locate`` (attributes ``hopf_speed``, ``hopf_frequency``, ``restabilisation_speed``,
+    ``pitchfork_speed_map``, each to 0.01 m/s), else the middle of the grid's bracket."""
     if equilibria is None:
         return {}
     out: dict[str, float] = {}
@@ -397,6 +398,19 @@ def _equilibria_speeds(equilibria: xr.Dataset | None) -> dict[str, float]:
                 if "frequency" in upper:
                     out["hopf_frequency"] = float(np.asarray(upper["frequency"].values)[i, 0])
                 break
+    # speeds located by bisection (`equilibria --locate`) replace the grid's brackets
+    for key, name in (("pitchfork_map", "pitchfork_speed_map"), ("hopf", "hopf_speed"),
+                      ("restabilisation", "restabilisation_speed")):
+        value = float(equilibria.attrs.get(name, math.nan))
+        if math.isfinite(value):
+            out[key] = value
+            bracket = np.asarray(equilibria.attrs.get(f"{name}_bracket", [math.nan, math.nan]), dtype=float).ravel()
+            if bracket.size == 2 and key == "hopf":
+                out["hopf_bracket_low"], out["hopf_bracket_high"] = float(bracket[0]), float(bracket[1])
+                out["hopf_located"] = 1.0
+            frequency = float(equilibria.attrs.get(name.replace("_speed", "_frequency"), math.nan))
+            if key == "hopf" and math.isfinite(frequency):
+                out["hopf_frequency"] = frequency
     return out
 
 
@@ -456,8 +470,11 @@ def reproduction_table(
                     "x_ea is calibrated so that the steady UVLM diverges at 19 m/s" + (f"; {eq_note}" if eq_note else "")))
     h_text, h_diff = stab("hopf", 21.4)
     if "hopf" in stability:
-        h_text = (f"{stability['hopf']:.4g} m/s (upper branch stable at {stability['hopf_bracket_low']:g}, "
-                  f"unstable at {stability['hopf_bracket_high']:g})")
+        located = "located to 0.01 m/s, " if stability.get("hopf_located") else ""
+        h_text = (f"{stability['hopf']:.4g} m/s ({located}upper branch stable at {stability['hopf_bracket_low']:.6g}, "
+                  f"unstable at {stability['hopf_bracket_high']:.6g})")
+        if "hopf_frequency" in stability:
+            h_text += f", {stability['hopf_frequency']:.4g} Hz"
     rows.append(Row("R2", "Hopf speed U_H of the static branches", "21.4 m/s", _speed_text(speeds["hopf"]), h_text,
                     _difference(speeds["hopf"].value, 21.4, "m/s") + (f"; stability {h_diff}" if h_diff else ""),
                     "both branches are in bifurcation.nc (branch = +1, -1)"))
@@ -537,7 +554,9 @@ def reproduction_table(
         a, h = abs(float(row["mean_alpha"])), abs(float(row["mean_h"]))
         rows.append(Row("R8", "32 m/s: static equilibrium again", "0.157 rad / 0.032 m",
                         f"{row['regime'].values}: {_fmt(a)} rad / {_fmt(h)} m{_used(used, 32.0)}",
-                        _equilibrium_at(equilibria, 32.0),
+                        _equilibrium_at(equilibria, 32.0) + (
+                            f"; the static branches regain stability at {stability['restabilisation']:.4g} m/s"
+                            if "restabilisation" in stability else ""),
                         f"{_difference(a, 0.157, 'rad')} / {_difference(h, 0.032, 'm')}",
                         "which initial states reach it: results/reproduction_basins.md (snakemake basins, docs/basins.md)"))
 

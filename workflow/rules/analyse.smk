@@ -139,6 +139,7 @@ rule equilibria_file:
         speeds=" ".join(number_text(u) for u in EQUILIBRIA_U),
         aero=_aero("bifurcation"),
         parameters=_parameter_options(_aero("bifurcation")),
+        locate=" --locate --tol 0.01" if SWEEPS["equilibria"]["locate"] else "",
     log:
         "results/logs/equilibria.log",
     benchmark:
@@ -148,5 +149,5 @@ rule equilibria_file:
         runtime=240,
         mem_mb=4000,
     shell:
-        "python -m analysis equilibria --aero {params.aero} --speeds {params.speeds} {params.parameters}"
+        "python -m analysis equilibria --aero {params.aero} --speeds {params.speeds}{params.locate} {params.parameters}"
         " --out {output} > {log} 2>&1"

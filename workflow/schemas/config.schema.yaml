@@ -290,6 +290,17 @@ properties:
           U:
             $ref: "#/$defs/speed_grid"
             default: {start: 15.0, stop: 33.0, step: 2.0}
+          locate:
+            type: boolean
+            default: true
+            units: "1"
+            description: >-
+              Refine each bifurcation speed that the grid brackets (pitchfork of the
+              coupled map, trivial-branch flutter, the Hopf of the static branches and their
+              restabilisation) by bisection on the eigenvalues to 0.01 m/s
+              (`python -m analysis equilibria --locate`); the reproduction table and Fig. 7
+              then use these speeds instead of the grid's brackets. Costs about 8 more
+              spectra per speed located.
       basins:
         type: object
         additionalProperties: false
