@@ -8,8 +8,9 @@
   ``stability --aero uvlm --locate pitchfork|flutter|hopf|restabilisation --low 18 --high 20``:
   the speed where the branch loses (regains) stability, to ``--tol`` m/s (JSON).
 - ``floquet --system vdp --p 0.2`` / ``--system rossler --c 2.5 [--pd LOW HIGH] [--returns 2]`` /
-  ``--system wing --U 24 [--aero uvlm]``: a periodic orbit by shooting, its period and
-  Floquet multipliers (JSON); ``--pd`` locates a period doubling in the range.
+  ``--system wing --U 24 [--aero uvlm] [--pd LOW HIGH]``: a periodic orbit by shooting, its
+  period and Floquet multipliers (JSON); ``--pd`` locates a period doubling in the range
+  (for the wing: of the orbit found at ``--U``, continued in U).
 
 Parameters of the wing are changed with ``--param KEY=VALUE`` (dotted config keys, e.g.
 ``--param k_alpha2=300``). Progress goes to stderr.
@@ -123,10 +124,22 @@ def cmd_floquet(args: argparse.Namespace) -> int:
     if args.system == "wing":
         if args.U is None:
             raise ValueError("--system wing needs --U (m/s)")
-        orbit, _ = wing_orbit(_params(args.param), args.U, aero=args.aero,
-                              transient=8.0 if args.transient is None else args.transient,
-                              returns=args.returns, log=_log)
-        _emit({"system": "wing", "aero": args.aero, "U": args.U, **orbit.as_dict()}, args.json)
+        params = _params(args.param)
+        if args.pd and not (args.pd[0] < args.pd[1]):
+            raise ValueError(f"--pd needs LOW < HIGH (m/s), got {args.pd}")
+        orbit, period_map = wing_orbit(params, args.U, aero=args.aero,
+                                       transient=8.0 if args.transient is None else args.transient,
+                                       returns=args.returns, log=_log)
+        result = {"system": "wing", "aero": args.aero, "U": args.U, **orbit.as_dict()}
+        if args.pd:
+            from .periodic import locate_wing_period_doubling
+
+            crossing, orbits = locate_wing_period_doubling(
+                orbit, period_map, params, args.pd[0], args.pd[1], aero=args.aero,
+                tol=0.01 if args.tol is None else args.tol, log=_log)
+            result["period_doubling"] = crossing.as_dict()
+            result["orbits"] = {f"{U:g}": o.as_dict() for U, o in sorted(orbits.items())}
+        _emit(result, args.json)
         return 0
     if args.system == "vdp":
         make, value, section, direction, start = (lambda p: VanDerPolType(p)), args.p, 1, -1, [0.5, 0.0]
@@ -147,7 +160,7 @@ def cmd_floquet(args: argparse.Namespace) -> int:
             orbits[p] = shoot(pm, nearest.x, nearest.period, section=section, tol=1e-11, parameter=p)
             return orbits[p]
 
-        crossing = locate_period_doubling(orbit_at, args.pd[0], args.pd[1], tol=args.tol,
+        crossing = locate_period_doubling(orbit_at, args.pd[0], args.pd[1], tol=1e-7 if args.tol is None else args.tol,
                                           grid=list(np.linspace(args.pd[0], args.pd[1], 6)[1:-1]))
         result["period_doubling"] = crossing.as_dict()
     _emit(result, args.json)
@@ -201,8 +214,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--transient", type=float, default=None,
                    help="time marched before shooting (wing default 8 s, flows 300)")
     p.add_argument("--pd", nargs=2, type=float, metavar=("LOW", "HIGH"),
-                   help="locate a period doubling of the orbit's branch in this parameter range (flows)")
-    p.add_argument("--tol", type=float, default=1e-7, help="parameter tolerance of --pd (default 1e-7)")
+                   help="locate a period doubling of the orbit's branch in this parameter range "
+                        "(the wing: speeds in m/s, the orbit found at --U and continued)")
+    p.add_argument("--tol", type=float, default=None,
+                   help="parameter tolerance of --pd (default 1e-7 for the flows, 0.01 m/s for the wing)")
     p.add_argument("--param", action="append", metavar="KEY=VALUE", help=param_help)
     p.add_argument("--json", metavar="OUT.json", help="also write the JSON here")
     p.set_defaults(func=cmd_floquet)

@@ -292,10 +292,11 @@ def figure_stiffness_histories(args) -> plt.Figure:
 
 
 # ----------------------------------------------------------------------------- sweeps over U
-def _equilibria_speed_attrs(equilibria: xr.Dataset | None) -> dict:
-    from .reproduction import _equilibria_speeds
+def _stability_speeds(args, equilibria: xr.Dataset | None) -> dict:
+    """Speeds from the stability machinery (equilibria.nc and the period-doubling JSONs)."""
+    from .reproduction import read_period_doublings, stability_speeds
 
-    return _equilibria_speeds(equilibria)
+    return stability_speeds(equilibria, read_period_doublings(getattr(args, "period_doubling", None)))
 
 
 def figure_bifurcation(args) -> plt.Figure:
@@ -335,7 +336,7 @@ def figure_bifurcation(args) -> plt.Figure:
                         label = f"equilibria (steady loads), {word}" if word not in drawn and ax is axes[0] else None
                         drawn.add(word) if label else None
                         ax.plot(U[piece], values[piece], style, color="k", lw=1.1, label=label)
-    _mark_speeds(axes, bifurcation_speeds(summary), _equilibria_speed_attrs(equilibria))
+    _mark_speeds(axes, bifurcation_speeds(summary), _stability_speeds(args, equilibria))
     axes[0].set_ylabel(r"mean $\alpha$ (rad)")
     axes[1].set_ylabel(r"mean $h$ (m, positive down)")
     axes[1].set_xlabel(SPEED)
@@ -364,7 +365,7 @@ def figure_lco_amplitudes(args) -> plt.Figure:
                     label=f"{style['label']}: max" if ax is axes[0] else None)
             ax.plot(U[chosen], rows[f"{name}_min"].values[chosen], "v", color=style["color"], ms=4, mfc="none",
                     label=f"{style['label']}: min" if ax is axes[0] else None)
-    _mark_speeds(axes, bifurcation_speeds(summary))
+    _mark_speeds(axes, bifurcation_speeds(summary), _stability_speeds(args, None))
     axes[0].set_ylabel(r"$\alpha$ peaks (rad)")
     axes[1].set_ylabel(r"$h$ peaks (m, positive down)")
     axes[1].set_xlabel(SPEED)
@@ -399,7 +400,7 @@ def figure_orbit_diagram(args) -> plt.Figure:
                     ls="none", label=label)
             fixed = _known(rows) & (rows["period_number"].values == 0)
             ax.plot(rows["U"].values[fixed], rows["mean_alpha"].values[fixed], "s", ms=2.5, color=color, ls="none")
-    _mark_speeds([ax], bifurcation_speeds(summary))
+    _mark_speeds([ax], bifurcation_speeds(summary), _stability_speeds(args, None))
     ax.set_xlabel(SPEED)
     ax.set_ylabel(r"$\alpha$ at the section $\dot\alpha = 0$, downward (rad)")
     ax.set_title(f"{args.label or 'Orbit diagram'}: Poincare points against U (squares: static equilibria)", fontsize=10)
@@ -761,6 +762,8 @@ def _figure_options(p, set_help: str) -> None:
     p.add_argument("--stiffness", metavar="STIFFNESS.nc", help="summary over U and k_alpha2")
     p.add_argument("--lyapunov", metavar="LYAPUNOV.nc", help="python -m analysis lyapunov-table output")
     p.add_argument("--basins", metavar="BASINS.nc", help="python -m analysis basins output (basin figures)")
+    p.add_argument("--period-doubling", nargs="+", metavar="PD.json",
+                   help="period-doubling speeds (python -m analysis floquet --system wing --pd) to mark")
     p.add_argument("--U", type=float, default=None, help="the speed in m/s (basins)")
     p.add_argument("--U-range", nargs=2, type=float, metavar=("LOW", "HIGH"), help="speed range in m/s (Fig. 8)")
     p.add_argument("--label", default=None, help="title prefix (default the paper's figure number)")

@@ -414,6 +414,32 @@ def _equilibria_speeds(equilibria: xr.Dataset | None) -> dict[str, float]:
     return out
 
 
+def read_period_doublings(paths: Sequence[str] | None) -> list[dict]:
+    """The JSON results of ``python -m analysis floquet --system wing --pd`` (ValueError
+    naming a missing or wrong file)."""
+    out = []
+    for path in paths or ():
+        try:
+            result = json.loads(Path(path).read_text(encoding="utf-8"))
+        except FileNotFoundError:
+            raise ValueError(f"file not found: {path}") from None
+        if "period_doubling" not in result:
+            raise ValueError(f"{path} holds no period_doubling result (python -m analysis floquet --pd)")
+        out.append(result)
+    return out
+
+
+def stability_speeds(equilibria: xr.Dataset | None, period_doubling: Sequence[dict] = ()) -> dict[str, float]:
+    """Every speed the stability machinery gives (m/s): from ``equilibria.nc`` (see
+    :func:`_equilibria_speeds`) and the period doublings, in order of speed as
+    ``period_2`` and ``period_4``."""
+    out = _equilibria_speeds(equilibria)
+    doublings = sorted(float(d["period_doubling"]["speed"]) for d in period_doubling)
+    for key, value in zip(("period_2", "period_4"), doublings):
+        out[key] = value
+    return out
+
+
 def _equilibrium_at(equilibria: xr.Dataset | None, U: float) -> str:
     """The upper static equilibrium nearest to U, in words, for the R3/R8 rows."""
     if equilibria is None or "branch" not in equilibria.dims or "upper" not in equilibria["branch"].values:
@@ -451,11 +477,13 @@ def reproduction_table(
     lyapunov: xr.Dataset | None = None,
     equilibria: xr.Dataset | None = None,
     twin_U: float = 27.0,
+    period_doubling: Sequence[dict] = (),
 ) -> list[Row]:
     """The rows R1-R14 (MODEL.md §6): paper value, ours from time marching, ours from the
-    stability machinery where ``equilibria`` is given, and the difference."""
+    stability machinery where ``equilibria`` (and ``period_doubling``: the JSON results of
+    ``python -m analysis floquet --system wing --pd``) are given, and the difference."""
     speeds = bifurcation_speeds(bifurcation, 1.0)
-    stability = _equilibria_speeds(equilibria)
+    stability = stability_speeds(equilibria, period_doubling)
     eq_note = "" if equilibria is not None else "stability machinery (issue 5) not run"
     rows: list[Row] = []
 
@@ -530,7 +558,8 @@ def reproduction_table(
             continue
         k = int(row["period_number"])
         key = "period_2" if paper_k == 2 else "period_4"
-        stab_text = f"onset {stability[key]:.4g} m/s" if key in stability else "not available"
+        stab_text = (f"onset {stability[key]:.5g} m/s (Floquet multiplier through -1)" if key in stability
+                     else "not available")
         rows.append(Row("R6", f"period at {U:g} m/s (first period-{paper_k} speed)", f"period {paper_k}",
                         f"{row['regime'].values}{_used(used, U)}; first period-{paper_k} speed: {_speed_text(speeds[key])}",
                         stab_text, "agrees" if k == paper_k else "differs"))
@@ -684,9 +713,10 @@ def cmd_lyapunov_table(args) -> int:
 def cmd_reproduce(args) -> int:
     """``reproduce``: results/reproduction.csv and .md from the aggregates."""
     bifurcation = _open_optional(args.bifurcation)
+    doublings = read_period_doublings(args.period_doubling)
     rows = reproduction_table(bifurcation, _open_optional(args.dynamics), _open_optional(args.gust),
                               _open_optional(args.stiffness), _open_optional(args.lyapunov),
-                              _open_optional(args.equilibria), twin_U=args.twin_U)
+                              _open_optional(args.equilibria), twin_U=args.twin_U, period_doubling=doublings)
     header = ("Reproduction of Ghommem et al. (2012), results R1-R14 of MODEL.md §6. "
               f"Aerodynamic model of the sweep: {bifurcation.attrs.get('aero_model', _aero_of(bifurcation))}. "
               "Made by `python -m analysis reproduce` (the workflow's `reproduction` rule).")
@@ -726,6 +756,8 @@ def register(sub, set_help: str) -> None:
     p.add_argument("--lyapunov", metavar="LYAPUNOV.nc")
     p.add_argument("--equilibria", metavar="EQUILIBRIA.nc", help="issue 5's equilibria (optional)")
     p.add_argument("--twin-U", type=float, default=27.0, help="speed of the twin runs of R7 in m/s (default 27)")
+    p.add_argument("--period-doubling", nargs="+", metavar="PD.json",
+                   help="period-doubling speeds from `python -m analysis floquet --system wing --pd` (optional)")
     p.add_argument("--csv", required=True, metavar="TABLE.csv")
     p.add_argument("--md", required=True, metavar="TABLE.md")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help + " (recorded only)")

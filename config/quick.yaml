@@ -47,6 +47,10 @@ sweeps:
     t_end: 0.25
   equilibria:
     U: [15.0, 18.0, 21.0, 24.0]
+  period_doubling:    # the strip model's first period doubling (19.661 m/s), coarsely
+    orbits:
+      - {U: 19.6, low: 19.55, high: 19.75}
+    tol: 0.05
   basins:             # `snakemake --cores 2 basins --configfile config/quick.yaml`: 16 strip runs
     U: [17.0, 22.5]
     alpha0: [-0.2, -0.05, 0.05, 0.2]

@@ -56,6 +56,10 @@ sweeps:
   equilibria:                 # static equilibria and their stability (issue 5): Fig. 7, R1-R3, R8
     U: {start: 15.0, stop: 33.0, step: 2.0}
     locate: true              # bisect the bracketed bifurcation speeds to 0.01 m/s
+  period_doubling:            # period-doubling speeds by Floquet multipliers (issue 5): R6, Fig. 7 marks
+    orbits:                   # the orbit at U, continued; a multiplier through -1 in [low, high]
+      - {U: 21.5, low: 21.3, high: 21.9}
+    tol: 0.01                 # m/s
   basins:                     # basin maps (issue 8): `snakemake --cores 2 basins` only, not part of `all`
     U: [24.0, 27.0, 30.0, 32.0]
     alpha0: {start: -0.3, stop: 0.3, step: 0.06}    # rad, 11 values

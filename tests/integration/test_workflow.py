@@ -74,6 +74,13 @@ def test_quick_dag_makes_every_figure_and_table(quick):
     assert {f"R{i}" for i in range(1, 15)} <= {row["result"] for row in rows}
     assert set(rows[0]) == {"result", "quantity", "paper", "ours", "stability", "difference", "note"}
     assert "| R7 |" in (quick / "results" / "reproduction.md").read_text(encoding="utf-8")
+    # the stability machinery's speeds in the table: located Hopf, Floquet period doubling
+    r2 = next(row for row in rows if row["result"] == "R2")
+    assert "located to 0.01 m/s" in r2["stability"], r2
+    r6 = next(row for row in rows if row["result"] == "R6")
+    assert "Floquet multiplier through -1" in r6["stability"], r6
+    pd = yaml.safe_load((quick / "results" / "analysis" / "period_doubling" / "pd0.json").read_text(encoding="utf-8"))
+    assert 19.55 <= pd["period_doubling"]["speed"] <= 19.75  # the strip model's 19.661 m/s (docs/stability.md)
     config = yaml.safe_load((quick / "results" / "config.yaml").read_text(encoding="utf-8"))
     assert config["run_configuration"]["aero"] == "strip" and config["batching"]["runs_per_job"] == 6
 

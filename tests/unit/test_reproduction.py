@@ -37,3 +37,30 @@ def test_located_speeds_replace_the_grid_brackets():
     assert (speeds["hopf_bracket_low"], speeds["hopf_bracket_high"]) == (21.93, 21.94)
     assert speeds["hopf_frequency"] == 2.15 and speeds["pitchfork_map"] == 19.01
     assert "restabilisation" not in speeds  # NaN: none in the grid
+
+
+def test_period_doublings_in_order_of_speed(tmp_path):
+    import json
+
+    from analysis.reproduction import read_period_doublings, stability_speeds
+
+    paths = []
+    for i, speed in enumerate((21.9, 21.65)):
+        path = tmp_path / f"pd{i}.json"
+        path.write_text(json.dumps({"system": "wing", "period_doubling": {"speed": speed}}))
+        paths.append(str(path))
+    speeds = stability_speeds(_equilibria(located=True), read_period_doublings(paths))
+    assert (speeds["period_2"], speeds["period_4"]) == (21.65, 21.9)
+    assert speeds["hopf"] == 21.93
+    (tmp_path / "bad.json").write_text("{}")
+    with pytest.raises(ValueError, match="holds no period_doubling result"):
+        read_period_doublings([str(tmp_path / "bad.json")])
+    with pytest.raises(ValueError, match="file not found"):
+        read_period_doublings([str(tmp_path / "missing.json")])
+
+
+def test_floquet_refuses_an_empty_speed_bracket(capsys):
+    from analysis.__main__ import main
+
+    assert main(["floquet", "--system", "wing", "--aero", "strip", "--U", "19.6", "--pd", "19.8", "19.5"]) == 2
+    assert "--pd needs LOW < HIGH" in capsys.readouterr().err

@@ -151,3 +151,32 @@ rule equilibria_file:
     shell:
         "python -m analysis equilibria --aero {params.aero} --speeds {params.speeds}{params.locate} {params.parameters}"
         " --out {output} > {log} 2>&1"
+
+
+rule period_doubling:
+    """One period-doubling speed of the LCO branch by Floquet multipliers (issue 5's machinery):
+    the orbit at sweeps.period_doubling.orbits[i].U, continued in U, a multiplier through -1."""
+    input:
+        warm=WARM_MARKER,
+        sources=SOLVER_SOURCES + ANALYSIS_SOURCES,
+    output:
+        "results/analysis/period_doubling/pd{i}.json",
+    wildcard_constraints:
+        i="[0-9]+",
+    params:
+        entry=lambda wc: PD["orbits"][int(wc.i)],
+        aero=_aero("period_doubling"),
+        tol=number_text(PD["tol"]),
+        parameters=_parameter_options(_aero("period_doubling")),
+    log:
+        "results/logs/period_doubling/pd{i}.log",
+    benchmark:
+        "results/benchmarks/period_doubling/pd{i}.tsv"
+    threads: 1
+    resources:
+        runtime=120,
+        mem_mb=4000,
+    shell:
+        "python -m analysis floquet --system wing --aero {params.aero} --U {params.entry[U]}"
+        " --pd {params.entry[low]} {params.entry[high]} --tol {params.tol} {params.parameters}"
+        " --json {output} > {log} 2>&1"

@@ -375,6 +375,13 @@ STIFF_K = grid_values(STIFF["k_alpha2"], "sweeps.stiffness.k_alpha2")
 STIFFNESS = [upper(_aero("stiffness"), U, STIFF["t_end"], k_alpha2=k) for U in STIFF_U for k in STIFF_K]
 
 EQUILIBRIA_U = grid_values(SWEEPS["equilibria"]["U"], "sweeps.equilibria.U")
+PD = SWEEPS["period_doubling"]
+for _i, _entry in enumerate(PD["orbits"]):
+    if not _entry["low"] < _entry["high"]:
+        raise ConfigError(f"config key 'sweeps.period_doubling.orbits[{_i}]': low {_entry['low']:g} >= high "
+                          f"{_entry['high']:g}; valid: low < high (m s-1)")
+#: One JSON per period-doubling entry (empty when the list is).
+PD_FILES = [f"results/analysis/period_doubling/pd{i}.json" for i in range(len(PD["orbits"]))]
 
 WAKE_RUNS = [upper("uvlm", U, SWEEPS["wake"]["t_end"])
              for U in grid_values(SWEEPS["wake"]["U"], "sweeps.wake.U")]

@@ -44,6 +44,8 @@ def _gust_case_runs(U: float) -> list:
 _BIFURCATION = "results/analysis/bifurcation.nc"
 _EQUILIBRIA = ["results/analysis/equilibria.nc"] if EQUILIBRIA else []
 _equilibria_option = " --equilibria results/analysis/equilibria.nc" if EQUILIBRIA else ""
+#: the period-doubling speeds of the stability machinery, marked on Figs. 7, 8 and the orbit diagram
+_pd_option = (" --period-doubling " + " ".join(PD_FILES)) if PD_FILES else ""
 _history = [_upper_coarse(U) for U in FIG["time_history_U"]]
 _stiff_history = [r for r in STIFFNESS if r.U == canonical(FIG["stiffness_history_U"])]
 _twins = [r for U in TWIN_U for r in TWINS[U]]
@@ -59,10 +61,12 @@ FIGURES = [
            "UVLM", "fig05_heave", "uvlm"),
     Figure("fig06_time_histories", "time_histories", {"runs": [run_target(r) for r in _history]},
            "--runs " + files(_history), "Bifurcation", "fig06_time_histories", "bifurcation"),
-    Figure("fig07_bifurcation", "bifurcation", {"summary": [_BIFURCATION], "equilibria": _EQUILIBRIA},
-           f"--bifurcation {_BIFURCATION}{_equilibria_option}", "Bifurcation", "fig07_bifurcation", "bifurcation"),
-    Figure("fig08_lco_amplitudes", "lco_amplitudes", {"summary": [_BIFURCATION]},
-           f"--bifurcation {_BIFURCATION} --U-range {FIG['lco_U'][0]} {FIG['lco_U'][1]}",
+    Figure("fig07_bifurcation", "bifurcation",
+           {"summary": [_BIFURCATION], "equilibria": _EQUILIBRIA, "period_doubling": PD_FILES},
+           f"--bifurcation {_BIFURCATION}{_equilibria_option}{_pd_option}", "Bifurcation", "fig07_bifurcation",
+           "bifurcation"),
+    Figure("fig08_lco_amplitudes", "lco_amplitudes", {"summary": [_BIFURCATION], "period_doubling": PD_FILES},
+           f"--bifurcation {_BIFURCATION} --U-range {FIG['lco_U'][0]} {FIG['lco_U'][1]}{_pd_option}",
            "Bifurcation", "fig08_lco_amplitudes", "bifurcation"),
     Figure("fig09_dynamics", "dynamics", {"runs": [run_target(r) for r in DYNAMICS]},
            "--runs " + files(DYNAMICS), "Dynamics", "fig09_dynamics", "dynamics"),
@@ -83,8 +87,9 @@ FIGURES += [
            "--stiffness results/analysis/stiffness.nc", "Stiffness", "fig18_stiffness_means", "stiffness"),
     Figure("fig19_stiffness_amplitudes", "stiffness_amplitudes", {"summary": ["results/analysis/stiffness.nc"]},
            "--stiffness results/analysis/stiffness.nc", "Stiffness", "fig19_stiffness_amplitudes", "stiffness"),
-    Figure("orbit_diagram", "orbit_diagram", {"summary": [_BIFURCATION, "results/analysis/dynamics.nc"]},
-           f"--bifurcation {_BIFURCATION} --dynamics results/analysis/dynamics.nc",
+    Figure("orbit_diagram", "orbit_diagram",
+           {"summary": [_BIFURCATION, "results/analysis/dynamics.nc"], "period_doubling": PD_FILES},
+           f"--bifurcation {_BIFURCATION} --dynamics results/analysis/dynamics.nc{_pd_option}",
            "Beyond the paper", "orbit_diagram", "bifurcation"),
     Figure("lyapunov_exponent", "lyapunov", {"table": ["results/analysis/lyapunov.nc"]},
            "--lyapunov results/analysis/lyapunov.nc", "Beyond the paper", "lyapunov_exponent", "dynamics"),

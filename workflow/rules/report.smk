@@ -11,6 +11,7 @@ rule reproduction:
         stiffness="results/analysis/stiffness.nc",
         lyapunov="results/analysis/lyapunov.nc",
         equilibria=_EQUILIBRIA,
+        period_doubling=PD_FILES,
         sources=ANALYSIS_SOURCES,
     output:
         csv=report("results/reproduction.csv", caption="../report/reproduction.rst", category="Reproduction"),
@@ -19,6 +20,7 @@ rule reproduction:
         equilibria=_equilibria_option,
         settings=ANALYSIS_SETTINGS,
         twin_U=number_text(TWIN_U[0]),
+        period_doubling=(" --period-doubling " + " ".join(PD_FILES)) if PD_FILES else "",
     log:
         "results/logs/reproduction.log",
     benchmark:
@@ -26,6 +28,7 @@ rule reproduction:
     shell:
         "python -m analysis reproduce --bifurcation {input.bifurcation} --dynamics {input.dynamics}"
         " --gust {input.gust} --stiffness {input.stiffness} --lyapunov {input.lyapunov}{params.equilibria}"
+        "{params.period_doubling}"
         " --twin-U {params.twin_U} {params.settings} --csv {output.csv} --md {output.md} > {log} 2>&1"
 
 

@@ -301,6 +301,39 @@ properties:
               (`python -m analysis equilibria --locate`); the reproduction table and Fig. 7
               then use these speeds instead of the grid's brackets. Costs about 8 more
               spectra per speed located.
+      period_doubling:
+        type: object
+        additionalProperties: false
+        description: >-
+          Period-doubling speeds of the LCO branch by the stability machinery (issue 5):
+          for each entry, the periodic orbit at U (found by time marching 8 s from
+          alpha0 = 0.01 rad, then Newton-Picard shooting) is continued in U and the
+          speed in [low, high] where a Floquet multiplier crosses -1 is located to tol
+          (`python -m analysis floquet --system wing --pd LOW HIGH`). The reproduction
+          table's R6 stability column lists them in order of speed (first: period 2, second:
+          period 4). An empty list skips it. UVLM cost: about 10-15 min of CPU per entry.
+        properties:
+          orbits:
+            type: array
+            default: [{U: 21.5, low: 21.3, high: 21.9}]
+            units: m s-1
+            items:
+              type: object
+              additionalProperties: false
+              required: [U, low, high]
+              properties:
+                U: {$ref: "#/$defs/speed"}
+                low: {$ref: "#/$defs/speed"}
+                high: {$ref: "#/$defs/speed"}
+          tol:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            default: 0.01
+            units: m s-1
+            description: Width of the final speed bracket of each period doubling.
+          aero:
+            $ref: "#/$defs/aero"
       basins:
         type: object
         additionalProperties: false
