@@ -26,6 +26,8 @@ from pathlib import Path
 
 import pytest
 
+from .workflow_run import copy_repository
+
 REPO = Path(__file__).resolve().parents[2]
 SCRIPT = REPO / "workflow" / "scripts" / "local-slurm.sh"
 PROFILE = REPO / "workflow" / "profiles" / "slurm"
@@ -145,11 +147,9 @@ def test_profile_runs_array_jobs_and_reports_a_failed_job(slurm_cluster, tmp_pat
 # The project's workflow on its quick config, through SLURM and locally: the same datasets.
 QUICK_CONFIG = REPO / "config" / "quick.yaml"
 SNAKEFILE = REPO / "Snakefile"
-#: What the workflow needs in its working directory (it reads config/ and its rules relative to it).
-WORKFLOW_TREE = ("Snakefile", "config", "workflow", "profiles", "solver", "analysis")
 #: What goes through SLURM: the quick config's stiffness aggregate and Fig. 19 drawn from it: the
 #: numba warm-up, the run batches it needs as one array job, the summary and the figure group --
-#: each kind of job of the DAG's fan-out/fan-in, 4 stages. The whole quick DAG (42 jobs, ~8
+#: each kind of job of the DAG's fan-out/fan-in, 4 stages. The whole quick DAG (38 jobs, ~8
 #: dependent stages) through the 2-CPU local cluster took 8-9 min even on an idle machine
 #: (a status poll and a Snakemake start-up per job; docs/performance.md, "SLURM"), three times
 #: the CI budget of this test; its datasets were identical to the local run's too.
@@ -157,19 +157,6 @@ SLURM_TARGET = "results/figures/fig19_stiffness_amplitudes.png"
 #: Global attributes and per-run variables that say when, where and by which command a file was
 #: made (solver.io.provenance; analysis.summary.PROVENANCE_ATTRIBUTES): they may differ.
 PROVENANCE_KEYS = ("Conventions", "source", "solver_version", "git_commit", "command", "history", "source_file")
-
-
-def _workflow_copy(folder: Path) -> Path:
-    folder.mkdir()
-    for name in WORKFLOW_TREE:
-        source = REPO / name
-        if source.is_symlink():
-            (folder / name).symlink_to(os.readlink(source))
-        elif source.is_dir():
-            shutil.copytree(source, folder / name, ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc"))
-        elif source.exists():
-            shutil.copy2(source, folder / name)
-    return folder
 
 
 def _without_provenance(ds):
@@ -185,7 +172,7 @@ def test_quick_workflow_on_slurm_equals_a_local_run(slurm_cluster, quick_workflo
 
     # The local side is the session's quick-DAG run (`--cores 2`, default profile), which the
     # workflow tests inspect too; here only the SLURM run is paid for.
-    local_dir, slurm_dir = quick_workflow, _workflow_copy(tmp_path / "slurm")
+    local_dir, slurm_dir = quick_workflow, copy_repository(tmp_path / "slurm")
     # A hard limit (timeout -s KILL) of 900 s guards against a hung scheduler, not a budget
     # (measured times: docs/performance.md, "SLURM").
     on_slurm = _run([sys.executable, "-m", "snakemake", SLURM_TARGET, "--workflow-profile", str(PROFILE),
