@@ -35,7 +35,7 @@ from solver.cli import run
 
 from solver.io import provenance, write_dataset
 
-from .chaos import benettin_lyapunov, run_separation, separation_exponent
+from .chaos import benettin_lyapunov, lyapunov_dataset, run_separation, separation_exponent, wing_lyapunov
 from .models import HenonMap, LogisticMap, LorenzFlow, VectorState
 from .poincare import poincare_section
 from .response import analyse_run
@@ -181,12 +181,44 @@ _MODELS = {
 
 
 def cmd_lyapunov(args: argparse.Namespace) -> int:
+    if args.model == "wing":
+        return _lyapunov_wing(args)
+    if args.U is not None or args.out or args.param or args.transient is not None or args.initial_state:
+        raise ValueError("--U, --out, --param, --transient and --initial-state are for --model wing only")
     make, initial, interval, transient = _MODELS[args.model]
     estimate = benettin_lyapunov(
         make(), VectorState(0.0, initial), renormalisation_interval=args.interval or interval,
-        n_renormalisations=args.n, perturbation=args.perturbation, transient=transient,
+        n_renormalisations=args.n or 2000, perturbation=1e-8 if args.perturbation is None else args.perturbation,
+        transient=transient,
         n_segments=args.segments)
     print(json.dumps(_json_safe({"model": args.model, **estimate.as_dict()}), indent=2))
+    return 0
+
+
+def _lyapunov_wing(args: argparse.Namespace) -> int:
+    """Benettin's exponent of the coupled wing at --U, as JSON and (--out) a one-speed netCDF
+    that ``lyapunov-table --benettin`` gathers."""
+    from solver import Parameters
+    from solver.io import provenance, write_dataset
+
+    if args.U is None:
+        raise ValueError("--model wing needs --U (m/s)")
+    params = Parameters()
+    if args.param:
+        params = params.updated(list(args.param))
+    transient = 5.0 if args.transient is None else args.transient
+    interval = args.interval or 0.1
+    offset = 1e-6 if args.perturbation is None else args.perturbation
+    estimate = wing_lyapunov(params, args.U, aero=args.aero, initial_state=args.initial_state,
+                             transient=transient, interval=interval,
+                             n_renormalisations=args.n or 150, plunge_offset=offset,
+                             n_segments=args.segments)
+    if args.out:
+        ds = lyapunov_dataset([(args.U, estimate)], transient=transient, plunge_offset=offset)
+        ds.attrs.update(aero_model=args.aero, **provenance(parameters={"aero": args.aero, "U": args.U, **params.to_mapping(),
+                                                                       "initial_state": args.initial_state, "benettin": estimate.as_dict()}))
+        write_dataset(ds, args.out)
+    print(json.dumps(_json_safe({"model": "wing", "aero": args.aero, "U": args.U, **estimate.as_dict()}), indent=2))
     return 0
 
 
@@ -253,13 +285,23 @@ def build_parser() -> argparse.ArgumentParser:
                    help="one weight per variable, 1/unit (default 1)")
     p.set_defaults(func=cmd_separation)
 
-    p = sub.add_parser("lyapunov", help="Benettin's largest Lyapunov exponent of a reference system (JSON)")
-    p.add_argument("--model", choices=sorted(_MODELS), required=True)
-    p.add_argument("--n", type=int, default=2000, help="renormalisations averaged (default 2000)")
+    p = sub.add_parser("lyapunov", help="Benettin's largest Lyapunov exponent of a reference system or of the wing (JSON)")
+    p.add_argument("--model", choices=sorted(_MODELS) + ["wing"], required=True)
+    p.add_argument("--n", type=int, default=None, help="renormalisations averaged (default 2000; the wing 150)")
     p.add_argument("--interval", type=float, default=None,
-                   help="time (or iterations) between renormalisations (default: 1 Lorenz, 10 Henon, 1 logistic)")
-    p.add_argument("--perturbation", type=float, default=1e-8, help="initial separation (default 1e-8)")
+                   help="time (or iterations) between renormalisations (default: 1 Lorenz, 10 Henon, 1 logistic, "
+                        "0.1 s the wing)")
+    p.add_argument("--perturbation", type=float, default=None,
+                   help="initial separation (default 1e-8; the wing: plunge offset in m, default 1e-6)")
     p.add_argument("--segments", type=int, default=10, help="segments for the s.d. (default 10)")
+    p.add_argument("--U", type=float, default=None, help="the wing: speed (m/s)")
+    p.add_argument("--aero", choices=["uvlm", "strip"], default="uvlm", help="the wing: aerodynamic model")
+    p.add_argument("--transient", type=float, default=None, help="the wing: time marched first (s, default 5)")
+    p.add_argument("--initial-state", type=float, nargs=4, default=None, metavar=("H", "H_DOT", "ALPHA", "ALPHA_DOT"),
+                   help="the wing: initial state in m, m/s, rad, rad/s (default: the config's default)")
+    p.add_argument("--param", action="append", metavar="KEY=VALUE",
+                   help="the wing: parameter change (dotted config keys), repeatable")
+    p.add_argument("--out", metavar="LYAPUNOV_U.nc", help="the wing: also write a one-speed netCDF (atomic)")
     p.set_defaults(func=cmd_lyapunov)
 
     # The workflow's figures and reproduction table (issue 6): figure, plan-refinement,

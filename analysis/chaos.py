@@ -27,6 +27,9 @@ __all__ = [
     "weighted_norm",
     "LyapunovEstimate",
     "benettin_lyapunov",
+    "structural_weights",
+    "wing_lyapunov",
+    "lyapunov_dataset",
     "twin_separation",
     "run_separation",
     "SeparationFit",
@@ -291,6 +294,87 @@ def benettin_lyapunov(
         renormalisation_interval=interval,
         perturbation_size=d0,
     )
+
+
+# --------------------------------------------------------------------------- the wing
+
+def structural_weights(state) -> np.ndarray:
+    """Weights of the solver ``State`` that count only its current structural value ``y(i)``
+    (h, h_dot, alpha, alpha_dot with weight 1, SI units). The Hamming history and the wake
+    are perturbed and renormalised with the rest but do not enter the distance, so the
+    distance means the same thing whatever the length of the wake."""
+    weights = np.zeros(state.vector().size)
+    for name, block, _ in state.vector_layout():
+        if name == "history.y":
+            weights[block.start:block.start + 4] = 1.0
+    return weights
+
+
+def wing_lyapunov(params, U: float, *, aero: str = "uvlm", initial_state: Sequence[float] | None = None,
+                  transient: float = 5.0, interval: float = 0.1,
+                  n_renormalisations: int = 150, plunge_offset: float = 1e-6, alignment: int = 10,
+                  n_segments: int = 10) -> LyapunovEstimate:
+    """Largest Lyapunov exponent (1/s) of the coupled wing at ``U`` (m/s) by Benettin's method.
+
+    The reference starts from ``initial_state`` ([h, h_dot, alpha, alpha_dot] in SI units;
+    default the config's default initial condition) and is marched ``transient`` seconds
+    (onto its attractor); the twin is the reference with its plunge larger by
+    ``plunge_offset`` (m, as the paper's Fig. 10), every renormalisation pulls the whole twin
+    state (wing, Hamming history and wake) back along the separation to that size, every
+    ``interval`` seconds; distance by :func:`structural_weights`. The run's own numerics
+    (time step, corrector) are used, so the exponent is that of the runs of the sweep.
+    ``transient`` and ``interval`` are rounded to whole time steps (``interval`` to at least
+    one); the estimate records the interval used.
+    """
+    from solver import CoupledDynamics
+
+    for name, value, low in (("transient", transient, 0.0), ("interval", interval, 0.0),
+                             ("plunge_offset", plunge_offset, 0.0)):
+        if not (math.isfinite(value) and (value > low or (name == "transient" and value == low))):
+            raise ValueError(f"{name} must be a finite number {'>=' if name == 'transient' else '>'} 0; got {value!r}")
+    dynamics = CoupledDynamics(params, U=U, aero=aero)
+    transient = round(transient / dynamics.dt) * dynamics.dt
+    interval = max(1, round(interval / dynamics.dt)) * dynamics.dt
+    start = dynamics.initial_state(None if initial_state is None else list(initial_state))
+    reference = dynamics.advance(start, transient) if transient > 0 else start
+    offset = reference.perturb("h", plunge_offset).vector() - reference.vector()
+    return benettin_lyapunov(dynamics, reference, renormalisation_interval=interval,
+                             n_renormalisations=n_renormalisations, perturbation=offset,
+                             weights=structural_weights, alignment=alignment, n_segments=n_segments)
+
+
+def lyapunov_dataset(estimates: Sequence[tuple[float, LyapunovEstimate]], *, transient: float,
+                     plunge_offset: float) -> xr.Dataset:
+    """``(U, estimate)`` pairs as a dataset over ``U`` (m s-1): ``benettin_exponent`` and its
+    segment ``benettin_std`` and ``benettin_standard_error`` (1/s), with the settings."""
+    if not estimates:
+        raise ValueError("estimates must hold at least one (U, estimate) pair")
+    pairs = sorted(estimates, key=lambda pair: pair[0])
+    U = np.array([float(u) for u, _ in pairs])
+    if np.unique(U).size != U.size:
+        raise ValueError(f"estimates repeat a speed: {U.tolist()}")
+
+    def column(attribute: str) -> np.ndarray:
+        return np.array([float(getattr(e, attribute)) for _, e in pairs])
+
+    ds = xr.Dataset(
+        {
+            "benettin_exponent": ("U", column("exponent"),
+                                  {"units": "s-1", "long_name": "largest Lyapunov exponent (Benettin, renormalised twin)"}),
+            "benettin_std": ("U", column("std"),
+                             {"units": "s-1", "long_name": "standard deviation of the exponent over the segments"}),
+            "benettin_standard_error": ("U", column("standard_error"),
+                                        {"units": "s-1", "long_name": "standard error of the exponent (std / sqrt(segments))"}),
+            "benettin_interval": ("U", column("renormalisation_interval"),
+                                  {"units": "s", "long_name": "time between renormalisations"}),
+            "benettin_renormalisations": ("U", column("n_renormalisations"),
+                                          {"units": "1", "long_name": "renormalisations averaged"}),
+        },
+        coords={"U": ("U", U, {"units": "m s-1", "long_name": "free-stream speed"})},
+    )
+    ds.attrs.update(benettin_transient=float(transient), benettin_transient_units="s",
+                    benettin_plunge_offset=float(plunge_offset), benettin_plunge_offset_units="m")
+    return ds
 
 
 # --------------------------------------------------------------------------- twin trajectories

@@ -411,22 +411,31 @@ def figure_orbit_diagram(args) -> plt.Figure:
 
 
 def figure_lyapunov(args) -> plt.Figure:
-    """Beyond the paper: the twin-separation exponent (largest Lyapunov exponent estimate) against U."""
+    """Beyond the paper: the largest Lyapunov exponent against U, by Benettin's method (the
+    renormalised twin, where computed) and by the slope of the twin runs' separation."""
     table = _open(_require(args.lyapunov, "--lyapunov LYAPUNOV.nc", "lyapunov"))
     fig, ax = plt.subplots(figsize=(7, 4.2))
     U = table["U"].values
-    lam = table["exponent"].values
-    err = table["uncertainty"].values
-    ok = np.isfinite(lam)
-    ax.errorbar(U[ok], lam[ok], yerr=np.where(np.isfinite(err[ok]), 2 * err[ok], 0), fmt="o", capsize=3,
-                label=r"slope of $\ln d(t)$, $\pm$ 2 s.e.")
-    if (~ok).any():
-        ax.plot(U[~ok], np.zeros((~ok).sum()), "x", color="0.4", label="no exponential growth (no fit)")
+    methods = []
+    if "benettin_exponent" in table:
+        lam, err = table["benettin_exponent"].values, table["benettin_standard_error"].values
+        ok = np.isfinite(lam)
+        ax.errorbar(U[ok], lam[ok], yerr=2 * err[ok], fmt="s", capsize=3, color="tab:red",
+                    label=r"Benettin (renormalised every "
+                          f"{float(np.nanmax(table['benettin_interval'].values)):.2g} s), $\pm$ 2 s.e.")
+        methods.append("Benettin")
+    if "exponent" in table:
+        lam, err = table["exponent"].values, table["uncertainty"].values
+        ok = np.isfinite(lam)
+        ax.errorbar(U[ok], lam[ok], yerr=np.where(np.isfinite(err[ok]), 2 * err[ok], 0), fmt="o", capsize=3,
+                    mfc="none", color="tab:blue", label=r"twin runs: slope of $\ln d(t)$, $\pm$ 2 s.e.")
+        if (~ok).any():
+            ax.plot(U[~ok], np.zeros((~ok).sum()), "x", color="0.4", label="twin runs: no exponential growth (no fit)")
+        methods.append(f"twin runs d0 = {float(np.nanmax(table['d0'].values)):.2g} in plunge")
     ax.axhline(0, color="k", lw=0.8)
     ax.set_xlabel(SPEED)
     ax.set_ylabel(r"$\lambda$ (1/s)")
-    ax.set_title(f"{args.label or 'Lyapunov exponent'}: twin runs, d0 = {float(np.nanmax(table['d0'].values)):.2g} in plunge",
-                 fontsize=10)
+    ax.set_title(f"{args.label or 'Largest Lyapunov exponent'}: {'; '.join(methods)}", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()

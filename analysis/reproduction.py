@@ -563,9 +563,13 @@ def reproduction_table(
         rows.append(Row("R6", f"period at {U:g} m/s (first period-{paper_k} speed)", f"period {paper_k}",
                         f"{row['regime'].values}{_used(used, U)}; first period-{paper_k} speed: {_speed_text(speeds[key])}",
                         stab_text, "agrees" if k == paper_k else "differs"))
-    if lyapunov is not None and lyapunov.sizes.get("U", 0):
+    if lyapunov is not None and lyapunov.sizes.get("U", 0) and "exponent" in lyapunov:
         lrow = lyapunov.sel(U=twin_U, method="nearest")
         lam, err = float(lrow["exponent"]), float(lrow["uncertainty"])
+        benettin_text = ""
+        if "benettin_exponent" in lyapunov and math.isfinite(float(lrow["benettin_exponent"])):
+            benettin_text = (f"; Benettin (renormalised twin) {_fmt(float(lrow['benettin_exponent']), 3)} +- "
+                             f"{_fmt(float(lrow['benettin_standard_error']), 2)} 1/s")
         used = float(lrow["U"])
         regime_text = ""
         row, _ = _first_at(sources, used, branch=1.0)
@@ -574,7 +578,8 @@ def reproduction_table(
         window = (f" over {float(lrow['t_start']):.3g}-{float(lrow['t_end']):.3g} s"
                   if math.isfinite(lam) else f" ({lrow['note'].values})")
         rows.append(Row("R7", f"twin separation from d0 = 1e-6 m at {twin_U:g} m/s grows exponentially", "lambda > 0 (7-15 s)",
-                        f"lambda = {_fmt(lam, 3)} +- {_fmt(err, 2)} 1/s{window}{regime_text}{_used(used, twin_U)}",
+                        f"lambda = {_fmt(lam, 3)} +- {_fmt(err, 2)} 1/s{window}{benettin_text}{regime_text}"
+                        f"{_used(used, twin_U)}",
                         "not available", "agrees" if math.isfinite(lam) and lam - 2 * err > 0 else "differs"))
     row, used = _at(bifurcation, 32.0, branch=1.0)
     if row is None:
@@ -693,18 +698,47 @@ def cmd_plan_refinement(args) -> int:
     return 0
 
 
+def lyapunov_table(pairs: Sequence[tuple[str, str]] = (), benettin: Sequence[str] = ()) -> xr.Dataset:
+    """``results/analysis/lyapunov.nc``: over ``U``, the twin-separation exponent of the run
+    pairs (:func:`separation_table`: ``exponent``, ``uncertainty``, ...) and Benettin's
+    exponent from ``python -m analysis lyapunov --model wing --out`` files
+    (``benettin_exponent``, ``benettin_std``, ...), outer-joined on ``U`` (NaN where one of
+    the two was not computed)."""
+    if not pairs and not benettin:
+        raise ValueError("give run pairs (--pairs) or Benettin files (--benettin), or both")
+    for path in [p for pair in pairs for p in pair] + list(benettin):
+        if not Path(path).is_file():
+            raise ValueError(f"file not found: {path}")
+    parts = [separation_table(pairs)] if pairs else []
+    if benettin:
+        rows = []
+        for path in benettin:
+            with xr.open_dataset(path) as ds:
+                rows.append(ds.load())
+        joined = xr.concat(rows, dim="U", combine_attrs="drop_conflicts").sortby("U")
+        if np.unique(joined["U"].values).size != joined.sizes["U"]:
+            raise ValueError(f"--benettin files repeat a speed: {joined['U'].values.tolist()}")
+        keep = {k: v for k, v in joined.attrs.items() if k.startswith("benettin_")}
+        joined.attrs = keep
+        parts.append(joined)
+    table = xr.merge(parts, join="outer", combine_attrs="override") if len(parts) > 1 else parts[0]
+    for name in ("note", "reference", "twin"):
+        if name in table:
+            table[name] = table[name].fillna("").astype(str)
+    table.attrs["title"] = "Largest Lyapunov exponent against the free-stream speed (twin separation, Benettin)"
+    return table
+
+
 def cmd_lyapunov_table(args) -> int:
-    """``lyapunov-table``: twin-separation exponents over U from run pairs."""
+    """``lyapunov-table``: twin-separation and Benettin exponents over U."""
     from solver.io import provenance, write_dataset
 
-    if len(args.pairs) % 2:
-        raise ValueError(f"--pairs needs REFERENCE TWIN pairs; got {len(args.pairs)} files")
-    pairs = list(zip(args.pairs[0::2], args.pairs[1::2]))
-    for path in args.pairs:
-        if not Path(path).is_file():
-            raise ValueError(f"run file not found: {path}")
-    table = separation_table(pairs)
-    table.attrs.update(provenance(parameters={"pairs": [list(p) for p in pairs]}))
+    pairs_files = args.pairs or []
+    if len(pairs_files) % 2:
+        raise ValueError(f"--pairs needs REFERENCE TWIN pairs; got {len(pairs_files)} files")
+    pairs = list(zip(pairs_files[0::2], pairs_files[1::2]))
+    table = lyapunov_table(pairs, args.benettin or [])
+    table.attrs.update(provenance(parameters={"pairs": [list(p) for p in pairs], "benettin": list(args.benettin or [])}))
     write_dataset(table, args.out)
     print(f"wrote {args.out}: {table.sizes['U']} speeds", file=__import__("sys").stderr)
     return 0
@@ -743,8 +777,11 @@ def register(sub, set_help: str) -> None:
     p.add_argument("--out", required=True, metavar="PLAN.json")
     p.set_defaults(func=cmd_plan_refinement)
 
-    p = sub.add_parser("lyapunov-table", help="twin-separation exponents (1/s) against U from run pairs")
-    p.add_argument("--pairs", nargs="+", required=True, metavar="RUN.nc", help="REFERENCE TWIN [REFERENCE TWIN ...]")
+    p = sub.add_parser("lyapunov-table", help="largest Lyapunov exponent (1/s) against U: twin-separation slopes of run "
+                       "pairs and Benettin estimates")
+    p.add_argument("--pairs", nargs="+", metavar="RUN.nc", help="REFERENCE TWIN [REFERENCE TWIN ...]")
+    p.add_argument("--benettin", nargs="+", metavar="LYAPUNOV_U.nc",
+                   help="`python -m analysis lyapunov --model wing --out` files, one speed each")
     p.add_argument("--out", required=True, metavar="LYAPUNOV.nc")
     p.set_defaults(func=cmd_lyapunov_table)
 

@@ -28,6 +28,7 @@ sweeps:
     t_end: 10.0
   lyapunov:
     U: [18.0, 24.0]
+    benettin: {transient: 1.0, interval: 0.1, renormalisations: 20, segments: 4}
   gust:
     cases:
       - {U: 16.5, amplitudes: [0.05, 0.10]}

@@ -34,8 +34,13 @@ sweeps:
     U: [27.0]
     plunge_offset: 1.0e-6     # m
     t_end: 20.0
-  lyapunov:                   # twin-separation exponent against U (beyond the paper)
+  lyapunov:                   # largest Lyapunov exponent against U (beyond the paper)
     U: {start: 22.0, stop: 32.0, step: 1.0}
+    benettin:                 # renormalised twin (analysis.chaos.wing_lyapunov)
+      transient: 5.0          # s
+      interval: 0.1           # s between renormalisations
+      renormalisations: 150
+      segments: 10
   gust:                       # Figs. 13-16 and the jump map; amplitudes as fractions of U
     cases:
       - {U: 19.0, amplitudes: [0.05, 0.08, 0.10]}

@@ -109,3 +109,54 @@ def test_solver_runs_through_the_analysis_and_the_summary(tmp_path, oscillating_
     harmonic = fast["frequency"].item() * fast["period"].item()
     assert 1 <= round(harmonic) <= k and harmonic == pytest.approx(round(harmonic), abs=1e-3)
     assert int(fast["poincare_count"]) >= 8
+
+
+def test_wing_lyapunov_at_a_stable_equilibrium_is_the_leading_eigenvalue(tmp_path):
+    # The workflow's entry point (analysis.chaos.wing_lyapunov, through the CLI) must give
+    # the same answer as Benettin above on the same linear problem: from the rest state
+    # (no transient), the twin offset in plunge only, whole-state renormalisation.
+    # Tolerance as above (bounded phase term of a complex pair over 80 s).
+    import subprocess
+    import sys
+
+    import xarray as xr
+
+    expected = float(np.max(solver.strip_eigenvalues(PARAMS, U_STABLE).real))
+    out = tmp_path / "benettin.nc"
+    subprocess.run([sys.executable, "-m", "analysis", "lyapunov", "--model", "wing", "--aero", "strip",
+                    "--U", str(U_STABLE), "--initial-state", "0", "0", "0", "0", "--transient", "0",
+                    "--interval", "1.0", "--n", "80", "--segments", "8", "--out", str(out)],
+                   check=True, capture_output=True, text=True)
+    with xr.open_dataset(out) as ds:
+        assert ds["benettin_exponent"].attrs["units"] == "s-1"
+        lam = float(ds["benettin_exponent"].sel(U=U_STABLE))
+        assert float(ds["benettin_interval"].sel(U=U_STABLE)) == pytest.approx(1.0, abs=_dynamics(U_STABLE).dt)
+        assert ds.attrs["aero"] == "strip" and "git_commit" in ds.attrs
+    assert lam == pytest.approx(expected, abs=0.03)
+
+
+def test_lyapunov_table_joins_benettin_and_twin_speeds(tmp_path):
+    # Outer join on U: a speed with only one of the two estimates keeps NaN for the other.
+    from analysis.chaos import lyapunov_dataset, wing_lyapunov
+    from analysis.reproduction import lyapunov_table
+
+    estimates = [(U, wing_lyapunov(PARAMS, U, aero="strip", initial_state=[0.0, 0.0, 0.01, 0.0], transient=0.5,
+                                   interval=0.2, n_renormalisations=4, n_segments=2))
+                 for U in (U_STABLE, U_OSCILLATING)]
+    paths = []
+    for U, estimate in estimates:
+        path = tmp_path / f"b{U}.nc"
+        write_dataset(lyapunov_dataset([(U, estimate)], transient=0.5, plunge_offset=1e-6), path)
+        paths.append(str(path))
+    reference = solver.simulate(PARAMS, U=U_STABLE, t_end=2.0, aero="strip", initial_state=[0.0, 0.0, 0.01, 0.0])
+    twin = solver.simulate(PARAMS, U=U_STABLE, t_end=2.0, aero="strip", initial_state=[1e-6, 0.0, 0.01, 0.0])
+    write_dataset(reference, tmp_path / "ref.nc")
+    write_dataset(twin, tmp_path / "twin.nc")
+    table = lyapunov_table([(str(tmp_path / "ref.nc"), str(tmp_path / "twin.nc"))], paths)
+    assert list(table["U"].values) == sorted([U_STABLE, U_OSCILLATING])
+    for U, estimate in estimates:
+        assert float(table["benettin_exponent"].sel(U=U)) == estimate.exponent
+    assert table["note"].sel(U=U_STABLE).item() != ""          # the twin pair's speed
+    assert np.isnan(float(table["exponent"].sel(U=U_OSCILLATING)))  # no twin pair there
+    with pytest.raises(ValueError, match="--pairs.*--benettin"):
+        lyapunov_table([], [])

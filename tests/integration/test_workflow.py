@@ -38,7 +38,8 @@ AGGREGATES = {
     "dynamics": ({"U"}, SUMMARY_VARIABLES),
     "gust": ({"U", "gust_amplitude"}, SUMMARY_VARIABLES),
     "stiffness": ({"U", "k_alpha2"}, SUMMARY_VARIABLES),
-    "lyapunov": ({"U"}, {"exponent", "uncertainty", "t_start", "t_end", "note"}),
+    "lyapunov": ({"U"}, {"exponent", "uncertainty", "t_start", "t_end", "note", "benettin_exponent", "benettin_std",
+                          "benettin_standard_error"}),
 }
 
 
@@ -245,6 +246,10 @@ BAD_CONFIGS = {
     "empty grid": ("sweeps:\n  stiffness:\n    k_alpha2: []\n", "config key 'sweeps.stiffness.k_alpha2': the grid is empty"),
     "t_end <= 0": ("sweeps:\n  twins:\n    t_end: 0.0\n",
                    "config key 'sweeps.twins.t_end': 0.0 is out of range; valid: (0, 100000] s"),
+    "fewer renormalisations than segments": (
+        "sweeps:\n  lyapunov:\n    benettin: {renormalisations: 3, segments: 4}\n",
+        "config key 'sweeps.lyapunov.benettin.renormalisations': 3 is below sweeps.lyapunov.benettin.segments = 4; "
+        "valid: >= segments"),
     "a non-number": ("sweeps:\n  dynamics:\n    t_end: long\n",
                      "config key 'sweeps.dynamics.t_end': 'long' is not a number; valid: (0, 100000] s"),
 }

@@ -97,20 +97,24 @@ _PAIRS = [r for U in LYAPUNOV_U for r in TWINS[U]]
 
 
 rule lyapunov_table:
-    """results/analysis/lyapunov.nc: the twin-separation exponent (1/s) against U."""
+    """results/analysis/lyapunov.nc: the largest Lyapunov exponent (1/s) against U, by the
+    twin runs' separation slope and by Benettin's method."""
     input:
         runs=[run_target(r) for r in _PAIRS],
+        benettin=BENETTIN_FILES,
         sources=ANALYSIS_SOURCES,
     output:
         "results/analysis/lyapunov.nc",
     params:
         pairs=files(_PAIRS),
+        benettin=quoted(BENETTIN_FILES),
     log:
         "results/logs/lyapunov_table.log",
     benchmark:
         "results/benchmarks/lyapunov_table.tsv"
     shell:
-        "python -m analysis lyapunov-table --pairs {params.pairs} --out {output} > {log} 2>&1"
+        "python -m analysis lyapunov-table --pairs {params.pairs} --benettin {params.benettin} --out {output}"
+        " > {log} 2>&1"
 
 
 # Issue 5 (equilibrium branches and their stability) provides `python -m analysis equilibria`.
@@ -180,3 +184,33 @@ rule period_doubling:
         "python -m analysis floquet --system wing --aero {params.aero} --U {params.entry[U]}"
         " --pd {params.entry[low]} {params.entry[high]} --tol {params.tol} {params.parameters}"
         " --json {output} > {log} 2>&1"
+
+
+rule benettin:
+    """Benettin's largest Lyapunov exponent at one speed of sweeps.lyapunov.U (renormalised
+    twin of the whole solver state; settings sweeps.lyapunov.benettin)."""
+    input:
+        warm=WARM_MARKER,
+        sources=SOLVER_SOURCES + ANALYSIS_SOURCES,
+    output:
+        "results/analysis/lyapunov/benettin_U~{U}.nc",
+    params:
+        aero=_aero("twins"),
+        initial=lambda wc: " ".join(number_text(v) for v in (PLUNGE0, BASE.initial_state.h_dot, PITCH0,
+                                                              BASE.initial_state.alpha_dot)),
+        settings=(f"--transient {number_text(BENETTIN['transient'])} --interval {number_text(BENETTIN['interval'])}"
+                  f" --n {BENETTIN['renormalisations']} --segments {BENETTIN['segments']}"
+                  f" --perturbation {number_text(TWIN_OFFSET)}"),
+        parameters=_parameter_options(_aero("twins")),
+    log:
+        "results/logs/lyapunov/benettin_U~{U}.log",
+    benchmark:
+        "results/benchmarks/lyapunov/benettin_U~{U}.tsv"
+    threads: 1
+    resources:
+        runtime=30,
+        mem_mb=1000,
+    shell:
+        "python -m analysis lyapunov --model wing --aero {params.aero} --U {wildcards.U}"
+        " --initial-state {params.initial} {params.settings} {params.parameters}"
+        " --out {output} > {log} 2>&1"

@@ -357,6 +357,13 @@ def twin_pair(U: float) -> tuple[Run, Run]:
 
 TWINS = {U: twin_pair(U) for U in LYAPUNOV_U}
 
+BENETTIN = SWEEPS["lyapunov"]["benettin"]
+if BENETTIN["renormalisations"] < BENETTIN["segments"]:
+    raise ConfigError(f"config key 'sweeps.lyapunov.benettin.renormalisations': {BENETTIN['renormalisations']} "
+                      f"is below sweeps.lyapunov.benettin.segments = {BENETTIN['segments']}; valid: >= segments")
+#: One Benettin estimate per speed of the Lyapunov sweep (upper branch, the twins' model).
+BENETTIN_FILES = [f"results/analysis/lyapunov/benettin_U~{number_text(U)}.nc" for U in LYAPUNOV_U]
+
 GUST = SWEEPS["gust"]
 GUST_CASES = {}  # U -> amplitudes of the paper's cases (without the 0 reference)
 for i, case in enumerate(GUST["cases"]):

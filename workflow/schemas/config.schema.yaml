@@ -187,12 +187,59 @@ properties:
         type: object
         additionalProperties: false
         description: >-
-          Speeds of the twin-separation exponent against U (beyond the paper), with the
-          twins' offset and end time; the twins' own speeds are included.
+          Speeds of the largest Lyapunov exponent against U (beyond the paper; the twins'
+          own speeds are included): at each, the slope of the separation of a twin pair of
+          runs (offset and end time from sweeps.twins) and Benettin's renormalised-twin
+          estimate (`python -m analysis lyapunov --model wing`, settings below, initial state
+          of the upper branch). UVLM cost of one Benettin estimate: transient + 2 (10 +
+          renormalisations) interval seconds of simulated time, about 1.5-2 min of CPU
+          with the defaults.
         properties:
           U:
             $ref: "#/$defs/speed_grid"
             default: {start: 22.0, stop: 32.0, step: 1.0}
+          benettin:
+            type: object
+            additionalProperties: false
+            default: {transient: 5.0, interval: 0.1, renormalisations: 150, segments: 10}
+            description: >-
+              Benettin's method (analysis.chaos.wing_lyapunov): the reference is marched
+              `transient` s from the upper branch's initial state, the twin starts with its
+              plunge larger by sweeps.twins.plunge_offset, and the whole twin state (wing,
+              Hamming history, wake) is pulled back along the separation every `interval` s;
+              10 renormalisations align the offset first, `renormalisations` are averaged, split
+              into `segments` for the standard error.
+            properties:
+              transient:
+                type: number
+                minimum: 0
+                maximum: 1000
+                default: 5.0
+                units: s
+                description: Time marched before the twin is made (onto the attractor).
+              interval:
+                type: number
+                exclusiveMinimum: 0
+                maximum: 10
+                default: 0.1
+                units: s
+                description: >-
+                  Time between renormalisations (rounded to whole time steps); short enough
+                  that the separation stays linear (exp(lambda interval) of order 1).
+              renormalisations:
+                type: integer
+                minimum: 2
+                maximum: 100000
+                default: 150
+                units: "1"
+                description: Renormalisations averaged (at least `segments`).
+              segments:
+                type: integer
+                minimum: 2
+                maximum: 1000
+                default: 10
+                units: "1"
+                description: Consecutive segments whose spread gives the standard error.
       gust:
         type: object
         additionalProperties: false
