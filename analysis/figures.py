@@ -422,7 +422,7 @@ def figure_lyapunov(args) -> plt.Figure:
         ok = np.isfinite(lam)
         ax.errorbar(U[ok], lam[ok], yerr=2 * err[ok], fmt="s", capsize=3, color="tab:red",
                     label=r"Benettin (renormalised every "
-                          f"{float(np.nanmax(table['benettin_interval'].values)):.2g} s), $\pm$ 2 s.e.")
+                          rf"{float(np.nanmax(table['benettin_interval'].values)):.2g} s), $\pm$ 2 s.e.")
         methods.append("Benettin")
     if "exponent" in table:
         lam, err = table["exponent"].values, table["uncertainty"].values
