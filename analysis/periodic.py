@@ -528,18 +528,48 @@ def continue_wing_orbit(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, para
     return new, new_map
 
 
+def continue_with_halving(known: dict, target: float, step: Callable[[Any, float], Any], *, max_halvings: int = 3,
+                          log: Callable[[str], None] | None = None, _depth: int = 0) -> None:
+    """Natural-parameter continuation with step halving: add ``known[target]`` by
+    ``step(known[nearest], target)`` from the nearest known parameter. Where a step raises a
+    ``RuntimeError`` (shooting diverged, or a trial state made the integrator or the UVLM
+    fail), the midpoint is reached first and the step retried from there, up to
+    ``max_halvings`` levels deep; then :class:`ShootingFailure` names both parameters."""
+    nearest = min(known, key=lambda q: abs(q - target))
+    if nearest == target:
+        return
+    try:
+        known[target] = step(known[nearest], target)
+        return
+    except RuntimeError as exc:  # ShootingFailure, solver.IntegrationFailure, SolutionDiverged
+        if _depth >= max_halvings:
+            raise ShootingFailure(f"continuation from {nearest:.6g} to {target:.6g} failed after {max_halvings} "
+                                  f"step halvings: {exc}") from exc
+        failure = exc
+    middle = 0.5 * (nearest + target)
+    if log:
+        log(f"continuation {nearest:.6g} -> {target:.6g} failed ({type(failure).__name__}); via {middle:.6g}")
+    # Outside the handler: a deeper level that gives up is not caught here again.
+    continue_with_halving(known, middle, step, max_halvings=max_halvings, log=log, _depth=_depth + 1)
+    continue_with_halving(known, target, step, max_halvings=max_halvings, log=log, _depth=_depth + 1)
+
+
 def locate_wing_period_doubling(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, low: float, high: float,
                                 *, aero: str = "uvlm", tol: float = 0.01, grid: Sequence[float] | None = None,
-                                log: Callable[[str], None] | None = None, **options) -> tuple[Crossing, dict]:
+                                max_halvings: int = 3, log: Callable[[str], None] | None = None,
+                                **options) -> tuple[Crossing, dict]:
     """Speed (m/s) in ``[low, high]`` where the wing's orbit branch through ``orbit``
     (found at a speed in the bracket or near it) doubles its period, to ``tol`` m/s.
+    Natural-parameter continuation from the nearest orbit computed so far; a failed step is
+    retried through its midpoint, up to ``max_halvings`` times (then :class:`ShootingFailure`).
     Returns the crossing and the orbits computed, by speed."""
     orbits: dict[float, tuple[PeriodicOrbit, SteppedPeriodMap]] = {float(orbit.parameter): (orbit, period_map)}
 
+    def step(entry, U: float):
+        return continue_wing_orbit(*entry, params, U, aero=aero, log=log, **options)
+
     def orbit_at(U: float) -> PeriodicOrbit:
-        nearest = min(orbits, key=lambda q: abs(q - U))
-        if nearest != U:
-            orbits[U] = continue_wing_orbit(*orbits[nearest], params, U, aero=aero, log=log, **options)
+        continue_with_halving(orbits, U, step, max_halvings=max_halvings, log=log)
         found = orbits[U][0]
         if log:
             log(f"{aero} orbit U = {U:.6g} m/s: T = {found.period:.8g} s, multipliers "

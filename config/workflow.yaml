@@ -63,7 +63,7 @@ sweeps:
     locate: true              # bisect the bracketed bifurcation speeds to 0.01 m/s
   period_doubling:            # period-doubling speeds by Floquet multipliers (issue 5): R6, Fig. 7 marks
     orbits:                   # the orbit at U, continued; a multiplier through -1 in [low, high]
-      - {U: 21.5, low: 21.3, high: 21.9}
+      - {U: 21.5, low: 21.3, high: 21.7}
     tol: 0.01                 # m/s
   basins:                     # basin maps (issue 8): `snakemake --cores 2 basins` only, not part of `all`
     U: [24.0, 27.0, 30.0, 32.0]

@@ -126,3 +126,27 @@ def test_a_decaying_motion_has_no_orbit():
     with pytest.raises(ValueError, match="direction"):
         approach_orbit(VanDerPolType(0.2), VectorState(0.0, [0.5, 0.0]), section=1, direction=0, sample=0.01,
                        transient=1.0)
+
+
+def test_continuation_halves_a_failing_step_and_names_the_speeds_when_it_gives_up():
+    from analysis.periodic import ShootingFailure, continue_with_halving
+
+    # A fake branch whose Newton converges only within 0.1 of the start: 21.5 -> 21.9 must go
+    # through 21.7 and 21.6 / 21.8 (midpoints), and each step must start from the nearest.
+    accepted = []
+
+    def step(entry, U):
+        if abs(U - entry) > 0.1 + 1e-12:
+            raise RuntimeError("Newton diverged")
+        accepted.append((entry, U))
+        return U
+
+    known = {21.5: 21.5}
+    continue_with_halving(known, 21.9, step, max_halvings=3)
+    assert known[21.9] == 21.9
+    assert sorted(known) == pytest.approx([21.5, 21.6, 21.7, 21.8, 21.9])
+    assert [U for _, U in accepted] == pytest.approx([21.6, 21.7, 21.8, 21.9])  # each from its neighbour
+    # a branch that never continues: the error names the step that failed last and the halvings
+    with pytest.raises(ShootingFailure, match="from 21.5 to 21.6 failed after 2 step halvings: x"):
+        continue_with_halving({21.5: 21.5}, 21.9, lambda entry, U: (_ for _ in ()).throw(RuntimeError("x")),
+                              max_halvings=2)

@@ -362,7 +362,7 @@ properties:
         properties:
           orbits:
             type: array
-            default: [{U: 21.5, low: 21.3, high: 21.9}]
+            default: [{U: 21.5, low: 21.3, high: 21.7}]
             units: m s-1
             items:
               type: object
