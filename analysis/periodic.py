@@ -172,6 +172,8 @@ class PeriodicOrbit:
     evaluations: int
     parameter: float | None = None
     subspace: np.ndarray | None = field(default=None, repr=False)
+    #: Section returns per period (period-k orbit), where known.
+    returns: int | None = None
 
     def nontrivial(self) -> np.ndarray:
         """The multipliers without the trivial one (the real one closest to 1)."""
@@ -199,7 +201,7 @@ class PeriodicOrbit:
                 "trivial_multiplier": [self.trivial_multiplier.real, self.trivial_multiplier.imag],
                 "multipliers_real": rest.real.tolist(), "multipliers_imag": rest.imag.tolist(),
                 "multipliers_modulus": np.abs(rest).tolist(), "stable": self.stable,
-                "bifurcation": orbit_bifurcation(self)}
+                "bifurcation": orbit_bifurcation(self), "returns": self.returns}
 
 
 def orbit_bifurcation(orbit: PeriodicOrbit, imag_tol: float = 1e-6) -> str:
@@ -383,6 +385,41 @@ def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: fl
 
 
 # --------------------------------------------------------------------------- initial guesses
+def _section_crossings(dynamics: Dynamics, current: State, *, section: int, level: float, direction: int,
+                       sample: float, needed: int, t0: float, limit: float, components: slice
+                       ) -> tuple[list[float], np.ndarray, State, float]:
+    """March from ``current`` (time ``t0``) in steps of ``sample`` until ``needed`` crossings
+    of the section (or ``limit``). Returns the crossing times, the interpolated section
+    points, the sampled state nearest the last crossing and the size of the motion."""
+    v_old = current.vector()
+    g_old = float(v_old[section] - level)
+    times: list[float] = []
+    points: list[np.ndarray] = []
+    nearest: State = current
+    low, high = v_old[components].copy(), v_old[components].copy()
+    t = t0
+    while t < limit and len(times) < needed:
+        nxt = dynamics.advance(current, sample)
+        t += sample
+        v = nxt.vector()
+        low, high = np.minimum(low, v[components]), np.maximum(high, v[components])
+        g = float(v[section] - level)
+        if (direction < 0 and g_old > 0 >= g) or (direction > 0 and g_old < 0 <= g):
+            frac = g_old / (g_old - g)
+            times.append(t - sample + frac * sample)
+            points.append((1 - frac) * v_old[components] + frac * v[components])
+            nearest = current if abs(g_old) < abs(g) else nxt
+        current, g_old, v_old = nxt, g, v
+    if len(times) < needed:
+        raise ShootingFailure(f"found {len(times)} section crossings by t = {limit:g}; need {needed} "
+                              "(the motion decays or the section is not crossed)")
+    P = np.array(points)
+    spread = float(np.max(high - low))  # the size of the motion, the scale of the repeat test
+    if spread <= 1e-12 * max(1.0, float(np.max(np.abs(P)))):
+        raise ShootingFailure("the state does not move: the motion has settled on an equilibrium")
+    return times, P, nearest, spread
+
+
 def approach_orbit(dynamics: Dynamics, state: State, *, section: int, level: float = 0.0, direction: int = -1,
                    sample: float, transient: float, returns: int | None = None, max_returns: int = 8,
                    repeat_tol: float = 0.02, max_time: float | None = None,
@@ -408,32 +445,9 @@ def approach_orbit(dynamics: Dynamics, state: State, *, section: int, level: flo
     current = state
     for _ in range(int(round(transient / sample))):
         current = dynamics.advance(current, sample)
-    v_old = current.vector()
-    g_old = float(v_old[section] - level)
-    times: list[float] = []
-    points: list[np.ndarray] = []
-    nearest: State = current
-    low, high = v_old[components].copy(), v_old[components].copy()
-    t = transient
-    while t < limit and len(times) < needed:
-        nxt = dynamics.advance(current, sample)
-        t += sample
-        v = nxt.vector()
-        low, high = np.minimum(low, v[components]), np.maximum(high, v[components])
-        g = float(v[section] - level)
-        if (direction < 0 and g_old > 0 >= g) or (direction > 0 and g_old < 0 <= g):
-            frac = g_old / (g_old - g)
-            times.append(t - sample + frac * sample)
-            points.append((1 - frac) * v_old[components] + frac * v[components])
-            nearest = current if abs(g_old) < abs(g) else nxt
-        current, g_old, v_old = nxt, g, v
-    if len(times) < needed:
-        raise ShootingFailure(f"found {len(times)} section crossings by t = {limit:g}; need {needed} "
-                              "(the motion decays or the section is not crossed)")
-    P = np.array(points)
-    spread = float(np.max(high - low))  # the size of the motion, the scale of the repeat test
-    if spread <= 1e-12 * max(1.0, float(np.max(np.abs(P)))):
-        raise ShootingFailure("the state does not move: the motion has settled on an equilibrium")
+    times, P, nearest, spread = _section_crossings(dynamics, current, section=section, level=level,
+                                                   direction=direction, sample=sample, needed=needed,
+                                                   t0=transient, limit=limit, components=components)
     if returns is None:
         for k in range(1, max_returns + 1):
             if float(np.max(np.abs(P[k:] - P[:-k]))) < repeat_tol * spread:
@@ -502,15 +516,52 @@ def wing_orbit(params, U: float, *, aero: str = "uvlm", initial_state: Sequence[
 
     dynamics = wing_dynamics(params, U, aero)
     state = dynamics.initial_state(list(initial_state)) if start is None else start
-    near, period, _ = approach_orbit(dynamics, state, section=ALPHA_DOT_INDEX, direction=-1, sample=dynamics.dt,
-                                     transient=transient if start is None else 0.0, returns=returns,
-                                     max_time=transient + 40.0)
+    near, period, found = approach_orbit(dynamics, state, section=ALPHA_DOT_INDEX, direction=-1, sample=dynamics.dt,
+                                         transient=transient if start is None else 0.0, returns=returns,
+                                         max_time=transient + 40.0)
     steps = int(round(period / dynamics.dt))
     period_map = wing_period_map(params, U, near, steps, aero)
     x0 = period_map.scaled(near)
     orbit = shoot(period_map, x0, period, section=ALPHA_DOT_INDEX, tol=tol, method=method, subspace=subspace,
                   n_multipliers=n_multipliers, parameter=U, log=log)
+    orbit.returns = found
+    _check_returns(period_map, orbit, f"at U = {U:g} m/s after a {transient:g} s transient")
     return orbit, period_map
+
+
+def distinct_returns(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, returns: int, *,
+                     repeat_tol: float = 1e-4) -> int:
+    """The smallest ``d`` dividing ``returns`` for which the section points of the converged
+    ``orbit`` repeat after ``d`` returns (``returns`` when they are all distinct).
+
+    Shooting for a period-k orbit can converge onto a period-d orbit (d | k) traversed k/d
+    times: it is a fixed point of the k-return map too, with multipliers the (k/d)-th
+    powers of its own, so the orbit's multiplier near -1 shows up near +1. The orbit is
+    marched over one period (``returns + 1`` crossings of the section alpha_dot = 0,
+    downward) and its section points are compared to ``repeat_tol`` times the range of the
+    motion; a converged orbit repeats to its shooting tolerance, far below that."""
+    if returns <= 1:
+        return 1
+    dynamics = period_map.dynamics(orbit.period)
+    state = period_map.state_at(orbit.x, orbit.period)
+    _, P, _, spread = _section_crossings(dynamics, state, section=ALPHA_DOT_INDEX, level=0.0, direction=-1,
+                                         sample=dynamics.dt, needed=returns + 1, t0=0.0,
+                                         limit=1.5 * orbit.period, components=slice(0, 4))
+    for d in range(1, returns):
+        if returns % d == 0 and float(np.max(np.abs(P[d:] - P[:-d]))) < repeat_tol * spread:
+            return d
+    return returns
+
+
+def _check_returns(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, where: str) -> None:
+    """Refuse a k-return orbit that is a shorter orbit traversed several times."""
+    k = orbit.returns or 1
+    d = distinct_returns(period_map, orbit, k)
+    if d < k:
+        raise ShootingFailure(
+            f"the period-{k} orbit {where} converged onto the period-{d} orbit traversed {k // d} times "
+            f"(its multipliers are the {k // d}-th powers of that orbit's); march longer or start nearer the "
+            f"period-{k} orbit")
 
 
 def continue_wing_orbit(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, U: float, *,
@@ -525,6 +576,8 @@ def continue_wing_orbit(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, para
     new = shoot(new_map, new_map.scaled(template), orbit.period, section=ALPHA_DOT_INDEX, tol=tol, method=method,
                 subspace=subspace, basis=orbit.subspace if method != "dense" else None,
                 n_multipliers=n_multipliers, parameter=U, log=log)
+    new.returns = orbit.returns
+    _check_returns(new_map, new, f"continued from {orbit.parameter:g} to {U:g} m/s")
     return new, new_map
 
 

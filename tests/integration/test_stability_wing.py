@@ -109,3 +109,28 @@ def test_cli_stability_and_floquet_json(tmp_path, capsys):
     orbit = json.loads(capsys.readouterr().out)
     assert orbit["period"] == pytest.approx(6.298877, abs=1e-5) and orbit["stable"] is True
     assert main(["stability", "--locate", "pitchfork"]) == 2   # no bracket: a one-line error
+
+
+def test_a_two_return_orbit_that_is_the_period_one_orbit_twice_is_refused():
+    # The large symmetric LCO of the strip wing at 24 m/s is period-1. Asked for 2 returns,
+    # shooting converges onto it traversed twice (a fixed point of the 2-return map too, whose
+    # multipliers are the squares of its own, so its -1 direction would read as +1). That
+    # must be refused, not reported as a period-2 orbit.
+    from analysis.periodic import ShootingFailure
+
+    params = PARAMS.updated({"numerics.dt_factor": 1.0})
+    with pytest.raises(ShootingFailure, match="converged onto the period-1 orbit traversed 2 times"):
+        wing_orbit(params, 24.0, aero="strip", initial_state=(0.0, 0.0, 0.3, 0.0), transient=4.0, returns=2,
+                   method="newton-picard", n_multipliers=5)
+
+
+def test_a_genuine_period_two_orbit_past_the_first_doubling():
+    # Strip model: first doubling 19.661 m/s, second 20.216 m/s (docs/stability.md); at 20 m/s
+    # time marching from alpha0 = 0.01 settles on a period-2 response. Its two section
+    # points differ, and it is stable (no multiplier has reached -1 yet).
+    from analysis.periodic import distinct_returns
+
+    orbit, period_map = wing_orbit(PARAMS, 20.0, aero="strip", transient=20.0, returns=2, method="newton-picard",
+                                   n_multipliers=5)
+    assert orbit.returns == 2 and distinct_returns(period_map, orbit, 2) == 2
+    assert orbit.residual < 1e-9 and orbit.stable
