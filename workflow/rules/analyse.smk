@@ -169,6 +169,8 @@ rule period_doubling:
         i="[0-9]+",
     params:
         entry=lambda wc: PD["orbits"][int(wc.i)],
+        returns=lambda wc: int(PD["orbits"][int(wc.i)].get("returns", 1)),
+        transient=lambda wc: number_text(PD["orbits"][int(wc.i)].get("transient", 8.0)),
         aero=_aero("period_doubling"),
         tol=number_text(PD["tol"]),
         parameters=_parameter_options(_aero("period_doubling")),
@@ -182,6 +184,7 @@ rule period_doubling:
         mem_mb=4000,
     shell:
         "python -m analysis floquet --system wing --aero {params.aero} --U {params.entry[U]}"
+        " --returns {params.returns} --transient {params.transient}"
         " --pd {params.entry[low]} {params.entry[high]} --tol {params.tol} {params.parameters}"
         " --json {output} > {log} 2>&1"
 

@@ -354,7 +354,8 @@ properties:
         description: >-
           Period-doubling speeds of the LCO branch by the stability machinery (issue 5):
           for each entry, the periodic orbit at U (found by time marching 8 s from
-          alpha0 = 0.01 rad, then Newton-Picard shooting) is continued in U and the
+          alpha0 = 0.01 rad for `transient` s, then Newton-Picard shooting over `returns`
+          section returns) is continued in U and the
           speed in [low, high] where a Floquet multiplier crosses -1 is located to tol
           (`python -m analysis floquet --system wing --pd LOW HIGH`). The reproduction
           table's R6 stability column lists them in order of speed (first: period 2, second:
@@ -372,6 +373,25 @@ properties:
                 U: {$ref: "#/$defs/speed"}
                 low: {$ref: "#/$defs/speed"}
                 high: {$ref: "#/$defs/speed"}
+                returns:
+                  type: integer
+                  minimum: 1
+                  maximum: 8
+                  default: 1
+                  units: "1"
+                  description: >-
+                    Section returns per period of the orbit (1: the LCO; 2: the period-2 orbit
+                    born at the first doubling, whose own doubling is the second).
+                transient:
+                  type: number
+                  minimum: 0
+                  maximum: 1000
+                  default: 8.0
+                  units: s
+                  description: >-
+                    Time marched from alpha0 = 0.01 rad before shooting; long enough to leave
+                    an unstable shorter orbit (a period-2 orbit just past the first doubling
+                    needs about 30 s at the UVLM's rates).
           tol:
             type: number
             exclusiveMinimum: 0
