@@ -21,7 +21,9 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
+from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
@@ -56,10 +58,16 @@ def _json_safe(value: Any) -> Any:
 
 
 def _emit(result: dict, path: str | None) -> None:
+    """Print ``result`` as JSON and, with ``path``, write it there atomically (a temporary
+    file beside it, then a rename; the folder is made if missing), so that hours of
+    continuation are not lost to a missing folder and no half file looks complete."""
     text = json.dumps(_json_safe(result), indent=2)
     if path:
-        with open(path, "w", encoding="utf-8") as handle:
-            handle.write(text + "\n")
+        target = Path(path)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        partial = target.with_name(f".{target.name}.part")
+        partial.write_text(text + "\n", encoding="utf-8")
+        os.replace(partial, target)
     print(text)
 
 
