@@ -59,7 +59,7 @@ sweeps:
     U: [20.0, 24.0]
     t_end: 10.0
   equilibria:                 # static equilibria and their stability (issue 5): Fig. 7, R1-R3, R8
-    U: {start: 15.0, stop: 33.0, step: 2.0}
+    U: [15.0, 17.0, 19.0, 20.0, 21.0, 23.0, 25.0, 27.0, 29.0, 31.0, 33.0, 36.0, 39.0]   # m/s; brackets U_s, U_H and the restabilisation
     locate: true              # bisect the bracketed bifurcation speeds to 0.01 m/s
   period_doubling:            # period-doubling speeds by Floquet multipliers (issue 5): R6, Fig. 7 marks
     orbits:                   # the orbit at U, continued; a multiplier through -1 in [low, high]

@@ -333,10 +333,14 @@ properties:
           `python -m analysis equilibria`, with the bifurcation sweep's aerodynamic model):
           the unstable branches of Fig. 7 and the stability column of the reproduction table.
           Each speed costs one or two eigenvalue problems of the coupled one-step map.
+          A bifurcation is located only where two neighbouring speeds bracket it: the
+          default puts 20 m/s between the pitchfork (19.0) and the Hopf (20.90) and goes past
+          the bifurcation sweep to 39 m/s for the restabilisation (37.57); with a spacing of
+          2 m/s from 15 to 33 neither the Hopf nor the restabilisation is bracketed.
         properties:
           U:
             $ref: "#/$defs/speed_grid"
-            default: {start: 15.0, stop: 33.0, step: 2.0}
+            default: [15.0, 17.0, 19.0, 20.0, 21.0, 23.0, 25.0, 27.0, 29.0, 31.0, 33.0, 36.0, 39.0]
           locate:
             type: boolean
             default: true
