@@ -198,14 +198,13 @@ def cmd_lyapunov(args: argparse.Namespace) -> int:
 def _lyapunov_wing(args: argparse.Namespace) -> int:
     """Benettin's exponent of the coupled wing at --U, as JSON and (--out) a one-speed netCDF
     that ``lyapunov-table --benettin`` gathers."""
-    from solver import Parameters
     from solver.io import provenance, write_dataset
+
+    from .cli_stability import _params
 
     if args.U is None:
         raise ValueError("--model wing needs --U (m/s)")
-    params = Parameters()
-    if args.param:
-        params = params.updated(list(args.param))
+    params = _params(args.param)
     transient = 5.0 if args.transient is None else args.transient
     interval = args.interval or 0.1
     offset = 1e-6 if args.perturbation is None else args.perturbation

@@ -328,10 +328,11 @@ def wing_lyapunov(params, U: float, *, aero: str = "uvlm", initial_state: Sequen
     """
     from solver import CoupledDynamics
 
-    for name, value, low in (("transient", transient, 0.0), ("interval", interval, 0.0),
-                             ("plunge_offset", plunge_offset, 0.0)):
-        if not (math.isfinite(value) and (value > low or (name == "transient" and value == low))):
-            raise ValueError(f"{name} must be a finite number {'>=' if name == 'transient' else '>'} 0; got {value!r}")
+    if not (math.isfinite(transient) and transient >= 0):
+        raise ValueError(f"transient must be a finite number >= 0; got {transient!r}")
+    for name, value in (("interval", interval), ("plunge_offset", plunge_offset)):
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a finite number > 0; got {value!r}")
     dynamics = CoupledDynamics(params, U=U, aero=aero)
     transient = round(transient / dynamics.dt) * dynamics.dt
     interval = max(1, round(interval / dynamics.dt)) * dynamics.dt

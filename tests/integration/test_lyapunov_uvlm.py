@@ -9,17 +9,7 @@ speed, 19 m/s) the rest state is stable, so the largest exponent must be negativ
 import numpy as np
 
 import solver
-from analysis.chaos import benettin_lyapunov
-
-
-def structural_weights(state):
-    """Distance on the current structural state y(i) only (m and rad, weight 1); the rest of
-    the state (history, wake) is renormalised with it but does not count in the distance."""
-    weights = np.zeros(state.vector().size)
-    for name, sl, shape in state.vector_layout():
-        if name == "history.y":
-            weights[sl.start:sl.start + 4] = 1.0
-    return weights
+from analysis.chaos import benettin_lyapunov, structural_weights
 
 
 def test_benettin_on_the_uvlm_state_below_divergence_is_negative():
