@@ -10,7 +10,10 @@
 - ``floquet --system vdp --p 0.2`` / ``--system rossler --c 2.5 [--pd LOW HIGH] [--returns 2]`` /
   ``--system wing --U 24 [--aero uvlm] [--pd LOW HIGH]``: a periodic orbit by shooting, its
   period and Floquet multipliers (JSON); ``--pd`` locates a period doubling in the range
-  (for the wing: of the orbit found at ``--U``, continued in U).
+  (for the wing: of the orbit found at ``--U``, continued in U). ``--switch-at U1`` (the
+  wing) continues the period-1 orbit found at ``--U`` to ``U1``, past its doubling, and
+  switches onto the period-2 orbit born there; ``--pd`` then follows that branch (the
+  second doubling).
 
 Parameters of the wing are changed with ``--param KEY=VALUE`` (dotted config keys, e.g.
 ``--param k_alpha2=300``). Progress goes to stderr.
@@ -127,7 +130,7 @@ def cmd_stability(args: argparse.Namespace) -> int:
 def cmd_floquet(args: argparse.Namespace) -> int:
     from .bifurcation_models import RosslerFlow, VanDerPolType
     from .models import VectorState
-    from .periodic import FlowPeriodMap, approach_orbit, locate_period_doubling, shoot, wing_orbit
+    from .periodic import FlowPeriodMap, approach_orbit, continue_with_halving, locate_period_doubling, shoot, wing_orbit
 
     if args.system == "wing":
         if args.U is None:
@@ -135,10 +138,24 @@ def cmd_floquet(args: argparse.Namespace) -> int:
         params = _params(args.param)
         if args.pd and not (args.pd[0] < args.pd[1]):
             raise ValueError(f"--pd needs LOW < HIGH (m/s), got {args.pd}")
+        if args.switch_at is not None and args.returns not in (None, 1):
+            raise ValueError(f"--switch-at starts from the period-1 orbit: --returns must be 1 or left out, "
+                             f"got {args.returns}")
         orbit, period_map = wing_orbit(params, args.U, aero=args.aero,
                                        transient=8.0 if args.transient is None else args.transient,
-                                       returns=args.returns, log=_log)
+                                       returns=1 if args.switch_at is not None else args.returns, log=_log)
         result = {"system": "wing", "aero": args.aero, "U": args.U, **orbit.as_dict()}
+        if args.switch_at is not None:
+            from .periodic import continue_wing_orbit, wing_period_two
+
+            first = {args.U: (orbit, period_map)}
+            continue_with_halving(first, args.switch_at,
+                                  lambda entry, U: continue_wing_orbit(*entry, params, U, aero=args.aero, log=_log),
+                                  log=_log)
+            period_one = first[args.switch_at][0]
+            orbit, period_map = wing_period_two(*first[args.switch_at], params, aero=args.aero, log=_log)
+            result = {"system": "wing", "aero": args.aero, "U": args.switch_at, **orbit.as_dict(),
+                      "switched_from": {"U": args.U, "period_one": period_one.as_dict()}}
         if args.pd:
             from .periodic import locate_wing_period_doubling
 
@@ -224,6 +241,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--pd", nargs=2, type=float, metavar=("LOW", "HIGH"),
                    help="locate a period doubling of the orbit's branch in this parameter range "
                         "(the wing: speeds in m/s, the orbit found at --U and continued)")
+    p.add_argument("--switch-at", dest="switch_at", type=float, metavar="U",
+                   help="the wing: continue the period-1 orbit found at --U to this speed (m/s), past its period "
+                        "doubling, and switch onto the period-2 orbit born there (its -1 eigenvector); --pd then "
+                        "follows the period-2 branch")
     p.add_argument("--tol", type=float, default=None,
                    help="parameter tolerance of --pd (default 1e-7 for the flows, 0.01 m/s for the wing)")
     p.add_argument("--param", action="append", metavar="KEY=VALUE", help=param_help)

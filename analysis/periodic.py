@@ -63,6 +63,9 @@ __all__ = [
     "locate_period_doubling",
     "wing_period_map",
     "wing_orbit",
+    "doubling_direction",
+    "doubling_transient",
+    "wing_period_two",
     "continue_wing_orbit",
     "locate_wing_period_doubling",
 ]
@@ -507,8 +510,8 @@ def wing_orbit(params, U: float, *, aero: str = "uvlm", initial_state: Sequence[
                log: Callable[[str], None] | None = None) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
     """The wing's LCO at ``U`` on the section ``alpha_dot = 0`` (downward: pitch maxima).
 
-    Time-marches from ``initial_state`` (or the solver ``State`` ``start``) for
-    ``transient`` seconds, estimates the period of ``returns`` section crossings (default:
+    Time-marches from ``initial_state`` (or from the solver ``State`` ``start``, stepping
+    with the default time step at ``U``) for ``transient`` seconds, estimates the period of ``returns`` section crossings (default:
     found from the repeating section points, :func:`approach_orbit`), and shoots on the
     discrete map with ``N = round(T / dt)`` steps per period.
     Returns the orbit and its period map."""
@@ -517,16 +520,102 @@ def wing_orbit(params, U: float, *, aero: str = "uvlm", initial_state: Sequence[
     dynamics = wing_dynamics(params, U, aero)
     state = dynamics.initial_state(list(initial_state)) if start is None else start
     near, period, found = approach_orbit(dynamics, state, section=ALPHA_DOT_INDEX, direction=-1, sample=dynamics.dt,
-                                         transient=transient if start is None else 0.0, returns=returns,
-                                         max_time=transient + 40.0)
-    steps = int(round(period / dynamics.dt))
-    period_map = wing_period_map(params, U, near, steps, aero)
-    x0 = period_map.scaled(near)
-    orbit = shoot(period_map, x0, period, section=ALPHA_DOT_INDEX, tol=tol, method=method, subspace=subspace,
-                  n_multipliers=n_multipliers, parameter=U, log=log)
-    orbit.returns = found
-    _check_returns(period_map, orbit, f"at U = {U:g} m/s after a {transient:g} s transient")
+                                         transient=transient, returns=returns, max_time=transient + 40.0)
+    return _shoot_wing(params, U, near, period, found, dynamics.dt, aero=aero, tol=tol, method=method,
+                       subspace=subspace, n_multipliers=n_multipliers, log=log,
+                       where=f"at U = {U:g} m/s after a {transient:g} s transient")
+
+
+def _shoot_wing(params, U: float, near, period: float, returns: int, dt: float, *, aero: str, tol: float,
+                method: str, subspace: int, n_multipliers: int, log, where: str
+                ) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
+    """Shoot for the wing's orbit of ``returns`` section returns from the marched state
+    ``near`` (on the section) and its period estimate: ``N = round(T / dt)`` steps per period."""
+    period_map = wing_period_map(params, U, near, int(round(period / dt)), aero)
+    orbit = shoot(period_map, period_map.scaled(near), period, section=ALPHA_DOT_INDEX, tol=tol, method=method,
+                  subspace=subspace, floquet=False, parameter=U, log=log)
+    orbit.returns = returns
+    _check_returns(period_map, orbit, where, n_multipliers)
     return orbit, period_map
+
+
+def doubling_direction(period_map, orbit: PeriodicOrbit, *, epsilon: float = 1e-6,
+                       structural: slice = slice(0, 4)) -> tuple[np.ndarray, float, float]:
+    """Eigenvector of the most negative real Floquet multiplier of a converged ``orbit``:
+    the direction in which a period doubling sends the motion.
+
+    In the period map's scaled active coordinates, normalised so that its largest entry
+    among ``structural`` (for the wing's state: ``h, h_dot, alpha, alpha_dot`` of the
+    current step) is 1. For a dense orbit (small state) from the eigenvectors of the
+    central-difference monodromy matrix (``2 n + 2`` period maps); for a Newton--Picard
+    orbit by Rayleigh--Ritz on its Newton subspace (``p + 1`` period maps), whose basis
+    spans the dominant multipliers, the -1 one included. Returns the vector, the
+    multiplier and the relative eigen-residual ``|M v - mu v| / |v|`` (small when the
+    subspace holds the eigenvector). Raises ``ValueError`` when no multiplier is real and
+    negative."""
+    x, T = orbit.x, orbit.period
+    if orbit.subspace is None:
+        M, _ = _dense_monodromy(period_map, x, T, epsilon)
+        values, vectors = np.linalg.eig(M)
+        images = M @ vectors
+    else:
+        V = orbit.subspace
+        base = period_map(x, T)
+        W = np.column_stack([_jvp(period_map, x, T, V[:, k], base, epsilon) for k in range(V.shape[1])])
+        values, Y = np.linalg.eig(V.T @ W)
+        vectors, images = V @ Y, W @ Y
+    real = np.abs(values.imag) <= 1e-9 * np.maximum(1.0, np.abs(values))
+    candidates = np.flatnonzero(real & (values.real < 0))
+    if candidates.size == 0:
+        raise ValueError(f"the orbit has no real negative multiplier (found {np.round(values, 4)})")
+    k = int(candidates[np.argmin(values.real[candidates])])
+    mu = float(values[k].real)
+    v = vectors[:, k].real
+    scale = v[structural][int(np.argmax(np.abs(v[structural])))]
+    residual = float(np.linalg.norm(images[:, k].real - mu * v) / np.linalg.norm(v))
+    return v / scale, mu, residual
+
+
+def doubling_transient(period: float, multiplier: float, *, growth: float = 100.0, settle: int = 20) -> float:
+    """Time (the period's unit) for a displacement along the doubling direction to grow by
+    ``growth`` (``ln growth / ln |mu|`` periods of the period-1 orbit, whose multiplier
+    ``mu < -1`` amplifies it each period) plus ``settle`` periods to settle onto the
+    period-2 orbit."""
+    if not (math.isfinite(multiplier) and multiplier < -1.0):
+        raise ValueError(f"the orbit must be past a period doubling (a multiplier < -1); got {multiplier!r}")
+    return period * (math.log(growth) / math.log(-multiplier) + settle)
+
+
+def wing_period_two(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, *, aero: str = "uvlm",
+                    displacement: float = 0.1, transient: float | None = None, tol: float = 1e-9,
+                    method: str = "auto", subspace: int = 6, n_multipliers: int = 8,
+                    log: Callable[[str], None] | None = None) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
+    """Branch switching at a period doubling: the period-2 orbit born from the wing's
+    period-1 ``orbit`` (at its speed ``orbit.parameter``, past the doubling: a multiplier
+    ``mu < -1``).
+
+    Just past the doubling the period-1 orbit is a fixed point of the two-return map too,
+    close to the period-2 orbit, and Newton started from a time-marched state converges
+    onto whichever is nearer (:func:`distinct_returns`). Instead the orbit's section state
+    is displaced by ``displacement`` (scaled units: 0.1 is 1 mm of plunge or 1e-3 rad of
+    pitch, see :func:`analysis.stability.state_scales`) along :func:`doubling_direction`,
+    marched for ``transient`` s (default :func:`doubling_transient`) with the orbit's own
+    step, during which the displacement grows by ``|mu|`` a period and the rest of the
+    state settles, and shot as an orbit of two returns. Raises ``ValueError`` if the orbit
+    is not past a doubling, :class:`ShootingFailure` if the march does not settle (a
+    subcritical doubling) or the shooting falls back onto the period-1 orbit."""
+    U = orbit.parameter
+    direction, mu, residual = doubling_direction(period_map, orbit)
+    if log:
+        log(f"branch switching at U = {U:g} m/s: multiplier {mu:.5f}, eigen-residual {residual:.2e}")
+    duration = doubling_transient(orbit.period, mu) if transient is None else float(transient)
+    dynamics = period_map.dynamics(orbit.period)
+    start = period_map.state_at(orbit.x + displacement * direction, orbit.period)
+    near, period, found = approach_orbit(dynamics, start, section=ALPHA_DOT_INDEX, direction=-1, sample=dynamics.dt,
+                                         transient=duration, returns=2, max_time=duration + 40.0)
+    return _shoot_wing(params, U, near, period, found, dynamics.dt, aero=aero, tol=tol, method=method,
+                       subspace=subspace, n_multipliers=n_multipliers, log=log,
+                       where=f"switched from the period-1 orbit at U = {U:g} m/s")
 
 
 def distinct_returns(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, returns: int, *,
@@ -537,8 +626,9 @@ def distinct_returns(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, returns
     Shooting for a period-k orbit can converge onto a period-d orbit (d | k) traversed k/d
     times: it is a fixed point of the k-return map too, with multipliers the (k/d)-th
     powers of its own, so the orbit's multiplier near -1 shows up near +1. The orbit is
-    marched over one period (``returns + 1`` crossings of the section alpha_dot = 0,
-    downward) and its section points are compared to ``repeat_tol`` times the range of the
+    marched for ``returns + 1`` crossings of the section alpha_dot = 0, downward (up to
+    two periods: the orbit starts on the section, where the first crossing may not count),
+    and its section points are compared to ``repeat_tol`` times the range of the
     motion; a converged orbit repeats to its shooting tolerance, far below that."""
     if returns <= 1:
         return 1
@@ -546,22 +636,27 @@ def distinct_returns(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, returns
     state = period_map.state_at(orbit.x, orbit.period)
     _, P, _, spread = _section_crossings(dynamics, state, section=ALPHA_DOT_INDEX, level=0.0, direction=-1,
                                          sample=dynamics.dt, needed=returns + 1, t0=0.0,
-                                         limit=1.5 * orbit.period, components=slice(0, 4))
+                                         limit=2.0 * orbit.period, components=slice(0, 4))
     for d in range(1, returns):
         if returns % d == 0 and float(np.max(np.abs(P[d:] - P[:-d]))) < repeat_tol * spread:
             return d
     return returns
 
 
-def _check_returns(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, where: str) -> None:
-    """Refuse a k-return orbit that is a shorter orbit traversed several times."""
+def _check_returns(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, where: str, n_multipliers: int) -> None:
+    """Refuse a k-return orbit that is a shorter orbit traversed several times; then (not
+    before: they cost more than the check) compute the Floquet multipliers of one that is
+    not, as :func:`shoot` would have."""
     k = orbit.returns or 1
     d = distinct_returns(period_map, orbit, k)
     if d < k:
         raise ShootingFailure(
             f"the period-{k} orbit {where} converged onto the period-{d} orbit traversed {k // d} times "
-            f"(its multipliers are the {k // d}-th powers of that orbit's); march longer or start nearer the "
-            f"period-{k} orbit")
+            f"(its multipliers are the {k // d}-th powers of that orbit's); march longer, start nearer the "
+            f"period-{k} orbit, or switch onto it from the period-{d} orbit (wing_period_two)")
+    orbit.multipliers = floquet_multipliers(period_map, orbit.x, orbit.period,
+                                            method="dense" if orbit.method == "dense" else "arnoldi",
+                                            n_eigs=n_multipliers)
 
 
 def continue_wing_orbit(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, U: float, *,
@@ -575,9 +670,9 @@ def continue_wing_orbit(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, para
     new_map = wing_period_map(params, U, template, period_map.steps, aero)
     new = shoot(new_map, new_map.scaled(template), orbit.period, section=ALPHA_DOT_INDEX, tol=tol, method=method,
                 subspace=subspace, basis=orbit.subspace if method != "dense" else None,
-                n_multipliers=n_multipliers, parameter=U, log=log)
+                floquet=False, parameter=U, log=log)
     new.returns = orbit.returns
-    _check_returns(new_map, new, f"continued from {orbit.parameter:g} to {U:g} m/s")
+    _check_returns(new_map, new, f"continued from {orbit.parameter:g} to {U:g} m/s", n_multipliers)
     return new, new_map
 
 

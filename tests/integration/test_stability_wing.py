@@ -124,13 +124,32 @@ def test_a_two_return_orbit_that_is_the_period_one_orbit_twice_is_refused():
                    method="newton-picard", n_multipliers=5)
 
 
-def test_a_genuine_period_two_orbit_past_the_first_doubling():
-    # Strip model: first doubling 19.661 m/s, second 20.216 m/s (docs/stability.md); at 20 m/s
-    # time marching from alpha0 = 0.01 settles on a period-2 response. Its two section
-    # points differ, and it is stable (no multiplier has reached -1 yet).
-    from analysis.periodic import distinct_returns
+def test_a_genuine_period_two_orbit_branch_switching_onto_it_and_its_own_doubling(tmp_path, capsys):
+    # Strip model: first doubling 19.661 m/s, second 20.216 m/s (docs/stability.md, bracket
+    # 20.2162-20.2174, from the time-marched period-2 orbit); at 20 m/s time marching from
+    # alpha0 = 0.01 settles on a period-2 response. Its two section points differ, and it is
+    # stable (no multiplier has reached -1 yet).
+    from analysis.periodic import distinct_returns, locate_wing_period_doubling
 
-    orbit, period_map = wing_orbit(PARAMS, 20.0, aero="strip", transient=20.0, returns=2, method="newton-picard",
-                                   n_multipliers=5)
+    options = {"method": "newton-picard", "n_multipliers": 5}
+    orbit, period_map = wing_orbit(PARAMS, 20.0, aero="strip", transient=20.0, returns=2, **options)
     assert orbit.returns == 2 and distinct_returns(period_map, orbit, 2) == 2
     assert orbit.residual < 1e-9 and orbit.stable
+    # Branch switching reaches the same orbit from the other side: the period-1 orbit found at
+    # 19.5 m/s, continued to 20 m/s (a multiplier below -1 there), displaced along that
+    # multiplier's eigenvector and marched. Same period and multipliers to the shooting
+    # tolerance (1e-9 scaled; the two orbits' steps per period agree, 2 x 0.47 s / dt).
+    capsys.readouterr()
+    assert main(["floquet", "--system", "wing", "--aero", "strip", "--U", "19.5", "--switch-at", "20.0"]) == 0
+    switched = json.loads(capsys.readouterr().out)
+    assert switched["returns"] == 2 and switched["U"] == 20.0
+    assert switched["switched_from"]["period_one"]["multipliers_real"][0] < -1.0
+    assert switched["period"] == pytest.approx(orbit.period, rel=1e-8)
+    np.testing.assert_allclose(switched["multipliers_real"][:2], orbit.nontrivial().real[:2], atol=1e-6)
+    # Following the period-2 branch: its own doubling, the second, within the tolerance asked.
+    crossing, _ = locate_wing_period_doubling(orbit, period_map, PARAMS, 20.1, 20.3, aero="strip", tol=0.02,
+                                              **options)
+    assert abs(crossing.speed - 20.216) < 0.02
+    # switching starts from the period-1 orbit: another returns is refused before any work
+    assert main(["floquet", "--system", "wing", "--aero", "strip", "--U", "19.5", "--switch-at", "20.0",
+                 "--returns", "2"]) == 2

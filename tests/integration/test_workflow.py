@@ -250,6 +250,9 @@ BAD_CONFIGS = {
         "sweeps:\n  lyapunov:\n    benettin: {renormalisations: 3, segments: 4}\n",
         "config key 'sweeps.lyapunov.benettin.renormalisations': 3 is below sweeps.lyapunov.benettin.segments = 4; "
         "valid: >= segments"),
+    "branch switching from a period-2 orbit": (
+        "sweeps:\n  period_doubling:\n    orbits:\n      - {U: 21.5, low: 21.8, high: 22.0, returns: 2, switch_at: 21.8}\n",
+        "config key 'sweeps.period_doubling.orbits[0].returns': 2 with switch_at; valid: 1"),
     "a non-number": ("sweeps:\n  dynamics:\n    t_end: long\n",
                      "config key 'sweeps.dynamics.t_end': 'long' is not a number; valid: (0, 100000] s"),
 }

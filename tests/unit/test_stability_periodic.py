@@ -150,3 +150,47 @@ def test_continuation_halves_a_failing_step_and_names_the_speeds_when_it_gives_u
     with pytest.raises(ShootingFailure, match="from 21.5 to 21.6 failed after 2 step halvings: x"):
         continue_with_halving({21.5: 21.5}, 21.9, lambda entry, U: (_ for _ in ()).throw(RuntimeError("x")),
                               max_halvings=2)
+
+
+class _LinearMap:
+    """Period map ``x -> A x`` of a linear system with a chosen eigenvector of a multiplier
+    below -1 (the doubling direction), for :func:`doubling_direction`."""
+
+    def __init__(self, A):
+        self.A = A
+
+    def __call__(self, x, period):
+        return self.A @ x
+
+
+@pytest.mark.parametrize("with_subspace", [False, True])
+def test_doubling_direction_is_the_eigenvector_of_the_negative_multiplier(with_subspace):
+    from analysis.periodic import doubling_direction
+
+    rng = np.random.default_rng(3)
+    n = 7
+    Q, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    # multipliers 1 (trivial), -1.3 (past a doubling), 0.6, and small ones; a non-normal A
+    values = np.array([1.0, -1.3, 0.6, 0.05, -0.02, 0.01, 0.001])
+    S = Q @ np.diag(1.0 + rng.uniform(0, 1, n)) @ Q.T        # a non-orthogonal eigenbasis
+    A = S @ np.diag(values) @ np.linalg.inv(S)
+    expected = S[:, 1] / S[:, 1][np.argmax(np.abs(S[:4, 1]))]
+    # Newton--Picard keeps an orthonormal basis of the dominant subspace (here 3 vectors)
+    subspace = np.linalg.qr(S[:, :3])[0] if with_subspace else None
+    orbit = PeriodicOrbit(x=np.zeros(n), period=1.0, multipliers=values.astype(complex), residual=0.0,
+                          iterations=0, method="test", evaluations=0, subspace=subspace)
+    v, mu, residual = doubling_direction(_LinearMap(A), orbit)
+    assert mu == pytest.approx(-1.3, abs=1e-8)        # finite differences of a linear map: exact to rounding
+    np.testing.assert_allclose(v, expected, atol=1e-7)
+    assert residual < 1e-7
+    assert np.max(np.abs(v[:4])) == pytest.approx(1.0)
+
+
+def test_doubling_transient_needs_a_multiplier_past_minus_one():
+    from analysis.periodic import doubling_transient
+
+    # ln 100 / ln 1.5 = 11.36 periods of growth, plus 20 to settle
+    assert doubling_transient(0.5, -1.5) == pytest.approx(0.5 * (np.log(100) / np.log(1.5) + 20))
+    for mu in (-1.0, -0.9, 1.2, float("nan")):
+        with pytest.raises(ValueError, match="past a period doubling"):
+            doubling_transient(0.5, mu)

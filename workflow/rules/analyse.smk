@@ -159,7 +159,8 @@ rule equilibria_file:
 
 rule period_doubling:
     """One period-doubling speed of the LCO branch by Floquet multipliers (issue 5's machinery):
-    the orbit at sweeps.period_doubling.orbits[i].U, continued in U, a multiplier through -1."""
+    the orbit at sweeps.period_doubling.orbits[i].U (or the period-2 orbit switched onto at its
+    switch_at), continued in U, a multiplier through -1."""
     input:
         warm=WARM_MARKER,
         sources=SOLVER_SOURCES + ANALYSIS_SOURCES,
@@ -171,6 +172,8 @@ rule period_doubling:
         entry=lambda wc: PD["orbits"][int(wc.i)],
         returns=lambda wc: int(PD["orbits"][int(wc.i)].get("returns", 1)),
         transient=lambda wc: number_text(PD["orbits"][int(wc.i)].get("transient", 8.0)),
+        switch=lambda wc: (f" --switch-at {number_text(PD['orbits'][int(wc.i)]['switch_at'])}"
+                           if "switch_at" in PD["orbits"][int(wc.i)] else ""),
         aero=_aero("period_doubling"),
         tol=number_text(PD["tol"]),
         parameters=_parameter_options(_aero("period_doubling")),
@@ -184,7 +187,7 @@ rule period_doubling:
         mem_mb=4000,
     shell:
         "python -m analysis floquet --system wing --aero {params.aero} --U {params.entry[U]}"
-        " --returns {params.returns} --transient {params.transient}"
+        " --returns {params.returns} --transient {params.transient}{params.switch}"
         " --pd {params.entry[low]} {params.entry[high]} --tol {params.tol} {params.parameters}"
         " --json {output} > {log} 2>&1"
 

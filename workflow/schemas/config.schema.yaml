@@ -396,6 +396,15 @@ properties:
                     Time marched from alpha0 = 0.01 rad before shooting; long enough to leave
                     an unstable shorter orbit (a period-2 orbit just past the first doubling
                     needs about 30 s at the UVLM's rates).
+                switch_at:
+                  $ref: "#/$defs/speed"
+                  description: >-
+                    Branch switching (optional): the period-1 orbit found at U is continued to
+                    this speed, which must lie past its period doubling, and the period-2 orbit
+                    born there is found from it displaced along the eigenvector of its -1
+                    multiplier (`floquet --switch-at`); [low, high] then brackets the period-2
+                    orbit's own doubling, the second. Leave returns at 1. Unlike a start from
+                    alpha0 (returns 2), it cannot fall onto the period-1 orbit traversed twice.
           tol:
             type: number
             exclusiveMinimum: 0
