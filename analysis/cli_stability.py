@@ -161,7 +161,7 @@ def cmd_floquet(args: argparse.Namespace) -> int:
 
             crossing, orbits = locate_wing_period_doubling(
                 orbit, period_map, params, args.pd[0], args.pd[1], aero=args.aero,
-                tol=0.01 if args.tol is None else args.tol, log=_log)
+                tol=0.01 if args.tol is None else args.tol, grid=args.grid, log=_log)
             result["period_doubling"] = crossing.as_dict()
             result["orbits"] = {f"{U:g}": o.as_dict() for U, o in sorted(orbits.items())}
         _emit(result, args.json)
@@ -185,8 +185,9 @@ def cmd_floquet(args: argparse.Namespace) -> int:
             orbits[p] = shoot(pm, nearest.x, nearest.period, section=section, tol=1e-11, parameter=p)
             return orbits[p]
 
+        grid = args.grid if args.grid is not None else list(np.linspace(args.pd[0], args.pd[1], 6)[1:-1])
         crossing = locate_period_doubling(orbit_at, args.pd[0], args.pd[1], tol=1e-7 if args.tol is None else args.tol,
-                                          grid=list(np.linspace(args.pd[0], args.pd[1], 6)[1:-1]))
+                                          grid=grid)
         result["period_doubling"] = crossing.as_dict()
     _emit(result, args.json)
     return 0
@@ -241,6 +242,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--pd", nargs=2, type=float, metavar=("LOW", "HIGH"),
                    help="locate a period doubling of the orbit's branch in this parameter range "
                         "(the wing: speeds in m/s, the orbit found at --U and continued)")
+    p.add_argument("--grid", nargs="+", type=float, metavar="P",
+                   help="parameters inside the --pd range to continue through first, in order, until the "
+                        "multiplier has passed -1 (default: the wing none, the flows 4 evenly spaced)")
     p.add_argument("--switch-at", dest="switch_at", type=float, metavar="U",
                    help="the wing: continue the period-1 orbit found at --U to this speed (m/s), past its period "
                         "doubling, and switch onto the period-2 orbit born there (its -1 eigenvector); --pd then "

@@ -605,6 +605,8 @@ def wing_period_two(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, 
     is not past a doubling, :class:`ShootingFailure` if the march does not settle (a
     subcritical doubling) or the shooting falls back onto the period-1 orbit."""
     U = orbit.parameter
+    if U is None:
+        raise ValueError("the orbit has no speed (orbit.parameter): shoot it with parameter=U")
     direction, mu, residual = doubling_direction(period_map, orbit)
     if log:
         log(f"branch switching at U = {U:g} m/s: multiplier {mu:.5f}, eigen-residual {residual:.2e}")

@@ -194,3 +194,18 @@ def test_doubling_transient_needs_a_multiplier_past_minus_one():
     for mu in (-1.0, -0.9, 1.2, float("nan")):
         with pytest.raises(ValueError, match="past a period doubling"):
             doubling_transient(0.5, mu)
+
+
+def test_floquet_cli_locates_the_rossler_doubling_through_the_grid_it_is_given(tmp_path):
+    # The grid's speeds are continued through in order: the sign change lies between 2.8 and
+    # 2.85, so Brent starts from that bracket; the 2.832445 within 1e-4.
+    import json
+
+    from analysis.__main__ import main
+
+    path = tmp_path / "pd.json"
+    assert main(["floquet", "--system", "rossler", "--c", "2.7", "--pd", "2.7", "2.95", "--grid", "2.8", "2.85",
+                 "--tol", "1e-6", "--json", str(path)]) == 0
+    crossing = json.loads(path.read_text())["period_doubling"]
+    assert abs(crossing["speed"] - 2.832445) < 1e-4
+    assert 2.8 <= crossing["bracket_low"] <= crossing["bracket_high"] <= 2.85
