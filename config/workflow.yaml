@@ -64,6 +64,7 @@ sweeps:
   period_doubling:            # period-doubling speeds by Floquet multipliers (issue 5): R6, Fig. 7 marks
     orbits:                   # the orbit at U, continued; a multiplier through -1 in [low, high]
       - {U: 21.5, low: 21.3, high: 21.7}
+      - {U: 21.9, low: 22.0, high: 22.4, returns: 2, transient: 30.0, grid: [22.1, 22.2, 22.3]}   # the period-2 orbit: second doubling
     tol: 0.01                 # m/s
   basins:                     # basin maps (issue 8): `snakemake --cores 2 basins` only, not part of `all`
     U: [24.0, 27.0, 30.0, 32.0]

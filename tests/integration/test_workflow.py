@@ -187,6 +187,20 @@ def test_a_config_change_reruns_only_what_it_changes(quick, tmp_path):
         assert untouched not in jobs, jobs
 
 
+def test_a_second_period_doubling_entry_switches_branch_and_passes_its_grid(quick, tmp_path):
+    """A second sweeps.period_doubling entry (the strip's second doubling, from the period-1
+    orbit switched onto the period-2 one at 20 m/s) plans that one job, with --switch-at and
+    --grid on its command line; the first entry (the quick config's own) is not rerun."""
+    extra = tmp_path / "second-doubling.yaml"
+    extra.write_text("sweeps:\n  period_doubling:\n    orbits:\n      - {U: 19.6, low: 19.55, high: 19.75}\n"
+                     "      - {U: 19.5, low: 20.0, high: 20.4, switch_at: 20.0, grid: [20.2]}\n", encoding="utf-8")
+    plan = snakemake(quick, "-n", "-p", "results/analysis/period_doubling/pd0.json",
+                     "results/analysis/period_doubling/pd1.json", *QUICK, str(extra)).stdout
+    assert planned_jobs(plan).get("period_doubling") == 1, plan[-2000:]
+    (command,) = [line for line in plan.splitlines() if "analysis floquet" in line]
+    assert "--switch-at 20.0" in command and "--grid 20.2" in command and "pd1.json" in command
+
+
 KILL_CONFIG = """\
 batching: {runs_per_job: 50}
 sweeps:
@@ -253,6 +267,10 @@ BAD_CONFIGS = {
     "branch switching from a period-2 orbit": (
         "sweeps:\n  period_doubling:\n    orbits:\n      - {U: 21.5, low: 21.8, high: 22.0, returns: 2, switch_at: 21.8}\n",
         "config key 'sweeps.period_doubling.orbits[0].returns': 2 with switch_at; valid: 1"),
+    "a period-doubling grid outside its bracket": (
+        "sweeps:\n  period_doubling:\n    orbits:\n      - {U: 21.5, low: 21.3, high: 21.7, grid: [21.5, 21.8]}\n",
+        "config key 'sweeps.period_doubling.orbits[0].grid': [21.5, 21.8] leaves (low, high); valid: speeds strictly "
+        "between 21.3 and 21.7 m s-1"),
     "a non-number": ("sweeps:\n  dynamics:\n    t_end: long\n",
                      "config key 'sweeps.dynamics.t_end': 'long' is not a number; valid: (0, 100000] s"),
 }

@@ -172,6 +172,8 @@ rule period_doubling:
         entry=lambda wc: PD["orbits"][int(wc.i)],
         returns=lambda wc: int(PD["orbits"][int(wc.i)].get("returns", 1)),
         transient=lambda wc: number_text(PD["orbits"][int(wc.i)].get("transient", 8.0)),
+        grid=lambda wc: (" --grid " + " ".join(number_text(g) for g in PD["orbits"][int(wc.i)]["grid"])
+                         if PD["orbits"][int(wc.i)].get("grid") else ""),
         switch=lambda wc: (f" --switch-at {number_text(PD['orbits'][int(wc.i)]['switch_at'])}"
                            if "switch_at" in PD["orbits"][int(wc.i)] else ""),
         aero=_aero("period_doubling"),
@@ -187,7 +189,7 @@ rule period_doubling:
         mem_mb=4000,
     shell:
         "python -m analysis floquet --system wing --aero {params.aero} --U {params.entry[U]}"
-        " --returns {params.returns} --transient {params.transient}{params.switch}"
+        " --returns {params.returns} --transient {params.transient}{params.switch}{params.grid}"
         " --pd {params.entry[low]} {params.entry[high]} --tol {params.tol} {params.parameters}"
         " --json {output} > {log} 2>&1"
 

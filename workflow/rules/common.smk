@@ -387,6 +387,9 @@ for _i, _entry in enumerate(PD["orbits"]):
     if not _entry["low"] < _entry["high"]:
         raise ConfigError(f"config key 'sweeps.period_doubling.orbits[{_i}]': low {_entry['low']:g} >= high "
                           f"{_entry['high']:g}; valid: low < high (m s-1)")
+    if not all(_entry["low"] < g < _entry["high"] for g in _entry.get("grid", [])):
+        raise ConfigError(f"config key 'sweeps.period_doubling.orbits[{_i}].grid': {_entry['grid']} leaves "
+                          f"(low, high); valid: speeds strictly between {_entry['low']:g} and {_entry['high']:g} m s-1")
     if "switch_at" in _entry and int(_entry.get("returns", 1)) != 1:
         raise ConfigError(f"config key 'sweeps.period_doubling.orbits[{_i}].returns': {_entry['returns']} with "
                           f"switch_at; valid: 1 (branch switching starts from the period-1 orbit)")

@@ -363,11 +363,16 @@ properties:
           speed in [low, high] where a Floquet multiplier crosses -1 is located to tol
           (`python -m analysis floquet --system wing --pd LOW HIGH`). The reproduction
           table's R6 stability column lists them in order of speed (first: period 2, second:
-          period 4). An empty list skips it. UVLM cost: about 10-15 min of CPU per entry.
+          period 4). An empty list skips it. Default: the UVLM's first doubling (period-1
+          orbit) and its second (the period-2 orbit, marched 30 s at 21.9 m/s and followed
+          in 0.1 m/s steps). UVLM cost: about 45 min of CPU for the first entry, about
+          60 min for the second.
         properties:
           orbits:
             type: array
-            default: [{U: 21.5, low: 21.3, high: 21.7}]
+            default:
+              - {U: 21.5, low: 21.3, high: 21.7}
+              - {U: 21.9, low: 22.0, high: 22.4, returns: 2, transient: 30.0, grid: [22.1, 22.2, 22.3]}
             units: m s-1
             items:
               type: object
@@ -396,6 +401,15 @@ properties:
                     Time marched from alpha0 = 0.01 rad before shooting; long enough to leave
                     an unstable shorter orbit (a period-2 orbit just past the first doubling
                     needs about 30 s at the UVLM's rates).
+                grid:
+                  type: array
+                  items: {$ref: "#/$defs/speed"}
+                  units: m s-1
+                  description: >-
+                    Speeds inside [low, high] that the continuation passes through first, in
+                    order, until the multiplier has passed -1 (optional; default none: Brent
+                    from the two ends). Shorter continuation steps for an orbit that changes
+                    fast with U.
                 switch_at:
                   $ref: "#/$defs/speed"
                   description: >-
