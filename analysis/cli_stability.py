@@ -144,7 +144,7 @@ def cmd_floquet(args: argparse.Namespace) -> int:
         orbit, period_map = wing_orbit(params, args.U, aero=args.aero,
                                        transient=8.0 if args.transient is None else args.transient,
                                        returns=1 if args.switch_at is not None else args.returns, log=_log)
-        result = {"system": "wing", "aero": args.aero, "U": args.U, **orbit.as_dict()}
+        switched = {}
         if args.switch_at is not None:
             from .periodic import continue_wing_orbit, wing_period_two
 
@@ -152,10 +152,9 @@ def cmd_floquet(args: argparse.Namespace) -> int:
             continue_with_halving(first, args.switch_at,
                                   lambda entry, U: continue_wing_orbit(*entry, params, U, aero=args.aero, log=_log),
                                   log=_log)
-            period_one = first[args.switch_at][0]
+            switched = {"switched_from": {"U": args.U, "period_one": first[args.switch_at][0].as_dict()}}
             orbit, period_map = wing_period_two(*first[args.switch_at], params, aero=args.aero, log=_log)
-            result = {"system": "wing", "aero": args.aero, "U": args.switch_at, **orbit.as_dict(),
-                      "switched_from": {"U": args.U, "period_one": period_one.as_dict()}}
+        result = {"system": "wing", "aero": args.aero, "U": orbit.parameter, **orbit.as_dict(), **switched}
         if args.pd:
             from .periodic import locate_wing_period_doubling
 

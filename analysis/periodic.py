@@ -378,13 +378,23 @@ def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: fl
             raise ShootingFailure(f"the period left the physical range (T = {T:.4g}) at iteration {iteration}")
         # one subspace-iteration step: V <- orth(M V)
         V, _ = np.linalg.qr(W)
-    multipliers = np.zeros(0, dtype=complex)
+    orbit = PeriodicOrbit(x=x, period=T, multipliers=np.zeros(0, dtype=complex), residual=residual,
+                          iterations=iteration, method=method, evaluations=period_map.evaluations - start_evaluations,
+                          parameter=parameter, subspace=V)
     if floquet:
-        multipliers = floquet_multipliers(period_map, x, T, method="dense" if method == "dense" else "arnoldi",
-                                          n_eigs=n_multipliers, epsilon=epsilon, dense_limit=dense_limit)
-    return PeriodicOrbit(x=x, period=T, multipliers=multipliers, residual=residual, iterations=iteration,
-                         method=method, evaluations=period_map.evaluations - start_evaluations,
-                         parameter=parameter, subspace=V)
+        _attach_multipliers(period_map, orbit, n_multipliers, epsilon=epsilon)
+    return orbit
+
+
+def _attach_multipliers(period_map, orbit: PeriodicOrbit, n_multipliers: int, *, epsilon: float = 1e-6) -> None:
+    """Set the Floquet multipliers of a converged ``orbit`` by the method that shot it (dense
+    LAPACK after dense Newton, ARPACK after Newton--Picard); their period maps count in its
+    ``evaluations``."""
+    before = period_map.evaluations
+    orbit.multipliers = floquet_multipliers(period_map, orbit.x, orbit.period,
+                                            method="dense" if orbit.method == "dense" else "arnoldi",
+                                            n_eigs=n_multipliers, epsilon=epsilon)
+    orbit.evaluations += period_map.evaluations - before
 
 
 # --------------------------------------------------------------------------- initial guesses
@@ -510,10 +520,11 @@ def wing_orbit(params, U: float, *, aero: str = "uvlm", initial_state: Sequence[
                log: Callable[[str], None] | None = None) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
     """The wing's LCO at ``U`` on the section ``alpha_dot = 0`` (downward: pitch maxima).
 
-    Time-marches from ``initial_state`` (or from the solver ``State`` ``start``, stepping
-    with the default time step at ``U``) for ``transient`` seconds, estimates the period of ``returns`` section crossings (default:
-    found from the repeating section points, :func:`approach_orbit`), and shoots on the
-    discrete map with ``N = round(T / dt)`` steps per period.
+    Time-marches from ``initial_state`` (or from the solver ``State`` ``start``, which must
+    step with the default time step at ``U``) for ``transient`` seconds, estimates the
+    period of ``returns`` section crossings (default: found from the repeating section
+    points, :func:`approach_orbit`), and shoots on the discrete map with
+    ``N = round(T / dt)`` steps per period.
     Returns the orbit and its period map."""
     from .stability import wing_dynamics
 
@@ -535,7 +546,7 @@ def _shoot_wing(params, U: float, near, period: float, returns: int, dt: float, 
     orbit = shoot(period_map, period_map.scaled(near), period, section=ALPHA_DOT_INDEX, tol=tol, method=method,
                   subspace=subspace, floquet=False, parameter=U, log=log)
     orbit.returns = returns
-    _check_returns(period_map, orbit, where, n_multipliers)
+    _accept_orbit(period_map, orbit, where, n_multipliers)
     return orbit, period_map
 
 
@@ -645,9 +656,9 @@ def distinct_returns(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, returns
     return returns
 
 
-def _check_returns(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, where: str, n_multipliers: int) -> None:
+def _accept_orbit(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, where: str, n_multipliers: int) -> None:
     """Refuse a k-return orbit that is a shorter orbit traversed several times; then (not
-    before: they cost more than the check) compute the Floquet multipliers of one that is
+    before: they cost more than the check) attach the Floquet multipliers of one that is
     not, as :func:`shoot` would have."""
     k = orbit.returns or 1
     d = distinct_returns(period_map, orbit, k)
@@ -656,9 +667,7 @@ def _check_returns(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, where: st
             f"the period-{k} orbit {where} converged onto the period-{d} orbit traversed {k // d} times "
             f"(its multipliers are the {k // d}-th powers of that orbit's); march longer, start nearer the "
             f"period-{k} orbit, or switch onto it from the period-{d} orbit (wing_period_two)")
-    orbit.multipliers = floquet_multipliers(period_map, orbit.x, orbit.period,
-                                            method="dense" if orbit.method == "dense" else "arnoldi",
-                                            n_eigs=n_multipliers)
+    _attach_multipliers(period_map, orbit, n_multipliers)
 
 
 def continue_wing_orbit(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, U: float, *,
@@ -674,7 +683,7 @@ def continue_wing_orbit(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, para
                 subspace=subspace, basis=orbit.subspace if method != "dense" else None,
                 floquet=False, parameter=U, log=log)
     new.returns = orbit.returns
-    _check_returns(new_map, new, f"continued from {orbit.parameter:g} to {U:g} m/s", n_multipliers)
+    _accept_orbit(new_map, new, f"continued from {orbit.parameter:g} to {U:g} m/s", n_multipliers)
     return new, new_map
 
 

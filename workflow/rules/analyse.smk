@@ -157,6 +157,18 @@ rule equilibria_file:
         " --out {output} > {log} 2>&1"
 
 
+def _period_doubling_options(entry: dict) -> str:
+    """`floquet` options of one sweeps.period_doubling.orbits entry (schema defaults for the
+    optional keys)."""
+    options = (f"--U {entry['U']} --returns {int(entry.get('returns', 1))}"
+               f" --transient {number_text(entry.get('transient', 8.0))}")
+    if "switch_at" in entry:
+        options += f" --switch-at {number_text(entry['switch_at'])}"
+    if entry.get("grid"):
+        options += " --grid " + " ".join(number_text(g) for g in entry["grid"])
+    return options + f" --pd {entry['low']} {entry['high']}"
+
+
 rule period_doubling:
     """One period-doubling speed of the LCO branch by Floquet multipliers (issue 5's machinery):
     the orbit at sweeps.period_doubling.orbits[i].U (or the period-2 orbit switched onto at its
@@ -169,13 +181,7 @@ rule period_doubling:
     wildcard_constraints:
         i="[0-9]+",
     params:
-        entry=lambda wc: PD["orbits"][int(wc.i)],
-        returns=lambda wc: int(PD["orbits"][int(wc.i)].get("returns", 1)),
-        transient=lambda wc: number_text(PD["orbits"][int(wc.i)].get("transient", 8.0)),
-        grid=lambda wc: (" --grid " + " ".join(number_text(g) for g in PD["orbits"][int(wc.i)]["grid"])
-                         if PD["orbits"][int(wc.i)].get("grid") else ""),
-        switch=lambda wc: (f" --switch-at {number_text(PD['orbits'][int(wc.i)]['switch_at'])}"
-                           if "switch_at" in PD["orbits"][int(wc.i)] else ""),
+        orbit=lambda wc: _period_doubling_options(PD["orbits"][int(wc.i)]),
         aero=_aero("period_doubling"),
         tol=number_text(PD["tol"]),
         parameters=_parameter_options(_aero("period_doubling")),
@@ -188,9 +194,8 @@ rule period_doubling:
         runtime=120,
         mem_mb=4000,
     shell:
-        "python -m analysis floquet --system wing --aero {params.aero} --U {params.entry[U]}"
-        " --returns {params.returns} --transient {params.transient}{params.switch}{params.grid}"
-        " --pd {params.entry[low]} {params.entry[high]} --tol {params.tol} {params.parameters}"
+        "python -m analysis floquet --system wing --aero {params.aero} {params.orbit}"
+        " --tol {params.tol} {params.parameters}"
         " --json {output} > {log} 2>&1"
 
 

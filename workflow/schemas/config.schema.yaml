@@ -357,7 +357,7 @@ properties:
         additionalProperties: false
         description: >-
           Period-doubling speeds of the LCO branch by the stability machinery (issue 5):
-          for each entry, the periodic orbit at U (found by time marching 8 s from
+          for each entry, the periodic orbit at U (found by time marching from
           alpha0 = 0.01 rad for `transient` s, then Newton-Picard shooting over `returns`
           section returns) is continued in U and the
           speed in [low, high] where a Floquet multiplier crosses -1 is located to tol
