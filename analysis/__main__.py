@@ -33,7 +33,7 @@ import xarray as xr
 
 from solver.cli import run
 
-from solver.io import provenance, write_dataset
+from solver.io import provenance, write_dataset, write_text
 
 from .chaos import benettin_lyapunov, lyapunov_dataset, run_separation, separation_exponent, wing_lyapunov
 from .models import HenonMap, LogisticMap, LorenzFlow, VectorState
@@ -116,8 +116,7 @@ def cmd_classify(args: argparse.Namespace) -> int:
         result = analyse_run(ds.load(), settings)
     text = json.dumps(_json_safe({"run": args.run, **result.as_dict()}), indent=2, ensure_ascii=False)
     if args.json:
-        with open(args.json, "w", encoding="utf-8") as handle:
-            handle.write(text + "\n")
+        write_text(args.json, text + "\n")
     print(text)
     return 0
 
@@ -198,8 +197,6 @@ def cmd_lyapunov(args: argparse.Namespace) -> int:
 def _lyapunov_wing(args: argparse.Namespace) -> int:
     """Benettin's exponent of the coupled wing at --U, as JSON and (--out) a one-speed netCDF
     that ``lyapunov-table --benettin`` gathers."""
-    from solver.io import provenance, write_dataset
-
     from .cli_stability import _params
 
     if args.U is None:

@@ -24,14 +24,12 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
-from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
 
-from solver.io import write_dataset
+from solver.io import write_dataset, write_text
 
 #: (branch, eigenvalue kind, direction) of each ``stability --locate`` target.
 LOCATE = {
@@ -61,16 +59,12 @@ def _json_safe(value: Any) -> Any:
 
 
 def _emit(result: dict, path: str | None) -> None:
-    """Print ``result`` as JSON and, with ``path``, write it there atomically (a temporary
-    file beside it, then a rename; the folder is made if missing), so that hours of
+    """Print ``result`` as JSON and, with ``path``, write it there atomically
+    (:func:`solver.io.write_text`; the folder is made if missing), so that hours of
     continuation are not lost to a missing folder and no half file looks complete."""
     text = json.dumps(_json_safe(result), indent=2)
     if path:
-        target = Path(path)
-        target.parent.mkdir(parents=True, exist_ok=True)
-        partial = target.with_name(f".{target.name}.part")
-        partial.write_text(text + "\n", encoding="utf-8")
-        os.replace(partial, target)
+        write_text(path, text + "\n")
     print(text)
 
 

@@ -26,6 +26,8 @@ from typing import Callable, Sequence
 import numpy as np
 import xarray as xr
 
+from solver.io import atomic_path
+
 from .reproduction import UNKNOWN_REGIMES, bifurcation_speeds, gust_outcomes
 from .settings import AnalysisSettings
 
@@ -79,10 +81,13 @@ def _save(fig: plt.Figure, out: str | Path, dpi: int) -> list[Path]:
     out = Path(out)
     if out.suffix.lower() != ".png":
         raise ValueError(f"--out must end in .png (the PDF is written beside it), got {out}")
-    out.parent.mkdir(parents=True, exist_ok=True)
     pdf = out.with_suffix(".pdf")
-    fig.savefig(out, dpi=dpi, metadata={"Software": None})
-    fig.savefig(pdf, metadata={"CreationDate": None, "ModDate": None})
+    # atomic, each: a killed job leaves no figure that looks complete; the temporary name
+    # ends in .part, so the format is given
+    with atomic_path(out) as partial:
+        fig.savefig(partial, format="png", dpi=dpi, metadata={"Software": None})
+    with atomic_path(pdf) as partial:
+        fig.savefig(partial, format="pdf", metadata={"CreationDate": None, "ModDate": None})
     plt.close(fig)
     return [out, pdf]
 

@@ -27,6 +27,8 @@ from typing import Iterable, Sequence
 import numpy as np
 import xarray as xr
 
+from solver.io import atomic_path, provenance, write_dataset, write_text
+
 __all__ = [
     "SpeedEstimate",
     "response_labels",
@@ -655,9 +657,7 @@ def reproduction_table(
 def write_table(rows: Iterable[Row], csv_path: str | Path, md_path: str | Path, *, header: str = "") -> None:
     """Write the rows as CSV (one column per field) and as a Markdown table."""
     rows = list(rows)
-    csv_path, md_path = Path(csv_path), Path(md_path)
-    csv_path.parent.mkdir(parents=True, exist_ok=True)
-    with open(csv_path, "w", newline="", encoding="utf-8") as handle:
+    with atomic_path(csv_path) as partial, open(partial, "w", newline="", encoding="utf-8") as handle:
         writer = csv.DictWriter(handle, fieldnames=Row.FIELDS)
         writer.writeheader()
         for row in rows:
@@ -668,7 +668,7 @@ def write_table(rows: Iterable[Row], csv_path: str | Path, md_path: str | Path, 
     for row in rows:
         cells = [str(v).replace("|", "\\|").replace("\n", " ") for v in row.as_dict().values()]
         lines.append("| " + " | ".join(cells) + " |")
-    md_path.write_text("\n".join(line for line in lines if line is not None) + "\n", encoding="utf-8")
+    write_text(md_path, "\n".join(line for line in lines if line is not None) + "\n")
 
 
 def plan_to_json(plan: dict) -> str:
@@ -691,8 +691,7 @@ def cmd_plan_refinement(args) -> int:
     """``plan-refinement``: the refinement plan of a coarse bifurcation summary, as JSON."""
     summary = _open_optional(args.summary)
     plan = refinement_plan(summary, args.step)
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.out).write_text(plan_to_json(plan) + "\n", encoding="utf-8")
+    write_text(args.out, plan_to_json(plan) + "\n")
     print(f"wrote {args.out}: {len(plan['refine_U'])} speeds to add, {len(plan['extend'])} runs to lengthen",
           file=__import__("sys").stderr)
     return 0
@@ -731,8 +730,6 @@ def lyapunov_table(pairs: Sequence[tuple[str, str]] = (), benettin: Sequence[str
 
 def cmd_lyapunov_table(args) -> int:
     """``lyapunov-table``: twin-separation and Benettin exponents over U."""
-    from solver.io import provenance, write_dataset
-
     pairs_files = args.pairs or []
     if len(pairs_files) % 2:
         raise ValueError(f"--pairs needs REFERENCE TWIN pairs; got {len(pairs_files)} files")

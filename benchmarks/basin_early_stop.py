@@ -25,6 +25,7 @@ import numpy as np
 from analysis.basins import attractor_label
 from analysis.response import analyse_run
 from solver import Parameters, simulate
+from solver.io import write_text
 
 OUT = Path(__file__).resolve().parent / "out"
 
@@ -71,9 +72,7 @@ def main() -> int:
         "disagreements": [r for r in rows if r["fixed_label"] != r["early_label"]],
         "rows": rows,
     }
-    OUT.mkdir(exist_ok=True)
-    path = OUT / f"basin_early_stop_{args.aero}.json"
-    path.write_text(json.dumps(summary, indent=1) + "\n", encoding="utf-8")
+    write_text(OUT / f"basin_early_stop_{args.aero}.json", json.dumps(summary, indent=1) + "\n")
     print(json.dumps({k: v for k, v in summary.items() if k != "rows"}, indent=1))
     return 0
 

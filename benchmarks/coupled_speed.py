@@ -23,6 +23,7 @@ import numpy as np
 
 from solver import CoupledDynamics, Parameters, simulate
 from solver.aero_uvlm import UVLMAero, wake_settings_from, wing_from
+from solver.io import write_text
 from solver.uvlm import Kinematics, UnsteadyVLM
 
 OUT = Path(__file__).resolve().parent / "out"
@@ -77,7 +78,7 @@ def main() -> None:
         "sweep_1e6_steps_on_2_cores_min": 1e6 * coupled / 2 / 60,
     }
     OUT.mkdir(exist_ok=True)
-    (OUT / "coupled_speed.json").write_text(json.dumps(result, indent=1))
+    write_text(OUT / "coupled_speed.json", json.dumps(result, indent=1))
     print(json.dumps(result, indent=1))
 
 

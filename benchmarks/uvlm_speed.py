@@ -31,6 +31,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
+from solver.io import write_text
 from solver.kernels import induced_velocity, lattice_segments, lattice_velocity
 from solver.uvlm import Kinematics, RectangularWing, UnsteadyVLM, WakeSettings
 
@@ -169,7 +170,7 @@ def main() -> None:
                                         "total_s": float(np.sum(peer["step_wall_s"])),
                                         "mean_CL_last_cycle": peer["mean_CL_last_cycle"]}
             print(f"ptera {steps}: {result[f'ptera_{steps}']}", flush=True)
-    (OUT / "uvlm_speed.json").write_text(json.dumps(result, indent=1))
+    write_text(OUT / "uvlm_speed.json", json.dumps(result, indent=1))
 
 
 if __name__ == "__main__":

@@ -25,7 +25,6 @@ import json
 import math
 import os
 import sys
-import tempfile
 import time as _time
 from dataclasses import dataclass
 from pathlib import Path
@@ -37,7 +36,7 @@ import xarray as xr
 from .aero import AerodynamicModel, NoAerodynamics, WagnerStrip
 from .gust import OneMinusCosineGust
 from .integrator import HammingHistory, HammingIntegrator, IntegrationFailure
-from .io import provenance, write_dataset
+from .io import atomic_path, provenance, write_dataset
 from .parameters import RUN_KEYS, InitialCondition, Parameters, check_value, default_mapping
 from .settling import SettleDetector
 from .structure import Structure
@@ -232,18 +231,10 @@ def _existing(path: str | os.PathLike, what: str) -> Path:
 
 
 def _save_npz(path: str | os.PathLike, arrays: Mapping[str, np.ndarray]) -> Path:
-    """``np.savez`` to a temporary file beside ``path``, then rename (atomic)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, **arrays)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    """``np.savez`` to ``path`` atomically (:func:`solver.io.atomic_path`)."""
+    with atomic_path(path) as partial, open(partial, "wb") as fh:
+        np.savez(fh, **arrays)
+    return Path(path)
 
 
 # ----------------------------------------------------------------------------- the dynamics

@@ -1,23 +1,26 @@
 """Run files: netCDF output with CF-1.10 attributes, provenance and atomic writes.
 
-Every dataset the project writes goes through :func:`write_dataset`, which
-
-- stamps provenance attributes (package version, git commit, command line, time),
-- writes to a temporary file in the destination folder and renames it into place,
-  so an interrupted write never leaves a file that looks complete.
+Every file the project writes (run files, aggregates, checkpoints, JSON, tables, figures)
+goes through :func:`atomic_path`: it is written under a temporary name in the destination
+folder and renamed into place, so an interrupted write never leaves a file that looks
+complete, and it gets the mode a plain ``open()`` would give it (``0o666`` less the umask),
+so that collaborators on a shared project folder can read the results.
+:func:`write_dataset` (netCDF) and :func:`write_text` are built on it; datasets carry
+:func:`provenance` attributes (package version, git commit, command line, time).
 """
 
 from __future__ import annotations
 
+import contextlib
 import datetime as _dt
 import json
 import os
+import secrets
 import shlex
 import subprocess
 import sys
-import tempfile
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Iterator, Mapping
 
 import numpy as np
 import xarray as xr
@@ -92,20 +95,67 @@ def _flatten(mapping: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
     return flat
 
 
-def write_dataset(ds: xr.Dataset, path: str | os.PathLike, *, encoding: dict | None = None) -> Path:
-    """Write ``ds`` to ``path`` atomically: a temporary file beside it, then a rename.
+#: Suffix of the temporary file :func:`atomic_path` writes beside its target.
+PARTIAL_SUFFIX = ".part"
 
-    The temporary name starts with ``.`` and ends with ``.part``, so globbing
-    ``*.nc`` never picks it up; a crash leaves at most that stray file.
+
+def _create_partial(path: Path) -> Path:
+    """A new, empty, uniquely named file ``.NAME.RANDOM.part`` beside ``path``.
+
+    It is created by ``os.open(..., 0o666)``, exactly as ``open(name, "w")`` creates a
+    file, so the kernel gives it the mode ``0o666 & ~umask`` (or what a default ACL of the
+    folder says). ``tempfile.mkstemp`` is not used because it creates ``0o600`` files on
+    purpose, and neither is reading the umask to ``chmod`` afterwards: ``os.umask`` can only
+    be read by setting it, which changes it for every thread of the process for a moment
+    (dask's threaded scheduler and numba's threads write and create files too), and it
+    would ignore default ACLs.
+    """
+    for _ in range(100):
+        partial = path.with_name(f".{path.name}.{secrets.token_hex(6)}{PARTIAL_SUFFIX}")
+        try:
+            os.close(os.open(partial, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+        except FileExistsError:  # 48 random bits: a clash is a leftover of a killed writer
+            continue
+        return partial
+    raise FileExistsError(f"no free temporary name beside {str(path)!r}")
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
+    """Write ``path`` atomically: yield a temporary path beside it to write to, then rename.
+
+    The folder is made if missing. The temporary file exists (empty) when yielded and has
+    the mode a plain ``open()`` would give (``0o666 & ~umask``; writers that open it by
+    name truncate it and keep that mode). Its name starts with ``.`` and ends with
+    ``.part``, so globbing ``*.nc`` never picks it up. On a normal exit it replaces
+    ``path`` (``os.replace``, atomic within a file system); on an exception it is removed
+    and ``path`` is left as it was, so a failed or interrupted write never leaves a file
+    that looks complete (a ``kill -9`` leaves at most the stray ``.part`` file).
+
+    Writers that pick the format from the file name (matplotlib's ``savefig``) must be
+    given the format explicitly, and ``np.savez`` an open file (it appends ``.npz`` to a
+    name that lacks it).
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
-    os.close(fd)
+    partial = _create_partial(path)
     try:
-        ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
-        os.replace(tmp, path)
+        yield partial
+        os.replace(partial, path)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        partial.unlink(missing_ok=True)
         raise
-    return path
+
+
+def write_text(path: str | os.PathLike, text: str) -> Path:
+    """Write ``text`` (UTF-8) to ``path`` atomically (:func:`atomic_path`)."""
+    with atomic_path(path) as partial:
+        partial.write_text(text, encoding="utf-8")
+    return Path(path)
+
+
+def write_dataset(ds: xr.Dataset, path: str | os.PathLike, *, encoding: dict | None = None) -> Path:
+    """Write ``ds`` to ``path`` as netCDF-4, atomically (:func:`atomic_path`)."""
+    with atomic_path(path) as partial:
+        ds.to_netcdf(partial, engine="netcdf4", encoding=encoding)
+    return Path(path)

@@ -35,6 +35,8 @@ import jsonschema
 import numpy as np
 import yaml
 
+from .io import write_text
+
 if TYPE_CHECKING:  # pragma: no cover
     from .gust import OneMinusCosineGust
 
@@ -548,10 +550,7 @@ class RunConfig(_Section):
 
     def dump(self, path: str | Path) -> Path:
         """Write this config as YAML, with the schema's descriptions as comments."""
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(render_yaml(self.to_mapping()), encoding="utf-8")
-        return path
+        return write_text(path, render_yaml(self.to_mapping()))
 
 
 # ----------------------------------------------------------------------------- YAML output
@@ -607,7 +606,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--write-defaults", metavar="PATH", required=True,
                         help="write the schema defaults as YAML to PATH (e.g. config/config.yaml)")
     args = parser.parse_args(argv)
-    Path(args.write_defaults).write_text(default_config_yaml(), encoding="utf-8")
+    write_text(args.write_defaults, default_config_yaml())
     return 0
 
 

@@ -11,6 +11,7 @@ import math
 import os
 import re
 import shlex
+import shutil
 from pathlib import Path
 from urllib.parse import urlparse
 from urllib.request import url2pathname
@@ -21,6 +22,7 @@ from jsonschema.exceptions import best_match
 from referencing import Registry, Resource
 
 from solver import parameters as solver_parameters
+from solver.io import atomic_path, write_text
 
 # ------------------------------------------------------------------------------ paths
 ROOT = Path(workflow.basedir)

@@ -39,9 +39,9 @@ rule effective_config:
     params:
         text=yaml.safe_dump({"run_configuration": BASE.to_mapping(), **WF}, sort_keys=False),
     run:
-        Path(output[0]).write_text(
+        write_text(output[0],
             "# Effective config of this workflow run (config/config.yaml, config/workflow.yaml and\n"
-            "# any --configfile/--config overrides, merged and validated).\n" + params.text, encoding="utf-8")
+            "# any --configfile/--config overrides, merged and validated).\n" + params.text)
 
 
 #: Figures copied into docs/figures/ for the README (`snakemake --cores 2 docs_figures`).
@@ -58,8 +58,6 @@ rule docs_figures:
         figures=[f"docs/figures/workflow_{name}.png" for name in DOCS_FIGURES],
         table="docs/reproduction.md",
     run:
-        import shutil
-
-        for source, target in zip(input.figures, output.figures):
-            shutil.copyfile(source, target)
-        shutil.copyfile(input.table, output.table)
+        for source, target in zip([*input.figures, input.table], [*output.figures, output.table]):
+            with atomic_path(target) as partial:
+                shutil.copyfile(source, partial)
