@@ -10,6 +10,12 @@ Runs only where slurm can be installed and started: as root, on Linux, with apt-
 already installed). Everything that could hang -- the install, the daemons, each snakemake
 run, each squeue call -- runs under ``timeout -s KILL``, so a hung scheduler fails the test
 instead of hanging CI.
+
+The programs are looked for on ``PATH`` and then in the system folders (``SYSTEM_DIRS``, the
+ones local-slurm.sh appends to its own PATH): under a stripped PATH such as ``/usr/bin:/bin``
+the sbin programs (runuser, munged, slurmctld, slurmd) are still found (issue 13: "runuser:
+command not found"). Where one is missing for good, the tests skip and the reason names it.
+The first tests below check that discovery cheaply, without slurm.
 """
 
 from __future__ import annotations
@@ -33,32 +39,124 @@ SCRIPT = REPO / "workflow" / "scripts" / "local-slurm.sh"
 PROFILE = REPO / "workflow" / "profiles" / "slurm"
 SLURM_CONF = Path("/etc/slurm/slurm.conf")
 SCRIPT_MARKER = "# Written by workflow/scripts/local-slurm.sh"
+#: Searched after PATH, in this order; local-slurm.sh's default LOCAL_SLURM_SYSTEM_PATH.
+SYSTEM_DIRS = ("/usr/local/sbin", "/usr/sbin", "/sbin", "/usr/local/bin", "/usr/bin", "/bin")
+
+
+def search_path() -> str:
+    """``PATH``, then the system folders: where the programs are looked for."""
+    return os.pathsep.join([p for p in os.environ.get("PATH", "").split(os.pathsep) if p] + list(SYSTEM_DIRS))
+
+
+def find_program(name: str) -> str | None:
+    """Full path of the executable ``name`` on :func:`search_path`, or None."""
+    return shutil.which(name, path=search_path())
+
+
+def _environment() -> dict:
+    """The environment of every command the tests run: PATH extended as :func:`search_path`
+    (snakemake's executor plugin calls sbatch, squeue and scontrol through it), and
+    local-slurm.sh told to search the same folders."""
+    return {**os.environ, "PATH": search_path(), "LOCAL_SLURM_SYSTEM_PATH": os.pathsep.join(SYSTEM_DIRS)}
+
+
+def slurm_programs_missing() -> list[str]:
+    """The programs local-slurm.sh needs (its ``programs`` list) that it cannot find."""
+    report = subprocess.run([find_program("bash") or "bash", str(SCRIPT), "programs"], capture_output=True,
+                            text=True, stdin=subprocess.DEVNULL, env=_environment(), timeout=30)
+    return [name for name, where in (line.split("\t", 1) for line in report.stdout.splitlines()) if where == "missing"]
 
 
 def _why_slurm_cannot_run() -> str | None:
     if not sys.platform.startswith("linux"):
         return "a local SLURM cluster needs Linux"
+    where = f"on PATH nor in {os.pathsep.join(SYSTEM_DIRS)}"
+    for name in ("bash", "timeout"):  # to run local-slurm.sh, and to bound every call
+        if find_program(name) is None:
+            return f"{name} not found {where}"
+    missing = slurm_programs_missing()
+    if missing and find_program("apt-get") is None:
+        return f"{', '.join(missing)} not found {where}, and apt-get is not available to install slurm-wlm/munge"
     if os.geteuid() != 0:
         return "installing and starting slurm needs root (local-slurm.sh writes /etc/slurm and starts daemons)"
-    if shutil.which("slurmctld") is None and shutil.which("apt-get") is None:
-        return "slurm is not installed and apt-get is not available to install it"
     if SLURM_CONF.exists() and SCRIPT_MARKER not in SLURM_CONF.read_text(errors="replace"):
         return f"{SLURM_CONF} belongs to a real cluster; the test does not replace it"
     return None
 
 
-pytestmark = [
-    pytest.mark.slow,
-    pytest.mark.skipif(_why_slurm_cannot_run() is not None, reason=str(_why_slurm_cannot_run())),
-]
+#: Why the SLURM tests cannot run here (None: they run), computed once at collection.
+CANNOT_RUN = _why_slurm_cannot_run()
+needs_slurm = pytest.mark.skipif(CANNOT_RUN is not None, reason=str(CANNOT_RUN))
 
 
 def _run(args: list[str], limit_s: int, **kwargs) -> subprocess.CompletedProcess:
     """``args`` under ``timeout -s KILL limit_s``: a hung process is killed, never waited for."""
-    return subprocess.run(["timeout", "-s", "KILL", str(limit_s), *args], capture_output=True, text=True,
-                          stdin=subprocess.DEVNULL, **kwargs)
+    return subprocess.run([find_program("timeout") or "timeout", "-s", "KILL", str(limit_s), *args],
+                          capture_output=True, text=True, stdin=subprocess.DEVNULL, env=_environment(), **kwargs)
 
 
+# ----------------------------------------------------------------------------- discovery (cheap)
+def _executable(path: Path, text: str = "#!/bin/sh\nexit 0\n") -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text)
+    path.chmod(0o755)
+    return path
+
+
+def test_programs_are_found_in_the_system_folders_beyond_a_minimal_path(tmp_path, monkeypatch):
+    sbin = tmp_path / "sbin"
+    daemon = _executable(sbin / "fake-daemon")
+    (sbin / "not-a-program").write_text("data")  # not executable: never "found"
+    monkeypatch.setenv("PATH", str(tmp_path / "bin"))  # a PATH without sbin (and empty)
+    monkeypatch.setattr(sys.modules[__name__], "SYSTEM_DIRS", (str(sbin),))
+    assert find_program("fake-daemon") == str(daemon)
+    assert find_program("not-a-program") is None and find_program("no-such-program") is None
+    # PATH comes first: the caller's choice of a program wins over the system's
+    own = _executable(tmp_path / "bin" / "fake-daemon")
+    assert find_program("fake-daemon") == str(own)
+
+
+def test_local_slurm_script_finds_its_programs_under_a_minimal_path():
+    """local-slurm.sh run with PATH=/usr/bin:/bin: no "command not found", and each program is
+    reported where a search of PATH and then the system folders finds it (or as missing)."""
+    minimal = os.pathsep.join(["/usr/bin", "/bin"])
+    bash = shutil.which("bash", path=os.pathsep.join(SYSTEM_DIRS))
+    if bash is None:
+        pytest.skip(f"no bash in {SYSTEM_DIRS}")
+    done = subprocess.run([bash, str(SCRIPT), "programs"], capture_output=True, text=True, timeout=30,
+                          stdin=subprocess.DEVNULL, env={"PATH": minimal, "HOME": os.environ.get("HOME", "/")})
+    assert "not found" not in done.stderr, done.stderr
+    report = dict(line.split("\t", 1) for line in done.stdout.splitlines())
+    assert {"runuser", "slurmctld", "slurmd", "munged", "sbatch", "squeue", "timeout"} <= set(report), done.stdout
+    searched = os.pathsep.join([minimal, *SYSTEM_DIRS])
+    for name, where in report.items():
+        assert where == (shutil.which(name, path=searched) or "missing"), (name, where)
+    assert done.returncode == (4 if "missing" in report.values() else 0), done.stdout
+    # the program of the issue's failure: in sbin on Debian (util-linux), so not on the minimal PATH
+    if shutil.which("runuser", path=minimal) is None and shutil.which("runuser", path=searched):
+        assert report["runuser"] != "missing"
+
+
+def test_a_missing_program_skips_with_a_reason_that_names_it(tmp_path, monkeypatch):
+    """Nothing but bash and timeout on the search path, no apt-get: the reason names what is
+    missing (no error, no attempt to install)."""
+    tools = tmp_path / "tools"
+    tools.mkdir()
+    for name in ("bash", "timeout"):
+        (tools / name).symlink_to(find_program(name))
+    monkeypatch.setenv("PATH", str(tmp_path / "empty"))
+    monkeypatch.setattr(sys.modules[__name__], "SYSTEM_DIRS", (str(tools),))
+    reason = _why_slurm_cannot_run()
+    if not sys.platform.startswith("linux"):
+        assert reason == "a local SLURM cluster needs Linux"
+        return
+    assert reason is not None and "runuser" in reason and "slurmctld" in reason and "apt-get" in reason, reason
+    # and without timeout, that is what the reason names
+    (tools / "timeout").unlink()
+    assert _why_slurm_cannot_run() == f"timeout not found on PATH nor in {tools}"
+
+
+# ----------------------------------------------------------------------------- the cluster
 def _ensure_executor_plugin() -> None:
     """The executor plugin, installed with pip if this environment lacks it (a test dependency)."""
     if importlib.util.find_spec("snakemake_executor_plugin_slurm") is not None:
@@ -75,6 +173,9 @@ def slurm_cluster():
     installed = _run(["bash", str(SCRIPT), "install"], 600)
     if installed.returncode != 0:
         pytest.skip(f"slurm-wlm/munge could not be installed: {installed.stderr[-500:]}")
+    missing = slurm_programs_missing()
+    if missing:  # install succeeded, yet (say) a package put a program where no search looks
+        pytest.skip(f"after installing slurm-wlm and munge, still not found: {', '.join(missing)}")
     was_up = _run(["bash", str(SCRIPT), "status"], 30).returncode == 0
     if not was_up:
         up = _run(["bash", str(SCRIPT), "up"], 150)
@@ -95,6 +196,8 @@ def _squeue_state(job_id: str) -> str:
     return done.stdout.strip()
 
 
+@pytest.mark.slow
+@needs_slurm
 def test_a_batch_job_runs_on_the_local_node(slurm_cluster, tmp_path):
     out = tmp_path / "job.out"
     submitted = _run(["sbatch", "--parsable", "-o", str(out), "--wrap", "echo ran-on-$(hostname -s)"], 30)
@@ -124,6 +227,8 @@ TINY_SNAKEFILE = textwrap.dedent("""\
     """)
 
 
+@pytest.mark.slow
+@needs_slurm
 def test_profile_runs_array_jobs_and_reports_a_failed_job(slurm_cluster, tmp_path):
     (tmp_path / "Snakefile").write_text(TINY_SNAKEFILE)
     targets = [f"out/point_{n}.txt" for n in (1, 2, 3)] + ["out/broken.nc"]
@@ -165,6 +270,8 @@ def _without_provenance(ds):
     return out
 
 
+@pytest.mark.slow
+@needs_slurm
 @pytest.mark.skipif(not (SNAKEFILE.exists() and QUICK_CONFIG.exists()),
                     reason="the workflow (Snakefile, config/quick.yaml; issue 6) is not in the tree yet")
 def test_quick_workflow_on_slurm_equals_a_local_run(slurm_cluster, quick_workflow, tmp_path):

@@ -5,6 +5,8 @@
 #   workflow/scripts/local-slurm.sh up      install (if missing), configure, start, wait for an idle node
 #   workflow/scripts/local-slurm.sh status  daemons and node state; exit 0 only if all run and the node is up
 #   workflow/scripts/local-slurm.sh down    cancel leftover jobs, stop each daemon by its pidfile
+#   workflow/scripts/local-slurm.sh programs  where each program this script needs is ("NAME<TAB>PATH"
+#                                           or "NAME<TAB>missing"); exit 0 only if none is missing
 #
 # Needs root (it installs Debian's slurm-wlm and munge with apt-get, writes /etc/slurm/slurm.conf
 # and starts daemons). It never kills by process name: each daemon is stopped through the PID
@@ -15,9 +17,17 @@
 #   LOCAL_SLURM_WAIT       seconds to wait for the node to become idle (default 90)
 #   LOCAL_SLURM_PARTITION  name of the one partition (default debug)
 #   LOCAL_SLURM_CPUS       CPUs of the node (default: nproc)
+#   LOCAL_SLURM_SYSTEM_PATH  folders searched after $PATH for the programs
+#                          (default /usr/local/sbin:/usr/sbin:/sbin:/usr/local/bin:/usr/bin:/bin)
 #
 # Every slurm client call is bounded by `timeout`, so a dead controller cannot hang this script.
 set -euo pipefail
+
+# runuser, munged, mungekey, slurmctld and slurmd live in sbin, which a stripped PATH (cron,
+# sudo's secure_path, CI runners: PATH=/usr/bin:/bin) leaves out: "runuser: command not found"
+# (issue 13). Appended, so that the caller's own PATH still comes first.
+SYSTEM_PATH=${LOCAL_SLURM_SYSTEM_PATH:-/usr/local/sbin:/usr/sbin:/sbin:/usr/local/bin:/usr/bin:/bin}
+export PATH="${PATH:+$PATH:}$SYSTEM_PATH"
 
 STATE_DIR=${LOCAL_SLURM_DIR:-/tmp/slurm}
 WAIT_SECONDS=${LOCAL_SLURM_WAIT:-90}
@@ -28,6 +38,10 @@ MUNGE_PIDFILE=/run/munge/munged.pid
 CTLD_PIDFILE=$STATE_DIR/slurmctld.pid
 SLURMD_PIDFILE=$STATE_DIR/slurmd.pid
 CLIENT_TIMEOUT=10  # seconds for one sinfo/squeue/scancel call
+#: What `up`, `status` and `down` run besides coreutils; slurm-wlm and munge install all but
+#: runuser (util-linux) and timeout (coreutils). sbatch is what the workflow's jobs go through.
+#: (mungekey only where munge's package made no key: checked there.)
+PROGRAMS="runuser timeout munged slurmctld slurmd sinfo squeue scontrol scancel sbatch"
 
 log() { printf 'local-slurm: %s\n' "$*" >&2; }
 die() { log "error: $*"; exit 1; }
@@ -36,15 +50,34 @@ need_root() {
   [ "$(id -u)" -eq 0 ] || die "must run as root (installs packages, writes $CONF, starts daemons)"
 }
 
+# The programs of $PROGRAMS that are on neither $PATH nor $SYSTEM_PATH, space-separated.
+missing_programs() {
+  local name missing=""
+  for name in $PROGRAMS; do
+    command -v "$name" >/dev/null || missing="$missing $name"
+  done
+  printf '%s' "${missing# }"
+}
+
+cmd_programs() {
+  local name
+  for name in $PROGRAMS; do
+    printf '%s\t%s\n' "$name" "$(command -v "$name" || echo missing)"
+  done
+  [ -z "$(missing_programs)" ]
+}
+
 install_packages() {
-  if command -v slurmctld >/dev/null && command -v slurmd >/dev/null \
-     && command -v munged >/dev/null && command -v sinfo >/dev/null; then
-    return
-  fi
-  command -v apt-get >/dev/null || die "slurm-wlm/munge are missing and apt-get is not available"
-  log "installing slurm-wlm and munge (apt-get)"
+  local missing
+  missing=$(missing_programs)
+  [ -n "$missing" ] || return 0
+  command -v apt-get >/dev/null \
+    || die "missing $missing (searched $PATH), and apt-get is not available to install slurm-wlm/munge"
+  log "missing $missing: installing slurm-wlm and munge (apt-get)"
   timeout 300 apt-get update -qq
   DEBIAN_FRONTEND=noninteractive timeout 600 apt-get install -y -qq slurm-wlm munge >/dev/null
+  missing=$(missing_programs)
+  [ -z "$missing" ] || die "still missing after installing slurm-wlm and munge: $missing (searched $PATH)"
 }
 
 # The node name must be the short host name and must resolve, or slurmd will not register.
@@ -184,15 +217,16 @@ cmd_up() {
   chown -R slurm:slurm "$STATE_DIR"
   if [ ! -s /etc/munge/munge.key ]; then
     log "creating /etc/munge/munge.key"
+    command -v mungekey >/dev/null || die "no /etc/munge/munge.key and no mungekey to create it (searched $PATH)"
     mungekey --create
   fi
   chown munge:munge /etc/munge/munge.key
   chmod 400 /etc/munge/munge.key
   mkdir -p /run/munge
   chown munge:munge /run/munge
-  start_daemon munged "$MUNGE_PIDFILE" runuser -u munge -- /usr/sbin/munged
-  start_daemon slurmctld "$CTLD_PIDFILE" /usr/sbin/slurmctld
-  start_daemon slurmd "$SLURMD_PIDFILE" /usr/sbin/slurmd
+  start_daemon munged "$MUNGE_PIDFILE" runuser -u munge -- "$(command -v munged)"
+  start_daemon slurmctld "$CTLD_PIDFILE" "$(command -v slurmctld)"
+  start_daemon slurmd "$SLURMD_PIDFILE" "$(command -v slurmd)"
   wait_idle "$host"
   log "up: partition '$PARTITION' on node $host; try: sbatch --wrap hostname"
 }
@@ -241,5 +275,6 @@ case "${1:-}" in
   up) cmd_up ;;
   down) cmd_down ;;
   status) cmd_status ;;
-  *) printf 'usage: %s install|up|down|status\n' "$0" >&2; exit 2 ;;
+  programs) cmd_programs || exit 4 ;;
+  *) printf 'usage: %s install|up|down|status|programs\n' "$0" >&2; exit 2 ;;
 esac
