@@ -6,6 +6,9 @@
   :class:`LogisticMap`: satisfy :class:`analysis.chaos.Dynamics`, so
   :func:`analysis.chaos.benettin_lyapunov` is verified on them through the very code
   path the coupled wing uses.
+- :class:`TentMap`: the open tent map ``x -> s min(x, 1-x)``, s > 2, whose chaotic saddle
+  in [0, 1] loses points at the escape rate ln(s/2) and has the exponent ln s; with a
+  vectorised :meth:`TentMap.iterate` for :func:`analysis.lifetimes.map_escape_times`.
 - :func:`rossler_run`: the Rossler flow integrated with scipy's DOP853 and sampled
   densely into a run-shaped dataset (variables ``x, y, z`` and their rates), for the
   Poincare and classification code.
@@ -27,6 +30,7 @@ __all__ = [
     "LorenzFlow",
     "HenonMap",
     "LogisticMap",
+    "TentMap",
     "rossler_rhs",
     "rossler_run",
     "duffing_run",
@@ -141,6 +145,40 @@ class LogisticMap:
         (x,) = (float(v) for v in state.values)
         for _ in range(n):
             x = r * x * (1.0 - x)
+        return VectorState(state.time + n, (x,))
+
+
+class TentMap:
+    """Open tent map ``x -> s min(x, 1 - x)`` with ``s > 2``.
+
+    Points of [0, 1] whose image leaves it never return (outside, ``|f'| = s`` drives them
+    to -infinity). The points that stay form a Cantor set, a chaotic saddle; the measure of
+    [0, 1] that survives ``n`` iterations is exactly ``(2/s)^n`` (each surviving interval
+    maps onto [0, 1] with slope ``s``, and only the fraction ``2/s`` of it maps back
+    inside), so the escape rate is ``ln(s/2)`` per iteration and, since ``|f'| = s``
+    everywhere, the Lyapunov exponent on the saddle is ``ln s``.
+    """
+
+    def __init__(self, s: float = 3.0):
+        if not (math.isfinite(s) and s > 2):
+            raise ValueError(f"s must be a finite slope > 2 (an open map), got {s!r}")
+        self.s = float(s)
+
+    def iterate(self, x: np.ndarray) -> np.ndarray:
+        """One iteration of an array of points."""
+        return self.s * np.minimum(x, 1.0 - x)
+
+    @staticmethod
+    def escaped(x: np.ndarray) -> np.ndarray:
+        """Whether each point has left [0, 1]."""
+        return (x < 0.0) | (x > 1.0)
+
+    def advance(self, state: VectorState, duration: float) -> VectorState:
+        """Iterate ``duration`` times; returns a new state."""
+        n = _whole_number(duration, 1.0, "duration (iterations)")
+        (x,) = (float(v) for v in state.values)
+        for _ in range(n):
+            x = self.s * min(x, 1.0 - x)
         return VectorState(state.time + n, (x,))
 
 

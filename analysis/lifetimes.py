@@ -1,0 +1,303 @@
+"""Lifetimes of chaotic transients: escape times, their survival curve and the escape rate.
+
+A chaotic saddle is an aperiodic set that trajectories leave: started on it, they wander
+aperiodically for a while, then settle on an attractor. Near the saddle the probability
+of staying falls exponentially, ``S(t) ~ exp(-kappa t)``; ``kappa`` is the escape rate and
+``tau = 1/kappa`` the mean lifetime. A run that never escapes within the horizon tells
+that its lifetime exceeds the horizon; it is *censored*, never dropped (dropping it
+would bias ``tau`` low).
+
+The machinery knows nothing of wings. It takes escape times (from any source) or, for a
+map, iterates the map itself:
+
+- :func:`map_escape_times` iterates a vectorised map from many starts and records the
+  first iteration at which a predicate says "escaped";
+- :func:`survival_curve` is the Kaplan-Meier estimate of ``S(t)`` (right censoring);
+- :func:`escape_rate_fit` is the maximum-likelihood fit of the exponential tail beyond a
+  start-up time ``t0`` (the first part of ``S(t)`` depends on how the starts were
+  spread, not on the saddle):
+
+  * continuous time: ``kappa = events / exposure``, where ``events`` counts escapes after
+    ``t0`` and ``exposure = sum_i max(0, T_i - t0)`` is the time at risk beyond ``t0``
+    (escape or censoring time ``T_i``); the Fisher information gives
+    ``SE(kappa) = kappa / sqrt(events)``;
+  * discrete time (maps, ``step`` given): every iteration a surviving trajectory is
+    at risk is a Bernoulli trial that escapes with probability ``p``; the likelihood
+    ``p^events (1-p)^(trials-events)`` is maximal at ``p = events / trials`` (trials = the
+    iterations at risk after ``n0 = t0/step``), with ``Var(p) = p (1-p) / trials``; the
+    survival is geometric, ``S(n) = (1-p)^n``, so ``kappa = -ln(1-p) / step`` and by the
+    delta method ``SE(kappa) = sqrt(p / ((1-p) trials)) / step``;
+
+  ``tau = 1/kappa`` with ``SE(tau) = SE(kappa) / kappa^2``. With no escape at all the
+  likelihood gives ``kappa = 0``; :attr:`LifetimeFit.lifetime_lower_bound` is then the
+  one-sided 95 % bound ``exposure / 3`` ("rule of three": ``exp(-kappa exposure) = 0.05``);
+- :func:`survivor_lyapunov` measures Benettin's exponent
+  (:func:`analysis.chaos.benettin_lyapunov`) only on trajectories that stay in the
+  aperiodic set through the whole measurement window: a trajectory that escapes during
+  it would mix the exponent of the attractor it lands on into that of the saddle.
+
+Verified on the open tent map (:class:`analysis.models.TentMap`), whose escape rate is
+``ln(s/2)`` and whose exponent on the saddle is ``ln s`` exactly (``tests/unit/test_lifetimes.py``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+import numpy as np
+import xarray as xr
+
+from .chaos import Dynamics, LyapunovEstimate, State, benettin_lyapunov
+
+__all__ = ["LifetimeFit", "escape_rate_fit", "survival_curve", "map_escape_times", "Escaped",
+           "SurvivorLyapunov", "survivor_lyapunov", "lifetime_dataset"]
+
+
+@dataclass(frozen=True)
+class LifetimeFit:
+    """Exponential tail of a survival curve (module docstring for the estimators).
+
+    ``escape_rate`` kappa and ``lifetime`` tau in the unit of the times (s, or iterations
+    times ``step``), with standard errors; ``events`` escapes after ``t0`` and the
+    ``exposure`` (time at risk beyond ``t0``; for maps the number of iterations at risk
+    times ``step``); ``n`` trajectories of which ``censored`` never escaped;
+    ``surviving_fraction`` is the Kaplan-Meier ``S`` at the ``horizon`` (the longest time
+    observed).
+    """
+
+    escape_rate: float
+    escape_rate_se: float
+    lifetime: float
+    lifetime_se: float
+    lifetime_lower_bound: float
+    events: int
+    exposure: float
+    n: int
+    censored: int
+    t0: float
+    horizon: float
+    surviving_fraction: float
+    step: float | None = None
+
+    def as_dict(self) -> dict:
+        """Plain-number summary (JSON-serialisable apart from NaN/inf)."""
+        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+
+    def words(self, unit: str = "s") -> str:
+        """The fit in one sentence."""
+        if self.events == 0:
+            return (f"no escape beyond t0 = {self.t0:g} {unit} among {self.n} trajectories within "
+                    f"{self.horizon:g} {unit}: mean lifetime > {self.lifetime_lower_bound:.3g} {unit} (95 %)")
+        return (f"mean lifetime {self.lifetime:.4g} +- {self.lifetime_se:.2g} {unit} (escape rate "
+                f"{self.escape_rate:.4g} +- {self.escape_rate_se:.2g} 1/{unit}) from {self.events} escapes after "
+                f"t0 = {self.t0:g} {unit}; {100 * self.surviving_fraction:.1f} % of {self.n} still aperiodic "
+                f"at {self.horizon:g} {unit}")
+
+
+def _check_times(times: Sequence[float], escaped: Sequence[bool]) -> tuple[np.ndarray, np.ndarray]:
+    t = np.asarray(times, dtype=np.float64).ravel()
+    e = np.asarray(escaped, dtype=bool).ravel()
+    if t.size == 0 or t.shape != e.shape:
+        raise ValueError(f"times and escaped must be non-empty and of equal length, got {t.size} and {e.size}")
+    if not np.all(np.isfinite(t)) or np.any(t < 0):
+        raise ValueError("times must be finite and >= 0")
+    return t, e
+
+
+def survival_curve(times: Sequence[float], escaped: Sequence[bool]) -> tuple[np.ndarray, np.ndarray]:
+    """Kaplan-Meier survival ``S(t)``: the times ``t`` (0, then each distinct escape time) and
+    ``S`` just after each. ``escaped[i]`` False marks ``times[i]`` as a censoring time."""
+    t, e = _check_times(times, escaped)
+    order = np.argsort(t, kind="stable")
+    t, e = t[order], e[order]
+    at_risk = t.size
+    out_t, out_s, s = [0.0], [1.0], 1.0
+    i = 0
+    while i < t.size:
+        j = i
+        while j < t.size and t[j] == t[i]:
+            j += 1
+        d = int(e[i:j].sum())
+        if d:
+            s *= 1.0 - d / at_risk
+            out_t.append(float(t[i]))
+            out_s.append(s)
+        at_risk -= j - i
+        i = j
+    return np.asarray(out_t), np.asarray(out_s)
+
+
+def escape_rate_fit(times: Sequence[float], escaped: Sequence[bool], *, t0: float = 0.0,
+                    step: float | None = None) -> LifetimeFit:
+    """Maximum-likelihood escape rate of the survival tail beyond ``t0`` (module docstring).
+
+    ``times`` are escape times where ``escaped`` is True, else censoring times (the end of
+    an observation that had not escaped). For a map give ``step`` (the time of one
+    iteration, e.g. 1): times must then be whole multiples of it (an escape at iteration
+    ``n`` means ``n`` iterations were at risk) and ``t0`` too.
+    """
+    t, e = _check_times(times, escaped)
+    if not (math.isfinite(t0) and t0 >= 0):
+        raise ValueError(f"t0 must be a finite time >= 0, got {t0!r}")
+    horizon = float(t.max())
+    km_t, km_s = survival_curve(t, e)
+    surviving = float(km_s[np.searchsorted(km_t, horizon, side="right") - 1])
+    events = int(np.sum(e & (t > t0)))
+    if step is not None:
+        if not (math.isfinite(step) and step > 0):
+            raise ValueError(f"step must be a finite time > 0, got {step!r}")
+        n = np.rint(t / step)
+        n0 = round(t0 / step)
+        if np.any(np.abs(n - t / step) > 1e-9) or abs(n0 - t0 / step) > 1e-9:
+            raise ValueError(f"with step = {step:g}, times and t0 must be whole multiples of it")
+        trials = float(np.sum(np.maximum(n - n0, 0.0)))
+        exposure = trials * step
+        if trials == 0:
+            raise ValueError(f"no trajectory was observed beyond t0 = {t0:g}")
+        p = events / trials
+        if p >= 1.0:
+            raise ValueError("every trajectory at risk beyond t0 escaped at its first iteration: "
+                             "the escape rate is infinite in this sampling")
+        kappa = -math.log1p(-p) / step
+        kappa_se = math.sqrt(p / ((1.0 - p) * trials)) / step
+    else:
+        exposure = float(np.sum(np.maximum(t - t0, 0.0)))
+        if exposure == 0:
+            raise ValueError(f"no trajectory was observed beyond t0 = {t0:g}")
+        kappa = events / exposure
+        kappa_se = kappa / math.sqrt(events) if events else math.nan
+    if events:
+        tau, tau_se, bound = 1.0 / kappa, kappa_se / kappa**2, math.nan
+    else:
+        tau, tau_se, bound = math.inf, math.nan, exposure / 3.0
+    return LifetimeFit(kappa, kappa_se, tau, tau_se, bound, events, exposure, int(t.size), int((~e).sum()),
+                       float(t0), horizon, surviving, None if step is None else float(step))
+
+
+def map_escape_times(step: Callable[[np.ndarray], np.ndarray], x0: np.ndarray,
+                     escaped: Callable[[np.ndarray], np.ndarray], horizon: int) -> tuple[np.ndarray, np.ndarray]:
+    """Iterate a vectorised map from the rows of ``x0`` (shape (N,) or (N, d)) for at most
+    ``horizon`` iterations; return the first iteration ``n >= 1`` at which ``escaped(x_n)``
+    holds (``horizon`` where it never did) and whether it did. ``step`` maps an array of
+    states to the next; ``escaped`` returns a boolean per state."""
+    if int(horizon) != horizon or horizon < 1:
+        raise ValueError(f"horizon must be a whole number of iterations >= 1, got {horizon!r}")
+    x = np.array(x0, dtype=np.float64)
+    n = x.shape[0]
+    times = np.full(n, int(horizon), dtype=np.int64)
+    out = np.zeros(n, dtype=bool)
+    alive = np.arange(n)
+    for k in range(1, int(horizon) + 1):
+        x = step(x)
+        gone = np.asarray(escaped(x), dtype=bool)
+        times[alive[gone]] = k
+        out[alive[gone]] = True
+        alive, x = alive[~gone], x[~gone]
+        if alive.size == 0:
+            break
+    return times, out
+
+
+class Escaped(Exception):
+    """Raised by :class:`_Guarded` when a trajectory leaves the aperiodic set."""
+
+
+class _Guarded:
+    """A :class:`~analysis.chaos.Dynamics` that raises :class:`Escaped` when the advanced
+    state satisfies ``escaped`` (the reference and the twin alike: they stay within the
+    renormalisation distance of each other)."""
+
+    def __init__(self, dynamics: Dynamics, escaped: Callable[[State], bool]):
+        self.dynamics, self.escaped = dynamics, escaped
+
+    def advance(self, state, duration):
+        new = self.dynamics.advance(state, duration)
+        if self.escaped(new):
+            raise Escaped(f"left the aperiodic set by time {new.time!r}")
+        return new
+
+
+@dataclass(frozen=True)
+class SurvivorLyapunov:
+    """Benettin's exponent averaged over the trajectories that survived the window.
+
+    ``exponent`` is the mean of the survivors' exponents and ``standard_error`` the
+    standard error of that mean (the spread between survivors; NaN with one survivor);
+    ``window`` is the measurement window (start, end) in the system's time; ``note`` says
+    on how many of how many it was measured.
+    """
+
+    exponent: float
+    standard_error: float
+    n_survivors: int
+    n_started: int
+    window: tuple[float, float]
+    note: str
+    estimates: list[LyapunovEstimate] = field(repr=False, default_factory=list)
+
+    def as_dict(self) -> dict:
+        return {"exponent": self.exponent, "standard_error": self.standard_error, "n_survivors": self.n_survivors,
+                "n_started": self.n_started, "window": list(self.window), "note": self.note}
+
+
+def survivor_lyapunov(dynamics: Dynamics, states: Sequence[State], escaped: Callable[[State], bool], *,
+                      renormalisation_interval: float, n_renormalisations: int, transient: float = 0.0,
+                      alignment: int = 10, **benettin) -> SurvivorLyapunov:
+    """Benettin's exponent on the trajectories still in the aperiodic set through the window.
+
+    Each state is run through :func:`analysis.chaos.benettin_lyapunov` (``transient``,
+    ``alignment``, ``renormalisation_interval``, ``n_renormalisations`` and the other
+    keywords as there) with the dynamics guarded by ``escaped``: a trajectory for which
+    ``escaped(state)`` holds after any advance (the transient included) is discarded.
+    ``ValueError`` when none survives. The window is
+    ``[transient, transient + (alignment + n_renormalisations) * interval]`` after each
+    state's own time.
+    """
+    guarded = _Guarded(dynamics, escaped)
+    estimates = []
+    for state in states:
+        try:
+            estimates.append(benettin_lyapunov(guarded, state, renormalisation_interval=renormalisation_interval,
+                                               n_renormalisations=n_renormalisations, transient=transient,
+                                               alignment=alignment, **benettin))
+        except Escaped:
+            continue
+    span = transient + (alignment + n_renormalisations) * renormalisation_interval
+    window = (float(transient), float(span))
+    if not estimates:
+        raise ValueError(f"none of the {len(states)} trajectories stayed in the aperiodic set through "
+                         f"[{window[0]:g}, {window[1]:g}]: no exponent of the saddle can be measured")
+    values = np.array([e.exponent for e in estimates])
+    se = float(np.std(values, ddof=1) / math.sqrt(values.size)) if values.size > 1 else math.nan
+    note = (f"measured on the {values.size} of {len(states)} trajectories still aperiodic through "
+            f"[{window[0]:g}, {window[1]:g}] after their start")
+    return SurvivorLyapunov(float(values.mean()), se, int(values.size), len(states), window, note, estimates)
+
+
+def lifetime_dataset(times: Sequence[float], escaped: Sequence[bool], fit: LifetimeFit, *,
+                     time_units: str = "s", regimes: Sequence[str] | None = None) -> xr.Dataset:
+    """Escape times over ``run`` and the Kaplan-Meier survival over ``event``, with the fit
+    in the attributes (CF units; provenance is the caller's)."""
+    t, e = _check_times(times, escaped)
+    km_t, km_s = survival_curve(t, e)
+    data = {
+        "escape_time": ("run", t, {"units": time_units, "long_name": "escape time, or censoring time where "
+                                   "escaped is 0 (the run was still aperiodic at its end)"}),
+        "escaped": ("run", e.astype(np.int8), {"units": "1", "long_name": "1 escaped, 0 censored (never escaped)",
+                                                "flag_values": np.array([0, 1], dtype=np.int8),
+                                                "flag_meanings": "censored escaped"}),
+        "survival_time": ("event", km_t, {"units": time_units, "long_name": "time of the survival curve's steps"}),
+        "survival": ("event", km_s, {"units": "1", "long_name": "fraction still aperiodic (Kaplan-Meier)"}),
+    }
+    if regimes is not None:
+        data["final_regime"] = ("run", np.asarray(list(regimes), dtype=str),
+                                {"units": "1", "long_name": "regime the run ended in"})
+    coords = {"run": ("run", np.arange(t.size, dtype=np.int32), {"units": "1", "long_name": "run index"}),
+              "event": ("event", np.arange(km_t.size, dtype=np.int32), {"units": "1", "long_name": "step index"})}
+    ds = xr.Dataset(data, coords=coords)
+    for key, value in fit.as_dict().items():
+        ds.attrs[f"fit_{key}"] = np.nan if value is None else (float(value) if isinstance(value, float) else value)
+    ds.attrs["fit"] = fit.words(time_units)
+    return ds

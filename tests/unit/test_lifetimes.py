@@ -1,0 +1,120 @@
+"""Lifetimes of chaotic transients (analysis.lifetimes) against the open tent map's saddle.
+
+The open tent map x -> s min(x, 1-x), s > 2, keeps exactly the fraction (2/s)^n of [0, 1]
+for n iterations: the escape rate is ln(s/2) per iteration and the exponent on the saddle
+ln s. With N uniform starts every iteration at risk is a Bernoulli trial with
+p = 1 - 2/s, so the estimator's own standard error is sqrt(p / ((1-p) trials)) with
+trials ~ N/p: N = 10^5 gives SE ~ 3e-3 kappa, cheap with numpy (about 0.1 s), and sharp
+enough that an off-by-one in the trials (p = events/(trials - N) instead) fails by tens
+of SE. Each check allows 3 SE (a correct estimator fails it with probability 0.3 %; the
+seed is fixed, so the outcome is deterministic).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from analysis.lifetimes import escape_rate_fit, lifetime_dataset, map_escape_times, survival_curve, survivor_lyapunov
+from analysis.models import TentMap, VectorState
+
+N = 100_000
+
+
+def _tent_escapes(s: float, horizon: int, seed: int = 17):
+    tent = TentMap(s)
+    x0 = np.random.default_rng(seed).uniform(0.0, 1.0, N)
+    return map_escape_times(tent.iterate, x0, tent.escaped, horizon)
+
+
+@pytest.mark.parametrize("s", [2.5, 3.0])
+@pytest.mark.parametrize("t0", [0, 5])
+def test_tent_map_escape_rate_within_its_standard_error(s, t0):
+    times, escaped = _tent_escapes(s, horizon=200)
+    fit = escape_rate_fit(times, escaped, t0=t0, step=1.0)
+    exact = math.log(s / 2.0)
+    assert abs(fit.escape_rate - exact) < 3 * fit.escape_rate_se, fit
+    # The SE is the one predicted from the exact p = 1 - 2/s and the trials, to within the
+    # estimate's own scatter: p_hat is within 3 SE(p) of p, a relative 3 sqrt((1-p)/(p trials)),
+    # and the SE goes as sqrt(p/(1-p)), whose log-derivative in p is 1/(2(1-p)).
+    p = 1.0 - 2.0 / s
+    scatter = 3 * math.sqrt((1 - p) / (p * fit.exposure)) / (2 * (1 - p))
+    assert fit.escape_rate_se == pytest.approx(math.sqrt(p / ((1 - p) * fit.exposure)), rel=scatter)
+    assert abs(fit.lifetime - 1.0 / exact) < 3 * fit.lifetime_se
+    assert fit.censored == 0 and fit.surviving_fraction == 0.0  # (2/s)^200 N << 1
+
+
+@pytest.mark.parametrize("s", [2.5, 3.0])
+def test_censored_runs_are_kept_not_dropped(s):
+    """A horizon of 5 iterations leaves (2/s)^5 (33 % at s = 2.5) unescaped: kept as censored
+    they give the exact rate; dropped, the rate would come out high by far more than 3 SE."""
+    times, escaped = _tent_escapes(s, horizon=5)
+    fit = escape_rate_fit(times, escaped, step=1.0)
+    exact = math.log(s / 2.0)
+    assert abs(fit.escape_rate - exact) < 3 * fit.escape_rate_se
+    expected = (2.0 / s) ** 5
+    assert fit.censored == int((~escaped).sum())
+    # binomial spread of the fraction still inside: sqrt(q (1-q) / N)
+    assert abs(fit.surviving_fraction - expected) < 4 * math.sqrt(expected * (1 - expected) / N)
+    dropped = escape_rate_fit(times[escaped], escaped[escaped], step=1.0)
+    assert dropped.escape_rate - exact > 10 * dropped.escape_rate_se
+
+
+def test_survival_curve_is_geometric():
+    s = 2.5
+    times, escaped = _tent_escapes(s, horizon=30)
+    t, S = survival_curve(times, escaped)
+    for n in (1, 5, 10, 20):
+        q = (2.0 / s) ** n
+        assert abs(S[t == n][0] - q) < 4 * math.sqrt(q * (1 - q) / N)
+
+
+def test_continuous_exponential_with_censoring():
+    """Exponential lifetimes tau = 7 s, censored at 10 s (24 % never escape): kappa within 3 SE."""
+    rng = np.random.default_rng(3)
+    tau, horizon = 7.0, 10.0
+    life = rng.exponential(tau, 20_000)
+    fit = escape_rate_fit(np.minimum(life, horizon), life < horizon, t0=2.0)
+    assert abs(fit.escape_rate - 1 / tau) < 3 * fit.escape_rate_se
+    assert abs(fit.surviving_fraction - math.exp(-horizon / tau)) < 4 * math.sqrt(0.24 * 0.76 / 20_000)
+    ds = lifetime_dataset(np.minimum(life, horizon), life < horizon, fit)
+    assert ds["escape_time"].attrs["units"] == "s" and float(ds["survival"][0]) == 1.0
+    assert "mean lifetime" in ds.attrs["fit"]
+
+
+def test_no_escape_gives_a_lower_bound():
+    fit = escape_rate_fit([10.0] * 32, [False] * 32)
+    assert fit.escape_rate == 0.0 and math.isinf(fit.lifetime)
+    assert fit.lifetime_lower_bound == pytest.approx(320.0 / 3.0)
+    assert "no escape" in fit.words()
+
+
+def test_bad_input_is_refused():
+    with pytest.raises(ValueError, match="equal length"):
+        escape_rate_fit([1.0, 2.0], [True])
+    with pytest.raises(ValueError, match="whole multiples"):
+        escape_rate_fit([1.5], [True], step=1.0)
+    with pytest.raises(ValueError, match="t0"):
+        escape_rate_fit([1.0], [True], t0=-1.0)
+    with pytest.raises(ValueError, match="s must be"):
+        TentMap(2.0)
+
+
+@pytest.mark.parametrize("s", [2.5, 3.0])
+def test_benettin_on_survivors_gives_ln_s(s):
+    """Only starts that stay in [0, 1] through the window (2 alignment + 10 averaged
+    iterations) are measured: their count is binomial with q = (2/s)^12 per start, and
+    each survivor's exponent is ln s up to round-off (|f'| = s exactly; the separation
+    1e-8 carries a relative rounding error ~ 1e-16 / 1e-8 per step, so 1e-6 is generous)."""
+    tent = TentMap(s)
+    starts = np.random.default_rng(5).uniform(0.0, 1.0, 5000)
+    result = survivor_lyapunov(tent, [VectorState(0.0, (x,)) for x in starts],
+                               lambda state: bool(tent.escaped(state.values)[0]),
+                               renormalisation_interval=1, n_renormalisations=10, alignment=2, n_segments=2)
+    q = (2.0 / s) ** 12
+    assert abs(result.n_survivors - 5000 * q) < 4 * math.sqrt(5000 * q * (1 - q))
+    assert result.n_survivors < result.n_started
+    assert abs(result.exponent - math.log(s)) < 1e-6
+    assert "still aperiodic through [0, 12]" in result.note
