@@ -140,6 +140,7 @@ def _reduce(path: str, settings: AnalysisSettings, axes: Sequence[str]) -> _Poin
         "frequency": result.frequency,
         "period_number": int(classification.period_number),
         "settling_time": float(classification.settling.time) if classification.settling.settled else math.nan,
+        "aperiodic_until": classification.aperiodic_until,
         "end_time": end,
         "stopped_early": int("stopped at" in str(run.attrs.get("settle_stop", ""))),
     }
@@ -190,6 +191,7 @@ _VARIABLES = {
     "frequency": ("Hz", "dominant frequency of the pitch"),
     "period_number": ("1", "period k in section crossings (0 fixed point, -1 none)"),
     "settling_time": ("s", "time at which the response was judged settled"),
+    "aperiodic_until": ("s", "time until which the motion was aperiodic (analysis.classify; NaN none)"),
     "end_time": ("s", "last time of the run (earlier than t_end when it stopped early)"),
     "stopped_early": ("1", "1 when the run stopped early on numerics.settle_stop"),
 }

@@ -17,6 +17,15 @@ The order of the tests is part of the method:
    0-1 test (only now, since on periodic data it can read K ~ 1): K above the threshold
    is "aperiodic"; otherwise, or with too few points for the test, the honest statement
    is "period>=k" with k one more than the largest period that could be tested.
+7. How long the verdict held (``aperiodic_until``). An "aperiodic" verdict held through
+   the end of the record. A regular verdict (fixed point, period-k, period>=k) that
+   settled after at least ``zero_one_min_points`` section points is tested for an
+   aperiodic phase before it: the 0-1 test on those earlier points; K above the threshold
+   means the motion was aperiodic until the settling time, then left the aperiodic set (a
+   chaotic transient; :attr:`Classification.verdict` reads "aperiodic until 65.2 s, then
+   period-1"). The settled section, spectrum and means are those of the final regime,
+   from the settling time on, so each number belongs to the part of the record its
+   verdict is about.
 """
 
 from __future__ import annotations
@@ -71,6 +80,13 @@ class Classification:
         0-1 test K (NaN when not applied).
     reason
         A sentence explaining the result (why too short, failed, unsettled, ...).
+    aperiodic_until
+        Time (s) until which the motion was aperiodic: the record's last section time for
+        an "aperiodic" verdict (held through the end), the settling time for a regular
+        verdict after an aperiodic transient, NaN when no aperiodic phase was found.
+    transient_K
+        0-1 test K of the section points before a regular verdict settled (NaN when not
+        applied: too few points, or no regular verdict).
     section
         The Poincare section after the transient cut (dim ``crossing``), or None.
     """
@@ -84,7 +100,23 @@ class Classification:
     max_period_tested: int = 0
     zero_one_K: float = math.nan
     reason: str = ""
+    aperiodic_until: float = math.nan
+    transient_K: float = math.nan
     section: xr.Dataset | None = field(default=None, repr=False)
+
+    @property
+    def left_aperiodic(self) -> bool:
+        """True when an aperiodic phase ended in a regular regime (a chaotic transient)."""
+        return self.regime != "aperiodic" and math.isfinite(self.aperiodic_until)
+
+    @property
+    def verdict(self) -> str:
+        """The regime with how long any aperiodic motion held, in words."""
+        if self.regime == "aperiodic":
+            return f"aperiodic through the end of the record ({self.aperiodic_until:.4g} s)"
+        if self.left_aperiodic:
+            return f"aperiodic until {self.aperiodic_until:.4g} s, then {self.regime}"
+        return self.regime
 
     @property
     def settled_section(self) -> xr.Dataset | None:
@@ -100,7 +132,8 @@ class Classification:
             "settled": self.settling.settled, "settling_time": self.settling.time,
             "settling_criterion": self.settling.criterion, "n_points": self.n_points,
             "n_clusters": self.n_clusters, "max_period_tested": self.max_period_tested,
-            "zero_one_K": self.zero_one_K, "reason": self.reason,
+            "zero_one_K": self.zero_one_K, "reason": self.reason, "aperiodic_until": self.aperiodic_until,
+            "transient_K": self.transient_K, "verdict": self.verdict,
         }
 
 
@@ -219,7 +252,13 @@ def classify_response(ds: xr.Dataset, settings: AnalysisSettings | None = None) 
                                  rel_tol=s.fixed_point_rel_tol, window=s.fixed_point_window,
                                  floor=s.fixed_point_floor)
     if fixed.settled:
-        return Classification("fixed point", period_number=0, settling=fixed, reason=fixed.detail)
+        result = Classification("fixed point", period_number=0, settling=fixed, reason=fixed.detail)
+        before = record.sel(time=record["time"] <= fixed.time)
+        if before.sizes["time"] < MIN_SAMPLES:
+            return result
+        early = poincare_section(before, variable=s.section_variable, direction=s.section_direction,
+                                 level=s.section_level, state=state)
+        return _transient_phase(result, early[state[0]].values, fixed.time, s)
 
     section = poincare_section(record, variable=s.section_variable, direction=s.section_direction,
                                level=s.section_level, state=state)
@@ -261,10 +300,11 @@ def classify_points(
         period = float(np.mean(settled_times[k:] - settled_times[:-k]))
         settling = Settling(True, float(crossing_times[search.start]), search.start, "Poincare recurrence",
                             f"|P(i+{k}) - P(i)| < {s.recurrence_rel_tol:g} x range from crossing {search.start} on")
-        return Classification(
+        result = Classification(
             f"period-{k}", period_number=k, period=period, settling=settling, n_points=n - search.start,
             n_clusters=search.n_clusters, max_period_tested=search.max_period_tested,
             reason=f"{n - search.start} settled section points repeat every {k} crossing(s)")
+        return _transient_phase(result, points[:search.start, 0], float(crossing_times[search.start]), s)
 
     drift = running_mean_settling(points, tol, n_windows=s.stationarity_windows, z=s.stationarity_z)
     bound = f"period≥{search.max_period_tested + 1}"
@@ -282,8 +322,24 @@ def classify_points(
             f"(< {s.zero_one_min_points}) for the 0-1 test"), **common)
     K = zero_one_test(settled[:, 0], n_frequencies=s.zero_one_frequencies, seed=s.seed).K
     if K > s.zero_one_threshold:
-        return Classification("aperiodic", zero_one_K=K, reason=(
+        return Classification("aperiodic", zero_one_K=K, aperiodic_until=float(crossing_times[-1]), reason=(
             f"no period <= {search.max_period_tested}; 0-1 test K = {K:.3f} > {s.zero_one_threshold:g}"), **common)
-    return Classification(bound, zero_one_K=K, reason=(
+    result = Classification(bound, zero_one_K=K, reason=(
         f"no period <= {search.max_period_tested}, but the 0-1 test reads regular (K = {K:.3f}): "
         "a longer period, quasi-periodic motion, or an accumulation point of period doublings"), **common)
+    return _transient_phase(result, points[:drift.index, 0], settling.time, s)
+
+
+def _transient_phase(result: Classification, before: np.ndarray, until: float,
+                     s: AnalysisSettings) -> Classification:
+    """Step 7: was the motion before a regular verdict settled at ``until`` (s) aperiodic?
+    ``before`` holds the first state variable at the section crossings before it."""
+    start = len(before)
+    if start < s.zero_one_min_points:
+        return result
+    K = zero_one_test(np.asarray(before, dtype=np.float64), n_frequencies=s.zero_one_frequencies, seed=s.seed).K
+    if K <= s.zero_one_threshold:
+        return dataclasses.replace(result, transient_K=K)
+    until = float(until)
+    return dataclasses.replace(result, transient_K=K, aperiodic_until=until, reason=(
+        f"{result.reason}; before, aperiodic until {until:.4g} s ({start} section points, 0-1 test K = {K:.3f})"))

@@ -13,7 +13,8 @@ unstacks ``run`` into the sweep dimensions ``U``, ``branch``, ``gust_amplitude``
 Variables (units in their attributes): ``regime``, ``period_number``, ``period``,
 ``settling_time``, ``mean_alpha``, ``mean_h``, ``branch_sign``, ``alpha_max``,
 ``alpha_min``, ``h_max``, ``h_min``, ``frequency``, levels of ``2f``, ``3f``, ``f/2``,
-``f/4``, ``zero_one_K``, ``lyapunov_exponent``, the Poincare points
+``f/4``, ``zero_one_K``, ``aperiodic_until`` and ``verdict`` (how long any aperiodic
+motion held: :attr:`analysis.classify.Classification.verdict`), ``lyapunov_exponent``, the Poincare points
 ``poincare_<state variable>`` and ``poincare_time`` over ``crossing`` (NaN-padded) with
 ``poincare_count``, and the provenance of each run (``source_file``, ``status``,
 ``solver_version``, ``git_commit``, ``command``, ``history``, ``parameters``).
@@ -54,7 +55,7 @@ _SWEEP_ATTRS = {
 _LEVELS = {"2f": "level_2f", "3f": "level_3f", "f/2": "level_f2", "f/4": "level_f4"}
 
 # Fill values where a sweep combination has no run (float variables get NaN).
-_FILL = {"regime": "no run", "settling_criterion": "", "reason": "", "period_number": -1, "branch_sign": 0,
+_FILL = {"regime": "no run", "settling_criterion": "", "reason": "", "verdict": "", "period_number": -1, "branch_sign": 0,
          "poincare_count": 0, "n_clusters": -1, "spectrum_resolved": -1,
          **{name: "" for name in ("source_file",) + PROVENANCE_ATTRIBUTES}}
 
@@ -109,6 +110,11 @@ def run_summary(ds: xr.Dataset, settings: AnalysisSettings | None = None, *, sou
         "settling_criterion": ((), c.settling.criterion, {"long_name": "criterion that judged the response settled", "units": "1"}),
         "n_clusters": ((), np.int32(c.n_clusters), {"long_name": "clusters among the settled Poincare points", "units": "1"}),
         "zero_one_K": ((), c.zero_one_K, {"long_name": "Gottwald-Melbourne 0-1 test K (NaN if not applied)", "units": "1"}),
+        "aperiodic_until": ((), c.aperiodic_until, {
+            "long_name": "time until which the motion was aperiodic (record end for an aperiodic regime; "
+                         "the escape time for a regime reached after an aperiodic transient; NaN none)",
+            "units": time_units}),
+        "verdict": ((), c.verdict, {"long_name": "regime with how long any aperiodic motion held", "units": "1"}),
         "mean_alpha": ((), result.mean_alpha, {"long_name": "mean pitch angle after settling", "units": "rad"}),
         "mean_h": ((), result.mean_h, {"long_name": "mean plunge displacement after settling (positive down)", "units": "m"}),
         "branch_sign": ((), np.int32(result.branch_sign), {"long_name": "sign of the mean pitch (0 trivial branch)", "units": "1"}),

@@ -244,3 +244,58 @@ def test_settings_are_validated_with_the_name_and_range():
     with pytest.raises(ValueError, match="unknown analysis setting 'kmax'"):
         AnalysisSettings.from_strings({"kmax": "3"})
     assert AnalysisSettings.from_strings({"section_state": "x,y", "k_max": "8"}).section_state == ("x", "y")
+
+
+# ----------------------------------------------------------------- how long a verdict held
+
+def _modulated(amplitudes, cycles_after, mean=0.05):
+    """Pitch a(t) cos(W t) whose maxima follow ``amplitudes`` cycle by cycle, then stay at the
+    last one for ``cycles_after`` cycles. a(t) is piecewise linear with knots at the minima
+    (t = (n + 1/2)/F), so it is smooth at the maxima, where the section (alpha_dot = 0
+    downwards) is taken."""
+    values = np.concatenate([amplitudes, np.full(cycles_after, amplitudes[-1])])
+    knots = (np.arange(values.size) - 0.5) / F
+    t = np.arange(0.0, (values.size - 1) / F, 2e-3)
+    a = np.interp(t, knots, values)
+    slope = np.interp(t, knots[:-1] + 0.5 / F, np.diff(values) * F)  # a'(t), constant between knots
+    alpha = mean + a * np.cos(W * t)
+    alpha_dot = slope * np.cos(W * t) - a * W * np.sin(W * t)
+    return _run(alpha, alpha_dot, t)
+
+
+def _logistic(n, x=0.3):
+    out = np.empty(n)
+    for i in range(n):
+        x = 4.0 * x * (1.0 - x)
+        out[i] = x
+    return out
+
+
+def test_aperiodic_then_periodic_says_until_when():
+    """400 cycles whose maxima follow the logistic map at r = 4 (chaotic), then a constant
+    amplitude: period-1 from cycle ~400 on, and the verdict says the motion was aperiodic
+    until then (within two cycles: where the recurrence test takes the first settled point)."""
+    result = classify_response(_modulated(0.01 + 0.01 * _logistic(400), cycles_after=120))
+    assert result.regime == "period-1"
+    assert result.left_aperiodic and result.transient_K > 0.5
+    assert abs(result.aperiodic_until - 400 / F) <= 2 / F
+    assert result.verdict.startswith("aperiodic until ") and result.verdict.endswith("then period-1")
+    # the numbers of the period-1 verdict come from after the escape
+    assert float(result.settled_section["time"].values[0]) >= result.aperiodic_until
+
+
+def test_regular_approach_is_not_an_aperiodic_transient():
+    """A slow monotone approach (amplitude 0.02 + 0.01 exp(-n/150)) settles after more than
+    zero_one_min_points crossings; the 0-1 test reads it regular, so no aperiodic phase."""
+    n = np.arange(500)
+    result = classify_response(_modulated(0.02 + 0.01 * np.exp(-n / 150.0), cycles_after=100))
+    assert result.regime == "period-1"
+    assert math.isnan(result.aperiodic_until) and result.transient_K < 0.5
+    assert result.verdict == "period-1"
+
+
+def test_aperiodic_through_the_end():
+    result = classify_response(_modulated(0.01 + 0.01 * _logistic(600), cycles_after=2))
+    assert result.regime == "aperiodic"
+    assert result.aperiodic_until == pytest.approx(float(result.section["time"].values[-1]))
+    assert result.verdict.startswith("aperiodic through the end")
