@@ -10,6 +10,7 @@ Commands (``--help`` on each lists its options with units):
 - ``spectrum RUN.nc --out F.nc``                  power spectrum of one run, lines in the attributes
 - ``separation REF.nc TWIN.nc --out D.nc``        twin-run separation d(t) and its fitted exponent
 - ``lyapunov --model lorenz``                     Benettin's exponent of a reference system, as JSON
+- ``lifetimes --U 22 --aero strip --out L.nc``    lifetimes of the wing's chaotic transients (analysis.wing_lifetimes)
 - ``figure KIND --out FIG.png ...``               one workflow figure, PNG and PDF (analysis.figures)
 - ``plan-refinement``, ``lyapunov-table``, ``reproduce``   the workflow's sweep refinement, twin-separation
   table and reproduction table R1-R14 (analysis.reproduction)
@@ -221,6 +222,22 @@ def _lyapunov_wing(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_lifetimes(args: argparse.Namespace) -> int:
+    from .cli_stability import _params
+    from .figures import draw
+    from .wing_lifetimes import wing_lifetimes
+
+    ds = wing_lifetimes(_params(args.param), args.U, aero=args.aero, n_runs=args.n, horizon=args.horizon, t0=args.t0,
+                        seed_time=args.seed_time, spread=args.spread, initial_state=args.initial_state,
+                        seed=args.seed, settings=_settings(args.set),
+                        log=None if args.quiet else lambda line: print(line, file=sys.stderr))
+    write_dataset(ds, args.out)
+    print(f"wrote {args.out}: {ds.attrs['fit']}", file=sys.stderr)
+    if args.figure:
+        draw("lifetimes", argparse.Namespace(lifetimes=args.out, out=args.figure, dpi=150, label=None))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``python -m analysis`` argument parser."""
     parser = argparse.ArgumentParser(
@@ -302,6 +319,26 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the wing: parameter change (dotted config keys), repeatable")
     p.add_argument("--out", metavar="LYAPUNOV_U.nc", help="the wing: also write a one-speed netCDF (atomic)")
     p.set_defaults(func=cmd_lyapunov)
+
+    p = sub.add_parser("lifetimes", help="lifetimes of the wing's chaotic transients: N runs from the aperiodic "
+                       "set, escape times, survival and its exponential fit (netCDF, figure)")
+    p.add_argument("--U", type=float, required=True, help="speed (m/s)")
+    p.add_argument("--aero", choices=["uvlm", "strip"], default="strip", help="aerodynamic model (default strip)")
+    p.add_argument("--n", type=int, default=32, help="runs (default 32)")
+    p.add_argument("--horizon", type=float, default=100.0, help="longest run after the start (s, default 100)")
+    p.add_argument("--t0", type=float, default=5.0, help="escapes before this time are not fitted (s, default 5)")
+    p.add_argument("--seed-time", type=float, default=10.0,
+                   help="time the seed run marches onto the aperiodic set (s, default 10)")
+    p.add_argument("--spread", type=float, default=1e-3, help="largest plunge offset of a start (m, default 1e-3)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the offsets (default 0)")
+    p.add_argument("--initial-state", type=float, nargs=4, default=None, metavar=("H", "H_DOT", "ALPHA", "ALPHA_DOT"),
+                   help="the seed run's initial state in m, m/s, rad, rad/s (default: the config's)")
+    p.add_argument("--param", action="append", metavar="KEY=VALUE", help="parameter change (dotted config keys)")
+    p.add_argument("--out", required=True, metavar="LIFETIMES.nc", help="dataset to write (atomic)")
+    p.add_argument("--figure", metavar="FIG.png", help="also draw survival against time (PNG and PDF)")
+    p.add_argument("--quiet", action="store_true", help="no line per run on stderr")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    p.set_defaults(func=cmd_lifetimes)
 
     # The workflow's figures and reproduction table (issue 6): figure, plan-refinement,
     # lyapunov-table, reproduce (figures imports matplotlib only when it draws).

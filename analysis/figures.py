@@ -9,8 +9,9 @@ Kinds (paper figure in brackets): ``wake`` [3], ``polar`` [4], ``heave`` [5],
 ``time_histories`` [6], ``bifurcation`` [7], ``lco_amplitudes`` [8], ``dynamics`` [9],
 ``separation`` [10], ``decay`` [11], ``gust_response`` [13-16], ``stiffness_histories``
 [17], ``stiffness_means`` [18], ``stiffness_amplitudes`` [19], and beyond the paper
-``orbit_diagram``, ``lyapunov``, ``gust_jump_map``, and the basin maps ``basins`` (one
-speed) and ``basin_fractions`` (issue 8).
+``orbit_diagram``, ``lyapunov``, ``gust_jump_map``, the basin maps ``basins`` (one
+speed) and ``basin_fractions`` (issue 8), and ``lifetimes``, the survival of chaotic
+transients (issue 17).
 
 The numbers drawn come from :mod:`analysis` (summaries, :func:`analysis.response.analyse_run`,
 :mod:`analysis.reproduction`); nothing here changes them.
@@ -707,6 +708,41 @@ def figure_basin_fractions(args) -> plt.Figure:
     fig.tight_layout()
     return fig
 
+def figure_lifetimes(args) -> plt.Figure:
+    """Beyond the paper (issue 17): the fraction of runs still aperiodic against time, log axis,
+    with the fitted exponential tail beyond t0."""
+    ds = _open(_require(args.lifetimes, "--lifetimes LIFETIMES.nc", "lifetimes"))
+    t, S = ds["survival_time"].values, ds["survival"].values
+    horizon = float(ds.attrs["fit_horizon"])
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    # Kaplan-Meier steps, drawn to the horizon; a zero survival cannot sit on a log axis
+    steps_t = np.append(t, horizon)
+    steps_s = np.append(S, S[-1])
+    shown = steps_s > 0
+    ax.step(steps_t[shown], steps_s[shown], where="post", color="k", label="runs still aperiodic (Kaplan-Meier)")
+    censored = ds["escaped"].values == 0
+    if censored.any():
+        ax.plot(ds["escape_time"].values[censored], np.full(censored.sum(), max(S[-1], 1e-3)), "|", color="tab:blue",
+                ms=10, label=f"censored: {int(censored.sum())} never escaped")
+    t0, kappa = float(ds.attrs["fit_t0"]), float(ds.attrs["fit_escape_rate"])
+    if kappa > 0:
+        s0 = float(S[np.searchsorted(t, t0, side="right") - 1])
+        tt = np.linspace(t0, horizon, 100)
+        ax.plot(tt, s0 * np.exp(-kappa * (tt - t0)), "--", color="tab:red",
+                label=rf"fit beyond $t_0$ = {t0:g} s: $\tau$ = {float(ds.attrs['fit_lifetime']):.3g} "
+                      rf"$\pm$ {float(ds.attrs['fit_lifetime_se']):.2g} s")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"time since the start on the aperiodic set (s)")
+    ax.set_ylabel("fraction still aperiodic")
+    ax.set_xlim(0, horizon)
+    U = float(ds["U"]) if "U" in ds.coords else math.nan
+    ax.set_title(f"{args.label or 'Chaotic transients'}: U = {U:g} m/s ({ds.attrs.get('aero_model', '')}), "
+                 f"{ds.sizes['run']} runs", fontsize=10)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
 # ----------------------------------------------------------------------------- dispatch
 FIGURE_KINDS: dict[str, Callable] = {
     "wake": figure_wake,
@@ -727,6 +763,7 @@ FIGURE_KINDS: dict[str, Callable] = {
     "gust_jump_map": figure_gust_jump_map,
     "basins": figure_basins,
     "basin_fractions": figure_basin_fractions,
+    "lifetimes": figure_lifetimes,
 }
 
 
@@ -771,6 +808,7 @@ def _figure_options(p, set_help: str) -> None:
     p.add_argument("--stiffness", metavar="STIFFNESS.nc", help="summary over U and k_alpha2")
     p.add_argument("--lyapunov", metavar="LYAPUNOV.nc", help="python -m analysis lyapunov-table output")
     p.add_argument("--basins", metavar="BASINS.nc", help="python -m analysis basins output (basin figures)")
+    p.add_argument("--lifetimes", metavar="LIFETIMES.nc", help="python -m analysis lifetimes output")
     p.add_argument("--period-doubling", nargs="+", metavar="PD.json",
                    help="period-doubling speeds (python -m analysis floquet --system wing --pd) to mark")
     p.add_argument("--U", type=float, default=None, help="the speed in m/s (basins)")

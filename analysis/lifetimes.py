@@ -130,18 +130,23 @@ def survival_curve(times: Sequence[float], escaped: Sequence[bool]) -> tuple[np.
 
 
 def escape_rate_fit(times: Sequence[float], escaped: Sequence[bool], *, t0: float = 0.0,
-                    step: float | None = None) -> LifetimeFit:
+                    step: float | None = None, horizon: float | None = None) -> LifetimeFit:
     """Maximum-likelihood escape rate of the survival tail beyond ``t0`` (module docstring).
 
     ``times`` are escape times where ``escaped`` is True, else censoring times (the end of
     an observation that had not escaped). For a map give ``step`` (the time of one
     iteration, e.g. 1): times must then be whole multiples of it (an escape at iteration
-    ``n`` means ``n`` iterations were at risk) and ``t0`` too.
+    ``n`` means ``n`` iterations were at risk) and ``t0`` too. ``horizon`` is where the
+    observation ended (default the longest time given; no time may exceed it): the
+    surviving fraction is read there.
     """
     t, e = _check_times(times, escaped)
     if not (math.isfinite(t0) and t0 >= 0):
         raise ValueError(f"t0 must be a finite time >= 0, got {t0!r}")
-    horizon = float(t.max())
+    if horizon is None:
+        horizon = float(t.max())
+    elif not (math.isfinite(horizon) and horizon >= t.max()):
+        raise ValueError(f"horizon must be finite and at least the longest time {t.max():g}; got {horizon!r}")
     km_t, km_s = survival_curve(t, e)
     surviving = float(km_s[np.searchsorted(km_t, horizon, side="right") - 1])
     events = int(np.sum(e & (t > t0)))

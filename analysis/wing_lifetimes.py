@@ -1,0 +1,106 @@
+"""The wing adapter of :mod:`analysis.lifetimes`: lifetimes of the wing's chaotic transients.
+
+:func:`wing_lifetimes` (``python -m analysis lifetimes``):
+
+1. **Starts on the aperiodic set.** A reference run from ``initial_state`` (default the
+   config's) is marched ``seed_time`` seconds onto the aperiodic motion; ``n_runs`` starts
+   are that state with the plunge changed by offsets drawn uniformly from
+   ``[-spread, spread]`` (m; seeded, so deterministic). Chaos spreads them over the set
+   within a few e-folding times ``1/lambda`` (about 0.5 s at lambda ~ 2 1/s and 1e-3 m);
+   the fit ignores escapes before ``t0`` for that reason.
+2. **Each run stops once it has settled on another attractor**: the coupled solver's
+   early stop (``numerics.settle_stop``, :mod:`solver.settling`), forced on, with
+   ``t_end = seed_time + horizon``.
+3. **Escape time.** Each record is classified (:func:`analysis.response.analyse_run`). A
+   run that ends on a fixed point or a period-k orbit escaped at its settling time (the
+   first settled section point), measured from the start; any other ending (aperiodic,
+   period>=k, unsettled, failed) is censored at the run's end: it had not settled on an
+   attractor within the horizon. The label of where it ended
+   (:func:`analysis.basins.attractor_label`) is kept.
+4. **Fit** (:func:`analysis.lifetimes.escape_rate_fit`, continuous time): the mean
+   lifetime with its standard error and the fraction still aperiodic at the horizon.
+
+Cost: ``n_runs`` runs of at most ``horizon`` seconds each (plus the seed run), at the
+model's cost per step (docs/performance.md).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Callable, Sequence
+
+import numpy as np
+import xarray as xr
+
+from solver import CoupledDynamics, Parameters, simulate
+from solver.io import provenance
+
+from .basins import attractor_label
+from .lifetimes import escape_rate_fit, lifetime_dataset
+from .response import analyse_run
+from .settings import AnalysisSettings
+
+__all__ = ["wing_lifetimes", "ESCAPED_REGIMES"]
+
+
+def _escaped(regime: str) -> bool:
+    """Whether a final regime is an attractor other than the aperiodic set (fixed point, period-k)."""
+    return regime == "fixed point" or regime.startswith("period-")
+
+
+#: The final regimes that count as an escape (:func:`_escaped`); the rest are censored.
+ESCAPED_REGIMES = ("fixed point", "period-k")
+
+
+def wing_lifetimes(params: Parameters, U: float, *, aero: str = "strip", n_runs: int = 32, horizon: float = 100.0,
+                   t0: float = 5.0, seed_time: float = 10.0, spread: float = 1e-3,
+                   initial_state: Sequence[float] | None = None, seed: int = 0,
+                   settings: AnalysisSettings | None = None,
+                   log: Callable[[str], None] | None = None) -> xr.Dataset:
+    """Escape times of ``n_runs`` runs started on the aperiodic set at ``U`` (m/s), and their
+    fit (module docstring). Times in s (``seed_time`` rounded to whole steps), ``spread`` in m. Returns the dataset of
+    :func:`analysis.lifetimes.lifetime_dataset` with ``U``, ``start_offset`` (m) per run and
+    provenance."""
+    for name, value, low in (("horizon", horizon, 0.0), ("seed_time", seed_time, 0.0), ("spread", spread, 0.0)):
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > low):
+            raise ValueError(f"{name} must be a finite number > {low:g}; got {value!r}")
+    if not (isinstance(t0, (int, float)) and math.isfinite(t0) and 0 <= t0 < horizon):
+        raise ValueError(f"t0 must lie in [0, horizon = {horizon:g}) s; got {t0!r}")
+    if int(n_runs) != n_runs or n_runs < 2:
+        raise ValueError(f"n_runs must be a whole number >= 2; got {n_runs!r}")
+    s = settings if settings is not None else AnalysisSettings()
+    params = params.updated(["numerics.settle_stop=true"])
+    dynamics = CoupledDynamics(params, U=U, aero=aero)
+    from_state = dynamics.advance(dynamics.initial_state(None if initial_state is None else list(initial_state)),
+                                  round(seed_time / dynamics.dt) * dynamics.dt)
+    offsets = np.random.default_rng(seed).uniform(-spread, spread, int(n_runs))
+    times, escaped, labels = [], [], []
+    start = from_state.time
+    for i, offset in enumerate(offsets):
+        run = simulate(params, U=U, t_end=start + horizon, initial_state=from_state.perturb("h", float(offset)), aero=aero,
+                       command="")
+        result = analyse_run(run, s)
+        c = result.classification
+        end = float(run["time"].values[-1]) - start
+        gone = _escaped(c.regime) and c.settling.settled
+        times.append(float(c.settling.time) - start if gone else end)
+        escaped.append(gone)
+        labels.append(attractor_label(result) if c.regime != "failed" else "failed")
+        if log:
+            log(f"run {i + 1}/{n_runs}: plunge offset {offset:+.3e} m: "
+                + (f"escaped at {times[-1]:.4g} s to {labels[-1]}" if gone else
+                   f"censored at {end:.4g} s ({c.verdict})"))
+    # a run stops on its last whole step, up to dt short of the horizon
+    fit = escape_rate_fit(times, escaped, t0=t0, horizon=max(float(horizon), max(times)))
+    ds = lifetime_dataset(times, escaped, fit, regimes=labels)
+    ds["start_offset"] = ("run", offsets, {"units": "m", "long_name": "plunge offset of the start from the seed state"})
+    ds = ds.assign_coords(U=((), float(U), {"units": "m s-1", "long_name": "free-stream speed"}))
+    ds.attrs.update(provenance(parameters={
+        "aero": aero, "U": U, "n_runs": int(n_runs), "horizon": horizon, "t0": t0, "seed_time": seed_time,
+        "spread": spread, "seed": seed, "initial_state": None if initial_state is None else list(initial_state),
+        "analysis": s.as_dict(), **params.to_mapping()}, command=None))
+    ds.attrs.update(title=f"Lifetimes of chaotic transients of the wing at U = {U:g} m/s ({aero})",
+                    aero_model=aero, escape_rule="escaped: the run ended on a fixed point or a period-k orbit "
+                    "(escape time = its settling time); otherwise censored at the run's end")
+    return ds
+
