@@ -196,12 +196,17 @@ def cmd_lyapunov(args: argparse.Namespace) -> int:
     return 0
 
 
+#: Renormalisations of the wing's Benettin run before averaging starts (part of its window).
+_WING_ALIGNMENT = 10
+
+
 def _lyapunov_wing(args: argparse.Namespace) -> int:
     """Benettin's exponent of the coupled wing at --U, as JSON and (--out) a one-speed netCDF
     that ``lyapunov-table --benettin`` gathers."""
     from solver.io import provenance, write_dataset
 
     from .cli_stability import _params
+    from .wing_lifetimes import wing_escape
 
     if args.U is None:
         raise ValueError("--model wing needs --U (m/s)")
@@ -212,13 +217,25 @@ def _lyapunov_wing(args: argparse.Namespace) -> int:
     estimate = wing_lyapunov(params, args.U, aero=args.aero, initial_state=args.initial_state,
                              transient=transient, interval=interval,
                              n_renormalisations=args.n or 150, plunge_offset=offset,
-                             n_segments=args.segments)
+                             n_segments=args.segments, alignment=_WING_ALIGNMENT)
+    # Was the reference still aperiodic through the window? The same start, run with the
+    # early stop to the window's end (issue 17: an exponent of a transient says so).
+    window_end = transient + (_WING_ALIGNMENT + estimate.n_renormalisations) * estimate.renormalisation_interval
+    escape = wing_escape(params, args.U, aero=args.aero, initial_state=args.initial_state, t_end=window_end)
+    survived = {"window": [transient, window_end], "aperiodic_through_window": not escape.escaped,
+                "note": (f"measured on a trajectory still aperiodic through [{transient:g}, {window_end:g}] s"
+                         if not escape.escaped else
+                         f"the trajectory settled inside the window ({escape.words()}): the exponent is not "
+                         "that of an aperiodic set alone")}
     if args.out:
         ds = lyapunov_dataset([(args.U, estimate)], transient=transient, plunge_offset=offset)
-        ds.attrs.update(aero_model=args.aero, **provenance(parameters={"aero": args.aero, "U": args.U, **params.to_mapping(),
-                                                                       "initial_state": args.initial_state, "benettin": estimate.as_dict()}))
+        ds.attrs.update(aero_model=args.aero, benettin_window_note=survived["note"],
+                        benettin_aperiodic_through_window=int(survived["aperiodic_through_window"]),
+                        **provenance(parameters={"aero": args.aero, "U": args.U, **params.to_mapping(),
+                                                 "initial_state": args.initial_state, "benettin": estimate.as_dict()}))
         write_dataset(ds, args.out)
-    print(json.dumps(_json_safe({"model": "wing", "aero": args.aero, "U": args.U, **estimate.as_dict()}), indent=2))
+    print(json.dumps(_json_safe({"model": "wing", "aero": args.aero, "U": args.U, **estimate.as_dict(), **survived}),
+                     indent=2))
     return 0
 
 

@@ -715,11 +715,12 @@ def figure_lifetimes(args) -> plt.Figure:
     t, S = ds["survival_time"].values, ds["survival"].values
     horizon = float(ds.attrs["fit_horizon"])
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
-    # Kaplan-Meier steps, drawn to the horizon; a zero survival cannot sit on a log axis
+    # Kaplan-Meier steps, drawn to the horizon; the axis ends at half of one run's share,
+    # and a survival of zero (every run escaped) is drawn on that edge
+    floor = 0.5 / ds.sizes["run"]
     steps_t = np.append(t, horizon)
-    steps_s = np.append(S, S[-1])
-    shown = steps_s > 0
-    ax.step(steps_t[shown], steps_s[shown], where="post", color="k", label="runs still aperiodic (Kaplan-Meier)")
+    steps_s = np.maximum(np.append(S, S[-1]), floor)
+    ax.step(steps_t, steps_s, where="post", color="k", label="runs still aperiodic (Kaplan-Meier)")
     censored = ds["escaped"].values == 0
     if censored.any():
         ax.plot(ds["escape_time"].values[censored], np.full(censored.sum(), max(S[-1], 1e-3)), "|", color="tab:blue",
@@ -727,14 +728,16 @@ def figure_lifetimes(args) -> plt.Figure:
     t0, kappa = float(ds.attrs["fit_t0"]), float(ds.attrs["fit_escape_rate"])
     if kappa > 0:
         s0 = float(S[np.searchsorted(t, t0, side="right") - 1])
-        tt = np.linspace(t0, horizon, 100)
+        tt = np.linspace(t0, min(horizon, t0 + math.log(s0 / floor) / kappa), 100)
         ax.plot(tt, s0 * np.exp(-kappa * (tt - t0)), "--", color="tab:red",
                 label=rf"fit beyond $t_0$ = {t0:g} s: $\tau$ = {float(ds.attrs['fit_lifetime']):.3g} "
                       rf"$\pm$ {float(ds.attrs['fit_lifetime_se']):.2g} s")
     ax.set_yscale("log")
+    ax.set_ylim(floor, 1.5)
     ax.set_xlabel(r"time since the start on the aperiodic set (s)")
     ax.set_ylabel("fraction still aperiodic")
-    ax.set_xlim(0, horizon)
+    # all escaped: end the axis after the last escape rather than at an empty horizon
+    ax.set_xlim(0, horizon if censored.any() else min(horizon, 1.1 * float(ds["escape_time"].max())))
     U = float(ds["U"]) if "U" in ds.coords else math.nan
     ax.set_title(f"{args.label or 'Chaotic transients'}: U = {U:g} m/s ({ds.attrs.get('aero_model', '')}), "
                  f"{ds.sizes['run']} runs", fontsize=10)

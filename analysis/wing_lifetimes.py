@@ -27,6 +27,7 @@ model's cost per step (docs/performance.md).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Callable, Sequence
 
 import numpy as np
@@ -40,7 +41,7 @@ from .lifetimes import escape_rate_fit, lifetime_dataset
 from .response import analyse_run
 from .settings import AnalysisSettings
 
-__all__ = ["wing_lifetimes", "ESCAPED_REGIMES"]
+__all__ = ["wing_lifetimes", "wing_escape", "Escape", "ESCAPED_REGIMES"]
 
 
 def _escaped(regime: str) -> bool:
@@ -50,6 +51,36 @@ def _escaped(regime: str) -> bool:
 
 #: The final regimes that count as an escape (:func:`_escaped`); the rest are censored.
 ESCAPED_REGIMES = ("fixed point", "period-k")
+
+
+@dataclass(frozen=True)
+class Escape:
+    """Where one run went: ``escaped`` at ``time`` (s, its settling time) to ``label``, or not
+    (``time`` is then the run's end); ``verdict`` as :attr:`Classification.verdict`."""
+
+    escaped: bool
+    time: float
+    label: str
+    verdict: str
+
+    def words(self, start: float = 0.0) -> str:
+        if self.escaped:
+            return f"escaped at {self.time - start:.4g} s to {self.label}"
+        return f"censored at {self.time - start:.4g} s ({self.verdict})"
+
+
+def wing_escape(params: Parameters, U: float, *, aero: str, initial_state, t_end: float,
+                settings: AnalysisSettings | None = None) -> Escape:
+    """Run the wing to ``t_end`` (s) with the early stop on and say whether, and when, it
+    settled on a fixed point or a period-k orbit (step 3 of the module docstring).
+    ``initial_state`` is anything :func:`solver.simulate` takes (a ``State`` to continue)."""
+    run = simulate(params.updated(["numerics.settle_stop=true"]), U=U, t_end=t_end, initial_state=initial_state,
+                   aero=aero, command="")
+    result = analyse_run(run, settings)
+    c = result.classification
+    gone = _escaped(c.regime) and c.settling.settled
+    label = attractor_label(result) if c.regime != "failed" else "failed"
+    return Escape(gone, float(c.settling.time) if gone else float(run["time"].values[-1]), label, c.verdict)
 
 
 def wing_lifetimes(params: Parameters, U: float, *, aero: str = "strip", n_runs: int = 32, horizon: float = 100.0,
@@ -77,19 +108,13 @@ def wing_lifetimes(params: Parameters, U: float, *, aero: str = "strip", n_runs:
     times, escaped, labels = [], [], []
     start = from_state.time
     for i, offset in enumerate(offsets):
-        run = simulate(params, U=U, t_end=start + horizon, initial_state=from_state.perturb("h", float(offset)), aero=aero,
-                       command="")
-        result = analyse_run(run, s)
-        c = result.classification
-        end = float(run["time"].values[-1]) - start
-        gone = _escaped(c.regime) and c.settling.settled
-        times.append(float(c.settling.time) - start if gone else end)
-        escaped.append(gone)
-        labels.append(attractor_label(result) if c.regime != "failed" else "failed")
+        escape = wing_escape(params, U, aero=aero, initial_state=from_state.perturb("h", float(offset)),
+                             t_end=start + horizon, settings=s)
+        times.append(escape.time - start)
+        escaped.append(escape.escaped)
+        labels.append(escape.label)
         if log:
-            log(f"run {i + 1}/{n_runs}: plunge offset {offset:+.3e} m: "
-                + (f"escaped at {times[-1]:.4g} s to {labels[-1]}" if gone else
-                   f"censored at {end:.4g} s ({c.verdict})"))
+            log(f"run {i + 1}/{n_runs}: plunge offset {offset:+.3e} m: {escape.words(start)}")
     # a run stops on its last whole step, up to dt short of the horizon
     fit = escape_rate_fit(times, escaped, t0=t0, horizon=max(float(horizon), max(times)))
     ds = lifetime_dataset(times, escaped, fit, regimes=labels)
