@@ -380,6 +380,30 @@ def figure_lco_amplitudes(args) -> plt.Figure:
     return fig
 
 
+def _mark_verdicts(ax, summary: xr.Dataset) -> None:
+    """Issue 17: along the top, each run whose motion was aperiodic: through the end of its
+    record (a chaotic attractor as far as the record tells; triangle up, with the record's
+    length) or only until it left for a regular regime (transient chaos; triangle down,
+    with the time it left). Summaries written before the verdict existed carry nothing."""
+    if "aperiodic_until" not in summary:
+        return
+    top = ax.get_xaxis_transform()  # x in data, y in axes fraction
+    seen = set()
+    for branch in _branches(summary):
+        rows = _branch(summary, branch)
+        until = np.asarray(rows["aperiodic_until"].values, dtype=float)
+        regime = np.asarray(rows["regime"].values).astype(str)
+        for U, t, r in zip(np.asarray(rows["U"].values, dtype=float), until, regime):
+            if not math.isfinite(t):
+                continue
+            through = r == "aperiodic"
+            kind = "aperiodic through the record" if through else "aperiodic, then left (transient chaos)"
+            ax.plot(U, 0.97 if through else 0.93, "^" if through else "v", transform=top, ms=5, ls="none",
+                    color="tab:olive" if through else "tab:red", label=None if kind in seen else kind, clip_on=False)
+            seen.add(kind)
+            ax.text(U, 0.90 if through else 0.86, f"{t:.0f} s", transform=top, fontsize=5, ha="center", va="top")
+
+
 def figure_orbit_diagram(args) -> plt.Figure:
     """Beyond the paper: Poincare points (alpha at alpha_dot = 0, downward) against U, the
     settled points of every run of the bifurcation sweep (and the long dynamics runs)."""
@@ -402,6 +426,8 @@ def figure_orbit_diagram(args) -> plt.Figure:
             fixed = _known(rows) & (rows["period_number"].values == 0)
             ax.plot(rows["U"].values[fixed], rows["mean_alpha"].values[fixed], "s", ms=2.5, color=color, ls="none")
     _mark_speeds([ax], bifurcation_speeds(summary), _stability_speeds(args, None))
+    for ds, _ in sources:
+        _mark_verdicts(ax, ds)
     ax.set_xlabel(SPEED)
     ax.set_ylabel(r"$\alpha$ at the section $\dot\alpha = 0$, downward (rad)")
     ax.set_title(f"{args.label or 'Orbit diagram'}: Poincare points against U (squares: static equilibria)", fontsize=10)
