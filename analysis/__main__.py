@@ -229,8 +229,12 @@ def _lyapunov_wing(args: argparse.Namespace) -> int:
                          "that of an aperiodic set alone")}
     if args.out:
         ds = lyapunov_dataset([(args.U, estimate)], transient=transient, plunge_offset=offset)
+        # a variable over U, so that lyapunov-table's concatenation keeps it per speed
+        ds["benettin_aperiodic_through_window"] = ("U", np.array([int(survived["aperiodic_through_window"])], np.int8), {
+            "units": "1", "long_name": "1: the trajectory was still aperiodic through the measurement window; 0: it "
+                                       "settled on a fixed point or periodic orbit inside it",
+            "window_end": window_end})
         ds.attrs.update(aero_model=args.aero, benettin_window_note=survived["note"],
-                        benettin_aperiodic_through_window=int(survived["aperiodic_through_window"]),
                         **provenance(parameters={"aero": args.aero, "U": args.U, **params.to_mapping(),
                                                  "initial_state": args.initial_state, "benettin": estimate.as_dict()}))
         write_dataset(ds, args.out)

@@ -451,6 +451,11 @@ def figure_lyapunov(args) -> plt.Figure:
                     label=r"Benettin (renormalised every "
                           rf"{float(np.nanmax(table['benettin_interval'].values)):.2g} s), $\pm$ 2 s.e.")
         methods.append("Benettin")
+        if "benettin_aperiodic_through_window" in table:  # issue 17: which exponents are of a transient
+            left = ok & (table["benettin_aperiodic_through_window"].values == 0)
+            if left.any():
+                ax.plot(U[left], lam[left], "s", ms=11, mfc="none", color="k", ls="none",
+                        label="Benettin: the trajectory settled inside its window (not an aperiodic set's exponent)")
     if "exponent" in table:
         lam, err = table["exponent"].values, table["uncertainty"].values
         ok = np.isfinite(lam)

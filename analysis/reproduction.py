@@ -347,6 +347,38 @@ def _at(summary: xr.Dataset | None, U: float, **selection) -> tuple[xr.Dataset |
     return row, used
 
 
+def chaos_kind(row: xr.Dataset) -> str:
+    """Issue 17: which kind a summary row's motion is, in words, with its horizon or lifetime:
+    a chaotic attractor as far as the record tells (aperiodic through it), transient chaos
+    (aperiodic until it left), or regular; "" for summaries without the verdict."""
+    if "aperiodic_until" not in row:
+        return ""
+    until, regime = float(row["aperiodic_until"]), str(row["regime"].values)
+    if regime == "aperiodic":
+        return f"chaotic attractor as far as its record tells (no escape within {until:.3g} s)"
+    if math.isfinite(until):
+        return f"transient chaos (aperiodic until {until:.3g} s, then {regime})"
+    return f"regular ({regime})"
+
+
+def _chaotic_speeds(sources) -> list[str]:
+    """Each speed of the first summary that has runs where the motion was aperiodic, with its kind."""
+    out = []
+    for summary in sources:
+        if summary is None or "aperiodic_until" not in summary or summary.sizes.get("U", 0) == 0:
+            continue
+        rows = summary.sel(branch=1.0) if "branch" in summary.dims and 1.0 in summary["branch"].values else summary
+        if "branch" in rows.dims:
+            continue
+        for U in rows["U"].values:
+            row = rows.sel(U=U)
+            if math.isfinite(float(row["aperiodic_until"])):
+                out.append(f"{float(U):g} m/s {chaos_kind(row)}")
+        if out:
+            return out
+    return out
+
+
 def _first_at(sources, U: float, **selection) -> tuple[xr.Dataset | None, float]:
     """:func:`_at` in the first summary that has a run near U."""
     for summary in sources:
@@ -575,6 +607,16 @@ def reproduction_table(
         row, _ = _first_at(sources, used, branch=1.0)
         if row is not None:
             regime_text = f"; regime {row['regime'].values}, 0-1 K = {_fmt(float(row['zero_one_K']), 3)}"
+            kind = chaos_kind(row)
+            if kind:
+                regime_text += f"; in this model: {kind}"
+        chaotic = _chaotic_speeds(sources)
+        if chaotic:
+            regime_text += "; speeds with aperiodic motion: " + "; ".join(chaotic)
+        if "benettin_aperiodic_through_window" in lyapunov and math.isfinite(float(lrow.get("benettin_exponent", math.nan))):
+            benettin_text += (" (its trajectory still aperiodic through the window)"
+                              if int(lrow["benettin_aperiodic_through_window"]) == 1 else
+                              " (its trajectory settled inside the window: not an aperiodic set's exponent)")
         window = (f" over {float(lrow['t_start']):.3g}-{float(lrow['t_end']):.3g} s"
                   if math.isfinite(lam) else f" ({lrow['note'].values})")
         rows.append(Row("R7", f"twin separation from d0 = 1e-6 m at {twin_U:g} m/s grows exponentially", "lambda > 0 (7-15 s)",

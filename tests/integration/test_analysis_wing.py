@@ -133,7 +133,7 @@ def test_wing_lyapunov_at_a_stable_equilibrium_is_the_leading_eigenvalue(tmp_pat
         assert float(ds["benettin_interval"].sel(U=U_STABLE)) == pytest.approx(1.0, abs=_dynamics(U_STABLE).dt)
         assert ds.attrs["aero"] == "strip" and "git_commit" in ds.attrs
         # issue 17: the exponent says whether its trajectory stayed aperiodic; rest is a fixed point
-        assert ds.attrs["benettin_aperiodic_through_window"] == 0
+        assert int(ds["benettin_aperiodic_through_window"].sel(U=U_STABLE)) == 0
         assert "settled inside the window" in ds.attrs["benettin_window_note"]
     assert lam == pytest.approx(expected, abs=0.03)
 

@@ -299,3 +299,19 @@ def test_aperiodic_through_the_end():
     assert result.regime == "aperiodic"
     assert result.aperiodic_until == pytest.approx(float(result.section["time"].values[-1]))
     assert result.verdict.startswith("aperiodic through the end")
+
+
+def test_chaos_kind_names_the_three_kinds():
+    """R7 and the figures' words for a summary row (analysis.reproduction.chaos_kind)."""
+    import xarray as xr
+
+    from analysis.reproduction import chaos_kind
+
+    def row(regime, until):
+        return xr.Dataset({"regime": ((), regime), "aperiodic_until": ((), until)})
+
+    assert chaos_kind(row("aperiodic", 150.0)).startswith("chaotic attractor") and "150 s" in chaos_kind(
+        row("aperiodic", 150.0))
+    assert chaos_kind(row("period-1", 65.2)) == "transient chaos (aperiodic until 65.2 s, then period-1)"
+    assert chaos_kind(row("period-1", math.nan)) == "regular (period-1)"
+    assert chaos_kind(xr.Dataset({"regime": ((), "aperiodic")})) == ""  # a summary older than the verdict
