@@ -10,7 +10,9 @@ Modules, one concern each:
 - :mod:`analysis.spectra`     Hann periodogram / Welch, dominant frequency, line levels in dB
 - :mod:`analysis.chaos`       the :class:`~analysis.chaos.State`/:class:`~analysis.chaos.Dynamics`
   protocols, Benettin's Lyapunov exponent, twin-trajectory separation, the 0-1 test
-- :mod:`analysis.models`      reference systems (Lorenz, Henon, logistic, Rossler) behind the protocols
+- :mod:`analysis.models`      reference systems (Lorenz, Henon, logistic, tent, Rossler) behind the protocols
+- :mod:`analysis.lifetimes`   escape times, survival, escape rate of chaotic transients (generic)
+- :mod:`analysis.wing_lifetimes`  the wing adapter of the lifetimes (``python -m analysis lifetimes``)
 - :mod:`analysis.response`    one run -> its numbers (:func:`analyse_run`)
 - :mod:`analysis.summary`     many run files -> one summary dataset (:func:`summarise_runs`)
 
