@@ -10,6 +10,7 @@ Commands (``--help`` on each lists its options with units):
 - ``spectrum RUN.nc --out F.nc``                  power spectrum of one run, lines in the attributes
 - ``separation REF.nc TWIN.nc --out D.nc``        twin-run separation d(t) and its fitted exponent
 - ``lyapunov --model lorenz``                     Benettin's exponent of a reference system, as JSON
+- ``lifetimes --U 22 --aero strip --out L.nc``    lifetimes of the wing's chaotic transients (analysis.wing_lifetimes)
 - ``figure KIND --out FIG.png ...``               one workflow figure, PNG and PDF (analysis.figures)
 - ``plan-refinement``, ``lyapunov-table``, ``reproduce``   the workflow's sweep refinement, twin-separation
   table and reproduction table R1-R14 (analysis.reproduction)
@@ -194,10 +195,15 @@ def cmd_lyapunov(args: argparse.Namespace) -> int:
     return 0
 
 
+#: Renormalisations of the wing's Benettin run before averaging starts (part of its window).
+_WING_ALIGNMENT = 10
+
+
 def _lyapunov_wing(args: argparse.Namespace) -> int:
     """Benettin's exponent of the coupled wing at --U, as JSON and (--out) a one-speed netCDF
     that ``lyapunov-table --benettin`` gathers."""
     from .cli_stability import _params
+    from .wing_lifetimes import wing_escape
 
     if args.U is None:
         raise ValueError("--model wing needs --U (m/s)")
@@ -208,13 +214,45 @@ def _lyapunov_wing(args: argparse.Namespace) -> int:
     estimate = wing_lyapunov(params, args.U, aero=args.aero, initial_state=args.initial_state,
                              transient=transient, interval=interval,
                              n_renormalisations=args.n or 150, plunge_offset=offset,
-                             n_segments=args.segments)
+                             n_segments=args.segments, alignment=_WING_ALIGNMENT)
+    # Was the reference still aperiodic through the window? The same start, run with the
+    # early stop to the window's end (issue 17: an exponent of a transient says so).
+    window_end = transient + (_WING_ALIGNMENT + estimate.n_renormalisations) * estimate.renormalisation_interval
+    escape = wing_escape(params, args.U, aero=args.aero, initial_state=args.initial_state, t_end=window_end)
+    survived = {"window": [transient, window_end], "aperiodic_through_window": not escape.escaped,
+                "note": (f"measured on a trajectory still aperiodic through [{transient:g}, {window_end:g}] s"
+                         if not escape.escaped else
+                         f"the trajectory settled inside the window ({escape.words()}): the exponent is not "
+                         "that of an aperiodic set alone")}
     if args.out:
         ds = lyapunov_dataset([(args.U, estimate)], transient=transient, plunge_offset=offset)
-        ds.attrs.update(aero_model=args.aero, **provenance(parameters={"aero": args.aero, "U": args.U, **params.to_mapping(),
-                                                                       "initial_state": args.initial_state, "benettin": estimate.as_dict()}))
+        # a variable over U, so that lyapunov-table's concatenation keeps it per speed
+        ds["benettin_aperiodic_through_window"] = ("U", np.array([int(survived["aperiodic_through_window"])], np.int8), {
+            "units": "1", "long_name": "1: the trajectory was still aperiodic through the measurement window; 0: it "
+                                       "settled on a fixed point or periodic orbit inside it",
+            "window_end": window_end})
+        ds.attrs.update(aero_model=args.aero, benettin_window_note=survived["note"],
+                        **provenance(parameters={"aero": args.aero, "U": args.U, **params.to_mapping(),
+                                                 "initial_state": args.initial_state, "benettin": estimate.as_dict()}))
         write_dataset(ds, args.out)
-    print(json.dumps(_json_safe({"model": "wing", "aero": args.aero, "U": args.U, **estimate.as_dict()}), indent=2))
+    print(json.dumps(_json_safe({"model": "wing", "aero": args.aero, "U": args.U, **estimate.as_dict(), **survived}),
+                     indent=2))
+    return 0
+
+
+def cmd_lifetimes(args: argparse.Namespace) -> int:
+    from .cli_stability import _params
+    from .figures import draw
+    from .wing_lifetimes import wing_lifetimes
+
+    ds = wing_lifetimes(_params(args.param), args.U, aero=args.aero, n_runs=args.n, horizon=args.horizon, t0=args.t0,
+                        seed_time=args.seed_time, spread=args.spread, initial_state=args.initial_state,
+                        seed=args.seed, settings=_settings(args.set),
+                        log=None if args.quiet else lambda line: print(line, file=sys.stderr))
+    write_dataset(ds, args.out)
+    print(f"wrote {args.out}: {ds.attrs['fit']}", file=sys.stderr)
+    if args.figure:
+        draw("lifetimes", argparse.Namespace(lifetimes=args.out, out=args.figure, dpi=150, label=None))
     return 0
 
 
@@ -299,6 +337,26 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the wing: parameter change (dotted config keys), repeatable")
     p.add_argument("--out", metavar="LYAPUNOV_U.nc", help="the wing: also write a one-speed netCDF (atomic)")
     p.set_defaults(func=cmd_lyapunov)
+
+    p = sub.add_parser("lifetimes", help="lifetimes of the wing's chaotic transients: N runs from the aperiodic "
+                       "set, escape times, survival and its exponential fit (netCDF, figure)")
+    p.add_argument("--U", type=float, required=True, help="speed (m/s)")
+    p.add_argument("--aero", choices=["uvlm", "strip"], default="strip", help="aerodynamic model (default strip)")
+    p.add_argument("--n", type=int, default=32, help="runs (default 32)")
+    p.add_argument("--horizon", type=float, default=100.0, help="longest run after the start (s, default 100)")
+    p.add_argument("--t0", type=float, default=5.0, help="escapes before this time are not fitted (s, default 5)")
+    p.add_argument("--seed-time", type=float, default=10.0,
+                   help="time the seed run marches onto the aperiodic set (s, default 10)")
+    p.add_argument("--spread", type=float, default=1e-3, help="largest plunge offset of a start (m, default 1e-3)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the offsets (default 0)")
+    p.add_argument("--initial-state", type=float, nargs=4, default=None, metavar=("H", "H_DOT", "ALPHA", "ALPHA_DOT"),
+                   help="the seed run's initial state in m, m/s, rad, rad/s (default: the config's)")
+    p.add_argument("--param", action="append", metavar="KEY=VALUE", help="parameter change (dotted config keys)")
+    p.add_argument("--out", required=True, metavar="LIFETIMES.nc", help="dataset to write (atomic)")
+    p.add_argument("--figure", metavar="FIG.png", help="also draw survival against time (PNG and PDF)")
+    p.add_argument("--quiet", action="store_true", help="no line per run on stderr")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    p.set_defaults(func=cmd_lifetimes)
 
     # The workflow's figures and reproduction table (issue 6): figure, plan-refinement,
     # lyapunov-table, reproduce (figures imports matplotlib only when it draws).

@@ -9,8 +9,9 @@ Kinds (paper figure in brackets): ``wake`` [3], ``polar`` [4], ``heave`` [5],
 ``time_histories`` [6], ``bifurcation`` [7], ``lco_amplitudes`` [8], ``dynamics`` [9],
 ``separation`` [10], ``decay`` [11], ``gust_response`` [13-16], ``stiffness_histories``
 [17], ``stiffness_means`` [18], ``stiffness_amplitudes`` [19], and beyond the paper
-``orbit_diagram``, ``lyapunov``, ``gust_jump_map``, and the basin maps ``basins`` (one
-speed) and ``basin_fractions`` (issue 8).
+``orbit_diagram``, ``lyapunov``, ``gust_jump_map``, the basin maps ``basins`` (one
+speed) and ``basin_fractions`` (issue 8), and ``lifetimes``, the survival of chaotic
+transients (issue 17).
 
 The numbers drawn come from :mod:`analysis` (summaries, :func:`analysis.response.analyse_run`,
 :mod:`analysis.reproduction`); nothing here changes them.
@@ -384,6 +385,30 @@ def figure_lco_amplitudes(args) -> plt.Figure:
     return fig
 
 
+def _mark_verdicts(ax, summary: xr.Dataset) -> None:
+    """Issue 17: along the top, each run whose motion was aperiodic: through the end of its
+    record (a chaotic attractor as far as the record tells; triangle up, with the record's
+    length) or only until it left for a regular regime (transient chaos; triangle down,
+    with the time it left). Summaries written before the verdict existed carry nothing."""
+    if "aperiodic_until" not in summary:
+        return
+    top = ax.get_xaxis_transform()  # x in data, y in axes fraction
+    seen = set()
+    for branch in _branches(summary):
+        rows = _branch(summary, branch)
+        until = np.asarray(rows["aperiodic_until"].values, dtype=float)
+        regime = np.asarray(rows["regime"].values).astype(str)
+        for U, t, r in zip(np.asarray(rows["U"].values, dtype=float), until, regime):
+            if not math.isfinite(t):
+                continue
+            through = r == "aperiodic"
+            kind = "aperiodic through the record" if through else "aperiodic, then left (transient chaos)"
+            ax.plot(U, 0.97 if through else 0.93, "^" if through else "v", transform=top, ms=5, ls="none",
+                    color="tab:olive" if through else "tab:red", label=None if kind in seen else kind, clip_on=False)
+            seen.add(kind)
+            ax.text(U, 0.90 if through else 0.86, f"{t:.0f} s", transform=top, fontsize=5, ha="center", va="top")
+
+
 def figure_orbit_diagram(args) -> plt.Figure:
     """Beyond the paper: Poincare points (alpha at alpha_dot = 0, downward) against U, the
     settled points of every run of the bifurcation sweep (and the long dynamics runs)."""
@@ -406,6 +431,8 @@ def figure_orbit_diagram(args) -> plt.Figure:
             fixed = _known(rows) & (rows["period_number"].values == 0)
             ax.plot(rows["U"].values[fixed], rows["mean_alpha"].values[fixed], "s", ms=2.5, color=color, ls="none")
     _mark_speeds([ax], bifurcation_speeds(summary), _stability_speeds(args, None))
+    for ds, _ in sources:
+        _mark_verdicts(ax, ds)
     ax.set_xlabel(SPEED)
     ax.set_ylabel(r"$\alpha$ at the section $\dot\alpha = 0$, downward (rad)")
     ax.set_title(f"{args.label or 'Orbit diagram'}: Poincare points against U (squares: static equilibria)", fontsize=10)
@@ -429,6 +456,11 @@ def figure_lyapunov(args) -> plt.Figure:
                     label=r"Benettin (renormalised every "
                           rf"{float(np.nanmax(table['benettin_interval'].values)):.2g} s), $\pm$ 2 s.e.")
         methods.append("Benettin")
+        if "benettin_aperiodic_through_window" in table:  # issue 17: which exponents are of a transient
+            left = ok & (table["benettin_aperiodic_through_window"].values == 0)
+            if left.any():
+                ax.plot(U[left], lam[left], "s", ms=11, mfc="none", color="k", ls="none",
+                        label="Benettin: the trajectory settled inside its window (not an aperiodic set's exponent)")
     if "exponent" in table:
         lam, err = table["exponent"].values, table["uncertainty"].values
         ok = np.isfinite(lam)
@@ -712,6 +744,44 @@ def figure_basin_fractions(args) -> plt.Figure:
     fig.tight_layout()
     return fig
 
+def figure_lifetimes(args) -> plt.Figure:
+    """Beyond the paper (issue 17): the fraction of runs still aperiodic against time, log axis,
+    with the fitted exponential tail beyond t0."""
+    ds = _open(_require(args.lifetimes, "--lifetimes LIFETIMES.nc", "lifetimes"))
+    t, S = ds["survival_time"].values, ds["survival"].values
+    horizon = float(ds.attrs["fit_horizon"])
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    # Kaplan-Meier steps, drawn to the horizon; the axis ends at half of one run's share,
+    # and a survival of zero (every run escaped) is drawn on that edge
+    floor = 0.5 / ds.sizes["run"]
+    steps_t = np.append(t, horizon)
+    steps_s = np.maximum(np.append(S, S[-1]), floor)
+    ax.step(steps_t, steps_s, where="post", color="k", label="runs still aperiodic (Kaplan-Meier)")
+    censored = ds["escaped"].values == 0
+    if censored.any():
+        ax.plot(ds["escape_time"].values[censored], np.full(censored.sum(), max(S[-1], 1e-3)), "|", color="tab:blue",
+                ms=10, label=f"censored: {int(censored.sum())} never escaped")
+    t0, kappa = float(ds.attrs["fit_t0"]), float(ds.attrs["fit_escape_rate"])
+    if kappa > 0:
+        s0 = float(S[np.searchsorted(t, t0, side="right") - 1])
+        tt = np.linspace(t0, min(horizon, t0 + math.log(s0 / floor) / kappa), 100)
+        ax.plot(tt, s0 * np.exp(-kappa * (tt - t0)), "--", color="tab:red",
+                label=rf"fit beyond $t_0$ = {t0:g} s: $\tau$ = {float(ds.attrs['fit_lifetime']):.3g} "
+                      rf"$\pm$ {float(ds.attrs['fit_lifetime_se']):.2g} s")
+    ax.set_yscale("log")
+    ax.set_ylim(floor, 1.5)
+    ax.set_xlabel(r"time since the start on the aperiodic set (s)")
+    ax.set_ylabel("fraction still aperiodic")
+    # all escaped: end the axis after the last escape rather than at an empty horizon
+    ax.set_xlim(0, horizon if censored.any() else min(horizon, 1.1 * float(ds["escape_time"].max())))
+    U = float(ds["U"]) if "U" in ds.coords else math.nan
+    ax.set_title(f"{args.label or 'Chaotic transients'}: U = {U:g} m/s ({ds.attrs.get('aero_model', '')}), "
+                 f"{ds.sizes['run']} runs", fontsize=10)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
 # ----------------------------------------------------------------------------- dispatch
 FIGURE_KINDS: dict[str, Callable] = {
     "wake": figure_wake,
@@ -732,6 +802,7 @@ FIGURE_KINDS: dict[str, Callable] = {
     "gust_jump_map": figure_gust_jump_map,
     "basins": figure_basins,
     "basin_fractions": figure_basin_fractions,
+    "lifetimes": figure_lifetimes,
 }
 
 
@@ -776,6 +847,7 @@ def _figure_options(p, set_help: str) -> None:
     p.add_argument("--stiffness", metavar="STIFFNESS.nc", help="summary over U and k_alpha2")
     p.add_argument("--lyapunov", metavar="LYAPUNOV.nc", help="python -m analysis lyapunov-table output")
     p.add_argument("--basins", metavar="BASINS.nc", help="python -m analysis basins output (basin figures)")
+    p.add_argument("--lifetimes", metavar="LIFETIMES.nc", help="python -m analysis lifetimes output")
     p.add_argument("--period-doubling", nargs="+", metavar="PD.json",
                    help="period-doubling speeds (python -m analysis floquet --system wing --pd) to mark")
     p.add_argument("--U", type=float, default=None, help="the speed in m/s (basins)")
