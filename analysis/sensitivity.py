@@ -1,0 +1,328 @@
+"""The readings study (issue 14): each unstated or ambiguous choice of the paper against the
+bifurcation speeds.
+
+A *reading* is a named set of changes to the run configuration (``config/readings.yaml``,
+schema ``analysis/readings.schema.yaml``). For each reading and aerodynamic model:
+
+1. the changes are applied to the default configuration;
+2. the elastic axis ``x_ea`` is recalibrated so that the static divergence speed is the
+   target (R1, 19 m/s), so every reading honours R1 (:func:`calibrate_elastic_axis`);
+3. with ``inertia: cg_held`` the CG stays where Table 1 puts it relative to the rig's
+   axis while the axis moves, so ``x_alpha`` follows (and ``cg_held_parallel_axis`` moves
+   ``I_alpha`` too, by the parallel-axis theorem with the wing mass);
+4. the static equilibria and their stability are computed on the speed grid and the
+   bifurcation speeds it brackets are located (:mod:`analysis.equilibria`): the
+   pitchfork U_s, the Hopf speed U_H and its frequency f_H, the restabilisation speed U_R
+   and the static points at 22 and 32 m/s (R3, R8).
+
+One reading of one model is one netCDF (:func:`reading_dataset`, ``python -m analysis
+sensitivity-reading``), so the study fans out as independent jobs and resumes where it
+stopped; :func:`collect` stacks them over ``(reading, model)`` into
+``results/analysis/sensitivity.nc`` and writes the table and the figure
+(``python -m analysis sensitivity``).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from functools import cache
+from importlib import resources
+from pathlib import Path
+from typing import Any, Callable, Mapping, Sequence
+
+import jsonschema
+import numpy as np
+import xarray as xr
+
+from solver import Parameters
+from solver.io import provenance
+from solver.parameters import load_yaml
+
+from .equilibria import locate_wing_bifurcations, steady_loads_function, wing_equilibria
+
+#: Speeds (m/s) whose static points the paper gives: R3 (22 m/s) and R8 (32 m/s).
+STATIC_POINT_SPEEDS = (22.0, 32.0)
+#: How x_alpha and I_alpha follow the recalibrated axis (schema ``inertia``).
+INERTIA_RULES = ("as_given", "cg_held", "cg_held_parallel_axis")
+#: Pitch (rad) of the steady probe of the calibration: the steady loads are linear in alpha
+#: to ~alpha^2 relative there (1e-8), far below the 1e-9 m the axis is reported to.
+_PROBE_ALPHA = 1e-4
+
+
+# ----------------------------------------------------------------------------- readings
+@dataclass(frozen=True)
+class Reading:
+    """One reading: ``changes`` (dotted config keys -> values) and the inertia rule."""
+
+    name: str
+    question: str
+    changes: Mapping[str, Any] = field(default_factory=dict)
+    inertia: str = "as_given"
+    models: tuple[str, ...] = ("strip", "uvlm")
+
+
+@dataclass(frozen=True)
+class ReadingsFile:
+    """A validated readings file (``config/readings.yaml``)."""
+
+    target_divergence_speed: float
+    speeds: tuple[float, ...]
+    readings: tuple[Reading, ...]
+    reference_axis: float | None = None
+
+    def reading(self, name: str) -> Reading:
+        for reading in self.readings:
+            if reading.name == name:
+                return reading
+        raise ValueError(f"--reading {name!r} is not in the readings file; valid: "
+                         f"{', '.join(r.name for r in self.readings)}")
+
+
+@cache
+def _schema() -> dict:
+    return load_yaml(resources.files("analysis").joinpath("readings.schema.yaml").read_text(encoding="utf-8"))
+
+
+def load_readings(path: str | Path) -> ReadingsFile:
+    """Read and validate a readings file. Every problem is a ``ValueError`` that names the
+    file and the key path, before any work starts; each reading's changes are checked
+    against the solver's schema (:meth:`solver.Parameters.updated`)."""
+    path = Path(path)
+    try:
+        mapping = load_yaml(path.read_text(encoding="utf-8"))
+    except OSError as err:
+        raise ValueError(f"readings file {str(path)!r} cannot be read: {err.strerror}") from None
+    errors = sorted(jsonschema.Draft202012Validator(_schema()).iter_errors(mapping), key=lambda e: list(e.path))
+    if errors:
+        err = errors[0]
+        where = ".".join(str(p) for p in err.absolute_path) or "(top level)"
+        raise ValueError(f"readings file {str(path)!r}, key '{where}': {err.message}")
+    speeds = tuple(float(u) for u in mapping["speeds"])
+    if any(b <= a for a, b in zip(speeds, speeds[1:])):
+        raise ValueError(f"readings file {str(path)!r}, key 'speeds': must increase strictly, got {list(speeds)}")
+    readings = []
+    for i, item in enumerate(mapping["readings"]):
+        reading = Reading(name=item["name"], question=item["question"], changes=dict(item["changes"]),
+                          inertia=item.get("inertia", "as_given"), models=tuple(item.get("models", ("strip", "uvlm"))))
+        try:
+            Parameters().updated(reading.changes)
+        except ValueError as err:
+            raise ValueError(f"readings file {str(path)!r}, readings[{i}] ({reading.name}): {err}") from None
+        if reading.inertia != "as_given" and mapping.get("reference_axis") is None:
+            raise ValueError(f"readings file {str(path)!r}, readings[{i}] ({reading.name}): inertia "
+                             f"{reading.inertia!r} needs the key 'reference_axis' (m from the leading edge)")
+        readings.append(reading)
+    names = [r.name for r in readings]
+    if len(set(names)) != len(names):
+        raise ValueError(f"readings file {str(path)!r}, key 'readings': names must be unique, got {names}")
+    reference = mapping.get("reference_axis")
+    return ReadingsFile(float(mapping["target_divergence_speed"]), speeds, tuple(readings),
+                        None if reference is None else float(reference))
+
+
+# ----------------------------------------------------------------------------- calibration
+def pitch_stiffness_line(params: Parameters, aero: str, U: float) -> tuple[float, float]:
+    """``(dM/dalpha about the configured axis, dL/dalpha)`` of the steady wing at ``U`` (N m/rad, N/rad).
+
+    The aerodynamic pitch stiffness about any other axis ``x`` follows exactly, since a
+    moment moves with its force: ``dM_x/dalpha = dM/dalpha + dL/dalpha (x - x_ea)``."""
+    loads = steady_loads_function(params, aero)
+    lift, moment = loads(_PROBE_ALPHA, U)
+    return moment / _PROBE_ALPHA, lift / _PROBE_ALPHA
+
+
+def calibrate_elastic_axis(params: Parameters, aero: str, divergence_speed: float) -> float:
+    """The ``x_ea`` (m from the leading edge) whose static divergence speed is ``divergence_speed``
+    (m/s) for the aerodynamic model ``aero``: where the aerodynamic pitch stiffness equals the
+    spring's, ``dM_ea/dalpha (U_s) = k_alpha0``.
+
+    The stiffness is linear in the axis (:func:`pitch_stiffness_line`), so one steady solve
+    gives the root exactly; for the UVLM it is the root that
+    :func:`solver.calibration.calibrate_elastic_axis` brackets (a test checks the two agree)."""
+    if not (math.isfinite(divergence_speed) and divergence_speed > 0):
+        raise ValueError(f"divergence speed must be a finite speed > 0 m/s, got {divergence_speed!r}")
+    slope_moment, slope_lift = pitch_stiffness_line(params, aero, divergence_speed)
+    if not slope_lift > 0:
+        raise ValueError(f"the {aero} wing has no positive lift slope ({slope_lift:.4g} N/rad); cannot calibrate x_ea")
+    x_ea = params.x_ea + (params.k_alpha0 - slope_moment) / slope_lift
+    if not 0.0 <= x_ea <= params.chord:
+        raise ValueError(f"divergence speed {divergence_speed} m/s needs x_ea = {x_ea:.4g} m with the {aero} model, "
+                         f"outside the chord [0, {params.chord}] m")
+    return float(x_ea)
+
+
+def reading_parameters(reading: Reading, aero: str, study: ReadingsFile) -> Parameters:
+    """The reading's wing: the default configuration with its changes, ``x_ea`` recalibrated to
+    the study's divergence speed and the inertia rule applied (module docstring)."""
+    params = Parameters().updated(reading.changes)
+    x_ea = calibrate_elastic_axis(params, aero, study.target_divergence_speed)
+    changes: dict[str, float] = {"x_ea": round(x_ea, 12)}
+    if reading.inertia != "as_given":
+        b, reference = params.semi_chord, float(study.reference_axis)
+        x_cg = reference + params.x_alpha * b           # Table 1's CG, from the leading edge (m)
+        x_alpha = (x_cg - x_ea) / b
+        changes["x_alpha"] = x_alpha
+        if reading.inertia == "cg_held_parallel_axis":
+            # I about the CG is Table 1's I_alpha less m_W d^2 at the reference axis; add back at the new one.
+            I_cg = params.I_alpha - params.m_wing * (params.x_alpha * b) ** 2
+            changes["I_alpha"] = I_cg + params.m_wing * (x_alpha * b) ** 2
+    return params.updated(changes)
+
+
+# ----------------------------------------------------------------------------- one reading
+#: Located quantities of one reading: (dataset variable, equilibria attribute, units, long name).
+LOCATED = (
+    ("divergence_speed", "pitchfork_speed_map", "m s-1", "static divergence (pitchfork) speed U_s of the one-step map"),
+    ("hopf_speed", "hopf_speed", "m s-1", "Hopf speed U_H: the static branches lose stability through a complex pair"),
+    ("hopf_frequency", "hopf_frequency", "Hz", "frequency f_H of the pair at the Hopf speed"),
+    ("restabilisation_speed", "restabilisation_speed", "m s-1", "restabilisation speed U_R: the static branches regain stability"),
+    ("trivial_flutter_speed", "trivial_flutter_speed", "m s-1", "flutter speed of the trivial branch (NaN: none in the grid)"),
+)
+
+
+def reading_dataset(reading: Reading, aero: str, study: ReadingsFile, *, tol: float = 0.01,
+                    log: Callable[[str], None] | None = None, command: str | None = None) -> xr.Dataset:
+    """The reading's numbers for the model ``aero`` (module docstring) as a dataset with the
+    scalar coordinates ``reading`` and ``model``; the calibrated parameters are in its
+    provenance. ``tol`` (m/s) is the width of every located speed's bracket."""
+    if aero not in reading.models:
+        raise ValueError(f"reading {reading.name!r} is for the models {list(reading.models)}, not {aero!r}")
+    params = reading_parameters(reading, aero, study)
+    if log:
+        log(f"{reading.name} ({aero}): x_ea = {params.x_ea:.9f} m, x_alpha = {params.x_alpha:.6g}, "
+            f"I_alpha = {params.I_alpha:.6g} kg m2")
+    speeds = sorted(set(study.speeds) | set(STATIC_POINT_SPEEDS))
+    equilibria, found = wing_equilibria(params, aero, speeds, log=log)
+    locate_wing_bifurcations(equilibria, params, aero, tol=tol, found=found, log=log)
+    data: dict[str, tuple] = {}
+    for name, attr, units, long_name in LOCATED:
+        data[name] = ((), float(equilibria.attrs.get(attr, math.nan)), {"units": units, "long_name": long_name})
+    upper = equilibria.sel(branch="upper", U=list(STATIC_POINT_SPEEDS))
+    point = {"units": "m s-1", "long_name": "speed of the paper's static points (R3, R8)"}
+    data["alpha_static"] = (("U_point",), upper["alpha"].values,
+                            {"units": "rad", "long_name": "pitch of the upper static branch (steady loads)"})
+    data["h_static"] = (("U_point",), np.abs(upper["h"].values),
+                        {"units": "m", "long_name": "plunge magnitude of the upper static branch (steady loads)"})
+    data["static_stable"] = (("U_point",), upper["stable"].values,
+                             {"units": "1", "long_name": "linear stability of the upper static branch",
+                              "flag_values": np.array([-1, 0, 1], dtype=np.int8),
+                              "flag_meanings": "not_computed unstable stable"})
+    for name, value, units in (("x_ea", params.x_ea, "m"), ("x_alpha", params.x_alpha, "1"),
+                               ("I_alpha", params.I_alpha, "kg m2")):
+        data[name] = ((), value, {"units": units, "long_name": f"{name} of the calibrated reading"})
+    ds = xr.Dataset({k: xr.Variable(*v) for k, v in data.items()},
+                    coords={"U_point": ("U_point", np.array(STATIC_POINT_SPEEDS), point),
+                            "reading": ((), reading.name, {"long_name": "reading of the paper's unstated choices"}),
+                            "model": ((), aero, {"long_name": "aerodynamic model"})})
+    ds.attrs.update(provenance(parameters={"aero": aero, "reading": reading.name, "question": reading.question,
+                                           "changes": dict(reading.changes), "inertia": reading.inertia,
+                                           "target_divergence_speed": study.target_divergence_speed,
+                                           "speeds": list(speeds), "tol": tol, **params.to_mapping()},
+                                command=command))
+    ds.attrs.update(title=f"Readings study: {reading.name} ({aero})", question=reading.question)
+    return ds
+
+
+# ----------------------------------------------------------------------------- the study
+def collect(paths: Sequence[str | Path]) -> xr.Dataset:
+    """Stack one-reading datasets over the dims ``(reading, model)`` (missing pairs are NaN).
+    ``ds.sel(reading="as-read", model="uvlm")`` gives one reading's numbers."""
+    parts = []
+    for path in paths:
+        with xr.open_dataset(path) as part:
+            if "reading" not in part.coords or "model" not in part.coords:
+                raise ValueError(f"{str(path)!r} is not a readings-study dataset (no reading/model coordinates)")
+            parts.append(part.load())
+    if not parts:
+        raise ValueError("no readings-study datasets given")
+    expanded = [p.expand_dims(["reading", "model"]) for p in parts]
+    ds = xr.combine_by_coords([p.drop_attrs() for p in expanded], combine_attrs="drop")
+    questions = {str(p.reading.values): p.attrs.get("question", "") for p in parts}
+    ds["question"] = ("reading", [questions[str(r)] for r in ds.reading.values],
+                      {"long_name": "the choice each reading answers"})
+    ds.attrs.update(provenance(parameters={"datasets": [str(p) for p in paths],
+                                           "per_reading": [json.loads(p.attrs["parameters"]) for p in parts]}))
+    ds.attrs["title"] = "Readings of the paper's unstated choices against the bifurcation speeds (issue 14)"
+    return ds
+
+
+# ----------------------------------------------------------------------------- table and figure
+@cache
+def paper_values() -> dict:
+    """The paper's numbers (``analysis/paper.yaml``)."""
+    return load_yaml(resources.files("analysis").joinpath("paper.yaml").read_text(encoding="utf-8"))
+
+
+def _cell(value: float, digits: int = 2) -> str:
+    return "–" if not math.isfinite(value) else f"{value:.{digits}f}"
+
+
+def _percent(value: float, target: float) -> str:
+    return "" if not math.isfinite(value) else f" ({100 * (value - target) / target:+.1f} %)"
+
+
+def table_markdown(ds: xr.Dataset) -> str:
+    """One row per (reading, model): the located speeds and the static points against the paper."""
+    paper = paper_values()
+    points = {p["U"]: p for p in paper["static_points"]}
+    titles = ["reading", "model", "x_ea (m)", "x_alpha", "U_s (m/s)", "U_H (m/s)", "f_H (Hz)", "U_R (m/s)"]
+    titles += [f"alpha_s, h_s at {U:g} m/s" for U in ds.U_point.values]
+    lines = ["| " + " | ".join(titles) + " |", "|" + "---|" * len(titles),
+             "| paper | | | | {:g} | {:g} | {:g} (R5) | < {:g} (static at {:g}) | ".format(
+                 paper["divergence_speed"], paper["hopf_speed"], paper["hopf_frequency"],
+                 paper["static_stable_at"], paper["static_stable_at"])
+             + " | ".join(f"{points[U]['alpha']:g} rad, {points[U]['h']:g} m" for U in ds.U_point.values) + " |"]
+    for reading in ds.reading.values:
+        for model in ds.model.values:
+            row = ds.sel(reading=reading, model=model)
+            if not np.isfinite(float(row.x_ea)):
+                continue
+            U_H = float(row.hopf_speed)
+            cells = [str(reading), str(model), f"{float(row.x_ea):.5f}", f"{float(row.x_alpha):.3f}",
+                     _cell(float(row.divergence_speed)),
+                     _cell(U_H) + _percent(U_H, paper["hopf_speed"]),
+                     _cell(float(row.hopf_frequency), 3), _cell(float(row.restabilisation_speed))]
+            for U in ds.U_point.values:
+                at = row.sel(U_point=U)
+                stable = {1: "stable", 0: "unstable"}.get(int(at.static_stable), "")
+                cells.append(f"{_cell(float(at.alpha_static), 3)} rad, {_cell(float(at.h_static), 4)} m {stable}".strip())
+            lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def draw(ds: xr.Dataset, out: str | Path, dpi: int = 150) -> list[Path]:
+    """The flutter window of each reading: U_H to U_R as a bar per (reading, model), with
+    the paper's U_H and the paper's static 32 m/s as lines."""
+    from .figures import plt, save_figure
+
+    paper = paper_values()
+    readings = list(ds.reading.values)
+    models = list(ds.model.values)
+    fig, ax = plt.subplots(figsize=(7.5, 0.32 * len(readings) * len(models) + 1.5))
+    colours = {"uvlm": "C0", "strip": "C1"}
+    y = 0
+    ticks, labels = [], []
+    for reading in readings[::-1]:
+        for model in models:
+            row = ds.sel(reading=reading, model=model)
+            U_H, U_R = float(row.hopf_speed), float(row.restabilisation_speed)
+            if math.isfinite(U_H):
+                end = U_R if math.isfinite(U_R) else float(ds.U_point.max()) * 1.6
+                ax.plot([U_H, end], [y, y], color=colours.get(str(model), "k"), lw=5, solid_capstyle="butt",
+                        label=str(model) if reading == readings[-1] else None)
+                if not math.isfinite(U_R):
+                    ax.annotate("", xy=(end, y), xytext=(end - 1, y), arrowprops={"arrowstyle": "->"})
+            ticks.append(y)
+            labels.append(f"{reading} ({model})")
+            y += 1
+    ax.axvline(paper["hopf_speed"], color="k", ls="--", lw=1, label=f"paper U_H = {paper['hopf_speed']:g} m/s")
+    ax.axvline(paper["static_stable_at"], color="k", ls=":", lw=1,
+               label=f"paper static at {paper['static_stable_at']:g} m/s")
+    ax.set_yticks(ticks, labels, fontsize=7)
+    ax.set_xlabel("U (m/s): unstable static branches from U_H to U_R")
+    ax.set_title(f"Flutter window of each reading (x_ea calibrated to U_s = {paper['divergence_speed']:g} m/s)")
+    ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    return save_figure(fig, out, dpi)
