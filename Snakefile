@@ -6,6 +6,7 @@
 #   snakemake -n                                          what would run, and why
 #   snakemake --report results/report.html                self-contained report
 #   snakemake --cores 2 basins                            basin maps (issue 8; not part of all)
+#   snakemake --cores 2 sensitivity                       the readings study (issue 14; not part of all)
 #
 # The default profile (profiles/default -> workflow/profiles/default) sets rerun-incomplete,
 # keep-going and quiet shell commands. Stages: workflow/rules/{simulate,analyse,figures,report}.smk;
@@ -41,7 +42,7 @@ rule all:
         "results/config.yaml",
 
 
-localrules: all, basins, effective_config, docs_figures, equilibria
+localrules: all, basins, sensitivity, effective_config, docs_figures, equilibria
 
 
 include: "workflow/rules/simulate.smk"
@@ -49,3 +50,4 @@ include: "workflow/rules/analyse.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/basins.smk"
+include: "workflow/rules/sensitivity.smk"

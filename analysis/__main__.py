@@ -311,6 +311,11 @@ def build_parser() -> argparse.ArgumentParser:
     from .cli_stability import register as register_stability
 
     register_stability(sub)
+
+    # The readings study (issue 14): sensitivity-reading, sensitivity.
+    from .sensitivity import register as register_sensitivity
+
+    register_sensitivity(sub)
     return parser
 
 

@@ -24,8 +24,10 @@ stopped; :func:`collect` stacks them over ``(reading, model)`` into
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
+import sys
 from dataclasses import dataclass, field
 from functools import cache
 from importlib import resources
@@ -37,10 +39,11 @@ import numpy as np
 import xarray as xr
 
 from solver import Parameters
-from solver.io import provenance
+from solver.io import provenance, write_dataset, write_text
 from solver.parameters import load_yaml
 
 from .equilibria import locate_wing_bifurcations, steady_loads_function, wing_equilibria
+from .figures import _pyplot, _save
 
 #: Speeds (m/s) whose static points the paper gives: R3 (22 m/s) and R8 (32 m/s).
 STATIC_POINT_SPEEDS = (22.0, 32.0)
@@ -157,8 +160,10 @@ def reading_parameters(reading: Reading, aero: str, study: ReadingsFile) -> Para
     """The reading's wing: the default configuration with its changes, ``x_ea`` recalibrated to
     the study's divergence speed and the inertia rule applied (module docstring)."""
     params = Parameters().updated(reading.changes)
-    x_ea = calibrate_elastic_axis(params, aero, study.target_divergence_speed)
-    changes: dict[str, float] = {"x_ea": round(x_ea, 12)}
+    # Rounded to 1e-12 m (far below the calibration's own 1e-9 m) so that the stored value
+    # rebuilds the same wing; x_alpha below is computed from the rounded axis.
+    x_ea = round(calibrate_elastic_axis(params, aero, study.target_divergence_speed), 12)
+    changes: dict[str, float] = {"x_ea": x_ea}
     if reading.inertia != "as_given":
         b, reference = params.semi_chord, float(study.reference_axis)
         x_cg = reference + params.x_alpha * b           # Table 1's CG, from the leading edge (m)
@@ -174,11 +179,17 @@ def reading_parameters(reading: Reading, aero: str, study: ReadingsFile) -> Para
 # ----------------------------------------------------------------------------- one reading
 #: Located quantities of one reading: (dataset variable, equilibria attribute, units, long name).
 LOCATED = (
-    ("divergence_speed", "pitchfork_speed_map", "m s-1", "static divergence (pitchfork) speed U_s of the one-step map"),
+    ("divergence_speed", "pitchfork_speed", "m s-1", "static divergence (pitchfork) speed U_s of the steady continuation "
+                                                     "(the calibration's target, a check)"),
+    ("divergence_speed_map", "pitchfork_speed_map", "m s-1", "pitchfork speed of the one-step map (the trivial branch's "
+                                                             "real multiplier through +1; NaN: the branch is already "
+                                                             "unstable, see trivial_flutter_speed)"),
     ("hopf_speed", "hopf_speed", "m s-1", "Hopf speed U_H: the static branches lose stability through a complex pair"),
     ("hopf_frequency", "hopf_frequency", "Hz", "frequency f_H of the pair at the Hopf speed"),
     ("restabilisation_speed", "restabilisation_speed", "m s-1", "restabilisation speed U_R: the static branches regain stability"),
     ("trivial_flutter_speed", "trivial_flutter_speed", "m s-1", "flutter speed of the trivial branch (NaN: none in the grid)"),
+    ("trivial_stable_below_divergence", "", "1", "1 if the trivial branch is stable at every grid speed below U_s (R1), "
+                                                 "else 0"),
 )
 
 
@@ -197,8 +208,11 @@ def reading_dataset(reading: Reading, aero: str, study: ReadingsFile, *, tol: fl
     equilibria, found = wing_equilibria(params, aero, speeds, log=log)
     locate_wing_bifurcations(equilibria, params, aero, tol=tol, found=found, log=log)
     data: dict[str, tuple] = {}
+    below = equilibria.U.values < equilibria.attrs["pitchfork_speed"]
+    trivial_stable = equilibria["stable"].sel(branch="trivial").values[below] == 1
+    equilibria.attrs["trivial_stable_below_divergence"] = float(trivial_stable.all())
     for name, attr, units, long_name in LOCATED:
-        data[name] = ((), float(equilibria.attrs.get(attr, math.nan)), {"units": units, "long_name": long_name})
+        data[name] = ((), float(equilibria.attrs.get(attr or name, math.nan)), {"units": units, "long_name": long_name})
     upper = equilibria.sel(branch="upper", U=list(STATIC_POINT_SPEEDS))
     point = {"units": "m s-1", "long_name": "speed of the paper's static points (R3, R8)"}
     data["alpha_static"] = (("U_point",), upper["alpha"].values,
@@ -267,10 +281,10 @@ def table_markdown(ds: xr.Dataset) -> str:
     """One row per (reading, model): the located speeds and the static points against the paper."""
     paper = paper_values()
     points = {p["U"]: p for p in paper["static_points"]}
-    titles = ["reading", "model", "x_ea (m)", "x_alpha", "U_s (m/s)", "U_H (m/s)", "f_H (Hz)", "U_R (m/s)"]
+    titles = ["reading", "model", "x_ea (m)", "x_alpha", "U_s (m/s)", "below U_s", "U_H (m/s)", "f_H (Hz)", "U_R (m/s)"]
     titles += [f"alpha_s, h_s at {U:g} m/s" for U in ds.U_point.values]
     lines = ["| " + " | ".join(titles) + " |", "|" + "---|" * len(titles),
-             "| paper | | | | {:g} | {:g} | {:g} (R5) | < {:g} (static at {:g}) | ".format(
+             "| paper | | | | {:g} | stable | {:g} | {:g} (R5) | < {:g} (static at {:g}) | ".format(
                  paper["divergence_speed"], paper["hopf_speed"], paper["hopf_frequency"],
                  paper["static_stable_at"], paper["static_stable_at"])
              + " | ".join(f"{points[U]['alpha']:g} rad, {points[U]['h']:g} m" for U in ds.U_point.values) + " |"]
@@ -282,6 +296,8 @@ def table_markdown(ds: xr.Dataset) -> str:
             U_H = float(row.hopf_speed)
             cells = [str(reading), str(model), f"{float(row.x_ea):.5f}", f"{float(row.x_alpha):.3f}",
                      _cell(float(row.divergence_speed)),
+                     "stable" if float(row.trivial_stable_below_divergence) == 1
+                     else f"flutter at {_cell(float(row.trivial_flutter_speed))}",
                      _cell(U_H) + _percent(U_H, paper["hopf_speed"]),
                      _cell(float(row.hopf_frequency), 3), _cell(float(row.restabilisation_speed))]
             for U in ds.U_point.values:
@@ -295,9 +311,8 @@ def table_markdown(ds: xr.Dataset) -> str:
 def draw(ds: xr.Dataset, out: str | Path, dpi: int = 150) -> list[Path]:
     """The flutter window of each reading: U_H to U_R as a bar per (reading, model), with
     the paper's U_H and the paper's static 32 m/s as lines."""
-    from .figures import plt, save_figure
-
     paper = paper_values()
+    plt = _pyplot()
     readings = list(ds.reading.values)
     models = list(ds.model.values)
     fig, ax = plt.subplots(figsize=(7.5, 0.32 * len(readings) * len(models) + 1.5))
@@ -325,4 +340,56 @@ def draw(ds: xr.Dataset, out: str | Path, dpi: int = 150) -> list[Path]:
     ax.set_title(f"Flutter window of each reading (x_ea calibrated to U_s = {paper['divergence_speed']:g} m/s)")
     ax.legend(fontsize=7, loc="lower right")
     fig.tight_layout()
-    return save_figure(fig, out, dpi)
+    return _save(fig, out, dpi)
+
+
+# ----------------------------------------------------------------------------- command line
+def _log(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)
+
+
+def cmd_reading(args: argparse.Namespace) -> int:
+    """``sensitivity-reading``: one reading of one model -> netCDF."""
+    study = load_readings(args.readings)
+    reading = study.reading(args.reading)
+    if not (math.isfinite(args.tol) and args.tol > 0):
+        raise ValueError(f"--tol must be a speed > 0 m/s, got {args.tol!r}")
+    ds = reading_dataset(reading, args.aero, study, tol=args.tol, log=_log)
+    write_dataset(ds, args.out)
+    _log(f"wrote {args.out}: U_s = {float(ds.divergence_speed):.4g}, U_H = {float(ds.hopf_speed):.4g} m/s "
+         f"at {float(ds.hopf_frequency):.4g} Hz, U_R = {float(ds.restabilisation_speed):.4g} m/s")
+    return 0
+
+
+def cmd_study(args: argparse.Namespace) -> int:
+    """``sensitivity``: stack one-reading datasets, write the study's dataset, table and figure."""
+    for path in args.datasets:
+        if not Path(path).is_file():
+            raise ValueError(f"readings-study dataset not found: {path}")
+    ds = collect(args.datasets)
+    write_dataset(ds, args.out)
+    if args.table:
+        write_text(args.table, table_markdown(ds))
+    if args.figure:
+        draw(ds, args.figure)
+    _log(f"wrote {args.out}: {dict(ds.sizes)}")
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``sensitivity-reading`` and ``sensitivity`` to ``python -m analysis``."""
+    p = sub.add_parser("sensitivity-reading", help="one reading of the paper's unstated choices: calibrated x_ea, "
+                                                   "U_s, U_H, f_H, U_R and the static points -> netCDF")
+    p.add_argument("--readings", default="config/readings.yaml", help="readings file (default config/readings.yaml)")
+    p.add_argument("--reading", required=True, help="name of the reading in the file")
+    p.add_argument("--aero", choices=("uvlm", "strip"), default="uvlm")
+    p.add_argument("--tol", type=float, default=0.01, help="bracket width of every located speed (m/s, default 0.01)")
+    p.add_argument("--out", required=True, metavar="READING.nc")
+    p.set_defaults(func=cmd_reading)
+
+    p = sub.add_parser("sensitivity", help="the readings study: one-reading datasets -> sensitivity.nc, table, figure")
+    p.add_argument("datasets", nargs="+", metavar="READING.nc", help="outputs of sensitivity-reading")
+    p.add_argument("--out", default="results/analysis/sensitivity.nc", metavar="SENSITIVITY.nc")
+    p.add_argument("--table", metavar="SENSITIVITY.md", help="also write the Markdown table here")
+    p.add_argument("--figure", metavar="SENSITIVITY.png", help="also draw the flutter windows here (PNG + PDF)")
+    p.set_defaults(func=cmd_study)

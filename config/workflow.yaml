@@ -72,6 +72,9 @@ sweeps:
     h0: {start: -0.04, stop: 0.04, step: 0.008}     # m, 11 values
     t_end: 20.0               # s, longest run; runs stop early once settled
     match_tol: 0.02
+  sensitivity:                # the readings study (issue 14): `snakemake --cores 2 sensitivity` only
+    readings: config/readings.yaml
+    models: [strip, uvlm]
   polar:                      # Fig. 4 (steady UVLM)
     aspect_ratio: 1.7
     camber: NACA23012

@@ -428,6 +428,25 @@ properties:
             description: Width of the final speed bracket of each period doubling.
           aero:
             $ref: "#/$defs/aero"
+      sensitivity:
+        type: object
+        additionalProperties: false
+        description: >-
+          The readings study (issue 14), the `sensitivity` target only (`snakemake --cores 2
+          sensitivity`), not part of `all`: every reading of the readings file for each of its
+          models that is listed here, one job each (`python -m analysis sensitivity-reading`), then
+          results/analysis/sensitivity.nc, results/sensitivity.md and results/figures/sensitivity.png
+          (`python -m analysis sensitivity`). Cost: about 6 s of CPU per strip reading; the UVLM's
+          is in docs/fidelity.md.
+        properties:
+          readings:
+            type: string
+            description: "The readings file (schema analysis/readings.schema.yaml)."
+          models:
+            type: array
+            minItems: 1
+            description: "Aerodynamic models to run the readings for (a reading runs for those of its own models that are listed)."
+            items: {enum: [uvlm, strip]}
       basins:
         type: object
         additionalProperties: false

@@ -1,0 +1,161 @@
+"""The readings study (issue 14): the readings file, the calibration of every reading, the
+inertia rules, one strip reading end to end, and the study's dataset, table and figure."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from analysis.sensitivity import (
+    Reading, ReadingsFile, calibrate_elastic_axis, collect, draw, load_readings, reading_dataset,
+    reading_parameters, table_markdown,
+)
+from solver import Parameters
+from solver.calibration import calibrate_elastic_axis as calibrate_with_uvlm
+
+REPO = Path(__file__).resolve().parents[2]
+READINGS = REPO / "config" / "readings.yaml"
+
+
+def _write(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "readings.yaml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def test_the_shipped_readings_file_is_valid_and_covers_the_issue_s_choices():
+    study = load_readings(READINGS)
+    assert study.target_divergence_speed == 19.0
+    assert {22.0, 32.0} <= set(study.speeds)           # the paper's static points
+    names = {r.name for r in study.readings}
+    # load magnitude, inertial coupling, damping and numerics each have at least one reading
+    assert {"half-loads", "half-span-1.3", "load-factor-0.675", "cg-held", "cg-held-parallel-axis",
+            "plunge-mass-wing", "no-damping", "lattice-8x28", "wake-frozen", "dt-1"} <= names
+
+
+@pytest.mark.parametrize("text, words", [
+    ("target_divergence_speed: 19\nspeeds: [20, 22]\nreadings: [{name: a, question: q, changes: {rho: -1}}]",
+     ["readings[0] (a)", "rho", "valid"]),
+    ("target_divergence_speed: 19\nspeeds: [20, 22]\nreadings: [{name: a, question: q, changes: {no_such_key: 1}}]",
+     ["readings[0] (a)", "no_such_key"]),
+    ("target_divergence_speed: 19\nspeeds: [22, 20]\nreadings: [{name: a, question: q, changes: {}}]",
+     ["'speeds'", "increase"]),
+    ("target_divergence_speed: 19\nspeeds: [20, 22]\nreadings: [{name: a, question: q, changes: {}, inertia: cg_held}]",
+     ["reference_axis"]),
+    ("target_divergence_speed: -3\nspeeds: [20, 22]\nreadings: [{name: a, question: q, changes: {}}]",
+     ["target_divergence_speed"]),
+    ("target_divergence_speed: 19\nspeeds: [20, 22]\nreadings: [{name: a, question: q, changes: {}, extra: 1}]",
+     ["readings.0", "extra"]),
+    ("target_divergence_speed: 19\nspeeds: [20, 22]\nreadings: [{name: a, question: q, changes: {}},"
+     " {name: a, question: r, changes: {}}]", ["unique"]),
+])
+def test_a_bad_readings_file_is_refused_naming_the_key(tmp_path, text, words):
+    with pytest.raises(ValueError) as err:
+        load_readings(_write(tmp_path, text))
+    for word in words:
+        assert word in str(err.value)
+
+
+def test_an_unknown_reading_names_the_valid_ones():
+    with pytest.raises(ValueError, match="as-read"):
+        load_readings(READINGS).reading("no-such-reading")
+
+
+def test_the_calibration_matches_the_solver_s_for_the_uvlm():
+    # Both solve dM_ea/dalpha = k_alpha0 from a steady solve at the probe pitch 1e-4 rad; one takes
+    # the moment about the leading edge and moves it to the axis, the other takes it about the
+    # configured axis. At a finite pitch the panel forces have a chordwise part ~alpha at heights
+    # ~alpha c, so moving the moment is exact only to O(alpha^2 c) = 1e-8 x 0.27 m = 2.7e-9 m.
+    params = Parameters().updated({"rho": 0.9})
+    assert abs(calibrate_elastic_axis(params, "uvlm", 19.0) - calibrate_with_uvlm(params, 19.0)) < 1e-8
+
+
+def test_the_strip_calibration_is_strip_theory_s_divergence_axis():
+    # Steady strip theory: L = q S a0 e alpha at the quarter chord, so divergence at U_s needs
+    # (x_ea - c/4) q S a0 e = k_alpha0. The loads are exactly linear in alpha, so only rounding differs.
+    params = Parameters().updated({"strip.finite_span_factor": 0.6, "span": 1.1})
+    q = 0.5 * params.rho * 19.0**2
+    expected = 0.25 * params.chord + params.k_alpha0 / (q * params.area * params.strip.lift_slope * 0.6)
+    assert calibrate_elastic_axis(params, "strip", 19.0) == pytest.approx(expected, rel=1e-12)
+
+
+def test_an_axis_outside_the_chord_is_refused():
+    with pytest.raises(ValueError, match="outside the chord"):
+        calibrate_elastic_axis(Parameters(), "strip", 3.0)
+
+
+def _study(**kwargs) -> ReadingsFile:
+    return ReadingsFile(target_divergence_speed=19.0, speeds=(12.0, 18.0, 20.0, 22.0, 24.0, 32.0, 44.0),
+                        readings=(), reference_axis=0.042566, **kwargs)
+
+
+def test_cg_held_keeps_the_centre_of_gravity_and_the_parallel_axis_keeps_the_inertia_about_it():
+    study, table1 = _study(), Parameters()
+    b = table1.semi_chord
+    x_cg = study.reference_axis + table1.x_alpha * b
+    I_cg = table1.I_alpha - table1.m_wing * (table1.x_alpha * b) ** 2
+    held = reading_parameters(Reading("h", "q", {}, "cg_held"), "strip", study)
+    moved = reading_parameters(Reading("p", "q", {}, "cg_held_parallel_axis"), "strip", study)
+    as_given = reading_parameters(Reading("g", "q", {}), "strip", study)
+    for params in (held, moved, as_given):
+        assert params.x_ea == pytest.approx(calibrate_elastic_axis(table1, "strip", 19.0), abs=1e-12)
+    assert as_given.x_alpha == table1.x_alpha and as_given.I_alpha == table1.I_alpha
+    assert held.x_ea + held.x_alpha * b == pytest.approx(x_cg, abs=1e-15)
+    assert held.I_alpha == table1.I_alpha
+    assert moved.x_alpha == held.x_alpha
+    assert moved.I_alpha - moved.m_wing * (moved.x_alpha * b) ** 2 == pytest.approx(I_cg, abs=1e-15)
+
+
+@pytest.fixture(scope="module")
+def strip_readings(tmp_path_factory):
+    """Two strip readings on a short grid: the default, and a smaller inertial coupling."""
+    out = tmp_path_factory.mktemp("sensitivity")
+    study = _study()
+    paths = []
+    for reading in (Reading("as-read", "Table 1", {}), Reading("x_alpha-0.2", "less coupling", {"x_alpha": 0.2})):
+        ds = reading_dataset(reading, "strip", study, tol=0.01)
+        paths.append(out / f"{reading.name}.nc")
+        ds.to_netcdf(paths[-1])
+    return paths
+
+
+def test_a_strip_reading_honours_r1_and_brackets_its_bifurcations(strip_readings):
+    ds = collect(strip_readings).sel(reading="as-read", model="strip")
+    # The steady continuation's pitchfork is the calibration's target: its Newton tolerance
+    # (1e-12 scaled) and the branch-point location (1e-10 scaled arclength) leave 1e-6 m/s.
+    assert abs(float(ds.divergence_speed) - 19.0) < 1e-6
+    # The one-step map's pitchfork is located to the 0.01 m/s bracket.
+    assert abs(float(ds.divergence_speed_map) - 19.0) < 0.01 + 1e-9
+    assert float(ds.trivial_stable_below_divergence) == 1.0
+    U_H, U_R = float(ds.hopf_speed), float(ds.restabilisation_speed)
+    assert 20.0 < U_H < 22.0 and 32.0 < U_R < 44.0         # bracketed by the grid's neighbours
+    # Between U_H and U_R the upper static branch is unstable, below U_H stable.
+    stable = dict(zip(ds.U_point.values, ds.static_stable.values))
+    assert stable[22.0] == (1 if U_H > 22.0 else 0) and stable[32.0] == (1 if U_R < 32.0 else 0)
+    # Static pitch: k_alpha0 a + k_alpha2 a^3 = k_alpha0 (U/U_s)^2 a for steady strip theory (linear loads).
+    for U in (22.0, 32.0):
+        expected = math.sqrt(6.833 * ((U / 19.0) ** 2 - 1.0) / 500.0)
+        assert float(ds.alpha_static.sel(U_point=U)) == pytest.approx(expected, rel=1e-8)
+
+
+def test_less_inertial_coupling_narrows_the_flutter_window(strip_readings):
+    ds = collect(strip_readings).sel(model="strip")
+    default, less = ds.sel(reading="as-read"), ds.sel(reading="x_alpha-0.2")
+    # The probes' finding (shared/notes/fidelity-probes.md): a smaller x_alpha delays the Hopf
+    # and brings the restabilisation forward.
+    assert float(less.hopf_speed) > float(default.hopf_speed)
+    assert float(less.restabilisation_speed) < float(default.restabilisation_speed)
+
+
+def test_the_study_dataset_table_and_figure(strip_readings, tmp_path):
+    ds = collect(strip_readings)
+    assert set(ds.sizes) == {"reading", "model", "U_point"} and ds.sizes["reading"] == 2
+    assert np.isfinite(ds.hopf_speed.sel(reading="x_alpha-0.2", model="strip"))
+    table = table_markdown(ds)
+    assert table.count("\n") == 3 + 2            # header, rule, the paper, one row per reading
+    assert "| as-read | strip |" in table and "| paper |" in table
+    written = draw(ds, tmp_path / "sensitivity.png")
+    assert all(p.stat().st_size > 0 for p in written)

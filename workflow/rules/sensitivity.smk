@@ -1,0 +1,59 @@
+# The readings study (issue 14): `snakemake --cores 2 sensitivity`. Not part of `all`.
+#
+# One job per (model, reading) of sweeps.sensitivity (`python -m analysis sensitivity-reading`:
+# x_ea recalibrated to U_s, then the equilibria, their stability and the located bifurcation
+# speeds), then the study's dataset, table and figure (`python -m analysis sensitivity`). The
+# readings file is validated whole by the job (analysis.sensitivity.load_readings); here only
+# its names and models are read, to plan the jobs.
+
+SENSITIVITY = SWEEPS.get("sensitivity", {"readings": "config/readings.yaml", "models": ["strip", "uvlm"]})
+SENSITIVITY_PARTS = [
+    f"results/analysis/sensitivity/{model}/{reading['name']}.nc"
+    for reading in _load_yaml(SENSITIVITY["readings"]).get("readings", [])
+    for model in reading.get("models", ["strip", "uvlm"])
+    if model in SENSITIVITY["models"]
+]
+
+
+rule sensitivity:
+    """The readings study: results/analysis/sensitivity.nc, its table and figure."""
+    input:
+        "results/analysis/sensitivity.nc",
+        "results/sensitivity.md",
+        "results/figures/sensitivity.png",
+
+
+rule sensitivity_reading:
+    """One reading of one model: calibrated x_ea, U_s, U_H, f_H, U_R and the static points."""
+    input:
+        readings=SENSITIVITY["readings"],
+        sources=SOLVER_SOURCES + ANALYSIS_SOURCES,
+    output:
+        "results/analysis/sensitivity/{aero}/{reading}.nc",
+    wildcard_constraints:
+        aero="uvlm|strip",
+    log:
+        "results/logs/sensitivity/{aero}/{reading}.log",
+    benchmark:
+        "results/benchmarks/sensitivity/{aero}/{reading}.tsv"
+    shell:
+        "python -m analysis sensitivity-reading --readings {input.readings} --reading {wildcards.reading}"
+        " --aero {wildcards.aero} --out {output} > {log} 2>&1"
+
+
+rule sensitivity_study:
+    """Stack the readings over (reading, model); the table and the flutter-window figure."""
+    input:
+        parts=SENSITIVITY_PARTS,
+        sources=ANALYSIS_SOURCES,
+    output:
+        "results/analysis/sensitivity.nc",
+        table="results/sensitivity.md",
+        png=report("results/figures/sensitivity.png", caption="../report/sensitivity.rst",
+                   category="Readings study"),
+        pdf="results/figures/sensitivity.pdf",
+    log:
+        "results/logs/sensitivity/study.log",
+    shell:
+        "python -m analysis sensitivity {input.parts} --out {output[0]} --table {output.table}"
+        " --figure {output.png} > {log} 2>&1"
