@@ -226,6 +226,8 @@ def reading_dataset(reading: Reading, aero: str, study: ReadingsFile, *, tol: fl
     for name, value, units in (("x_ea", params.x_ea, "m"), ("x_alpha", params.x_alpha, "1"),
                                ("I_alpha", params.I_alpha, "kg m2")):
         data[name] = ((), value, {"units": units, "long_name": f"{name} of the calibrated reading"})
+    data["grid_max_speed"] = ((), float(speeds[-1]), {"units": "m s-1", "long_name": "highest speed of the "
+                                                      "equilibria grid (a crossing beyond it is NaN)"})
     ds = xr.Dataset({k: xr.Variable(*v) for k, v in data.items()},
                     coords={"U_point": ("U_point", np.array(STATIC_POINT_SPEEDS), point),
                             "reading": ((), reading.name, {"long_name": "reading of the paper's unstated choices"}),
@@ -319,16 +321,23 @@ def draw(ds: xr.Dataset, out: str | Path, dpi: int = 150) -> list[Path]:
     colours = {"uvlm": "C0", "strip": "C1"}
     y = 0
     ticks, labels = [], []
+    right = float(ds.grid_max_speed.max())
     for reading in readings[::-1]:
         for model in models:
             row = ds.sel(reading=reading, model=model)
             U_H, U_R = float(row.hopf_speed), float(row.restabilisation_speed)
+            colour = colours.get(str(model), "k")
             if math.isfinite(U_H):
-                end = U_R if math.isfinite(U_R) else float(ds.U_point.max()) * 1.6
-                ax.plot([U_H, end], [y, y], color=colours.get(str(model), "k"), lw=5, solid_capstyle="butt",
-                        label=str(model) if reading == readings[-1] else None)
+                end = U_R if math.isfinite(U_R) else right
+                ax.plot([U_H, end], [y, y], color=colour, lw=5, solid_capstyle="butt",
+                        label=str(model) if str(model) not in ax.get_legend_handles_labels()[1] else None)
                 if not math.isfinite(U_R):
-                    ax.annotate("", xy=(end, y), xytext=(end - 1, y), arrowprops={"arrowstyle": "->"})
+                    ax.annotate("beyond the grid", xy=(end, y), xytext=(end - 4, y + 0.25), fontsize=6)
+            elif float(row.trivial_stable_below_divergence) == 0:
+                ax.text(20, y, f"trivial branch flutters at {float(row.trivial_flutter_speed):.1f} m/s",
+                        fontsize=6, va="center", color=colour)
+            elif np.isfinite(float(row.x_ea)):
+                ax.text(20, y, "static branches stable on the whole grid", fontsize=6, va="center", color=colour)
             ticks.append(y)
             labels.append(f"{reading} ({model})")
             y += 1
