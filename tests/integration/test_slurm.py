@@ -26,7 +26,7 @@ from pathlib import Path
 
 import pytest
 
-from .workflow_run import copy_repository
+from .workflow_run import assert_same_datasets, copy_repository
 
 REPO = Path(__file__).resolve().parents[2]
 SCRIPT = REPO / "workflow" / "scripts" / "local-slurm.sh"
@@ -154,22 +154,11 @@ SNAKEFILE = REPO / "Snakefile"
 #: (a status poll and a Snakemake start-up per job; docs/performance.md, "SLURM"), three times
 #: the CI budget of this test; its datasets were identical to the local run's too.
 SLURM_TARGET = "results/figures/fig19_stiffness_amplitudes.png"
-#: Global attributes and per-run variables that say when, where and by which command a file was
-#: made (solver.io.provenance; analysis.summary.PROVENANCE_ATTRIBUTES): they may differ.
-PROVENANCE_KEYS = ("Conventions", "source", "solver_version", "git_commit", "command", "history", "source_file")
-
-
-def _without_provenance(ds):
-    out = ds.drop_vars([name for name in PROVENANCE_KEYS if name in ds.variables and name not in ds.dims])
-    out.attrs = {key: value for key, value in ds.attrs.items() if key not in PROVENANCE_KEYS}
-    return out
 
 
 @pytest.mark.skipif(not (SNAKEFILE.exists() and QUICK_CONFIG.exists()),
                     reason="the workflow (Snakefile, config/quick.yaml; issue 6) is not in the tree yet")
 def test_quick_workflow_on_slurm_equals_a_local_run(slurm_cluster, quick_workflow, tmp_path):
-    import xarray as xr
-
     # The local side is the session's quick-DAG run (`--cores 2`, default profile), which the
     # workflow tests inspect too; here only the SLURM run is paid for.
     local_dir, slurm_dir = quick_workflow, copy_repository(tmp_path / "slurm")
@@ -190,8 +179,4 @@ def test_quick_workflow_on_slurm_equals_a_local_run(slurm_cluster, quick_workflo
     assert sum(1 for p in slurm_files if p.parts[1] == "runs") >= 6
     assert Path("results/analysis/stiffness.nc") in slurm_files
     assert (slurm_dir / SLURM_TARGET).read_bytes()[:4] == b"\x89PNG"
-    for relative in slurm_files:
-        with xr.open_dataset(local_dir / relative) as here, xr.open_dataset(slurm_dir / relative) as there:
-            # Bit-identical, not close: the same commands on the same inputs with deterministic
-            # numerics; only where and when they ran differs.
-            xr.testing.assert_identical(_without_provenance(here.load()), _without_provenance(there.load()))
+    assert_same_datasets(local_dir, slurm_dir, slurm_files)

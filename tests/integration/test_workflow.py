@@ -1,18 +1,18 @@
-"""The Snakemake workflow (issue 6 §5): the whole quick DAG, reruns, a killed job, bad configs.
+"""The Snakemake workflow (issue 6 §5): the whole quick DAG, reruns, a killed job, a killed
+and resumed sweep, bad configs.
 
 The quick DAG (config/quick.yaml: strip-model sweeps, two short UVLM wake runs and the
 UVLM-alone figures) runs once, in a copy of the repository in a temporary directory;
 the other checks are dry runs (``snakemake -n``) on that copy, so that they stay cheap.
-The killed-job check uses a second copy and two long strip runs in one batch.
+The killed-job check uses a second copy and two long strip runs in one batch; the
+killed-sweep check (issue 13 §5) a third copy, killed three times and resumed, against the
+uninterrupted run of the first.
 """
 
 from __future__ import annotations
 
 import os
 import re
-import signal
-import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -21,7 +21,8 @@ import pytest
 import xarray as xr
 import yaml
 
-from .workflow_run import ENVIRONMENT, QUICK, REPO, copy_repository, snakemake
+from .workflow_run import (QUICK, REPO, assert_same_datasets, copy_repository, incomplete_outputs, kill_snakemake,
+                           snakemake, start_snakemake)
 
 FIGURES = ["fig03_wake", "fig04_polar", "fig05_heave", "fig06_time_histories", "fig07_bifurcation",
            "fig08_lco_amplitudes", "fig09_dynamics", "fig10_separation", "fig11_decay", "fig13_gust_U16.5",
@@ -223,9 +224,7 @@ def test_a_killed_batch_leaves_no_complete_looking_output_and_is_rerun(tmp_path)
                if b.count("T~150.0.nc") == 2]
     assert len(targets) == 1, plan[-3000:]
     target = targets[0]
-    process = subprocess.Popen([sys.executable, "-m", "snakemake", "--cores", "1", target, *config], cwd=workdir,
-                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
-                               env=ENVIRONMENT)
+    process = start_snakemake(workdir, "--cores", "1", target, *config, log=tmp_path / "snakemake.log")
     folder = workdir / target
     try:
         deadline = time.monotonic() + 300  # the numba warm-up runs first
@@ -234,8 +233,7 @@ def test_a_killed_batch_leaves_no_complete_looking_output_and_is_rerun(tmp_path)
             assert time.monotonic() < deadline, "the first run of the batch never appeared"
             time.sleep(0.1)
     finally:
-        os.killpg(process.pid, signal.SIGKILL)
-        process.wait(timeout=30)
+        kill_snakemake(process)
     written = sorted(folder.glob("*.nc"))
     assert len(written) == 1, written  # one finished run, the other was killed mid-way
     with xr.open_dataset(written[0]) as ds:  # what is there is complete
@@ -249,6 +247,88 @@ def test_a_killed_batch_leaves_no_complete_looking_output_and_is_rerun(tmp_path)
     for path in finished:
         with xr.open_dataset(path) as ds:
             assert ds.attrs["status"] == "ok" and float(ds["time"].values[-1]) > 149.9
+
+
+#: When the quick DAG is killed: shares of the jobs it plans at the start (36) done, counted
+#: over the calls. Chosen by progress, not by time, so that a slower machine kills at the
+#: same stages: after the first run batches, in the middle of the fan-out, among the summaries
+#: and figures.
+KILL_AT = (0.2, 0.5, 0.8)
+#: Hard bound on the wait for one kill moment; the whole quick DAG takes 1.5-4 min here.
+KILL_WAIT = 600
+PROGRESS = re.compile(r"^(\d+) of (\d+) steps \(.*\) done$", re.MULTILINE)
+
+
+def _finished_outputs(workdir: Path) -> dict[Path, tuple[int, int]]:
+    """Inode and mtime of every file of results/ that a finished job made: not under an output
+    Snakemake marked incomplete, not a stray '.part' file of a killed atomic write, not a log or
+    benchmark (a killed job's log is half-written and rewritten by design)."""
+    in_flight = incomplete_outputs(workdir)
+    stamps = {}
+    for path in (workdir / "results").rglob("*"):
+        relative = path.relative_to(workdir)
+        if (path.is_file() and relative.parts[1] not in ("logs", "benchmarks") and not path.name.endswith(".part")
+                and not any(relative == p or p in relative.parents for p in in_flight)):
+            stamps[relative] = (path.stat().st_ino, path.stat().st_mtime_ns)
+    return stamps
+
+
+def test_a_sweep_killed_three_times_and_resumed_equals_the_uninterrupted_run(quick_workflow, tmp_path):
+    """`kill -9` of Snakemake and its jobs at ~20 %, ~50 % and ~80 % of the quick DAG, each
+    time with a job running, then the resume a user would type: `snakemake --unlock` (the
+    killed Snakemake's lock refuses a new call, shown at the first kill) and the same command
+    again. No file a finished job made is made again (same inode and mtime at the end), the
+    resumed DAG is complete, and its datasets equal the uninterrupted run's, provenance aside."""
+    workdir = copy_repository(tmp_path / "repo")
+    command = ["--cores", "2", *QUICK]
+    done, total, finished = 0, None, {}
+    for call, share in enumerate(KILL_AT):
+        log = tmp_path / f"call{call}.log"
+        process = start_snakemake(workdir, *command, log=log)
+        try:
+            deadline = time.monotonic() + KILL_WAIT
+            while True:
+                steps = PROGRESS.findall(log.read_text(encoding="utf-8"))
+                total = total or (int(steps[0][1]) if steps else None)
+                if (total and done + (int(steps[-1][0]) if steps else 0) >= share * total
+                        and incomplete_outputs(workdir)):  # a job is running: the kill hits it
+                    break
+                assert process.poll() is None, f"call {call} ended before {share:.0%} of the jobs:\n" + log.read_text()[-3000:]
+                assert time.monotonic() < deadline, f"call {call} never reached {share:.0%} of the jobs"
+                time.sleep(0.1)
+        finally:
+            kill_snakemake(process)
+        steps = PROGRESS.findall(log.read_text(encoding="utf-8"))
+        done += int(steps[-1][0]) if steps else 0
+        killed = incomplete_outputs(workdir)
+        assert killed, "no job was running at the kill"
+        before = _finished_outputs(workdir)
+        # what finished before an earlier kill stays finished (checked again at the end)
+        assert finished.items() <= before.items(), set(finished.items()) - set(before.items())
+        finished = before
+        print(f"kill {call + 1}: {done} of {total} planned jobs done, killed while making {sorted(map(str, killed))}")
+        if call == 0:
+            refused = snakemake(workdir, *command, check=False)
+            assert refused.returncode != 0 and "cannot be locked" in refused.stdout + refused.stderr, \
+                (refused.stdout + refused.stderr)[-3000:]
+        snakemake(workdir, "--unlock", *QUICK)
+    snakemake(workdir, *command)  # the last resume runs to the end
+
+    after = _finished_outputs(workdir)
+    rerun = sorted(str(path) for path, stamp in finished.items() if after.get(path) != stamp)
+    assert not rerun, f"made again by the resume: {rerun}"
+    runs = [path for path in finished if path.parts[1] == "runs" and path.suffix == ".nc"]
+    assert len(runs) >= 10, runs  # the check is not empty: most run files were made before the last kill
+    assert not incomplete_outputs(workdir)
+    again = snakemake(workdir, "-n", *QUICK)
+    assert "Nothing to be done" in again.stdout + again.stderr, planned_jobs(again.stdout)
+    # The reference also holds what other tests made from it (basins, the report): compare
+    # what the resumed DAG made, which is everything `all` needs (nothing to be done).
+    datasets = sorted(path.relative_to(workdir) for path in (workdir / "results").rglob("*.nc"))
+    assert datasets and all((quick_workflow / path).is_file() for path in datasets), datasets
+    assert_same_datasets(quick_workflow, workdir, datasets)
+    for table in ("reproduction.csv", "config.yaml"):
+        assert (workdir / "results" / table).read_text() == (quick_workflow / "results" / table).read_text(), table
 
 
 # ----------------------------------------------------------------------------- bad configs
