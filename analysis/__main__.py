@@ -29,11 +29,9 @@ import sys
 from typing import Any, Sequence
 
 import numpy as np
-import xarray as xr
 
-from solver.cli import run
-
-from solver.io import provenance, write_dataset
+from solver.cli import output_path, run
+from solver.io import provenance, read_run, write_dataset
 
 from .chaos import benettin_lyapunov, lyapunov_dataset, run_separation, separation_exponent, wing_lyapunov
 from .models import HenonMap, LogisticMap, LorenzFlow, VectorState
@@ -52,13 +50,6 @@ def _settings(pairs: Sequence[str] | None) -> AnalysisSettings:
         key, value = pair.split("=", 1)
         values[key.strip()] = value.strip()
     return AnalysisSettings.from_strings(values)
-
-
-def _open(path: str) -> xr.Dataset:
-    try:
-        return xr.open_dataset(path)
-    except FileNotFoundError:
-        raise ValueError(f"run file not found: {path}") from None
 
 
 def _json_safe(value: Any) -> Any:
@@ -97,11 +88,10 @@ def cmd_basins(args: argparse.Namespace) -> int:
 
 
 def cmd_basins_table(args: argparse.Namespace) -> int:
-    from .basins import basin_rows
+    from .basins import basin_rows, read_basin_map
     from .reproduction import write_table
 
-    with _open(args.basins) as ds:
-        basins = ds.load()
+    basins = read_basin_map(args.basins)
     rows = basin_rows(basins)
     header = ("R2 and R8 of Ghommem et al. (2012) in the light of the basin maps "
               f"({args.basins}; `python -m analysis basins-table`, the workflow's `basins` target).")
@@ -112,8 +102,7 @@ def cmd_basins_table(args: argparse.Namespace) -> int:
 
 def cmd_classify(args: argparse.Namespace) -> int:
     settings = _settings(args.set)
-    with _open(args.run) as ds:
-        result = analyse_run(ds.load(), settings)
+    result = analyse_run(read_run(args.run), settings)
     text = json.dumps(_json_safe({"run": args.run, **result.as_dict()}), indent=2, ensure_ascii=False)
     if args.json:
         with open(args.json, "w", encoding="utf-8") as handle:
@@ -124,8 +113,7 @@ def cmd_classify(args: argparse.Namespace) -> int:
 
 def cmd_poincare(args: argparse.Namespace) -> int:
     settings = _settings(args.set)
-    with _open(args.run) as ds:
-        record = cut_transient(ds.load(), settings.transient)
+    record = cut_transient(read_run(args.run), settings.transient)
     section = poincare_section(record, variable=settings.section_variable, direction=settings.section_direction,
                                level=settings.section_level, state=settings.section_state)
     section.attrs.update(_attrs(settings, run=args.run))
@@ -136,8 +124,7 @@ def cmd_poincare(args: argparse.Namespace) -> int:
 
 def cmd_spectrum(args: argparse.Namespace) -> int:
     settings = _settings(args.set)
-    with _open(args.run) as ds:
-        result = analyse_run(ds.load(), settings)
+    result = analyse_run(read_run(args.run), settings)
     if result.spectrum is None:
         raise ValueError(f"no spectrum for a run whose regime is {result.classification.regime!r} "
                          f"({result.classification.reason})")
@@ -158,8 +145,9 @@ def cmd_spectrum(args: argparse.Namespace) -> int:
 
 
 def cmd_separation(args: argparse.Namespace) -> int:
-    with _open(args.reference) as reference, _open(args.twin) as twin:
-        distance = run_separation(reference.load(), twin.load(), args.variables, args.weights)
+    reference = read_run(args.reference)
+    twin = read_run(args.twin, aero=reference.attrs.get("aero_model"))  # a twin differs in its initial state only
+    distance = run_separation(reference, twin, args.variables, args.weights)
     fit = separation_exponent(distance)
     out = distance.to_dataset()
     out.attrs.update(provenance(parameters={"reference": args.reference, "twin": args.twin,
@@ -180,15 +168,27 @@ _MODELS = {
 }
 
 
+def _check_lyapunov_counts(args: argparse.Namespace) -> None:
+    """--n, --interval and --perturbation: a given 0 is refused, not read as "the default"."""
+    if args.segments < 2:
+        raise ValueError(f"--segments must be an integer >= 2, got {args.segments}")
+    if args.n is not None and args.n < args.segments:
+        raise ValueError(f"--n must be an integer >= --segments ({args.segments}), got {args.n}")
+    for option, value in (("--interval", args.interval), ("--perturbation", args.perturbation)):
+        if value is not None and not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{option} must be a finite number > 0, got {value}")
+
+
 def cmd_lyapunov(args: argparse.Namespace) -> int:
+    _check_lyapunov_counts(args)
     if args.model == "wing":
         return _lyapunov_wing(args)
     if args.U is not None or args.out or args.param or args.transient is not None or args.initial_state:
         raise ValueError("--U, --out, --param, --transient and --initial-state are for --model wing only")
     make, initial, interval, transient = _MODELS[args.model]
     estimate = benettin_lyapunov(
-        make(), VectorState(0.0, initial), renormalisation_interval=args.interval or interval,
-        n_renormalisations=args.n or 2000, perturbation=1e-8 if args.perturbation is None else args.perturbation,
+        make(), VectorState(0.0, initial), renormalisation_interval=interval if args.interval is None else args.interval,
+        n_renormalisations=2000 if args.n is None else args.n, perturbation=1e-8 if args.perturbation is None else args.perturbation,
         transient=transient,
         n_segments=args.segments)
     print(json.dumps(_json_safe({"model": args.model, **estimate.as_dict()}), indent=2))
@@ -206,11 +206,11 @@ def _lyapunov_wing(args: argparse.Namespace) -> int:
         raise ValueError("--model wing needs --U (m/s)")
     params = _params(args.param)
     transient = 5.0 if args.transient is None else args.transient
-    interval = args.interval or 0.1
+    interval = 0.1 if args.interval is None else args.interval
     offset = 1e-6 if args.perturbation is None else args.perturbation
     estimate = wing_lyapunov(params, args.U, aero=args.aero, initial_state=args.initial_state,
                              transient=transient, interval=interval,
-                             n_renormalisations=args.n or 150, plunge_offset=offset,
+                             n_renormalisations=150 if args.n is None else args.n, plunge_offset=offset,
                              n_segments=args.segments)
     if args.out:
         ds = lyapunov_dataset([(args.U, estimate)], transient=transient, plunge_offset=offset)
@@ -232,7 +232,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("summarise", aliases=["summarize"], help="many run files -> one summary dataset")
     p.add_argument("--runs", nargs="+", required=True, metavar="RUN.nc", help="run files (netCDF)")
-    p.add_argument("--out", required=True, metavar="SUMMARY.nc", help="summary file to write (atomic)")
+    p.add_argument("--out", type=output_path, required=True, metavar="SUMMARY.nc", help="summary file to write (atomic)")
     p.add_argument("--dims", nargs="+", choices=SWEEP_DIMS, default=None,
                    help="sweep dimensions (default U plus those that vary)")
     p.add_argument("--parallel", action="store_true", help="open and reduce the runs in parallel (dask)")
@@ -241,7 +241,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("basins", help="basin-sweep run files -> attractor labels over U and the initial conditions")
     p.add_argument("--runs", nargs="+", required=True, metavar="RUN.nc", help="run files (netCDF)")
-    p.add_argument("--out", required=True, metavar="BASINS.nc", help="basin map to write (atomic)")
+    p.add_argument("--out", type=output_path, required=True, metavar="BASINS.nc", help="basin map to write (atomic)")
     p.add_argument("--axes", nargs="+", default=["alpha0", "h0"],
                    choices=["alpha0", "h0", "alpha_dot0", "h_dot0"],
                    help="initial-condition dims of the grid (default alpha0 h0)")
@@ -252,32 +252,32 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("basins-table", help="rows R2 and R8 of the reproduction table from a basin map (CSV, Markdown)")
     p.add_argument("--basins", required=True, metavar="BASINS.nc")
-    p.add_argument("--csv", required=True, metavar="TABLE.csv")
-    p.add_argument("--md", required=True, metavar="TABLE.md")
+    p.add_argument("--csv", type=output_path, required=True, metavar="TABLE.csv")
+    p.add_argument("--md", type=output_path, required=True, metavar="TABLE.md")
     p.set_defaults(func=cmd_basins_table)
 
     p = sub.add_parser("classify", help="regime and numbers of one run, printed as JSON")
     p.add_argument("run", metavar="RUN.nc")
-    p.add_argument("--json", metavar="OUT.json", help="also write the JSON here")
+    p.add_argument("--json", type=output_path, metavar="OUT.json", help="also write the JSON here")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
     p.set_defaults(func=cmd_classify)
 
     p = sub.add_parser("poincare", help="Poincare section points of one run (after the transient cut)")
     p.add_argument("run", metavar="RUN.nc")
-    p.add_argument("--out", required=True, metavar="SECTION.nc")
+    p.add_argument("--out", type=output_path, required=True, metavar="SECTION.nc")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
     p.set_defaults(func=cmd_poincare)
 
     p = sub.add_parser("spectrum", help="power spectrum of one run's pitch; lines (Hz, dB) in the attributes")
     p.add_argument("run", metavar="RUN.nc")
-    p.add_argument("--out", required=True, metavar="SPECTRUM.nc")
+    p.add_argument("--out", type=output_path, required=True, metavar="SPECTRUM.nc")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
     p.set_defaults(func=cmd_spectrum)
 
     p = sub.add_parser("separation", help="separation d(t) of two runs from nearby initial states, fitted exponent (1/s)")
     p.add_argument("reference", metavar="REF.nc")
     p.add_argument("twin", metavar="TWIN.nc")
-    p.add_argument("--out", required=True, metavar="SEPARATION.nc")
+    p.add_argument("--out", type=output_path, required=True, metavar="SEPARATION.nc")
     p.add_argument("--variables", nargs="+", default=["h", "h_dot", "alpha", "alpha_dot"],
                    help="state variables in the distance (default h h_dot alpha alpha_dot)")
     p.add_argument("--weights", nargs="+", type=float, default=None,
@@ -300,7 +300,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the wing: initial state in m, m/s, rad, rad/s (default: the config's default)")
     p.add_argument("--param", action="append", metavar="KEY=VALUE",
                    help="the wing: parameter change (dotted config keys), repeatable")
-    p.add_argument("--out", metavar="LYAPUNOV_U.nc", help="the wing: also write a one-speed netCDF (atomic)")
+    p.add_argument("--out", type=output_path, metavar="LYAPUNOV_U.nc", help="the wing: also write a one-speed netCDF (atomic)")
     p.set_defaults(func=cmd_lyapunov)
 
     # The workflow's figures and reproduction table (issue 6): figure, plan-refinement,

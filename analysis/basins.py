@@ -42,14 +42,14 @@ from typing import Sequence
 import numpy as np
 import xarray as xr
 
-from solver.io import provenance
+from solver.io import provenance, read_dataset, read_run
 
 from .response import RunAnalysis, analyse_run
 from .runs import run_status
 from .settings import AnalysisSettings
 from .summary import run_paths
 
-__all__ = ["IC_AXES", "UNLABELLED", "attractor_label", "basin_map", "attractor_fractions"]
+__all__ = ["IC_AXES", "UNLABELLED", "attractor_label", "basin_map", "attractor_fractions", "read_basin_map"]
 
 #: Initial-condition axes a basin map can use: run attribute -> dimension name and units.
 IC_AXES = {
@@ -115,8 +115,7 @@ def _ic(ds: xr.Dataset, attribute: str) -> float:
 
 
 def _reduce(path: str, settings: AnalysisSettings, axes: Sequence[str]) -> _Point:
-    with xr.open_dataset(path) as ds:
-        run = ds.load()
+    run = read_run(path)
     try:
         result = analyse_run(run, settings)
     except ValueError as err:
@@ -358,6 +357,13 @@ def basin_context(basins: xr.Dataset, U: float) -> str:
         text += (" (rest only from the zero start: the trivial equilibrium itself, which nothing perturbs "
                  "since a flat wing at zero incidence carries no load, stable or not)")
     return text
+
+
+def read_basin_map(path: str | os.PathLike) -> xr.Dataset:
+    """A basin map file (:func:`basin_map`'s output), read whole; another file is refused
+    naming it (:func:`solver.io.read_dataset`)."""
+    return read_dataset(path, "a basin map (python -m analysis basins)",
+                        variables=("attractor_label", "attractor_fraction"), dims=("U",))
 
 
 def basin_rows(basins: xr.Dataset) -> list:

@@ -31,6 +31,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from solver.cli import output_path
 from solver.io import write_dataset
 
 #: (branch, eigenvalue kind, direction) of each ``stability --locate`` target.
@@ -211,7 +212,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "bracketed by the grid (attributes; a few spectra each)")
     p.add_argument("--tol", type=float, default=0.01, help="bracket width of --locate (m/s, default 0.01)")
     p.add_argument("--param", action="append", metavar="KEY=VALUE", help=param_help)
-    p.add_argument("--out", default="results/analysis/equilibria.nc", metavar="FILE.nc")
+    p.add_argument("--out", type=output_path, default="results/analysis/equilibria.nc", metavar="FILE.nc")
     p.set_defaults(func=cmd_equilibria)
 
     p = sub.add_parser("stability", help="leading eigenvalues of an equilibrium, or a bifurcation speed (JSON)")
@@ -225,7 +226,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--grid", nargs="+", type=float, help="speeds inside the bracket to scan first (m/s)")
     p.add_argument("--tol", type=float, default=0.01, help="bracket width of the located speed (m/s, default 0.01)")
     p.add_argument("--param", action="append", metavar="KEY=VALUE", help=param_help)
-    p.add_argument("--json", metavar="OUT.json", help="also write the JSON here")
+    p.add_argument("--json", type=output_path, metavar="OUT.json", help="also write the JSON here")
     p.set_defaults(func=cmd_stability)
 
     p = sub.add_parser("floquet", help="periodic orbit by shooting, period and Floquet multipliers (JSON)")
@@ -251,5 +252,5 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--tol", type=float, default=None,
                    help="parameter tolerance of --pd (default 1e-7 for the flows, 0.01 m/s for the wing)")
     p.add_argument("--param", action="append", metavar="KEY=VALUE", help=param_help)
-    p.add_argument("--json", metavar="OUT.json", help="also write the JSON here")
+    p.add_argument("--json", type=output_path, metavar="OUT.json", help="also write the JSON here")
     p.set_defaults(func=cmd_floquet)

@@ -26,8 +26,14 @@ from typing import Callable, Sequence
 import numpy as np
 import xarray as xr
 
-from .reproduction import UNKNOWN_REGIMES, bifurcation_speeds, gust_outcomes
+from solver.cli import output_path
+from solver.coupled import checkpoint_run
+from solver.io import read_dataset, read_run
+
+from .basins import read_basin_map
+from .reproduction import UNKNOWN_REGIMES, bifurcation_speeds, gust_outcomes, read_equilibria, read_lyapunov_table
 from .settings import AnalysisSettings
+from .summary import read_summary
 
 #: matplotlib.pyplot, imported (with the Agg backend) by :func:`draw` only, so that
 #: ``python -m analysis`` commands that draw nothing do not pay for it.
@@ -60,12 +66,7 @@ SPEED_MARKS = {"pitchfork": ("U$_s$", "0.35"), "hopf": ("U$_H$", "tab:green"), "
 
 
 # ----------------------------------------------------------------------------- helpers
-def _open(path: str | Path) -> xr.Dataset:
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"file not found: {path}")
-    with xr.open_dataset(path) as ds:
-        return ds.load()
+PRESCRIBED = "a prescribed-motion UVLM run (python -m solver prescribed)"
 
 
 def _require(value, option: str, kind: str):
@@ -151,6 +152,8 @@ def figure_wake(args) -> plt.Figure:
     """Fig. 3: the free wake behind the wing at the end of UVLM runs (solver state files)."""
     states = _require(args.states, "--states STATE.npz ...", "wake")
     fig = plt.figure(figsize=(6.5 * len(states), 4.3))
+    for path in states:
+        checkpoint_run(path, aero="uvlm")  # only a UVLM run's checkpoint holds a wake
     for i, path in enumerate(states):
         with np.load(path, allow_pickle=False) as data:
             nodes = np.array(data["aero/wake_nodes"])
@@ -200,7 +203,8 @@ def data_time(state_path: str | Path) -> float:
 
 def figure_polar(args) -> plt.Figure:
     """Fig. 4: steady CL against the angle of attack."""
-    ds = _open(_require(args.polar, "--polar POLAR.nc", "polar"))
+    ds = read_dataset(_require(args.polar, "--polar POLAR.nc", "polar"), "a steady UVLM polar (python -m solver polar)",
+                      variables=("CL",), dims=("alpha",))
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
     alpha_deg = np.degrees(ds["alpha"].values)
     ax.plot(alpha_deg, ds["CL"].values, "o-", label=f"UVLM, {ds.attrs.get('camber', '')} mean line, "
@@ -219,7 +223,11 @@ def figure_polar(args) -> plt.Figure:
 
 def figure_heave(args) -> plt.Figure:
     """Fig. 5: CL of a plunging wing against the phase omega t over the last period."""
-    runs = [_open(p) for p in _require(args.runs, "--runs HEAVE.nc ...", "heave")]
+    runs = [read_dataset(p, PRESCRIBED, variables=("CL", "wake_rows"), dims=("time",))
+            for p in _require(args.runs, "--runs HEAVE.nc ...", "heave")]
+    for path, ds in zip(args.runs, runs):
+        if "omega" not in ds.attrs:
+            raise ValueError(f"{path}: has no 'omega' attribute; expected {PRESCRIBED}, which records it")
     fig, ax = plt.subplots(figsize=(6, 4.2))
     for ds in runs:
         omega = float(ds.attrs["omega"])
@@ -263,19 +271,19 @@ def _histories(runs: Sequence[xr.Dataset], fields: Sequence[str], title: str,
 
 def figure_time_histories(args) -> plt.Figure:
     """Fig. 6: pitch and plunge time histories at several speeds."""
-    runs = sorted((_open(p) for p in _require(args.runs, "--runs RUN.nc ...", "time_histories")), key=_speed_of)
+    runs = sorted((read_run(p) for p in _require(args.runs, "--runs RUN.nc ...", "time_histories")), key=_speed_of)
     return _histories(runs, ("U",), f"{args.label or 'Fig. 6'}: time histories over U")
 
 
 def figure_decay(args) -> plt.Figure:
     """Fig. 11: time history at a high speed (the paper's 32 m/s: back to a static equilibrium)."""
-    runs = [_open(p) for p in _require(args.runs, "--runs RUN.nc", "decay")]
+    runs = [read_run(p) for p in _require(args.runs, "--runs RUN.nc", "decay")]
     return _histories(runs, ("U",), f"{args.label or 'Fig. 11'}: time history at U = {_speed_of(runs[0]):g} m/s")
 
 
 def figure_gust_response(args) -> plt.Figure:
     """Figs. 13-16: responses at one speed to one-minus-cosine gusts of several amplitudes."""
-    runs = sorted((_open(p) for p in _require(args.runs, "--runs RUN.nc ...", "gust_response")),
+    runs = sorted((read_run(p) for p in _require(args.runs, "--runs RUN.nc ...", "gust_response")),
                   key=lambda ds: float(ds["gust_amplitude"].values))
     front = float(runs[-1].attrs.get("gust.front_time", math.nan))
     return _histories(runs, ("gust",), f"{args.label or 'Gust'}: gust responses at U = {_speed_of(runs[0]):g} m/s "
@@ -285,7 +293,7 @@ def figure_gust_response(args) -> plt.Figure:
 
 def figure_stiffness_histories(args) -> plt.Figure:
     """Fig. 17: time histories for several cubic pitch stiffnesses at one speed."""
-    runs = sorted((_open(p) for p in _require(args.runs, "--runs RUN.nc ...", "stiffness_histories")),
+    runs = sorted((read_run(p) for p in _require(args.runs, "--runs RUN.nc ...", "stiffness_histories")),
                   key=lambda ds: float(ds["k_alpha2"].values))
     return _histories(runs, ("k_alpha2",), f"{args.label or 'Fig. 17'}: time histories over "
                       rf"$k_{{\alpha 2}}$ at U = {_speed_of(runs[0]):g} m/s")
@@ -303,8 +311,8 @@ def figure_bifurcation(args) -> plt.Figure:
     """Fig. 7: mean pitch and plunge against U on both branches. Time marching: static
     equilibria (fixed points) solid with dots, means of oscillating responses as open
     circles. With ``--equilibria`` (issue 5): equilibrium branches, stable solid, unstable dashed."""
-    summary = _open(_require(args.bifurcation, "--bifurcation BIFURCATION.nc", "bifurcation"))
-    equilibria = _open(args.equilibria) if args.equilibria else None
+    summary = read_summary(_require(args.bifurcation, "--bifurcation BIFURCATION.nc", "bifurcation"))
+    equilibria = read_equilibria(args.equilibria) if args.equilibria else None
     fig, axes = plt.subplots(2, 1, figsize=(7.5, 7), sharex=True)
     for branch in _branches(summary):
         rows = _branch(summary, branch)
@@ -352,7 +360,7 @@ def figure_bifurcation(args) -> plt.Figure:
 def figure_lco_amplitudes(args) -> plt.Figure:
     """Fig. 8: largest maxima and smallest minima of pitch and plunge of the settled
     oscillations against U, over --U-range."""
-    summary = _open(_require(args.bifurcation, "--bifurcation BIFURCATION.nc", "lco_amplitudes"))
+    summary = read_summary(_require(args.bifurcation, "--bifurcation BIFURCATION.nc", "lco_amplitudes"))
     low, high = args.U_range if args.U_range else (-math.inf, math.inf)
     fig, axes = plt.subplots(2, 1, figsize=(7.5, 7), sharex=True)
     for branch in _branches(summary):
@@ -382,11 +390,11 @@ def figure_lco_amplitudes(args) -> plt.Figure:
 def figure_orbit_diagram(args) -> plt.Figure:
     """Beyond the paper: Poincare points (alpha at alpha_dot = 0, downward) against U, the
     settled points of every run of the bifurcation sweep (and the long dynamics runs)."""
-    summary = _open(_require(args.bifurcation, "--bifurcation BIFURCATION.nc", "orbit_diagram"))
+    summary = read_summary(_require(args.bifurcation, "--bifurcation BIFURCATION.nc", "orbit_diagram"))
     fig, ax = plt.subplots(figsize=(8, 5))
     sources = [(summary, False)]
     if args.dynamics:
-        sources.append((_open(args.dynamics), True))
+        sources.append((read_summary(args.dynamics), True))
     for ds, long_runs in sources:
         for b, branch in enumerate(_branches(ds)):
             rows = _branch(ds, branch)
@@ -413,7 +421,7 @@ def figure_orbit_diagram(args) -> plt.Figure:
 def figure_lyapunov(args) -> plt.Figure:
     """Beyond the paper: the largest Lyapunov exponent against U, by Benettin's method (the
     renormalised twin, where computed) and by the slope of the twin runs' separation."""
-    table = _open(_require(args.lyapunov, "--lyapunov LYAPUNOV.nc", "lyapunov"))
+    table = read_lyapunov_table(_require(args.lyapunov, "--lyapunov LYAPUNOV.nc", "lyapunov"))
     fig, ax = plt.subplots(figsize=(7, 4.2))
     U = table["U"].values
     methods = []
@@ -444,7 +452,7 @@ def figure_lyapunov(args) -> plt.Figure:
 
 def figure_gust_jump_map(args) -> plt.Figure:
     """Beyond the paper: for each (U, gust amplitude), did the gust move the wing to the other branch?"""
-    gust = _open(_require(args.gust, "--gust GUST.nc", "gust_jump_map"))
+    gust = read_summary(_require(args.gust, "--gust GUST.nc", "gust_jump_map"), "gust_amplitude")
     outcomes = gust_outcomes(gust)["outcome"].transpose("gust_amplitude", "U")
     colors = {-1: "0.9", 0: "tab:blue", 1: "tab:red", 2: "tab:orange"}
     words = {-1: "no run / not settled", 0: "stays on its branch", 1: "jumps to the other branch",
@@ -475,7 +483,7 @@ def figure_dynamics(args) -> plt.Figure:
     from .response import analyse_run
 
     settings = args.settings
-    runs = sorted((_open(p) for p in _require(args.runs, "--runs RUN.nc ...", "dynamics")), key=_speed_of)
+    runs = sorted((read_run(p) for p in _require(args.runs, "--runs RUN.nc ...", "dynamics")), key=_speed_of)
     fig, axes = plt.subplots(len(runs), 4, figsize=(15, 2.9 * len(runs) + 0.6), squeeze=False)
     for row, ds in zip(axes, runs):
         result = analyse_run(ds, settings)
@@ -530,7 +538,8 @@ def figure_separation(args) -> plt.Figure:
         raise ValueError(f"--pairs needs REFERENCE TWIN pairs; got {len(paths)} files")
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for reference_path, twin_path in zip(paths[0::2], paths[1::2]):
-        reference, twin = _open(reference_path), _open(twin_path)
+        reference = read_run(reference_path)
+        twin = read_run(twin_path, aero=reference.attrs.get("aero_model"))
         d = run_separation(reference, twin)
         t = d["time"].values
         positive = d.values > 0
@@ -554,7 +563,7 @@ def figure_separation(args) -> plt.Figure:
 
 # ----------------------------------------------------------------------------- stiffness
 def _stiffness_panels(args, kind: str, quantities, title: str) -> plt.Figure:
-    summary = _open(_require(args.stiffness, "--stiffness STIFFNESS.nc", kind))
+    summary = read_summary(_require(args.stiffness, "--stiffness STIFFNESS.nc", kind), "k_alpha2")
     fig, axes = plt.subplots(len(quantities), 1, figsize=(7, 3.2 * len(quantities)), sharex=True, squeeze=False)
     for U in summary["U"].values:
         rows = summary.sel(U=U)
@@ -618,7 +627,7 @@ def _attractor_words(row: xr.Dataset, i: int) -> str:
 
 def figure_basins(args) -> plt.Figure:
     """Beyond the paper (issue 8): the attractor reached from each initial state at one speed."""
-    basins = _open(_require(args.basins, "--basins BASINS.nc", "basins"))
+    basins = read_basin_map(_require(args.basins, "--basins BASINS.nc", "basins"))
     if args.U is None:
         raise ValueError("figure 'basins' needs --U (m/s), one of " + ", ".join(f"{u:g}" for u in basins["U"].values))
     if not np.isclose(basins["U"].values, args.U).any():
@@ -685,7 +694,7 @@ def figure_basin_fractions(args) -> plt.Figure:
     """Beyond the paper (issue 8): per speed, the share of the initial-state grid each attractor takes."""
     from .basins import attractor_fractions
 
-    basins = _open(_require(args.basins, "--basins BASINS.nc", "basin_fractions"))
+    basins = read_basin_map(_require(args.basins, "--basins BASINS.nc", "basin_fractions"))
     shares = attractor_fractions(basins)
     speeds = list(shares)
     labels = sorted({lab for s in shares.values() for lab in s}, key=lambda lab: list(BASIN_COLORS).index(lab)
@@ -759,7 +768,7 @@ def cmd_figure(args) -> int:
 def _figure_options(p, set_help: str) -> None:
     """The options of one figure (shared by ``figure`` and each ``figures --job``)."""
     p.add_argument("kind", choices=sorted(FIGURE_KINDS), help="which figure")
-    p.add_argument("--out", required=True, metavar="FIG.png", help="PNG to write; the PDF goes beside it")
+    p.add_argument("--out", type=output_path, required=True, metavar="FIG.png", help="PNG to write; the PDF goes beside it")
     p.add_argument("--runs", nargs="+", metavar="RUN.nc", help="run files (time histories, Fig. 9, gusts, ...)")
     p.add_argument("--pairs", nargs="+", metavar="RUN.nc", help="REFERENCE TWIN pairs of run files (Fig. 10)")
     p.add_argument("--states", nargs="+", metavar="STATE.npz", help="solver state files of UVLM runs (Fig. 3)")

@@ -27,6 +27,11 @@ from typing import Iterable, Sequence
 import numpy as np
 import xarray as xr
 
+from solver.cli import output_path
+from solver.io import read_dataset, read_run
+
+from .summary import read_summary
+
 __all__ = [
     "SpeedEstimate",
     "response_labels",
@@ -229,8 +234,8 @@ def separation_table(pairs: Sequence[tuple[str, str]]) -> xr.Dataset:
         raise ValueError("pairs must hold at least one (reference, twin) pair")
     rows = []
     for reference_path, twin_path in pairs:
-        with xr.open_dataset(reference_path) as reference, xr.open_dataset(twin_path) as twin:
-            reference, twin = reference.load(), twin.load()
+        reference = read_run(reference_path)
+        twin = read_run(twin_path, aero=reference.attrs.get("aero_model"))
         U = float(reference["U"].values)
         if float(twin["U"].values) != U:
             raise ValueError(f"{reference_path} and {twin_path} are at different speeds")
@@ -677,19 +682,25 @@ def plan_to_json(plan: dict) -> str:
 
 
 # ----------------------------------------------------------------------------- command line
-def _open_optional(path: str | None) -> xr.Dataset | None:
-    if path is None:
-        return None
-    try:
-        with xr.open_dataset(path) as ds:
-            return ds.load()
-    except FileNotFoundError:
-        raise ValueError(f"file not found: {path}") from None
+def read_equilibria(path: str | Path) -> xr.Dataset:
+    """An equilibria file (``python -m analysis equilibria``), read whole; another file is
+    refused naming it (:func:`solver.io.read_dataset`)."""
+    return read_dataset(path, "equilibrium branches (python -m analysis equilibria)", variables=("stable",),
+                        dims=("U", "branch"))
+
+
+def read_lyapunov_table(path: str | Path) -> xr.Dataset:
+    """A Lyapunov table (:func:`lyapunov_table`, ``python -m analysis lyapunov-table``), read whole."""
+    return read_dataset(path, "a Lyapunov table (python -m analysis lyapunov-table)", dims=("U",))
+
+
+def _optional(read, path: str | None, *dims: str) -> xr.Dataset | None:
+    return None if path is None else read(path, *dims)
 
 
 def cmd_plan_refinement(args) -> int:
     """``plan-refinement``: the refinement plan of a coarse bifurcation summary, as JSON."""
-    summary = _open_optional(args.summary)
+    summary = _optional(read_summary, args.summary)
     plan = refinement_plan(summary, args.step)
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(plan_to_json(plan) + "\n", encoding="utf-8")
@@ -711,10 +722,8 @@ def lyapunov_table(pairs: Sequence[tuple[str, str]] = (), benettin: Sequence[str
             raise ValueError(f"file not found: {path}")
     parts = [separation_table(pairs)] if pairs else []
     if benettin:
-        rows = []
-        for path in benettin:
-            with xr.open_dataset(path) as ds:
-                rows.append(ds.load())
+        rows = [read_dataset(path, "a Benettin exponent (python -m analysis lyapunov --model wing --out)",
+                             variables=("benettin_exponent",), dims=("U",)) for path in benettin]
         joined = xr.concat(rows, dim="U", combine_attrs="drop_conflicts").sortby("U")
         if np.unique(joined["U"].values).size != joined.sizes["U"]:
             raise ValueError(f"--benettin files repeat a speed: {joined['U'].values.tolist()}")
@@ -746,11 +755,13 @@ def cmd_lyapunov_table(args) -> int:
 
 def cmd_reproduce(args) -> int:
     """``reproduce``: results/reproduction.csv and .md from the aggregates."""
-    bifurcation = _open_optional(args.bifurcation)
+    bifurcation = _optional(read_summary, args.bifurcation)
     doublings = read_period_doublings(args.period_doubling)
-    rows = reproduction_table(bifurcation, _open_optional(args.dynamics), _open_optional(args.gust),
-                              _open_optional(args.stiffness), _open_optional(args.lyapunov),
-                              _open_optional(args.equilibria), twin_U=args.twin_U, period_doubling=doublings)
+    rows = reproduction_table(bifurcation, _optional(read_summary, args.dynamics),
+                              _optional(read_summary, args.gust, "gust_amplitude"),
+                              _optional(read_summary, args.stiffness, "k_alpha2"),
+                              _optional(read_lyapunov_table, args.lyapunov),
+                              _optional(read_equilibria, args.equilibria), twin_U=args.twin_U, period_doubling=doublings)
     header = ("Reproduction of Ghommem et al. (2012), results R1-R14 of MODEL.md §6. "
               f"Aerodynamic model of the sweep: {bifurcation.attrs.get('aero_model', _aero_of(bifurcation))}. "
               "Made by `python -m analysis reproduce` (the workflow's `reproduction` rule).")
@@ -774,7 +785,7 @@ def register(sub, set_help: str) -> None:
     p = sub.add_parser("plan-refinement", help="speeds to add around the bifurcations of a coarse sweep, runs to lengthen (JSON)")
     p.add_argument("--summary", required=True, metavar="COARSE.nc", help="summary with dims U, branch")
     p.add_argument("--step", type=float, required=True, help="spacing of the added speeds in m/s (0: none)")
-    p.add_argument("--out", required=True, metavar="PLAN.json")
+    p.add_argument("--out", type=output_path, required=True, metavar="PLAN.json")
     p.set_defaults(func=cmd_plan_refinement)
 
     p = sub.add_parser("lyapunov-table", help="largest Lyapunov exponent (1/s) against U: twin-separation slopes of run "
@@ -782,7 +793,7 @@ def register(sub, set_help: str) -> None:
     p.add_argument("--pairs", nargs="+", metavar="RUN.nc", help="REFERENCE TWIN [REFERENCE TWIN ...]")
     p.add_argument("--benettin", nargs="+", metavar="LYAPUNOV_U.nc",
                    help="`python -m analysis lyapunov --model wing --out` files, one speed each")
-    p.add_argument("--out", required=True, metavar="LYAPUNOV.nc")
+    p.add_argument("--out", type=output_path, required=True, metavar="LYAPUNOV.nc")
     p.set_defaults(func=cmd_lyapunov_table)
 
     p = sub.add_parser("reproduce", help="the table R1-R14: the paper's values against ours (CSV and Markdown)")
@@ -795,7 +806,7 @@ def register(sub, set_help: str) -> None:
     p.add_argument("--twin-U", type=float, default=27.0, help="speed of the twin runs of R7 in m/s (default 27)")
     p.add_argument("--period-doubling", nargs="+", metavar="PD.json",
                    help="period-doubling speeds from `python -m analysis floquet --system wing --pd` (optional)")
-    p.add_argument("--csv", required=True, metavar="TABLE.csv")
-    p.add_argument("--md", required=True, metavar="TABLE.md")
+    p.add_argument("--csv", type=output_path, required=True, metavar="TABLE.csv")
+    p.add_argument("--md", type=output_path, required=True, metavar="TABLE.md")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help + " (recorded only)")
     p.set_defaults(func=cmd_reproduce)

@@ -172,7 +172,8 @@ class AnalysisSettings:
                 else:
                     values[key] = text
             except ValueError:
-                raise ValueError(f"setting {key!r} needs a {type(default).__name__}, got {text!r}") from None
+                kind = {int: "an integer", float: "a real number"}.get(type(default), type(default).__name__)
+                raise ValueError(f"setting {key!r} needs {kind}, got {text!r}") from None
         return cls(**values)
 
 

@@ -30,13 +30,13 @@ from typing import Iterable, Sequence
 import numpy as np
 import xarray as xr
 
-from solver.io import provenance
+from solver.io import provenance, read_dataset, read_run
 
 from .response import analyse_run
 from .runs import run_branch, run_status
 from .settings import AnalysisSettings
 
-__all__ = ["SWEEP_DIMS", "PROVENANCE_ATTRIBUTES", "run_summary", "summarise_runs"]
+__all__ = ["SWEEP_DIMS", "PROVENANCE_ATTRIBUTES", "run_summary", "summarise_runs", "read_summary"]
 
 #: Candidate sweep dimensions, in the order they appear in a summary.
 SWEEP_DIMS = ("U", "branch", "gust_amplitude", "k_alpha2")
@@ -172,12 +172,19 @@ _READ_LOCK = threading.Lock()
 
 def _reduce_file(path: str, settings: AnalysisSettings) -> xr.Dataset:
     """Read one run file whole and reduce it with :func:`run_summary` (a dask task)."""
-    with _READ_LOCK, xr.open_dataset(path) as ds:
-        run = ds.load()
+    with _READ_LOCK:
+        run = read_run(path)
     try:
         return run_summary(run, settings, source=path)
     except ValueError as err:
         raise ValueError(f"{path}: {err}") from err
+
+
+def read_summary(path: str | os.PathLike, *dims: str) -> xr.Dataset:
+    """A sweep summary file (:func:`summarise_runs`'s output) over ``U`` and ``dims``, read
+    whole; another file is refused naming it (:func:`solver.io.read_dataset`)."""
+    return read_dataset(path, "a sweep summary (python -m analysis summarise)", variables=("regime",),
+                        dims=("U", *dims))
 
 
 def summarise_runs(

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+from pathlib import Path
 from typing import Sequence
 
 
@@ -19,3 +21,26 @@ def run(parser: argparse.ArgumentParser, argv: Sequence[str] | None = None) -> i
     except ValueError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
+
+
+def output_path(text: str) -> str:
+    """``type`` of every option that names a file to write: refuse, while the command line is
+    parsed (before any work), a path that cannot become that file.
+
+    A missing folder is fine (the writers make it); a path that is a folder, a folder on the
+    way that is a file, or a folder that is not writable is refused with the reason
+    (argparse prints it after the option's name; exit code 2).
+    """
+    if not text:
+        raise argparse.ArgumentTypeError("an empty path; give the file to write")
+    path = Path(text)
+    if path.is_dir():
+        raise argparse.ArgumentTypeError(f"{text!r} is a folder; give the file to write in it")
+    folder = path.parent
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    if not folder.is_dir():
+        raise argparse.ArgumentTypeError(f"{text!r} cannot be written: {str(folder)!r} is a file, not a folder")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise argparse.ArgumentTypeError(f"{text!r} cannot be written: folder {str(folder)!r} is not writable")
+    return text

@@ -37,6 +37,8 @@ def run(args: argparse.Namespace) -> int:
     for job in jobs:
         if not job or job[0] != "simulate":
             raise ValueError(f"--job must be a `simulate ...` argument list; got {shlex.join(job)!r}")
+    if args.out_dir.exists() and not args.out_dir.is_dir():
+        raise ValueError(f"--out-dir {str(args.out_dir)!r} is a file; valid: a folder (made if missing)")
     args.out_dir.mkdir(parents=True, exist_ok=True)
     from .__main__ import main as solver_main
 

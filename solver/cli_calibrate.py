@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import json
+import math
 
 from .calibration import aerodynamic_centre, calibrate_elastic_axis, divergence_speed
 from .parameters import RunConfig
 
 
 def _calibrate(args) -> int:
+    if not (math.isfinite(args.divergence_speed) and 0 < args.divergence_speed <= 100):
+        # the config's range of U, named after the option (check_value would name 'U')
+        raise ValueError(f"--divergence-speed must be a speed in (0, 100] m/s, got {args.divergence_speed}")
     config = RunConfig.load(args.config, args.set or ())
     params = config.parameters
     x_ea = calibrate_elastic_axis(params, args.divergence_speed)

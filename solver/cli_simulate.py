@@ -17,6 +17,7 @@ import shlex
 import sys
 from pathlib import Path
 
+from .cli import output_path
 from .parameters import RunConfig, check_value
 
 
@@ -41,13 +42,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                              "numerics.dt_factor=0.5; repeatable")
     parser.add_argument("--t-end", metavar="SECONDS", type=float, default=None,
                         help="end time in s (default: the config's t_end)")
-    parser.add_argument("--out", metavar="PATH", type=Path, required=True,
+    parser.add_argument("--out", metavar="PATH", type=output_path, required=True,
                         help="output netCDF file, written atomically (temporary file, then rename)")
     parser.add_argument("--aero", choices=("strip", "uvlm", "none"), default=None,
                         help="aerodynamic model (default: the config's aero, uvlm)")
     parser.add_argument("--quiet", action="store_true",
                         help="no progress on stderr (default: simulated time, percent and ETA about once a second)")
-    parser.add_argument("--checkpoint", metavar="PATH", type=Path, default=None,
+    parser.add_argument("--checkpoint", metavar="PATH", type=output_path, default=None,
                         help="write a checkpoint (.npz: solver state, samples so far, config) every "
                              "--checkpoint-every seconds of wall time and at the end")
     parser.add_argument("--checkpoint-every", metavar="SECONDS", type=float, default=60.0,
@@ -95,8 +96,6 @@ def run(args: argparse.Namespace) -> int:
     numba.set_num_threads(min(args.threads, numba.config.NUMBA_NUM_THREADS))
     if not args.checkpoint_every > 0:
         raise ValueError(f"--checkpoint-every must be > 0 s; got {args.checkpoint_every}")
-    if args.out.is_dir():
-        raise ValueError(f"--out {str(args.out)!r} is a directory")
     command = "python -m solver " + shlex.join(sys.argv[1:]) if sys.argv[1:] else None
     ds = simulate(
         **settings,

@@ -9,6 +9,7 @@ import time
 
 import numpy as np
 
+from .cli import output_path
 from .io import provenance, write_dataset
 from .uvlm import RectangularWing, prescribed, steady
 from .wake import WakeSettings
@@ -21,10 +22,14 @@ def _angles_deg(text: str) -> np.ndarray:
             start, stop, step = (float(v) for v in text.split(":"))
             if step <= 0:
                 raise ValueError
-            return np.arange(start, stop + 0.5 * step, step)
-        return np.array([float(v) for v in text.split(",")])
+            angles = np.arange(start, stop + 0.5 * step, step)
+        else:
+            angles = np.array([float(v) for v in text.split(",")])
     except ValueError:
         raise argparse.ArgumentTypeError(f"--alpha must be START:STOP:STEP (STEP > 0) or a comma list of degrees, got {text!r}")
+    if not (np.all(np.isfinite(angles)) and np.all(np.abs(angles) < 90.0)):
+        raise argparse.ArgumentTypeError(f"--alpha must lie in (-90, 90) degrees, got {text!r}")
+    return angles
 
 
 def _optional_int(text: str) -> int | None:
@@ -43,7 +48,7 @@ def _wing_options(parser: argparse.ArgumentParser, n_chord: int, n_span: int) ->
                    help="model the whole span instead of a half with its mirror image (needed for odd --n-span)")
     g.add_argument("--U", type=float, default=1.0, help="free-stream speed in m/s (default 1)")
     g.add_argument("--rho", type=float, default=1.225, help="air density in kg/m^3 (default 1.225)")
-    g.add_argument("--out", required=True, help="netCDF file to write (atomically)")
+    g.add_argument("--out", required=True, type=output_path, help="netCDF file to write (atomically)")
 
 
 def _wing(args) -> RectangularWing:

@@ -27,6 +27,7 @@ import os
 import sys
 import tempfile
 import time as _time
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any, Iterable, Mapping
@@ -426,19 +427,27 @@ def _gust_exact(gust: OneMinusCosineGust | None) -> dict | None:
     return {"amplitude": gust.amplitude, "wavelength": gust.wavelength, "front_time": gust.front_time, "U": gust.U}
 
 
-def checkpoint_run(path: str | os.PathLike) -> dict[str, Any]:
+def checkpoint_run(path: str | os.PathLike, aero: str | None = None) -> dict[str, Any]:
     """The run a checkpoint belongs to, as keyword arguments of :func:`simulate`:
-    ``params``, ``U``, ``t_end`` (the original end time), ``gust``, ``aero`` (a name)."""
+    ``params``, ``U``, ``t_end`` (the original end time), ``gust``, ``aero`` (a name).
+
+    ``aero`` refuses a checkpoint of another aerodynamic model (e.g. a strip-model run's
+    where the UVLM wake is needed). A missing file, one that is not a checkpoint or one cut
+    short raises ``ValueError`` naming it.
+    """
     try:
         with np.load(_existing(path, "checkpoint"), allow_pickle=False) as data:
             meta = json.loads(str(data["checkpoint/meta"]))
-    except (OSError, KeyError, ValueError) as err:
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile) as err:
         if isinstance(err, ValueError) and "does not exist" in str(err):
             raise
         raise ValueError(f"{str(path)!r} is not a run checkpoint") from None
     if meta.get("format") != CHECKPOINT_FORMAT:
         raise ValueError(f"{str(path)!r} has format {meta.get('format')!r}, expected {CHECKPOINT_FORMAT}")
     config = meta["config"]
+    if aero is not None and config["aero"] != aero:
+        raise ValueError(f"{str(path)!r} is the checkpoint of an aero = {config['aero']} run; valid here: "
+                         f"a checkpoint of an aero = {aero} run")
     params = Parameters.from_mapping({k: v for k, v in config.items() if k not in RUN_KEYS})
     gust = OneMinusCosineGust(**meta["gust"]) if meta["gust"] is not None else None
     return {"params": params, "U": float(config["U"]), "t_end": float(config["t_end"]), "gust": gust,

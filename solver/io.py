@@ -1,10 +1,16 @@
-"""Run files: netCDF output with CF-1.10 attributes, provenance and atomic writes.
+"""Run files: netCDF output with CF-1.10 attributes, provenance and atomic writes; reading them back.
 
 Every dataset the project writes goes through :func:`write_dataset`, which
 
 - stamps provenance attributes (package version, git commit, command line, time),
 - writes to a temporary file in the destination folder and renames it into place,
   so an interrupted write never leaves a file that looks complete.
+
+Every netCDF file a command line reads goes through :func:`read_dataset` (or
+:func:`read_run` for a coupled-wing run), which turns a missing, unreadable, truncated
+or foreign file, and a dataset of another kind than the command needs (a polar where a
+run is needed, a strip-model run where a UVLM run is), into a ``ValueError`` that names
+the file and what was expected.
 """
 
 from __future__ import annotations
@@ -17,7 +23,7 @@ import subprocess
 import sys
 import tempfile
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 import xarray as xr
@@ -109,3 +115,77 @@ def write_dataset(ds: xr.Dataset, path: str | os.PathLike, *, encoding: dict | N
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+# ----------------------------------------------------------------------------- reading
+#: The state variables of a coupled-wing run (``python -m solver simulate``).
+RUN_VARIABLES = ("h", "h_dot", "alpha", "alpha_dot")
+
+
+def dataset_kind(ds: xr.Dataset) -> str:
+    """What ``ds`` is, in words, from its content: one of the solver's outputs (with the
+    command that makes it), else its ``title`` attribute, else its variables. Used in the
+    messages that refuse a file of the wrong kind."""
+    if "time" in ds.dims and all(name in ds.variables for name in RUN_VARIABLES) and "aero_model" in ds.attrs:
+        return f"a coupled-wing run (python -m solver simulate, aero_model {ds.attrs['aero_model']})"
+    if "alpha" in ds.dims and "CL" in ds.variables:
+        return "a steady UVLM polar (python -m solver polar)"
+    if "time" in ds.dims and "wake_rows" in ds.variables:
+        return "a prescribed-motion UVLM run (python -m solver prescribed)"
+    if "title" in ds.attrs:
+        return f"a dataset titled {str(ds.attrs['title'])!r}"
+    return f"a dataset with variables {sorted(map(str, ds.data_vars))}"
+
+
+def read_dataset(path: str | os.PathLike, expected: str = "a netCDF file", *,
+                 variables: Sequence[str] = (), dims: Sequence[str] = ()) -> xr.Dataset:
+    """Read the netCDF file ``path`` whole into memory (the file is closed on return).
+
+    ``expected`` says in words what the caller needs (e.g. "a sweep summary (python -m
+    analysis summarise)"), ``variables`` the variables it reads and
+    ``dims`` the dimensions; a file without them is refused with what it is instead
+    (:func:`dataset_kind`). Raises ``ValueError`` naming
+    the file: missing, a folder, unreadable, not netCDF or cut short (a killed copy or
+    write), or of the wrong kind.
+    """
+    name = str(path)
+    file = Path(path)
+    if not file.exists():
+        raise ValueError(f"{name}: no such file; expected {expected}")
+    if not file.is_file():
+        raise ValueError(f"{name}: is a folder, not a file; expected {expected}")
+    try:
+        with xr.open_dataset(file, engine="netcdf4") as ds:
+            ds = ds.load()
+    except (OSError, RuntimeError, ValueError) as err:
+        # netCDF-C reports its own codes as negative errno values ("NetCDF: HDF error",
+        # "Unknown file format"): a file that is not netCDF or that ends early. Their wording
+        # varies between library versions, so the message says what they mean instead.
+        errno = getattr(err, "errno", None)
+        if isinstance(errno, int) and errno > 0:
+            reason = err.strerror or str(err)
+        else:
+            reason = "not a netCDF file, or one cut short by an interrupted copy or write: remake it"
+        raise ValueError(f"{name}: cannot be read ({reason}); expected {expected}") from None
+    missing = [v for v in variables if v not in ds.variables] + [d for d in dims if d not in ds.dims]
+    if missing:
+        raise ValueError(f"{name}: is {dataset_kind(ds)}, not {expected}; it lacks {missing}")
+    return ds
+
+
+def read_run(path: str | os.PathLike, aero: str | Sequence[str] | None = None) -> xr.Dataset:
+    """Read a coupled-wing run file (``python -m solver simulate``) whole: ``time`` and the
+    state variables :data:`RUN_VARIABLES`.
+
+    ``aero`` (a model name or several) refuses a run whose ``aero_model`` attribute is
+    another model, e.g. a strip-model run where a UVLM run is needed (datasets laid out as
+    runs by other means carry no ``aero_model`` and pass). Errors as :func:`read_dataset`.
+    """
+    ds = read_dataset(path, "a coupled-wing run (python -m solver simulate)", variables=RUN_VARIABLES, dims=("time",))
+    model = ds.attrs.get("aero_model")
+    if aero is not None and model is not None:
+        valid = (aero,) if isinstance(aero, str) else tuple(aero)
+        if str(model) not in valid:
+            raise ValueError(f"{path}: is a run of aero_model {str(model)!r}; valid here: aero_model "
+                             f"{' or '.join(repr(v) for v in valid)}")
+    return ds

@@ -532,12 +532,17 @@ class RunConfig(_Section):
         mapping: Any = {}
         if path is not None:
             path = Path(path)
-            if not path.is_file():
+            if not path.exists():
                 raise ValueError(f"config file {str(path)!r} does not exist")
+            if not path.is_file():
+                raise ValueError(f"config file {str(path)!r} is a folder; valid: a YAML file")
             try:
                 mapping = load_yaml(path.read_text(encoding="utf-8"))
             except yaml.YAMLError as err:
                 raise ValueError(f"config file {str(path)!r} is not valid YAML: {err}".splitlines()[0]) from None
+            except (OSError, UnicodeDecodeError) as err:
+                reason = err.strerror if isinstance(err, OSError) else "not UTF-8 text"
+                raise ValueError(f"config file {str(path)!r} cannot be read ({reason}); valid: a YAML file") from None
             if mapping is None:
                 mapping = {}
             if not isinstance(mapping, Mapping):

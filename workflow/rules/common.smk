@@ -192,6 +192,42 @@ def load_workflow_config(config: dict) -> tuple[solver_parameters.RunConfig, dic
     return base, part
 
 
+def _typed(value):
+    """A value of a nested `--config` entry with its scalars read as YAML (typed)."""
+    if isinstance(value, dict):
+        return {key: _typed(item) for key, item in value.items()}
+    if isinstance(value, list):
+        return [_typed(item) for item in value]
+    if isinstance(value, str) and value:
+        try:
+            return yaml.safe_load(value)
+        except yaml.YAMLError:
+            return value
+    return value
+
+
+def retype_command_line_config(config: dict, given) -> None:
+    """Snakemake reads a nested `--config KEY={...}` or `KEY=[...]` value with YAML's
+    BaseLoader, which keeps every scalar a string ('8', not 8): without this, no nested
+    number could be set on the command line (`--config 'lattice={n_chord: 8}'` was refused
+    as "'8' is not a number"). Re-read those scalars of ``config`` in place; Snakemake
+    types top-level values itself, and config files are read typed."""
+
+    def apply(target: dict, entries: dict) -> None:  # every scalar below a top-level key is a string
+        for key, value in entries.items():
+            if isinstance(value, dict) and isinstance(target.get(key), dict):
+                apply(target[key], value)
+            else:
+                target[key] = _typed(value)
+
+    for key, value in given.items():
+        if isinstance(value, dict) and isinstance(config.get(key), dict):
+            apply(config[key], value)
+        elif isinstance(value, (dict, list)):
+            config[key] = _typed(value)
+
+
+retype_command_line_config(config, workflow.config_settings.config)
 BASE, WF = load_workflow_config(config)
 BASE_FLAT = _flat(BASE.to_mapping())
 DEFAULT_FLAT = _flat(solver_parameters.default_mapping())
