@@ -227,7 +227,7 @@ def figure_heave(args) -> plt.Figure:
             for p in _require(args.runs, "--runs HEAVE.nc ...", "heave")]
     for path, ds in zip(args.runs, runs):
         if "omega" not in ds.attrs:
-            raise ValueError(f"{path}: has no 'omega' attribute; expected {PRESCRIBED}, which records it")
+            raise ValueError(f"file {str(path)!r} has no 'omega' attribute; expected {PRESCRIBED}, which records it")
     fig, ax = plt.subplots(figsize=(6, 4.2))
     for ds in runs:
         omega = float(ds.attrs["omega"])

@@ -38,7 +38,7 @@ import xarray as xr
 from .aero import AerodynamicModel, NoAerodynamics, WagnerStrip
 from .gust import OneMinusCosineGust
 from .integrator import HammingHistory, HammingIntegrator, IntegrationFailure
-from .io import provenance, write_dataset
+from .io import existing_file, provenance, write_dataset
 from .parameters import RUN_KEYS, InitialCondition, Parameters, check_value, default_mapping
 from .settling import SettleDetector
 from .structure import Structure
@@ -217,19 +217,12 @@ class State:
     @classmethod
     def load(cls, path: str | os.PathLike) -> "State":
         """Read a state written by :meth:`save` (or the state inside a run checkpoint)."""
-        with np.load(_existing(path, "state file"), allow_pickle=False) as data:
+        with np.load(existing_file(path, "state file"), allow_pickle=False) as data:
             return cls._from_arrays(data)
 
 
 def _copy_aero(aero: Mapping[str, Any]) -> dict[str, Any]:
     return {k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in aero.items()}
-
-
-def _existing(path: str | os.PathLike, what: str) -> Path:
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"{what} {str(path)!r} does not exist")
-    return path
 
 
 def _save_npz(path: str | os.PathLike, arrays: Mapping[str, np.ndarray]) -> Path:
@@ -435,13 +428,12 @@ def checkpoint_run(path: str | os.PathLike, aero: str | None = None) -> dict[str
     where the UVLM wake is needed). A missing file, one that is not a checkpoint or one cut
     short raises ``ValueError`` naming it.
     """
+    file = existing_file(path, "checkpoint")
     try:
-        with np.load(_existing(path, "checkpoint"), allow_pickle=False) as data:
+        with np.load(file, allow_pickle=False) as data:
             meta = json.loads(str(data["checkpoint/meta"]))
-    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile) as err:
-        if isinstance(err, ValueError) and "does not exist" in str(err):
-            raise
-        raise ValueError(f"{str(path)!r} is not a run checkpoint") from None
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):  # another file, or one cut short
+        raise ValueError(f"{str(path)!r} is not a run checkpoint (another kind of file, or one cut short)") from None
     if meta.get("format") != CHECKPOINT_FORMAT:
         raise ValueError(f"{str(path)!r} has format {meta.get('format')!r}, expected {CHECKPOINT_FORMAT}")
     config = meta["config"]
@@ -596,7 +588,7 @@ def simulate(
 
     resumed: dict[str, np.ndarray] | None = None
     if resume is not None:
-        with np.load(_existing(resume, "checkpoint"), allow_pickle=False) as data:
+        with np.load(existing_file(resume, "checkpoint"), allow_pickle=False) as data:
             if "checkpoint/meta" not in data:
                 raise ValueError(f"resume: {str(resume)!r} is not a run checkpoint")
             resumed = {k: np.array(data[k]) for k in data.files}

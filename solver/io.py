@@ -137,27 +137,34 @@ def dataset_kind(ds: xr.Dataset) -> str:
     return f"a dataset with variables {sorted(map(str, ds.data_vars))}"
 
 
+def existing_file(path: str | os.PathLike, what: str, expected: str | None = None) -> Path:
+    """``path`` as a ``Path`` when it is a file; else a ``ValueError`` that names it as
+    ``what`` (e.g. "config file") and, with ``expected``, says what it should be."""
+    file, name = Path(path), str(path)
+    suffix = f"; expected {expected}" if expected else ""
+    if not file.exists():
+        raise ValueError(f"{what} {name!r} does not exist{suffix}")
+    if not file.is_file():
+        raise ValueError(f"{what} {name!r} is a folder, not a file{suffix}")
+    return file
+
+
 def read_dataset(path: str | os.PathLike, expected: str = "a netCDF file", *,
                  variables: Sequence[str] = (), dims: Sequence[str] = ()) -> xr.Dataset:
     """Read the netCDF file ``path`` whole into memory (the file is closed on return).
 
     ``expected`` says in words what the caller needs (e.g. "a sweep summary (python -m
-    analysis summarise)"), ``variables`` the variables it reads and
-    ``dims`` the dimensions; a file without them is refused with what it is instead
-    (:func:`dataset_kind`). Raises ``ValueError`` naming
-    the file: missing, a folder, unreadable, not netCDF or cut short (a killed copy or
-    write), or of the wrong kind.
+    analysis summarise)"), ``variables`` and ``dims`` the variables and dimensions it
+    reads; a file without them is refused, saying what it is instead (:func:`dataset_kind`).
+    Raises ``ValueError`` naming the file: missing, a folder, unreadable, not netCDF or cut
+    short (a killed copy or write), or of the wrong kind.
     """
     name = str(path)
-    file = Path(path)
-    if not file.exists():
-        raise ValueError(f"{name}: no such file; expected {expected}")
-    if not file.is_file():
-        raise ValueError(f"{name}: is a folder, not a file; expected {expected}")
+    file = existing_file(path, "file", expected)
     try:
         with xr.open_dataset(file, engine="netcdf4") as ds:
             ds = ds.load()
-    except (OSError, RuntimeError, ValueError) as err:
+    except (OSError, RuntimeError) as err:
         # netCDF-C reports its own codes as negative errno values ("NetCDF: HDF error",
         # "Unknown file format"): a file that is not netCDF or that ends early. Their wording
         # varies between library versions, so the message says what they mean instead.
@@ -166,10 +173,10 @@ def read_dataset(path: str | os.PathLike, expected: str = "a netCDF file", *,
             reason = err.strerror or str(err)
         else:
             reason = "not a netCDF file, or one cut short by an interrupted copy or write: remake it"
-        raise ValueError(f"{name}: cannot be read ({reason}); expected {expected}") from None
+        raise ValueError(f"file {name!r} cannot be read ({reason}); expected {expected}") from None
     missing = [v for v in variables if v not in ds.variables] + [d for d in dims if d not in ds.dims]
     if missing:
-        raise ValueError(f"{name}: is {dataset_kind(ds)}, not {expected}; it lacks {missing}")
+        raise ValueError(f"file {name!r} is {dataset_kind(ds)}, not {expected}; it lacks {missing}")
     return ds
 
 
@@ -186,6 +193,6 @@ def read_run(path: str | os.PathLike, aero: str | Sequence[str] | None = None) -
     if aero is not None and model is not None:
         valid = (aero,) if isinstance(aero, str) else tuple(aero)
         if str(model) not in valid:
-            raise ValueError(f"{path}: is a run of aero_model {str(model)!r}; valid here: aero_model "
+            raise ValueError(f"file {str(path)!r} is a run of aero_model {str(model)!r}; valid here: aero_model "
                              f"{' or '.join(repr(v) for v in valid)}")
     return ds

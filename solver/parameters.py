@@ -35,6 +35,8 @@ import jsonschema
 import numpy as np
 import yaml
 
+from .io import existing_file
+
 if TYPE_CHECKING:  # pragma: no cover
     from .gust import OneMinusCosineGust
 
@@ -531,11 +533,7 @@ class RunConfig(_Section):
         """Read a YAML config (``None``: the schema defaults) and apply ``--set``-style overrides."""
         mapping: Any = {}
         if path is not None:
-            path = Path(path)
-            if not path.exists():
-                raise ValueError(f"config file {str(path)!r} does not exist")
-            if not path.is_file():
-                raise ValueError(f"config file {str(path)!r} is a folder; valid: a YAML file")
+            path = existing_file(path, "config file", "a YAML file")
             try:
                 mapping = load_yaml(path.read_text(encoding="utf-8"))
             except yaml.YAMLError as err:

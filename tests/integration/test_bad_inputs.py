@@ -105,7 +105,7 @@ CASES: dict[str, Case] = {
         ("--job", "`simulate ...`"), out="batch/p.nc"),
     # ------------------------------------------------------------------ python -m analysis
     "analysis: a missing run file": Case(
-        A, "classify missing.nc --json out.json", ("missing.nc", "no such file", "a coupled-wing run"), out="out.json"),
+        A, "classify missing.nc --json out.json", ("'missing.nc'", "does not exist", "a coupled-wing run"), out="out.json"),
     "analysis: a truncated netCDF file": Case(
         A, "classify truncated.nc --json out.json", ("truncated.nc", "cannot be read", "cut short"),
         out="out.json", subprocess=True),
@@ -270,10 +270,15 @@ def _table(cases: dict[str, Case], outcomes: dict[str, Outcome]) -> str:
 
 
 @pytest.fixture(scope="module")
-def outcomes(tmp_path_factory) -> dict[str, Outcome]:
+def repository(tmp_path_factory) -> Path:
+    """A copy of the repository without results, where the Snakemake cases run."""
+    return copy_repository(tmp_path_factory.mktemp("bad-config") / "repo")
+
+
+@pytest.fixture(scope="module")
+def outcomes(tmp_path_factory, repository) -> dict[str, Outcome]:
     """Every case's outcome (all cases run together, so that docs/errors.md is whole)."""
     folder = tmp_path_factory.mktemp("bad-inputs")
-    repository = copy_repository(tmp_path_factory.mktemp("bad-config") / "repo")
     here = Path.cwd()
     os.chdir(folder)  # relative paths in the commands and the messages
     try:
@@ -296,6 +301,15 @@ def outcomes(tmp_path_factory) -> dict[str, Outcome]:
     if not DOC.is_file() or DOC.read_text(encoding="utf-8") != text:
         DOC.write_text(text, encoding="utf-8")
     return results
+
+
+def test_a_nested_config_value_is_read_with_its_type(repository):
+    """`--config 'batching={runs_per_job: 3}'`: Snakemake hands the nested 3 over as the string
+    '3' (YAML BaseLoader); the workflow reads it typed, so the dry run is accepted."""
+    result = subprocess.run([sys.executable, "-m", "snakemake", "-n", *QUICK, "--config", "batching={runs_per_job: 3}"],
+                            cwd=repository, capture_output=True, text=True, timeout=180, env=ENVIRONMENT)
+    assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-3000:]
+    assert "ConfigError" not in result.stdout + result.stderr
 
 
 def test_there_are_at_least_twenty_cases_on_each_kind_of_entry_point():
