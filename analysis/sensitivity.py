@@ -39,7 +39,8 @@ import numpy as np
 import xarray as xr
 
 from solver import Parameters
-from solver.io import provenance, write_dataset, write_text
+from solver.cli import output_path
+from solver.io import provenance, read_dataset, write_dataset, write_text
 from solver.parameters import load_yaml
 
 from .equilibria import locate_wing_bifurcations, steady_loads_function, wing_equilibria
@@ -245,12 +246,8 @@ def reading_dataset(reading: Reading, aero: str, study: ReadingsFile, *, tol: fl
 def collect(paths: Sequence[str | Path]) -> xr.Dataset:
     """Stack one-reading datasets over the dims ``(reading, model)`` (missing pairs are NaN).
     ``ds.sel(reading="as-read", model="uvlm")`` gives one reading's numbers."""
-    parts = []
-    for path in paths:
-        with xr.open_dataset(path) as part:
-            if "reading" not in part.coords or "model" not in part.coords:
-                raise ValueError(f"{str(path)!r} is not a readings-study dataset (no reading/model coordinates)")
-            parts.append(part.load())
+    parts = [read_dataset(path, "a readings-study dataset (python -m analysis sensitivity-reading)",
+                          variables=("reading", "model", "hopf_speed")) for path in paths]
     if not parts:
         raise ValueError("no readings-study datasets given")
     expanded = [p.expand_dims(["reading", "model"]) for p in parts]
@@ -372,9 +369,6 @@ def cmd_reading(args: argparse.Namespace) -> int:
 
 def cmd_study(args: argparse.Namespace) -> int:
     """``sensitivity``: stack one-reading datasets, write the study's dataset, table and figure."""
-    for path in args.datasets:
-        if not Path(path).is_file():
-            raise ValueError(f"readings-study dataset not found: {path}")
     ds = collect(args.datasets)
     write_dataset(ds, args.out)
     if args.table:
@@ -393,12 +387,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--reading", required=True, help="name of the reading in the file")
     p.add_argument("--aero", choices=("uvlm", "strip"), default="uvlm")
     p.add_argument("--tol", type=float, default=0.01, help="bracket width of every located speed (m/s, default 0.01)")
-    p.add_argument("--out", required=True, metavar="READING.nc")
+    p.add_argument("--out", type=output_path, required=True, metavar="READING.nc")
     p.set_defaults(func=cmd_reading)
 
     p = sub.add_parser("sensitivity", help="the readings study: one-reading datasets -> sensitivity.nc, table, figure")
     p.add_argument("datasets", nargs="+", metavar="READING.nc", help="outputs of sensitivity-reading")
-    p.add_argument("--out", default="results/analysis/sensitivity.nc", metavar="SENSITIVITY.nc")
-    p.add_argument("--table", metavar="SENSITIVITY.md", help="also write the Markdown table here")
-    p.add_argument("--figure", metavar="SENSITIVITY.png", help="also draw the flutter windows here (PNG + PDF)")
+    p.add_argument("--out", type=output_path, default="results/analysis/sensitivity.nc", metavar="SENSITIVITY.nc")
+    p.add_argument("--table", type=output_path, metavar="SENSITIVITY.md", help="also write the Markdown table here")
+    p.add_argument("--figure", type=output_path, metavar="SENSITIVITY.png", help="also draw the flutter windows here (PNG + PDF)")
     p.set_defaults(func=cmd_study)

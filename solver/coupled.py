@@ -26,6 +26,7 @@ import math
 import os
 import sys
 import time as _time
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any, Iterable, Mapping
@@ -36,7 +37,7 @@ import xarray as xr
 from .aero import AerodynamicModel, NoAerodynamics, WagnerStrip
 from .gust import OneMinusCosineGust
 from .integrator import HammingHistory, HammingIntegrator, IntegrationFailure
-from .io import atomic_path, provenance, write_dataset
+from .io import atomic_path, existing_file, provenance, write_dataset
 from .parameters import RUN_KEYS, InitialCondition, Parameters, check_value, default_mapping
 from .settling import SettleDetector
 from .structure import Structure
@@ -215,19 +216,12 @@ class State:
     @classmethod
     def load(cls, path: str | os.PathLike) -> "State":
         """Read a state written by :meth:`save` (or the state inside a run checkpoint)."""
-        with np.load(_existing(path, "state file"), allow_pickle=False) as data:
+        with np.load(existing_file(path, "state file"), allow_pickle=False) as data:
             return cls._from_arrays(data)
 
 
 def _copy_aero(aero: Mapping[str, Any]) -> dict[str, Any]:
     return {k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in aero.items()}
-
-
-def _existing(path: str | os.PathLike, what: str) -> Path:
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"{what} {str(path)!r} does not exist")
-    return path
 
 
 def _save_npz(path: str | os.PathLike, arrays: Mapping[str, np.ndarray]) -> Path:
@@ -417,19 +411,26 @@ def _gust_exact(gust: OneMinusCosineGust | None) -> dict | None:
     return {"amplitude": gust.amplitude, "wavelength": gust.wavelength, "front_time": gust.front_time, "U": gust.U}
 
 
-def checkpoint_run(path: str | os.PathLike) -> dict[str, Any]:
+def checkpoint_run(path: str | os.PathLike, aero: str | None = None) -> dict[str, Any]:
     """The run a checkpoint belongs to, as keyword arguments of :func:`simulate`:
-    ``params``, ``U``, ``t_end`` (the original end time), ``gust``, ``aero`` (a name)."""
+    ``params``, ``U``, ``t_end`` (the original end time), ``gust``, ``aero`` (a name).
+
+    ``aero`` refuses a checkpoint of another aerodynamic model (e.g. a strip-model run's
+    where the UVLM wake is needed). A missing file, one that is not a checkpoint or one cut
+    short raises ``ValueError`` naming it.
+    """
+    file = existing_file(path, "checkpoint")
     try:
-        with np.load(_existing(path, "checkpoint"), allow_pickle=False) as data:
+        with np.load(file, allow_pickle=False) as data:
             meta = json.loads(str(data["checkpoint/meta"]))
-    except (OSError, KeyError, ValueError) as err:
-        if isinstance(err, ValueError) and "does not exist" in str(err):
-            raise
-        raise ValueError(f"{str(path)!r} is not a run checkpoint") from None
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):  # another file, or one cut short
+        raise ValueError(f"{str(path)!r} is not a run checkpoint (another kind of file, or one cut short)") from None
     if meta.get("format") != CHECKPOINT_FORMAT:
         raise ValueError(f"{str(path)!r} has format {meta.get('format')!r}, expected {CHECKPOINT_FORMAT}")
     config = meta["config"]
+    if aero is not None and config["aero"] != aero:
+        raise ValueError(f"{str(path)!r} is the checkpoint of an aero = {config['aero']} run; valid here: "
+                         f"a checkpoint of an aero = {aero} run")
     params = Parameters.from_mapping({k: v for k, v in config.items() if k not in RUN_KEYS})
     gust = OneMinusCosineGust(**meta["gust"]) if meta["gust"] is not None else None
     return {"params": params, "U": float(config["U"]), "t_end": float(config["t_end"]), "gust": gust,
@@ -578,7 +579,7 @@ def simulate(
 
     resumed: dict[str, np.ndarray] | None = None
     if resume is not None:
-        with np.load(_existing(resume, "checkpoint"), allow_pickle=False) as data:
+        with np.load(existing_file(resume, "checkpoint"), allow_pickle=False) as data:
             if "checkpoint/meta" not in data:
                 raise ValueError(f"resume: {str(resume)!r} is not a run checkpoint")
             resumed = {k: np.array(data[k]) for k in data.files}

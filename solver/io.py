@@ -1,4 +1,4 @@
-"""Run files: netCDF output with CF-1.10 attributes, provenance and atomic writes.
+"""Run files: netCDF output with CF-1.10 attributes, provenance and atomic writes; reading them back.
 
 Every file the project writes (run files, aggregates, checkpoints, JSON, tables, figures)
 goes through :func:`atomic_path`: it is written under a temporary name in the destination
@@ -7,6 +7,12 @@ complete, and it gets the mode a plain ``open()`` would give it (``0o666`` less 
 so that collaborators on a shared project folder can read the results.
 :func:`write_dataset` (netCDF) and :func:`write_text` are built on it; datasets carry
 :func:`provenance` attributes (package version, git commit, command line, time).
+
+Every netCDF file a command line reads goes through :func:`read_dataset` (or
+:func:`read_run` for a coupled-wing run), which turns a missing, unreadable, truncated
+or foreign file, and a dataset of another kind than the command needs (a polar where a
+run is needed, a strip-model run where a UVLM run is), into a ``ValueError`` that names
+the file and what was expected.
 """
 
 from __future__ import annotations
@@ -20,7 +26,7 @@ import shlex
 import subprocess
 import sys
 from pathlib import Path
-from typing import Any, Iterator, Mapping
+from typing import Any, Iterator, Mapping, Sequence
 
 import numpy as np
 import xarray as xr
@@ -159,3 +165,84 @@ def write_dataset(ds: xr.Dataset, path: str | os.PathLike, *, encoding: dict | N
     with atomic_path(path) as partial:
         ds.to_netcdf(partial, engine="netcdf4", encoding=encoding)
     return Path(path)
+
+
+# ----------------------------------------------------------------------------- reading
+#: The state variables of a coupled-wing run (``python -m solver simulate``).
+RUN_VARIABLES = ("h", "h_dot", "alpha", "alpha_dot")
+
+
+def dataset_kind(ds: xr.Dataset) -> str:
+    """What ``ds`` is, in words, from its content: one of the solver's outputs (with the
+    command that makes it), else its ``title`` attribute, else its variables. Used in the
+    messages that refuse a file of the wrong kind."""
+    if "time" in ds.dims and all(name in ds.variables for name in RUN_VARIABLES) and "aero_model" in ds.attrs:
+        return f"a coupled-wing run (python -m solver simulate, aero_model {ds.attrs['aero_model']})"
+    if "alpha" in ds.dims and "CL" in ds.variables:
+        return "a steady UVLM polar (python -m solver polar)"
+    if "time" in ds.dims and "wake_rows" in ds.variables:
+        return "a prescribed-motion UVLM run (python -m solver prescribed)"
+    if "title" in ds.attrs:
+        return f"a dataset titled {str(ds.attrs['title'])!r}"
+    return f"a dataset with variables {sorted(map(str, ds.data_vars))}"
+
+
+def existing_file(path: str | os.PathLike, what: str, expected: str | None = None) -> Path:
+    """``path`` as a ``Path`` when it is a file; else a ``ValueError`` that names it as
+    ``what`` (e.g. "config file") and, with ``expected``, says what it should be."""
+    file, name = Path(path), str(path)
+    suffix = f"; expected {expected}" if expected else ""
+    if not file.exists():
+        raise ValueError(f"{what} {name!r} does not exist{suffix}")
+    if not file.is_file():
+        raise ValueError(f"{what} {name!r} is a folder, not a file{suffix}")
+    return file
+
+
+def read_dataset(path: str | os.PathLike, expected: str = "a netCDF file", *,
+                 variables: Sequence[str] = (), dims: Sequence[str] = ()) -> xr.Dataset:
+    """Read the netCDF file ``path`` whole into memory (the file is closed on return).
+
+    ``expected`` says in words what the caller needs (e.g. "a sweep summary (python -m
+    analysis summarise)"), ``variables`` and ``dims`` the variables and dimensions it
+    reads; a file without them is refused, saying what it is instead (:func:`dataset_kind`).
+    Raises ``ValueError`` naming the file: missing, a folder, unreadable, not netCDF or cut
+    short (a killed copy or write), or of the wrong kind.
+    """
+    name = str(path)
+    file = existing_file(path, "file", expected)
+    try:
+        with xr.open_dataset(file, engine="netcdf4") as ds:
+            ds = ds.load()
+    except (OSError, RuntimeError) as err:
+        # netCDF-C reports its own codes as negative errno values ("NetCDF: HDF error",
+        # "Unknown file format"): a file that is not netCDF or that ends early. Their wording
+        # varies between library versions, so the message says what they mean instead.
+        errno = getattr(err, "errno", None)
+        if isinstance(errno, int) and errno > 0:
+            reason = err.strerror or str(err)
+        else:
+            reason = "not a netCDF file, or one cut short by an interrupted copy or write: remake it"
+        raise ValueError(f"file {name!r} cannot be read ({reason}); expected {expected}") from None
+    missing = [v for v in variables if v not in ds.variables] + [d for d in dims if d not in ds.dims]
+    if missing:
+        raise ValueError(f"file {name!r} is {dataset_kind(ds)}, not {expected}; it lacks {missing}")
+    return ds
+
+
+def read_run(path: str | os.PathLike, aero: str | Sequence[str] | None = None) -> xr.Dataset:
+    """Read a coupled-wing run file (``python -m solver simulate``) whole: ``time`` and the
+    state variables :data:`RUN_VARIABLES`.
+
+    ``aero`` (a model name or several) refuses a run whose ``aero_model`` attribute is
+    another model, e.g. a strip-model run where a UVLM run is needed (datasets laid out as
+    runs by other means carry no ``aero_model`` and pass). Errors as :func:`read_dataset`.
+    """
+    ds = read_dataset(path, "a coupled-wing run (python -m solver simulate)", variables=RUN_VARIABLES, dims=("time",))
+    model = ds.attrs.get("aero_model")
+    if aero is not None and model is not None:
+        valid = (aero,) if isinstance(aero, str) else tuple(aero)
+        if str(model) not in valid:
+            raise ValueError(f"file {str(path)!r} is a run of aero_model {str(model)!r}; valid here: aero_model "
+                             f"{' or '.join(repr(v) for v in valid)}")
+    return ds

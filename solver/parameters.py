@@ -35,7 +35,7 @@ import jsonschema
 import numpy as np
 import yaml
 
-from .io import write_text
+from .io import existing_file, write_text
 
 if TYPE_CHECKING:  # pragma: no cover
     from .gust import OneMinusCosineGust
@@ -533,13 +533,14 @@ class RunConfig(_Section):
         """Read a YAML config (``None``: the schema defaults) and apply ``--set``-style overrides."""
         mapping: Any = {}
         if path is not None:
-            path = Path(path)
-            if not path.is_file():
-                raise ValueError(f"config file {str(path)!r} does not exist")
+            path = existing_file(path, "config file", "a YAML file")
             try:
                 mapping = load_yaml(path.read_text(encoding="utf-8"))
             except yaml.YAMLError as err:
                 raise ValueError(f"config file {str(path)!r} is not valid YAML: {err}".splitlines()[0]) from None
+            except (OSError, UnicodeDecodeError) as err:
+                reason = err.strerror if isinstance(err, OSError) else "not UTF-8 text"
+                raise ValueError(f"config file {str(path)!r} cannot be read ({reason}); valid: a YAML file") from None
             if mapping is None:
                 mapping = {}
             if not isinstance(mapping, Mapping):
