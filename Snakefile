@@ -26,7 +26,8 @@ include: "workflow/rules/common.smk"
 report: "workflow/report/workflow.rst"
 
 
-AGGREGATES = [f"results/analysis/{name}.nc" for name in ("bifurcation", "dynamics", "gust", "stiffness", "lyapunov")]
+AGGREGATES = [f"results/analysis/{name}.nc" for name in ("bifurcation", "dynamics", "gust", "stiffness", "lyapunov",
+                                                               "lifetimes")]
 if EQUILIBRIA:
     AGGREGATES.append("results/analysis/equilibria.nc")
 

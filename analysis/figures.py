@@ -409,6 +409,55 @@ def _mark_verdicts(ax, summary: xr.Dataset) -> None:
             ax.text(U, 0.90 if through else 0.86, f"{t:.0f} s", transform=top, fontsize=5, ha="center", va="top")
 
 
+#: Marker, colour and row (axes fraction) of each kind of :data:`analysis.lifetimes.KINDS`.
+_KIND_STYLE = {"chaotic attractor": ("^", "tab:olive", 0.97), "transient chaos": ("v", "tab:red", 0.93),
+               "regular": ("o", "0.5", 0.97)}
+
+
+def _mark_kinds(ax, table: xr.Dataset, speeds) -> None:
+    """Issue 17, from the measured lifetimes (`lifetimes-table`): along the top, each speed of
+    the table as a chaotic attractor (triangle up, with the horizon that no run escaped
+    within), transient chaos (triangle down, with tau +- SE) or regular (every run settled
+    within t0), and each other speed in ``speeds`` as regular (small grey dot: the sweep
+    found no aperiodic motion there, so no lifetimes were measured)."""
+    top = ax.get_xaxis_transform()  # x in data, y in axes fraction
+    measured = {float(U): i for i, U in enumerate(table["U"].values)}
+    seen = set()
+    for U in sorted(set(float(u) for u in speeds) | set(measured)):
+        if U not in measured:
+            label = "regular (no aperiodic motion in the sweep)"
+            ax.plot(U, 0.97, ".", ms=2, color="0.6", transform=top, ls="none", clip_on=False,
+                    label=None if label in seen else label)
+            seen.add(label)
+            continue
+        row = table.isel(U=measured[U])
+        kind = str(row["kind"].values)
+        marker, color, y = _KIND_STYLE[kind]
+        if kind == "transient chaos":
+            text = f"{float(row['lifetime']):.2g}±{float(row['lifetime_se']):.1g} s"
+        elif kind == "chaotic attractor":
+            text = f">{float(row['horizon']):.0f} s"
+        else:
+            text = ""
+        label = {"chaotic attractor": "chaotic attractor: no escape within the horizon",
+                 "transient chaos": r"transient chaos: mean lifetime $\tau$ $\pm$ s.e.",
+                 "regular": "regular: every lifetime run settled within t0"}[kind]
+        ax.plot(U, y, marker, ms=5, color=color, transform=top, ls="none", clip_on=False,
+                label=None if label in seen else label)
+        seen.add(label)
+        if text:
+            ax.text(U, y - 0.04, text, transform=top, fontsize=5, ha="center", va="top")
+
+
+def _lifetimes_marks(ax, args, speeds) -> bool:
+    """Draw :func:`_mark_kinds` when ``--lifetimes-table`` is given; whether it was."""
+    path = getattr(args, "lifetimes_table", None)
+    if not path:
+        return False
+    _mark_kinds(ax, _open(path), speeds)
+    return True
+
+
 def figure_orbit_diagram(args) -> plt.Figure:
     """Beyond the paper: Poincare points (alpha at alpha_dot = 0, downward) against U, the
     settled points of every run of the bifurcation sweep (and the long dynamics runs)."""
@@ -431,8 +480,10 @@ def figure_orbit_diagram(args) -> plt.Figure:
             fixed = _known(rows) & (rows["period_number"].values == 0)
             ax.plot(rows["U"].values[fixed], rows["mean_alpha"].values[fixed], "s", ms=2.5, color=color, ls="none")
     _mark_speeds([ax], bifurcation_speeds(summary), _stability_speeds(args, None))
-    for ds, _ in sources:
-        _mark_verdicts(ax, ds)
+    # the measured lifetimes' kinds where given, else the single runs' verdicts
+    if not _lifetimes_marks(ax, args, summary["U"].values):
+        for ds, _ in sources:
+            _mark_verdicts(ax, ds)
     ax.set_xlabel(SPEED)
     ax.set_ylabel(r"$\alpha$ at the section $\dot\alpha = 0$, downward (rad)")
     ax.set_title(f"{args.label or 'Orbit diagram'}: Poincare points against U (squares: static equilibria)", fontsize=10)
@@ -469,6 +520,7 @@ def figure_lyapunov(args) -> plt.Figure:
         if (~ok).any():
             ax.plot(U[~ok], np.zeros((~ok).sum()), "x", color="0.4", label="twin runs: no exponential growth (no fit)")
         methods.append(f"twin runs d0 = {float(np.nanmax(table['d0'].values)):.2g} in plunge")
+    _lifetimes_marks(ax, args, U)
     ax.axhline(0, color="k", lw=0.8)
     ax.set_xlabel(SPEED)
     ax.set_ylabel(r"$\lambda$ (1/s)")
@@ -848,6 +900,8 @@ def _figure_options(p, set_help: str) -> None:
     p.add_argument("--lyapunov", metavar="LYAPUNOV.nc", help="python -m analysis lyapunov-table output")
     p.add_argument("--basins", metavar="BASINS.nc", help="python -m analysis basins output (basin figures)")
     p.add_argument("--lifetimes", metavar="LIFETIMES.nc", help="python -m analysis lifetimes output")
+    p.add_argument("--lifetimes-table", metavar="LIFETIMES.nc",
+                   help="python -m analysis lifetimes-table output: each speed's kind (orbit diagram, lyapunov)")
     p.add_argument("--period-doubling", nargs="+", metavar="PD.json",
                    help="period-doubling speeds (python -m analysis floquet --system wing --pd) to mark")
     p.add_argument("--U", type=float, default=None, help="the speed in m/s (basins)")

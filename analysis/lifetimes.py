@@ -52,7 +52,8 @@ import xarray as xr
 from .chaos import Dynamics, LyapunovEstimate, State, benettin_lyapunov
 
 __all__ = ["LifetimeFit", "escape_rate_fit", "survival_curve", "map_escape_times", "Escaped",
-           "SurvivorLyapunov", "survivor_lyapunov", "lifetime_dataset"]
+           "SurvivorLyapunov", "survivor_lyapunov", "lifetime_dataset", "lifetimes_table", "lifetime_kind",
+           "KINDS"]
 
 
 @dataclass(frozen=True)
@@ -306,3 +307,75 @@ def lifetime_dataset(times: Sequence[float], escaped: Sequence[bool], fit: Lifet
         ds.attrs[f"fit_{key}"] = np.nan if value is None else (float(value) if isinstance(value, float) else value)
     ds.attrs["fit"] = fit.words(time_units)
     return ds
+
+
+#: The three verdicts of a speed's lifetimes (issue 17), in the order the figures list them.
+KINDS = ("chaotic attractor", "transient chaos", "regular")
+
+
+def lifetime_kind(escapes: int, events: int, n: int, horizon: float, t0: float, lifetime: float,
+                  lifetime_se: float, lower_bound: float) -> tuple[str, str]:
+    """``(kind, words)`` of one speed's lifetimes (:data:`KINDS`):
+
+    - no run escaped within the horizon: a *chaotic attractor* as far as ``n`` runs of
+      ``horizon`` s tell (with the 95 % lower bound of the lifetime);
+    - escapes after the start-up time ``t0``: *transient chaos*, with the fitted ``tau +- SE``;
+    - every run escaped, all before ``t0``: *regular*: the motion settled as soon as the
+      starts had spread, so there is no exponential tail of a saddle to measure.
+    """
+    if escapes == 0:
+        return KINDS[0], (f"chaotic attractor (no escape of {n} runs within {horizon:.3g} s; "
+                          f"tau > {lower_bound:.3g} s)")
+    if events > 0:
+        return KINDS[1], (f"transient chaos (tau = {lifetime:.3g} +- {lifetime_se:.2g} s, {events} escapes of "
+                          f"{n} after t0 = {t0:.3g} s)")
+    return KINDS[2], f"regular (all {n} runs settled within t0 = {t0:.3g} s)"
+
+
+def lifetimes_table(datasets: Sequence[xr.Dataset]) -> xr.Dataset:
+    """One row per speed of :func:`lifetime_dataset` outputs that carry a ``U`` coordinate
+    (``python -m analysis lifetimes``): the fit (``lifetime``, ``lifetime_se``,
+    ``lifetime_lower_bound`` in s, ``escape_rate`` in 1/s, ``events``, ``escapes``,
+    ``n_runs``, ``horizon``, ``t0``, ``surviving_fraction``) and the verdict
+    (:func:`lifetime_kind`: ``kind``, ``verdict``) over ``U`` (m/s), sorted. No datasets
+    give a table with zero speeds (the workflow's plan may name none)."""
+    rows = []
+    for ds in datasets:
+        if "U" not in ds.coords:
+            raise ValueError("a lifetimes dataset without its speed U (made by `python -m analysis lifetimes`?)")
+        a = ds.attrs
+        escapes = int(np.asarray(ds["escaped"].values).sum())
+        kind, words = lifetime_kind(escapes, int(a["fit_events"]), int(a["fit_n"]), float(a["fit_horizon"]),
+                                    float(a["fit_t0"]), float(a["fit_lifetime"]), float(a["fit_lifetime_se"]),
+                                    float(a["fit_lifetime_lower_bound"]))
+        rows.append((float(ds["U"]), escapes, kind, words, a))
+    rows.sort(key=lambda r: r[0])
+    U = np.array([r[0] for r in rows], dtype=np.float64)
+    if np.unique(U).size != U.size:
+        raise ValueError(f"lifetimes datasets repeat a speed: {U.tolist()}")
+
+    def column(key, dtype=np.float64):
+        return np.array([r[4][f"fit_{key}"] for r in rows], dtype=dtype)
+
+    data = {
+        "lifetime": ("U", column("lifetime"), {"units": "s", "long_name": "mean lifetime tau of the transient "
+                                               "(NaN: no escape after t0)"}),
+        "lifetime_se": ("U", column("lifetime_se"), {"units": "s", "long_name": "standard error of tau"}),
+        "lifetime_lower_bound": ("U", column("lifetime_lower_bound"),
+                                 {"units": "s", "long_name": "95 % lower bound of tau where no run escaped after t0"}),
+        "escape_rate": ("U", column("escape_rate"), {"units": "s-1", "long_name": "escape rate kappa = 1/tau"}),
+        "events": ("U", column("events", np.int32), {"units": "1", "long_name": "escapes after t0 (fitted)"}),
+        "escapes": ("U", np.array([r[1] for r in rows], dtype=np.int32),
+                    {"units": "1", "long_name": "runs that escaped at any time"}),
+        "n_runs": ("U", column("n", np.int32), {"units": "1", "long_name": "runs started on the aperiodic set"}),
+        "horizon": ("U", column("horizon"), {"units": "s", "long_name": "longest run after the start"}),
+        "t0": ("U", column("t0"), {"units": "s", "long_name": "start-up time: escapes before it are not fitted"}),
+        "surviving_fraction": ("U", column("surviving_fraction"),
+                               {"units": "1", "long_name": "fraction still aperiodic at the horizon (Kaplan-Meier)"}),
+        "kind": ("U", np.array([r[2] for r in rows], dtype=str),
+                 {"units": "1", "long_name": "chaotic attractor / transient chaos / regular (lifetime_kind)"}),
+        "verdict": ("U", np.array([r[3] for r in rows], dtype=str), {"units": "1", "long_name": "the kind in words"}),
+    }
+    table = xr.Dataset(data, coords={"U": ("U", U, {"units": "m s-1", "long_name": "free-stream speed"})})
+    table.attrs["title"] = "Lifetimes of chaotic transients against the free-stream speed"
+    return table

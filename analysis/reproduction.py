@@ -29,10 +29,13 @@ import xarray as xr
 
 from solver.io import atomic_path, provenance, write_dataset, write_text
 
+from .lifetimes import lifetimes_table
+
 __all__ = [
     "SpeedEstimate",
     "response_labels",
     "refinement_plan",
+    "lifetimes_plan",
     "bifurcation_speeds",
     "separation_table",
     "gust_outcomes",
@@ -107,6 +110,29 @@ def refinement_plan(summary: xr.Dataset, step: float) -> dict:
                 refine.update(_canonical(U0 + j * step) for j in range(1, count + 1))
     coarse = {_canonical(u) for u in summary["U"].values}
     return {"refine_U": sorted(refine - coarse), "extend": extend, "boundaries": boundaries, "step": step}
+
+
+def _irregular(regime: str, aperiodic_until: float) -> bool:
+    """Aperiodic motion somewhere in the record: an aperiodic verdict, an aperiodic phase
+    before a regular one, or no period found up to k_max (``period≥k``: too few section
+    points for the 0-1 test, as in short coarse runs)."""
+    return regime == "aperiodic" or regime.startswith("period≥") or math.isfinite(aperiodic_until)
+
+
+def lifetimes_plan(summary: xr.Dataset, also: Iterable[float] = (), branch: float = 1.0) -> dict:
+    """The speeds at which to measure the lifetimes of chaotic transients (issue 17).
+
+    The speeds of ``branch`` (the upper one, whose initial state the lifetimes' seed run
+    takes) whose run was irregular (:func:`_irregular`), joined with the speeds ``also``
+    (m/s; 10 significant digits). Returns ``{"U": [...], "from_sweep": [...], "also": [...],
+    "branch": branch}``.
+    """
+    rows = _branch_rows(summary, branch)
+    until = rows["aperiodic_until"].values if "aperiodic_until" in rows else np.full(rows.sizes["U"], np.nan)
+    found = sorted(_canonical(U) for U, regime, t in zip(rows["U"].values, rows["regime"].values.astype(str), until)
+                   if _irregular(regime, float(t)))
+    extra = sorted({_canonical(U) for U in also})
+    return {"U": sorted(set(found) | set(extra)), "from_sweep": found, "also": extra, "branch": branch}
 
 
 @dataclass(frozen=True)
@@ -381,6 +407,13 @@ def _chaotic_speeds(sources) -> list[str]:
     return out
 
 
+def _lifetime_kinds(lifetimes: xr.Dataset | None) -> dict[float, str]:
+    """``{U: verdict}`` of a lifetimes table (:func:`analysis.lifetimes.lifetimes_table`), by speed."""
+    if lifetimes is None or "verdict" not in lifetimes:
+        return {}
+    return {_canonical(U): str(v) for U, v in zip(lifetimes["U"].values, lifetimes["verdict"].values)}
+
+
 def _first_at(sources, U: float, **selection) -> tuple[xr.Dataset | None, float]:
     """:func:`_at` in the first summary that has a run near U."""
     for summary in sources:
@@ -512,10 +545,13 @@ def reproduction_table(
     equilibria: xr.Dataset | None = None,
     twin_U: float = 27.0,
     period_doubling: Sequence[dict] = (),
+    lifetimes: xr.Dataset | None = None,
 ) -> list[Row]:
     """The rows R1-R14 (MODEL.md §6): paper value, ours from time marching, ours from the
     stability machinery where ``equilibria`` (and ``period_doubling``: the JSON results of
-    ``python -m analysis floquet --system wing --pd``) are given, and the difference."""
+    ``python -m analysis floquet --system wing --pd``) are given, and the difference.
+    ``lifetimes`` (:func:`analysis.lifetimes.lifetimes_table`) gives R7 each speed's kind
+    from its measured lifetimes, in place of the single runs' verdicts."""
     speeds = bifurcation_speeds(bifurcation, 1.0)
     stability = stability_speeds(equilibria, period_doubling)
     eq_note = "" if equilibria is not None else "stability machinery (issue 5) not run"
@@ -607,14 +643,19 @@ def reproduction_table(
         used = float(lrow["U"])
         regime_text = ""
         row, _ = _first_at(sources, used, branch=1.0)
+        measured = _lifetime_kinds(lifetimes)
         if row is not None:
             regime_text = f"; regime {row['regime'].values}, 0-1 K = {_fmt(float(row['zero_one_K']), 3)}"
-            kind = chaos_kind(row)
+            kind = measured.get(_canonical(used)) or chaos_kind(row)
             if kind:
                 regime_text += f"; in this model: {kind}"
-        chaotic = _chaotic_speeds(sources)
-        if chaotic:
-            regime_text += "; speeds with aperiodic motion: " + "; ".join(chaotic)
+        if measured:
+            regime_text += "; lifetimes (N runs from the aperiodic set): " + "; ".join(
+                f"{U:g} m/s {words}" for U, words in measured.items())
+        else:
+            chaotic = _chaotic_speeds(sources)
+            if chaotic:
+                regime_text += "; speeds with aperiodic motion: " + "; ".join(chaotic)
         if "benettin_aperiodic_through_window" in lyapunov and math.isfinite(float(lrow.get("benettin_exponent", math.nan))):
             benettin_text += (" (its trajectory still aperiodic through the window)"
                               if int(lrow["benettin_aperiodic_through_window"]) == 1 else
@@ -739,6 +780,33 @@ def cmd_plan_refinement(args) -> int:
     return 0
 
 
+def cmd_plan_lifetimes(args) -> int:
+    """``plan-lifetimes``: the speeds of the lifetimes measurement, as JSON."""
+    summary = _open_optional(args.summary) if args.summary else None
+    plan = (lifetimes_plan(summary, args.also or []) if summary is not None else
+            {"U": sorted({_canonical(U) for U in args.also or []}), "from_sweep": [],
+             "also": sorted({_canonical(U) for U in args.also or []}), "branch": 1.0})
+    write_text(args.out, plan_to_json(plan) + "\n")
+    print(f"wrote {args.out}: {len(plan['U'])} speeds ({len(plan['from_sweep'])} irregular in the sweep)",
+          file=__import__("sys").stderr)
+    return 0
+
+
+def cmd_lifetimes_table(args) -> int:
+    """``lifetimes-table``: the lifetimes of many speeds over U (none: a table of zero speeds)."""
+    datasets = []
+    for path in args.lifetimes or []:
+        if not Path(path).is_file():
+            raise ValueError(f"file not found: {path}")
+        with xr.open_dataset(path) as ds:
+            datasets.append(ds.load())
+    table = lifetimes_table(datasets)
+    table.attrs.update(provenance(parameters={"lifetimes": list(args.lifetimes or [])}))
+    write_dataset(table, args.out)
+    print(f"wrote {args.out}: {table.sizes['U']} speeds", file=__import__("sys").stderr)
+    return 0
+
+
 def lyapunov_table(pairs: Sequence[tuple[str, str]] = (), benettin: Sequence[str] = ()) -> xr.Dataset:
     """``results/analysis/lyapunov.nc``: over ``U``, the twin-separation exponent of the run
     pairs (:func:`separation_table`: ``exponent``, ``uncertainty``, ...) and Benettin's
@@ -789,7 +857,8 @@ def cmd_reproduce(args) -> int:
     doublings = read_period_doublings(args.period_doubling)
     rows = reproduction_table(bifurcation, _open_optional(args.dynamics), _open_optional(args.gust),
                               _open_optional(args.stiffness), _open_optional(args.lyapunov),
-                              _open_optional(args.equilibria), twin_U=args.twin_U, period_doubling=doublings)
+                              _open_optional(args.equilibria), twin_U=args.twin_U, period_doubling=doublings,
+                              lifetimes=_open_optional(args.lifetimes))
     header = ("Reproduction of Ghommem et al. (2012), results R1-R14 of MODEL.md §6. "
               f"Aerodynamic model of the sweep: {bifurcation.attrs.get('aero_model', _aero_of(bifurcation))}. "
               "Made by `python -m analysis reproduce` (the workflow's `reproduction` rule).")
@@ -809,12 +878,26 @@ def _aero_of(summary: xr.Dataset) -> str:
 
 
 def register(sub, set_help: str) -> None:
-    """Add ``plan-refinement``, ``lyapunov-table`` and ``reproduce`` to ``python -m analysis``."""
+    """Add ``plan-refinement``, ``plan-lifetimes``, ``lifetimes-table``, ``lyapunov-table`` and ``reproduce``
+    to ``python -m analysis``."""
     p = sub.add_parser("plan-refinement", help="speeds to add around the bifurcations of a coarse sweep, runs to lengthen (JSON)")
     p.add_argument("--summary", required=True, metavar="COARSE.nc", help="summary with dims U, branch")
     p.add_argument("--step", type=float, required=True, help="spacing of the added speeds in m/s (0: none)")
     p.add_argument("--out", required=True, metavar="PLAN.json")
     p.set_defaults(func=cmd_plan_refinement)
+
+    p = sub.add_parser("plan-lifetimes", help="speeds at which to measure the lifetimes of chaotic transients: the "
+                       "coarse sweep's irregular upper-branch speeds and any named (JSON)")
+    p.add_argument("--summary", metavar="COARSE.nc", help="summary with dims U (and branch); omit for --also only")
+    p.add_argument("--also", nargs="*", type=float, metavar="U", help="speeds (m/s) to add whatever the sweep found")
+    p.add_argument("--out", required=True, metavar="PLAN.json")
+    p.set_defaults(func=cmd_plan_lifetimes)
+
+    p = sub.add_parser("lifetimes-table", help="the lifetimes of many speeds (`lifetimes --out` files) over U, with "
+                       "each speed's kind: chaotic attractor / transient chaos / regular")
+    p.add_argument("--lifetimes", nargs="*", metavar="LIFETIMES_U.nc", help="one file per speed (none: zero speeds)")
+    p.add_argument("--out", required=True, metavar="LIFETIMES.nc")
+    p.set_defaults(func=cmd_lifetimes_table)
 
     p = sub.add_parser("lyapunov-table", help="largest Lyapunov exponent (1/s) against U: twin-separation slopes of run "
                        "pairs and Benettin estimates")
@@ -832,6 +915,8 @@ def register(sub, set_help: str) -> None:
     p.add_argument("--lyapunov", metavar="LYAPUNOV.nc")
     p.add_argument("--equilibria", metavar="EQUILIBRIA.nc", help="issue 5's equilibria (optional)")
     p.add_argument("--twin-U", type=float, default=27.0, help="speed of the twin runs of R7 in m/s (default 27)")
+    p.add_argument("--lifetimes", metavar="LIFETIMES.nc",
+                   help="`lifetimes-table` output: R7 names each speed's kind from its lifetimes (optional)")
     p.add_argument("--period-doubling", nargs="+", metavar="PD.json",
                    help="period-doubling speeds from `python -m analysis floquet --system wing --pd` (optional)")
     p.add_argument("--csv", required=True, metavar="TABLE.csv")

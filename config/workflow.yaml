@@ -41,6 +41,15 @@ sweeps:
       interval: 0.1           # s between renormalisations
       renormalisations: 150
       segments: 10
+  lifetimes:                  # chaotic-transient lifetimes (issue 17) at the coarse sweep's irregular speeds
+    from_sweep: true          # the upper-branch speeds where the coarse sweep is irregular (checkpoint)
+    U: [27.0]                 # m/s, measured whatever the sweep found (the paper's chaos speed, R7)
+    n_runs: 8                 # a modest N: at most 12.5 core-min per speed at 24 m/s (UVLM); see the schema
+    horizon: 40.0             # s
+    t0: 8.0                   # s, escapes before it are not fitted
+    seed_time: 10.0           # s
+    spread: 1.0e-3            # m
+    seed: 0
   gust:                       # Figs. 13-16 and the jump map; amplitudes as fractions of U
     cases:
       - {U: 19.0, amplitudes: [0.05, 0.08, 0.10]}

@@ -227,3 +227,84 @@ rule benettin:
         "python -m analysis lyapunov --model wing --aero {params.aero} --U {wildcards.U}"
         " --initial-state {params.initial} {params.settings} {params.parameters}"
         " --out {output} > {log} 2>&1"
+
+
+# Issue 17: the lifetimes of chaotic transients where the coarse sweep found irregular
+# motion. A checkpoint (plan_lifetimes) lists the speeds; one job per speed runs
+# `python -m analysis lifetimes`; lifetimes.nc gathers them over U for the orbit diagram,
+# the LLE(U) figure and R7.
+
+
+checkpoint plan_lifetimes:
+    """Speeds of the lifetimes: the coarse sweep's irregular upper-branch speeds (when
+    sweeps.lifetimes.from_sweep) and sweeps.lifetimes.U."""
+    input:
+        summary=["results/analysis/bifurcation_coarse.nc"] if LIFE["from_sweep"] else [],
+        sources=ANALYSIS_SOURCES,
+    output:
+        LIFETIMES_PLAN,
+    params:
+        summary=" --summary results/analysis/bifurcation_coarse.nc" if LIFE["from_sweep"] else "",
+        also=" ".join(number_text(u) for u in LIFETIMES_ALSO),
+    log:
+        "results/logs/plan_lifetimes.log",
+    benchmark:
+        "results/benchmarks/plan_lifetimes.tsv"
+    shell:
+        "python -m analysis plan-lifetimes{params.summary} --also {params.also} --out {output} > {log} 2>&1"
+
+
+def planned_lifetimes(wildcards=None) -> list[str]:
+    plan = json.loads(Path(checkpoints.plan_lifetimes.get().output[0]).read_text(encoding="utf-8"))
+    return [lifetimes_file(U) for U in plan["U"]]
+
+
+rule lifetimes:
+    """Lifetimes at one speed: sweeps.lifetimes.n_runs runs from the aperiodic set, each
+    stopped once settled, escape times and the fitted tau (analysis.wing_lifetimes)."""
+    input:
+        warm=WARM_MARKER,
+        sources=SOLVER_SOURCES + ANALYSIS_SOURCES,
+    output:
+        data="results/analysis/lifetimes/lifetimes_U~{U}.nc",
+        png="results/figures/lifetimes_U{U}.png",
+        pdf="results/figures/lifetimes_U{U}.pdf",
+    params:
+        aero=_aero("lifetimes"),
+        initial=" ".join(number_text(v) for v in (PLUNGE0, BASE.initial_state.h_dot, PITCH0,
+                                                  BASE.initial_state.alpha_dot)),
+        settings=(f"--n {LIFE['n_runs']} --horizon {number_text(LIFE['horizon'])} --t0 {number_text(LIFE['t0'])}"
+                  f" --seed-time {number_text(LIFE['seed_time'])} --spread {number_text(LIFE['spread'])}"
+                  f" --seed {LIFE['seed']}"),
+        parameters=_parameter_options(_aero("lifetimes")),
+        analysis=ANALYSIS_SETTINGS,
+    log:
+        "results/logs/lifetimes/lifetimes_U~{U}.log",
+    benchmark:
+        "results/benchmarks/lifetimes/lifetimes_U~{U}.tsv"
+    threads: 1
+    resources:
+        runtime=lambda wc: runtime_minutes([lifetimes_cost_run(float(wc.U))]),
+        mem_mb=2000,
+    shell:
+        "python -m analysis lifetimes --aero {params.aero} --U {wildcards.U} --initial-state {params.initial}"
+        " {params.settings} {params.parameters} {params.analysis} --out {output.data} --figure {output.png}"
+        " > {log} 2>&1"
+
+
+rule lifetimes_table:
+    """results/analysis/lifetimes.nc: each planned speed's tau and kind over U (zero speeds
+    when the plan names none)."""
+    input:
+        lifetimes=planned_lifetimes,
+        sources=ANALYSIS_SOURCES,
+    output:
+        LIFETIMES_TABLE,
+    params:
+        files=lambda wc: quoted(planned_lifetimes()),
+    log:
+        "results/logs/lifetimes_table.log",
+    benchmark:
+        "results/benchmarks/lifetimes_table.tsv"
+    shell:
+        "python -m analysis lifetimes-table --lifetimes {params.files} --out {output} > {log} 2>&1"

@@ -410,6 +410,26 @@ BASIN_H0 = grid_values(BASINS["h0"], "sweeps.basins.h0")
 BASIN_RUNS = [Run(_aero("basins"), U, a0, h0, GUST0, K2_0, float(BASINS["t_end"]), settle=True)
               for U in BASIN_U for a0 in BASIN_ALPHA0 for h0 in BASIN_H0]
 
+LIFE = SWEEPS["lifetimes"]
+if not LIFE["t0"] < LIFE["horizon"]:
+    raise ConfigError(f"config key 'sweeps.lifetimes.t0': {LIFE['t0']:g} s is out of range; "
+                      f"valid: [0, sweeps.lifetimes.horizon = {LIFE['horizon']:g}) s")
+#: Speeds measured whatever the sweep found; the checkpoint plan_lifetimes adds the sweep's.
+LIFETIMES_ALSO = grid_values(LIFE["U"], "sweeps.lifetimes.U")
+LIFETIMES_PLAN = "results/analysis/lifetimes_plan.json"
+LIFETIMES_TABLE = "results/analysis/lifetimes.nc"
+
+
+def lifetimes_file(U: float) -> str:
+    return f"results/analysis/lifetimes/lifetimes_U~{number_text(U)}.nc"
+
+
+def lifetimes_cost_run(U: float) -> Run:
+    """A run as long as one speed's lifetimes at most (seed + n_runs x horizon), for the
+    scheduler's runtime (runtime_minutes)."""
+    return upper(_aero("lifetimes"), U, LIFE["seed_time"] + LIFE["n_runs"] * LIFE["horizon"])
+
+
 #: Every run known before any job, each with the first sweep that needs it (batches are made
 #: per sweep, so that a change of one sweep does not regroup another's runs). The bifurcation
 #: refinement adds more runs after its checkpoint.

@@ -88,11 +88,14 @@ FIGURES += [
     Figure("fig19_stiffness_amplitudes", "stiffness_amplitudes", {"summary": ["results/analysis/stiffness.nc"]},
            "--stiffness results/analysis/stiffness.nc", "Stiffness", "fig19_stiffness_amplitudes", "stiffness"),
     Figure("orbit_diagram", "orbit_diagram",
-           {"summary": [_BIFURCATION, "results/analysis/dynamics.nc"], "period_doubling": PD_FILES},
-           f"--bifurcation {_BIFURCATION} --dynamics results/analysis/dynamics.nc{_pd_option}",
+           {"summary": [_BIFURCATION, "results/analysis/dynamics.nc"], "period_doubling": PD_FILES,
+            "lifetimes": [LIFETIMES_TABLE]},
+           f"--bifurcation {_BIFURCATION} --dynamics results/analysis/dynamics.nc{_pd_option}"
+           f" --lifetimes-table {LIFETIMES_TABLE}",
            "Beyond the paper", "orbit_diagram", "bifurcation"),
-    Figure("lyapunov_exponent", "lyapunov", {"table": ["results/analysis/lyapunov.nc"]},
-           "--lyapunov results/analysis/lyapunov.nc", "Beyond the paper", "lyapunov_exponent", "dynamics"),
+    Figure("lyapunov_exponent", "lyapunov", {"table": ["results/analysis/lyapunov.nc"], "lifetimes": [LIFETIMES_TABLE]},
+           f"--lyapunov results/analysis/lyapunov.nc --lifetimes-table {LIFETIMES_TABLE}", "Beyond the paper",
+           "lyapunov_exponent", "dynamics"),
     Figure("gust_jump_map", "gust_jump_map", {"summary": ["results/analysis/gust.nc"]},
            "--gust results/analysis/gust.nc", "Beyond the paper", "gust_jump_map", "gust"),
 ]

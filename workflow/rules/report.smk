@@ -12,6 +12,7 @@ rule reproduction:
         lyapunov="results/analysis/lyapunov.nc",
         equilibria=_EQUILIBRIA,
         period_doubling=PD_FILES,
+        lifetimes=LIFETIMES_TABLE,
         sources=ANALYSIS_SOURCES,
     output:
         csv=report("results/reproduction.csv", caption="../report/reproduction.rst", category="Reproduction"),
@@ -29,7 +30,7 @@ rule reproduction:
         "python -m analysis reproduce --bifurcation {input.bifurcation} --dynamics {input.dynamics}"
         " --gust {input.gust} --stiffness {input.stiffness} --lyapunov {input.lyapunov}{params.equilibria}"
         "{params.period_doubling}"
-        " --twin-U {params.twin_U} {params.settings} --csv {output.csv} --md {output.md} > {log} 2>&1"
+        " --twin-U {params.twin_U} --lifetimes {input.lifetimes} {params.settings} --csv {output.csv} --md {output.md} > {log} 2>&1"
 
 
 rule effective_config:

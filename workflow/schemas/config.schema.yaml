@@ -240,6 +240,89 @@ properties:
                 default: 10
                 units: "1"
                 description: Consecutive segments whose spread gives the standard error.
+      lifetimes:
+        type: object
+        additionalProperties: false
+        description: >-
+          Lifetimes of chaotic transients (issue 17; `python -m analysis lifetimes`,
+          docs/analysis.md): at every speed where the coarse bifurcation sweep's upper-branch
+          run is irregular (aperiodic, an aperiodic phase before a regular verdict, or no
+          period found up to k_max; checkpoint plan_lifetimes) and at the speeds U, n_runs
+          runs start from the aperiodic set (a seed run of seed_time s, plunge offsets up to
+          spread), each stops once settled on another attractor or at horizon, and the
+          escape times give the mean lifetime tau +- SE. Each speed is then a chaotic
+          attractor (no escape within the horizon), transient chaos (tau) or regular, in the
+          orbit diagram, the LLE(U) figure and R7. Cost per speed: at most seed_time +
+          n_runs x horizon simulated seconds (runs that escape stop early); with the UVLM
+          about 0.095 U seconds of one core per simulated second (3.2 ms per coupled step,
+          docs/performance.md), so the defaults cost at most 330 s x 2.3 = 12.5 core-minutes
+          at 24 m/s, and the default sweep's irregular speeds (22-24.5 and 27 m/s, 7 speeds)
+          at most about 90 core-minutes, 45 minutes on 2 cores: this does NOT fit the full
+          default run's 30-minute budget, and 8 runs of 40 s are a modest measurement (the
+          SE of tau is at least tau/sqrt(escapes); a transient longer than 40 s reads as
+          "no escape within 40 s"). For a measurement, n_runs 32 and horizon 100 cost up
+          to about 2 core-hours per speed. No speeds (from_sweep false, U empty) switch it off.
+        properties:
+          from_sweep:
+            type: boolean
+            default: true
+            units: "1"
+            description: Measure at the coarse sweep's irregular upper-branch speeds (the checkpoint's plan).
+          U:
+            type: array
+            items: {$ref: "#/$defs/speed"}
+            default: [27.0]
+            units: m s-1
+            description: >-
+              Speeds measured whatever the sweep found (the paper's chaos speed 27 m/s by
+              default, for R7); may be empty.
+          n_runs:
+            type: integer
+            minimum: 2
+            maximum: 10000
+            default: 8
+            units: "1"
+            description: Runs per speed, started from the aperiodic set.
+          horizon:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 100000
+            default: 40.0
+            units: s
+            description: Longest run after the start; a run still aperiodic then is censored (kept, not dropped).
+          t0:
+            type: number
+            minimum: 0
+            maximum: 100000
+            default: 8.0
+            units: s
+            description: >-
+              Start-up time: escapes before it are not fitted (the starts are still close
+              together; 8 s is past the shortest transit measured on the strip model at 22
+              m/s, docs/analysis.md); below horizon.
+          seed_time:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 100000
+            default: 10.0
+            units: s
+            description: Time the seed run marches from the upper branch's initial state onto the aperiodic motion.
+          spread:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 0.1
+            default: 1.0e-3
+            units: m
+            description: Largest plunge offset of a start from the seed state (uniform, seeded).
+          seed:
+            type: integer
+            minimum: 0
+            maximum: 4294967295
+            default: 0
+            units: "1"
+            description: Seed of the start offsets (deterministic).
+          aero:
+            $ref: "#/$defs/aero"
       gust:
         type: object
         additionalProperties: false
