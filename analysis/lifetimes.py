@@ -88,6 +88,9 @@ class LifetimeFit:
 
     def words(self, unit: str = "s") -> str:
         """The fit in one sentence."""
+        if self.events == 0 and self.exposure == 0:
+            return (f"all {self.n} trajectories ended by t0 = {self.t0:g} {unit}: no tail beyond t0 to fit "
+                    f"({100 * self.surviving_fraction:.1f} % still aperiodic at {self.horizon:g} {unit})")
         if self.events == 0:
             return (f"no escape beyond t0 = {self.t0:g} {unit} among {self.n} trajectories within "
                     f"{self.horizon:g} {unit}: mean lifetime > {self.lifetime_lower_bound:.3g} {unit} (95 %)")
@@ -139,7 +142,9 @@ def escape_rate_fit(times: Sequence[float], escaped: Sequence[bool], *, t0: floa
     iteration, e.g. 1): times must then be whole multiples of it (an escape at iteration
     ``n`` means ``n`` iterations were at risk) and ``t0`` too. ``horizon`` is where the
     observation ended (default the longest time given; no time may exceed it): the
-    surviving fraction is read there.
+    surviving fraction is read there. In continuous time, when every observation ended by
+    ``t0`` there is no tail: the rate, lifetime and bound are NaN, ``events`` and
+    ``exposure`` 0 (a map raises instead).
     """
     t, e = _check_times(times, escaped)
     if not (math.isfinite(t0) and t0 >= 0):
@@ -171,7 +176,10 @@ def escape_rate_fit(times: Sequence[float], escaped: Sequence[bool], *, t0: floa
     else:
         exposure = float(np.sum(np.maximum(t - t0, 0.0)))
         if exposure == 0:
-            raise ValueError(f"no trajectory was observed beyond t0 = {t0:g}")
+            # every run ended (escaped) by t0: no tail to fit, and no bound either (a wing
+            # speed whose runs all settled at once; lifetime_kind calls it regular)
+            return LifetimeFit(math.nan, math.nan, math.nan, math.nan, math.nan, 0, 0.0, int(t.size),
+                               int((~e).sum()), float(t0), horizon, surviving, None)
         kappa = events / exposure
         kappa_se = kappa / math.sqrt(events) if events else math.nan
     if events:
@@ -321,7 +329,9 @@ def lifetime_kind(escapes: int, events: int, n: int, horizon: float, t0: float, 
       ``horizon`` s tell (with the 95 % lower bound of the lifetime);
     - escapes after the start-up time ``t0``: *transient chaos*, with the fitted ``tau +- SE``;
     - every run escaped, all before ``t0``: *regular*: the motion settled as soon as the
-      starts had spread, so there is no exponential tail of a saddle to measure.
+      starts had spread, so there is no exponential tail of a saddle to measure;
+    - some escaped before ``t0`` and the rest never: a *chaotic attractor* beside another
+      attractor (the survivors did not escape within the horizon).
     """
     if escapes == 0:
         return KINDS[0], (f"chaotic attractor (no escape of {n} runs within {horizon:.3g} s; "
@@ -329,7 +339,10 @@ def lifetime_kind(escapes: int, events: int, n: int, horizon: float, t0: float, 
     if events > 0:
         return KINDS[1], (f"transient chaos (tau = {lifetime:.3g} +- {lifetime_se:.2g} s, {events} escapes of "
                           f"{n} after t0 = {t0:.3g} s)")
-    return KINDS[2], f"regular (all {n} runs settled within t0 = {t0:.3g} s)"
+    if escapes == n:
+        return KINDS[2], f"regular (all {n} runs settled within t0 = {t0:.3g} s)"
+    return KINDS[0], (f"chaotic attractor ({n - escapes} of {n} runs never escaped within {horizon:.3g} s; the "
+                      f"other {escapes} settled within t0 = {t0:.3g} s)")
 
 
 def lifetimes_table(datasets: Sequence[xr.Dataset]) -> xr.Dataset:

@@ -91,6 +91,14 @@ def test_no_escape_gives_a_lower_bound():
     assert "no escape" in fit.words()
 
 
+def test_every_escape_before_t0_leaves_no_tail():
+    """All runs settled by t0 (a regular speed): nothing to fit, NaN rather than an error,
+    so that a workflow job at such a speed still writes its dataset."""
+    fit = escape_rate_fit([3.0, 4.0, 5.0], [True] * 3, t0=8.0, horizon=40.0)
+    assert fit.events == 0 and fit.exposure == 0 and math.isnan(fit.lifetime) and math.isnan(fit.lifetime_lower_bound)
+    assert fit.surviving_fraction == 0.0 and "no tail" in fit.words()
+
+
 def test_bad_input_is_refused():
     with pytest.raises(ValueError, match="equal length"):
         escape_rate_fit([1.0, 2.0], [True])
@@ -118,3 +126,108 @@ def test_benettin_on_survivors_gives_ln_s(s):
     assert result.n_survivors < result.n_started
     assert abs(result.exponent - math.log(s)) < 1e-6
     assert "still aperiodic through [0, 12]" in result.note
+
+
+# ----------------------------------------------------------------- the workflow's table and plan
+def _speed(U: float, times, escaped, t0: float, horizon: float):
+    """A `python -m analysis lifetimes` dataset at U (m/s) from given escape times."""
+    fit = escape_rate_fit(times, escaped, t0=t0, horizon=horizon)
+    return lifetime_dataset(times, escaped, fit).assign_coords(U=((), float(U), {"units": "m s-1"}))
+
+
+def test_lifetimes_table_gives_each_speed_its_kind(tmp_path):
+    """Three synthetic speeds, one per kind: no escape within 40 s (attractor), exponential
+    escapes after t0 (transient chaos, tau as the fit), every run settled before t0
+    (regular). The table is sorted by U and its tau is the per-speed fit's."""
+    from analysis.lifetimes import lifetimes_table
+
+    rng = np.random.default_rng(5)
+    life = 8.0 + rng.exponential(10.0, 200)
+    transient = _speed(24.0, np.minimum(life, 40.0), life < 40.0, 8.0, 40.0)
+    table = lifetimes_table([transient, _speed(27.0, [40.0] * 8, [False] * 8, 8.0, 40.0),
+                             _speed(22.0, [3.0, 4.0, 5.0], [True] * 3, 8.0, 40.0)])
+    assert table["U"].values.tolist() == [22.0, 24.0, 27.0]
+    assert table["kind"].values.tolist() == ["regular", "transient chaos", "chaotic attractor"]
+    row = table.sel(U=24.0)
+    assert float(row["lifetime"]) == pytest.approx(transient.attrs["fit_lifetime"], rel=1e-12)
+    # the fit's own error: tau = 10 s within 3 SE (SE = tau / sqrt(events) ~ 0.7 s)
+    assert abs(float(row["lifetime"]) - 10.0) < 3 * float(row["lifetime_se"])
+    assert str(row["verdict"].values).startswith("transient chaos (tau = ")
+    assert "no escape of 8 runs within 40 s" in str(table.sel(U=27.0)["verdict"].values)
+    assert int(table.sel(U=27.0)["escapes"]) == 0 and int(table.sel(U=22.0)["events"]) == 0
+    with pytest.raises(ValueError, match="repeat a speed"):
+        lifetimes_table([transient, transient])
+    with pytest.raises(ValueError, match="without its speed"):
+        lifetimes_table([transient.drop_vars("U")])
+    assert lifetimes_table([]).sizes["U"] == 0
+    # two settled at once, two never escaped: an attractor beside another, not "regular"
+    mixed = lifetimes_table([_speed(25.0, [3.0, 4.0, 40.0, 40.0], [True, True, False, False], 8.0, 40.0)])
+    assert mixed["kind"].values.tolist() == ["chaotic attractor"]
+    assert "2 of 4 runs never escaped" in str(mixed["verdict"].values[0])
+
+
+def _coarse_summary() -> "xr.Dataset":
+    import xarray as xr
+
+    regimes = [["fixed point", "fixed point"], ["period≥7", "period-1"], ["period-1", "period-1"],
+               ["aperiodic", "aperiodic"], ["unsettled", "period≥5"]]
+    until = [[np.nan, np.nan], [np.nan, np.nan], [65.2, np.nan], [150.0, 150.0], [np.nan, np.nan]]
+    return xr.Dataset({"regime": (("U", "branch"), np.array(regimes)), "aperiodic_until": (("U", "branch"), until)},
+                      coords={"U": [20.0, 21.5, 22.0, 23.0, 24.0], "branch": [1.0, -1.0]})
+
+
+def test_lifetimes_plan_takes_the_irregular_upper_branch_speeds():
+    """Upper branch only: period≥k (21.5), an aperiodic phase then period-1 (22), aperiodic
+    (23); not a fixed point, a period-k orbit or an unsettled run (24; the lower branch's
+    period≥5 there is not the branch the seed run starts on). `also` joins, canonically."""
+    from analysis.reproduction import lifetimes_plan
+
+    plan = lifetimes_plan(_coarse_summary(), also=[27.0, 15 + 7 * 0.1, 23.0])
+    assert plan["from_sweep"] == [21.5, 22.0, 23.0]
+    assert plan["U"] == [15.7, 21.5, 22.0, 23.0, 27.0]
+
+
+def test_plan_and_table_commands(tmp_path):
+    import json
+
+    from analysis.__main__ import main
+
+    summary = tmp_path / "coarse.nc"
+    _coarse_summary().to_netcdf(summary)
+    assert main(["plan-lifetimes", "--summary", str(summary), "--also", "27", "--out", str(tmp_path / "p.json")]) == 0
+    assert json.loads((tmp_path / "p.json").read_text())["U"] == [21.5, 22.0, 23.0, 27.0]
+    one = tmp_path / "l27.nc"
+    _speed(27.0, [40.0] * 4, [False] * 4, 8.0, 40.0).to_netcdf(one)
+    assert main(["lifetimes-table", "--lifetimes", str(one), "--out", str(tmp_path / "t.nc")]) == 0
+    assert main(["lifetimes-table", "--lifetimes", "--out", str(tmp_path / "empty.nc")]) == 0
+
+
+def test_figures_mark_each_speed_with_its_kind(tmp_path):
+    """The LLE(U) figure with a lifetimes table: one legend entry per kind present, the
+    transient's tau written at its speed, the unmeasured speed drawn as regular."""
+    import argparse
+
+    import xarray as xr
+
+    from analysis import figures
+    from analysis.lifetimes import lifetimes_table
+
+    rng = np.random.default_rng(5)
+    life = 8.0 + rng.exponential(10.0, 50)
+    table = lifetimes_table([_speed(24.0, np.minimum(life, 40.0), life < 40.0, 8.0, 40.0),
+                             _speed(27.0, [40.0] * 8, [False] * 8, 8.0, 40.0)])
+    table.to_netcdf(tmp_path / "lifetimes.nc")
+    lyapunov = xr.Dataset({"benettin_exponent": ("U", [-0.5, 2.2, 0.8]), "benettin_standard_error": ("U", [0.1] * 3),
+                           "benettin_interval": ("U", [0.1] * 3)}, coords={"U": [20.0, 24.0, 27.0]})
+    lyapunov.to_netcdf(tmp_path / "lyapunov.nc")
+    figures._pyplot()
+    fig = figures.FIGURE_KINDS["lyapunov"](argparse.Namespace(lyapunov=str(tmp_path / "lyapunov.nc"),
+                                                              lifetimes_table=str(tmp_path / "lifetimes.nc"), label=None))
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert any(l.startswith("chaotic attractor") for l in labels)
+    assert any(l.startswith("transient chaos") for l in labels)
+    assert any(l.startswith("regular") for l in labels)
+    texts = [t.get_text() for t in fig.axes[0].texts]
+    assert f"{float(table.sel(U=24.0)['lifetime']):.2g}±{float(table.sel(U=24.0)['lifetime_se']):.1g} s" in texts
+    assert ">40 s" in texts
+    figures.plt.close(fig)
