@@ -352,8 +352,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--initial-state", type=float, nargs=4, default=None, metavar=("H", "H_DOT", "ALPHA", "ALPHA_DOT"),
                    help="the seed run's initial state in m, m/s, rad, rad/s (default: the config's)")
     p.add_argument("--param", action="append", metavar="KEY=VALUE", help="parameter change (dotted config keys)")
-    p.add_argument("--out", required=True, metavar="LIFETIMES.nc", help="dataset to write (atomic)")
-    p.add_argument("--figure", metavar="FIG.png", help="also draw survival against time (PNG and PDF)")
+    p.add_argument("--out", type=output_path, required=True, metavar="LIFETIMES.nc", help="dataset to write (atomic)")
+    p.add_argument("--figure", type=output_path, metavar="FIG.png", help="also draw survival against time (PNG and PDF)")
     p.add_argument("--quiet", action="store_true", help="no line per run on stderr")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
     p.set_defaults(func=cmd_lifetimes)
