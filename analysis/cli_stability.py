@@ -87,7 +87,7 @@ def cmd_equilibria(args: argparse.Namespace) -> int:
     params = _params(args.param)
     speeds = args.speeds or list(np.arange(args.U_min, args.U_max + 1e-9, args.dU))
     ds, found = wing_equilibria(params, args.aero, speeds, stability=not args.no_stability,
-                                mirror_lower=False if args.all_branches else None, log=_log)
+                                mirror_lower=False if args.all_branches else None, strict=args.strict, log=_log)
     if args.locate:
         if args.no_stability:
             raise ValueError("--locate needs the stability (drop --no-stability)")
@@ -96,6 +96,8 @@ def cmd_equilibria(args: argparse.Namespace) -> int:
         locate_wing_bifurcations(ds, params, args.aero, tol=args.tol, found=found, log=_log)
     write_dataset(ds, args.out)
     _log(f"wrote {args.out}: {dict(ds.sizes)}; pitchfork at U_s = {ds.attrs['pitchfork_speed']:.6g} m/s")
+    if "missing_equilibria" in ds.attrs:
+        _log(f"not computed: {ds.attrs['missing_equilibria']}")
     return 0
 
 
@@ -210,6 +212,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="also refine the pitchfork, trivial-branch flutter, Hopf and restabilisation speeds "
                         "bracketed by the grid (attributes; a few spectra each)")
     p.add_argument("--tol", type=float, default=0.01, help="bracket width of --locate (m/s, default 0.01)")
+    p.add_argument("--strict", action="store_true",
+                   help="stop (exit 2) at the first equilibrium that cannot be found, instead of leaving it "
+                        "not computed (stable = -1) and naming it in the attribute missing_equilibria")
     p.add_argument("--param", action="append", metavar="KEY=VALUE", help=param_help)
     p.add_argument("--out", default="results/analysis/equilibria.nc", metavar="FILE.nc")
     p.set_defaults(func=cmd_equilibria)

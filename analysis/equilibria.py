@@ -53,6 +53,7 @@ __all__ = [
     "NewtonFailure",
     "static_jacobian",
     "solve_equilibrium",
+    "equilibrium_on_branch",
     "continue_branch",
     "switch_branch",
     "wing_static_problem",
@@ -169,9 +170,23 @@ def _tangent(J: np.ndarray, previous: np.ndarray | None) -> np.ndarray:
     return t / np.linalg.norm(t)
 
 
+#: Largest Newton step (max-norm, scaled units): half the unknowns' characteristic size. A
+#: step beyond it comes from a (near-)singular Jacobian, e.g. at the pitchfork where
+#: ``F_u`` is singular, and would throw the iterate far off the branch (the cubic springs
+#: then overflow); bounded, Newton keeps its quadratic convergence near a root (steps there
+#: are of the size of the error) and moves at most a scale per iteration elsewhere.
+MAX_NEWTON_STEP = 0.5
+
+
+def _bounded(delta: np.ndarray, bound: float = MAX_NEWTON_STEP) -> np.ndarray:
+    """``delta`` shortened to max-norm ``bound`` (direction kept)."""
+    size = float(np.max(np.abs(delta)))
+    return delta * (bound / size) if size > bound else delta
+
+
 def _newton(problem: StaticProblem, y0: np.ndarray, *, normal: np.ndarray | None, anchor: np.ndarray | None,
             tol: float, max_iter: int, fixed_parameter: bool = False) -> tuple[np.ndarray, int]:
-    """Newton on ``F = 0`` plus one scalar condition.
+    """Newton on ``F = 0`` plus one scalar condition, steps bounded by :data:`MAX_NEWTON_STEP`.
 
     ``fixed_parameter``: the condition is ``s = s0`` (plain Newton in ``u``); otherwise it
     is the hyperplane ``normal . (y - anchor) = 0`` (pseudo-arclength)."""
@@ -187,12 +202,10 @@ def _newton(problem: StaticProblem, y0: np.ndarray, *, normal: np.ndarray | None
             return y, iteration - 1
         J = static_jacobian(problem, y)
         if fixed_parameter:
-            delta = np.linalg.solve(J[:, :-1], -F)
-            y[:-1] += delta
+            y[:-1] += _bounded(np.linalg.solve(J[:, :-1], -F))
         else:
             A = np.vstack([J, normal])
-            delta = np.linalg.solve(A, -np.concatenate([F, [condition]]))
-            y += delta
+            y += _bounded(np.linalg.solve(A, -np.concatenate([F, [condition]])))
     raise NewtonFailure(f"Newton did not converge in {max_iter} iterations", residual)
 
 
@@ -368,6 +381,50 @@ def continue_branch(
                   det_jx=np.array(dets), bifurcations=bifurcations, label=label)
 
 
+def equilibrium_on_branch(problem: StaticProblem, branch: Branch, p: float, *, tol: float = 1e-13,
+                          max_iter: int = 12) -> np.ndarray | None:
+    """The equilibrium ``x`` of ``branch`` at parameter ``p``, or ``None`` where the branch
+    does not reach ``p`` (the first segment that brackets it).
+
+    The point is found the way the continuation made the branch: on the segment from point
+    ``k`` (scaled ``y_k``, tangent ``t_k``) the pseudo-arclength corrector on the hyperplane
+    ``t_k . (y - y_k) = sigma`` gives a point of the branch for each ``sigma``, and Brent's
+    method finds the ``sigma`` whose point has parameter ``p``. Unlike Newton at fixed ``p``
+    from an interpolated guess, this stays on the branch next to a branch point: there
+    ``F_u`` is singular, the branch is a parabola in ``p`` that linear interpolation misses,
+    and fixed-``p`` Newton falls onto the other branch (the wing at 2e-7 m/s above its
+    pitchfork gave the trivial equilibrium for the upper one). The augmented Jacobian of the
+    corrector is regular on the branch, so each correction converges quadratically.
+    ``tol`` (scaled residual; tighter than the continuation's 1e-11 because next to a
+    pitchfork the branch is ill-determined: with ``dF/du = 2 eps`` there, ``eps`` the
+    relative distance in ``p``, a residual ``r`` moves the point by ``r / (2 eps)``). The
+    parameter is met to ``1e-12`` of the segment's arclength (a segment end within
+    ``1e-9 p_scale`` is returned as stored)."""
+    s = p / problem.p_scale
+    for k in range(len(branch.p) - 1):
+        a, b = branch.p[k], branch.p[k + 1]
+        if not (min(a, b) <= p <= max(a, b)) or a == b:
+            continue
+        for end, value in ((k, a), (k + 1, b)):
+            if abs(value - p) <= 1e-9 * problem.p_scale:
+                return branch.x[end].copy()
+        y_a = problem.to_scaled(branch.x[k], a)
+        t_a = branch.tangents[k]
+        sigma_b = float(t_a @ (problem.to_scaled(branch.x[k + 1], b) - y_a))
+        found: dict[float, np.ndarray] = {0.0: y_a}
+
+        def corrected(sigma: float) -> np.ndarray:
+            if sigma not in found:
+                anchor = y_a + sigma * t_a
+                found[sigma] = _newton(problem, anchor, normal=t_a, anchor=anchor, tol=tol, max_iter=max_iter)[0]
+            return found[sigma]
+
+        sigma = scipy.optimize.brentq(lambda q: corrected(q)[-1] - s, 0.0, sigma_b, xtol=1e-12 * abs(sigma_b),
+                                      rtol=4 * np.finfo(float).eps)
+        return problem.from_scaled(corrected(sigma))[0]
+    return None
+
+
 def switch_branch(problem: StaticProblem, point: BranchPoint, *, p_min: float, p_max: float, step: float = 0.02,
                   labels: tuple[str, str] = ("+", "-"), **options) -> tuple[Branch, Branch]:
     """The bifurcating branch at a simple branch point, continued on both sides.
@@ -503,17 +560,14 @@ class WingBranches:
     pitchfork: BranchPoint | None
 
     def equilibrium(self, branch: str, U: float) -> np.ndarray | None:
-        """``[h, alpha]`` on ``branch`` at speed ``U`` (Newton from the interpolated branch),
-        or ``None`` where the branch does not exist."""
+        """``[h, alpha]`` on ``branch`` at speed ``U`` (:func:`equilibrium_on_branch`: the
+        continuation's corrector at that speed), or ``None`` where the branch does not exist."""
         if branch == "trivial":
             return np.zeros(2)
         line = self.branches.get(branch)
         if line is None or self.pitchfork is None or U <= self.pitchfork.p:
             return None
-        guess = line.interpolate(U)
-        if guess is None:
-            return None
-        return solve_equilibrium(self.problem, guess, U)
+        return equilibrium_on_branch(self.problem, line, U)
 
 
 def wing_branches(params, aero: str = "uvlm", *, U_min: float = 5.0, U_max: float = 40.0,
@@ -537,7 +591,8 @@ def wing_branches(params, aero: str = "uvlm", *, U_min: float = 5.0, U_max: floa
 
 def wing_equilibria(params, aero: str = "uvlm", speeds: Sequence[float] = tuple(range(10, 35, 2)), *,
                     stability: bool = True, mirror_lower: bool | None = None, n_modes: int = 3,
-                    n_eigs: int = 4, log: Callable[[str], None] | None = None, command: str | None = None):
+                    n_eigs: int = 4, strict: bool = False, log: Callable[[str], None] | None = None,
+                    command: str | None = None):
     """The equilibria dataset (``results/analysis/equilibria.nc``) on the speed grid ``speeds`` (m/s).
 
     Dims ``U``, ``branch`` (``trivial``, ``upper``, ``lower``) and ``mode`` (the ``n_modes``
@@ -549,12 +604,19 @@ def wing_equilibria(params, aero: str = "uvlm", speeds: Sequence[float] = tuple(
     (rad/s), ``frequency`` (Hz). ``mirror_lower`` (default: for the UVLM) copies the
     upper branch's spectra to the lower one instead of computing them (the flat wing is
     mirror-symmetric, ``(h, alpha) -> (-h, -alpha)``, so the spectra are equal).
+
+    Where an equilibrium cannot be found (:class:`analysis.stability.EquilibriumNotFound`:
+    the steady one on the continued branch, or the one-step map's fixed point near it;
+    e.g. on the steady branch just past its pitchfork when the map's own pitchfork, with
+    the unsteady wake, is still ahead and the map has no such fixed point yet), the speed
+    and branch are logged, left ``stable = -1`` (not computed) with NaN spectra, and named
+    in the attribute ``missing_equilibria``; ``strict`` raises instead, naming them.
     """
     import xarray as xr
 
     from solver.io import provenance
 
-    from .stability import wing_spectrum
+    from .stability import EquilibriumNotFound, wing_spectrum
 
     speeds = np.asarray(sorted(float(u) for u in speeds))
     if speeds.size == 0 or np.any(~np.isfinite(speeds)) or np.any(speeds <= 0):
@@ -566,9 +628,23 @@ def wing_equilibria(params, aero: str = "uvlm", speeds: Sequence[float] = tuple(
     data = {name: np.full(shape, np.nan) for name in ("alpha", "h", "alpha_map", "h_map", "spectral_radius")}
     stable = np.full(shape, -1, dtype=np.int8)
     eig = np.full(shape + (n_modes,), np.nan, dtype=complex)
+    missing: list[str] = []
+
+    def not_found(U: float, branch: str, what: str, err: Exception) -> None:
+        message = f"U = {U:g} m/s, {branch} branch: {what} not found: {err}"
+        if strict:
+            raise EquilibriumNotFound(message) from err
+        missing.append(message)
+        if log:
+            log(f"{aero} {message} (left not computed)")
+
     for i, U in enumerate(speeds):
         for j, branch in enumerate(WING_BRANCHES):
-            x = found.equilibrium(branch, float(U))
+            try:
+                x = found.equilibrium(branch, float(U))
+            except (NewtonFailure, np.linalg.LinAlgError) as err:
+                not_found(float(U), branch, "the steady equilibrium (continuation corrector)", err)
+                continue
             if x is None:
                 continue
             data["h"][i, j], data["alpha"][i, j] = x
@@ -580,8 +656,11 @@ def wing_equilibria(params, aero: str = "uvlm", speeds: Sequence[float] = tuple(
                 data["spectral_radius"][i, j] = data["spectral_radius"][i, 1]
                 stable[i, j], eig[i, j] = stable[i, 1], eig[i, 1]
                 continue
-            spectrum, info = wing_spectrum(params, float(U), aero=aero, x_guess=x, n_eigs=n_eigs,
-                                           tol=1e-6)
+            try:
+                spectrum, info = wing_spectrum(params, float(U), aero=aero, x_guess=x, n_eigs=n_eigs, tol=1e-6)
+            except EquilibriumNotFound as err:
+                not_found(float(U), branch, "the fixed point of the one-step map", err)
+                continue
             lead = spectrum.leading(n_modes)
             eig[i, j, :lead.size] = lead
             data["h_map"][i, j], data["alpha_map"][i, j] = info.x[0], info.x[2]
@@ -617,6 +696,8 @@ def wing_equilibria(params, aero: str = "uvlm", speeds: Sequence[float] = tuple(
                  pitchfork_speed_long_name="U_s from the steady continuation (m s-1)",
                  stability_method="eigenvalues of the linearised coupled one-step map (analysis.stability)",
                  lower_branch_spectra="mirrored from the upper branch" if mirror_lower else "computed")
+    if missing:
+        attrs["missing_equilibria"] = "; ".join(missing)
     ds.attrs.update(attrs)
     return ds, found
 

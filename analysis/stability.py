@@ -55,6 +55,8 @@ import numpy as np
 import scipy.optimize
 import scipy.sparse.linalg
 
+from solver.integrator import IntegrationFailure
+
 from .chaos import Dynamics, State
 
 __all__ = [
@@ -69,6 +71,7 @@ __all__ = [
     "hopf_amplitude_fit",
     "wing_dynamics",
     "wing_equilibrium_state",
+    "EquilibriumNotFound",
     "wing_spectrum",
     "structural_steps",
     "wing_crossing",
@@ -77,6 +80,14 @@ __all__ = [
 
 #: Blocks of a solver ``State.vector()`` that are clocks, not state.
 CLOCK_KEYS = ("time",)
+
+
+class EquilibriumNotFound(ValueError):
+    """No fixed point of the coupled one-step map was reached from the given guess.
+
+    A ``ValueError`` so that the command-line runner (:func:`solver.cli.run`) reports it in
+    one line with exit code 2: the question asked (this speed, this branch) has no answer
+    the method reaches, and a traceback would not say more than the message."""
 
 
 # --------------------------------------------------------------------------- coordinates
@@ -585,7 +596,7 @@ class EquilibriumInfo:
 
 def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, jacobian: np.ndarray | None = None,
                            update_every: int = 40, min_steps: int | None = None, max_steps: int = 3000,
-                           tol: float = 1e-12, scales: Sequence[float] = (0.01, 0.1)):
+                           tol: float = 1e-12, scales: Sequence[float] = (0.01, 0.1), max_correction: float = 0.1):
     """The fixed point of the coupled one-step map with the wing at rest near
     ``x_guess = (h, alpha)`` (m, rad), as a ``solver.State`` at step ``N`` (Hamming phase).
 
@@ -599,8 +610,16 @@ def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, j
     correction contracts fast). Stops when the correction and the change of the scaled
     aerodynamic state over a step are below ``tol``, after at least ``min_steps``
     (default: the wake's ``max_rows`` plus 40, so the wake has its full fixed length).
+    Each correction is bounded to ``max_correction`` in the scaled max-norm (0.1: 1 mm,
+    0.01 rad; the steady guess is within ~1 % of the unsteady fixed point, a few times
+    0.01 scaled on the paper's branches): next to a static bifurcation the steady
+    Jacobian is near-singular and an unbounded step sends the wing to infinity. Raises
+    :class:`EquilibriumNotFound` if the state becomes non-finite or the criteria are not
+    met in ``max_steps`` steps (no fixed point of the map near the guess; e.g. the steady
+    branch just past its pitchfork where the unsteady map's pitchfork is still ahead).
     Returns ``(state, info)``.
     """
+
     from solver import HammingHistory
     from solver import State as SolverState
 
@@ -635,6 +654,7 @@ def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, j
     change = math.inf
     correction = math.inf if jacobian is not None else 0.0
     residual = math.inf
+    previous_correction, growing = math.inf, 0
     f_last = None
     loads = (math.nan, math.nan)
     step = 0
@@ -642,7 +662,12 @@ def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, j
         t = first.history.t0 + step * dynamics.dt
         aero.begin_step(t)
         # loads at (t, x) before accepting, as the integrator's final evaluation of a step
-        lift, moment, z_rate = aero.loads(t, x, z)
+        try:
+            lift, moment, z_rate = aero.loads(t, x, z)
+        except IntegrationFailure as err:
+            raise EquilibriumNotFound(f"no fixed point of the one-step map near (h, alpha) = ({h:.6g} m, "
+                                      f"{alpha:.6g} rad) at U = {dynamics.U:g} m/s: the clamped wing's state "
+                                      f"failed after {step} steps ({err})") from err
         loads = (float(lift), float(moment))
         f_last = np.concatenate([dynamics.structure.rhs(x, lift, moment), np.asarray(z_rate, dtype=np.float64)])
         aero.accept(t, x, z)
@@ -659,14 +684,33 @@ def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, j
         R = np.array([(poly(k_h, x[0]) * x[0] + lift) / k_h[0], (poly(k_alpha, x[2]) * x[2] - moment) / k_alpha[0]])
         residual = float(np.max(np.abs(R / sc)))
         if jacobian is not None and step % update_every == 0:
-            delta = -np.linalg.solve(jacobian, R / sc) * sc
-            correction = float(np.max(np.abs(delta / sc)))
+            scaled = -np.linalg.solve(jacobian, R / sc)
+            correction = float(np.max(np.abs(scaled)))
+            if not math.isfinite(correction):
+                break
+            # past the wake's fill the corrections contract geometrically; five in a row (200
+            # steps) that grow or have to be bounded mean no fixed point near, not a slow one
+            stalled = correction >= previous_correction or correction > max_correction
+            growing = growing + 1 if step > min_steps and stalled else 0
+            previous_correction = correction
+            if growing >= 5:
+                break
+            delta = scaled * (min(1.0, max_correction / correction) * sc)
             x[0] += delta[0]
             x[2] += delta[1]
             z = _lag_equilibrium(aero, t, x)
             continue
         if step >= min_steps and change < tol and (jacobian is None or (correction < tol and residual < 10 * tol)):
             break
+    else:
+        step = max_steps + 1
+    if step > max_steps or growing >= 5 or not math.isfinite(correction) or not np.all(np.isfinite(x)):
+        why = "five corrections in a row grew or were bounded" if growing >= 5 else f"not converged in {max_steps} steps"
+        raise EquilibriumNotFound(
+            f"no fixed point of the one-step map near (h, alpha) = ({h:.6g} m, {alpha:.6g} rad) at U = "
+            f"{dynamics.U:g} m/s ({why}, step {min(step, max_steps)}): last position ({x[0]:.6g} m, {x[2]:.6g} rad), "
+            f"correction {correction:.3g}, static residual {residual:.3g}, aerodynamic change {change:.3g} "
+            f"(scaled; tolerance {tol:g})")
     y = np.concatenate([x, z])
     rows = np.tile(y, (4, 1))
     history = HammingHistory(first.history.t0, dynamics.dt, step, rows, np.tile(f_last, (3, 1)), np.zeros(y.size))
@@ -714,7 +758,11 @@ def wing_crossing(params, *, aero: str = "uvlm", branch: str = "trivial", kind: 
         if x is None:
             raise ValueError(f"branch {branch!r} does not exist at U = {U} m/s")
         dynamics = wing_dynamics(params, U, aero)
-        state, _ = wing_equilibrium_state(dynamics, x)
+        try:
+            state, _ = wing_equilibrium_state(dynamics, x)
+        except EquilibriumNotFound as err:
+            raise EquilibriumNotFound(f"locating the {kind} crossing of the {branch} branch in [{low}, {high}] "
+                                      f"m/s: {err}") from err
         spectrum = linear_stability(dynamics, state, steps=structural_steps(dynamics), n_eigs=n_eigs, ncv=ncv,
                                     tol=1e-6, v0=warm.get("v0"))
         if spectrum.vectors is not None and spectrum.method == "arnoldi":

@@ -98,6 +98,65 @@ def test_cli_equilibria_writes_the_dataset(tmp_path):
         assert int(ds.stable.sel(U=18.0, branch="upper")) == 1 and int(ds.stable.sel(U=22.0, branch="upper")) == 0
 
 
+def test_cli_equilibria_names_an_equilibrium_it_cannot_find(tmp_path, monkeypatch, capsys):
+    # A clamped march too short to converge (the strip model's first position correction is
+    # at step 40) stands in for a speed whose one-step map has no fixed point near the
+    # steady branch (the UVLM just past its pitchfork, test below): --strict stops with a
+    # message naming the speed, the branch and what failed, the default leaves it not
+    # computed and says so.
+    import functools
+
+    import analysis.stability as stability
+
+    monkeypatch.setattr(stability, "wing_equilibrium_state",
+                        functools.partial(stability.wing_equilibrium_state, max_steps=30))
+    out = tmp_path / "equilibria.nc"
+    capsys.readouterr()
+    assert main(["equilibria", "--aero", "strip", "--speeds", "14", "18", "--strict", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "U = 18 m/s, upper branch: the fixed point of the one-step map not found" in err
+    assert "Traceback" not in err and not out.exists()
+    assert main(["equilibria", "--aero", "strip", "--speeds", "14", "18", "--out", str(out)]) == 0
+    with xr.open_dataset(out) as ds:
+        assert int(ds.stable.sel(U=18.0, branch="upper")) == -1 and np.isnan(ds.alpha_map.sel(U=18.0, branch="upper"))
+        assert list(ds.stable.sel(branch="trivial").values) == [1, 0]
+        assert ds.alpha.sel(U=18.0, branch="upper") > 0          # the steady equilibrium is still there
+        assert "U = 18 m/s, upper branch" in ds.attrs["missing_equilibria"]
+
+
+def test_an_unreachable_fixed_point_is_refused_not_marched_to_infinity():
+    # Newton--Picard with the wrong-sign Jacobian moves away from the fixed point: the
+    # corrections grow, and the march stops with EquilibriumNotFound naming the speed
+    # (before: the bounded-less corrections overflowed the cubic springs).
+    from analysis.equilibria import static_jacobian
+    from analysis.stability import EquilibriumNotFound
+
+    U = 22.0
+    problem = wing_static_problem(PARAMS, "strip")
+    x = np.array([-0.01, 0.1])
+    jacobian = static_jacobian(problem, problem.to_scaled(x, U))[:, :2]
+    with pytest.raises(EquilibriumNotFound, match="at U = 22 m/s"):
+        wing_equilibrium_state(wing_dynamics(PARAMS, U, "strip"), x, jacobian=-jacobian)
+
+
+@pytest.mark.slow
+def test_uvlm_equilibria_across_the_pitchfork_complete(tmp_path, capsys):
+    # issue 13: with the steady pitchfork at 19 m/s (rho, x_ea below) the grid point 19 m/s
+    # is 2e-7 m/s past it; the one-step map (unsteady wake) is still before its own
+    # pitchfork there, so it has no fixed point near the upper steady branch. Before, the
+    # command ended in NonFiniteState (the unbounded correction overflowed the springs);
+    # now 19 m/s upper is left not computed and named, and 21 m/s is found (~1 min).
+    out = tmp_path / "equilibria.nc"
+    argv = ["equilibria", "--aero", "uvlm", "--speeds", "19", "21", "--param", "rho=0.826875",
+            "--param", "x_ea=0.096118378", "--out", str(out)]
+    assert main(argv) == 0
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["pitchfork_speed"] < 19.0
+        assert int(ds.stable.sel(U=19.0, branch="upper")) == -1 and "U = 19 m/s, upper" in ds.attrs["missing_equilibria"]
+        assert list(ds.stable.sel(branch="trivial").values) == [1, 0]
+        assert ds.alpha_map.sel(U=21.0, branch="upper") > 0
+
+
 def test_cli_stability_and_floquet_json(tmp_path, capsys):
     path = tmp_path / "s.json"
     assert main(["stability", "--aero", "strip", "--U", "22", "--branch", "upper", "--json", str(path)]) == 0

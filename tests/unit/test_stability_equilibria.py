@@ -116,6 +116,25 @@ def test_wing_strip_static_branch_is_the_linear_aerodynamics_one():
         np.testing.assert_allclose(found.equilibrium("lower", U), [-h, -a], rtol=1e-10)
 
 
+@pytest.mark.parametrize("d", [1e-8, 1e-6])
+def test_wing_strip_upper_branch_just_past_the_pitchfork_stays_on_the_branch(d):
+    # At U = U_s (1 + d) the upper branch has alpha^2 = ((U/U_s)^2 - 1) k_alpha0 / k_alpha2.
+    # Newton at fixed U from the linearly interpolated branch fell onto the trivial
+    # equilibrium there (alpha ~ -1e-10: relative error -1, the wrong sign); the
+    # continuation's corrector stays on the branch. Its error: the pitch row's slope along
+    # the branch is dF/du = 2 (2 d) in the scaled pitch u = alpha / alpha_scale, so a
+    # residual below the corrector's tol (1e-13) moves alpha by at most
+    # tol alpha_scale / (4 d alpha) relative (1.5e-5 at d = 1e-6, 1.5e-2 at 1e-8).
+    params = solver.Parameters()
+    found = wing_branches(params, "strip", U_min=5.0, U_max=35.0)
+    U = found.pitchfork.p * (1 + d)
+    S, a0, arm = params.area, params.strip.lift_slope, params.x_ea - 0.25 * params.chord
+    alpha = math.sqrt((0.5 * params.rho * U * U * S * a0 * arm - params.k_alpha0) / params.k_alpha2)
+    h, a = found.equilibrium("upper", U)
+    assert abs(a / alpha - 1) < 1e-13 * 0.1 / (4 * d * alpha)
+    np.testing.assert_allclose(found.equilibrium("lower", U), [-h, -a], rtol=1e-12)
+
+
 def test_wing_uvlm_pitchfork_is_the_calibrated_divergence_speed():
     # The calibration (solver.calibration) puts the steady-UVLM divergence at 19.0 m/s from
     # the moment slope at alpha = 1e-4; the continuation locates det(F_u) = 0 on the same
