@@ -196,15 +196,31 @@ def test_a_genuine_period_two_orbit_branch_switching_onto_it_and_its_own_doublin
     assert orbit.residual < 1e-9 and orbit.stable
     # Branch switching reaches the same orbit from the other side: the period-1 orbit found at
     # 19.5 m/s, continued to 20 m/s (a multiplier below -1 there), displaced along that
-    # multiplier's eigenvector and marched. Same period and multipliers to the shooting
-    # tolerance (1e-9 scaled; the two orbits' steps per period agree, 2 x 0.47 s / dt).
+    # multiplier's eigenvector and marched. Same period to the shooting tolerance (1e-9
+    # scaled; the two orbits' steps per period agree, 2 x 0.47 s / dt).
+    # Multipliers: not to the shooting tolerance. Each comes from ARPACK (tol 1e-8) on
+    # forward-difference products M d = (Phi(x + eps d) - Phi(x)) / eps, eps = 1e-6, of a
+    # period map whose corrector stops at 1e-12: the stop point depends on the last bits
+    # of the arithmetic, so each product carries noise delta ~ 1e-12-ish / eps ~ 1e-6
+    # that differs between CPUs (the orbit's own error, residual 1e-9, moves them ~1e-9,
+    # and the truncation eps |Phi''| is of the same 1e-6 order). Measured on the marched
+    # orbit: the trivial multiplier, exactly 1, comes out 1 + 6e-7, and eps = 5e-7 / 2e-6
+    # move mu_2 by -2e-6 / +3e-6. The multipliers (1, -0.30, 0.26, -0.02) are well
+    # separated (gaps >= 0.24 >> delta), so first-order perturbation theory holds (no
+    # sqrt(delta) of a near-defective pair) with condition numbers of order one: each
+    # orbit's multipliers are within ~5 delta, two independent orbits within 2 x 5 delta
+    # = 1e-5 (the fresh machine's difference was 2.4e-6; 1e-6 was delta itself). The
+    # trivial multipliers check the premise delta <~ 1e-6 on the machine running this.
     capsys.readouterr()
     assert main(["floquet", "--system", "wing", "--aero", "strip", "--U", "19.5", "--switch-at", "20.0"]) == 0
     switched = json.loads(capsys.readouterr().out)
     assert switched["returns"] == 2 and switched["U"] == 20.0
     assert switched["switched_from"]["period_one"]["multipliers_real"][0] < -1.0
     assert switched["period"] == pytest.approx(orbit.period, rel=1e-8)
-    np.testing.assert_allclose(switched["multipliers_real"][:2], orbit.nontrivial().real[:2], atol=1e-6)
+    delta = 1e-6
+    assert abs(orbit.trivial_multiplier - 1.0) < 5 * delta
+    assert abs(complex(*switched["trivial_multiplier"]) - 1.0) < 5 * delta
+    np.testing.assert_allclose(switched["multipliers_real"][:2], orbit.nontrivial().real[:2], atol=2 * 5 * delta)
     # Following the period-2 branch: its own doubling, the second, within the tolerance asked.
     crossing, _ = locate_wing_period_doubling(orbit, period_map, PARAMS, 20.1, 20.3, aero="strip", tol=0.02,
                                               **options)

@@ -100,6 +100,11 @@ def test_newton_picard_agrees_with_dense_newton():
                    n_multipliers=4)
     assert picard.period == pytest.approx(dense.period, abs=1e-9)
     np.testing.assert_allclose(picard.x, dense.x, atol=1e-9)
+    # Newton--Picard's multipliers come from ARPACK on forward differences (eps = 1e-6), the
+    # dense ones from central differences: the difference is the forward truncation
+    # (eps / 2) |Phi''| ~ 2.4e-7, which scales with eps (4.8e-7 at 2 eps, 1.2e-7 at eps / 2)
+    # and is the same on every machine (the RK4 flow has no stopping test whose last bits
+    # vary; round-off / eps ~ 1e-10, ARPACK's tol 1e-8). 1e-6 is four times it.
     np.testing.assert_allclose(picard.multipliers[:3], dense.multipliers[:3], atol=1e-6)
     T = dense.period
     expected = sorted([1.0, float(np.sort(dense.multipliers.real)[-2]), *np.exp(-flow.kappa * T)], reverse=True)
