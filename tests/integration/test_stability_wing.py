@@ -166,6 +166,7 @@ def test_cli_stability_and_floquet_json(tmp_path, capsys):
     capsys.readouterr()
     assert main(["floquet", "--system", "vdp", "--p", "0.2", "--transient", "60"]) == 0
     orbit = json.loads(capsys.readouterr().out)
+    # the value and its tolerance: tests/unit/test_stability_periodic.py (machine-independent flow)
     assert orbit["period"] == pytest.approx(6.298877, abs=1e-5) and orbit["stable"] is True
     assert main(["stability", "--locate", "pitchfork"]) == 2   # no bracket: a one-line error
 

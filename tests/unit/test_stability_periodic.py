@@ -30,6 +30,10 @@ def _orbit(flow, start, *, section, direction, returns=None, transient=200.0, me
 def test_van_der_pol_period_and_floquet_multipliers():
     orbit, k = _orbit(VanDerPolType(0.2), [0.5, 0.0], section=1, direction=-1, transient=60.0, tol=1e-12)
     assert k == 1
+    # 6.298877 and 0.282827 are this fixed-step flow's own values, quoted to 7 digits
+    # (rounding 5e-7): the flow has no adaptive step or stopping test, so they are the same
+    # on every machine to round-off (~1e-13 after shooting to 1e-12); the dense multipliers'
+    # central differences (1e-6) err by ~1e-10. 1e-5 is twenty times the quoting error.
     assert orbit.period == pytest.approx(6.298877, abs=1e-5)
     np.testing.assert_allclose(np.sort(orbit.multipliers.real)[::-1], [1.0, 0.282827], atol=1e-5)
     assert orbit.stable and orbit_bifurcation(orbit) == "stable"
@@ -57,7 +61,11 @@ def _rossler_doubling(c_start: float, low: float, high: float, returns: int) -> 
 
 
 def test_rossler_first_two_period_doublings():
-    # period-1 from c = 2.7 (stable), period-2 (two section returns) from c = 3.5 (stable)
+    # period-1 from c = 2.7 (stable), period-2 (two section returns) from c = 3.5 (stable).
+    # Located to 1e-7 from dense multipliers (central differences, error ~1e-10, so the
+    # zero of mu + 1 moves by ~1e-10 / |d mu / d c| ~ 1e-9); the references are quoted to
+    # 6 decimals of this computation (the literature gives 2.83 and 3.84), and 1e-4 is what
+    # they are asked to agree to: two hundred times the quoting error (5e-7).
     assert _rossler_doubling(2.7, 2.7, 2.95, returns=1) == pytest.approx(2.832445, abs=1e-4)
     assert _rossler_doubling(3.5, 3.5, 3.95, returns=2) == pytest.approx(3.837358, abs=1e-4)
 
