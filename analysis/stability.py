@@ -690,7 +690,8 @@ def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, j
                 break
             # past the wake's fill the corrections contract geometrically; five in a row (200
             # steps) that grow or have to be bounded mean no fixed point near, not a slow one
-            stalled = correction >= previous_correction or correction > max_correction
+            # (below tol they only fluctuate at round-off, which is convergence)
+            stalled = correction > tol and (correction >= previous_correction or correction > max_correction)
             growing = growing + 1 if step > min_steps and stalled else 0
             previous_correction = correction
             if growing >= 5:
