@@ -252,16 +252,6 @@ class Branch:
     bifurcations: list[BranchPoint] = field(default_factory=list)
     label: str = ""
 
-    def interpolate(self, p: float) -> np.ndarray | None:
-        """Linear interpolation of ``x`` at parameter ``p`` along the branch (the first
-        segment that brackets ``p``), or ``None`` if the branch does not reach it."""
-        for k in range(len(self.p) - 1):
-            a, b = self.p[k], self.p[k + 1]
-            if min(a, b) <= p <= max(a, b) and a != b:
-                w = (p - a) / (b - a)
-                return (1 - w) * self.x[k] + w * self.x[k + 1]
-        return None
-
 
 def _augmented_det(J: np.ndarray, t: np.ndarray) -> float:
     return float(np.linalg.det(np.vstack([J, t])))
