@@ -98,6 +98,65 @@ def test_cli_equilibria_writes_the_dataset(tmp_path):
         assert int(ds.stable.sel(U=18.0, branch="upper")) == 1 and int(ds.stable.sel(U=22.0, branch="upper")) == 0
 
 
+def test_cli_equilibria_names_an_equilibrium_it_cannot_find(tmp_path, monkeypatch, capsys):
+    # A clamped march too short to converge (the strip model's first position correction is
+    # at step 40) stands in for a speed whose one-step map has no fixed point near the
+    # steady branch (the UVLM just past its pitchfork, test below): --strict stops with a
+    # message naming the speed, the branch and what failed, the default leaves it not
+    # computed and says so.
+    import functools
+
+    import analysis.stability as stability
+
+    monkeypatch.setattr(stability, "wing_equilibrium_state",
+                        functools.partial(stability.wing_equilibrium_state, max_steps=30))
+    out = tmp_path / "equilibria.nc"
+    capsys.readouterr()
+    assert main(["equilibria", "--aero", "strip", "--speeds", "14", "18", "--strict", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "U = 18 m/s, upper branch: the fixed point of the one-step map not found" in err
+    assert "Traceback" not in err and not out.exists()
+    assert main(["equilibria", "--aero", "strip", "--speeds", "14", "18", "--out", str(out)]) == 0
+    with xr.open_dataset(out) as ds:
+        assert int(ds.stable.sel(U=18.0, branch="upper")) == -1 and np.isnan(ds.alpha_map.sel(U=18.0, branch="upper"))
+        assert list(ds.stable.sel(branch="trivial").values) == [1, 0]
+        assert ds.alpha.sel(U=18.0, branch="upper") > 0          # the steady equilibrium is still there
+        assert "U = 18 m/s, upper branch" in ds.attrs["missing_equilibria"]
+
+
+def test_an_unreachable_fixed_point_is_refused_not_marched_to_infinity():
+    # Newton--Picard with the wrong-sign Jacobian moves away from the fixed point: the
+    # corrections grow, and the march stops with EquilibriumNotFound naming the speed
+    # (before: the bounded-less corrections overflowed the cubic springs).
+    from analysis.equilibria import static_jacobian
+    from analysis.stability import EquilibriumNotFound
+
+    U = 22.0
+    problem = wing_static_problem(PARAMS, "strip")
+    x = np.array([-0.01, 0.1])
+    jacobian = static_jacobian(problem, problem.to_scaled(x, U))[:, :2]
+    with pytest.raises(EquilibriumNotFound, match="at U = 22 m/s"):
+        wing_equilibrium_state(wing_dynamics(PARAMS, U, "strip"), x, jacobian=-jacobian)
+
+
+@pytest.mark.slow
+def test_uvlm_equilibria_across_the_pitchfork_complete(tmp_path, capsys):
+    # issue 13: with the steady pitchfork at 19 m/s (rho, x_ea below) the grid point 19 m/s
+    # is 2e-7 m/s past it; the one-step map (unsteady wake) is still before its own
+    # pitchfork there, so it has no fixed point near the upper steady branch. Before, the
+    # command ended in NonFiniteState (the unbounded correction overflowed the springs);
+    # now 19 m/s upper is left not computed and named, and 21 m/s is found (~1 min).
+    out = tmp_path / "equilibria.nc"
+    argv = ["equilibria", "--aero", "uvlm", "--speeds", "19", "21", "--param", "rho=0.826875",
+            "--param", "x_ea=0.096118378", "--out", str(out)]
+    assert main(argv) == 0
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["pitchfork_speed"] < 19.0
+        assert int(ds.stable.sel(U=19.0, branch="upper")) == -1 and "U = 19 m/s, upper" in ds.attrs["missing_equilibria"]
+        assert list(ds.stable.sel(branch="trivial").values) == [1, 0]
+        assert ds.alpha_map.sel(U=21.0, branch="upper") > 0
+
+
 def test_cli_stability_and_floquet_json(tmp_path, capsys):
     path = tmp_path / "s.json"
     assert main(["stability", "--aero", "strip", "--U", "22", "--branch", "upper", "--json", str(path)]) == 0
@@ -107,6 +166,7 @@ def test_cli_stability_and_floquet_json(tmp_path, capsys):
     capsys.readouterr()
     assert main(["floquet", "--system", "vdp", "--p", "0.2", "--transient", "60"]) == 0
     orbit = json.loads(capsys.readouterr().out)
+    # the value and its tolerance: tests/unit/test_stability_periodic.py (machine-independent flow)
     assert orbit["period"] == pytest.approx(6.298877, abs=1e-5) and orbit["stable"] is True
     assert main(["stability", "--locate", "pitchfork"]) == 2   # no bracket: a one-line error
 
@@ -137,15 +197,31 @@ def test_a_genuine_period_two_orbit_branch_switching_onto_it_and_its_own_doublin
     assert orbit.residual < 1e-9 and orbit.stable
     # Branch switching reaches the same orbit from the other side: the period-1 orbit found at
     # 19.5 m/s, continued to 20 m/s (a multiplier below -1 there), displaced along that
-    # multiplier's eigenvector and marched. Same period and multipliers to the shooting
-    # tolerance (1e-9 scaled; the two orbits' steps per period agree, 2 x 0.47 s / dt).
+    # multiplier's eigenvector and marched. Same period to the shooting tolerance (1e-9
+    # scaled; the two orbits' steps per period agree, 2 x 0.47 s / dt).
+    # Multipliers: not to the shooting tolerance. Each comes from ARPACK (tol 1e-8) on
+    # forward-difference products M d = (Phi(x + eps d) - Phi(x)) / eps, eps = 1e-6, of a
+    # period map whose corrector stops at 1e-12: the stop point depends on the last bits
+    # of the arithmetic, so each product carries noise delta ~ 1e-12-ish / eps ~ 1e-6
+    # that differs between CPUs (the orbit's own error, residual 1e-9, moves them ~1e-9,
+    # and the truncation eps |Phi''| is of the same 1e-6 order). Measured on the marched
+    # orbit: the trivial multiplier, exactly 1, comes out 1 + 6e-7, and eps = 5e-7 / 2e-6
+    # move mu_2 by -2e-6 / +3e-6. The multipliers (1, -0.30, 0.26, -0.02) are well
+    # separated (gaps >= 0.24 >> delta), so first-order perturbation theory holds (no
+    # sqrt(delta) of a near-defective pair) with condition numbers of order one: each
+    # orbit's multipliers are within ~5 delta, two independent orbits within 2 x 5 delta
+    # = 1e-5 (the fresh machine's difference was 2.4e-6; 1e-6 was delta itself). The
+    # trivial multipliers check the premise delta <~ 1e-6 on the machine running this.
     capsys.readouterr()
     assert main(["floquet", "--system", "wing", "--aero", "strip", "--U", "19.5", "--switch-at", "20.0"]) == 0
     switched = json.loads(capsys.readouterr().out)
     assert switched["returns"] == 2 and switched["U"] == 20.0
     assert switched["switched_from"]["period_one"]["multipliers_real"][0] < -1.0
     assert switched["period"] == pytest.approx(orbit.period, rel=1e-8)
-    np.testing.assert_allclose(switched["multipliers_real"][:2], orbit.nontrivial().real[:2], atol=1e-6)
+    delta = 1e-6
+    assert abs(orbit.trivial_multiplier - 1.0) < 5 * delta
+    assert abs(complex(*switched["trivial_multiplier"]) - 1.0) < 5 * delta
+    np.testing.assert_allclose(switched["multipliers_real"][:2], orbit.nontrivial().real[:2], atol=2 * 5 * delta)
     # Following the period-2 branch: its own doubling, the second, within the tolerance asked.
     crossing, _ = locate_wing_period_doubling(orbit, period_map, PARAMS, 20.1, 20.3, aero="strip", tol=0.02,
                                               **options)
