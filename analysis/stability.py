@@ -696,7 +696,8 @@ def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, j
             previous_correction = correction
             if growing >= 5:
                 break
-            delta = scaled * (min(1.0, max_correction / correction) * sc)
+            # bounded step; an exact zero correction (e.g. the trivial state) moves nothing
+            delta = scaled * ((max_correction / correction if correction > max_correction else 1.0) * sc)
             x[0] += delta[0]
             x[2] += delta[1]
             z = _lag_equilibrium(aero, t, x)

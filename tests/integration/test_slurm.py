@@ -34,6 +34,11 @@ import pytest
 
 from .workflow_run import assert_same_datasets, copy_repository
 
+#: One pytest-xdist worker runs test_workflow.py and test_slurm.py (the group "workflow"):
+#: they share the session's quick-DAG run (conftest.quick_workflow), which then runs once, and
+#: the SLURM daemons are this machine's alone.
+pytestmark = pytest.mark.xdist_group("workflow")
+
 REPO = Path(__file__).resolve().parents[2]
 SCRIPT = REPO / "workflow" / "scripts" / "local-slurm.sh"
 PROFILE = REPO / "workflow" / "profiles" / "slurm"

@@ -24,6 +24,11 @@ import yaml
 from .workflow_run import (QUICK, REPO, assert_same_datasets, copy_repository, incomplete_outputs, kill_snakemake,
                            snakemake, start_snakemake)
 
+#: One pytest-xdist worker runs test_workflow.py and test_slurm.py (the group "workflow"):
+#: they share the session's quick-DAG run (conftest.quick_workflow), which then runs once, and
+#: the SLURM daemons are this machine's alone.
+pytestmark = pytest.mark.xdist_group("workflow")
+
 FIGURES = ["fig03_wake", "fig04_polar", "fig05_heave", "fig06_time_histories", "fig07_bifurcation",
            "fig08_lco_amplitudes", "fig09_dynamics", "fig10_separation", "fig11_decay", "fig13_gust_U16.5",
            "fig14_gust_U18.0", "fig15_gust_U19.5", "fig16_gust_U21.0", "fig17_stiffness_histories",
