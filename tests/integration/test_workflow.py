@@ -214,6 +214,7 @@ sweeps:
 """
 
 
+@pytest.mark.xdist_group("killed-batch")  # its own copy and run: off the shared worker's critical path
 def test_a_killed_batch_leaves_no_complete_looking_output_and_is_rerun(tmp_path):
     """Kill Snakemake (and its job) after the first of two runs of a batch is written. The
     batch folder is then marked incomplete: without --rerun-incomplete Snakemake refuses to
