@@ -40,7 +40,7 @@ import xarray as xr
 
 from solver import Parameters
 from solver.cli import output_path
-from solver.io import provenance, read_dataset, write_dataset, write_text
+from solver.io import existing_file, provenance, read_dataset, write_dataset, write_text
 from solver.parameters import load_yaml
 
 from .equilibria import locate_wing_bifurcations, steady_loads_function, wing_equilibria
@@ -93,7 +93,7 @@ def load_readings(path: str | Path) -> ReadingsFile:
     """Read and validate a readings file. Every problem is a ``ValueError`` that names the
     file and the key path, before any work starts; each reading's changes are checked
     against the solver's schema (:meth:`solver.Parameters.updated`)."""
-    path = Path(path)
+    path = existing_file(path, "readings file", "a readings file (config/readings.yaml)")
     try:
         mapping = load_yaml(path.read_text(encoding="utf-8"))
     except OSError as err:

@@ -10,7 +10,6 @@ fixed).
 
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 from pathlib import Path
