@@ -28,9 +28,11 @@ balance of Eq. 1 with steady loads::
     F_h     = (k_h(h) h + L(alpha, U)) / k_h0           (m)
     F_alpha = (k_alpha(alpha) alpha - M(alpha, U)) / k_alpha0   (rad)
 
-with ``L``, ``M`` (moment about the elastic axis) from the steady UVLM
-(:func:`solver.uvlm.steady`, the configured lattice) or from the Wagner strip model at
-its steady state (lag states at rest, circulatory lift at the quarter chord). Dividing
+with ``L``, ``M`` (moment about the elastic axis) the aerodynamic model's
+:meth:`~solver.aero.AerodynamicModel.steady_loads`: the steady UVLM
+(:func:`solver.uvlm.steady`, the configured lattice) or the Wagner strip model at its
+steady state (lag states at rest, circulatory lift at the quarter chord), and the
+springs' :meth:`solver.structure.Structure.restoring_force`. Dividing
 by the linear stiffness makes the rows displacements; dividing again by the unknowns'
 scales makes them of order one. Stability of the equilibria is not decided here (a static
 Jacobian sees only divergence): :mod:`analysis.stability` linearises the coupled
@@ -45,6 +47,10 @@ from typing import Callable, Sequence
 
 import numpy as np
 import scipy.optimize
+
+from solver.aero import AerodynamicModel
+from solver.coupled import aero_model_type
+from solver.structure import Structure
 
 __all__ = [
     "StaticProblem",
@@ -453,82 +459,29 @@ def pitchfork_normal_form(p0: float = 1.0) -> StaticProblem:
 
 
 # --------------------------------------------------------------------------- the wing
-def _polynomial(coefficients: Sequence[float], value: float) -> float:
-    result = 0.0
-    for c in reversed(tuple(coefficients)):
-        result = result * value + c
-    return result
-
-
-def steady_loads_function(params, aero: str = "uvlm") -> Callable[[float, float], tuple[float, float]]:
-    """``(alpha rad, U m/s) -> (lift N, moment N m about the elastic axis)`` of the steady
-    wing at rest: the steady UVLM on the configured lattice (``aero="uvlm"``), or the
-    Wagner strip model with its lag states at rest (``aero="strip"``). Steady loads do
-    not depend on the plunge (a rigid translation)."""
-    if aero == "uvlm":
-        from solver.aero_uvlm import wing_from
-        from solver.uvlm import steady
-
-        wing = wing_from(params)
-        cache: dict[float, tuple[float, float]] = {}
-
-        def coefficients(alpha: float) -> tuple[float, float]:
-            # CL, CM of the steady potential flow do not depend on U: cache them by alpha,
-            # the finite differences in U then cost nothing.
-            if alpha not in cache:
-                if len(cache) > 4096:
-                    cache.clear()
-                ds = steady(wing, [alpha], U=1.0, rho=params.rho, x_ref=params.x_ea)
-                cache[alpha] = (float(ds.CL[0]), float(ds.CM[0]))
-            return cache[alpha]
-
-        def loads(alpha: float, U: float) -> tuple[float, float]:
-            CL, CM = coefficients(float(alpha))
-            q_area = 0.5 * params.rho * U * U * wing.area
-            return CL * q_area, CM * q_area * wing.chord
-
-        return loads
-    if aero == "strip":
-        from solver.aero import JONES_B, WagnerStrip
-
-        models: dict[float, WagnerStrip] = {}
-
-        def loads(alpha: float, U: float) -> tuple[float, float]:
-            model = models.get(U)
-            if model is None:
-                if len(models) > 64:
-                    models.clear()
-                model = models[U] = WagnerStrip(params, U=U)
-            # At rest the downwash is Q = U alpha and the lag states sit at z_j = Q / beta_j.
-            downwash = U * alpha
-            z = np.array([downwash / JONES_B[0], downwash / JONES_B[1]])
-            lift = model.circulatory_lift(0.0, np.array([0.0, 0.0, alpha, 0.0]), z)
-            return lift, model.ac_arm * lift
-
-        return loads
-    raise ValueError(f"aero must be 'uvlm' or 'strip' for steady loads; got {aero!r}")
-
-
-def wing_static_problem(params, aero: str = "uvlm", *, h_scale: float = 0.01, alpha_scale: float = 0.1,
+def wing_static_problem(params, aero: str | AerodynamicModel = "uvlm", *, h_scale: float = 0.01, alpha_scale: float = 0.1,
                         U_scale: float = 10.0) -> StaticProblem:
     """The wing's steady aeroelastic balance (module docstring) as a :class:`StaticProblem`
     in ``x = [h (m, down), alpha (rad, nose up)]`` and ``p = U`` (m/s).
 
-    Scales (defaults: 0.01 m, 0.1 rad, 10 m/s) are the sizes of the paper's static
-    deflections and of its speed range."""
+    ``aero``: a model name of :data:`solver.coupled.AERO_MODELS` or a model, whose
+    :meth:`~solver.aero.AerodynamicModel.steady_loads` give ``L`` and ``M``. Scales
+    (defaults: 0.01 m, 0.1 rad, 10 m/s) are the sizes of the paper's static deflections
+    and of its speed range."""
     for name, value in (("h_scale", h_scale), ("alpha_scale", alpha_scale), ("U_scale", U_scale)):
         if not (math.isfinite(value) and value > 0):
             raise ValueError(f"{name} must be a finite scale > 0; got {value!r}")
-    loads = steady_loads_function(params, aero)
-    k_h, k_alpha = params.k_h, params.k_alpha
+    loads = aero_model_type(aero).steady_loads(params)
+    structure = Structure(params)
+    k_h0, k_alpha0 = params.k_h0, params.k_alpha0
 
     def residual(x: np.ndarray, U: float) -> np.ndarray:
         h, alpha = float(x[0]), float(x[1])
         if not U > 0:
             raise NewtonFailure(f"speed left the physical range (U = {U} m/s)", math.inf)
-        lift, moment = loads(alpha, U)
-        return np.array([(_polynomial(k_h, h) * h + lift) / k_h[0],
-                         (_polynomial(k_alpha, alpha) * alpha - moment) / k_alpha[0]])
+        lift, moment = loads(h, alpha, U)
+        spring_h, spring_alpha = structure.restoring_force(h, alpha)
+        return np.array([(spring_h + lift) / k_h0, (spring_alpha - moment) / k_alpha0])
 
     return StaticProblem(residual=residual, x_scale=np.array([h_scale, alpha_scale]), p_scale=U_scale,
                          names=("h", "alpha"), units=("m", "rad"), parameter="U", parameter_units="m s-1",
@@ -591,9 +544,10 @@ def wing_equilibria(params, aero: str = "uvlm", speeds: Sequence[float] = tuple(
     one-step map where the stability was computed (its wake is the solver's unsteady,
     fixed-length one, so it differs slightly from the steady one); ``stable``;
     ``spectral_radius`` (one step); ``eigenvalue_real`` (1/s), ``eigenvalue_imag``
-    (rad/s), ``frequency`` (Hz). ``mirror_lower`` (default: for the UVLM) copies the
-    upper branch's spectra to the lower one instead of computing them (the flat wing is
-    mirror-symmetric, ``(h, alpha) -> (-h, -alpha)``, so the spectra are equal).
+    (rad/s), ``frequency`` (Hz). ``mirror_lower`` (default: the model's
+    :attr:`~solver.aero.AerodynamicModel.mirror_lower_spectra`, true for the UVLM) copies
+    the upper branch's spectra to the lower one instead of computing them (the flat wing
+    is mirror-symmetric, ``(h, alpha) -> (-h, -alpha)``, so the spectra are equal).
 
     Where an equilibrium cannot be found (:class:`analysis.stability.EquilibriumNotFound`:
     the steady one on the continued branch, or the one-step map's fixed point near it;
@@ -612,7 +566,7 @@ def wing_equilibria(params, aero: str = "uvlm", speeds: Sequence[float] = tuple(
     if speeds.size == 0 or np.any(~np.isfinite(speeds)) or np.any(speeds <= 0):
         raise ValueError(f"speeds must be finite speeds > 0 m/s; got {speeds!r}")
     if mirror_lower is None:
-        mirror_lower = aero == "uvlm"
+        mirror_lower = aero_model_type(aero).mirror_lower_spectra
     found = wing_branches(params, aero, U_min=min(5.0, float(speeds[0])), U_max=float(speeds[-1]) + 1.0)
     shape = (speeds.size, len(WING_BRANCHES))
     data = {name: np.full(shape, np.nan) for name in ("alpha", "h", "alpha_map", "h_map", "spectral_radius")}

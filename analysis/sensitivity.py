@@ -40,10 +40,11 @@ import xarray as xr
 
 from solver import Parameters
 from solver.cli import output_path
+from solver.coupled import aero_model_type
 from solver.io import existing_file, provenance, read_dataset, write_dataset, write_text
 from solver.parameters import load_yaml
 
-from .equilibria import locate_wing_bifurcations, steady_loads_function, wing_equilibria
+from .equilibria import locate_wing_bifurcations, wing_equilibria
 from .figures import _pyplot, _save
 
 #: Speeds (m/s) whose static points the paper gives: R3 (22 m/s) and R8 (32 m/s).
@@ -132,8 +133,7 @@ def pitch_stiffness_line(params: Parameters, aero: str, U: float) -> tuple[float
 
     The aerodynamic pitch stiffness about any other axis ``x`` follows exactly, since a
     moment moves with its force: ``dM_x/dalpha = dM/dalpha + dL/dalpha (x - x_ea)``."""
-    loads = steady_loads_function(params, aero)
-    lift, moment = loads(_PROBE_ALPHA, U)
+    lift, moment = aero_model_type(aero).steady_loads(params)(0.0, _PROBE_ALPHA, U)
     return moment / _PROBE_ALPHA, lift / _PROBE_ALPHA
 
 

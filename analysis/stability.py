@@ -561,25 +561,6 @@ def _aero_arrays(state: dict[str, Any]) -> dict[str, np.ndarray]:
             if k not in CLOCK_KEYS and k != "step" and isinstance(v, np.ndarray)}
 
 
-def _lag_equilibrium(model, t: float, x: np.ndarray) -> np.ndarray:
-    """Aerodynamic lag states ``z`` at rest (``dz/dt = 0``) for the structural state ``x``."""
-    n = int(getattr(model, "n_states", 0))
-    if n == 0:
-        return np.zeros(0)
-    z = np.zeros(n)
-    for _ in range(20):
-        rate = np.asarray(model.loads(t, x, z)[2], dtype=np.float64)
-        if np.max(np.abs(rate)) < 1e-14 * max(1.0, np.max(np.abs(z))):
-            break
-        J = np.empty((n, n))
-        for j in range(n):
-            e = np.zeros(n)
-            e[j] = 1e-6 * max(1.0, abs(z[j]))
-            J[:, j] = (np.asarray(model.loads(t, x, z + e)[2]) - rate) / e[j]
-        z = z - np.linalg.solve(J, rate)
-    return z
-
-
 @dataclass(frozen=True)
 class EquilibriumInfo:
     """How a wing equilibrium state was made: ``x`` = ``[h, h_dot, alpha, alpha_dot]``,
@@ -609,7 +590,8 @@ def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, j
     unsteady loads with a long steady wake differ from the steady ones by ~1 %, so the
     correction contracts fast). Stops when the correction and the change of the scaled
     aerodynamic state over a step are below ``tol``, after at least ``min_steps``
-    (default: the wake's ``max_rows`` plus 40, so the wake has its full fixed length).
+    (default: the model's :attr:`~solver.aero.AerodynamicModel.settle_steps`; for the UVLM
+    the wake's ``max_rows`` plus 40, so the wake has its full fixed length).
     Each correction is bounded to ``max_correction`` in the scaled max-norm (0.1: 1 mm,
     0.01 rad; the steady guess is within ~1 % of the unsteady fixed point, a few times
     0.01 scaled on the paper's branches): next to a static bifurcation the steady
@@ -620,14 +602,11 @@ def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, j
     Returns ``(state, info)``.
     """
 
-    from solver import HammingHistory
-    from solver import State as SolverState
-
     params = dynamics.params
     aero = dynamics.aero
     sc = np.asarray(scales, dtype=np.float64)
     if min_steps is None:
-        min_steps = (int(params.wake.max_rows) + 40) if dynamics.aero_name == "uvlm" else 4
+        min_steps = aero.settle_steps
     h, alpha = (float(v) for v in x_guess)
     if jacobian is None:
         if h == 0.0 and alpha == 0.0:
@@ -635,27 +614,18 @@ def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, j
         else:
             from .equilibria import static_jacobian, wing_static_problem
 
-            problem = wing_static_problem(params, "strip" if dynamics.aero_name == "strip" else "uvlm",
-                                          h_scale=sc[0], alpha_scale=sc[1])
+            problem = wing_static_problem(params, aero, h_scale=sc[0], alpha_scale=sc[1])
             jacobian = static_jacobian(problem, problem.to_scaled(np.array([h, alpha]), dynamics.U))[:, :2]
-    k_h, k_alpha = params.k_h, params.k_alpha
-
-    def poly(c, v):
-        out = 0.0
-        for a in reversed(c):
-            out = out * v + a
-        return out
-
     x = np.array([h, 0.0, alpha, 0.0])
     first = dynamics.initial_state(x)  # resets the model, evaluates and accepts t = 0
-    z = _lag_equilibrium(aero, 0.0, x)
+    z = aero.states_at_rest(0.0, x)
     previous = _aero_arrays(aero.get_state())
     lengths = {"nodes": 0.01 * params.chord}
     change = math.inf
     correction = math.inf if jacobian is not None else 0.0
     residual = math.inf
     previous_correction, growing = math.inf, 0
-    f_last = None
+    last_loads = None
     loads = (math.nan, math.nan)
     step = 0
     for step in range(1, max_steps + 1):
@@ -663,13 +633,13 @@ def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, j
         aero.begin_step(t)
         # loads at (t, x) before accepting, as the integrator's final evaluation of a step
         try:
-            lift, moment, z_rate = aero.loads(t, x, z)
+            last_loads = aero.loads(t, x, z)
+            lift, moment, _ = last_loads
         except IntegrationFailure as err:
             raise EquilibriumNotFound(f"no fixed point of the one-step map near (h, alpha) = ({h:.6g} m, "
                                       f"{alpha:.6g} rad) at U = {dynamics.U:g} m/s: the clamped wing's state "
                                       f"failed after {step} steps ({err})") from err
         loads = (float(lift), float(moment))
-        f_last = np.concatenate([dynamics.structure.rhs(x, lift, moment), np.asarray(z_rate, dtype=np.float64)])
         aero.accept(t, x, z)
         current = _aero_arrays(aero.get_state())
         change = 0.0
@@ -681,7 +651,8 @@ def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, j
             scale = lengths["nodes"] if "nodes" in key else max(1e-3, float(np.max(np.abs(value))))
             change = max(change, float(np.max(np.abs(value - old), initial=0.0)) / scale)
         previous = current
-        R = np.array([(poly(k_h, x[0]) * x[0] + lift) / k_h[0], (poly(k_alpha, x[2]) * x[2] - moment) / k_alpha[0]])
+        spring_h, spring_alpha = dynamics.structure.restoring_force(x[0], x[2])
+        R = np.array([(spring_h + lift) / params.k_h0, (spring_alpha - moment) / params.k_alpha0])
         residual = float(np.max(np.abs(R / sc)))
         if jacobian is not None and step % update_every == 0:
             scaled = -np.linalg.solve(jacobian, R / sc)
@@ -700,7 +671,7 @@ def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, j
             delta = scaled * ((max_correction / correction if correction > max_correction else 1.0) * sc)
             x[0] += delta[0]
             x[2] += delta[1]
-            z = _lag_equilibrium(aero, t, x)
+            z = aero.states_at_rest(t, x)
             continue
         if step >= min_steps and change < tol and (jacobian is None or (correction < tol and residual < 10 * tol)):
             break
@@ -713,11 +684,8 @@ def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, j
             f"{dynamics.U:g} m/s ({why}, step {min(step, max_steps)}): last position ({x[0]:.6g} m, {x[2]:.6g} rad), "
             f"correction {correction:.3g}, static residual {residual:.3g}, aerodynamic change {change:.3g} "
             f"(scaled; tolerance {tol:g})")
-    y = np.concatenate([x, z])
-    rows = np.tile(y, (4, 1))
-    history = HammingHistory(first.history.t0, dynamics.dt, step, rows, np.tile(f_last, (3, 1)), np.zeros(y.size))
-    state = SolverState(history, {k: (v.copy() if isinstance(v, np.ndarray) else v)
-                                  for k, v in aero.get_state().items()}, dynamics.aero_name)
+    # the last step's loads were evaluated at the final (x, z): no correction came after them
+    state = dynamics.state_at_rest(x, z, step=step, loads=last_loads, t0=first.history.t0)
     return state, EquilibriumInfo(x=x.copy(), loads=(float(loads[0]), float(loads[1])), steps=step,
                                   static_residual=residual, aero_change=change)
 

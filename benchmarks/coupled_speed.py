@@ -22,7 +22,7 @@ import numba
 import numpy as np
 
 from solver import CoupledDynamics, Parameters, simulate
-from solver.aero_uvlm import UVLMAero, wake_settings_from, wing_from
+from solver.aero_uvlm import UVLMAero, wing_from
 from solver.io import write_text
 from solver.uvlm import Kinematics, UnsteadyVLM
 
@@ -33,7 +33,7 @@ U = 24.0
 def uvlm_step_cost(params: Parameters, steps: int = 600) -> float:
     wing = wing_from(params)
     vlm = UnsteadyVLM(wing, U=U, dt=params.time_step(U), rho=params.rho, pivot=params.x_ea,
-                      wake=wake_settings_from(params, wing))
+                      wake=params.wake)
     omega = 2 * math.pi * 3.2
     walls = []
     for n in range(steps):

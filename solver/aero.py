@@ -15,6 +15,19 @@ Models with continuous states (the Wagner lag states) declare ``n_states > 0``; 
 states ``z`` are integrated by Hamming together with the structure, so they are part of
 the integrator history rather than of the model.
 
+What the equilibria and stability code need from a model, without asking its name:
+
+- :meth:`AerodynamicModel.steady_loads` (a class method, from the wing alone): the loads
+  on the wing held at ``(h, alpha)`` in a steady flow ``U``;
+- :meth:`AerodynamicModel.states_at_rest`: the continuous states ``z`` at rest for a
+  structural state (``dz/dt = 0``);
+- :attr:`AerodynamicModel.settle_steps`: the steps of the wing held still after which
+  the model's own (discrete) state is at rest too (the UVLM's wake has its full length);
+- :attr:`AerodynamicModel.mirror_lower_spectra`: whether the equilibria may copy the
+  upper static branch's spectra to the lower branch.
+
+The models register by name in one place, :data:`solver.coupled.AERO_MODELS`.
+
 Models here
 -----------
 :class:`WagnerStrip`
@@ -32,6 +45,7 @@ from __future__ import annotations
 
 import abc
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -42,6 +56,10 @@ from .parameters import Parameters, check_value
 from .structure import Structure
 from .theory import JONES_A, JONES_B, wagner_jones  # noqa: F401  (wagner_jones re-exported)
 
+#: ``(h m, alpha rad, U m/s) -> (lift N positive up, moment N m about the elastic axis, nose up)``
+SteadyLoads = Callable[[float, float, float], tuple[float, float]]
+
+
 class AerodynamicModel(abc.ABC):
     """Loads on the wing for a given structural state; see the module docstring for the call order.
 
@@ -51,11 +69,57 @@ class AerodynamicModel(abc.ABC):
         Number of continuous aerodynamic states ``z`` integrated with the structure by
         Hamming (Wagner lag states); 0 for the UVLM, whose wake is discrete.
     name:
-        Short name written to run files (``aero_model`` attribute).
+        Short name written to run files (``aero_model`` attribute), the model's key in
+        :data:`solver.coupled.AERO_MODELS`.
+    mirror_lower_spectra:
+        ``True``: the equilibria (``analysis.equilibria.wing_equilibria``) copy the upper
+        static branch's spectra to the lower branch, its mirror image
+        ``(h, alpha) -> (-h, -alpha)``, instead of computing them. Set where the spectra
+        are costly (the UVLM); the cheap strip model computes both, which checks the
+        symmetry. (It assumes a mirror-symmetric wing, as the flat default lattice is.)
     """
 
     n_states: int = 0
     name: str = "custom"
+    mirror_lower_spectra: bool = False
+    #: the model's own config sections (besides the wing's), e.g. ``("lattice", "wake")``
+    config_sections: tuple[str, ...] = ()
+
+    @classmethod
+    def steady_loads(cls, params: Parameters) -> SteadyLoads:
+        """The steady loads of this model on the wing ``params``: a function
+        ``(h, alpha, U) -> (lift, moment)`` (m, rad, m/s -> N, N m about the elastic axis)
+        of the wing held at ``(h, alpha)`` in a steady flow of speed ``U`` (no gust), the
+        model's states at rest. Built once per wing, so it may cache what does not depend
+        on ``U``. Raises ``NotImplementedError`` for a model without a steady problem."""
+        raise NotImplementedError(f"aero model {cls.name!r} ({cls.__name__}) has no steady loads")
+
+    @property
+    def settle_steps(self) -> int:
+        """Steps of the wing held still after which the model's own state (beyond ``z``) is
+        at rest: the four rows of the Hamming history, for a model whose state is ``z`` alone."""
+        return 4
+
+    def states_at_rest(self, t: float, x: np.ndarray) -> np.ndarray:
+        """The aerodynamic states ``z`` at rest (``dz/dt = 0``) with the structure at
+        ``x = [h, h_dot, alpha, alpha_dot]`` at time ``t`` (s): Newton's method on
+        ``dz/dt`` from :meth:`loads` (finite-difference Jacobian, steps 1e-6 relative),
+        from ``z = 0``, to ``|dz/dt| < 1e-14 max(1, |z|)``; empty for ``n_states == 0``."""
+        n = int(self.n_states)
+        if n == 0:
+            return np.zeros(0)
+        z = np.zeros(n)
+        for _ in range(20):
+            rate = np.asarray(self.loads(t, x, z)[2], dtype=np.float64)
+            if np.max(np.abs(rate)) < 1e-14 * max(1.0, np.max(np.abs(z))):
+                break
+            J = np.empty((n, n))
+            for j in range(n):
+                e = np.zeros(n)
+                e[j] = 1e-6 * max(1.0, abs(z[j]))
+                J[:, j] = (np.asarray(self.loads(t, x, z + e)[2]) - rate) / e[j]
+            z = z - np.linalg.solve(J, rate)
+        return z
 
     def initial_states(self) -> np.ndarray:
         """Aerodynamic states at the start of a run (impulsive start: zeros)."""
@@ -96,6 +160,15 @@ class NoAerodynamics(AerodynamicModel):
     """Aerodynamics off: zero lift and moment (free vibration in vacuum)."""
 
     name = "none"
+
+    def __init__(self, params: Parameters | None = None, *, U: float | None = None,
+                 gust: OneMinusCosineGust | None = None):
+        # the registry's factory signature; nothing here depends on the wing or the flow
+        pass
+
+    @classmethod
+    def steady_loads(cls, params: Parameters) -> SteadyLoads:
+        return lambda h, alpha, U: (0.0, 0.0)
 
     def loads(self, t: float, x: np.ndarray, z: np.ndarray) -> tuple[float, float, np.ndarray]:
         return 0.0, 0.0, np.zeros(0)
@@ -140,6 +213,7 @@ class WagnerStrip(AerodynamicModel):
 
     n_states = 2
     name = "strip"
+    config_sections = ("strip",)
 
     def __init__(self, params: Parameters, *, U: float, gust: OneMinusCosineGust | None = None):
         if not isinstance(params, Parameters):
@@ -207,6 +281,26 @@ class WagnerStrip(AerodynamicModel):
 
     def accept(self, t: float, x: np.ndarray, z: np.ndarray) -> None:
         return None  # no state beyond z, which the integrator carries
+
+    @classmethod
+    def steady_loads(cls, params: Parameters) -> SteadyLoads:
+        """Circulatory lift of the wing at rest, at the quarter chord: the downwash is
+        ``Q = U alpha`` and the lag states sit at ``z_j = Q / beta_j``, so ``Q_eff = Q`` and
+        ``L = rho U^2 b a0 e alpha span``, ``M = (x_ea - c/4) L``; independent of ``h``."""
+        models: dict[float, WagnerStrip] = {}
+
+        def loads(h: float, alpha: float, U: float) -> tuple[float, float]:
+            model = models.get(U)
+            if model is None:
+                if len(models) > 64:  # a bounded cache: continuation visits many speeds
+                    models.clear()
+                model = models[U] = cls(params, U=U)
+            downwash = U * alpha
+            z = np.array([downwash / JONES_B[0], downwash / JONES_B[1]])
+            lift = model.circulatory_lift(0.0, np.array([0.0, 0.0, alpha, 0.0]), z)
+            return lift, model.ac_arm * lift
+
+        return loads
 
     # -- linear stability ---------------------------------------------------------------
     def state_matrix(self, U: float | None = None) -> np.ndarray:

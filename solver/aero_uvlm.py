@@ -24,11 +24,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from .aero import AerodynamicModel
+from .aero import AerodynamicModel, SteadyLoads
 from .integrator import NonFiniteState
 from .parameters import Parameters
-from .uvlm import Kinematics, RectangularWing, Solution, SolutionDiverged, UnsteadyVLM
-from .wake import WakeSettings
+from .uvlm import (
+    Kinematics,
+    RectangularWing,
+    Solution,
+    SolutionDiverged,
+    UnsteadyVLM,
+    steady,
+)
 
 
 def wing_from(params: Parameters) -> RectangularWing:
@@ -36,13 +42,6 @@ def wing_from(params: Parameters) -> RectangularWing:
     lat = params.lattice
     return RectangularWing(params.chord, params.span, lat.n_chord, lat.n_span, camber=lat.camber,
                            spacing=lat.spacing, symmetric=lat.symmetric)
-
-
-def wake_settings_from(params: Parameters, wing: RectangularWing) -> WakeSettings:
-    """The UVLM wake policy of the configured wake section."""
-    w = params.wake
-    return WakeSettings(free_rows=w.free_rows, max_rows=w.max_rows,
-                        core_radius=w.core_radius_fraction * wing.smallest_panel_side)
 
 
 class UVLMAero(AerodynamicModel):
@@ -65,12 +64,14 @@ class UVLMAero(AerodynamicModel):
 
     n_states = 0
     name = "uvlm"
+    mirror_lower_spectra = True  # a spectrum costs hundreds of UVLM steps
+    config_sections = ("lattice", "wake")
 
     def __init__(self, params: Parameters, *, U: float, gust=None, reuse_wake_velocity: bool = True):
         self.params = params
         self.wing = wing_from(params)
         self.vlm = UnsteadyVLM(self.wing, U=U, dt=params.time_step(U), rho=params.rho, pivot=params.x_ea,
-                               moment_point=params.x_ea, wake=wake_settings_from(params, self.wing),
+                               moment_point=params.x_ea, wake=params.wake,
                                external_velocity=None if gust is None else gust.velocity)
         self.reuse_wake_velocity = reuse_wake_velocity
         self._older_rows_velocity: np.ndarray | None = None
@@ -79,6 +80,39 @@ class UVLMAero(AerodynamicModel):
     @property
     def dt(self) -> float:
         return self.vlm.dt
+
+    @property
+    def settle_steps(self) -> int:
+        """``wake.max_rows`` plus 40: the wing held still, the wake reaches its full, fixed
+        length, and 40 more steps (10 c of wake at the default step) let its newest, free
+        rows settle."""
+        return int(self.params.wake.max_rows) + 40
+
+    @classmethod
+    def steady_loads(cls, params: Parameters) -> SteadyLoads:
+        """The steady UVLM (:func:`solver.uvlm.steady`: a straight wake to 10^3 spans) on the
+        configured lattice; independent of ``h`` (a rigid translation). The steady solve
+        keeps :func:`~solver.uvlm.steady`'s own vortex core (the schema's default fraction),
+        not ``params.wake.core_radius_fraction``, as the equilibria always have."""
+        wing = wing_from(params)
+        cache: dict[float, tuple[float, float]] = {}
+
+        def coefficients(alpha: float) -> tuple[float, float]:
+            # CL, CM of the steady potential flow do not depend on U: cache them by alpha,
+            # the finite differences in U then cost nothing.
+            if alpha not in cache:
+                if len(cache) > 4096:
+                    cache.clear()
+                ds = steady(wing, [alpha], U=1.0, rho=params.rho, x_ref=params.x_ea)
+                cache[alpha] = (float(ds.CL[0]), float(ds.CM[0]))
+            return cache[alpha]
+
+        def loads(h: float, alpha: float, U: float) -> tuple[float, float]:
+            CL, CM = coefficients(float(alpha))
+            q_area = 0.5 * params.rho * U * U * wing.area
+            return CL * q_area, CM * q_area * wing.chord
+
+        return loads
 
     def begin_step(self, t_new: float) -> None:
         self._older_rows_velocity = None

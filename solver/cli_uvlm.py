@@ -11,8 +11,8 @@ import numpy as np
 
 from .cli import output_path
 from .io import provenance, write_dataset
+from .parameters import WakeSettings
 from .uvlm import RectangularWing, prescribed, steady
-from .wake import WakeSettings
 
 
 def _angles_deg(text: str) -> np.ndarray:

@@ -35,6 +35,7 @@ import numpy as np
 import xarray as xr
 
 from .aero import AerodynamicModel, NoAerodynamics, WagnerStrip
+from .aero_uvlm import UVLMAero
 from .gust import OneMinusCosineGust
 from .integrator import HammingHistory, HammingIntegrator, IntegrationFailure
 from .io import atomic_path, existing_file, provenance, write_dataset
@@ -44,7 +45,12 @@ from .structure import Structure
 
 #: Names of the structural state components, in state-vector order.
 STRUCTURAL_COMPONENTS = ("h", "h_dot", "alpha", "alpha_dot")
-AERO_MODELS = ("uvlm", "strip", "none")
+#: The aerodynamic models by name, the one place they register (the config schema's
+#: ``aero`` enum lists the same names; a test checks). Each is built as
+#: ``model(params, U=U, gust=gust)``.
+AERO_MODELS: Mapping[str, type[AerodynamicModel]] = {
+    "uvlm": UVLMAero, "strip": WagnerStrip, "none": NoAerodynamics,
+}
 CHECKPOINT_FORMAT = "wingflutter-checkpoint-1"
 
 #: (units, long_name) of the run-file variables.
@@ -232,25 +238,22 @@ def _save_npz(path: str | os.PathLike, arrays: Mapping[str, np.ndarray]) -> Path
 
 
 # ----------------------------------------------------------------------------- the dynamics
+def aero_model_type(aero: str | AerodynamicModel) -> type[AerodynamicModel]:
+    """The class of the model registered as ``aero`` in :data:`AERO_MODELS`, or ``aero``'s own class."""
+    if isinstance(aero, AerodynamicModel):
+        return type(aero)
+    if isinstance(aero, str) and aero in AERO_MODELS:
+        return AERO_MODELS[aero]
+    raise ValueError(f"aero must be one of {', '.join(AERO_MODELS)} or an AerodynamicModel; got {aero!r}")
+
+
 def make_aero_model(aero: str | AerodynamicModel, params: Parameters, *, U: float,
-                    gust: OneMinusCosineGust | None) -> AerodynamicModel:
-    """The aerodynamic model named ``aero`` (``uvlm``, ``strip``, ``none``) or ``aero`` itself."""
+                    gust: OneMinusCosineGust | None = None) -> AerodynamicModel:
+    """The model registered as ``aero`` in :data:`AERO_MODELS`, built for the wing ``params``
+    at speed ``U`` (m/s) with ``gust``; or ``aero`` itself if it is a model."""
     if isinstance(aero, AerodynamicModel):
         return aero
-    if aero == "strip":
-        return WagnerStrip(params, U=U, gust=gust)
-    if aero == "none":
-        return NoAerodynamics()
-    if aero == "uvlm":
-        try:
-            from .aero_uvlm import UVLMAero  # lazy: heavy, and written separately
-        except ModuleNotFoundError as err:
-            if err.name != "solver.aero_uvlm":
-                raise
-            raise ValueError("aero: 'uvlm' is not available (solver.aero_uvlm is missing); "
-                             "valid now: strip, none") from None
-        return UVLMAero(params, U=U, gust=gust)
-    raise ValueError(f"aero must be one of {', '.join(AERO_MODELS)} or an AerodynamicModel; got {aero!r}")
+    return aero_model_type(aero)(params, U=U, gust=gust)
 
 
 def _model_name(model: AerodynamicModel) -> str:
@@ -318,6 +321,24 @@ class CoupledDynamics:
         self.aero.set_state(_copy_aero(self._pristine_aero))
         y0 = np.concatenate([x0.vector(), self.aero.initial_states()])
         history = self.integrator.start(float(t0), y0)
+        return State(history, _copy_aero(self.aero.get_state()), self.aero_name)
+
+    def state_at_rest(self, x: Iterable[float], z: Iterable[float], *, step: int,
+                      loads: tuple[float, float, Iterable[float]], t0: float = 0.0) -> State:
+        """The state of the wing held still at ``x = [h, h_dot, alpha, alpha_dot]`` with the
+        aerodynamic states ``z`` at step ``step`` (time ``t0 + step dt``), as if it had been
+        at rest for the whole Hamming history: four equal rows ``y = [x, z]``, three equal
+        rows ``f`` of the right-hand side there, with ``loads`` (lift N, moment N m,
+        ``dz/dt``: the model's last :meth:`~solver.aero.AerodynamicModel.loads` at ``(x, z)``),
+        zero truncation error, and the model's current state (e.g. its settled wake)."""
+        y = np.concatenate([np.asarray(x, dtype=np.float64), np.asarray(z, dtype=np.float64)])
+        lift, moment, z_rate = loads
+        f = np.concatenate([self.structure.rhs(y[:4], lift, moment), np.asarray(z_rate, dtype=np.float64)])
+        if y.shape != (4 + self.aero.n_states,) or f.shape != y.shape:
+            raise ValueError(f"x and z must hold 4 + {self.aero.n_states} components, and dz/dt "
+                             f"{self.aero.n_states}; got {y.size} and {f.size - 4}")
+        history = HammingHistory(float(t0), self.dt, int(step), np.tile(y, (4, 1)), np.tile(f, (3, 1)),
+                                 np.zeros(y.size))
         return State(history, _copy_aero(self.aero.get_state()), self.aero_name)
 
     def _check(self, state: State) -> None:

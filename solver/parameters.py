@@ -333,12 +333,34 @@ class LatticeSettings(_Section):
 
 @dataclass(frozen=True, kw_only=True)
 class WakeSettings(_Section):
-    """UVLM wake settings (schema section ``wake``); passed through to the UVLM."""
+    """The UVLM's wake model and far-wake policy (schema section ``wake``), the one wake
+    settings type of the solver: the coupled runs take it from the config, the stand-alone
+    UVLM (:class:`solver.uvlm.UnsteadyVLM`, :func:`solver.uvlm.prescribed`) from Python.
+
+    ``free_rows`` newest rows roll up freely; older rows are convected with the free stream
+    and the external field; rows beyond ``max_rows`` are dropped (``docs/wake-convergence.md``).
+    ``None`` for either means unlimited (all rows free, never truncate); it is for the
+    stand-alone UVLM only: a config file cannot give it, and :class:`Parameters` refuses
+    it, since a run's state must have a bounded size. ``core_radius_fraction`` is the
+    Vatistas n = 2 core radius as a fraction of the lattice's smallest panel side;
+    :meth:`core_radius` turns it into metres for the kernels.
+    """
 
     _path = "wake"
-    free_rows: int = _default("wake.free_rows")
-    max_rows: int = _default("wake.max_rows")
+    free_rows: int | None = _default("wake.free_rows")
+    max_rows: int | None = _default("wake.max_rows")
     core_radius_fraction: float = _default("wake.core_radius_fraction")
+
+    def __post_init__(self) -> None:
+        for name in ("free_rows", "max_rows", "core_radius_fraction"):
+            value = getattr(self, name)
+            if value is None and name != "core_radius_fraction":
+                continue  # unlimited (stand-alone UVLM only; see the class docstring)
+            object.__setattr__(self, name, check_value(f"wake.{name}", value))
+
+    def core_radius(self, smallest_panel_side: float) -> float:
+        """Vatistas core radius (m) on a lattice whose smallest panel side is ``smallest_panel_side`` (m)."""
+        return self.core_radius_fraction * smallest_panel_side
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -383,6 +405,8 @@ class Parameters(_Section):
                           ("lattice", LatticeSettings), ("wake", WakeSettings)):
             if not isinstance(getattr(self, name), cls):
                 raise ValueError(f"config key '{name}': expected a {cls.__name__}, got {getattr(self, name)!r}")
+        for name in ("free_rows", "max_rows"):  # unlimited rows are for the stand-alone UVLM only
+            check_value(f"wake.{name}", getattr(self.wake, name))
         if self.x_ea > self.chord:
             raise ValueError(f"config key 'x_ea': {self.x_ea!r} is out of range; valid: [0, chord = {self.chord!r}] m")
         if self.m_total < self.m_wing:

@@ -27,7 +27,8 @@ import xarray as xr
 from .kernels import lattice_segments, lattice_velocity, ring_influence
 from .lattice import RectangularWing
 from .loads import integrate_loads, panel_pressure
-from .wake import UNTRUNCATED_FREE, Wake, WakeSettings
+from .parameters import WakeSettings
+from .wake import Wake
 
 __all__ = [
     "RectangularWing", "WakeSettings", "Kinematics", "UnsteadyVLM", "SolutionDiverged",
@@ -122,7 +123,11 @@ class UnsteadyVLM:
     moment_point : float
         Moment reference, m from the leading edge, moving with the wing. Default: ``pivot``.
     wake : WakeSettings
-        Far-wake policy and vortex core (see :mod:`solver.wake`).
+        Far-wake policy and vortex core fraction (:class:`solver.parameters.WakeSettings`,
+        see :mod:`solver.wake`). Default: the config schema's defaults.
+    core_radius : float, optional
+        Vatistas core radius (m, > 0), in place of the settings' fraction of the smallest
+        panel side: for the stand-alone commands, whose option is a length.
     external_velocity : callable, optional
         ``(points, t) -> velocity`` added to the free stream at control points and wake
         nodes (a gust).
@@ -130,7 +135,8 @@ class UnsteadyVLM:
 
     def __init__(self, wing: RectangularWing, *, U: float, dt: float, rho: float = 1.225,
                  pivot: float | None = None, moment_point: float | None = None,
-                 wake: WakeSettings | None = None, external_velocity: ExternalVelocity | None = None):
+                 wake: WakeSettings | None = None, core_radius: float | None = None,
+                 external_velocity: ExternalVelocity | None = None):
         if not isinstance(wing, RectangularWing):
             raise ValueError(f"wing must be a RectangularWing, got {type(wing).__name__}")
         self.wing = wing
@@ -145,7 +151,10 @@ class UnsteadyVLM:
         self.settings = wake if wake is not None else WakeSettings()
         if not isinstance(self.settings, WakeSettings):
             raise ValueError(f"wake must be a WakeSettings, got {type(self.settings).__name__}")
-        self.core_radius = self.settings.core_for(wing.smallest_panel_side)
+        if core_radius is not None and not (math.isfinite(core_radius) and core_radius > 0):
+            raise ValueError(f"core_radius must be a finite length > 0 m or None, got {core_radius!r}")
+        self.core_radius = (self.settings.core_radius(wing.smallest_panel_side) if core_radius is None
+                            else float(core_radius))
         self.external_velocity = external_velocity
         self.symmetric = wing.symmetric
 
@@ -373,7 +382,7 @@ def steady(wing: RectangularWing, alpha, U: float = 1.0, rho: float = 1.225, x_r
     U = _check_finite_positive("U", U)
     x_ref = 0.25 * wing.chord if x_ref is None else float(x_ref)
     stepper = UnsteadyVLM(wing, U=U, dt=1.0, rho=rho, pivot=x_ref, moment_point=x_ref,
-                          wake=WakeSettings(core_radius=core_radius))
+                          core_radius=core_radius)
     q_area = 0.5 * rho * U**2 * wing.area
     out = {k: np.empty(angles.size) for k in ("CL", "CDi", "CM", "CN")}
     far = 1e3 * wing.span
@@ -432,7 +441,7 @@ def prescribed(wing: RectangularWing, motion: Motion, U: float, dt: float, t_end
     if n_steps < 1:
         raise ValueError(f"t_end must be at least one time step dt = {dt} s, got {t_end}")
     stepper = UnsteadyVLM(wing, U=U, dt=dt, rho=rho, pivot=pivot, moment_point=x_ref,
-                          wake=WakeSettings(free_rows=free_rows, max_rows=max_rows, core_radius=core_radius),
+                          wake=WakeSettings(free_rows=free_rows, max_rows=max_rows), core_radius=core_radius,
                           external_velocity=external_velocity)
     n = n_steps + 1
     record = {k: np.empty(n) for k in ("CL", "CDi", "CM", "CN", "lift", "moment", "h", "alpha", "wake_rows")}

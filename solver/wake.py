@@ -12,70 +12,24 @@ itself, moves with the local velocity for one step (forward Euler, like K&P); th
 wing then moves to ``t_{n+1}`` and a new row opens between its trailing edge and the
 convected line, carrying the trailing-edge circulation ``G_TE(t_n)``.
 
-Far-wake policy (:class:`WakeSettings`): the newest ``free_rows`` rows roll up freely
-(nodes move with free stream + external field + all induced velocity); older rows
+Far-wake policy (:class:`solver.parameters.WakeSettings`, the config's ``wake``
+section): the newest ``free_rows`` rows roll up freely (nodes move with free stream + external field + all induced velocity); older rows
 are *frozen*: convected with the free stream and external field only, so their
 shape is kept but nobody pays for their induced velocity at their own nodes; rows
 beyond ``max_rows`` are truncated. Dropping the oldest ring keeps the ring
 lattice closed (the new last row's rear edge carries the lumped starting vortex), so
 the total circulation, bound plus wake, stays zero strip by strip. ``None`` means
-unlimited. The defaults come from the convergence study in
-``docs/wake-convergence.md``.
+unlimited. The defaults, declared once in the config schema, come from the convergence
+study in ``docs/wake-convergence.md``.
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import asdict, dataclass
-
 import numpy as np
 
-__all__ = ["WakeSettings", "Wake"]
+from .parameters import WakeSettings
 
-
-@dataclass(frozen=True)
-class WakeSettings:
-    """Wake model settings.
-
-    Attributes
-    ----------
-    free_rows : int or None
-        Newest rows that roll up freely (>= 0; ``None`` = all rows free).
-    max_rows : int or None
-        Rows kept in total (>= 1; ``None`` = never truncate). Rows older than
-        ``free_rows`` and younger than ``max_rows`` are frozen (convected with the
-        free stream and the external field only).
-    core_radius : float or None
-        Vatistas n = 2 core radius of every vortex segment (m, > 0). ``None``: 5 % of
-        the wing's smallest panel side, small enough that the bound lattice's
-        influence changes by < 1e-4 relative (the kernel's error is
-        ``(rc/d)^4 / 2`` at distance ``d`` >= half a panel), large enough to keep
-        wake nodes that pass close to a segment bounded.
-    """
-
-    free_rows: int | None = 10
-    max_rows: int | None = 160
-    core_radius: float | None = None
-
-    def __post_init__(self) -> None:
-        if self.free_rows is not None and (isinstance(self.free_rows, bool) or int(self.free_rows) != self.free_rows
-                                           or self.free_rows < 0):
-            raise ValueError(f"free_rows must be an integer >= 0 or None, got {self.free_rows!r}")
-        if self.max_rows is not None and (isinstance(self.max_rows, bool) or int(self.max_rows) != self.max_rows
-                                          or self.max_rows < 1):
-            raise ValueError(f"max_rows must be an integer >= 1 or None, got {self.max_rows!r}")
-        if self.core_radius is not None and not (math.isfinite(self.core_radius) and self.core_radius > 0):
-            raise ValueError(f"core_radius must be a finite length > 0 m or None, got {self.core_radius!r}")
-
-    def core_for(self, smallest_panel_side: float) -> float:
-        """Core radius (m) for a lattice whose smallest panel side is given (m)."""
-        return 0.05 * smallest_panel_side if self.core_radius is None else float(self.core_radius)
-
-    def as_dict(self) -> dict:
-        return {k: ("none" if v is None else v) for k, v in asdict(self).items()}
-
-
-UNTRUNCATED_FREE = WakeSettings(free_rows=None, max_rows=None)
+__all__ = ["Wake"]
 
 
 class Wake:

@@ -164,3 +164,20 @@ def test_flutter_boundary_is_where_the_eigenvalues_cross():
     assert strip_eigenvalues(p, 1.001 * boundary.speed).real.max() > 0
     with pytest.raises(ValueError, match="no loss of stability"):
         strip_stability_boundary(p, U_max=0.9 * boundary.speed)
+
+
+def test_steady_loads_and_states_at_rest_are_the_closed_form():
+    """At rest Q = U alpha, z_j = Q / beta_j, Q_eff = Q: L = rho U^2 b a0 e alpha span and
+    M = (x_ea - c/4) L, whatever h; the lag states at rest are Q / beta_j."""
+    p = Parameters().updated({"strip.finite_span_factor": 0.8})
+    loads = WagnerStrip.steady_loads(p)
+    for h, alpha, speed in ((0.0, 0.05, U), (0.01, -0.1, 25.0)):
+        lift, moment = loads(h, alpha, speed)
+        expected = p.rho * speed**2 * p.semi_chord * 2 * np.pi * 0.8 * alpha * p.span
+        # the same products in another order: a few ulps
+        assert lift == pytest.approx(expected, rel=1e-14)
+        assert moment == pytest.approx((p.x_ea - 0.25 * p.chord) * expected, rel=1e-14)
+        x = np.array([h, 0.0, alpha, 0.0])
+        z = WagnerStrip(p, U=speed).states_at_rest(0.0, x)
+        # Newton from z = 0 on a linear rate: exact to its stopping test (1e-14 relative)
+        assert z == pytest.approx(speed * alpha / np.array(JONES_B), rel=1e-12)

@@ -89,3 +89,21 @@ def test_divergence_speed_converges_under_lattice_refinement():
     coarse = divergence_speed(params)
     fine = divergence_speed(params.updated({"lattice.n_chord": 8, "lattice.n_span": 28}))
     assert abs(fine - coarse) / coarse < 0.02
+
+
+def test_uvlm_at_rest_has_no_continuous_states_and_settles_in_its_full_wake():
+    """The UVLM's state at rest is its wake alone (z empty, zero rate); held still for
+    settle_steps steps its wake reaches the full max_rows length."""
+    params = Parameters().updated({"wake.max_rows": 12, "wake.free_rows": 4})
+    model = UVLMAero(params, U=20.0)
+    x = np.array([0.0, 0.0, 0.05, 0.0])
+    z = model.states_at_rest(0.0, x)
+    assert z.shape == (0,)
+    assert model.settle_steps == 12 + 40
+    for step in range(model.settle_steps):
+        t = step * model.dt
+        model.begin_step(t)
+        assert model.loads(t, x, z)[2].shape == (0,)  # no continuous state rates at all
+        model.accept(t, x, z)
+    assert model.get_state()["wake_gamma"].shape[0] == 12
+    assert UVLMAero.mirror_lower_spectra and UVLMAero.config_sections == ("lattice", "wake")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -235,3 +236,71 @@ def test_coupled_code_reproduces_the_strip_model_flutter_speed():
     print(f"flutter speed: model {boundary.speed:.5f} m/s, coupled {coupled_speed:.5f} m/s, "
           f"difference {coupled_speed / boundary.speed - 1:.2e}")
     assert coupled_speed == pytest.approx(boundary.speed, rel=5e-3)
+
+
+# ----------------------------------------------------------------------------- the model registry
+def test_registry_refuses_an_unknown_model_naming_the_valid_ones():
+    from solver.coupled import AERO_MODELS, aero_model_type, make_aero_model
+
+    for call in (lambda: make_aero_model("panel", PARAMS, U=U), lambda: aero_model_type("panel"),
+                 lambda: CoupledDynamics(PARAMS, U=U, aero="panel")):
+        with pytest.raises(ValueError, match="aero must be one of uvlm, strip, none .*'panel'"):
+            call()
+    # the registry and the config schema's `aero` values are the same names
+    from solver.parameters import config_schema
+    assert list(AERO_MODELS) == config_schema()["properties"]["aero"]["enum"]
+    assert all(AERO_MODELS[name].name == name for name in AERO_MODELS)
+
+
+@pytest.mark.parametrize("name", ["uvlm", "strip", "none"])
+def test_every_registered_model_implements_the_interface(name):
+    """Steady loads finite and odd in alpha (the flat wing), states at rest with zero rate,
+    settle steps positive, its config sections in the schema."""
+    from solver.coupled import AERO_MODELS, make_aero_model
+    from solver.parameters import config_schema
+
+    model = make_aero_model(name, PARAMS, U=U)
+    assert type(model) is AERO_MODELS[name] and isinstance(model, AerodynamicModel)
+    loads = type(model).steady_loads(PARAMS)
+    lift, moment = loads(0.0, 0.05, U)
+    mirrored = loads(0.0, -0.05, U)
+    assert np.all(np.isfinite([lift, moment]))
+    # a flat wing's steady loads are odd in alpha; the strip's exactly, the UVLM's to its solve's round-off
+    assert mirrored == pytest.approx((-lift, -moment), rel=1e-12, abs=1e-12)
+    if name != "none":
+        assert lift > 0  # nose up lifts
+    x = np.array([0.002, 0.0, 0.05, 0.0])
+    model.begin_step(0.0)
+    z = model.states_at_rest(0.0, x)
+    assert z.shape == (model.n_states,)
+    rate = model.loads(0.0, x, z)[2]
+    # Newton stops at |dz/dt| < 1e-14 max(1, |z|); |z| ~ U alpha / beta ~ 10 m/s here
+    assert np.all(np.abs(rate) <= 1e-13 * max(1.0, float(np.max(np.abs(z), initial=0.0))))
+    assert isinstance(model.settle_steps, int) and model.settle_steps >= 4
+    assert set(model.config_sections) <= set(config_schema()["properties"])
+
+
+def test_state_at_rest_is_the_clamped_wing_with_a_full_hamming_history():
+    """CoupledDynamics.state_at_rest: four equal rows, f the right-hand side at rest; the strip
+    wing put at rest on its nose-up static equilibrium past divergence (16.66 m/s) stays there."""
+    U_past = 18.0
+    dynamics = CoupledDynamics(PARAMS, U=U_past, aero="strip")
+    assert PARAMS.k_h[1:] == (0.0,) * 4 and PARAMS.k_alpha[1] == PARAMS.k_alpha[3] == PARAMS.k_alpha[4] == 0.0
+    lift_slope, moment_slope = type(dynamics.aero).steady_loads(PARAMS)(0.0, 1.0, U_past)  # linear in alpha
+    alpha = math.sqrt((moment_slope - PARAMS.k_alpha0) / PARAMS.k_alpha2)  # k_alpha(a) a = M(a)
+    x = np.array([-lift_slope * alpha / PARAMS.k_h0, 0.0, alpha, 0.0])  # k_h0 h = -L
+    dynamics.initial_state(x)
+    z = dynamics.aero.states_at_rest(0.0, x)
+    loads = dynamics.aero.loads(0.0, x, z)
+    state = dynamics.state_at_rest(x, z, step=10, loads=loads)
+    assert state.step == 10 and state.time == pytest.approx(10 * dynamics.dt, rel=1e-15)
+    assert np.array_equal(state.history.y, np.tile(np.concatenate([x, z]), (4, 1)))
+    assert np.array_equal(state.history.f[2], np.concatenate([dynamics.structure.rhs(x, *loads[:2]), loads[2]]))
+    assert np.all(state.history.te == 0.0)
+    # at the equilibrium the accelerations vanish to round-off of the ~1 N m loads
+    assert np.max(np.abs(state.history.f[0, :4])) < 1e-12
+    moved = dynamics.advance(state, 50 * dynamics.dt)
+    # it stays to the corrector tolerance (1e-9 per component; 50 steps, a stable branch)
+    assert np.max(np.abs(moved.structural - x)) < 1e-8
+    with pytest.raises(ValueError, match="4 \\+ 2 components"):
+        dynamics.state_at_rest(x, z[:1], step=10, loads=loads)

@@ -151,3 +151,26 @@ def test_parse_helpers():
     assert parse_overrides(["gust.amplitude=0.1", "U=3"]) == {"gust": {"amplitude": 0.1}, "U": 3}
     with pytest.raises(ValueError, match="KEY=VALUE"):
         parse_overrides(["U"])
+
+
+def test_one_wake_settings_type_with_the_schema_defaults():
+    """solver.parameters.WakeSettings is the one type (the UVLM's too); its defaults are the
+    schema's; unlimited rows (None) are for the stand-alone UVLM only; the core in metres."""
+    from solver.parameters import WakeSettings
+    from solver.uvlm import RectangularWing, UnsteadyVLM
+    from solver.uvlm import WakeSettings as UVLMWakeSettings
+
+    assert UVLMWakeSettings is WakeSettings and Parameters().wake == WakeSettings()
+    assert WakeSettings().to_mapping() == default_mapping()["wake"]
+    unlimited = WakeSettings(free_rows=None, max_rows=None)
+    assert unlimited.max_rows is None
+    with pytest.raises(ValueError, match="wake.max_rows.*valid: an integer in \\[1, 1e\\+06\\]"):
+        Parameters(wake=WakeSettings(max_rows=None))
+    with pytest.raises(ValueError, match="wake.free_rows"):
+        WakeSettings(free_rows=-1)
+    wing = RectangularWing(0.27, 1.3, 4, 14)
+    settings = WakeSettings(core_radius_fraction=0.1)
+    assert settings.core_radius(wing.smallest_panel_side) == 0.1 * wing.smallest_panel_side
+    vlm = UnsteadyVLM(wing, U=20.0, dt=0.001, wake=settings)
+    assert vlm.core_radius == 0.1 * wing.smallest_panel_side
+    assert UnsteadyVLM(wing, U=20.0, dt=0.001, wake=settings, core_radius=0.002).core_radius == 0.002

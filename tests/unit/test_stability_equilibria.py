@@ -160,3 +160,20 @@ def test_bad_input_is_refused():
         continue_branch(pitchfork_normal_form(), [0.0], 0.0, p_min=2.0, p_max=1.0)
     with pytest.raises(ValueError, match="aero"):
         wing_static_problem(solver.Parameters(), "panel")
+
+
+def test_the_wing_static_residual_uses_the_one_stiffness_polynomial():
+    """Structure.restoring_force is kh(h) h, k_alpha(alpha) alpha with every coefficient
+    (written out here), and the wing's static residual at U -> 0 is exactly it over k0."""
+    params = solver.Parameters().updated({"k_h1": 30.0, "k_h2": 1e4, "k_h3": 2e5, "k_h4": 1e6,
+                                          "k_alpha1": 0.5, "k_alpha3": 40.0, "k_alpha4": 90.0})
+    h, alpha = 0.004, -0.12
+    spring_h, spring_alpha = solver.Structure(params).restoring_force(h, alpha)
+    analytic_h = sum(params.k_h[j] * h ** (j + 1) for j in range(5))
+    analytic_alpha = sum(params.k_alpha[j] * alpha ** (j + 1) for j in range(5))
+    # Horner against powers: a few ulps of the largest term
+    assert spring_h == pytest.approx(analytic_h, rel=1e-13)
+    assert spring_alpha == pytest.approx(analytic_alpha, rel=1e-13)
+    problem = wing_static_problem(params, "none")  # no aerodynamic loads: the springs alone
+    residual = problem.residual(np.array([h, alpha]), 10.0)
+    assert residual[0] == spring_h / params.k_h0 and residual[1] == spring_alpha / params.k_alpha0
