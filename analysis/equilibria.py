@@ -459,8 +459,8 @@ def pitchfork_normal_form(p0: float = 1.0) -> StaticProblem:
 
 
 # --------------------------------------------------------------------------- the wing
-def wing_static_problem(params, aero: str | AerodynamicModel = "uvlm", *, h_scale: float = 0.01, alpha_scale: float = 0.1,
-                        U_scale: float = 10.0) -> StaticProblem:
+def wing_static_problem(params, aero: str | AerodynamicModel = "uvlm", *, h_scale: float = 0.01,
+                        alpha_scale: float = 0.1, U_scale: float = 10.0) -> StaticProblem:
     """The wing's steady aeroelastic balance (module docstring) as a :class:`StaticProblem`
     in ``x = [h (m, down), alpha (rad, nose up)]`` and ``p = U`` (m/s).
 
