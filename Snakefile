@@ -10,7 +10,8 @@
 #
 # The default profile (profiles/default -> workflow/profiles/default) sets rerun-incomplete,
 # keep-going and quiet shell commands. Stages: workflow/rules/{simulate,analyse,figures,report}.smk;
-# the basin maps: workflow/rules/basins.smk.
+# the basin maps: workflow/rules/basins.smk. The logic (validation, sweeps, run names, batches,
+# each run's full configuration) is plain Python: workflow/sweeps.py, included via common.smk.
 
 from snakemake.utils import min_version
 
@@ -27,9 +28,7 @@ report: "workflow/report/workflow.rst"
 
 
 AGGREGATES = [f"results/analysis/{name}.nc" for name in ("bifurcation", "dynamics", "gust", "stiffness", "lyapunov",
-                                                               "lifetimes")]
-if EQUILIBRIA:
-    AGGREGATES.append("results/analysis/equilibria.nc")
+                                                               "lifetimes", "equilibria")]
 
 
 rule all:
@@ -43,7 +42,7 @@ rule all:
         "results/config.yaml",
 
 
-localrules: all, basins, sensitivity, effective_config, docs_figures, equilibria
+localrules: all, basins, sensitivity, effective_config, docs_figures, equilibria, run_config, batch_manifest
 
 
 include: "workflow/rules/simulate.smk"

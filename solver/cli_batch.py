@@ -1,16 +1,19 @@
-"""``python -m solver simulate-batch``: several ``simulate`` command lines in one process.
+"""``python -m solver simulate-batch``: every run of a run manifest, one after the other in
+one process.
 
 Usage (what the workflow's ``simulate_batch`` rule runs)::
 
-    python -m solver simulate-batch --out-dir DIR --job "simulate --aero strip ... --out DIR/A.nc" \\
-        --job "simulate ... --out DIR/B.nc"
+    python -m solver simulate-batch --manifest results/configs/strip/batch~ID.yaml \\
+        --out-dir results/runs/strip/batch~ID
 
-Each ``--job`` is one shell-quoted argument list of ``python -m solver``, run by the same
-entry point (:func:`solver.__main__.main`), so a batch computes exactly what the same runs
-would one per process, without paying Python's and the solver's import (about 1.5 s) per
-run. Exit codes follow the solver's: a run that fails (exit 1: the file is written, marked
-failed) does not stop the batch; bad input (exit 2) or an exception stops it with that
-exit code, and Snakemake then discards the batch folder.
+The manifest (:func:`solver.parameters.dump_manifest`) holds one full run configuration
+per run, keyed by the run's name; run NAME is written to ``DIR/NAME.nc``. Each run goes
+through the same function as ``python -m solver simulate`` (:func:`~solver.cli_simulate.
+simulate_to_file`), so a batch computes exactly what the same runs would one per process,
+without paying Python's and the solver's import (about 1.5 s) per run. The whole manifest
+is read and validated before the first run starts. Exit codes follow the solver's: a run
+that fails (the file is written, marked failed) does not stop the batch; bad input (exit 2)
+or an exception stops it, and Snakemake then discards the batch folder.
 """
 
 from __future__ import annotations
@@ -21,34 +24,39 @@ import sys
 import time
 from pathlib import Path
 
+from .cli_simulate import run_settings, set_threads, simulate_to_file
+from .parameters import load_manifest
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
-        "simulate-batch", help="several `simulate` command lines one after the other in one process",
-        description=__doc__.split("\n\n")[0] + " " + __doc__.split("\n\n")[2].replace("\n", " "))
+        "simulate-batch", help="every run of a run manifest, one after the other in one process",
+        description=" ".join(__doc__.split("\n\n")[2].split()))
+    parser.add_argument("--manifest", required=True, type=Path, metavar="PATH",
+                        help="run manifest: YAML, run name -> full run configuration (solver/config.schema.yaml)")
     parser.add_argument("--out-dir", required=True, type=Path, help="folder of the batch's run files (created)")
-    parser.add_argument("--job", action="append", required=True, metavar="ARGUMENTS",
-                        help="one `python -m solver` argument list, shell-quoted; repeatable")
+    parser.add_argument("--quiet", action="store_true", help="no progress of each run on stderr")
+    parser.add_argument("--threads", metavar="N", type=int, default=1,
+                        help="numba threads for the Biot-Savart kernels (default 1, as `simulate`)")
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    jobs = [shlex.split(job) for job in args.job]
-    for job in jobs:
-        if not job or job[0] != "simulate":
-            raise ValueError(f"--job must be a `simulate ...` argument list; got {shlex.join(job)!r}")
+    runs = load_manifest(args.manifest)  # every ValueError before the first run: exit 2, nothing written
+    settings = {name: run_settings(config) for name, config in runs.items()}
     if args.out_dir.exists() and not args.out_dir.is_dir():
         raise ValueError(f"--out-dir {str(args.out_dir)!r} is a file; valid: a folder (made if missing)")
+    set_threads(args.threads)
     args.out_dir.mkdir(parents=True, exist_ok=True)
-    from .__main__ import main as solver_main
-
-    for number, job_argv in enumerate(jobs, start=1):
-        # the solver records sys.argv as the run's `command` attribute: make it this run's
-        sys.argv = ["python -m solver", *job_argv]
+    batch = "python -m solver " + shlex.join(["simulate-batch", "--manifest", str(args.manifest), "--out-dir",
+                                             str(args.out_dir)])
+    for number, (name, kwargs) in enumerate(settings.items(), start=1):
         start = time.monotonic()
-        code = solver_main(job_argv)
-        print(f"simulate-batch: job {number}/{len(jobs)} exit {code} in {time.monotonic() - start:.1f} s: "
-              f"python -m solver {shlex.join(job_argv)}", file=sys.stderr, flush=True)
-        if code not in (0, 1):
-            return code
+        out = args.out_dir / f"{name}.nc"
+        # the run's `command` attribute: how to compute this one run again by hand
+        command = "python -m solver " + shlex.join(["simulate", "--manifest", str(args.manifest), "--run", name,
+                                                    "--out", str(out)])
+        code = simulate_to_file(kwargs, out, command=command, quiet=args.quiet)
+        print(f"simulate-batch: run {number}/{len(settings)} {name} exit {code} in "
+              f"{time.monotonic() - start:.1f} s ({batch})", file=sys.stderr, flush=True)
     return 0

@@ -4,6 +4,11 @@ Example::
 
     python -m solver simulate --config config/config.yaml --set U=24 --set k_alpha2=500 \\
         --set gust.amplitude=0.1 --t-end 20 --out results/runs/NAME.nc
+    python -m solver simulate --manifest results/configs/strip/batch~ID.yaml --run NAME --out NAME.nc
+
+The workflow hands each run over as data: a full run configuration (``--config``, the
+solver's own dump, :meth:`RunConfig.dump`) or one row of a run manifest (``--manifest``,
+:func:`solver.parameters.dump_manifest`; ``simulate-batch`` runs every row).
 
 Exit codes: 0 run finished (status ok); 1 the run failed (e.g. the corrector diverged):
 the file is written with ``status = "failed: ... at t=... s"`` and the samples up to the
@@ -18,7 +23,7 @@ import sys
 from pathlib import Path
 
 from .cli import output_path
-from .parameters import RunConfig, check_value
+from .parameters import RunConfig, check_value, load_manifest
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -40,6 +45,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="override a config key, dotted for sections, e.g. U=24 (m/s), "
                              "k_alpha2=500 (N m/rad^3), gust.amplitude=0.1 (fraction of U), "
                              "numerics.dt_factor=0.5; repeatable")
+    parser.add_argument("--manifest", metavar="PATH", type=Path, default=None,
+                        help="run manifest (YAML, name -> full run configuration; what the workflow writes for "
+                             "a batch): run its row --run; --config and --set are refused with it")
+    parser.add_argument("--run", metavar="NAME", default=None, help="the row of --manifest to run")
     parser.add_argument("--t-end", metavar="SECONDS", type=float, default=None,
                         help="end time in s (default: the config's t_end)")
     parser.add_argument("--out", metavar="PATH", type=output_path, required=True,
@@ -62,20 +71,38 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=run)
 
 
+def run_settings(config: RunConfig) -> dict:
+    """Keyword arguments of :func:`solver.simulate` for one run configuration."""
+    params = config.parameters
+    return {"params": params, "U": config.U, "t_end": config.t_end, "aero": config.aero,
+            "initial_state": config.initial_state, "gust": config.gust.build(params.chord, config.U)}
+
+
+def _manifest_row(path: Path, name: str | None) -> RunConfig:
+    runs = load_manifest(path)
+    if name not in runs:
+        raise ValueError(f"--run {name!r} is not a run of the manifest {str(path)!r}; valid: one of "
+                         + ", ".join(runs))
+    return runs[name]
+
+
 def _run_settings(args: argparse.Namespace) -> dict:
     """Keyword arguments of :func:`solver.simulate` from the command line (validated)."""
+    if args.manifest is not None and (args.config is not None or args.overrides or args.resume is not None):
+        raise ValueError("--manifest holds the whole configuration of each run; drop --config, --set and --resume")
+    if (args.run is None) != (args.manifest is None):
+        raise ValueError("--manifest and --run go together: the manifest file and the name of its run")
     if args.resume is None:
-        config = RunConfig.load(args.config, args.overrides)
+        config = (_manifest_row(args.manifest, args.run) if args.manifest is not None
+                  else RunConfig.load(args.config, args.overrides))
         if args.t_end is not None or args.aero is not None:
             changes = {"t_end": args.t_end, "aero": args.aero}
             config = RunConfig.from_mapping(
                 {**config.to_mapping(), **{k: v for k, v in changes.items() if v is not None}})
-        params = config.parameters
-        return {"params": params, "U": config.U, "t_end": config.t_end, "aero": config.aero,
-                "initial_state": config.initial_state, "gust": config.gust.build(params.chord, config.U)}
+        return run_settings(config)
     if args.config is not None or args.overrides:
         raise ValueError("--resume takes the configuration from the checkpoint; drop --config and --set")
-    from .coupled import checkpoint_run
+    from .coupled import checkpoint_run  # lazy, heavy (numba, xarray): bad input and --help stay fast
 
     settings = checkpoint_run(args.resume)
     if args.aero is not None and args.aero != settings["aero"]:
@@ -85,31 +112,44 @@ def _run_settings(args: argparse.Namespace) -> dict:
     return settings
 
 
+def set_threads(threads: int) -> None:
+    """Numba threads of the Biot-Savart kernels (at most what numba was started with)."""
+    if threads < 1:
+        raise ValueError(f"--threads must be an integer >= 1; got {threads}")
+    import numba  # lazy, heavy: only once the input is known to be good
+
+    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+
+
+def simulate_to_file(settings: dict, out: str | Path, *, command: str | None, quiet: bool,
+                     checkpoint=None, checkpoint_every: float = 60.0, resume=None) -> int:
+    """One run to its netCDF file; the exit code: 0 ok, 1 the run failed (file written,
+    marked failed). What `simulate` and each run of `simulate-batch` do."""
+    from .coupled import simulate, write_run  # lazy, heavy (numba, xarray): see checkpoint_run above
+
+    ds = simulate(
+        **settings,
+        checkpoint=checkpoint,
+        checkpoint_every=checkpoint_every,
+        resume=resume,
+        progress=not quiet,
+        command=command,
+    )
+    write_run(ds, out)
+    status = ds.attrs["status"]
+    if status != "ok":
+        print(f"simulate: run {status}; wrote {out} marked failed", file=sys.stderr)
+        return 1
+    if not quiet:
+        print(f"simulate: wrote {out}", file=sys.stderr)
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
-    from .coupled import simulate, write_run
-
     settings = _run_settings(args)  # every ValueError here: exit 2, nothing written
-    if args.threads < 1:
-        raise ValueError(f"--threads must be an integer >= 1; got {args.threads}")
-    import numba
-
-    numba.set_num_threads(min(args.threads, numba.config.NUMBA_NUM_THREADS))
+    set_threads(args.threads)
     if not args.checkpoint_every > 0:
         raise ValueError(f"--checkpoint-every must be > 0 s; got {args.checkpoint_every}")
     command = "python -m solver " + shlex.join(sys.argv[1:]) if sys.argv[1:] else None
-    ds = simulate(
-        **settings,
-        checkpoint=args.checkpoint,
-        checkpoint_every=args.checkpoint_every,
-        resume=args.resume,
-        progress=not args.quiet,
-        command=command,
-    )
-    write_run(ds, args.out)
-    status = ds.attrs["status"]
-    if status != "ok":
-        print(f"simulate: run {status}; wrote {args.out} marked failed", file=sys.stderr)
-        return 1
-    if not args.quiet:
-        print(f"simulate: wrote {args.out}", file=sys.stderr)
-    return 0
+    return simulate_to_file(settings, args.out, command=command, quiet=args.quiet, checkpoint=args.checkpoint,
+                            checkpoint_every=args.checkpoint_every, resume=args.resume)

@@ -107,7 +107,13 @@ def _fmt_number(value: float) -> str:
 
 def valid_range(path: str) -> str:
     """Human-readable valid range of a leaf key, with its unit, e.g. ``(0, 100] m s-1``."""
-    node = _node(path)
+    return describe_node(_node(path))
+
+
+def describe_node(node: Mapping[str, Any]) -> str:
+    """The valid values of a JSON-Schema node in words, with its ``units`` annotation:
+    ``(0, 100] m s-1``, ``one of uvlm, strip, none``, ``true or false``. The one range
+    explainer of the project (the workflow's config messages use it too)."""
     kind = node.get("type")
     units = node.get("units", "1")
     suffix = "" if units in ("1", "") else f" {units}"
@@ -118,7 +124,7 @@ def valid_range(path: str) -> str:
     if kind == "string":
         return f"a string matching {node['pattern']}" if "pattern" in node else "a string"
     if kind == "object":
-        return "a mapping with keys " + ", ".join(node["properties"])
+        return "a mapping with keys " + ", ".join(node.get("properties", {}))
     if "minimum" in node:
         low = f"[{_fmt_number(node['minimum'])}"
     elif "exclusiveMinimum" in node:
@@ -552,6 +558,55 @@ class RunConfig(_Section):
     def dump(self, path: str | Path) -> Path:
         """Write this config as YAML, with the schema's descriptions as comments."""
         return write_text(path, render_yaml(self.to_mapping()))
+
+
+# ----------------------------------------------------------------------------- run manifests
+MANIFEST_HEADER = (
+    "# Run manifest: one full run configuration (solver/config.schema.yaml) per run, keyed by\n"
+    "# the run's name. Read by `python -m solver simulate-batch --manifest FILE --out-dir DIR`\n"
+    "# (every run, DIR/NAME.nc) and `python -m solver simulate --manifest FILE --run NAME`.\n"
+)
+
+
+def dump_manifest(path: str | Path, runs: Mapping[str, RunConfig]) -> Path:
+    """Write ``{name: config}`` as a run manifest (YAML, atomically); floats are written by
+    ``repr``, so :func:`load_manifest` gives back the same configs bit for bit."""
+    for name in runs:
+        _check_run_name(name)
+    body = yaml.safe_dump({"runs": {name: config.to_mapping() for name, config in runs.items()}},
+                          sort_keys=False, default_flow_style=False)
+    return write_text(path, MANIFEST_HEADER + body)
+
+
+def load_manifest(path: str | Path) -> dict[str, RunConfig]:
+    """Read a run manifest (:func:`dump_manifest`): ``{name: RunConfig}`` in file order.
+    Every problem (unreadable file, no ``runs`` mapping, a bad name, a bad config) is a
+    ``ValueError`` naming the file and the run, raised before any run starts."""
+    path = existing_file(path, "run manifest", "a run manifest (YAML, written by the workflow)")
+    try:
+        mapping = load_yaml(path.read_text(encoding="utf-8"))
+    except yaml.YAMLError as err:
+        raise ValueError(f"run manifest {str(path)!r} is not valid YAML: {err}".splitlines()[0]) from None
+    if not isinstance(mapping, Mapping) or not isinstance(mapping.get("runs"), Mapping) or not mapping["runs"]:
+        raise ValueError(f"run manifest {str(path)!r} must hold a non-empty mapping 'runs' of run name -> config")
+    out = {}
+    for name, config in mapping["runs"].items():
+        try:
+            out[_check_run_name(name)] = RunConfig.from_mapping(config)
+        except ValueError as err:
+            raise ValueError(f"run manifest {str(path)!r}, run {name!r}: {err}") from None
+    return out
+
+
+_RUN_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.~+-]*$")
+
+
+def _check_run_name(name: Any) -> str:
+    """A run name becomes a file name (DIR/NAME.nc): letters, digits and ``_ . ~ + -`` only."""
+    if not isinstance(name, str) or not _RUN_NAME.match(name):
+        raise ValueError(f"run name {name!r} is not a plain file name; valid: letters, digits and _ . ~ + -, "
+                         "starting with a letter or digit")
+    return name
 
 
 # ----------------------------------------------------------------------------- YAML output

@@ -21,6 +21,8 @@ rule summarise_bifurcation_coarse:
         "results/logs/summarise/bifurcation_coarse.log",
     benchmark:
         "results/benchmarks/summarise/bifurcation_coarse.tsv"
+    conda:
+        ENVIRONMENT
     shell:
         "python -m analysis summarise --runs {params.runs} --dims U branch {params.settings}"
         " --out {output} > {log} 2>&1"
@@ -40,13 +42,11 @@ checkpoint plan_bifurcation:
         "results/logs/plan_bifurcation.log",
     benchmark:
         "results/benchmarks/plan_bifurcation.tsv"
+    conda:
+        ENVIRONMENT
     shell:
         "python -m analysis plan-refinement --summary {input.summary} --step {params.step}"
         " --out {output} > {log} 2>&1"
-
-
-def final_bifurcation_runs(wildcards=None) -> list:
-    return bifurcation_runs(checkpoints.plan_bifurcation.get().output[0])
 
 
 rule summarise_bifurcation:
@@ -63,6 +63,8 @@ rule summarise_bifurcation:
         "results/logs/summarise/bifurcation.log",
     benchmark:
         "results/benchmarks/summarise/bifurcation.tsv"
+    conda:
+        ENVIRONMENT
     shell:
         "python -m analysis summarise --runs {params.runs} --dims U branch {params.settings}"
         " --out {output} > {log} 2>&1"
@@ -88,6 +90,8 @@ for _name, _runs, _dims in (("dynamics", DYNAMICS, ["U"]),
             f"results/logs/summarise/{_name}.log",
         benchmark:
             f"results/benchmarks/summarise/{_name}.tsv"
+        conda:
+            ENVIRONMENT
         shell:
             "python -m analysis summarise --runs {params.runs} --dims {params.dims} {params.settings}"
             " --out {output} > {log} 2>&1"
@@ -112,6 +116,8 @@ rule lyapunov_table:
         "results/logs/lyapunov_table.log",
     benchmark:
         "results/benchmarks/lyapunov_table.tsv"
+    conda:
+        ENVIRONMENT
     shell:
         "python -m analysis lyapunov-table --pairs {params.pairs} --benettin {params.benettin} --out {output}"
         " > {log} 2>&1"
@@ -125,12 +131,6 @@ rule equilibria:
         "results/analysis/equilibria.nc",
 
 
-def _parameter_options(aero: str) -> str:
-    """The run configuration's changes as `--param KEY=VALUE` (parameters only, no run keys)."""
-    changes = {k: v for k, v in base_overrides(aero, 0.0).items() if k.split(".")[0] not in solver_parameters.RUN_KEYS}
-    return quoted(a for k, v in sorted(changes.items()) for a in ("--param", f"{k}={_value_text(v)}"))
-
-
 rule equilibria_file:
     """Static equilibria on the trivial and both mirror branches, with the linear stability
     of each (issue 5's machinery), on the speeds of sweeps.equilibria."""
@@ -141,8 +141,8 @@ rule equilibria_file:
         "results/analysis/equilibria.nc",
     params:
         speeds=" ".join(number_text(u) for u in EQUILIBRIA_U),
-        aero=_aero("bifurcation"),
-        parameters=_parameter_options(_aero("bifurcation")),
+        aero=SW.aero("bifurcation"),
+        parameters=parameter_options(SW.aero("bifurcation")),
         locate=" --locate --tol 0.01" if SWEEPS["equilibria"]["locate"] else "",
     log:
         "results/logs/equilibria.log",
@@ -152,21 +152,11 @@ rule equilibria_file:
     resources:
         runtime=240,
         mem_mb=4000,
+    conda:
+        ENVIRONMENT
     shell:
         "python -m analysis equilibria --aero {params.aero} --speeds {params.speeds}{params.locate} {params.parameters}"
         " --out {output} > {log} 2>&1"
-
-
-def _period_doubling_options(entry: dict) -> str:
-    """`floquet` options of one sweeps.period_doubling.orbits entry (schema defaults for the
-    optional keys)."""
-    options = (f"--U {entry['U']} --returns {int(entry.get('returns', 1))}"
-               f" --transient {number_text(entry.get('transient', 8.0))}")
-    if "switch_at" in entry:
-        options += f" --switch-at {number_text(entry['switch_at'])}"
-    if entry.get("grid"):
-        options += " --grid " + " ".join(number_text(g) for g in entry["grid"])
-    return options + f" --pd {entry['low']} {entry['high']}"
 
 
 rule period_doubling:
@@ -181,10 +171,10 @@ rule period_doubling:
     wildcard_constraints:
         i="[0-9]+",
     params:
-        orbit=lambda wc: _period_doubling_options(PD["orbits"][int(wc.i)]),
-        aero=_aero("period_doubling"),
+        orbit=lambda wc: period_doubling_options(PD["orbits"][int(wc.i)]),
+        aero=SW.aero("period_doubling"),
         tol=number_text(PD["tol"]),
-        parameters=_parameter_options(_aero("period_doubling")),
+        parameters=parameter_options(SW.aero("period_doubling")),
     log:
         "results/logs/period_doubling/pd{i}.log",
     benchmark:
@@ -193,6 +183,8 @@ rule period_doubling:
     resources:
         runtime=120,
         mem_mb=4000,
+    conda:
+        ENVIRONMENT
     shell:
         "python -m analysis floquet --system wing --aero {params.aero} {params.orbit}"
         " --tol {params.tol} {params.parameters}"
@@ -208,13 +200,12 @@ rule benettin:
     output:
         "results/analysis/lyapunov/benettin_U~{U}.nc",
     params:
-        aero=_aero("twins"),
-        initial=lambda wc: " ".join(number_text(v) for v in (PLUNGE0, BASE.initial_state.h_dot, PITCH0,
-                                                              BASE.initial_state.alpha_dot)),
+        aero=SW.aero("twins"),
+        initial=initial_state_text(),
         settings=(f"--transient {number_text(BENETTIN['transient'])} --interval {number_text(BENETTIN['interval'])}"
                   f" --n {BENETTIN['renormalisations']} --segments {BENETTIN['segments']}"
                   f" --perturbation {number_text(TWIN_OFFSET)}"),
-        parameters=_parameter_options(_aero("twins")),
+        parameters=parameter_options(SW.aero("twins")),
     log:
         "results/logs/lyapunov/benettin_U~{U}.log",
     benchmark:
@@ -223,6 +214,8 @@ rule benettin:
     resources:
         runtime=30,
         mem_mb=1000,
+    conda:
+        ENVIRONMENT
     shell:
         "python -m analysis lyapunov --model wing --aero {params.aero} --U {wildcards.U}"
         " --initial-state {params.initial} {params.settings} {params.parameters}"
@@ -250,13 +243,10 @@ checkpoint plan_lifetimes:
         "results/logs/plan_lifetimes.log",
     benchmark:
         "results/benchmarks/plan_lifetimes.tsv"
+    conda:
+        ENVIRONMENT
     shell:
         "python -m analysis plan-lifetimes{params.summary} --also {params.also} --out {output} > {log} 2>&1"
-
-
-def planned_lifetimes(wildcards=None) -> list[str]:
-    plan = json.loads(Path(checkpoints.plan_lifetimes.get().output[0]).read_text(encoding="utf-8"))
-    return [lifetimes_file(U) for U in plan["U"]]
 
 
 rule lifetimes:
@@ -270,13 +260,12 @@ rule lifetimes:
         png="results/figures/lifetimes_U{U}.png",
         pdf="results/figures/lifetimes_U{U}.pdf",
     params:
-        aero=_aero("lifetimes"),
-        initial=" ".join(number_text(v) for v in (PLUNGE0, BASE.initial_state.h_dot, PITCH0,
-                                                  BASE.initial_state.alpha_dot)),
+        aero=SW.aero("lifetimes"),
+        initial=initial_state_text(),
         settings=(f"--n {LIFE['n_runs']} --horizon {number_text(LIFE['horizon'])} --t0 {number_text(LIFE['t0'])}"
                   f" --seed-time {number_text(LIFE['seed_time'])} --spread {number_text(LIFE['spread'])}"
                   f" --seed {LIFE['seed']}"),
-        parameters=_parameter_options(_aero("lifetimes")),
+        parameters=parameter_options(SW.aero("lifetimes")),
         analysis=ANALYSIS_SETTINGS,
     log:
         "results/logs/lifetimes/lifetimes_U~{U}.log",
@@ -284,8 +273,10 @@ rule lifetimes:
         "results/benchmarks/lifetimes/lifetimes_U~{U}.tsv"
     threads: 1
     resources:
-        runtime=lambda wc: runtime_minutes([lifetimes_cost_run(float(wc.U))]),
+        runtime=lambda wc: runtime_minutes([SW.lifetimes_cost_run(float(wc.U))]),
         mem_mb=2000,
+    conda:
+        ENVIRONMENT
     shell:
         "python -m analysis lifetimes --aero {params.aero} --U {wildcards.U} --initial-state {params.initial}"
         " {params.settings} {params.parameters} {params.analysis} --out {output.data} --figure {output.png}"
@@ -306,5 +297,7 @@ rule lifetimes_table:
         "results/logs/lifetimes_table.log",
     benchmark:
         "results/benchmarks/lifetimes_table.tsv"
+    conda:
+        ENVIRONMENT
     shell:
         "python -m analysis lifetimes-table --lifetimes {params.files} --out {output} > {log} 2>&1"

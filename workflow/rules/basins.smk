@@ -33,17 +33,11 @@ rule summarise_basins:
         "results/logs/summarise/basins.log",
     benchmark:
         "results/benchmarks/summarise/basins.tsv"
+    conda:
+        ENVIRONMENT
     shell:
         "python -m analysis basins --runs {params.runs} --axes alpha0 h0 --match-tol {params.match_tol}"
         " {params.settings} --out {output} > {log} 2>&1"
-
-
-def _basin_jobs() -> str:
-    common = f"--basins results/analysis/basins.nc {ANALYSIS_SETTINGS} --dpi {FIG['dpi']}"
-    jobs = [f"basins --U {number_text(U)} {common} --out results/figures/basins_U{number_text(U)}.png"
-            for U in BASIN_U]
-    jobs.append(f"basin_fractions {common} --out results/figures/basin_fractions.png")
-    return " ".join(quoted(["--job", job]) for job in jobs)
 
 
 rule figures_basins:
@@ -56,11 +50,13 @@ rule figures_basins:
              for stem in BASIN_FIGURES],
         pdf=[f"{stem}.pdf" for stem in BASIN_FIGURES],
     params:
-        jobs=_basin_jobs(),
+        jobs=basin_figure_jobs(BASIN_FIGURES),
     log:
         "results/logs/figures/basins.log",
     benchmark:
         "results/benchmarks/figures/basins.tsv"
+    conda:
+        ENVIRONMENT
     shell:
         "python -m analysis figures {params.jobs} > {log} 2>&1"
 
@@ -78,5 +74,7 @@ rule reproduction_basins:
         "results/logs/reproduction_basins.log",
     benchmark:
         "results/benchmarks/reproduction_basins.tsv"
+    conda:
+        ENVIRONMENT
     shell:
         "python -m analysis basins-table --basins {input.basins} --csv {output.csv} --md {output.md} > {log} 2>&1"

@@ -10,7 +10,7 @@ rule reproduction:
         gust="results/analysis/gust.nc",
         stiffness="results/analysis/stiffness.nc",
         lyapunov="results/analysis/lyapunov.nc",
-        equilibria=_EQUILIBRIA,
+        equilibria="results/analysis/equilibria.nc",
         period_doubling=PD_FILES,
         lifetimes=LIFETIMES_TABLE,
         sources=ANALYSIS_SOURCES,
@@ -18,7 +18,6 @@ rule reproduction:
         csv=report("results/reproduction.csv", caption="../report/reproduction.rst", category="Reproduction"),
         md="results/reproduction.md",
     params:
-        equilibria=_equilibria_option,
         settings=ANALYSIS_SETTINGS,
         twin_U=number_text(TWIN_U[0]),
         period_doubling=(" --period-doubling " + " ".join(PD_FILES)) if PD_FILES else "",
@@ -26,9 +25,11 @@ rule reproduction:
         "results/logs/reproduction.log",
     benchmark:
         "results/benchmarks/reproduction.tsv"
+    conda:
+        ENVIRONMENT
     shell:
         "python -m analysis reproduce --bifurcation {input.bifurcation} --dynamics {input.dynamics}"
-        " --gust {input.gust} --stiffness {input.stiffness} --lyapunov {input.lyapunov}{params.equilibria}"
+        " --gust {input.gust} --stiffness {input.stiffness} --lyapunov {input.lyapunov} --equilibria {input.equilibria}"
         "{params.period_doubling}"
         " --twin-U {params.twin_U} --lifetimes {input.lifetimes} {params.settings} --csv {output.csv} --md {output.md} > {log} 2>&1"
 

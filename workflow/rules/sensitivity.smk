@@ -3,16 +3,10 @@
 # One job per (model, reading) of sweeps.sensitivity (`python -m analysis sensitivity-reading`:
 # x_ea recalibrated to U_s, then the equilibria, their stability and the located bifurcation
 # speeds), then the study's dataset, table and figure (`python -m analysis sensitivity`). The
-# readings file is validated whole by the job (analysis.sensitivity.load_readings); here only
-# its names and models are read, to plan the jobs.
+# readings file is validated whole by the job (analysis.sensitivity.load_readings); the jobs'
+# names and models come from workflow/sweeps.py (Sweeps.sensitivity_parts).
 
-SENSITIVITY = SWEEPS.get("sensitivity", {"readings": "config/readings.yaml", "models": ["strip", "uvlm"]})
-SENSITIVITY_PARTS = [
-    f"results/analysis/sensitivity/{model}/{reading['name']}.nc"
-    for reading in _load_yaml(SENSITIVITY["readings"]).get("readings", [])
-    for model in reading.get("models", ["strip", "uvlm"])
-    if model in SENSITIVITY["models"]
-]
+SENSITIVITY_PARTS = SW.sensitivity_parts()
 
 
 rule sensitivity:
@@ -36,6 +30,8 @@ rule sensitivity_reading:
         "results/logs/sensitivity/{aero}/{reading}.log",
     benchmark:
         "results/benchmarks/sensitivity/{aero}/{reading}.tsv"
+    conda:
+        ENVIRONMENT
     shell:
         "python -m analysis sensitivity-reading --readings {input.readings} --reading {wildcards.reading}"
         " --aero {wildcards.aero} --out {output} > {log} 2>&1"
@@ -47,13 +43,15 @@ rule sensitivity_study:
         parts=SENSITIVITY_PARTS,
         sources=ANALYSIS_SOURCES,
     output:
-        "results/analysis/sensitivity.nc",
+        data="results/analysis/sensitivity.nc",
         table="results/sensitivity.md",
         png=report("results/figures/sensitivity.png", caption="../report/sensitivity.rst",
                    category="Readings study"),
         pdf="results/figures/sensitivity.pdf",
     log:
         "results/logs/sensitivity/study.log",
+    conda:
+        ENVIRONMENT
     shell:
         "python -m analysis sensitivity {input.parts} --out {output[0]} --table {output.table}"
         " --figure {output.png} > {log} 2>&1"

@@ -1,5 +1,10 @@
-# Stage 1: runs. Every job calls `python -m solver ...`; none computes anything itself.
+# Stage 1: runs. Every job calls `python -m solver ...`; none computes anything itself. A run
+# crosses into the solver as data: its full run configuration (results/configs/...), written
+# by the workflow from workflow/sweeps.py, read by `simulate --config` or, for a batch, by
+# `simulate-batch --manifest`.
 #
+# run_config        one single run's full configuration: results/configs/FOLDER/NAME.yaml
+# batch_manifest    one batch's configurations: results/configs/AERO/batch~ID.yaml
 # simulate          one coupled-wing run per job: results/runs/AERO/NAME.nc
 # simulate_batch    batching.runs_per_job > 1: that many runs in one process and one job,
 #                   results/runs/AERO/batch~ID/NAME.nc
@@ -21,6 +26,8 @@ rule warm_numba_cache:
         "results/benchmarks/warm_numba_cache.tsv"
     params:
         scratch="results/.cache/warm",
+    conda:
+        ENVIRONMENT
     shell:
         "mkdir -p {params.scratch} && ("
         " python -m solver simulate --quiet --aero uvlm --t-end 0.02 --set gust.amplitude=0.05"
@@ -34,11 +41,43 @@ rule warm_numba_cache:
         " ) > {log} 2>&1 && rm -rf {params.scratch} && date -u > {output}"
 
 
+rule run_config:
+    """The full run configuration of one single run (solver.parameters.RunConfig.dump), looked
+    up by its name in workflow/sweeps.py; a changed configuration changes params, and reruns."""
+    output:
+        f"{CONFIG_DIR}/{{folder}}/{{name}}.yaml",
+    wildcard_constraints:
+        folder="uvlm|strip|none|wake",
+        name=RUN_NAME_PATTERN,
+    params:
+        config=single_run_config,
+    log:
+        "results/logs/configs/{folder}/{name}.log",
+    run:
+        write_configs(output[0], log[0], params.config)
+
+
+rule batch_manifest:
+    """The run manifest of one batch: name -> full run configuration of each of its runs."""
+    output:
+        f"{CONFIG_DIR}/{{aero}}/batch~{{batch}}.yaml",
+    wildcard_constraints:
+        aero="uvlm|strip|none",
+        batch="[0-9a-f]{10}",
+    params:
+        configs=batch_configs,
+    log:
+        "results/logs/configs/{aero}/batch~{batch}.log",
+    run:
+        write_configs(output[0], log[0], params.configs)
+
+
 rule simulate:
     """One coupled-wing run. Exit code 1 (the run failed, e.g. the corrector diverged) is a
     result, not an error: the file is written with status "failed: ..." and the analysis
     reports it as such. The solver writes atomically, so a killed job leaves no file."""
     input:
+        config=f"{CONFIG_DIR}/{{aero}}/{{name}}.yaml",
         warm=WARM_MARKER,
         sources=SOLVER_SOURCES,
     output:
@@ -46,30 +85,25 @@ rule simulate:
     wildcard_constraints:
         aero="uvlm|strip|none",
         name=RUN_NAME_PATTERN,
-    params:
-        arguments=lambda wc, output: quoted(simulate_arguments(Run.parse(wc.aero, wc.name), output[0])),
     log:
         "results/logs/simulate/{aero}/{name}.log",
     benchmark:
         "results/benchmarks/simulate/{aero}/{name}.tsv"
     threads: 1
     resources:
-        runtime=lambda wc: runtime_minutes([Run.parse(wc.aero, wc.name)]),
+        runtime=lambda wc: runtime_minutes([SW.run_named(wc.aero, wc.name)]),
         mem_mb=1000,
+    conda:
+        ENVIRONMENT
     shell:
-        "python -m solver {params.arguments} > {log} 2>&1 || [ $? -eq 1 ]"
-
-
-def _batch_arguments(wildcards, output) -> str:
-    runs = BATCHES[(wildcards.aero, wildcards.batch)]
-    jobs = [quoted(simulate_arguments(r, f"{output[0]}/{r.name}.nc")) for r in runs]
-    return quoted(["--out-dir", output[0]] + [a for job in jobs for a in ("--job", job)])
+        "python -m solver simulate --quiet --config {input.config} --out {output} > {log} 2>&1 || [ $? -eq 1 ]"
 
 
 rule simulate_batch:
     """batching.runs_per_job runs of one sweep, one after the other in one process
-    (`python -m solver simulate-batch` runs the solver's own command line for each)."""
+    (`python -m solver simulate-batch` runs every row of the batch's manifest)."""
     input:
+        manifest=f"{CONFIG_DIR}/{{aero}}/batch~{{batch}}.yaml",
         warm=WARM_MARKER,
         sources=SOLVER_SOURCES,
     output:
@@ -77,23 +111,24 @@ rule simulate_batch:
     wildcard_constraints:
         aero="uvlm|strip|none",
         batch="[0-9a-f]{10}",
-    params:
-        arguments=_batch_arguments,
     log:
         "results/logs/simulate/{aero}/batch~{batch}.log",
     benchmark:
         "results/benchmarks/simulate/{aero}/batch~{batch}.tsv"
     threads: 1
     resources:
-        runtime=lambda wc: runtime_minutes(BATCHES[(wc.aero, wc.batch)]),
+        runtime=lambda wc: runtime_minutes(SW.batch(wc.aero, wc.batch)),
         mem_mb=1000,
+    conda:
+        ENVIRONMENT
     shell:
-        "python -m solver simulate-batch {params.arguments} > {log} 2>&1"
+        "python -m solver simulate-batch --quiet --manifest {input.manifest} --out-dir {output} > {log} 2>&1"
 
 
 rule simulate_wake:
     """A UVLM run that also writes its final solver state (the wake geometry) for Fig. 3."""
     input:
+        config=f"{CONFIG_DIR}/wake/{{name}}.yaml",
         warm=WARM_MARKER,
         sources=SOLVER_SOURCES,
     output:
@@ -101,29 +136,19 @@ rule simulate_wake:
         state="results/runs/wake/{name}.state.npz",
     wildcard_constraints:
         name=RUN_NAME_PATTERN,
-    params:
-        arguments=lambda wc, output: quoted(simulate_arguments(
-            Run.parse("uvlm", wc.name), output.run, ("--checkpoint", output.state))),
     log:
         "results/logs/simulate/wake/{name}.log",
     benchmark:
         "results/benchmarks/simulate/wake/{name}.tsv"
     threads: 1
     resources:
-        runtime=lambda wc: runtime_minutes([Run.parse("uvlm", wc.name)]),
+        runtime=lambda wc: runtime_minutes([SW.run_named("wake", wc.name)]),
         mem_mb=1000,
+    conda:
+        ENVIRONMENT
     shell:
-        "python -m solver {params.arguments} > {log} 2>&1 || [ $? -eq 1 ]"
-
-
-POLAR = SWEEPS["polar"]
-HEAVE = SWEEPS["heave"]
-HEAVE_K = sorted({canonical(k) for k in HEAVE["reduced_frequencies"]})
-
-
-def _lattice_options(n_chord: int, n_span: int) -> str:
-    options = f"--n-chord {n_chord} --n-span {n_span}"
-    return options + (" --full-span" if n_span % 2 else "")
+        "python -m solver simulate --quiet --config {input.config} --checkpoint {output.state}"
+        " --out {output.run} > {log} 2>&1 || [ $? -eq 1 ]"
 
 
 rule uvlm_polar:
@@ -135,12 +160,14 @@ rule uvlm_polar:
         "results/runs/uvlm-alone/polar.nc",
     params:
         options=(f"--aspect-ratio {POLAR['aspect_ratio']} --camber {POLAR['camber']} "
-                 + _lattice_options(POLAR["n_chord"], POLAR["n_span"])
+                 + lattice_options(POLAR["n_chord"], POLAR["n_span"])
                  + " --alpha " + ",".join(number_text(a) for a in POLAR["alpha_deg"])),
     log:
         "results/logs/uvlm_polar.log",
     benchmark:
         "results/benchmarks/uvlm_polar.tsv"
+    conda:
+        ENVIRONMENT
     shell:
         "python -m solver polar {params.options} --out {output} > {log} 2>&1"
 
@@ -153,16 +180,18 @@ rule uvlm_heave:
     output:
         "results/runs/uvlm-alone/heave_k~{k}.nc",
     wildcard_constraints:
-        k=_FLOAT,
+        k=FLOAT_PATTERN,
     params:
         options=(f"--aspect-ratio {HEAVE['aspect_ratio']} "
-                 + _lattice_options(HEAVE["n_chord"], HEAVE["n_span"])
+                 + lattice_options(HEAVE["n_chord"], HEAVE["n_span"])
                  + f" --alpha {HEAVE['alpha_deg']} --plunge-amplitude {HEAVE['plunge_amplitude']}"
                  + f" --periods {HEAVE['periods']}"),
     log:
         "results/logs/uvlm_heave/k~{k}.log",
     benchmark:
         "results/benchmarks/uvlm_heave/k~{k}.tsv"
+    conda:
+        ENVIRONMENT
     shell:
         "python -m solver prescribed --quiet {params.options} --reduced-frequency {wildcards.k}"
         " --out {output} > {log} 2>&1"

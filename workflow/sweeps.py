@@ -1,0 +1,598 @@
+"""The workflow's logic in plain Python: config validation, the runs of every sweep, their
+file names, batching and each run's full configuration. Importable and tested without
+Snakemake (tests/unit/test_sweeps.py); the Snakefile builds one :class:`Sweeps` from its
+merged config and the rule files only name inputs and outputs.
+
+Objects
+-------
+:class:`Run`
+    What varies between the coupled-wing runs of the sweeps (speed, initial pitch and
+    plunge, gust amplitude, cubic pitch stiffness, end time, early stop).
+:class:`Sweeps`
+    Every sweep of a validated config: its runs, batches, file names, and
+    :meth:`Sweeps.run_config`, the full :class:`solver.parameters.RunConfig` a run is
+    computed with. Run file names are readable (``U~18.0_a0~0.1_...``) but never parsed
+    back: :meth:`Sweeps.run_named` looks a name up.
+:func:`split_config`
+    Snakemake's merged config -> (run configuration, workflow part), both validated: the
+    run configuration by :mod:`solver.parameters`, the workflow part by Snakemake's
+    ``validate`` against workflow/schemas/config.schema.yaml, its errors explained with
+    the solver's range explainer (:func:`solver.parameters.describe_node`).
+
+Bad input raises :class:`ConfigError`, whose message names the key path and the valid range.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import math
+import re
+from pathlib import Path
+from typing import Any, Iterable, Mapping
+
+import yaml
+from jsonschema.exceptions import ValidationError, best_match
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import validate
+
+from solver import parameters as solver_parameters
+
+ROOT = Path(__file__).resolve().parents[1]
+WORKFLOW_SCHEMA_FILE = ROOT / "workflow" / "schemas" / "config.schema.yaml"
+
+
+# ------------------------------------------------------------------------------ validation
+class ConfigError(ValueError):
+    """A bad workflow config; the message names the key path and the valid range."""
+
+
+def _load_yaml(path) -> Any:
+    return solver_parameters.load_yaml(Path(path).read_text(encoding="utf-8"))
+
+
+WORKFLOW_SCHEMA = _load_yaml(WORKFLOW_SCHEMA_FILE)
+WORKFLOW_KEYS = tuple(WORKFLOW_SCHEMA["properties"])
+SOLVER_KEYS = tuple(solver_parameters.config_schema()["properties"])
+
+
+def describe_valid(node: dict) -> str:
+    """The valid values of a workflow schema node in words: the solver's explainer, plus the
+    two shapes only the workflow has (a grid, a list)."""
+    units = node.get("units", "1")
+    suffix = "" if units in ("1", "") else f" {units}"
+    if "oneOf" in node:
+        return "a list of values or a range {start, stop, step}" + suffix
+    if node.get("type") == "array":
+        return "a non-empty list" + suffix
+    return solver_parameters.describe_node(node)
+
+
+def key_path(parts: Iterable) -> str:
+    """``["sweeps", "gust", "cases", 0, "U"]`` -> ``sweeps.gust.cases[0].U``."""
+    text = ""
+    for part in parts:
+        text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else str(part))
+    return text
+
+
+def explain(error: ValidationError) -> str:
+    """One line for a schema violation: the key path, what is wrong, the valid range."""
+    error = best_match([error])  # into a oneOf's alternatives: the one that nearly fits
+    where = key_path(error.absolute_path) or "the workflow config"
+    value, node, kind = error.instance, error.schema, error.validator
+    if kind == "additionalProperties":
+        extra = sorted(set(value) - set(node.get("properties", {})))
+        return (f"unknown config key '{key_path(list(error.absolute_path) + [extra[0]])}'; valid keys in "
+                f"'{where}': " + ", ".join(node.get("properties", {})))
+    if kind == "type":
+        wanted = node.get("type")
+        what = {"number": "a number", "integer": "an integer", "array": "a list", "object": "a mapping",
+                "string": "a string", "boolean": "true or false"}.get(wanted, str(wanted))
+        return f"config key '{where}': {value!r} is not {what}; valid: {describe_valid(node)}"
+    if kind == "minItems" and not value:
+        return f"config key '{where}': the grid is empty; valid: {describe_valid(node)}"
+    if kind in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"):
+        return f"config key '{where}': {value!r} is out of range; valid: {describe_valid(node)}"
+    return f"config key '{where}': {error.message}; valid: {describe_valid(node)}"
+
+
+def validate_workflow_part(part: dict) -> None:
+    """Check the workflow keys with Snakemake's ``validate`` against the workflow schema (its
+    relative $refs into solver/config.schema.yaml resolved from disk); nothing is filled in."""
+    try:
+        validate(part, str(WORKFLOW_SCHEMA_FILE), set_default=False)
+    except WorkflowError as err:
+        cause = next((a for a in err.args if isinstance(a, ValidationError)), None)
+        if cause is None:
+            raise
+        raise ConfigError(explain(cause)) from None
+
+
+def _typed(value):
+    """A value of a nested `--config` entry with its scalars read as YAML (typed)."""
+    if isinstance(value, dict):
+        return {key: _typed(item) for key, item in value.items()}
+    if isinstance(value, list):
+        return [_typed(item) for item in value]
+    if isinstance(value, str) and value:
+        try:
+            return yaml.safe_load(value)
+        except yaml.YAMLError:
+            return value
+    return value
+
+
+def retype_command_line_config(config: dict, given: Mapping) -> None:
+    """Snakemake reads a nested `--config KEY={...}` or `KEY=[...]` value with YAML's
+    BaseLoader, which keeps every scalar a string ('8', not 8): without this, no nested
+    number could be set on the command line (`--config 'lattice={n_chord: 8}'` was refused
+    as "'8' is not a number"). Re-read those scalars of ``config`` in place; Snakemake
+    types top-level values itself, and config files are read typed."""
+
+    def apply(target: dict, entries: dict) -> None:  # every scalar below a top-level key is a string
+        for key, value in entries.items():
+            if isinstance(value, dict) and isinstance(target.get(key), dict):
+                apply(target[key], value)
+            else:
+                target[key] = _typed(value)
+
+    for key, value in given.items():
+        if isinstance(value, dict) and isinstance(config.get(key), dict):
+            apply(config[key], value)
+        elif isinstance(value, (dict, list)):
+            config[key] = _typed(value)
+
+
+def split_config(config: Mapping) -> tuple[solver_parameters.RunConfig, dict]:
+    """Split Snakemake's merged config into the run configuration (validated by
+    solver.parameters, whose messages name the key path and range) and the workflow part
+    (validated against the workflow schema); refuse unknown top-level keys."""
+    unknown = [k for k in config if k not in SOLVER_KEYS and k not in WORKFLOW_KEYS]
+    if unknown:
+        raise ConfigError(f"unknown config key '{unknown[0]}'; valid keys: run configuration "
+                          f"{', '.join(SOLVER_KEYS)}; workflow {', '.join(WORKFLOW_KEYS)}")
+    missing = [k for k in WORKFLOW_KEYS if k not in config]
+    if missing:
+        raise ConfigError(f"config key '{missing[0]}' is missing (config/workflow.yaml declares it)")
+    part = {k: config[k] for k in WORKFLOW_KEYS}
+    validate_workflow_part(part)
+    try:
+        base = solver_parameters.RunConfig.from_mapping({k: v for k, v in config.items() if k in SOLVER_KEYS})
+    except ValueError as err:
+        raise ConfigError(str(err)) from None
+    return base, part
+
+
+def load_config_files(paths: Iterable[str | Path]) -> dict:
+    """The config Snakemake makes of ``--configfile`` files (later ones update earlier ones
+    key by key, nested mappings merged): for tools and tests that plan without Snakemake."""
+    config: dict = {}
+    for path in paths:
+        config = solver_parameters.merge(config, _load_yaml(path) or {})
+    return config
+
+
+# ------------------------------------------------------------------------------ numbers
+def grid_values(spec, path: str) -> list[float]:
+    """A list, or an inclusive range ``{start, stop, step}`` computed as ``start + i*step``
+    (never accumulated) and rounded to 10 significant digits, as sorted unique floats."""
+    if isinstance(spec, dict):
+        start, stop, step = (float(spec[k]) for k in ("start", "stop", "step"))
+        if stop < start:
+            raise ConfigError(f"config key '{path}': start {start:g} > stop {stop:g} gives an empty grid; "
+                              "valid: start <= stop")
+        count = int(math.floor((stop - start) / step + 1e-9)) + 1
+        # start + i*step may miss 0 by round-off (-0.3 + 5 * 0.06 = 5.6e-17): snap it
+        values = [start + i * step for i in range(count)]
+        values = [0.0 if abs(v) < 1e-9 * step else v for v in values]
+    else:
+        values = [float(v) for v in spec]
+    return sorted({canonical(v) for v in values})
+
+
+def canonical(value: float) -> float:
+    """``value`` rounded to 10 significant digits (so 15 + 7 * 0.1 is 15.7, not
+    15.700000000000001); -0.0 becomes 0.0. File names and configs both use it."""
+    value = float(f"{float(value):.10g}")
+    return 0.0 if value == 0 else value
+
+
+def number_text(value: float) -> str:
+    """The text of a canonical float in file names and command lines (``24.5``, ``1e-06``)."""
+    return repr(canonical(value))
+
+
+def value_text(value) -> str:
+    """A config value as a command-line ``KEY=VALUE`` value (``true``, ``0.1``, ``uvlm``)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+def _flat(mapping: Mapping, prefix: str = "") -> dict:
+    out = {}
+    for key, value in mapping.items():
+        if isinstance(value, Mapping):
+            out.update(_flat(value, f"{prefix}{key}."))
+        else:
+            out[f"{prefix}{key}"] = value
+    return out
+
+
+# ------------------------------------------------------------------------------ runs
+@dataclasses.dataclass(frozen=True, order=True)
+class Run:
+    """One coupled-wing run: what varies between runs; the rest is the run configuration.
+
+    Units: U m/s, alpha0 rad (its sign is the branch), h0 m, gust (fraction of U),
+    k_alpha2 N m/rad^3, t_end s. Floats are canonical (10 significant digits). ``settle``
+    runs stop early once settled (numerics.settle_stop; the basin sweep), and their names
+    end in ``_settle``.
+    """
+
+    aero: str
+    U: float
+    alpha0: float
+    h0: float
+    gust: float
+    k_alpha2: float
+    t_end: float
+    settle: bool = False
+
+    def __post_init__(self):
+        for f in dataclasses.fields(self)[1:-1]:
+            object.__setattr__(self, f.name, canonical(getattr(self, f.name)))
+        object.__setattr__(self, "settle", bool(self.settle))
+
+    @property
+    def name(self) -> str:
+        """The readable file name (no suffix); never parsed back (:meth:`Sweeps.run_named`)."""
+        return (f"U~{number_text(self.U)}_a0~{number_text(self.alpha0)}_h0~{number_text(self.h0)}"
+                f"_g~{number_text(self.gust)}_k2~{number_text(self.k_alpha2)}_T~{number_text(self.t_end)}"
+                + ("_settle" if self.settle else ""))
+
+    @property
+    def branch(self) -> int:
+        return 1 if self.alpha0 > 0 else -1
+
+    def with_(self, **changes) -> "Run":
+        return dataclasses.replace(self, **changes)
+
+
+#: A float as it appears in names, for wildcard constraints: which file a rule makes.
+FLOAT_PATTERN = r"[-+0-9.eE]+"
+#: The shape of a run name, for wildcard constraints only (the values come from the lookup).
+RUN_NAME_PATTERN = "_".join(f"{key}~{FLOAT_PATTERN}" for key in ("U", "a0", "h0", "g", "k2", "T")) + "(?:_settle)?"
+_BATCH_NAME = re.compile(r"batch~([0-9a-f]{10})")
+
+#: Keys every run sets itself (they are in its name), not taken from the base configuration.
+PER_RUN_KEYS = ("U", "t_end", "aero", "initial_state.alpha", "initial_state.h", "gust.amplitude", "k_alpha2",
+                "numerics.settle_stop")
+
+#: Wall seconds per time step, measured on the 2-core machine (docs/performance.md):
+#: UVLM on the default 4 x 14 lattice, strip model; with a factor 3 of margin below.
+SECONDS_PER_STEP = {"uvlm": 7.0e-3, "strip": 1.0e-4, "none": 5.0e-5}
+
+#: Where the workflow writes what each run is computed with: one run configuration per
+#: single run (RunConfig.dump), one manifest per batch (solver.parameters.dump_manifest).
+CONFIG_DIR = "results/configs"
+
+
+def _digest(text: str) -> str:
+    return hashlib.sha1(text.encode()).hexdigest()
+
+
+class Sweeps:
+    """Every sweep of one merged workflow config (see the module docstring).
+
+    Attributes hold the runs of each sweep (lists of :class:`Run`, sorted as the sweeps
+    define them), their grids and settings; :attr:`batches` maps ``(aero, id)`` to the runs
+    of a batch when ``batching.runs_per_job > 1``.
+    """
+
+    def __init__(self, config: Mapping, *, plan_file: str | Path | None = None):
+        self.base, self.wf = split_config(config)
+        base = self.base
+        self.base_flat = _flat(base.to_mapping())
+        self.default_flat = _flat(solver_parameters.default_mapping())
+        self.pitch0 = abs(base.initial_state.alpha)
+        self.plunge0 = base.initial_state.h
+        if self.pitch0 == 0:
+            raise ConfigError("config key 'initial_state.alpha': 0 gives no branch; the sweeps start from "
+                              "+-|initial_state.alpha|; valid: nonzero, [-1.5708, 1.5708] rad")
+        self.gust0 = base.gust.amplitude
+        self.k2_0 = base.parameters.k_alpha2
+        sweeps = self.sweeps = self.wf["sweeps"]
+        self._sweep_runs()
+        self._checks()
+        self.runs_per_job = int(self.wf["batching"]["runs_per_job"])
+        self.batch_of: dict[Run, str] = {}
+        self.batches: dict[tuple[str, str], list[Run]] = {}
+        self._named: dict[tuple[str, str], Run] = {}
+        for run in self.static_runs:
+            self._register(run)
+        for run in self.wake_runs:
+            self._named[("wake", run.name)] = run
+        if self.runs_per_job > 1:
+            self._make_batches(self.static_runs)
+        self.sensitivity = sweeps.get("sensitivity", {"readings": "config/readings.yaml", "models": ["strip", "uvlm"]})
+        if plan_file is not None and Path(plan_file).is_file():
+            # A job started on its own (a cluster job re-reads the Snakefile) finds the plan's runs too.
+            try:
+                self.bifurcation_runs(plan_file)
+            except (ValueError, KeyError):  # an unreadable plan: the checkpoint reruns and rewrites it
+                pass
+
+    # -------------------------------------------------------------------------- the sweeps
+    def aero(self, sweep: str) -> str:
+        """The aerodynamic model of a sweep (its own `aero`, else the run configuration's)."""
+        return self.sweeps[sweep].get("aero", self.base.aero)
+
+    def upper(self, aero: str, U: float, t_end: float, *, gust: float | None = None,
+              k_alpha2: float | None = None) -> Run:
+        """A run on the upper branch (initial pitch +|initial_state.alpha|)."""
+        return Run(aero, U, self.pitch0, self.plunge0, self.gust0 if gust is None else gust,
+                   self.k2_0 if k_alpha2 is None else k_alpha2, t_end)
+
+    def _sweep_runs(self) -> None:
+        sweeps, upper = self.sweeps, self.upper
+        bif = self.bifurcation = sweeps["bifurcation"]
+        self.branches = [int(b) for b in bif["branches"]]
+        self.bifurcation_U = grid_values(bif["U"], "sweeps.bifurcation.U")
+        self.bifurcation_t_end = float(bif["t_end"])
+        self.bifurcation_extended_t_end = float(bif["extended_t_end"])
+        self.bifurcation_coarse = [Run(self.aero("bifurcation"), U, b * self.pitch0, self.plunge0, self.gust0,
+                                       self.k2_0, self.bifurcation_t_end)
+                                   for U in self.bifurcation_U for b in self.branches]
+        self.dynamics = [upper(self.aero("dynamics"), U, sweeps["dynamics"]["t_end"])
+                         for U in grid_values(sweeps["dynamics"]["U"], "sweeps.dynamics.U")]
+        self.twin_U = grid_values(sweeps["twins"]["U"], "sweeps.twins.U")
+        self.lyapunov_U = sorted(set(grid_values(sweeps["lyapunov"]["U"], "sweeps.lyapunov.U")) | set(self.twin_U))
+        self.twin_offset = float(sweeps["twins"]["plunge_offset"])
+        self.twins = {U: self._twin_pair(U) for U in self.lyapunov_U}
+        self.benettin = sweeps["lyapunov"]["benettin"]
+        #: One Benettin estimate per speed of the Lyapunov sweep (upper branch, the twins' model).
+        self.benettin_files = [f"results/analysis/lyapunov/benettin_U~{number_text(U)}.nc" for U in self.lyapunov_U]
+
+        gust = self.gust = sweeps["gust"]
+        self.gust_cases: dict[float, set] = {}  # U -> amplitudes of the paper's cases (without the 0 reference)
+        for case in gust["cases"]:
+            self.gust_cases.setdefault(canonical(case["U"]), set()).update(canonical(a) for a in case["amplitudes"])
+        self.gust_map_U = grid_values(gust["jump_map"]["U"], "sweeps.gust.jump_map.U")
+        self.gust_map_amplitudes = sorted({canonical(a) for a in gust["jump_map"]["amplitudes"]})
+        points = {(U, a) for U, amps in self.gust_cases.items() for a in amps}
+        points |= {(U, a) for U in self.gust_map_U for a in self.gust_map_amplitudes}
+        points |= {(U, 0.0) for U, _ in list(points)}
+        self.gust_runs = [upper(self.aero("gust"), U, gust["t_end"], gust=a) for U, a in sorted(points)]
+
+        stiff = self.stiffness = sweeps["stiffness"]
+        self.stiffness_U = grid_values(stiff["U"], "sweeps.stiffness.U")
+        self.stiffness_k = grid_values(stiff["k_alpha2"], "sweeps.stiffness.k_alpha2")
+        self.stiffness_runs = [upper(self.aero("stiffness"), U, stiff["t_end"], k_alpha2=k)
+                               for U in self.stiffness_U for k in self.stiffness_k]
+
+        self.equilibria_U = grid_values(sweeps["equilibria"]["U"], "sweeps.equilibria.U")
+        self.period_doubling = sweeps["period_doubling"]
+        #: One JSON per period-doubling entry (empty when the list is).
+        self.period_doubling_files = [f"results/analysis/period_doubling/pd{i}.json"
+                                      for i in range(len(self.period_doubling["orbits"]))]
+        self.wake_runs = [upper("uvlm", U, sweeps["wake"]["t_end"])
+                          for U in grid_values(sweeps["wake"]["U"], "sweeps.wake.U")]
+
+        basins = self.basins = sweeps["basins"]
+        self.basin_U = grid_values(basins["U"], "sweeps.basins.U")
+        self.basin_alpha0 = grid_values(basins["alpha0"], "sweeps.basins.alpha0")
+        self.basin_h0 = grid_values(basins["h0"], "sweeps.basins.h0")
+        #: The basin sweep (`basins` target only): every speed x initial pitch x initial plunge,
+        #: rates zero, stopped early once settled.
+        self.basin_runs = [Run(self.aero("basins"), U, a0, h0, self.gust0, self.k2_0, float(basins["t_end"]),
+                               settle=True)
+                           for U in self.basin_U for a0 in self.basin_alpha0 for h0 in self.basin_h0]
+
+        self.lifetimes = sweeps["lifetimes"]
+        #: Speeds measured whatever the sweep found; the checkpoint plan_lifetimes adds the sweep's.
+        self.lifetimes_also = grid_values(self.lifetimes["U"], "sweeps.lifetimes.U")
+
+        #: Every run known before any job, each with the first sweep that needs it (batches
+        #: are made per sweep, so that a change of one sweep does not regroup another's
+        #: runs). The bifurcation refinement adds more runs after its checkpoint.
+        self.sweep_of: dict[Run, str] = {}
+        for sweep, runs in (("bifurcation", self.bifurcation_coarse), ("dynamics", self.dynamics),
+                            ("twins", [r for pair in self.twins.values() for r in pair]), ("gust", self.gust_runs),
+                            ("stiffness", self.stiffness_runs), ("basins", self.basin_runs)):
+            for run in runs:
+                self.sweep_of.setdefault(run, sweep)
+        self.static_runs = sorted(self.sweep_of)
+
+    def _twin_pair(self, U: float) -> tuple[Run, Run]:
+        """(reference, twin) at U: the twin starts with its plunge larger by plunge_offset."""
+        reference = self.upper(self.aero("twins"), U, self.sweeps["twins"]["t_end"])
+        return reference, reference.with_(h0=self.plunge0 + self.twin_offset)
+
+    def _checks(self) -> None:
+        """What the schema cannot say: relations between keys."""
+        if self.bifurcation_extended_t_end < self.bifurcation_t_end:
+            raise ConfigError(f"config key 'sweeps.bifurcation.extended_t_end': {self.bifurcation_extended_t_end:g} "
+                              f"is out of range; valid: >= sweeps.bifurcation.t_end = {self.bifurcation_t_end:g} s")
+        benettin = self.benettin
+        if benettin["renormalisations"] < benettin["segments"]:
+            raise ConfigError(f"config key 'sweeps.lyapunov.benettin.renormalisations': "
+                              f"{benettin['renormalisations']} is below sweeps.lyapunov.benettin.segments = "
+                              f"{benettin['segments']}; valid: >= segments")
+        for i, entry in enumerate(self.period_doubling["orbits"]):
+            if not entry["low"] < entry["high"]:
+                raise ConfigError(f"config key 'sweeps.period_doubling.orbits[{i}]': low {entry['low']:g} >= high "
+                                  f"{entry['high']:g}; valid: low < high (m s-1)")
+            if not all(entry["low"] < g < entry["high"] for g in entry.get("grid", [])):
+                raise ConfigError(f"config key 'sweeps.period_doubling.orbits[{i}].grid': {entry['grid']} leaves "
+                                  f"(low, high); valid: speeds strictly between {entry['low']:g} and "
+                                  f"{entry['high']:g} m s-1")
+            if "switch_at" in entry and int(entry.get("returns", 1)) != 1:
+                raise ConfigError(f"config key 'sweeps.period_doubling.orbits[{i}].returns': {entry['returns']} "
+                                  f"with switch_at; valid: 1 (branch switching starts from the period-1 orbit)")
+        life = self.lifetimes
+        if not life["t0"] < life["horizon"]:
+            raise ConfigError(f"config key 'sweeps.lifetimes.t0': {life['t0']:g} s is out of range; "
+                              f"valid: [0, sweeps.lifetimes.horizon = {life['horizon']:g}) s")
+        figures = self.wf["figures"]
+        self._require(figures["time_history_U"], self.bifurcation_U, "figures.time_history_U", "sweeps.bifurcation.U")
+        self._require([figures["decay_U"]], self.bifurcation_U, "figures.decay_U", "sweeps.bifurcation.U")
+        self._require([figures["stiffness_history_U"]], self.stiffness_U, "figures.stiffness_history_U",
+                      "sweeps.stiffness.U")
+        if not figures["lco_U"][0] < figures["lco_U"][1]:
+            raise ConfigError(f"config key 'figures.lco_U': {figures['lco_U']} must be [low, high] with low < high")
+
+    @staticmethod
+    def _require(values, grid, key: str, sweep: str) -> None:
+        for v in values:
+            if canonical(v) not in grid:
+                raise ConfigError(f"config key '{key}': {v:g} m/s is not a point of {sweep}; valid: one of "
+                                  + ", ".join(f"{u:g}" for u in grid))
+
+    # -------------------------------------------------------------------------- configs
+    def base_overrides(self, aero: str, gust: float) -> dict:
+        """Run-configuration keys that differ from the schema defaults and matter to this run
+        (lattice and wake only for the UVLM, strip only for the strip model, the gust section
+        only with a gust), as ``{dotted key: value}``. A run file records its whole config,
+        so a strip run stays the same file whatever the lattice settings."""
+        out = {}
+        for key, value in self.base_flat.items():
+            if key in PER_RUN_KEYS or value == self.default_flat.get(key):
+                continue
+            section = key.split(".")[0]
+            if (section in ("lattice", "wake") and aero != "uvlm") or (section == "strip" and aero != "strip"):
+                continue
+            if section == "gust" and gust == 0:
+                continue
+            out[key] = value
+        return out
+
+    def parameter_changes(self, aero: str) -> dict:
+        """The run configuration's changes that matter to ``aero``, parameters only (no run keys)."""
+        return {k: v for k, v in self.base_overrides(aero, 0.0).items()
+                if k.split(".")[0] not in solver_parameters.RUN_KEYS}
+
+    def run_config(self, run: Run) -> solver_parameters.RunConfig:
+        """The full run configuration ``run`` is computed with: the schema defaults, the base
+        configuration's changes that matter to it (:meth:`base_overrides`), and its own keys."""
+        settings = self.base_overrides(run.aero, run.gust)
+        settings.update({"U": run.U, "t_end": run.t_end, "aero": run.aero, "initial_state.alpha": run.alpha0,
+                         "initial_state.h": run.h0, "gust.amplitude": run.gust, "k_alpha2": run.k_alpha2})
+        if run.settle:
+            settings["numerics.settle_stop"] = True
+        return solver_parameters.RunConfig.from_mapping(solver_parameters.parse_overrides(settings))
+
+    def config_mapping(self, runs: Iterable[Run]) -> dict:
+        """``{name: full config mapping}`` of ``runs``: what a config file or manifest holds (and
+        the rule's params, so that a changed configuration reruns the run)."""
+        return {run.name: self.run_config(run).to_mapping() for run in runs}
+
+    def run_steps(self, run: Run) -> int:
+        """Time steps of a run: t_end / dt, dt = dt_factor c / (n_chord U)."""
+        return int(run.t_end / self.base.parameters.time_step(run.U))
+
+    def runtime_minutes(self, runs: Iterable[Run]) -> int:
+        """Scheduler runtime (min) for a job simulating ``runs``: 3 x the measured cost + 5 min."""
+        seconds = sum(self.run_steps(r) * SECONDS_PER_STEP[r.aero] for r in runs)
+        return int(math.ceil(3 * seconds / 60.0)) + 5
+
+    def lifetimes_cost_run(self, U: float) -> Run:
+        """A run as long as one speed's lifetimes at most (seed + n_runs x horizon), for the
+        scheduler's runtime (:meth:`runtime_minutes`)."""
+        life = self.lifetimes
+        return self.upper(self.aero("lifetimes"), U, life["seed_time"] + life["n_runs"] * life["horizon"])
+
+    # -------------------------------------------------------------------------- names and batches
+    def _register(self, run: Run) -> None:
+        self._named[(run.aero, run.name)] = run
+
+    def run_named(self, folder: str, name: str) -> Run:
+        """The run of the file ``results/runs/FOLDER/NAME.nc`` (``folder``: a model, or
+        ``wake``), looked up, not parsed."""
+        try:
+            return self._named[(folder, name)]
+        except KeyError:
+            raise ValueError(f"{folder}/{name} is not a run of this workflow config") from None
+
+    def batch(self, aero: str, ident: str) -> list[Run]:
+        """The runs of batch ``ident`` of model ``aero``."""
+        try:
+            return self.batches[(aero, ident)]
+        except KeyError:
+            raise ValueError(f"{aero}/batch~{ident} is not a batch of this workflow config") from None
+
+    def _make_batches(self, runs: Iterable[Run]) -> None:
+        """Group runs of the same sweep, model and end time into batches of about runs_per_job.
+
+        The cuts are content-defined: in sorted order, a batch ends after a run whose name's
+        hash is 0 modulo runs_per_job (or at twice that size). Adding or removing a grid point
+        therefore changes only the batch it falls in, not every batch after it, so a config
+        change reruns only the batches it touches. A batch's id is a hash of its members' names.
+        """
+        groups: dict = {}
+        for run in sorted(runs):
+            groups.setdefault((self.sweep_of.get(run, "refinement"), run.aero, run.t_end), []).append(run)
+        for (_, aero, _), members in sorted(groups.items()):
+            batch: list = []
+            for i, run in enumerate(members):
+                batch.append(run)
+                last = i == len(members) - 1
+                if last or int(_digest(run.name), 16) % self.runs_per_job == 0 or len(batch) >= 2 * self.runs_per_job:
+                    ident = _digest("\n".join(r.name for r in batch))[:10]
+                    self.batches[(aero, ident)] = batch
+                    for r in batch:
+                        self.batch_of[r] = ident
+                    batch = []
+
+    def run_file(self, run: Run) -> str:
+        """The netCDF file of a run."""
+        if run in self.batch_of:
+            return f"results/runs/{run.aero}/batch~{self.batch_of[run]}/{run.name}.nc"
+        return f"results/runs/{run.aero}/{run.name}.nc"
+
+    def run_target(self, run: Run) -> str:
+        """What a consumer of the run depends on: its file, or its batch's folder."""
+        if run in self.batch_of:
+            return f"results/runs/{run.aero}/batch~{self.batch_of[run]}"
+        return self.run_file(run)
+
+    @staticmethod
+    def wake_file(run: Run, suffix: str = ".nc") -> str:
+        return f"results/runs/wake/{run.name}{suffix}"
+
+    # -------------------------------------------------------------------------- checkpoints
+    def bifurcation_runs(self, plan_path: str | Path) -> list[Run]:
+        """The final bifurcation sweep: the coarse runs, the unsettled ones replaced by their
+        extended runs, and the refined points on every branch (at the extended end time)."""
+        plan = json.loads(Path(plan_path).read_text(encoding="utf-8"))
+        runs = {(r.U, r.branch): r for r in self.bifurcation_coarse}
+        for U, branch in plan["extend"]:
+            key = (canonical(U), int(branch))
+            if key in runs:
+                runs[key] = runs[key].with_(t_end=self.bifurcation_extended_t_end)
+        aero = self.aero("bifurcation")
+        for U in plan["refine_U"]:
+            for b in self.branches:
+                runs.setdefault((canonical(U), b), Run(aero, U, b * self.pitch0, self.plunge0, self.gust0, self.k2_0,
+                                                       self.bifurcation_extended_t_end))
+        final = [runs[k] for k in sorted(runs)]
+        for run in final:
+            self._register(run)
+        if self.runs_per_job > 1:  # the plan's new runs are batched among themselves
+            self._make_batches([r for r in final if r not in self.batch_of])
+        return final
+
+    # -------------------------------------------------------------------------- the readings study
+    def sensitivity_parts(self) -> list[str]:
+        """One file per (reading, model) of the readings study. Only the names and models are
+        read here, by a plain YAML read: importing analysis.sensitivity (load_readings, which
+        the jobs use to validate the file whole) costs about 2.3 s, at every parse."""
+        readings = _load_yaml(self.sensitivity["readings"]) or {}
+        return [f"results/analysis/sensitivity/{model}/{reading['name']}.nc"
+                for reading in readings.get("readings", [])
+                for model in reading.get("models", ["strip", "uvlm"])
+                if model in self.sensitivity["models"]]
