@@ -15,9 +15,10 @@ Objects
     back: :meth:`Sweeps.run_named` looks a name up.
 :func:`split_config`
     Snakemake's merged config -> (run configuration, workflow part), both validated: the
-    run configuration by :mod:`solver.parameters`, the workflow part by Snakemake's
-    ``validate`` against workflow/schemas/config.schema.yaml, its errors explained with
-    the solver's range explainer (:func:`solver.parameters.describe_node`).
+    run configuration by :mod:`solver.parameters`, the workflow part against the one
+    workflow schema, workflow/schemas/config.schema.yaml (whose $refs give a solver
+    quantity the solver's range), its errors explained with the solver's range explainer
+    (:func:`solver.parameters.describe_node`).
 
 Bad input raises :class:`ConfigError`, whose message names the key path and the valid range.
 """
@@ -28,14 +29,16 @@ import dataclasses
 import hashlib
 import json
 import math
-import re
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, Iterable, Mapping
+from urllib.parse import urlparse
+from urllib.request import url2pathname
 
+import jsonschema
 import yaml
 from jsonschema.exceptions import ValidationError, best_match
-from snakemake.exceptions import WorkflowError
-from snakemake.utils import validate
+from referencing import Registry, Resource
 
 from solver import parameters as solver_parameters
 
@@ -79,7 +82,6 @@ def key_path(parts: Iterable) -> str:
 
 def explain(error: ValidationError) -> str:
     """One line for a schema violation: the key path, what is wrong, the valid range."""
-    error = best_match([error])  # into a oneOf's alternatives: the one that nearly fits
     where = key_path(error.absolute_path) or "the workflow config"
     value, node, kind = error.instance, error.schema, error.validator
     if kind == "additionalProperties":
@@ -98,16 +100,28 @@ def explain(error: ValidationError) -> str:
     return f"config key '{where}': {error.message}; valid: {describe_valid(node)}"
 
 
+@lru_cache(maxsize=None)
+def _schema_resource(uri: str) -> Resource:
+    """A schema file the workflow schema's $refs name (solver/config.schema.yaml), read once."""
+    return Resource.from_contents(_load_yaml(url2pathname(urlparse(uri).path)))
+
+
+@lru_cache(maxsize=1)
+def _validator() -> jsonschema.Draft202012Validator:
+    schema = {**WORKFLOW_SCHEMA, "$id": WORKFLOW_SCHEMA_FILE.resolve().as_uri()}
+    return jsonschema.Draft202012Validator(schema, registry=Registry(retrieve=_schema_resource))
+
+
 def validate_workflow_part(part: dict) -> None:
-    """Check the workflow keys with Snakemake's ``validate`` against the workflow schema (its
-    relative $refs into solver/config.schema.yaml resolved from disk); nothing is filled in."""
-    try:
-        validate(part, str(WORKFLOW_SCHEMA_FILE), set_default=False)
-    except WorkflowError as err:
-        cause = next((a for a in err.args if isinstance(a, ValidationError)), None)
-        if cause is None:
-            raise
-        raise ConfigError(explain(cause)) from None
+    """Check the workflow keys against workflow/schemas/config.schema.yaml (draft 2020-12),
+    its relative $refs into solver/config.schema.yaml resolved from disk; nothing is filled in.
+
+    Not Snakemake's ``validate``: it reads a referenced schema file again at every $ref
+    (99 reads of the solver schema for this config, about 10 s of every parse).
+    """
+    error = best_match(_validator().iter_errors(part))
+    if error is not None:
+        raise ConfigError(explain(error))
 
 
 def _typed(value):
@@ -267,7 +281,6 @@ class Run:
 FLOAT_PATTERN = r"[-+0-9.eE]+"
 #: The shape of a run name, for wildcard constraints only (the values come from the lookup).
 RUN_NAME_PATTERN = "_".join(f"{key}~{FLOAT_PATTERN}" for key in ("U", "a0", "h0", "g", "k2", "T")) + "(?:_settle)?"
-_BATCH_NAME = re.compile(r"batch~([0-9a-f]{10})")
 
 #: Keys every run sets itself (they are in its name), not taken from the base configuration.
 PER_RUN_KEYS = ("U", "t_end", "aero", "initial_state.alpha", "initial_state.h", "gust.amplitude", "k_alpha2",

@@ -100,9 +100,9 @@ CASES: dict[str, Case] = {
         S, "prescribed --aspect-ratio 4 --reduced-frequency -0.1 --out out.nc", ("--reduced-frequency", ">= 0")),
     "solver: a negative divergence speed": Case(
         S, "calibrate --divergence-speed -5", ("--divergence-speed", "(0, 100] m/s"), out=None),
-    "solver: a batch job that is not a run": Case(
-        S, "simulate-batch --out-dir batch --job 'polar --aspect-ratio 4 --out batch/p.nc'",
-        ("--job", "`simulate ...`"), out="batch/p.nc"),
+    "solver: a batch without its manifest": Case(
+        S, "simulate-batch --manifest missing.yaml --out-dir batch",
+        ("run manifest", "'missing.yaml'", "does not exist"), out="batch"),
     # ------------------------------------------------------------------ python -m analysis
     "analysis: a missing run file": Case(
         A, "classify missing.nc --json out.json", ("'missing.nc'", "does not exist", "a coupled-wing run"), out="out.json"),

@@ -11,6 +11,7 @@ import pytest
 import xarray as xr
 
 from solver.__main__ import main
+from solver.parameters import RunConfig, dump_manifest
 
 REPO = Path(__file__).resolve().parents[2]
 CONFIG = str(REPO / "config" / "config.yaml")
@@ -96,20 +97,46 @@ def test_checkpoint_and_resume_match_an_uninterrupted_run(tmp_path, capsys):
 
 
 def test_a_batch_computes_what_the_single_runs_do(tmp_path):
-    """`simulate-batch` runs each `simulate` line through the same entry point: the files
-    equal those of separate calls, and each records its own command line."""
-    jobs = [f"simulate --quiet --aero strip --t-end 1 --set U={U} --out {tmp_path / 'batch' / f'U{U}.nc'}"
-            for U in (16, 20)]
-    assert main(["simulate-batch", "--out-dir", str(tmp_path / "batch"), *[a for j in jobs for a in ("--job", j)]]) == 0
-    for U in (16, 20):
-        single = tmp_path / f"single{U}.nc"
-        assert main(["simulate", "--quiet", "--aero", "strip", "--t-end", "1", "--set", f"U={U}", "--out", str(single)]) == 0
-        with xr.open_dataset(single) as a, xr.open_dataset(tmp_path / "batch" / f"U{U}.nc") as b:
-            xr.testing.assert_equal(a[["alpha", "h", "lift"]], b[["alpha", "h", "lift"]])  # bit-identical values
-            assert b.attrs["command"].endswith(f"U{U}.nc") and f"U={U}" in b.attrs["command"]
+    """`simulate-batch` runs every row of a run manifest through the same function as
+    `simulate`: the files equal those of separate calls (from `--set`, from the row's own
+    `--config` dump and from `--manifest --run`), and each records how to compute it alone."""
+    configs = {f"U{U}": RunConfig.load(None, [f"U={U}", "aero=strip", "t_end=1"]) for U in (16, 20)}
+    manifest = dump_manifest(tmp_path / "batch.yaml", configs)
+    assert main(["simulate-batch", "--quiet", "--manifest", str(manifest), "--out-dir", str(tmp_path / "batch")]) == 0
+    for name, config in configs.items():
+        U = int(config.U)
+        config.dump(tmp_path / f"{name}.yaml")
+        singles = {
+            "--set": ["--aero", "strip", "--t-end", "1", "--set", f"U={U}"],
+            "--config": ["--config", str(tmp_path / f"{name}.yaml")],
+            "--manifest": ["--manifest", str(manifest), "--run", name],
+        }
+        batched = tmp_path / "batch" / f"{name}.nc"
+        for how, options in singles.items():
+            single = tmp_path / f"single-{name}-{how.strip('-')}.nc"
+            assert main(["simulate", "--quiet", *options, "--out", str(single)]) == 0, how
+            with xr.open_dataset(single) as a, xr.open_dataset(batched) as b:
+                xr.testing.assert_equal(a[["alpha", "h", "lift"]], b[["alpha", "h", "lift"]])  # bit-identical values
+                assert a.attrs["parameters"] == b.attrs["parameters"], how
+        with xr.open_dataset(batched) as b:
+            assert b.attrs["command"].endswith(f"--run {name} --out {batched}"), b.attrs["command"]
 
 
-def test_a_batch_refuses_a_job_that_is_not_simulate(tmp_path, capsys):
-    assert main(["simulate-batch", "--out-dir", str(tmp_path / "b"), "--job", "polar --out x.nc"]) == 2
-    assert "--job must be a `simulate ...` argument list" in capsys.readouterr().err
-    assert not (tmp_path / "b").exists()
+def test_a_batch_refuses_a_bad_manifest_before_any_run(tmp_path, capsys):
+    manifest = tmp_path / "bad.yaml"
+    manifest.write_text("runs:\n  fine: {U: 18.0, aero: strip, t_end: 1.0}\n  bad: {U: 0.0}\n", encoding="utf-8")
+    assert main(["simulate-batch", "--manifest", str(manifest), "--out-dir", str(tmp_path / "b")]) == 2
+    assert "run 'bad': config key 'U': 0.0 is out of range" in capsys.readouterr().err
+    assert not (tmp_path / "b").exists()  # nothing ran, not even the good row
+
+
+def test_simulate_takes_a_manifest_row_and_nothing_else_with_it(tmp_path, capsys):
+    manifest = dump_manifest(tmp_path / "m.yaml", {"one": RunConfig.load(None, ["aero=strip", "t_end=1"])})
+    out = str(tmp_path / "x.nc")
+    assert main(["simulate", "--manifest", str(manifest), "--run", "two", "--out", out]) == 2
+    assert "--run 'two' is not a run of the manifest" in capsys.readouterr().err
+    assert main(["simulate", "--manifest", str(manifest), "--run", "one", "--set", "U=20", "--out", out]) == 2
+    assert "drop --config, --set and --resume" in capsys.readouterr().err
+    assert main(["simulate", "--manifest", str(manifest), "--out", out]) == 2
+    assert "--manifest and --run go together" in capsys.readouterr().err
+    assert not (tmp_path / "x.nc").exists()

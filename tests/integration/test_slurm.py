@@ -216,7 +216,8 @@ def test_a_batch_job_runs_on_the_local_node(slurm_cluster, tmp_path):
             break
         time.sleep(0.5)
     assert state == "COMPLETED", f"job {job_id} ended as {state!r}"
-    assert out.read_text().strip() == f"ran-on-{subprocess.run(['hostname', '-s'], capture_output=True, text=True).stdout.strip()}"
+    host = subprocess.run(["hostname", "-s"], capture_output=True, text=True).stdout.strip()
+    assert out.read_text().strip() == f"ran-on-{host}"
 
 
 # A tiny workflow through the project's profile: three "simulate" jobs (submitted as one array

@@ -21,8 +21,18 @@ import pytest
 import xarray as xr
 import yaml
 
-from .workflow_run import (QUICK, REPO, assert_same_datasets, copy_repository, incomplete_outputs, kill_snakemake,
-                           snakemake, start_snakemake)
+from workflow.sweeps import Sweeps, load_config_files
+
+from .workflow_run import (
+    QUICK,
+    REPO,
+    assert_same_datasets,
+    copy_repository,
+    incomplete_outputs,
+    kill_snakemake,
+    snakemake,
+    start_snakemake,
+)
 
 #: One pytest-xdist worker runs test_workflow.py and test_slurm.py (the group "workflow"):
 #: they share the session's quick-DAG run (conftest.quick_workflow), which then runs once, and
@@ -149,7 +159,8 @@ def test_changing_a_solver_file_reruns_the_simulations(quick):
               if not list(d.glob("*_T~15.0.nc"))]
     assert jobs.get("warm_numba_cache") == 1, jobs
     assert jobs.get("simulate_batch") == len(static) >= 5, (len(static), jobs)
-    for rule, count in (("simulate_wake", 2), ("uvlm_polar", 1), ("uvlm_heave", 2), ("summarise_bifurcation_coarse", 1)):
+    for rule, count in (("simulate_wake", 2), ("uvlm_polar", 1), ("uvlm_heave", 2),
+                        ("summarise_bifurcation_coarse", 1)):
         assert jobs.get(rule) == count, (rule, jobs)
 
 
@@ -223,13 +234,15 @@ def test_a_killed_batch_leaves_no_complete_looking_output_and_is_rerun(tmp_path)
     workdir = copy_repository(tmp_path / "repo")
     (workdir / "kill.yaml").write_text(KILL_CONFIG, encoding="utf-8")
     config = [*QUICK, "kill.yaml"]  # last: --configfile takes every argument after it
-    plan = snakemake(workdir, "-n", "-p", "results/analysis/stiffness.nc", *config).stdout
-    # the batch of the two 150 s runs: the one job whose command line names them
-    blocks = [b for b in re.split(r"\n(?=(?:local)?rule )", plan) if b.startswith("rule simulate_batch")]
-    targets = [re.search(r"results/runs/strip/batch~[0-9a-f]{10}", b).group(0) for b in blocks
-               if b.count("T~150.0.nc") == 2]
-    assert len(targets) == 1, plan[-3000:]
+    # the batch of the two 150 s runs, from the workflow's own sweeps (workflow/sweeps.py)
+    files = [workdir / "config" / name for name in ("config.yaml", "workflow.yaml", "quick.yaml")]
+    plan = Sweeps(load_config_files([*files, workdir / "kill.yaml"]))
+    targets = [f"results/runs/{aero}/batch~{ident}" for (aero, ident), runs in plan.batches.items()
+               if [r.t_end for r in runs] == [150.0, 150.0]]
+    assert len(targets) == 1, plan.batches
     target = targets[0]
+    planned = snakemake(workdir, "-n", target, *config).stdout
+    assert planned_jobs(planned).get("simulate_batch") == 1, planned[-3000:]
     process = start_snakemake(workdir, "--cores", "1", target, *config, log=tmp_path / "snakemake.log")
     folder = workdir / target
     try:
@@ -255,7 +268,7 @@ def test_a_killed_batch_leaves_no_complete_looking_output_and_is_rerun(tmp_path)
             assert ds.attrs["status"] == "ok" and float(ds["time"].values[-1]) > 149.9
 
 
-#: When the quick DAG is killed: shares of the jobs it plans at the start (36) done, counted
+#: When the quick DAG is killed: shares of the jobs it plans at the start (50) done, counted
 #: over the calls. Chosen by progress, not by time, so that a slower machine kills at the
 #: same stages: after the first run batches, in the middle of the fan-out, among the summaries
 #: and figures.
@@ -299,7 +312,8 @@ def test_a_sweep_killed_three_times_and_resumed_equals_the_uninterrupted_run(qui
                 if (total and done + (int(steps[-1][0]) if steps else 0) >= share * total
                         and incomplete_outputs(workdir)):  # a job is running: the kill hits it
                     break
-                assert process.poll() is None, f"call {call} ended before {share:.0%} of the jobs:\n" + log.read_text()[-3000:]
+                assert process.poll() is None, \
+                    f"call {call} ended before {share:.0%} of the jobs:\n" + log.read_text()[-3000:]
                 assert time.monotonic() < deadline, f"call {call} never reached {share:.0%} of the jobs"
                 time.sleep(0.1)
         finally:
@@ -343,7 +357,8 @@ BAD_CONFIGS = {
     "negative U": ("U: -3.0\n", "config key 'U': -3.0 is out of range; valid: (0, 100] m s-1"),
     "gust amplitude >= 1": ("sweeps:\n  gust:\n    cases:\n      - {U: 19.0, amplitudes: [0.05, 1.0]}\n",
                             "config key 'sweeps.gust.cases[0].amplitudes[1]': 1.0 is out of range; valid: [0, 1)"),
-    "empty grid": ("sweeps:\n  stiffness:\n    k_alpha2: []\n", "config key 'sweeps.stiffness.k_alpha2': the grid is empty"),
+    "empty grid": ("sweeps:\n  stiffness:\n    k_alpha2: []\n",
+                   "config key 'sweeps.stiffness.k_alpha2': the grid is empty"),
     "t_end <= 0": ("sweeps:\n  twins:\n    t_end: 0.0\n",
                    "config key 'sweeps.twins.t_end': 0.0 is out of range; valid: (0, 100000] s"),
     "fewer renormalisations than segments": (
@@ -351,7 +366,8 @@ BAD_CONFIGS = {
         "config key 'sweeps.lyapunov.benettin.renormalisations': 3 is below sweeps.lyapunov.benettin.segments = 4; "
         "valid: >= segments"),
     "branch switching from a period-2 orbit": (
-        "sweeps:\n  period_doubling:\n    orbits:\n      - {U: 21.5, low: 21.8, high: 22.0, returns: 2, switch_at: 21.8}\n",
+        "sweeps:\n  period_doubling:\n    orbits:\n"
+        "      - {U: 21.5, low: 21.8, high: 22.0, returns: 2, switch_at: 21.8}\n",
         "config key 'sweeps.period_doubling.orbits[0].returns': 2 with switch_at; valid: 1"),
     "a period-doubling grid outside its bracket": (
         "sweeps:\n  period_doubling:\n    orbits:\n      - {U: 21.5, low: 21.3, high: 21.7, grid: [21.5, 21.8]}\n",

@@ -116,14 +116,33 @@ def batch_configs(wildcards) -> dict:
     return {run.name: SW.run_config(run) for run in SW.batch(wildcards.aero, wildcards.batch)}
 
 
+def write_logged(output: str, log: str, text: str) -> None:
+    """Write ``text`` to ``output`` atomically, and say so in the job's log."""
+    write_text(output, text)
+    write_text(log, f"wrote {output}\n")
+
+
 def write_configs(output: str, log: str, configs) -> None:
-    """Write a run configuration (RunConfig) or a manifest ({name: RunConfig}) atomically,
-    and say so in the log."""
+    """Write a run configuration (RunConfig.dump) or a manifest ({name: RunConfig};
+    dump_manifest) atomically, and say so in the log."""
     if isinstance(configs, dict):
         dump_manifest(output, configs)
     else:
         configs.dump(output)
     write_text(log, f"wrote {output}\n")
+
+
+def copy_files(sources, targets, log: str) -> None:
+    """Copy each source to its target atomically (a killed copy leaves no target)."""
+    for source, target in zip(sources, targets):
+        with atomic_path(target) as partial:
+            shutil.copyfile(source, partial)
+    write_text(log, "copied " + ", ".join(f"{s} -> {t}" for s, t in zip(sources, targets)) + "\n")
+
+
+EFFECTIVE_CONFIG_HEADER = (
+    "# Effective config of this workflow run (config/config.yaml, config/workflow.yaml and\n"
+    "# any --configfile/--config overrides, merged and validated).\n")
 
 
 def parameter_options(aero: str) -> str:

@@ -40,10 +40,10 @@ rule effective_config:
         report("results/config.yaml", caption="../report/config.rst", category="Configuration"),
     params:
         text=yaml.safe_dump({"run_configuration": BASE.to_mapping(), **WF}, sort_keys=False),
+    log:
+        "results/logs/effective_config.log",
     run:
-        write_text(output[0],
-            "# Effective config of this workflow run (config/config.yaml, config/workflow.yaml and\n"
-            "# any --configfile/--config overrides, merged and validated).\n" + params.text)
+        write_logged(output[0], log[0], EFFECTIVE_CONFIG_HEADER + params.text)
 
 
 #: Figures copied into docs/figures/ for the README (`snakemake --cores 2 docs_figures`).
@@ -59,7 +59,7 @@ rule docs_figures:
     output:
         figures=[f"docs/figures/workflow_{name}.png" for name in DOCS_FIGURES],
         table="docs/reproduction.md",
+    log:
+        "results/logs/docs_figures.log",
     run:
-        for source, target in zip([*input.figures, input.table], [*output.figures, output.table]):
-            with atomic_path(target) as partial:
-                shutil.copyfile(source, partial)
+        copy_files([*input.figures, input.table], [*output.figures, output.table], log[0])

@@ -53,5 +53,5 @@ rule sensitivity_study:
     conda:
         ENVIRONMENT
     shell:
-        "python -m analysis sensitivity {input.parts} --out {output[0]} --table {output.table}"
+        "python -m analysis sensitivity {input.parts} --out {output.data} --table {output.table}"
         " --figure {output.png} > {log} 2>&1"

@@ -1,0 +1,194 @@
+"""workflow/sweeps.py without Snakemake: the runs of each sweep, their configurations, names
+and batches, and the messages of a bad config."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from solver.parameters import RunConfig, default_mapping, dump_manifest, load_manifest, merge
+from workflow import sweeps
+from workflow.sweeps import ConfigError, Run, Sweeps, canonical, grid_values
+
+from ..integration.workflow_run import REPO
+
+CONFIG_FILES = [REPO / "config" / name for name in ("config.yaml", "workflow.yaml")]
+QUICK_FILES = [*CONFIG_FILES, REPO / "config" / "quick.yaml"]
+
+
+@pytest.fixture(scope="module")
+def default_config() -> dict:
+    return sweeps.load_config_files(CONFIG_FILES)
+
+
+@pytest.fixture(scope="module")
+def quick() -> Sweeps:
+    return Sweeps(sweeps.load_config_files(QUICK_FILES))
+
+
+def with_changes(config: dict, changes: dict) -> dict:
+    return merge(config, changes)
+
+
+# ----------------------------------------------------------------------------- grids
+def test_a_range_grid_has_no_float_noise_and_snaps_zero():
+    assert grid_values({"start": 15.0, "stop": 15.7, "step": 0.1}, "k")[-1] == 15.7  # not 15.700000000000001
+    assert 0.0 in grid_values({"start": -0.3, "stop": 0.3, "step": 0.06}, "k")  # -0.3 + 5 * 0.06 = 5.6e-17
+    assert grid_values([2.0, 1.0, 2.0], "k") == [1.0, 2.0]
+    assert canonical(-0.0) == 0.0 and str(canonical(-0.0)) == "0.0"
+    with pytest.raises(ConfigError, match="config key 'k': start 2 > stop 1 gives an empty grid"):
+        grid_values({"start": 2.0, "stop": 1.0, "step": 0.1}, "k")
+
+
+# ----------------------------------------------------------------------------- the sweeps
+def test_the_quick_sweeps_have_the_config_grids(quick):
+    config = sweeps.load_config_files(QUICK_FILES)["sweeps"]
+    bif = config["bifurcation"]
+    assert len(quick.bifurcation_coarse) == len(grid_values(bif["U"], "U")) * len(bif["branches"])
+    assert {r.branch for r in quick.bifurcation_coarse} == {1, -1}
+    assert [r.k_alpha2 for r in quick.stiffness_runs if r.U == quick.stiffness_U[0]] == quick.stiffness_k
+    # every twin pair: same run but the plunge, larger by plunge_offset
+    for reference, twin in quick.twins.values():
+        assert twin == reference.with_(h0=reference.h0 + quick.twin_offset)
+    # the gust sweep holds the zero-amplitude reference at every speed it visits
+    speeds = {r.U for r in quick.gust_runs}
+    assert {r.U for r in quick.gust_runs if r.gust == 0.0} == speeds
+
+
+def test_every_run_name_is_unique_and_looked_up_not_parsed(quick):
+    names = [(r.aero, r.name) for r in quick.static_runs]
+    assert len(set(names)) == len(names) == len(quick.static_runs)
+    for run in quick.static_runs:
+        assert quick.run_named(run.aero, run.name) is run
+    for run in quick.wake_runs:
+        assert quick.run_named("wake", run.name) == run
+    with pytest.raises(ValueError, match="is not a run of this workflow config"):
+        quick.run_named("strip", "U~99.0_a0~0.1_h0~0.0_g~0.0_k2~500.0_T~1.0")
+
+
+# ----------------------------------------------------------------------------- runs as data
+def test_a_run_config_sets_the_run_keys_and_only_the_changes_that_matter_to_its_model(default_config):
+    config = with_changes(default_config, {"lattice": {"n_chord": 6}, "initial_state": {"alpha_dot": 0.25},
+                                           "x_ea": 0.09})
+    sw = Sweeps(config)
+    run = Run("strip", 18.0, -0.1, 0.01, 0.05, 400.0, 12.0)
+    mapping = sw.run_config(run).to_mapping()
+    assert (mapping["U"], mapping["t_end"], mapping["aero"], mapping["k_alpha2"]) == (18.0, 12.0, "strip", 400.0)
+    assert (mapping["initial_state"]["alpha"], mapping["initial_state"]["h"]) == (-0.1, 0.01)
+    assert mapping["gust"]["amplitude"] == 0.05
+    # a parameter and a run key of the base configuration reach every run ...
+    assert mapping["x_ea"] == 0.09 and mapping["initial_state"]["alpha_dot"] == 0.25
+    # ... the lattice only a UVLM run: a strip run's file does not depend on it
+    assert mapping["lattice"] == default_mapping()["lattice"]
+    assert sw.run_config(run.with_(aero="uvlm")).to_mapping()["lattice"]["n_chord"] == 6
+    assert mapping["numerics"]["settle_stop"] is False
+    assert sw.run_config(run.with_(settle=True)).to_mapping()["numerics"]["settle_stop"] is True
+
+
+def test_a_gust_free_run_keeps_the_default_gust_section(default_config):
+    sw = Sweeps(with_changes(default_config, {"gust": {"front_time": 2.5}}))
+    run = Run("strip", 18.0, 0.1, 0.0, 0.0, 500.0, 5.0)
+    assert sw.run_config(run).to_mapping()["gust"] == {**default_mapping()["gust"], "amplitude": 0.0}
+    assert sw.run_config(run.with_(gust=0.1)).to_mapping()["gust"]["front_time"] == 2.5
+
+
+def test_configs_and_manifests_give_back_the_same_configs_bit_for_bit(quick, tmp_path):
+    """What the workflow writes is what the solver reads: equal dataclasses, float for float
+    (a 1e-06-style float included, which YAML 1.1 would read as a string)."""
+    runs = quick.static_runs[:5]
+    configs = {r.name: quick.run_config(r) for r in runs}
+    odd = RunConfig.from_mapping(merge(configs[runs[0].name].to_mapping(), {"numerics": {"corrector_tol": 1e-9}}))
+    configs[runs[0].name] = odd
+    dump_manifest(tmp_path / "m.yaml", configs)
+    assert load_manifest(tmp_path / "m.yaml") == configs
+    odd.dump(tmp_path / "one.yaml")
+    assert RunConfig.load(tmp_path / "one.yaml") == odd
+
+
+def test_a_bad_manifest_names_the_file_and_the_run(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("runs:\n  first: {U: 18.0}\n  second: {U: -1.0}\n", encoding="utf-8")
+    with pytest.raises(ValueError, match=r"run manifest .*bad.yaml', run 'second': config key 'U': -1.0 is out of"):
+        load_manifest(bad)
+    bad.write_text("runs: {}\n", encoding="utf-8")
+    with pytest.raises(ValueError, match="non-empty mapping 'runs'"):
+        load_manifest(bad)
+    with pytest.raises(ValueError, match="run name 'a/b' is not a plain file name"):
+        dump_manifest(tmp_path / "x.yaml", {"a/b": RunConfig()})
+
+
+# ----------------------------------------------------------------------------- batches
+def test_batches_cover_every_run_once_and_stay_near_runs_per_job(quick):
+    assert quick.runs_per_job > 1
+    members = [r for runs in quick.batches.values() for r in runs]
+    assert sorted(members) == quick.static_runs
+    assert all(1 <= len(runs) <= 2 * quick.runs_per_job for runs in quick.batches.values())
+    for (aero, ident), runs in quick.batches.items():
+        assert {r.aero for r in runs} == {aero} and len({r.t_end for r in runs}) == 1
+        assert quick.batch(aero, ident) is runs
+        assert {quick.run_target(r) for r in runs} == {f"results/runs/{aero}/batch~{ident}"}
+
+
+def test_one_more_grid_point_regroups_only_its_own_batch():
+    """Content-defined cuts: the batches of the other points keep their ids (no rerun)."""
+    config = sweeps.load_config_files(QUICK_FILES)
+    before = Sweeps(config)
+    grid = before.stiffness_k
+    after = Sweeps(with_changes(config, {"sweeps": {"stiffness": {"k_alpha2": [*grid, grid[-1] * 2]}}}))
+    changed = set(after.batches) ^ set(before.batches)
+    assert 1 <= len(changed) <= 4, changed  # at most the two batches of the new point, old and new id each
+    assert all(after.batch_of[r] == before.batch_of[r] for r in before.bifurcation_coarse)
+
+
+def test_the_refinement_plan_adds_and_extends_runs_and_batches_them(quick, tmp_path):
+    plan = tmp_path / "plan.json"
+    first = quick.bifurcation_U[0]
+    plan.write_text(json.dumps({"extend": [[first, 1]], "refine_U": [first + 0.25]}), encoding="utf-8")
+    final = quick.bifurcation_runs(plan)
+    extended = [r for r in final if r.U == first and r.branch == 1]
+    assert [r.t_end for r in extended] == [quick.bifurcation_extended_t_end]
+    refined = [r for r in final if r.U == canonical(first + 0.25)]
+    assert sorted(r.branch for r in refined) == sorted(quick.branches)
+    for run in refined + extended:
+        assert quick.run_named(run.aero, run.name) == run and run in quick.batch_of
+    assert len(final) == len(quick.bifurcation_coarse) + len(quick.branches)
+
+
+def test_the_readings_study_plans_each_reading_for_its_listed_models(quick):
+    parts = quick.sensitivity_parts()
+    assert "results/analysis/sensitivity/strip/as-read.nc" in parts
+    assert len(parts) == len(set(parts)) and all(p.split("/")[3] in quick.sensitivity["models"] for p in parts)
+
+
+# ----------------------------------------------------------------------------- bad configs
+BAD = {
+    "an unknown key": ({"sweeps": {"bifurcation": {"t_ned": 20}}}, "unknown config key 'sweeps.bifurcation.t_ned'"),
+    "an empty grid": ({"sweeps": {"stiffness": {"k_alpha2": []}}},
+                      "config key 'sweeps.stiffness.k_alpha2': the grid is empty; valid: a list of values or a range"),
+    "a gust amplitude >= 1 (the solver's range, by $ref)": (
+        {"sweeps": {"gust": {"cases": [{"U": 19.0, "amplitudes": [0.05, 1.0]}]}}},
+        "config key 'sweeps.gust.cases[0].amplitudes[1]': 1.0 is out of range; valid: [0, 1)"),
+    "a non-number": ({"sweeps": {"dynamics": {"t_end": "long"}}},
+                     "config key 'sweeps.dynamics.t_end': 'long' is not a number; valid: (0, 100000] s"),
+    "a run key out of range": ({"U": -3.0}, "config key 'U': -3.0 is out of range; valid: (0, 100] m s-1"),
+    "an unknown top-level key": ({"sweep": {}}, "unknown config key 'sweep'; valid keys: run configuration U,"),
+    "a figure speed off its sweep": ({"figures": {"decay_U": 99.0}},
+                                     "config key 'figures.decay_U': 99 m/s is not a point of sweeps.bifurcation.U"),
+    "a zero initial pitch": ({"initial_state": {"alpha": 0.0}}, "config key 'initial_state.alpha': 0 gives no branch"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_a_bad_config_names_the_key_and_the_valid_range(default_config, case):
+    changes, message = BAD[case]
+    with pytest.raises(ConfigError) as error:
+        Sweeps(with_changes(default_config, changes))
+    assert message in str(error.value)
+
+
+def test_command_line_config_values_are_typed_again():
+    """`--config 'lattice={n_chord: 8}'` reaches Snakemake as strings (YAML BaseLoader)."""
+    config = {"lattice": {"n_chord": 4, "n_span": 14}, "U": 18.0}
+    sweeps.retype_command_line_config(config, {"lattice": {"n_chord": "8"}, "U": 20.0})
+    assert config == {"lattice": {"n_chord": 8, "n_span": 14}, "U": 18.0}
