@@ -4,6 +4,7 @@ and batches, and the messages of a bad config."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -11,8 +12,7 @@ from solver.parameters import RunConfig, default_mapping, dump_manifest, load_ma
 from workflow import sweeps
 from workflow.sweeps import ConfigError, Run, Sweeps, canonical, grid_values
 
-from ..integration.workflow_run import REPO
-
+REPO = Path(__file__).resolve().parents[2]
 CONFIG_FILES = [REPO / "config" / name for name in ("config.yaml", "workflow.yaml")]
 QUICK_FILES = [*CONFIG_FILES, REPO / "config" / "quick.yaml"]
 
@@ -155,7 +155,8 @@ def test_the_refinement_plan_adds_and_extends_runs_and_batches_them(quick, tmp_p
     assert len(final) == len(quick.bifurcation_coarse) + len(quick.branches)
 
 
-def test_the_readings_study_plans_each_reading_for_its_listed_models(quick):
+def test_the_readings_study_plans_each_reading_for_its_listed_models(quick, monkeypatch):
+    monkeypatch.chdir(REPO)  # the readings file's path is relative to the workflow's folder, as in Snakemake
     parts = quick.sensitivity_parts()
     assert "results/analysis/sensitivity/strip/as-read.nc" in parts
     assert len(parts) == len(set(parts)) and all(p.split("/")[3] in quick.sensitivity["models"] for p in parts)
@@ -165,7 +166,7 @@ def test_the_readings_study_plans_each_reading_for_its_listed_models(quick):
 BAD = {
     "an unknown key": ({"sweeps": {"bifurcation": {"t_ned": 20}}}, "unknown config key 'sweeps.bifurcation.t_ned'"),
     "an empty grid": ({"sweeps": {"stiffness": {"k_alpha2": []}}},
-                      "config key 'sweeps.stiffness.k_alpha2': the grid is empty; valid: a list of values or a range"),
+                      "config key 'sweeps.stiffness.k_alpha2': the grid is empty; valid: a non-empty list"),
     "a gust amplitude >= 1 (the solver's range, by $ref)": (
         {"sweeps": {"gust": {"cases": [{"U": 19.0, "amplitudes": [0.05, 1.0]}]}}},
         "config key 'sweeps.gust.cases[0].amplitudes[1]': 1.0 is out of range; valid: [0, 1)"),
