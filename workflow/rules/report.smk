@@ -10,7 +10,7 @@ rule reproduction:
         gust="results/analysis/gust.nc",
         stiffness="results/analysis/stiffness.nc",
         lyapunov="results/analysis/lyapunov.nc",
-        equilibria=_EQUILIBRIA,
+        equilibria="results/analysis/equilibria.nc",
         period_doubling=PD_FILES,
         lifetimes=LIFETIMES_TABLE,
         sources=ANALYSIS_SOURCES,
@@ -18,7 +18,6 @@ rule reproduction:
         csv=report("results/reproduction.csv", caption="../report/reproduction.rst", category="Reproduction"),
         md="results/reproduction.md",
     params:
-        equilibria=_equilibria_option,
         settings=ANALYSIS_SETTINGS,
         twin_U=number_text(TWIN_U[0]),
         period_doubling=(" --period-doubling " + " ".join(PD_FILES)) if PD_FILES else "",
@@ -26,9 +25,11 @@ rule reproduction:
         "results/logs/reproduction.log",
     benchmark:
         "results/benchmarks/reproduction.tsv"
+    conda:
+        ENVIRONMENT
     shell:
         "python -m analysis reproduce --bifurcation {input.bifurcation} --dynamics {input.dynamics}"
-        " --gust {input.gust} --stiffness {input.stiffness} --lyapunov {input.lyapunov}{params.equilibria}"
+        " --gust {input.gust} --stiffness {input.stiffness} --lyapunov {input.lyapunov} --equilibria {input.equilibria}"
         "{params.period_doubling}"
         " --twin-U {params.twin_U} --lifetimes {input.lifetimes} {params.settings} --csv {output.csv} --md {output.md} > {log} 2>&1"
 
@@ -39,10 +40,10 @@ rule effective_config:
         report("results/config.yaml", caption="../report/config.rst", category="Configuration"),
     params:
         text=yaml.safe_dump({"run_configuration": BASE.to_mapping(), **WF}, sort_keys=False),
+    log:
+        "results/logs/effective_config.log",
     run:
-        write_text(output[0],
-            "# Effective config of this workflow run (config/config.yaml, config/workflow.yaml and\n"
-            "# any --configfile/--config overrides, merged and validated).\n" + params.text)
+        write_logged(output[0], log[0], EFFECTIVE_CONFIG_HEADER + params.text)
 
 
 #: Figures copied into docs/figures/ for the README (`snakemake --cores 2 docs_figures`).
@@ -58,7 +59,7 @@ rule docs_figures:
     output:
         figures=[f"docs/figures/workflow_{name}.png" for name in DOCS_FIGURES],
         table="docs/reproduction.md",
+    log:
+        "results/logs/docs_figures.log",
     run:
-        for source, target in zip([*input.figures, input.table], [*output.figures, output.table]):
-            with atomic_path(target) as partial:
-                shutil.copyfile(source, partial)
+        copy_files([*input.figures, input.table], [*output.figures, output.table], log[0])
