@@ -1,49 +1,24 @@
-"""Response analysis of run datasets: regimes, LCO peaks, spectra, Poincare sections, chaos.
+"""Analysis of the wing's runs and of its dynamics, in subpackages by concern.
 
-Modules, one concern each:
+- :mod:`analysis.settings`   :class:`AnalysisSettings`, built from ``settings.schema.yaml``
+  (every threshold with type, default, unit, range and reason)
+- :mod:`analysis.dynamics`   the :class:`~analysis.dynamics.State` / :class:`~analysis.dynamics.Dynamics`
+  protocols and reference systems with known answers
+- :mod:`analysis.response`   one run in, numbers out: transients, Poincare sections,
+  classification, spectra, chaos diagnostics, lifetimes; summaries of sweeps
+- :mod:`analysis.stability`  equilibria and continuation, linear stability, periodic orbits
+- :mod:`analysis.wing`       the one home of the wing adapters (the coupled solver through
+  the generic methods above)
+- :mod:`analysis.paper`      the comparison with the paper, its values as data (``paper.yaml``)
+- :mod:`analysis.figures`    the workflow's figures
+- :mod:`analysis.cli`        the command line, ``python -m analysis --help``
 
-- :mod:`analysis.runs`        run validation, status, branch label, time derivatives
-- :mod:`analysis.settings`    :class:`AnalysisSettings`, every threshold with unit and default
-- :mod:`analysis.transients`  transient cut and settling detection
-- :mod:`analysis.poincare`    Hermite-located Poincare sections and peaks
-- :mod:`analysis.classify`    fixed point / period-k / period>=k / aperiodic
-- :mod:`analysis.spectra`     Hann periodogram / Welch, dominant frequency, line levels in dB
-- :mod:`analysis.chaos`       the :class:`~analysis.chaos.State`/:class:`~analysis.chaos.Dynamics`
-  protocols, Benettin's Lyapunov exponent, twin-trajectory separation, the 0-1 test
-- :mod:`analysis.models`      reference systems (Lorenz, Henon, logistic, tent, Rossler) behind the protocols
-- :mod:`analysis.lifetimes`   escape times, survival, escape rate of chaotic transients (generic)
-- :mod:`analysis.wing_lifetimes`  the wing adapter of the lifetimes (``python -m analysis lifetimes``)
-- :mod:`analysis.response`    one run -> its numbers (:func:`analyse_run`)
-- :mod:`analysis.summary`     many run files -> one summary dataset (:func:`summarise_runs`)
-
-Command line: ``python -m analysis --help``. ``analysis`` may use ``solver``'s public
-API; ``solver`` never imports ``analysis``.
+Layers run one way: ``dynamics`` <- ``response``, ``stability`` (generic: they import
+only the protocols) <- ``wing`` <- ``paper``, ``figures`` <- ``cli``. ``analysis`` may use
+``solver``'s public API; ``solver`` never imports ``analysis`` (tests/unit/test_layout.py).
 """
 
-from .chaos import Dynamics, State, benettin_lyapunov, separation_exponent, twin_separation, zero_one_test
-from .classify import Classification, classify_response
-from .poincare import lco_amplitudes, poincare_section
-from .response import RunAnalysis, analyse_run
+from .response.response import RunAnalysis, analyse_run
 from .settings import AnalysisSettings
-from .spectra import power_spectrum, spectral_lines
-from .summary import run_summary, summarise_runs
 
-__all__ = [
-    "AnalysisSettings",
-    "Classification",
-    "Dynamics",
-    "RunAnalysis",
-    "State",
-    "analyse_run",
-    "benettin_lyapunov",
-    "classify_response",
-    "lco_amplitudes",
-    "poincare_section",
-    "power_spectrum",
-    "run_summary",
-    "separation_exponent",
-    "spectral_lines",
-    "summarise_runs",
-    "twin_separation",
-    "zero_one_test",
-]
+__all__ = ["AnalysisSettings", "RunAnalysis", "analyse_run"]

@@ -13,8 +13,8 @@ Kinds (paper figure in brackets): ``wake`` [3], ``polar`` [4], ``heave`` [5],
 speed) and ``basin_fractions`` (issue 8), and ``lifetimes``, the survival of chaotic
 transients (issue 17).
 
-The numbers drawn come from :mod:`analysis` (summaries, :func:`analysis.response.analyse_run`,
-:mod:`analysis.reproduction`); nothing here changes them.
+The numbers drawn come from :mod:`analysis` (summaries, :func:`analysis.response.response.analyse_run`,
+:mod:`analysis.paper.reproduction`); nothing here changes them.
 """
 
 from __future__ import annotations
@@ -31,12 +31,17 @@ from solver.cli import output_path
 from solver.coupled import checkpoint_run
 from solver.io import atomic_path, read_dataset, read_run
 
-from .basins import read_basin_map
-from .reproduction import (
-    UNKNOWN_REGIMES, bifurcation_speeds, gust_outcomes, read_equilibria, read_lifetimes_table, read_lyapunov_table,
+from .paper.reproduction import (
+    UNKNOWN_REGIMES,
+    bifurcation_speeds,
+    gust_outcomes,
+    read_equilibria,
+    read_lifetimes_table,
+    read_lyapunov_table,
 )
+from .response.summary import read_summary
 from .settings import AnalysisSettings
-from .summary import read_summary
+from .wing.basins import read_basin_map
 
 #: matplotlib.pyplot, imported (with the Agg backend) by :func:`draw` only, so that
 #: ``python -m analysis`` commands that draw nothing do not pay for it.
@@ -308,7 +313,7 @@ def figure_stiffness_histories(args) -> plt.Figure:
 # ----------------------------------------------------------------------------- sweeps over U
 def _stability_speeds(args, equilibria: xr.Dataset | None) -> dict:
     """Speeds from the stability machinery (equilibria.nc and the period-doubling JSONs)."""
-    from .reproduction import read_period_doublings, stability_speeds
+    from .paper.reproduction import read_period_doublings, stability_speeds
 
     return stability_speeds(equilibria, read_period_doublings(getattr(args, "period_doubling", None)))
 
@@ -417,7 +422,7 @@ def _mark_verdicts(ax, summary: xr.Dataset) -> None:
             ax.text(U, 0.90 if through else 0.86, f"{t:.0f} s", transform=top, fontsize=5, ha="center", va="top")
 
 
-#: Marker, colour and row (axes fraction) of each kind of :data:`analysis.lifetimes.KINDS`.
+#: Marker, colour and row (axes fraction) of each kind of :data:`analysis.response.lifetimes.KINDS`.
 _KIND_STYLE = {"chaotic attractor": ("^", "tab:olive", 0.97), "transient chaos": ("v", "tab:red", 0.93),
                "regular": ("o", "0.5", 0.97)}
 
@@ -569,7 +574,7 @@ def figure_gust_jump_map(args) -> plt.Figure:
 # ----------------------------------------------------------------------------- dynamics
 def figure_dynamics(args) -> plt.Figure:
     """Fig. 9: per speed, time history, phase portrait, power spectrum and Poincare section."""
-    from .response import analyse_run
+    from .response.response import analyse_run
 
     settings = args.settings
     runs = sorted((read_run(p) for p in _require(args.runs, "--runs RUN.nc ...", "dynamics")), key=_speed_of)
@@ -620,7 +625,7 @@ def figure_dynamics(args) -> plt.Figure:
 
 def figure_separation(args) -> plt.Figure:
     """Fig. 10: growth of the separation d(t) between twin runs (initial plunge offset d0)."""
-    from .chaos import run_separation, separation_exponent
+    from .response.chaos import run_separation, separation_exponent
 
     paths = _require(args.pairs, "--pairs REFERENCE TWIN [...]", "separation")
     if len(paths) % 2:
@@ -781,7 +786,7 @@ def _cell_edges(values: np.ndarray) -> np.ndarray:
 
 def figure_basin_fractions(args) -> plt.Figure:
     """Beyond the paper (issue 8): per speed, the share of the initial-state grid each attractor takes."""
-    from .basins import attractor_fractions
+    from .wing.basins import attractor_fractions
 
     basins = read_basin_map(_require(args.basins, "--basins BASINS.nc", "basin_fractions"))
     shares = attractor_fractions(basins)

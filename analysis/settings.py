@@ -17,7 +17,7 @@ __all__ = ["AnalysisSettings"]
 
 @dataclass(frozen=True)
 class AnalysisSettings:
-    """Settings of :func:`analysis.classify.classify_response` and :func:`analysis.response.analyse_run`.
+    """Settings of :func:`analysis.response.classify.classify_response` and :func:`analysis.response.response.analyse_run`.
 
     Attributes (units; default; why)
     --------------------------------

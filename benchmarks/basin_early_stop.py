@@ -22,8 +22,8 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from analysis.basins import attractor_label
-from analysis.response import analyse_run
+from analysis.response.response import analyse_run
+from analysis.wing.basins import attractor_label
 from solver import Parameters, simulate
 from solver.io import write_text
 

@@ -1,7 +1,7 @@
 # Readings of the paper's unstated or ambiguous choices (issue 14), for the sensitivity study:
 #   python -m analysis sensitivity-reading --readings config/readings.yaml --reading NAME --aero uvlm --out F.nc
 #   snakemake --cores 2 sensitivity            (every reading x model, then results/analysis/sensitivity.nc)
-# Schema: analysis/readings.schema.yaml (every key, its unit and meaning). Each reading is a named set
+# Schema: analysis/paper/readings.schema.yaml (every key, its unit and meaning). Each reading is a named set
 # of changes to the run configuration (dotted keys of solver/config.schema.yaml). Before anything is
 # computed, x_ea is recalibrated so that the reading's static divergence speed is
 # target_divergence_speed (R1), so every reading honours R1 and differs in what comes after it.

@@ -36,7 +36,7 @@ sweeps:
     t_end: 20.0
   lyapunov:                   # largest Lyapunov exponent against U (beyond the paper)
     U: {start: 22.0, stop: 32.0, step: 1.0}
-    benettin:                 # renormalised twin (analysis.chaos.wing_lyapunov)
+    benettin:                 # renormalised twin (analysis.wing.chaos.wing_lyapunov)
       transient: 5.0          # s
       interval: 0.1           # s between renormalisations
       renormalisations: 150

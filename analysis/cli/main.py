@@ -10,12 +10,12 @@ Commands (``--help`` on each lists its options with units):
 - ``spectrum RUN.nc --out F.nc``                  power spectrum of one run, lines in the attributes
 - ``separation REF.nc TWIN.nc --out D.nc``        twin-run separation d(t) and its fitted exponent
 - ``lyapunov --model lorenz``                     Benettin's exponent of a reference system, as JSON
-- ``lifetimes --U 22 --aero strip --out L.nc``    lifetimes of the wing's chaotic transients (analysis.wing_lifetimes)
+- ``lifetimes --U 22 --aero strip --out L.nc``    lifetimes of the wing's chaotic transients (analysis.wing.lifetimes)
 - ``figure KIND --out FIG.png ...``               one workflow figure, PNG and PDF (analysis.figures)
 - ``plan-refinement``, ``lyapunov-table``, ``reproduce``   the workflow's sweep refinement, twin-separation
-  table and reproduction table R1-R14 (analysis.reproduction)
+  table and reproduction table R1-R14 (analysis.paper.reproduction)
 - ``equilibria``, ``stability``, ``floquet``       static branches and their stability, bifurcation
-  speeds, periodic orbits and Floquet multipliers (analysis.cli_stability)
+  speeds, periodic orbits and Floquet multipliers (analysis.cli.stability)
 
 Analysis settings are changed with ``--set name=value`` (see ``analysis.settings``),
 e.g. ``--set transient=5 --set k_max=32``. Bad input gives a one-line error and exit 2.
@@ -34,13 +34,21 @@ import numpy as np
 from solver.cli import output_path, run
 from solver.io import provenance, read_run, write_dataset, write_text
 
-from .chaos import benettin_lyapunov, lyapunov_dataset, run_separation, separation_exponent, wing_lyapunov
-from .models import HenonMap, LogisticMap, LorenzFlow, VectorState
-from .poincare import poincare_section
-from .response import analyse_run
-from .settings import AnalysisSettings
-from .summary import SWEEP_DIMS, summarise_runs
-from .transients import cut_transient
+from .. import figures
+from ..dynamics.models import HenonMap, LogisticMap, LorenzFlow, VectorState
+from ..paper import reproduction, sensitivity
+from ..paper.reproduction import write_table
+from ..response.chaos import benettin_lyapunov, lyapunov_dataset, run_separation, separation_exponent
+from ..response.poincare import poincare_section
+from ..response.response import analyse_run
+from ..response.summary import SWEEP_DIMS, summarise_runs
+from ..response.transients import cut_transient
+from ..settings import AnalysisSettings
+from ..wing.basins import IC_AXES, basin_map, basin_rows, read_basin_map
+from ..wing.chaos import wing_lyapunov
+from ..wing.lifetimes import wing_escape, wing_lifetimes
+from . import stability
+from .stability import wing_parameters
 
 
 def _settings(pairs: Sequence[str] | None) -> AnalysisSettings:
@@ -78,8 +86,6 @@ def cmd_summarise(args: argparse.Namespace) -> int:
 
 
 def cmd_basins(args: argparse.Namespace) -> int:
-    from .basins import IC_AXES, basin_map
-
     axes = [next((k for k, v in IC_AXES.items() if v[0] == name), name) for name in args.axes]
     basins = basin_map(args.runs, _settings(args.set), axes=axes, match_tol=args.match_tol)
     write_dataset(basins, args.out)
@@ -89,9 +95,6 @@ def cmd_basins(args: argparse.Namespace) -> int:
 
 
 def cmd_basins_table(args: argparse.Namespace) -> int:
-    from .basins import basin_rows, read_basin_map
-    from .reproduction import write_table
-
     basins = read_basin_map(args.basins)
     rows = basin_rows(basins)
     header = ("R2 and R8 of Ghommem et al. (2012) in the light of the basin maps "
@@ -202,12 +205,9 @@ _WING_ALIGNMENT = 10
 def _lyapunov_wing(args: argparse.Namespace) -> int:
     """Benettin's exponent of the coupled wing at --U, as JSON and (--out) a one-speed netCDF
     that ``lyapunov-table --benettin`` gathers."""
-    from .cli_stability import _params
-    from .wing_lifetimes import wing_escape
-
     if args.U is None:
         raise ValueError("--model wing needs --U (m/s)")
-    params = _params(args.param)
+    params = wing_parameters(args.param)
     transient = 5.0 if args.transient is None else args.transient
     interval = 0.1 if args.interval is None else args.interval
     offset = 1e-6 if args.perturbation is None else args.perturbation
@@ -241,18 +241,14 @@ def _lyapunov_wing(args: argparse.Namespace) -> int:
 
 
 def cmd_lifetimes(args: argparse.Namespace) -> int:
-    from .cli_stability import _params
-    from .figures import draw
-    from .wing_lifetimes import wing_lifetimes
-
-    ds = wing_lifetimes(_params(args.param), args.U, aero=args.aero, n_runs=args.n, horizon=args.horizon, t0=args.t0,
+    ds = wing_lifetimes(wing_parameters(args.param), args.U, aero=args.aero, n_runs=args.n, horizon=args.horizon, t0=args.t0,
                         seed_time=args.seed_time, spread=args.spread, initial_state=args.initial_state,
                         seed=args.seed, settings=_settings(args.set),
                         log=None if args.quiet else lambda line: print(line, file=sys.stderr))
     write_dataset(ds, args.out)
     print(f"wrote {args.out}: {ds.attrs['fit']}", file=sys.stderr)
     if args.figure:
-        draw("lifetimes", argparse.Namespace(lifetimes=args.out, out=args.figure, dpi=150, label=None))
+        figures.draw("lifetimes", argparse.Namespace(lifetimes=args.out, out=args.figure, dpi=150, label=None))
     return 0
 
 
@@ -360,20 +356,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     # The workflow's figures and reproduction table (issue 6): figure, plan-refinement,
     # lyapunov-table, reproduce (figures imports matplotlib only when it draws).
-    from . import figures, reproduction
-
     figures.register(sub, set_help)
     reproduction.register(sub, set_help)
 
     # Equilibria, stability and periodic orbits (issue 5): equilibria, stability, floquet.
-    from .cli_stability import register as register_stability
-
-    register_stability(sub)
+    stability.register(sub)
 
     # The readings study (issue 14): sensitivity-reading, sensitivity.
-    from .sensitivity import register as register_sensitivity
-
-    register_sensitivity(sub)
+    sensitivity.register(sub)
     return parser
 
 
@@ -381,6 +371,3 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code (2 for bad input)."""
     return run(build_parser(), argv)
 
-
-if __name__ == "__main__":
-    sys.exit(main())

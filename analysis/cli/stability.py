@@ -29,8 +29,16 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from solver import Parameters
 from solver.cli import output_path
 from solver.io import write_dataset, write_text
+
+from ..dynamics.bifurcation_models import RosslerFlow, VanDerPolType
+from ..dynamics.models import VectorState
+from ..stability.periodic import FlowPeriodMap, approach_orbit, continue_with_halving, locate_period_doubling, shoot
+from ..wing.equilibria import wing_branches
+from ..wing.orbits import continue_wing_orbit, locate_wing_period_doubling, wing_orbit, wing_period_two
+from ..wing.stability import locate_wing_bifurcations, wing_crossing, wing_equilibria, wing_spectrum
 
 #: (branch, eigenvalue kind, direction) of each ``stability --locate`` target.
 LOCATE = {
@@ -69,25 +77,19 @@ def _emit(result: dict, path: str | None) -> None:
     print(text)
 
 
-def _params(pairs: Sequence[str] | None):
-    from solver import Parameters
-
+def wing_parameters(pairs: Sequence[str] | None):
     params = Parameters()
     return params.updated(list(pairs)) if pairs else params
 
 
 def cmd_equilibria(args: argparse.Namespace) -> int:
-    from .equilibria import wing_equilibria
-
-    params = _params(args.param)
+    params = wing_parameters(args.param)
     speeds = args.speeds or list(np.arange(args.U_min, args.U_max + 1e-9, args.dU))
     ds, found = wing_equilibria(params, args.aero, speeds, stability=not args.no_stability,
                                 mirror_lower=False if args.all_branches else None, strict=args.strict, log=_log)
     if args.locate:
         if args.no_stability:
             raise ValueError("--locate needs the stability (drop --no-stability)")
-        from .equilibria import locate_wing_bifurcations
-
         locate_wing_bifurcations(ds, params, args.aero, tol=args.tol, found=found, log=_log)
     write_dataset(ds, args.out)
     _log(f"wrote {args.out}: {dict(ds.sizes)}; pitchfork at U_s = {ds.attrs['pitchfork_speed']:.6g} m/s")
@@ -97,9 +99,7 @@ def cmd_equilibria(args: argparse.Namespace) -> int:
 
 
 def cmd_stability(args: argparse.Namespace) -> int:
-    from .stability import wing_crossing, wing_spectrum
-
-    params = _params(args.param)
+    params = wing_parameters(args.param)
     if args.locate:
         branch, kind, direction = LOCATE[args.locate]
         if args.low is None or args.high is None:
@@ -111,8 +111,6 @@ def cmd_stability(args: argparse.Namespace) -> int:
         return 0
     if args.U is None:
         raise ValueError("give --U (m/s), or --locate with --low/--high")
-    from .equilibria import wing_branches
-
     x = np.zeros(2)
     if args.branch != "trivial":
         x = wing_branches(params, args.aero, U_max=args.U + 1.0).equilibrium(args.branch, args.U)
@@ -125,14 +123,10 @@ def cmd_stability(args: argparse.Namespace) -> int:
 
 
 def cmd_floquet(args: argparse.Namespace) -> int:
-    from .bifurcation_models import RosslerFlow, VanDerPolType
-    from .models import VectorState
-    from .periodic import FlowPeriodMap, approach_orbit, continue_with_halving, locate_period_doubling, shoot, wing_orbit
-
     if args.system == "wing":
         if args.U is None:
             raise ValueError("--system wing needs --U (m/s)")
-        params = _params(args.param)
+        params = wing_parameters(args.param)
         if args.pd and not (args.pd[0] < args.pd[1]):
             raise ValueError(f"--pd needs LOW < HIGH (m/s), got {args.pd}")
         if args.switch_at is not None and args.returns not in (None, 1):
@@ -143,8 +137,6 @@ def cmd_floquet(args: argparse.Namespace) -> int:
                                        returns=1 if args.switch_at is not None else args.returns, log=_log)
         switched = {}
         if args.switch_at is not None:
-            from .periodic import continue_wing_orbit, wing_period_two
-
             first = {args.U: (orbit, period_map)}
             continue_with_halving(first, args.switch_at,
                                   lambda entry, U: continue_wing_orbit(*entry, params, U, aero=args.aero, log=_log),
@@ -153,8 +145,6 @@ def cmd_floquet(args: argparse.Namespace) -> int:
             orbit, period_map = wing_period_two(*first[args.switch_at], params, aero=args.aero, log=_log)
         result = {"system": "wing", "aero": args.aero, "U": orbit.parameter, **orbit.as_dict(), **switched}
         if args.pd:
-            from .periodic import locate_wing_period_doubling
-
             crossing, orbits = locate_wing_period_doubling(
                 orbit, period_map, params, args.pd[0], args.pd[1], aero=args.aero,
                 tol=0.01 if args.tol is None else args.tol, grid=args.grid, log=_log)

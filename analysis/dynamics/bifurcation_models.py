@@ -1,15 +1,15 @@
-"""Small flows with known bifurcations, behind :class:`analysis.chaos.Dynamics`.
+"""Small flows with known bifurcations, behind :class:`analysis.dynamics.protocols.Dynamics`.
 
-They verify :mod:`analysis.equilibria`, :mod:`analysis.stability` and
-:mod:`analysis.periodic` through the very calls the wing uses (``advance``,
-``vector``, ``with_vector`` on :class:`analysis.models.VectorState`).
+They verify :mod:`analysis.stability.equilibria`, :mod:`analysis.stability` and
+:mod:`analysis.stability.periodic` through the very calls the wing uses (``advance``,
+``vector``, ``with_vector`` on :class:`analysis.dynamics.models.VectorState`).
 
 Every flow integrates with the classical fourth-order Runge--Kutta method. ``advance``
 accepts any duration ``T >= 0``: it takes ``n = ceil(T / max_step)`` equal steps of
 ``T / n``, so the map ``Phi_T`` is defined for every ``T`` (the shooting methods need the
 period as a continuous unknown) and its error is ``O(max_step^4)`` (``max_step = 1e-3``
 gives ~1e-12 on the orbits used here). ``dt`` is ``max_step``: the step of the one-step
-map that :func:`analysis.stability.linear_stability` linearises. ``rhs(x)`` is the vector
+map that :func:`analysis.stability.linear.linear_stability` linearises. ``rhs(x)`` is the vector
 field and ``residual(x, p)`` the static residual of the family (for continuation).
 
 - :class:`PitchforkFlow`: ``x' = (p - p0) x - x^3``.
@@ -29,7 +29,7 @@ import numpy as np
 
 from .models import VectorState
 
-__all__ = ["PitchforkFlow", "CubicOscillator", "VanDerPolType", "RosslerFlow", "lee_price_wong_parameters"]
+__all__ = ["PitchforkFlow", "CubicOscillator", "VanDerPolType", "RosslerFlow"]
 
 
 @numba.njit(cache=True)
@@ -184,25 +184,3 @@ class RosslerFlow(_RK4Flow):
         return np.array(_rk4_rossler(float(x[0]), float(x[1]), float(x[2]), self.a, self.b, self.c, h, n))
 
 
-def lee_price_wong_parameters(*, semi_chord: float = 0.5, pitch_frequency: float = 20.0, rho: float = 1.225,
-                              mass_ratio: float = 100.0, a_h: float = -0.5, x_alpha: float = 0.25,
-                              r_alpha: float = 0.5, frequency_ratio: float = 0.2):
-    """``solver.Parameters`` of the classic 2-DOF airfoil of Lee, Price & Wong (Prog. Aerosp.
-    Sci. 35, 1999) for the Wagner strip model: ``mu = m / (pi rho b^2)``, elastic axis at
-    ``a_h`` semichords aft of mid-chord, ``x_alpha`` (CG aft of the EA, semichords),
-    radius of gyration ``r_alpha`` (semichords), ``omega_xi / omega_alpha``, no structural
-    damping, linear springs, a 1 m strip (so span totals are per-metre values).
-    Dimensional choices (any give the same reduced speed): ``semi_chord`` (m),
-    ``pitch_frequency`` ``omega_alpha`` (rad/s), ``rho`` (kg/m^3). Their linear flutter
-    speed is ``U* = U / (b omega_alpha) = 6.2851``."""
-    from solver import Parameters
-
-    b = float(semi_chord)
-    mass = mass_ratio * math.pi * rho * b * b
-    inertia = mass * (r_alpha * b) ** 2
-    return Parameters.from_mapping({
-        "rho": rho, "chord": 2 * b, "span": 1.0, "x_ea": b * (1.0 + a_h), "x_alpha": x_alpha,
-        "m_wing": mass, "m_total": mass, "I_alpha": inertia, "c_h": 0.0, "c_alpha": 0.0,
-        "k_h0": mass * (frequency_ratio * pitch_frequency) ** 2, "k_alpha0": inertia * pitch_frequency ** 2,
-        "k_alpha2": 0.0, "strip": {"lift_slope": 2 * math.pi, "finite_span_factor": 1.0},
-    })

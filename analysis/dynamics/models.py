@@ -1,14 +1,14 @@
 """Small reference systems with known answers, behind the same state API as the wing.
 
 - :class:`VectorState`: a state that is just a vector and a time; satisfies
-  :class:`analysis.chaos.State`.
+  :class:`analysis.dynamics.protocols.State`.
 - :class:`LorenzFlow` (fixed-step classical RK4), :class:`HenonMap`,
-  :class:`LogisticMap`: satisfy :class:`analysis.chaos.Dynamics`, so
-  :func:`analysis.chaos.benettin_lyapunov` is verified on them through the very code
+  :class:`LogisticMap`: satisfy :class:`analysis.dynamics.protocols.Dynamics`, so
+  :func:`analysis.response.chaos.benettin_lyapunov` is verified on them through the very code
   path the coupled wing uses.
 - :class:`TentMap`: the open tent map ``x -> s min(x, 1-x)``, s > 2, whose chaotic saddle
   in [0, 1] loses points at the escape rate ln(s/2) and has the exponent ln s; with a
-  vectorised :meth:`TentMap.iterate` for :func:`analysis.lifetimes.map_escape_times`.
+  vectorised :meth:`TentMap.iterate` for :func:`analysis.response.lifetimes.map_escape_times`.
 - :func:`rossler_run`: the Rossler flow integrated with scipy's DOP853 and sampled
   densely into a run-shaped dataset (variables ``x, y, z`` and their rates), for the
   Poincare and classification code.

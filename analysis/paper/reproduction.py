@@ -1,6 +1,6 @@
 """The paper's results R1-R14 (MODEL.md §6) against ours, and the sweep refinement they share.
 
-From the workflow's aggregates (``results/analysis/*.nc``, made by :func:`analysis.summary.summarise_runs`):
+From the workflow's aggregates (``results/analysis/*.nc``, made by :func:`analysis.response.summary.summarise_runs`):
 
 - :func:`response_labels` - one label per speed of a branch (regime, period, sign of the static offset);
 - :func:`refinement_plan` - the speeds to add between neighbouring points whose labels differ,
@@ -30,8 +30,9 @@ import xarray as xr
 from solver.cli import output_path
 from solver.io import atomic_path, provenance, read_dataset, read_run, write_dataset, write_text
 
-from .lifetimes import lifetimes_table
-from .summary import read_summary
+from ..response.chaos import run_separation, separation_exponent
+from ..response.lifetimes import lifetimes_table
+from ..response.summary import read_summary
 
 __all__ = [
     "SpeedEstimate",
@@ -247,14 +248,12 @@ def bifurcation_speeds(summary: xr.Dataset, branch: float = 1.0) -> dict[str, Sp
 def separation_table(pairs: Sequence[tuple[str, str]]) -> xr.Dataset:
     """Twin-separation exponents over U from ``(reference run, twin run)`` file pairs.
 
-    For each pair, ``d(t)`` over the structural state (:func:`analysis.chaos.run_separation`)
+    For each pair, ``d(t)`` over the structural state (:func:`analysis.response.chaos.run_separation`)
     and the slope of ``ln d`` over its automatically found linear region
-    (:func:`analysis.chaos.separation_exponent`). Where ``d`` is not positive at every sample
+    (:func:`analysis.response.chaos.separation_exponent`). Where ``d`` is not positive at every sample
     (both runs settled onto the same fixed point to the last bit) or does not grow, the
     exponent is NaN and ``note`` says why. Dims ``U``.
     """
-    from .chaos import run_separation, separation_exponent
-
     if not pairs:
         raise ValueError("pairs must hold at least one (reference, twin) pair")
     rows = []
@@ -410,7 +409,7 @@ def _chaotic_speeds(sources) -> list[str]:
 
 
 def _lifetime_kinds(lifetimes: xr.Dataset | None) -> dict[float, str]:
-    """``{U: verdict}`` of a lifetimes table (:func:`analysis.lifetimes.lifetimes_table`), by speed."""
+    """``{U: verdict}`` of a lifetimes table (:func:`analysis.response.lifetimes.lifetimes_table`), by speed."""
     if lifetimes is None or "verdict" not in lifetimes:
         return {}
     return {_canonical(U): str(v) for U, v in zip(lifetimes["U"].values, lifetimes["verdict"].values)}
@@ -552,7 +551,7 @@ def reproduction_table(
     """The rows R1-R14 (MODEL.md §6): paper value, ours from time marching, ours from the
     stability machinery where ``equilibria`` (and ``period_doubling``: the JSON results of
     ``python -m analysis floquet --system wing --pd``) are given, and the difference.
-    ``lifetimes`` (:func:`analysis.lifetimes.lifetimes_table`) gives R7 each speed's kind
+    ``lifetimes`` (:func:`analysis.response.lifetimes.lifetimes_table`) gives R7 each speed's kind
     from its measured lifetimes, in place of the single runs' verdicts."""
     speeds = bifurcation_speeds(bifurcation, 1.0)
     stability = stability_speeds(equilibria, period_doubling)

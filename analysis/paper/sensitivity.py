@@ -2,7 +2,7 @@
 bifurcation speeds.
 
 A *reading* is a named set of changes to the run configuration (``config/readings.yaml``,
-schema ``analysis/readings.schema.yaml``). For each reading and aerodynamic model:
+schema ``analysis/paper/readings.schema.yaml``). For each reading and aerodynamic model:
 
 1. the changes are applied to the default configuration;
 2. the elastic axis ``x_ea`` is recalibrated so that the static divergence speed is the
@@ -11,7 +11,7 @@ schema ``analysis/readings.schema.yaml``). For each reading and aerodynamic mode
    axis while the axis moves, so ``x_alpha`` follows (and ``cg_held_parallel_axis`` moves
    ``I_alpha`` too, by the parallel-axis theorem with the wing mass);
 4. the static equilibria and their stability are computed on the speed grid and the
-   bifurcation speeds it brackets are located (:mod:`analysis.equilibria`): the
+   bifurcation speeds it brackets are located (:mod:`analysis.stability.equilibria`): the
    pitchfork U_s, the Hopf speed U_H and its frequency f_H, the restabilisation speed U_R
    and the static points at 22 and 32 m/s (R3, R8).
 
@@ -43,8 +43,9 @@ from solver.cli import output_path
 from solver.io import existing_file, provenance, read_dataset, write_dataset, write_text
 from solver.parameters import load_yaml
 
-from .equilibria import locate_wing_bifurcations, steady_loads_function, wing_equilibria
-from .figures import _pyplot, _save
+from ..figures import _pyplot, _save
+from ..wing.equilibria import steady_loads_function
+from ..wing.stability import locate_wing_bifurcations, wing_equilibria
 
 #: Speeds (m/s) whose static points the paper gives: R3 (22 m/s) and R8 (32 m/s).
 STATIC_POINT_SPEEDS = (22.0, 32.0)
@@ -86,7 +87,7 @@ class ReadingsFile:
 
 @cache
 def _schema() -> dict:
-    return load_yaml(resources.files("analysis").joinpath("readings.schema.yaml").read_text(encoding="utf-8"))
+    return load_yaml(resources.files("analysis.paper").joinpath("readings.schema.yaml").read_text(encoding="utf-8"))
 
 
 def load_readings(path: str | Path) -> ReadingsFile:
@@ -264,8 +265,8 @@ def collect(paths: Sequence[str | Path]) -> xr.Dataset:
 # ----------------------------------------------------------------------------- table and figure
 @cache
 def paper_values() -> dict:
-    """The paper's numbers (``analysis/paper.yaml``)."""
-    return load_yaml(resources.files("analysis").joinpath("paper.yaml").read_text(encoding="utf-8"))
+    """The paper's numbers (``analysis/paper/paper.yaml``)."""
+    return load_yaml(resources.files("analysis.paper").joinpath("paper.yaml").read_text(encoding="utf-8"))
 
 
 def _cell(value: float, digits: int = 2) -> str:

@@ -2,7 +2,7 @@
 
 The Lyapunov and twin-trajectory functions talk to a system only through two small
 protocols, :class:`Dynamics` and :class:`State`. The reference systems of
-:mod:`analysis.models` (Lorenz flow, Henon and logistic maps) implement them, and so will
+:mod:`analysis.dynamics.models` (Lorenz flow, Henon and logistic maps) implement them, and so will
 the coupled-wing solver's state (wing, wake and integrator history), so the code path
 verified on the reference systems is the one the wing uses.
 
@@ -16,19 +16,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Callable, Protocol, Sequence, TypeVar, Union, runtime_checkable
+from typing import Callable, Sequence, Union
 
 import numpy as np
 import xarray as xr
 
+from ..dynamics.protocols import Dynamics, State
+
 __all__ = [
-    "State",
-    "Dynamics",
     "weighted_norm",
     "LyapunovEstimate",
     "benettin_lyapunov",
-    "structural_weights",
-    "wing_lyapunov",
     "lyapunov_dataset",
     "twin_separation",
     "run_separation",
@@ -37,43 +35,6 @@ __all__ = [
     "ZeroOneResult",
     "zero_one_test",
 ]
-
-
-# --------------------------------------------------------------------------- protocols
-
-StateT = TypeVar("StateT", bound="State")
-
-
-@runtime_checkable
-class State(Protocol):
-    """A complete, restartable state of a dynamical system.
-
-    ``time`` is the system time (s for flows, iteration count for maps). ``vector()``
-    returns a flat float64 view of the *full* state (for the wing: structure, wake and
-    integrator history), used only to measure and to set distances. ``with_vector(v)``
-    returns a new state, otherwise identical to this one, whose full state is ``v``
-    (same shape as ``vector()``).
-    """
-
-    time: float
-
-    def copy(self) -> "State": ...
-
-    def vector(self) -> np.ndarray: ...  # flat float64 view of the full state (for distances)
-
-    def with_vector(self, v: np.ndarray) -> "State": ...  # a new state whose full state is v
-
-
-@runtime_checkable
-class Dynamics(Protocol[StateT]):
-    """Something that advances a :class:`State` in time.
-
-    ``advance`` returns a new state and leaves its argument untouched. For flows
-    ``duration`` is in seconds (or the system's time unit); for maps it is the number of
-    iterations.
-    """
-
-    def advance(self, state: StateT, duration: float) -> StateT: ...  # returns a new state
 
 
 # --------------------------------------------------------------------------- norms
@@ -294,54 +255,6 @@ def benettin_lyapunov(
         renormalisation_interval=interval,
         perturbation_size=d0,
     )
-
-
-# --------------------------------------------------------------------------- the wing
-
-def structural_weights(state) -> np.ndarray:
-    """Weights of the solver ``State`` that count only its current structural value ``y(i)``
-    (h, h_dot, alpha, alpha_dot with weight 1, SI units). The Hamming history and the wake
-    are perturbed and renormalised with the rest but do not enter the distance, so the
-    distance means the same thing whatever the length of the wake."""
-    weights = np.zeros(state.vector().size)
-    for name, block, _ in state.vector_layout():
-        if name == "history.y":
-            weights[block.start:block.start + 4] = 1.0
-    return weights
-
-
-def wing_lyapunov(params, U: float, *, aero: str = "uvlm", initial_state: Sequence[float] | None = None,
-                  transient: float = 5.0, interval: float = 0.1,
-                  n_renormalisations: int = 150, plunge_offset: float = 1e-6, alignment: int = 10,
-                  n_segments: int = 10) -> LyapunovEstimate:
-    """Largest Lyapunov exponent (1/s) of the coupled wing at ``U`` (m/s) by Benettin's method.
-
-    The reference starts from ``initial_state`` ([h, h_dot, alpha, alpha_dot] in SI units;
-    default the config's default initial condition) and is marched ``transient`` seconds
-    (onto its attractor); the twin is the reference with its plunge larger by
-    ``plunge_offset`` (m, as the paper's Fig. 10), every renormalisation pulls the whole twin
-    state (wing, Hamming history and wake) back along the separation to that size, every
-    ``interval`` seconds; distance by :func:`structural_weights`. The run's own numerics
-    (time step, corrector) are used, so the exponent is that of the runs of the sweep.
-    ``transient`` and ``interval`` are rounded to whole time steps (``interval`` to at least
-    one); the estimate records the interval used.
-    """
-    from solver import CoupledDynamics
-
-    if not (math.isfinite(transient) and transient >= 0):
-        raise ValueError(f"transient must be a finite number >= 0; got {transient!r}")
-    for name, value in (("interval", interval), ("plunge_offset", plunge_offset)):
-        if not (math.isfinite(value) and value > 0):
-            raise ValueError(f"{name} must be a finite number > 0; got {value!r}")
-    dynamics = CoupledDynamics(params, U=U, aero=aero)
-    transient = round(transient / dynamics.dt) * dynamics.dt
-    interval = max(1, round(interval / dynamics.dt)) * dynamics.dt
-    start = dynamics.initial_state(None if initial_state is None else list(initial_state))
-    reference = dynamics.advance(start, transient) if transient > 0 else start
-    offset = reference.perturb("h", plunge_offset).vector() - reference.vector()
-    return benettin_lyapunov(dynamics, reference, renormalisation_interval=interval,
-                             n_renormalisations=n_renormalisations, perturbation=offset,
-                             weights=structural_weights, alignment=alignment, n_segments=n_segments)
 
 
 def lyapunov_dataset(estimates: Sequence[tuple[float, LyapunovEstimate]], *, transient: float,

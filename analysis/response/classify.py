@@ -5,7 +5,7 @@ The order of the tests is part of the method:
 1. ``check_run``: a failed run is "failed"; NaNs in a run marked ok raise ``ValueError``.
 2. The transient cut; too few samples left is "too short".
 3. Fixed point: the state stays in a narrow band about its final value
-   (:func:`analysis.transients.fixed_point_settling`); a run that decays to zero lands
+   (:func:`analysis.response.transients.fixed_point_settling`); a run that decays to zero lands
    here, never in period-1 (its section points would converge too).
 4. Poincare section; fewer than ``min_points`` crossings is "too short".
 5. Periodicity (:func:`find_period`): the smallest k <= k_max with
@@ -38,10 +38,10 @@ import numpy as np
 import xarray as xr
 from scipy.cluster.hierarchy import fcluster, linkage
 
+from ..settings import AnalysisSettings
 from .chaos import zero_one_test
 from .poincare import poincare_section
 from .runs import check_run
-from .settings import AnalysisSettings
 from .transients import NOT_SETTLED, Settling, cut_transient, fixed_point_settling, running_mean_settling
 
 __all__ = ["Classification", "PeriodSearch", "find_period", "count_clusters", "section_tolerance",

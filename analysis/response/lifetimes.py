@@ -32,11 +32,11 @@ map, iterates the map itself:
   likelihood gives ``kappa = 0``; :attr:`LifetimeFit.lifetime_lower_bound` is then the
   one-sided 95 % bound ``exposure / 3`` ("rule of three": ``exp(-kappa exposure) = 0.05``);
 - :func:`survivor_lyapunov` measures Benettin's exponent
-  (:func:`analysis.chaos.benettin_lyapunov`) only on trajectories that stay in the
+  (:func:`analysis.response.chaos.benettin_lyapunov`) only on trajectories that stay in the
   aperiodic set through the whole measurement window: a trajectory that escapes during
   it would mix the exponent of the attractor it lands on into that of the saddle.
 
-Verified on the open tent map (:class:`analysis.models.TentMap`), whose escape rate is
+Verified on the open tent map (:class:`analysis.dynamics.models.TentMap`), whose escape rate is
 ``ln(s/2)`` and whose exponent on the saddle is ``ln s`` exactly (``tests/unit/test_lifetimes.py``).
 """
 
@@ -49,7 +49,8 @@ from typing import Callable, Sequence
 import numpy as np
 import xarray as xr
 
-from .chaos import Dynamics, LyapunovEstimate, State, benettin_lyapunov
+from ..dynamics.protocols import Dynamics, State
+from .chaos import LyapunovEstimate, benettin_lyapunov
 
 __all__ = ["LifetimeFit", "escape_rate_fit", "survival_curve", "map_escape_times", "Escaped",
            "SurvivorLyapunov", "survivor_lyapunov", "lifetime_dataset", "lifetimes_table", "lifetime_kind",
@@ -219,7 +220,7 @@ class Escaped(Exception):
 
 
 class _Guarded:
-    """A :class:`~analysis.chaos.Dynamics` that raises :class:`Escaped` when the advanced
+    """A :class:`~analysis.dynamics.protocols.Dynamics` that raises :class:`Escaped` when the advanced
     state satisfies ``escaped`` (the reference and the twin alike: they stay within the
     renormalisation distance of each other)."""
 
@@ -261,7 +262,7 @@ def survivor_lyapunov(dynamics: Dynamics, states: Sequence[State], escaped: Call
                       alignment: int = 10, **benettin) -> SurvivorLyapunov:
     """Benettin's exponent on the trajectories still in the aperiodic set through the window.
 
-    Each state is run through :func:`analysis.chaos.benettin_lyapunov` (``transient``,
+    Each state is run through :func:`analysis.response.chaos.benettin_lyapunov` (``transient``,
     ``alignment``, ``renormalisation_interval``, ``n_renormalisations`` and the other
     keywords as there) with the dynamics guarded by ``escaped``: a trajectory for which
     ``escaped(state)`` holds after any advance (the transient included) is discarded.

@@ -8,7 +8,7 @@ time, and each state variable ``x`` is the cubic Hermite interpolant of ``x`` an
 ``dx/dt`` there. Both are exact for cubics, so the crossing time and the section state
 have O(dt^4) error (verified in the tests). Derivatives come from the dataset
 (``alpha_dot`` for ``alpha``, ...) or, where absent (``alpha_ddot``, ``h_ddot``), from
-4th-order finite differences (:func:`analysis.runs.time_derivative`).
+4th-order finite differences (:func:`analysis.response.runs.time_derivative`).
 """
 
 from __future__ import annotations

@@ -2,10 +2,10 @@
 
 :func:`analyse_run` is what the summary applies to every run file. The pieces:
 
-- :func:`analysis.classify.classify_response` - regime and settling;
+- :func:`analysis.response.classify.classify_response` - regime and settling;
 - :func:`static_response` - mean alpha and h over the settled part (a whole number of
   orbits for periodic responses, so the mean carries no phase bias), with the branch sign;
-- :func:`analysis.poincare.lco_amplitudes` - largest maximum and smallest minimum of alpha
+- :func:`analysis.response.poincare.lco_amplitudes` - largest maximum and smallest minimum of alpha
   and h after settling (the paper's Fig. 8);
 - :func:`response_spectrum` - the spectrum of alpha, by the method suited to the regime.
 """
@@ -18,10 +18,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import xarray as xr
 
+from ..settings import AnalysisSettings
 from .classify import Classification, classify_response
 from .poincare import lco_amplitudes
 from .runs import run_status
-from .settings import AnalysisSettings
 from .spectra import SpectralLines, power_spectrum, spectral_lines
 from .transients import cut_transient
 

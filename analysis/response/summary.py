@@ -14,7 +14,7 @@ Variables (units in their attributes): ``regime``, ``period_number``, ``period``
 ``settling_time``, ``mean_alpha``, ``mean_h``, ``branch_sign``, ``alpha_max``,
 ``alpha_min``, ``h_max``, ``h_min``, ``frequency``, levels of ``2f``, ``3f``, ``f/2``,
 ``f/4``, ``zero_one_K``, ``aperiodic_until`` and ``verdict`` (how long any aperiodic
-motion held: :attr:`analysis.classify.Classification.verdict`), ``lyapunov_exponent``, the Poincare points
+motion held: :attr:`analysis.response.classify.Classification.verdict`), ``lyapunov_exponent``, the Poincare points
 ``poincare_<state variable>`` and ``poincare_time`` over ``crossing`` (NaN-padded) with
 ``poincare_count``, and the provenance of each run (``source_file``, ``status``,
 ``solver_version``, ``git_commit``, ``command``, ``history``, ``parameters``).
@@ -33,9 +33,9 @@ import xarray as xr
 
 from solver.io import provenance, read_dataset, read_run
 
+from ..settings import AnalysisSettings
 from .response import analyse_run
 from .runs import run_branch, run_status
-from .settings import AnalysisSettings
 
 __all__ = ["SWEEP_DIMS", "PROVENANCE_ATTRIBUTES", "run_summary", "summarise_runs", "read_summary"]
 
@@ -231,6 +231,7 @@ def summarise_runs(
             raise ValueError(f"dims must be distinct names from {SWEEP_DIMS}, got {list(dims)}")
 
     if parallel:
+        # dask is optional here: only --parallel summaries load it
         import dask
 
         reduced = list(dask.compute(*(dask.delayed(_reduce_file)(f, s) for f in files)))

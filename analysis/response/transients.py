@@ -9,7 +9,7 @@ Two questions are kept apart:
 
   * :func:`fixed_point_settling` - the state stays in a band around its final value
     (static equilibria);
-  * Poincare recurrence (:func:`analysis.classify.find_period`) - successive section points
+  * Poincare recurrence (:func:`analysis.response.classify.find_period`) - successive section points
     repeat to a tolerance (periodic responses);
   * :func:`running_mean_settling` - the running mean of the section points stops
     drifting (aperiodic responses).

@@ -7,8 +7,8 @@ equilibrium of the wing is a fixed point of ``Phi`` (structure at rest, wake of 
 length, steady), and it is stable when every eigenvalue ``mu`` of the Jacobian
 ``Phi'(x*)`` has ``|mu| < 1``. The continuous-time eigenvalues are
 ``lambda = ln(mu) / dt`` (1/s), frequencies ``Im(lambda) / 2 pi`` (Hz). The code talks
-to the system only through :class:`analysis.chaos.Dynamics` and
-:class:`analysis.chaos.State` (``advance``, ``vector``, ``with_vector``), so the small
+to the system only through :class:`analysis.dynamics.protocols.Dynamics` and
+:class:`analysis.dynamics.protocols.State` (``advance``, ``vector``, ``with_vector``), so the small
 models of the tests and the wing go through the same lines.
 
 Linearisation (:class:`OneStepMap`): finite differences of ``Phi^m`` (``m`` steps) in
@@ -40,7 +40,7 @@ Wing equilibria as fixed points of the discrete map (:func:`wing_equilibrium_sta
 the structure is held at a trial ``(h, alpha)`` at rest while the aerodynamic model is
 stepped (the UVLM sheds and convects its wake; a fixed-length wake converges
 geometrically), and the structural position is corrected every few steps by a Newton
-step with the steady-aeroelastic Jacobian of :mod:`analysis.equilibria` (a
+step with the steady-aeroelastic Jacobian of :mod:`analysis.stability.equilibria` (a
 Newton--Picard split: Picard iteration for the wake, Newton for the structure). The
 result is assembled into a :class:`solver.State` whose Hamming history is at rest.
 """
@@ -55,9 +55,7 @@ import numpy as np
 import scipy.optimize
 import scipy.sparse.linalg
 
-from solver.integrator import IntegrationFailure
-
-from .chaos import Dynamics, State
+from ..dynamics.protocols import Dynamics, State
 
 __all__ = [
     "active_mask",
@@ -69,25 +67,11 @@ __all__ = [
     "locate_crossing",
     "first_lyapunov_coefficient",
     "hopf_amplitude_fit",
-    "wing_dynamics",
-    "wing_equilibrium_state",
-    "EquilibriumNotFound",
-    "wing_spectrum",
-    "structural_steps",
-    "wing_crossing",
     "Crossing",
 ]
 
 #: Blocks of a solver ``State.vector()`` that are clocks, not state.
 CLOCK_KEYS = ("time",)
-
-
-class EquilibriumNotFound(ValueError):
-    """No fixed point of the coupled one-step map was reached from the given guess.
-
-    A ``ValueError`` so that the command-line runner (:func:`solver.cli.run`) reports it in
-    one line with exit code 2: the question asked (this speed, this branch) has no answer
-    the method reaches, and a traceback would not say more than the message."""
 
 
 # --------------------------------------------------------------------------- coordinates
@@ -537,241 +521,3 @@ def hopf_amplitude_fit(speeds: Sequence[float], amplitudes: Sequence[float], U_H
     return HopfFit(slope=float(coef[1]), intercept=float(coef[0]), residual=residual, criticality=kind)
 
 
-# --------------------------------------------------------------------------- the wing
-def wing_dynamics(params, U: float, aero: str = "uvlm", *, corrector_tol: float = 1e-13):
-    """``solver.CoupledDynamics`` for linearisation: the configured wing at ``U`` (m/s) with
-    the corrector converged to ``corrector_tol`` (a loose corrector would make the
-    one-step map non-smooth at the level of its tolerance, which finite differences of
-    size 1e-7 would amplify)."""
-    from solver import CoupledDynamics
-
-    tight = params.updated({"numerics.corrector_tol": corrector_tol})
-    return CoupledDynamics(tight, U=U, aero=aero)
-
-
-def structural_steps(dynamics, fraction: float = 0.25) -> int:
-    """Steps in ``fraction`` of the shortest in-vacuo structural period (at least 1)."""
-    modes = dynamics.structure.modes()
-    f_max = float(np.max(modes.natural_frequency))
-    return max(1, int(round(fraction / (f_max * dynamics.dt))))
-
-
-def _aero_arrays(state: dict[str, Any]) -> dict[str, np.ndarray]:
-    return {k: np.asarray(v, dtype=np.float64) for k, v in state.items()
-            if k not in CLOCK_KEYS and k != "step" and isinstance(v, np.ndarray)}
-
-
-def _lag_equilibrium(model, t: float, x: np.ndarray) -> np.ndarray:
-    """Aerodynamic lag states ``z`` at rest (``dz/dt = 0``) for the structural state ``x``."""
-    n = int(getattr(model, "n_states", 0))
-    if n == 0:
-        return np.zeros(0)
-    z = np.zeros(n)
-    for _ in range(20):
-        rate = np.asarray(model.loads(t, x, z)[2], dtype=np.float64)
-        if np.max(np.abs(rate)) < 1e-14 * max(1.0, np.max(np.abs(z))):
-            break
-        J = np.empty((n, n))
-        for j in range(n):
-            e = np.zeros(n)
-            e[j] = 1e-6 * max(1.0, abs(z[j]))
-            J[:, j] = (np.asarray(model.loads(t, x, z + e)[2]) - rate) / e[j]
-        z = z - np.linalg.solve(J, rate)
-    return z
-
-
-@dataclass(frozen=True)
-class EquilibriumInfo:
-    """How a wing equilibrium state was made: ``x`` = ``[h, h_dot, alpha, alpha_dot]``,
-    ``loads`` (N, N m), ``steps`` of clamped marching, ``static_residual`` (scaled, of the
-    final balance), ``aero_change`` (scaled max change of the aerodynamic state in the
-    last step)."""
-
-    x: np.ndarray
-    loads: tuple[float, float]
-    steps: int
-    static_residual: float
-    aero_change: float
-
-
-def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, jacobian: np.ndarray | None = None,
-                           update_every: int = 40, min_steps: int | None = None, max_steps: int = 3000,
-                           tol: float = 1e-12, scales: Sequence[float] = (0.01, 0.1), max_correction: float = 0.1):
-    """The fixed point of the coupled one-step map with the wing at rest near
-    ``x_guess = (h, alpha)`` (m, rad), as a ``solver.State`` at step ``N`` (Hamming phase).
-
-    The aerodynamic model is stepped with the structure held (``begin_step``, ``loads``,
-    ``accept``, as the coupled integrator calls it); every ``update_every`` steps the
-    position is corrected by ``(h, alpha) -= J^-1 R`` with the static residual
-    ``R = [(k_h(h) h + L)/k_h0, (k_alpha(alpha) alpha - M)/k_alpha0]`` of the current loads,
-    divided by ``scales`` (m, rad), and ``jacobian`` its (scaled) Jacobian, by default the
-    steady-aeroelastic one of :func:`analysis.equilibria.wing_static_problem` (the
-    unsteady loads with a long steady wake differ from the steady ones by ~1 %, so the
-    correction contracts fast). Stops when the correction and the change of the scaled
-    aerodynamic state over a step are below ``tol``, after at least ``min_steps``
-    (default: the wake's ``max_rows`` plus 40, so the wake has its full fixed length).
-    Each correction is bounded to ``max_correction`` in the scaled max-norm (0.1: 1 mm,
-    0.01 rad; the steady guess is within ~1 % of the unsteady fixed point, a few times
-    0.01 scaled on the paper's branches): next to a static bifurcation the steady
-    Jacobian is near-singular and an unbounded step sends the wing to infinity. Raises
-    :class:`EquilibriumNotFound` if the state becomes non-finite or the criteria are not
-    met in ``max_steps`` steps (no fixed point of the map near the guess; e.g. the steady
-    branch just past its pitchfork where the unsteady map's pitchfork is still ahead).
-    Returns ``(state, info)``.
-    """
-
-    from solver import HammingHistory
-    from solver import State as SolverState
-
-    params = dynamics.params
-    aero = dynamics.aero
-    sc = np.asarray(scales, dtype=np.float64)
-    if min_steps is None:
-        min_steps = (int(params.wake.max_rows) + 40) if dynamics.aero_name == "uvlm" else 4
-    h, alpha = (float(v) for v in x_guess)
-    if jacobian is None:
-        if h == 0.0 and alpha == 0.0:
-            jacobian = None  # the trivial branch: the loads vanish identically, no update needed
-        else:
-            from .equilibria import static_jacobian, wing_static_problem
-
-            problem = wing_static_problem(params, "strip" if dynamics.aero_name == "strip" else "uvlm",
-                                          h_scale=sc[0], alpha_scale=sc[1])
-            jacobian = static_jacobian(problem, problem.to_scaled(np.array([h, alpha]), dynamics.U))[:, :2]
-    k_h, k_alpha = params.k_h, params.k_alpha
-
-    def poly(c, v):
-        out = 0.0
-        for a in reversed(c):
-            out = out * v + a
-        return out
-
-    x = np.array([h, 0.0, alpha, 0.0])
-    first = dynamics.initial_state(x)  # resets the model, evaluates and accepts t = 0
-    z = _lag_equilibrium(aero, 0.0, x)
-    previous = _aero_arrays(aero.get_state())
-    lengths = {"nodes": 0.01 * params.chord}
-    change = math.inf
-    correction = math.inf if jacobian is not None else 0.0
-    residual = math.inf
-    previous_correction, growing = math.inf, 0
-    f_last = None
-    loads = (math.nan, math.nan)
-    step = 0
-    for step in range(1, max_steps + 1):
-        t = first.history.t0 + step * dynamics.dt
-        aero.begin_step(t)
-        # loads at (t, x) before accepting, as the integrator's final evaluation of a step
-        try:
-            lift, moment, z_rate = aero.loads(t, x, z)
-        except IntegrationFailure as err:
-            raise EquilibriumNotFound(f"no fixed point of the one-step map near (h, alpha) = ({h:.6g} m, "
-                                      f"{alpha:.6g} rad) at U = {dynamics.U:g} m/s: the clamped wing's state "
-                                      f"failed after {step} steps ({err})") from err
-        loads = (float(lift), float(moment))
-        f_last = np.concatenate([dynamics.structure.rhs(x, lift, moment), np.asarray(z_rate, dtype=np.float64)])
-        aero.accept(t, x, z)
-        current = _aero_arrays(aero.get_state())
-        change = 0.0
-        for key, value in current.items():
-            old = previous.get(key)
-            if old is None or old.shape != value.shape:
-                change = math.inf
-                break
-            scale = lengths["nodes"] if "nodes" in key else max(1e-3, float(np.max(np.abs(value))))
-            change = max(change, float(np.max(np.abs(value - old), initial=0.0)) / scale)
-        previous = current
-        R = np.array([(poly(k_h, x[0]) * x[0] + lift) / k_h[0], (poly(k_alpha, x[2]) * x[2] - moment) / k_alpha[0]])
-        residual = float(np.max(np.abs(R / sc)))
-        if jacobian is not None and step % update_every == 0:
-            scaled = -np.linalg.solve(jacobian, R / sc)
-            correction = float(np.max(np.abs(scaled)))
-            if not math.isfinite(correction):
-                break
-            # past the wake's fill the corrections contract geometrically; five in a row (200
-            # steps) that grow or have to be bounded mean no fixed point near, not a slow one
-            # (below tol they only fluctuate at round-off, which is convergence)
-            stalled = correction > tol and (correction >= previous_correction or correction > max_correction)
-            growing = growing + 1 if step > min_steps and stalled else 0
-            previous_correction = correction
-            if growing >= 5:
-                break
-            # bounded step; an exact zero correction (e.g. the trivial state) moves nothing
-            delta = scaled * ((max_correction / correction if correction > max_correction else 1.0) * sc)
-            x[0] += delta[0]
-            x[2] += delta[1]
-            z = _lag_equilibrium(aero, t, x)
-            continue
-        if step >= min_steps and change < tol and (jacobian is None or (correction < tol and residual < 10 * tol)):
-            break
-    else:
-        step = max_steps + 1
-    if step > max_steps or growing >= 5 or not math.isfinite(correction) or not np.all(np.isfinite(x)):
-        why = "five corrections in a row grew or were bounded" if growing >= 5 else f"not converged in {max_steps} steps"
-        raise EquilibriumNotFound(
-            f"no fixed point of the one-step map near (h, alpha) = ({h:.6g} m, {alpha:.6g} rad) at U = "
-            f"{dynamics.U:g} m/s ({why}, step {min(step, max_steps)}): last position ({x[0]:.6g} m, {x[2]:.6g} rad), "
-            f"correction {correction:.3g}, static residual {residual:.3g}, aerodynamic change {change:.3g} "
-            f"(scaled; tolerance {tol:g})")
-    y = np.concatenate([x, z])
-    rows = np.tile(y, (4, 1))
-    history = HammingHistory(first.history.t0, dynamics.dt, step, rows, np.tile(f_last, (3, 1)), np.zeros(y.size))
-    state = SolverState(history, {k: (v.copy() if isinstance(v, np.ndarray) else v)
-                                  for k, v in aero.get_state().items()}, dynamics.aero_name)
-    return state, EquilibriumInfo(x=x.copy(), loads=(float(loads[0]), float(loads[1])), steps=step,
-                                  static_residual=residual, aero_change=change)
-
-
-def wing_spectrum(params, U: float, *, aero: str = "uvlm", x_guess: Sequence[float] = (0.0, 0.0),
-                  method: str = "auto", steps: int | None = None, n_eigs: int = 4, ncv: int | None = 12,
-                  tol: float = 1e-7):
-    """Equilibrium near ``x_guess = (h, alpha)`` at speed ``U`` and its :class:`Spectrum`.
-    Returns ``(spectrum, info)`` (:class:`EquilibriumInfo`). ``steps`` for Arnoldi
-    default to a quarter of the shortest structural period; ``n_eigs`` and ``ncv`` (Arnoldi
-    basis, at least ``2 n_eigs + 1``) go to :func:`linear_stability` (measured on the UVLM at
-    22 m/s: 4 eigenvalues with a 12-vector basis converge in ~30 maps, 8 with 20 in ~110)."""
-    dynamics = wing_dynamics(params, U, aero)
-    state, info = wing_equilibrium_state(dynamics, x_guess)
-    m = structural_steps(dynamics) if steps is None else steps
-    spectrum = linear_stability(dynamics, state, steps=m, method=method, n_eigs=n_eigs, tol=tol,
-                                ncv=None if ncv is None else max(ncv, 2 * n_eigs + 1))
-    return spectrum, info
-
-
-def wing_crossing(params, *, aero: str = "uvlm", branch: str = "trivial", kind: str = "real", low: float,
-                  high: float, grid: Sequence[float] | None = None, tol: float = 0.01, direction: int = 1,
-                  branches=None, n_eigs: int = 4, ncv: int = 12, log: Callable[[str], None] | None = None) -> Crossing:
-    """Speed (m/s) where the equilibria on ``branch`` (``trivial``, ``upper``, ``lower``) lose
-    (``direction = +1``) or regain (``-1``) stability through an eigenvalue of ``kind``
-    (``real``: pitchfork/divergence, ``complex``: Hopf/flutter), located to ``tol`` m/s
-    by :func:`locate_crossing` on the one-step map's spectra (ARPACK warm-started from
-    the previous speed's leading eigenvector). ``branches``: a
-    :class:`analysis.equilibria.WingBranches` (made if not given)."""
-    from .equilibria import wing_branches
-
-    if direction not in (1, -1):
-        raise ValueError(f"direction must be +1 or -1; got {direction!r}")
-    if branch != "trivial" and branches is None:
-        branches = wing_branches(params, aero, U_min=min(5.0, low), U_max=high + 1.0)
-    warm: dict[str, np.ndarray] = {}
-
-    def margin(U: float) -> tuple[float, complex]:
-        x = np.zeros(2) if branch == "trivial" else branches.equilibrium(branch, U)
-        if x is None:
-            raise ValueError(f"branch {branch!r} does not exist at U = {U} m/s")
-        dynamics = wing_dynamics(params, U, aero)
-        try:
-            state, _ = wing_equilibrium_state(dynamics, x)
-        except EquilibriumNotFound as err:
-            raise EquilibriumNotFound(f"locating the {kind} crossing of the {branch} branch in [{low}, {high}] "
-                                      f"m/s: {err}") from err
-        spectrum = linear_stability(dynamics, state, steps=structural_steps(dynamics), n_eigs=n_eigs, ncv=ncv,
-                                    tol=1e-6, v0=warm.get("v0"))
-        if spectrum.vectors is not None and spectrum.method == "arnoldi":
-            warm["v0"] = spectrum.vectors[:, 0].real.copy()
-        growth, lam = spectrum.growth(kind)
-        if log:
-            log(f"{aero} {branch} U = {U:.6g} m/s: {kind} growth {growth:+.6g} 1/s at {lam:.6g}")
-        return direction * growth, lam
-
-    return locate_crossing(margin, low, high, tol=tol, grid=grid)

@@ -7,7 +7,7 @@ zero of the *shooting residual*::
 
 with ``Phi_T`` the system advanced by ``T``; the section row is the phase condition
 (the Poincare section of the response analysis, ``alpha_dot = 0`` for the wing). The
-unknowns are scaled (``x_i / scale_i``, :func:`analysis.stability.state_scales`) and so
+unknowns are scaled (``x_i / scale_i``, :func:`analysis.stability.linear.state_scales`) and so
 are the residual rows, so one tolerance fits all components.
 
 Period maps (:class:`FlowPeriodMap`, :class:`SteppedPeriodMap`)
@@ -48,8 +48,8 @@ from typing import Any, Callable, Sequence
 import numpy as np
 import scipy.sparse.linalg
 
-from .chaos import Dynamics, State
-from .stability import Crossing, active_mask, locate_crossing, state_scales
+from ..dynamics.protocols import Dynamics, State
+from .linear import Crossing, active_mask, locate_crossing, state_scales
 
 __all__ = [
     "FlowPeriodMap",
@@ -61,13 +61,11 @@ __all__ = [
     "orbit_bifurcation",
     "approach_orbit",
     "locate_period_doubling",
-    "wing_period_map",
-    "wing_orbit",
+    "section_crossings",
+    "attach_multipliers",
     "doubling_direction",
     "doubling_transient",
-    "wing_period_two",
-    "continue_wing_orbit",
-    "locate_wing_period_doubling",
+    "continue_with_halving",
 ]
 
 
@@ -382,11 +380,11 @@ def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: fl
                           iterations=iteration, method=method, evaluations=period_map.evaluations - start_evaluations,
                           parameter=parameter, subspace=V)
     if floquet:
-        _attach_multipliers(period_map, orbit, n_multipliers, epsilon=epsilon)
+        attach_multipliers(period_map, orbit, n_multipliers, epsilon=epsilon)
     return orbit
 
 
-def _attach_multipliers(period_map, orbit: PeriodicOrbit, n_multipliers: int, *, epsilon: float = 1e-6) -> None:
+def attach_multipliers(period_map, orbit: PeriodicOrbit, n_multipliers: int, *, epsilon: float = 1e-6) -> None:
     """Set the Floquet multipliers of a converged ``orbit`` by the method that shot it (dense
     LAPACK after dense Newton, ARPACK after Newton--Picard); their period maps count in its
     ``evaluations``."""
@@ -398,7 +396,7 @@ def _attach_multipliers(period_map, orbit: PeriodicOrbit, n_multipliers: int, *,
 
 
 # --------------------------------------------------------------------------- initial guesses
-def _section_crossings(dynamics: Dynamics, current: State, *, section: int, level: float, direction: int,
+def section_crossings(dynamics: Dynamics, current: State, *, section: int, level: float, direction: int,
                        sample: float, needed: int, t0: float, limit: float, components: slice
                        ) -> tuple[list[float], np.ndarray, State, float]:
     """March from ``current`` (time ``t0``) in steps of ``sample`` until ``needed`` crossings
@@ -458,7 +456,7 @@ def approach_orbit(dynamics: Dynamics, state: State, *, section: int, level: flo
     current = state
     for _ in range(int(round(transient / sample))):
         current = dynamics.advance(current, sample)
-    times, P, nearest, spread = _section_crossings(dynamics, current, section=section, level=level,
+    times, P, nearest, spread = section_crossings(dynamics, current, section=section, level=level,
                                                    direction=direction, sample=sample, needed=needed,
                                                    t0=transient, limit=limit, components=components)
     if returns is None:
@@ -475,7 +473,7 @@ def approach_orbit(dynamics: Dynamics, state: State, *, section: int, level: flo
 def locate_period_doubling(orbit_at: Callable[[float], PeriodicOrbit], low: float, high: float, *,
                            tol: float = 1e-6, grid: Sequence[float] | None = None) -> Crossing:
     """Parameter where the most negative real nontrivial multiplier of ``orbit_at(p)``
-    passes ``-1`` (going down) in ``[low, high]``, by :func:`analysis.stability.locate_crossing`
+    passes ``-1`` (going down) in ``[low, high]``, by :func:`analysis.stability.linear.locate_crossing`
     on the test function ``-1 - mu_min`` (< 0 before the doubling)."""
     def margin(p: float) -> tuple[float, complex]:
         rest = orbit_at(p).nontrivial()
@@ -485,69 +483,6 @@ def locate_period_doubling(orbit_at: Callable[[float], PeriodicOrbit], low: floa
 
     crossing = locate_crossing(margin, low, high, tol=tol, grid=grid)
     return crossing
-
-
-# --------------------------------------------------------------------------- the wing
-def _retime(state, dt: float):
-    new = state.copy()
-    new.history.dt = float(dt)
-    return new
-
-
-def wing_period_map(params, U: float, template, steps: int, aero: str = "uvlm", *,
-                    corrector_tol: float = 1e-12, scales: np.ndarray | None = None) -> SteppedPeriodMap:
-    """:class:`SteppedPeriodMap` of the coupled wing at ``U`` (m/s) with ``steps`` steps per
-    period: the time step ``T / steps`` is set through ``numerics.dt_factor``."""
-    from solver import CoupledDynamics
-
-    n_chord, chord = params.lattice.n_chord, params.chord
-
-    def dynamics_for(dt: float):
-        factor = dt * n_chord * U / chord
-        tight = params.updated({"numerics.dt_factor": factor, "numerics.corrector_tol": corrector_tol})
-        return CoupledDynamics(tight, U=U, aero=aero)
-
-    return SteppedPeriodMap(dynamics_for, template, steps, _retime, scales=scales)
-
-
-#: Index of ``alpha_dot`` in the solver State's vector (``history.y[0]`` comes first).
-ALPHA_DOT_INDEX = 3
-
-
-def wing_orbit(params, U: float, *, aero: str = "uvlm", initial_state: Sequence[float] = (0.0, 0.0, 0.01, 0.0),
-               transient: float = 8.0, returns: int | None = None, start=None, tol: float = 1e-9,
-               method: str = "auto", subspace: int = 6, n_multipliers: int = 8,
-               log: Callable[[str], None] | None = None) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
-    """The wing's LCO at ``U`` on the section ``alpha_dot = 0`` (downward: pitch maxima).
-
-    Time-marches from ``initial_state`` (or from the solver ``State`` ``start``, which must
-    step with the default time step at ``U``) for ``transient`` seconds, estimates the
-    period of ``returns`` section crossings (default: found from the repeating section
-    points, :func:`approach_orbit`), and shoots on the discrete map with
-    ``N = round(T / dt)`` steps per period.
-    Returns the orbit and its period map."""
-    from .stability import wing_dynamics
-
-    dynamics = wing_dynamics(params, U, aero)
-    state = dynamics.initial_state(list(initial_state)) if start is None else start
-    near, period, found = approach_orbit(dynamics, state, section=ALPHA_DOT_INDEX, direction=-1, sample=dynamics.dt,
-                                         transient=transient, returns=returns, max_time=transient + 40.0)
-    return _shoot_wing(params, U, near, period, found, dynamics.dt, aero=aero, tol=tol, method=method,
-                       subspace=subspace, n_multipliers=n_multipliers, log=log,
-                       where=f"at U = {U:g} m/s after a {transient:g} s transient")
-
-
-def _shoot_wing(params, U: float, near, period: float, returns: int, dt: float, *, aero: str, tol: float,
-                method: str, subspace: int, n_multipliers: int, log, where: str
-                ) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
-    """Shoot for the wing's orbit of ``returns`` section returns from the marched state
-    ``near`` (on the section) and its period estimate: ``N = round(T / dt)`` steps per period."""
-    period_map = wing_period_map(params, U, near, int(round(period / dt)), aero)
-    orbit = shoot(period_map, period_map.scaled(near), period, section=ALPHA_DOT_INDEX, tol=tol, method=method,
-                  subspace=subspace, floquet=False, parameter=U, log=log)
-    orbit.returns = returns
-    _accept_orbit(period_map, orbit, where, n_multipliers)
-    return orbit, period_map
 
 
 def doubling_direction(period_map, orbit: PeriodicOrbit, *, epsilon: float = 1e-6,
@@ -597,96 +532,6 @@ def doubling_transient(period: float, multiplier: float, *, growth: float = 100.
     return period * (math.log(growth) / math.log(-multiplier) + settle)
 
 
-def wing_period_two(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, *, aero: str = "uvlm",
-                    displacement: float = 0.1, transient: float | None = None, tol: float = 1e-9,
-                    method: str = "auto", subspace: int = 6, n_multipliers: int = 8,
-                    log: Callable[[str], None] | None = None) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
-    """Branch switching at a period doubling: the period-2 orbit born from the wing's
-    period-1 ``orbit`` (at its speed ``orbit.parameter``, past the doubling: a multiplier
-    ``mu < -1``).
-
-    Just past the doubling the period-1 orbit is a fixed point of the two-return map too,
-    close to the period-2 orbit, and Newton started from a time-marched state converges
-    onto whichever is nearer (:func:`distinct_returns`). Instead the orbit's section state
-    is displaced by ``displacement`` (scaled units: 0.1 is 1 mm of plunge or 1e-3 rad of
-    pitch, see :func:`analysis.stability.state_scales`) along :func:`doubling_direction`,
-    marched for ``transient`` s (default :func:`doubling_transient`) with the orbit's own
-    step, during which the displacement grows by ``|mu|`` a period and the rest of the
-    state settles, and shot as an orbit of two returns. Raises ``ValueError`` if the orbit
-    is not past a doubling, :class:`ShootingFailure` if the march does not settle (a
-    subcritical doubling) or the shooting falls back onto the period-1 orbit."""
-    U = orbit.parameter
-    if U is None:
-        raise ValueError("the orbit has no speed (orbit.parameter): shoot it with parameter=U")
-    direction, mu, residual = doubling_direction(period_map, orbit)
-    if log:
-        log(f"branch switching at U = {U:g} m/s: multiplier {mu:.5f}, eigen-residual {residual:.2e}")
-    duration = doubling_transient(orbit.period, mu) if transient is None else float(transient)
-    dynamics = period_map.dynamics(orbit.period)
-    start = period_map.state_at(orbit.x + displacement * direction, orbit.period)
-    near, period, found = approach_orbit(dynamics, start, section=ALPHA_DOT_INDEX, direction=-1, sample=dynamics.dt,
-                                         transient=duration, returns=2, max_time=duration + 40.0)
-    return _shoot_wing(params, U, near, period, found, dynamics.dt, aero=aero, tol=tol, method=method,
-                       subspace=subspace, n_multipliers=n_multipliers, log=log,
-                       where=f"switched from the period-1 orbit at U = {U:g} m/s")
-
-
-def distinct_returns(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, returns: int, *,
-                     repeat_tol: float = 1e-4) -> int:
-    """The smallest ``d`` dividing ``returns`` for which the section points of the converged
-    ``orbit`` repeat after ``d`` returns (``returns`` when they are all distinct).
-
-    Shooting for a period-k orbit can converge onto a period-d orbit (d | k) traversed k/d
-    times: it is a fixed point of the k-return map too, with multipliers the (k/d)-th
-    powers of its own, so the orbit's multiplier near -1 shows up near +1. The orbit is
-    marched for ``returns + 1`` crossings of the section alpha_dot = 0, downward (up to
-    two periods: the orbit starts on the section, where the first crossing may not count),
-    and its section points are compared to ``repeat_tol`` times the range of the
-    motion; a converged orbit repeats to its shooting tolerance, far below that."""
-    if returns <= 1:
-        return 1
-    dynamics = period_map.dynamics(orbit.period)
-    state = period_map.state_at(orbit.x, orbit.period)
-    _, P, _, spread = _section_crossings(dynamics, state, section=ALPHA_DOT_INDEX, level=0.0, direction=-1,
-                                         sample=dynamics.dt, needed=returns + 1, t0=0.0,
-                                         limit=2.0 * orbit.period, components=slice(0, 4))
-    for d in range(1, returns):
-        if returns % d == 0 and float(np.max(np.abs(P[d:] - P[:-d]))) < repeat_tol * spread:
-            return d
-    return returns
-
-
-def _accept_orbit(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, where: str, n_multipliers: int) -> None:
-    """Refuse a k-return orbit that is a shorter orbit traversed several times; then (not
-    before: they cost more than the check) attach the Floquet multipliers of one that is
-    not, as :func:`shoot` would have."""
-    k = orbit.returns or 1
-    d = distinct_returns(period_map, orbit, k)
-    if d < k:
-        raise ShootingFailure(
-            f"the period-{k} orbit {where} converged onto the period-{d} orbit traversed {k // d} times "
-            f"(its multipliers are the {k // d}-th powers of that orbit's); march longer, start nearer the "
-            f"period-{k} orbit, or switch onto it from the period-{d} orbit (wing_period_two)")
-    _attach_multipliers(period_map, orbit, n_multipliers)
-
-
-def continue_wing_orbit(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, U: float, *,
-                        aero: str = "uvlm", tol: float = 1e-9, method: str = "auto", subspace: int = 6,
-                        n_multipliers: int = 8, log: Callable[[str], None] | None = None
-                        ) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
-    """The orbit at a new speed ``U`` (m/s) from a converged one (natural-parameter
-    continuation): the previous orbit's state and period start the shooting, with the same
-    steps per period, and its Newton subspace is reused. Unstable orbits are followed too."""
-    template = period_map.state_at(orbit.x, orbit.period)
-    new_map = wing_period_map(params, U, template, period_map.steps, aero)
-    new = shoot(new_map, new_map.scaled(template), orbit.period, section=ALPHA_DOT_INDEX, tol=tol, method=method,
-                subspace=subspace, basis=orbit.subspace if method != "dense" else None,
-                floquet=False, parameter=U, log=log)
-    new.returns = orbit.returns
-    _accept_orbit(new_map, new, f"continued from {orbit.parameter:g} to {U:g} m/s", n_multipliers)
-    return new, new_map
-
-
 def continue_with_halving(known: dict, target: float, step: Callable[[Any, float], Any], *, max_halvings: int = 3,
                           log: Callable[[str], None] | None = None, _depth: int = 0) -> None:
     """Natural-parameter continuation with step halving: add ``known[target]`` by
@@ -713,27 +558,3 @@ def continue_with_halving(known: dict, target: float, step: Callable[[Any, float
     continue_with_halving(known, target, step, max_halvings=max_halvings, log=log, _depth=_depth + 1)
 
 
-def locate_wing_period_doubling(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, low: float, high: float,
-                                *, aero: str = "uvlm", tol: float = 0.01, grid: Sequence[float] | None = None,
-                                max_halvings: int = 3, log: Callable[[str], None] | None = None,
-                                **options) -> tuple[Crossing, dict]:
-    """Speed (m/s) in ``[low, high]`` where the wing's orbit branch through ``orbit``
-    (found at a speed in the bracket or near it) doubles its period, to ``tol`` m/s.
-    Natural-parameter continuation from the nearest orbit computed so far; a failed step is
-    retried through its midpoint, up to ``max_halvings`` times (then :class:`ShootingFailure`).
-    Returns the crossing and the orbits computed, by speed."""
-    orbits: dict[float, tuple[PeriodicOrbit, SteppedPeriodMap]] = {float(orbit.parameter): (orbit, period_map)}
-
-    def step(entry, U: float):
-        return continue_wing_orbit(*entry, params, U, aero=aero, log=log, **options)
-
-    def orbit_at(U: float) -> PeriodicOrbit:
-        continue_with_halving(orbits, U, step, max_halvings=max_halvings, log=log)
-        found = orbits[U][0]
-        if log:
-            log(f"{aero} orbit U = {U:.6g} m/s: T = {found.period:.8g} s, multipliers "
-                f"{np.round(found.nontrivial()[:3], 5)}")
-        return found
-
-    crossing = locate_period_doubling(orbit_at, low, high, tol=tol, grid=grid)
-    return crossing, {U: o for U, (o, _) in orbits.items()}

@@ -4,7 +4,7 @@ A basin sweep runs the wing from a grid of initial conditions at each speed (the
 workflow's ``basins`` target; typically pitch ``alpha0`` x plunge ``h0`` with the rates at
 zero). :func:`basin_map` reduces the run files to ``results/analysis/basins.nc``:
 
-1. Each run is analysed as every other run (:func:`analysis.response.analyse_run`) and
+1. Each run is analysed as every other run (:func:`analysis.response.response.analyse_run`) and
    given an **attractor label** (:func:`attractor_label`):
 
    ================  ==============================================================
@@ -44,10 +44,11 @@ import xarray as xr
 
 from solver.io import provenance, read_dataset, read_run
 
-from .response import RunAnalysis, analyse_run
-from .runs import run_status
-from .settings import AnalysisSettings
-from .summary import run_paths
+from ..paper.reproduction import Row
+from ..response.response import RunAnalysis, analyse_run
+from ..response.runs import run_status
+from ..response.summary import run_paths
+from ..settings import AnalysisSettings
 
 __all__ = ["IC_AXES", "UNLABELLED", "attractor_label", "basin_map", "attractor_fractions", "read_basin_map"]
 
@@ -370,8 +371,6 @@ def read_basin_map(path: str | os.PathLike) -> xr.Dataset:
 
 def basin_rows(basins: xr.Dataset) -> list:
     """Rows R2 and R8 of the reproduction table in the light of the basin maps."""
-    from .reproduction import Row
-
     speeds = [float(u) for u in basins["U"].values]
     rows = []
     for U in speeds:

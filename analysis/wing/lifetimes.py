@@ -1,4 +1,4 @@
-"""The wing adapter of :mod:`analysis.lifetimes`: lifetimes of the wing's chaotic transients.
+"""The wing adapter of :mod:`analysis.response.lifetimes`: lifetimes of the wing's chaotic transients.
 
 :func:`wing_lifetimes` (``python -m analysis lifetimes``):
 
@@ -11,13 +11,13 @@
 2. **Each run stops once it has settled on another attractor**: the coupled solver's
    early stop (``numerics.settle_stop``, :mod:`solver.settling`), forced on, with
    ``t_end = seed_time + horizon``.
-3. **Escape time.** Each record is classified (:func:`analysis.response.analyse_run`). A
+3. **Escape time.** Each record is classified (:func:`analysis.response.response.analyse_run`). A
    run that ends on a fixed point or a period-k orbit escaped at its settling time (the
    first settled section point), measured from the start; any other ending (aperiodic,
    period>=k, unsettled, failed) is censored at the run's end: it had not settled on an
    attractor within the horizon. The label of where it ended
-   (:func:`analysis.basins.attractor_label`) is kept.
-4. **Fit** (:func:`analysis.lifetimes.escape_rate_fit`, continuous time): the mean
+   (:func:`analysis.wing.basins.attractor_label`) is kept.
+4. **Fit** (:func:`analysis.response.lifetimes.escape_rate_fit`, continuous time): the mean
    lifetime with its standard error and the fraction still aperiodic at the horizon.
 
 Cost: ``n_runs`` runs of at most ``horizon`` seconds each (plus the seed run), at the
@@ -36,10 +36,10 @@ import xarray as xr
 from solver import CoupledDynamics, Parameters, simulate
 from solver.io import provenance
 
+from ..response.lifetimes import escape_rate_fit, lifetime_dataset
+from ..response.response import analyse_run
+from ..settings import AnalysisSettings
 from .basins import attractor_label
-from .lifetimes import escape_rate_fit, lifetime_dataset
-from .response import analyse_run
-from .settings import AnalysisSettings
 
 __all__ = ["wing_lifetimes", "wing_escape", "Escape", "ESCAPED_REGIMES"]
 
@@ -90,7 +90,7 @@ def wing_lifetimes(params: Parameters, U: float, *, aero: str = "strip", n_runs:
                    log: Callable[[str], None] | None = None) -> xr.Dataset:
     """Escape times of ``n_runs`` runs started on the aperiodic set at ``U`` (m/s), and their
     fit (module docstring). Times in s (``seed_time`` rounded to whole steps), ``spread`` in m. Returns the dataset of
-    :func:`analysis.lifetimes.lifetime_dataset` with ``U``, ``start_offset`` (m) per run and
+    :func:`analysis.response.lifetimes.lifetime_dataset` with ``U``, ``start_offset`` (m) per run and
     provenance."""
     for name, value, low in (("horizon", horizon, 0.0), ("seed_time", seed_time, 0.0), ("spread", spread, 0.0)):
         if not (isinstance(value, (int, float)) and math.isfinite(value) and value > low):

@@ -20,9 +20,9 @@ import functools
 
 import pytest
 
-from analysis.chaos import zero_one_test
-from analysis.classify import classify_response
-from analysis.models import rossler_run
+from analysis.dynamics.models import rossler_run
+from analysis.response.chaos import zero_one_test
+from analysis.response.classify import classify_response
 from analysis.settings import AnalysisSettings
 
 X_MAXIMA = AnalysisSettings(section_variable="x_dot", section_direction=-1, section_state=("x", "y", "z"))

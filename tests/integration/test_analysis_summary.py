@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from analysis.__main__ import main
-from analysis.models import synthetic_run
+from analysis.cli import main
+from analysis.dynamics.models import synthetic_run
+from analysis.response.summary import summarise_runs
 from analysis.settings import AnalysisSettings
-from analysis.summary import summarise_runs
 from solver.io import provenance, write_dataset
 
 F = 2.2
@@ -153,7 +153,7 @@ def test_parallel_reduction_gives_the_same_summary(sweep):
 
 _THREAD_STRESS = """
 import sys, dask
-from analysis.summary import summarise_runs
+from analysis.response.summary import summarise_runs
 with dask.config.set(scheduler="threads", num_workers=8):
     for _ in range(8):
         summarise_runs(sys.argv[1:], parallel=True)

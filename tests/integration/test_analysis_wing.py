@@ -1,7 +1,7 @@
 """The analysis on the coupled-wing solver itself, through its public API (strip aerodynamics).
 
 A contract test between ``solver`` and ``analysis``: the solver's ``State`` and
-``CoupledDynamics`` must satisfy :class:`analysis.chaos.State` / :class:`analysis.chaos.Dynamics`,
+``CoupledDynamics`` must satisfy :class:`analysis.dynamics.protocols.State` / :class:`analysis.dynamics.protocols.Dynamics`,
 and its run datasets must go through the analysis unchanged. The Wagner strip model
 stands in for the UVLM (cheap: ~0.4 s per 30 s of simulated time), with the full
 solver state (Hamming history y, f, te and the aerodynamic states) perturbed and
@@ -14,9 +14,10 @@ import numpy as np
 import pytest
 
 import solver
-from analysis.chaos import Dynamics, State, benettin_lyapunov
-from analysis.response import analyse_run
-from analysis.summary import summarise_runs
+from analysis.dynamics.protocols import Dynamics, State
+from analysis.response.chaos import benettin_lyapunov
+from analysis.response.response import analyse_run
+from analysis.response.summary import summarise_runs
 from solver.io import write_dataset
 
 if not all(hasattr(solver, name) for name in ("CoupledDynamics", "simulate", "Parameters", "strip_eigenvalues")):
@@ -112,7 +113,7 @@ def test_solver_runs_through_the_analysis_and_the_summary(tmp_path, oscillating_
 
 
 def test_wing_lyapunov_at_a_stable_equilibrium_is_the_leading_eigenvalue(tmp_path):
-    # The workflow's entry point (analysis.chaos.wing_lyapunov, through the CLI) must give
+    # The workflow's entry point (analysis.wing.chaos.wing_lyapunov, through the CLI) must give
     # the same answer as Benettin above on the same linear problem: from the rest state
     # (no transient), the twin offset in plunge only, whole-state renormalisation.
     # Tolerance as above (bounded phase term of a complex pair over 80 s).
@@ -140,8 +141,9 @@ def test_wing_lyapunov_at_a_stable_equilibrium_is_the_leading_eigenvalue(tmp_pat
 
 def test_lyapunov_table_joins_benettin_and_twin_speeds(tmp_path):
     # Outer join on U: a speed with only one of the two estimates keeps NaN for the other.
-    from analysis.chaos import lyapunov_dataset, wing_lyapunov
-    from analysis.reproduction import lyapunov_table
+    from analysis.paper.reproduction import lyapunov_table
+    from analysis.response.chaos import lyapunov_dataset
+    from analysis.wing.chaos import wing_lyapunov
 
     estimates = [(U, wing_lyapunov(PARAMS, U, aero="strip", initial_state=[0.0, 0.0, 0.01, 0.0], transient=0.5,
                                    interval=0.2, n_renormalisations=4, n_segments=2))

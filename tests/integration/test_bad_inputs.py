@@ -28,7 +28,7 @@ from pathlib import Path
 
 import pytest
 
-from analysis.__main__ import main as analysis_main
+from analysis.cli import main as analysis_main
 from solver.__main__ import main as solver_main
 
 from .workflow_run import ENVIRONMENT, QUICK, REPO, copy_repository

@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from analysis.models import synthetic_run
-from analysis.summary import summarise_runs
+from analysis.dynamics.models import synthetic_run
+from analysis.response.summary import summarise_runs
 from solver.io import provenance, write_dataset
 
 distributed = pytest.importorskip(

@@ -16,8 +16,8 @@ from pathlib import Path
 
 import pytest
 
-from analysis.__main__ import main as analysis_main
-from analysis.reproduction import Row, write_table
+from analysis.cli import main as analysis_main
+from analysis.paper.reproduction import Row, write_table
 from solver.__main__ import main as solver_main
 
 REPO = Path(__file__).resolve().parents[2]

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from analysis.__main__ import main
+from analysis.cli import main
 
 
 def test_lifetimes_command_writes_dataset_and_figure(tmp_path):

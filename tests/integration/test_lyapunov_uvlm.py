@@ -9,7 +9,8 @@ speed, 19 m/s) the rest state is stable, so the largest exponent must be negativ
 import numpy as np
 
 import solver
-from analysis.chaos import benettin_lyapunov, structural_weights
+from analysis.response.chaos import benettin_lyapunov
+from analysis.wing.chaos import structural_weights
 
 
 def test_benettin_on_the_uvlm_state_below_divergence_is_negative():

@@ -18,10 +18,13 @@ import pytest
 import xarray as xr
 
 import solver
-from analysis.__main__ import main
-from analysis.equilibria import continue_branch, wing_static_problem
-from analysis.periodic import orbit_bifurcation, wing_orbit
-from analysis.stability import linear_stability, structural_steps, wing_dynamics, wing_equilibrium_state
+from analysis.cli import main
+from analysis.stability.equilibria import continue_branch
+from analysis.stability.linear import linear_stability
+from analysis.stability.periodic import orbit_bifurcation
+from analysis.wing.equilibria import wing_static_problem
+from analysis.wing.orbits import wing_orbit
+from analysis.wing.stability import structural_steps, wing_dynamics, wing_equilibrium_state
 
 PARAMS = solver.Parameters()
 
@@ -106,10 +109,10 @@ def test_cli_equilibria_names_an_equilibrium_it_cannot_find(tmp_path, monkeypatc
     # computed and says so.
     import functools
 
-    import analysis.stability as stability
+    import analysis.wing.stability as wing_stability
 
-    monkeypatch.setattr(stability, "wing_equilibrium_state",
-                        functools.partial(stability.wing_equilibrium_state, max_steps=30))
+    monkeypatch.setattr(wing_stability, "wing_equilibrium_state",
+                        functools.partial(wing_stability.wing_equilibrium_state, max_steps=30))
     out = tmp_path / "equilibria.nc"
     capsys.readouterr()
     assert main(["equilibria", "--aero", "strip", "--speeds", "14", "18", "--strict", "--out", str(out)]) == 2
@@ -128,8 +131,8 @@ def test_an_unreachable_fixed_point_is_refused_not_marched_to_infinity():
     # Newton--Picard with the wrong-sign Jacobian moves away from the fixed point: the
     # corrections grow, and the march stops with EquilibriumNotFound naming the speed
     # (before: the bounded-less corrections overflowed the cubic springs).
-    from analysis.equilibria import static_jacobian
-    from analysis.stability import EquilibriumNotFound
+    from analysis.stability.equilibria import static_jacobian
+    from analysis.wing.stability import EquilibriumNotFound
 
     U = 22.0
     problem = wing_static_problem(PARAMS, "strip")
@@ -176,7 +179,7 @@ def test_a_two_return_orbit_that_is_the_period_one_orbit_twice_is_refused():
     # shooting converges onto it traversed twice (a fixed point of the 2-return map too, whose
     # multipliers are the squares of its own, so its -1 direction would read as +1). That
     # must be refused, not reported as a period-2 orbit.
-    from analysis.periodic import ShootingFailure
+    from analysis.stability.periodic import ShootingFailure
 
     params = PARAMS.updated({"numerics.dt_factor": 1.0})
     with pytest.raises(ShootingFailure, match="converged onto the period-1 orbit traversed 2 times"):
@@ -189,7 +192,7 @@ def test_a_genuine_period_two_orbit_branch_switching_onto_it_and_its_own_doublin
     # 20.2162-20.2174, from the time-marched period-2 orbit); at 20 m/s time marching from
     # alpha0 = 0.01 settles on a period-2 response. Its two section points differ, and it is
     # stable (no multiplier has reached -1 yet).
-    from analysis.periodic import distinct_returns, locate_wing_period_doubling
+    from analysis.wing.orbits import distinct_returns, locate_wing_period_doubling
 
     options = {"method": "newton-picard", "n_multipliers": 5}
     orbit, period_map = wing_orbit(PARAMS, 20.0, aero="strip", transient=20.0, returns=2, **options)

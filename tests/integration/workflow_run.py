@@ -113,7 +113,7 @@ def incomplete_outputs(workdir: Path) -> set[Path]:
 
 
 #: Global attributes and per-run variables that say when, where and by which command a file was
-#: made (solver.io.provenance; analysis.summary.PROVENANCE_ATTRIBUTES): they may differ.
+#: made (solver.io.provenance; analysis.response.summary.PROVENANCE_ATTRIBUTES): they may differ.
 PROVENANCE_KEYS = ("Conventions", "source", "solver_version", "git_commit", "command", "history", "source_file")
 
 

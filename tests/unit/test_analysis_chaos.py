@@ -1,4 +1,4 @@
-"""Chaos diagnostics through the State/Dynamics protocols (analysis.chaos, analysis.models)."""
+"""Chaos diagnostics through the State/Dynamics protocols (analysis.response.chaos, analysis.dynamics.models)."""
 
 from __future__ import annotations
 
@@ -9,9 +9,9 @@ import pytest
 import xarray as xr
 from scipy.linalg import expm
 
-from analysis.chaos import (
-    Dynamics,
-    State,
+from analysis.dynamics.models import HenonMap, LogisticMap, LorenzFlow, VectorState, synthetic_run
+from analysis.dynamics.protocols import Dynamics, State
+from analysis.response.chaos import (
     benettin_lyapunov,
     run_separation,
     separation_exponent,
@@ -19,7 +19,6 @@ from analysis.chaos import (
     weighted_norm,
     zero_one_test,
 )
-from analysis.models import HenonMap, LogisticMap, LorenzFlow, VectorState, synthetic_run
 
 
 def test_reference_models_satisfy_the_protocols():

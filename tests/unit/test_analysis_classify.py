@@ -1,4 +1,4 @@
-"""Regime classification, settling detection and the edge cases (analysis.classify, .transients)."""
+"""Regime classification, settling detection and the edge cases (analysis.response.classify, .transients)."""
 
 from __future__ import annotations
 
@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from analysis.classify import classify_points, classify_response, count_clusters, find_period
-from analysis.models import synthetic_run
+from analysis.dynamics.models import synthetic_run
+from analysis.response.classify import classify_points, classify_response, count_clusters, find_period
+from analysis.response.transients import cut_transient, fixed_point_settling, running_mean_settling
 from analysis.settings import AnalysisSettings
-from analysis.transients import cut_transient, fixed_point_settling, running_mean_settling
 
 F = 2.2  # Hz
 W = 2 * np.pi * F
@@ -302,10 +302,10 @@ def test_aperiodic_through_the_end():
 
 
 def test_chaos_kind_names_the_three_kinds():
-    """R7 and the figures' words for a summary row (analysis.reproduction.chaos_kind)."""
+    """R7 and the figures' words for a summary row (analysis.paper.reproduction.chaos_kind)."""
     import xarray as xr
 
-    from analysis.reproduction import chaos_kind
+    from analysis.paper.reproduction import chaos_kind
 
     def row(regime, until):
         return xr.Dataset({"regime": ((), regime), "aperiodic_until": ((), until)})

@@ -1,4 +1,4 @@
-"""Hermite-located Poincare crossings and peaks (analysis.poincare)."""
+"""Hermite-located Poincare crossings and peaks (analysis.response.poincare)."""
 
 from __future__ import annotations
 
@@ -6,9 +6,15 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from analysis.models import synthetic_run
-from analysis.poincare import hermite_crossings, hermite_interpolate, lco_amplitudes, peak_values, poincare_section
-from analysis.runs import finite_difference
+from analysis.dynamics.models import synthetic_run
+from analysis.response.poincare import (
+    hermite_crossings,
+    hermite_interpolate,
+    lco_amplitudes,
+    peak_values,
+    poincare_section,
+)
+from analysis.response.runs import finite_difference
 
 OMEGA = 2 * np.pi * 2.2  # rad/s: the wing's LCO frequency
 

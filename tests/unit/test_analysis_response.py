@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from analysis.models import synthetic_run
-from analysis.response import analyse_run
+from analysis.dynamics.models import synthetic_run
+from analysis.response.response import analyse_run
 from analysis.settings import AnalysisSettings
 
 W = 2 * np.pi * 2.2

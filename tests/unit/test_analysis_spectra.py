@@ -1,4 +1,4 @@
-"""Spectra: whole-period Hann periodogram, Welch, sub-bin lines, dB levels (analysis.spectra)."""
+"""Spectra: whole-period Hann periodogram, Welch, sub-bin lines, dB levels (analysis.response.spectra)."""
 
 from __future__ import annotations
 
@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from analysis.models import synthetic_run
-from analysis.response import analyse_run
-from analysis.spectra import hann_amplitude_response, power_spectrum, spectral_lines
+from analysis.dynamics.models import synthetic_run
+from analysis.response.response import analyse_run
+from analysis.response.spectra import hann_amplitude_response, power_spectrum, spectral_lines
 
 F0 = 2.2137  # Hz: near the paper's 2.2 Hz, deliberately not a round number of bins
 W = 2 * np.pi * F0

@@ -1,4 +1,4 @@
-"""Basin maps (analysis.basins): a Duffing double well with known basins, labels, matching."""
+"""Basin maps (analysis.wing.basins): a Duffing double well with known basins, labels, matching."""
 
 from __future__ import annotations
 
@@ -9,9 +9,9 @@ import pytest
 import xarray as xr
 from scipy.integrate import solve_ivp
 
-from analysis.basins import attractor_fractions, attractor_label, basin_map, basin_rows
-from analysis.models import duffing_run, synthetic_run
-from analysis.response import analyse_run
+from analysis.dynamics.models import duffing_run, synthetic_run
+from analysis.response.response import analyse_run
+from analysis.wing.basins import attractor_fractions, attractor_label, basin_map, basin_rows
 from solver.io import write_dataset
 
 DELTA = 0.5

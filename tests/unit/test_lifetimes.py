@@ -1,4 +1,4 @@
-"""Lifetimes of chaotic transients (analysis.lifetimes) against the open tent map's saddle.
+"""Lifetimes of chaotic transients (analysis.response.lifetimes) against the open tent map's saddle.
 
 The open tent map x -> s min(x, 1-x), s > 2, keeps exactly the fraction (2/s)^n of [0, 1]
 for n iterations: the escape rate is ln(s/2) per iteration and the exponent on the saddle
@@ -17,8 +17,14 @@ import math
 import numpy as np
 import pytest
 
-from analysis.lifetimes import escape_rate_fit, lifetime_dataset, map_escape_times, survival_curve, survivor_lyapunov
-from analysis.models import TentMap, VectorState
+from analysis.dynamics.models import TentMap, VectorState
+from analysis.response.lifetimes import (
+    escape_rate_fit,
+    lifetime_dataset,
+    map_escape_times,
+    survival_curve,
+    survivor_lyapunov,
+)
 
 N = 100_000
 
@@ -139,7 +145,7 @@ def test_lifetimes_table_gives_each_speed_its_kind(tmp_path):
     """Three synthetic speeds, one per kind: no escape within 40 s (attractor), exponential
     escapes after t0 (transient chaos, tau as the fit), every run settled before t0
     (regular). The table is sorted by U and its tau is the per-speed fit's."""
-    from analysis.lifetimes import lifetimes_table
+    from analysis.response.lifetimes import lifetimes_table
 
     rng = np.random.default_rng(5)
     life = 8.0 + rng.exponential(10.0, 200)
@@ -180,7 +186,7 @@ def test_lifetimes_plan_takes_the_irregular_upper_branch_speeds():
     """Upper branch only: period≥k (21.5), an aperiodic phase then period-1 (22), aperiodic
     (23); not a fixed point, a period-k orbit or an unsettled run (24; the lower branch's
     period≥5 there is not the branch the seed run starts on). `also` joins, canonically."""
-    from analysis.reproduction import lifetimes_plan
+    from analysis.paper.reproduction import lifetimes_plan
 
     plan = lifetimes_plan(_coarse_summary(), also=[27.0, 15 + 7 * 0.1, 23.0])
     assert plan["from_sweep"] == [21.5, 22.0, 23.0]
@@ -190,7 +196,7 @@ def test_lifetimes_plan_takes_the_irregular_upper_branch_speeds():
 def test_plan_and_table_commands(tmp_path):
     import json
 
-    from analysis.__main__ import main
+    from analysis.cli import main
 
     summary = tmp_path / "coarse.nc"
     _coarse_summary().to_netcdf(summary)
@@ -210,7 +216,7 @@ def test_figures_mark_each_speed_with_its_kind(tmp_path):
     import xarray as xr
 
     from analysis import figures
-    from analysis.lifetimes import lifetimes_table
+    from analysis.response.lifetimes import lifetimes_table
 
     rng = np.random.default_rng(5)
     life = 8.0 + rng.exponential(10.0, 50)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from analysis.reproduction import _equilibria_speeds
+from analysis.paper.reproduction import _equilibria_speeds
 
 
 def _equilibria(located: bool) -> xr.Dataset:
@@ -42,7 +42,7 @@ def test_located_speeds_replace_the_grid_brackets():
 def test_period_doublings_in_order_of_speed(tmp_path):
     import json
 
-    from analysis.reproduction import read_period_doublings, stability_speeds
+    from analysis.paper.reproduction import read_period_doublings, stability_speeds
 
     paths = []
     for i, speed in enumerate((21.9, 21.65)):
@@ -60,7 +60,7 @@ def test_period_doublings_in_order_of_speed(tmp_path):
 
 
 def test_floquet_refuses_an_empty_speed_bracket(capsys):
-    from analysis.__main__ import main
+    from analysis.cli import main
 
     assert main(["floquet", "--system", "wing", "--aero", "strip", "--U", "19.6", "--pd", "19.8", "19.5"]) == 2
     assert "--pd needs LOW < HIGH" in capsys.readouterr().err

@@ -9,9 +9,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from analysis.sensitivity import (
-    Reading, ReadingsFile, calibrate_elastic_axis, collect, draw, load_readings, reading_dataset,
-    reading_parameters, table_markdown,
+from analysis.paper.sensitivity import (
+    Reading,
+    ReadingsFile,
+    calibrate_elastic_axis,
+    collect,
+    draw,
+    load_readings,
+    reading_dataset,
+    reading_parameters,
+    table_markdown,
 )
 from solver import Parameters
 from solver.calibration import calibrate_elastic_axis as calibrate_with_uvlm

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from analysis.response import analyse_run
+from analysis.response.response import analyse_run
 from solver import Parameters
 from solver.coupled import simulate
 from solver.parameters import RunConfig

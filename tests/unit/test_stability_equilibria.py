@@ -1,7 +1,7 @@
 """Continuation, branch points, branch switching and equilibrium stability on systems with known branches.
 
-The static residuals are the vector fields of small flows (``analysis.bifurcation_models``),
-and their stability is decided by :func:`analysis.stability.linear_stability` on the flows'
+The static residuals are the vector fields of small flows (``analysis.dynamics.bifurcation_models``),
+and their stability is decided by :func:`analysis.stability.linear.linear_stability` on the flows'
 one-step maps through the State/Dynamics protocol: the same calls the wing goes through.
 """
 
@@ -13,13 +13,17 @@ import numpy as np
 import pytest
 
 import solver
-from analysis.bifurcation_models import CubicOscillator, PitchforkFlow
-from analysis.equilibria import (
-    StaticProblem, continue_branch, pitchfork_normal_form, solve_equilibrium, switch_branch, wing_branches,
-    wing_static_problem,
+from analysis.dynamics.bifurcation_models import CubicOscillator, PitchforkFlow
+from analysis.dynamics.models import VectorState
+from analysis.stability.equilibria import (
+    StaticProblem,
+    continue_branch,
+    pitchfork_normal_form,
+    solve_equilibrium,
+    switch_branch,
 )
-from analysis.models import VectorState
-from analysis.stability import linear_stability
+from analysis.stability.linear import linear_stability
+from analysis.wing.equilibria import wing_branches, wing_static_problem
 
 P0 = 1.0
 # Newton stops at a scaled residual of 1e-13; with |dF/dx| = 2 x^2 on the nontrivial branch

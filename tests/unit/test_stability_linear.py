@@ -8,11 +8,15 @@ import numpy as np
 import pytest
 
 import solver
-from analysis.bifurcation_models import lee_price_wong_parameters
-from analysis.stability import (
-    active_mask, first_lyapunov_coefficient, hopf_amplitude_fit, locate_crossing,
-    state_scales, structural_steps, wing_dynamics, wing_equilibrium_state, wing_spectrum,
+from analysis.stability.linear import (
+    active_mask,
+    first_lyapunov_coefficient,
+    hopf_amplitude_fit,
+    locate_crossing,
+    state_scales,
 )
+from analysis.wing.reference import lee_price_wong_parameters
+from analysis.wing.stability import structural_steps, wing_dynamics, wing_equilibrium_state, wing_spectrum
 
 PARAMS = solver.Parameters()
 
@@ -113,7 +117,7 @@ def test_hopf_amplitude_fit():
 def test_wing_equilibrium_state_is_a_fixed_point_of_the_coupled_map():
     # strip model on the upper static branch: the clamped march finds the lag states at rest
     # and the Hamming history at rest, so one step maps the state onto itself (to round-off)
-    from analysis.equilibria import wing_branches
+    from analysis.wing.equilibria import wing_branches
 
     U = 22.0
     x = wing_branches(PARAMS, "strip", U_max=25.0).equilibrium("upper", U)

@@ -1,4 +1,4 @@
-"""Periodic orbits by shooting, Floquet multipliers, period doublings (analysis.periodic).
+"""Periodic orbits by shooting, Floquet multipliers, period doublings (analysis.stability.periodic).
 
 Reference values: the van der Pol-type oscillator x'' - (p - x^2) x' + x = 0 at p = 0.2 has
 period 6.298877 and Floquet multipliers (1, 0.282827); the Rossler system (a = b = 0.2)
@@ -12,10 +12,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from analysis.bifurcation_models import RosslerFlow, VanDerPolType
-from analysis.models import VectorState
-from analysis.periodic import (
-    FlowPeriodMap, PeriodicOrbit, ShootingFailure, approach_orbit, locate_period_doubling, orbit_bifurcation,
+from analysis.dynamics.bifurcation_models import RosslerFlow, VanDerPolType
+from analysis.dynamics.models import VectorState
+from analysis.stability.periodic import (
+    FlowPeriodMap,
+    PeriodicOrbit,
+    ShootingFailure,
+    approach_orbit,
+    locate_period_doubling,
+    orbit_bifurcation,
     shoot,
 )
 
@@ -142,7 +147,7 @@ def test_a_decaying_motion_has_no_orbit():
 
 
 def test_continuation_halves_a_failing_step_and_names_the_speeds_when_it_gives_up():
-    from analysis.periodic import ShootingFailure, continue_with_halving
+    from analysis.stability.periodic import ShootingFailure, continue_with_halving
 
     # A fake branch whose Newton converges only within 0.1 of the start: 21.5 -> 21.9 must go
     # through 21.7 and 21.6 / 21.8 (midpoints), and each step must start from the nearest.
@@ -178,7 +183,7 @@ class _LinearMap:
 
 @pytest.mark.parametrize("with_subspace", [False, True])
 def test_doubling_direction_is_the_eigenvector_of_the_negative_multiplier(with_subspace):
-    from analysis.periodic import doubling_direction
+    from analysis.stability.periodic import doubling_direction
 
     rng = np.random.default_rng(3)
     n = 7
@@ -200,7 +205,7 @@ def test_doubling_direction_is_the_eigenvector_of_the_negative_multiplier(with_s
 
 
 def test_doubling_transient_needs_a_multiplier_past_minus_one():
-    from analysis.periodic import doubling_transient
+    from analysis.stability.periodic import doubling_transient
 
     # ln 100 / ln 1.5 = 11.36 periods of growth, plus 20 to settle
     assert doubling_transient(0.5, -1.5) == pytest.approx(0.5 * (np.log(100) / np.log(1.5) + 20))
@@ -214,7 +219,7 @@ def test_floquet_cli_locates_the_rossler_doubling_through_the_grid_it_is_given(t
     # 2.85, so Brent starts from that bracket; the issue's 2.832445 within 1e-4.
     import json
 
-    from analysis.__main__ import main
+    from analysis.cli import main
 
     path = tmp_path / "pd.json"
     assert main(["floquet", "--system", "rossler", "--c", "2.7", "--pd", "2.7", "2.95", "--grid", "2.8", "2.85",

@@ -1,0 +1,16 @@
+"""The command line, ``python -m analysis <command> ...``: a thin layer that parses options
+and calls the analysis (``python -m analysis --help`` lists the commands).
+
+- :mod:`analysis.cli.main`       the parser, the response, chaos, basin and lifetime commands;
+  :func:`main` is the entry point
+- :mod:`analysis.cli.stability`  ``equilibria``, ``stability``, ``floquet``
+
+``figure``/``figures`` (:mod:`analysis.figures`), ``plan-refinement``, ``plan-lifetimes``,
+``lifetimes-table``, ``lyapunov-table``, ``reproduce`` (:mod:`analysis.paper.reproduction`)
+and ``sensitivity-reading``, ``sensitivity`` (:mod:`analysis.paper.sensitivity`) register
+their own sub-commands, which :func:`analysis.cli.main.build_parser` gathers.
+"""
+
+from .main import build_parser, main
+
+__all__ = ["build_parser", "main"]
