@@ -8,17 +8,10 @@ batching:
   # Runs per job (1 = one job and one file results/runs/AERO/NAME.nc per run).
   runs_per_job: 1
 
-analysis:
-  # Response-analysis settings (analysis.settings.AnalysisSettings), passed to every
-  # `python -m analysis` command.
-  transient: 0.0              # s
-  recurrence_rel_tol: 0.001   # fraction of each section variable's range
-  fixed_point_rel_tol: 0.001
-  k_max: 64
-  min_cycles: 4
-  resolution_cycles: 40.0
-  zero_one_min_points: 200
-  max_points: 512
+# Response-analysis settings (analysis/settings.schema.yaml declares each with its unit,
+# default and reason), passed to every `python -m analysis` command as --set NAME=VALUE.
+# Give only what differs from the defaults, e.g. {transient: 5.0, k_max: 32}.
+analysis: {}
 
 sweeps:
   bifurcation:                # both branches; Figs. 6, 7, 8, 11 and the orbit diagram

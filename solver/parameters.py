@@ -107,7 +107,12 @@ def _fmt_number(value: float) -> str:
 
 def valid_range(path: str) -> str:
     """Human-readable valid range of a leaf key, with its unit, e.g. ``(0, 100] m s-1``."""
-    node = _node(path)
+    return describe_range(_node(path))
+
+
+def describe_range(node: Mapping) -> str:
+    """Human-readable valid values of a leaf node of any of the project's schemas (this
+    one, ``analysis/settings.schema.yaml``), with its unit: the one range explainer."""
     kind = node.get("type")
     units = node.get("units", "1")
     suffix = "" if units in ("1", "") else f" {units}"
@@ -119,6 +124,9 @@ def valid_range(path: str) -> str:
         return f"a string matching {node['pattern']}" if "pattern" in node else "a string"
     if kind == "object":
         return "a mapping with keys " + ", ".join(node["properties"])
+    if kind == "array":
+        items = node.get("items", {}).get("type", "value")
+        return f"a non-empty list of {items}s" if node.get("minItems", 0) >= 1 else f"a list of {items}s"
     if "minimum" in node:
         low = f"[{_fmt_number(node['minimum'])}"
     elif "exclusiveMinimum" in node:
@@ -140,30 +148,38 @@ def _leaf_validator(path: str) -> jsonschema.Draft202012Validator:
     return jsonschema.Draft202012Validator(_node(path))
 
 
-def _bad(path: str, value: Any, problem: str) -> ValueError:
-    return ValueError(f"config key '{path}': {value!r} {problem}; valid: {valid_range(path)}")
-
-
 def check_value(path: str, value: Any) -> Any:
     """Validate one leaf value against the schema and return it coerced to its type
     (``float`` for numbers, ``int`` for integers)."""
-    node = _node(path)
+    return check_node_value(_node(path), value, f"config key '{path}'", _leaf_validator(path))
+
+
+def check_node_value(node: Mapping, value: Any, what: str,
+                     validator: jsonschema.Draft202012Validator | None = None) -> Any:
+    """Validate ``value`` against the leaf ``node`` of any of the project's schemas and
+    return it coerced to its type; a ``ValueError`` names it (``what``, e.g. ``config key
+    'U'``) and its valid range (:func:`describe_range`)."""
     kind = node.get("type")
+    validator = jsonschema.Draft202012Validator(node) if validator is None else validator
+
+    def bad(problem: str) -> ValueError:
+        return ValueError(f"{what}: {value!r} {problem}; valid: {describe_range(node)}")
+
     if isinstance(value, np.generic):
         value = value.item()
     if kind in ("number", "integer"):
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise _bad(path, value, "is not a number")
+            raise bad("is not a number")
         if not math.isfinite(value):
-            raise _bad(path, value, "is not finite")
-    if not _leaf_validator(path).is_valid(value):
+            raise bad("is not finite")
+    if not validator.is_valid(value):
         if kind == "integer" and float(value) != int(value):
-            raise _bad(path, value, "is not an integer")
+            raise bad("is not an integer")
         if kind == "boolean":
-            raise _bad(path, value, "is not true/false")
+            raise bad("is not true/false")
         if kind == "string" and not isinstance(value, str):
-            raise _bad(path, value, "is not a string")
-        raise _bad(path, value, "is out of range" if kind in ("number", "integer") else "is not valid")
+            raise bad("is not a string")
+        raise bad("is out of range" if kind in ("number", "integer") else "is not valid")
     if kind == "number":
         return float(value)
     if kind == "integer":

@@ -20,7 +20,7 @@ run may stop. The rule, applied only after ``numerics.settle_min_time`` seconds:
    times the range of ``alpha`` and of ``h`` since the start.
 
 Anything else (aperiodic motion, long periods, slow drifts) runs to ``t_end``. Both
-tests mirror the response analysis' own (:mod:`analysis.classify`: a fixed point moves
+tests mirror the response analysis' own (:mod:`analysis.response.classify`: a fixed point moves
 less than 1e-3 of its excursion over the final fifth of the record; section points recur
 within 1e-3 of the range), with a tolerance ten times tighter (default 1e-4) and a
 longer window, so the shortened record classifies as the full one would. The detector

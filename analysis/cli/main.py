@@ -52,13 +52,7 @@ from .stability import wing_parameters
 
 
 def _settings(pairs: Sequence[str] | None) -> AnalysisSettings:
-    values: dict[str, str] = {}
-    for pair in pairs or ():
-        if "=" not in pair:
-            raise ValueError(f"--set needs name=value, got {pair!r}")
-        key, value = pair.split("=", 1)
-        values[key.strip()] = value.strip()
-    return AnalysisSettings.from_strings(values)
+    return AnalysisSettings.from_overrides(pairs)
 
 
 def _json_safe(value: Any) -> Any:

@@ -124,7 +124,7 @@ CASES: dict[str, Case] = {
     "analysis: twin runs of two aerodynamic models": Case(
         A, "separation strip.nc uvlm.nc --out out.nc", ("uvlm.nc", "aero_model 'uvlm'", "valid here: aero_model 'strip'")),
     "analysis: a negative transient": Case(
-        A, "poincare strip.nc --set transient=-1 --out out.nc", ("transient", "[0, inf]")),
+        A, "poincare strip.nc --set transient=-1 --out out.nc", ("'transient'", "[0, 100000] s")),
     "analysis: an unknown analysis setting": Case(
         A, "poincare strip.nc --set cut=5 --out out.nc", ("unknown analysis setting 'cut'", "'transient'")),
     "analysis: a setting of the wrong type": Case(

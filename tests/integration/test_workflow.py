@@ -394,16 +394,11 @@ def _schema_defaults(node: dict):
 
 
 def test_workflow_yaml_holds_the_schema_defaults():
-    """config/workflow.yaml is the documented default: every value equals the schema's."""
+    """config/workflow.yaml is the documented default: every value equals the schema's. Its
+    `analysis` section is empty: the schema refers to analysis/settings.schema.yaml, whose
+    defaults the analysis applies itself (tests/unit/test_analysis_settings.py)."""
     schema = yaml.safe_load((REPO / "workflow" / "schemas" / "config.schema.yaml").read_text(encoding="utf-8"))
     values = yaml.safe_load((REPO / "config" / "workflow.yaml").read_text(encoding="utf-8"))
+    assert values.pop("analysis") == {}
+    assert schema["properties"]["analysis"]["$ref"] == "../../analysis/settings.schema.yaml"
     assert values == _schema_defaults(schema)
-
-
-def test_analysis_defaults_are_those_of_analysis_settings():
-    """The workflow's analysis keys are AnalysisSettings fields with its defaults (one truth)."""
-    from analysis import AnalysisSettings
-
-    values = yaml.safe_load((REPO / "config" / "workflow.yaml").read_text(encoding="utf-8"))["analysis"]
-    defaults = AnalysisSettings()
-    assert {key: getattr(defaults, key) for key in values} == values

@@ -235,15 +235,15 @@ def test_missing_variable_raises():
 
 
 def test_settings_are_validated_with_the_name_and_range():
-    with pytest.raises(ValueError, match=r"recurrence_rel_tol must be a real number in \(0, 0.5\]"):
+    with pytest.raises(ValueError, match=r"'recurrence_rel_tol': 0.0 is out of range; valid: \(0, 0.5\]"):
         AnalysisSettings(recurrence_rel_tol=0.0)
-    with pytest.raises(ValueError, match=r"k_max must be an integer in \[1, 1024\]"):
+    with pytest.raises(ValueError, match=r"'k_max': 0 is out of range; valid: an integer in \[1, 1024\]"):
         AnalysisSettings(k_max=0)
     with pytest.raises(ValueError, match="section_direction"):
         AnalysisSettings(section_direction=2)
     with pytest.raises(ValueError, match="unknown analysis setting 'kmax'"):
-        AnalysisSettings.from_strings({"kmax": "3"})
-    assert AnalysisSettings.from_strings({"section_state": "x,y", "k_max": "8"}).section_state == ("x", "y")
+        AnalysisSettings.from_overrides(["kmax=3"])
+    assert AnalysisSettings.from_overrides(["section_state=x,y", "k_max=8"]).section_state == ("x", "y")
 
 
 # ----------------------------------------------------------------- how long a verdict held

@@ -42,7 +42,7 @@ def _relative(path: Path) -> str:
 #: reruns exactly the jobs it can affect (the solver schema holds every default).
 SOLVER_SOURCES = sorted(_relative(p) for p in (ROOT / "solver").glob("*.py")) + [
     _relative(ROOT / "solver" / "config.schema.yaml")]
-ANALYSIS_SOURCES = sorted(_relative(p) for p in (ROOT / "analysis").glob("*.py"))
+ANALYSIS_SOURCES = sorted(_relative(p) for p in (ROOT / "analysis").rglob("*.py"))
 WARM_MARKER = "results/.cache/numba-warm.txt"
 
 
@@ -597,7 +597,7 @@ def equilibria_available() -> bool:
     module of the analysis package registers that sub-command (read, not imported, so that
     parsing the workflow stays cheap)."""
     pattern = re.compile(r"add_parser\(\s*[\"']equilibria[\"']")
-    return any(pattern.search(p.read_text(encoding="utf-8")) for p in (ROOT / "analysis").glob("*.py"))
+    return any(pattern.search(p.read_text(encoding="utf-8")) for p in (ROOT / "analysis").rglob("*.py"))
 
 
 EQUILIBRIA = equilibria_available()

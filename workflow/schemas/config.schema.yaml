@@ -36,69 +36,12 @@ properties:
           latency would otherwise dominate.
   # -------------------------------------------------------------- analysis
   analysis:
-    type: object
-    additionalProperties: false
+    $ref: "../../analysis/settings.schema.yaml"
     description: >-
-      Response-analysis settings (analysis.settings.AnalysisSettings, whose docstring gives
-      the reasons for each default), passed to every `python -m analysis` command as
-      --set NAME=VALUE. A test keeps these defaults equal to AnalysisSettings().
-    properties:
-      transient:
-        type: number
-        minimum: 0
-        maximum: 100000
-        default: 0.0
-        units: s
-        description: Time cut from the start of every run before anything is measured (the settling detection works on what is left).
-      recurrence_rel_tol:
-        type: number
-        exclusiveMinimum: 0
-        maximum: 0.5
-        default: 0.001
-        units: "1"
-        description: Tolerance of the Poincare-map recurrence |P(i+k) - P(i)|, as a fraction of each section variable's range.
-      fixed_point_rel_tol:
-        type: number
-        exclusiveMinimum: 0
-        maximum: 0.5
-        default: 0.001
-        units: "1"
-        description: A response is a fixed point when its final window moves by less than this fraction of its largest excursion.
-      k_max:
-        type: integer
-        minimum: 1
-        maximum: 1024
-        default: 64
-        units: "1"
-        description: Largest period k tested in the Poincare map.
-      min_cycles:
-        type: integer
-        minimum: 2
-        maximum: 100
-        default: 4
-        units: "1"
-        description: Repetitions of a k-cycle needed before a period-k claim.
-      resolution_cycles:
-        type: number
-        minimum: 1
-        maximum: 10000
-        default: 40.0
-        units: "1"
-        description: The spectral record (or Welch segment) must span this many cycles of the fundamental (frequency resolution f0 / resolution_cycles).
-      zero_one_min_points:
-        type: integer
-        minimum: 50
-        maximum: 1000000000
-        default: 200
-        units: "1"
-        description: Fewest settled Poincare points for the 0-1 test of chaos.
-      max_points:
-        type: integer
-        minimum: 1
-        maximum: 10000000
-        default: 512
-        units: "1"
-        description: Poincare points kept per run in the summaries (the orbit diagram draws them).
+      Response-analysis settings, declared once (type, unit, default, range, reason) in
+      analysis/settings.schema.yaml, which this section refers to. Only the settings given
+      here are passed to every `python -m analysis` command, as --set NAME=VALUE; the
+      others keep that schema's defaults (config/workflow.yaml gives none).
   # -------------------------------------------------------------- sweeps
   sweeps:
     type: object
