@@ -20,6 +20,7 @@ from __future__ import annotations
 import contextlib
 import datetime as _dt
 import json
+import math
 import os
 import secrets
 import shlex
@@ -246,3 +247,28 @@ def read_run(path: str | os.PathLike, aero: str | Sequence[str] | None = None) -
             raise ValueError(f"file {str(path)!r} is a run of aero_model {str(model)!r}; valid here: aero_model "
                              f"{' or '.join(repr(v) for v in valid)}")
     return ds
+
+
+def json_safe(value: Any) -> Any:
+    """``value`` as strict JSON can hold it: NaN and infinities become ``null``, numpy
+    scalars and arrays Python numbers and lists, a complex number ``[real, imag]``, mapping
+    keys strings. The one converter of the command lines that print or write JSON."""
+    if isinstance(value, dict):
+        return {str(k): json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return [json_safe(v) for v in value]
+    if isinstance(value, (complex, np.complexfloating)):
+        return [json_safe(value.real), json_safe(value.imag)]
+    if isinstance(value, (float, np.floating)):
+        return None if not math.isfinite(float(value)) else float(value)
+    if isinstance(value, (np.integer, np.bool_)):
+        return value.item()
+    return value
+
+
+def canonical(value: float) -> float:
+    """``value`` rounded to 10 significant digits (so ``15 + 7 * 0.1`` is 15.7, not
+    15.700000000000001); -0.0 becomes 0.0. The workflow's run file names, grids and command
+    lines, and the analysis' tables keyed by speed, all round with it."""
+    value = float(f"{float(value):.10g}")
+    return 0.0 if value == 0 else value

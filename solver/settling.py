@@ -12,8 +12,9 @@ run may stop. The rule, applied only after ``numerics.settle_min_time`` seconds:
 2. **Periodic orbit.** Section points are taken where ``alpha_dot`` crosses zero
    downwards (pitch maxima, the response analysis' default Poincare section), located by
    cubic Hermite interpolation between samples (``alpha`` with ``alpha_dot``, ``h`` with
-   ``h_dot``; error O(dt^4), far below the tolerance). The run stops when, for the
-   smallest ``k <= MAX_PERIOD``, each of the last ``numerics.settle_cycles * k`` points
+   ``h_dot``; :mod:`solver.hermite`, error O(dt^4), far below the tolerance). The run
+   stops when, for the smallest ``k <= MAX_PERIOD``, each of the last
+   ``numerics.settle_cycles * k`` points
    equals the point ``k`` crossings before it, and the last point equals the one
    ``settle_cycles`` orbits before it (so a slowly decaying or growing oscillation,
    whose successive maxima differ little, does not pass), within ``settle_tolerance``
@@ -30,47 +31,14 @@ a run resumed from a checkpoint stops where the uninterrupted run would.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
+
+from .hermite import hermite, hermite_stationary
 
 __all__ = ["MAX_PERIOD", "SettleDetector"]
 
 #: Largest orbit period (in section crossings) the periodic test looks for.
 MAX_PERIOD = 8
-
-
-def _hermite_root(y0: float, d0: float, y1: float, d1: float, dt: float) -> float:
-    """Where in [0, 1] the cubic Hermite derivative through (y0, d0) and (y1, d1) vanishes.
-
-    ``d`` is the rate being crossed (alpha_dot) and ``y`` its integral (alpha); the
-    derivative of the Hermite cubic of ``y`` is a quadratic in the fraction ``s`` of the
-    step. Its root nearest the linear estimate is returned.
-    """
-    # y(s) = h00 y0 + h10 dt d0 + h01 y1 + h11 dt d1; dy/ds = dt * (a s^2 + b s + c)
-    slope = (y1 - y0) / dt
-    a = 3.0 * (d0 + d1) - 6.0 * slope
-    b = 6.0 * slope - 4.0 * d0 - 2.0 * d1
-    c = d0
-    linear = d0 / (d0 - d1)
-    if abs(a) < 1e-14 * (abs(b) + abs(c)):
-        return linear if b == 0.0 else min(max(-c / b, 0.0), 1.0)
-    disc = b * b - 4.0 * a * c
-    if disc < 0.0:
-        return linear
-    sq = math.sqrt(disc)
-    roots = [r for r in ((-b + sq) / (2.0 * a), (-b - sq) / (2.0 * a)) if -1e-12 <= r <= 1.0 + 1e-12]
-    if not roots:
-        return linear
-    return min(max(min(roots, key=lambda r: abs(r - linear)), 0.0), 1.0)
-
-
-def _hermite_value(y0: float, d0: float, y1: float, d1: float, dt: float, s: float) -> float:
-    h00 = 2 * s**3 - 3 * s**2 + 1
-    h10 = s**3 - 2 * s**2 + s
-    h01 = -2 * s**3 + 3 * s**2
-    h11 = s**3 - s**2
-    return h00 * y0 + h10 * dt * d0 + h01 * y1 + h11 * dt * d1
 
 
 class SettleDetector:
@@ -115,9 +83,9 @@ class SettleDetector:
             d0, d1 = x[i - 1, 3], x[i, 3]
             if d0 > 0.0 >= d1:
                 dt = time[i] - time[i - 1]
-                s = _hermite_root(x[i - 1, 2], d0, x[i, 2], d1, dt)
-                alpha = _hermite_value(x[i - 1, 2], d0, x[i, 2], d1, dt, s)
-                h = _hermite_value(x[i - 1, 0], x[i - 1, 1], x[i, 0], x[i, 1], dt, s)
+                s = hermite_stationary(x[i - 1, 2], d0, x[i, 2], d1, dt)
+                alpha = hermite(s, dt, x[i - 1, 2], d0, x[i, 2], d1)
+                h = hermite(s, dt, x[i - 1, 0], x[i - 1, 1], x[i, 0], x[i, 1])
                 self.points.append((time[i - 1] + s * dt, alpha, h))
         self._next = max(self._next, n)
 

@@ -32,7 +32,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from solver.cli import output_path, run
-from solver.io import provenance, read_run, write_dataset, write_text
+from solver.io import json_safe, provenance, read_run, write_dataset, write_text
 
 from .. import figures
 from ..dynamics.models import HenonMap, LogisticMap, LorenzFlow, VectorState
@@ -53,18 +53,6 @@ from .stability import wing_parameters
 
 def _settings(pairs: Sequence[str] | None) -> AnalysisSettings:
     return AnalysisSettings.from_overrides(pairs)
-
-
-def _json_safe(value: Any) -> Any:
-    if isinstance(value, dict):
-        return {k: _json_safe(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_json_safe(v) for v in value]
-    if isinstance(value, (np.floating, float)):
-        return None if not math.isfinite(float(value)) else float(value)
-    if isinstance(value, np.integer):
-        return int(value)
-    return value
 
 
 def _attrs(settings: AnalysisSettings, **extra: Any) -> dict:
@@ -101,7 +89,7 @@ def cmd_basins_table(args: argparse.Namespace) -> int:
 def cmd_classify(args: argparse.Namespace) -> int:
     settings = _settings(args.set)
     result = analyse_run(read_run(args.run), settings)
-    text = json.dumps(_json_safe({"run": args.run, **result.as_dict()}), indent=2, ensure_ascii=False)
+    text = json.dumps(json_safe({"run": args.run, **result.as_dict()}), indent=2, ensure_ascii=False)
     if args.json:
         write_text(args.json, text + "\n")
     print(text)
@@ -188,7 +176,7 @@ def cmd_lyapunov(args: argparse.Namespace) -> int:
         n_renormalisations=2000 if args.n is None else args.n, perturbation=1e-8 if args.perturbation is None else args.perturbation,
         transient=transient,
         n_segments=args.segments)
-    print(json.dumps(_json_safe({"model": args.model, **estimate.as_dict()}), indent=2))
+    print(json.dumps(json_safe({"model": args.model, **estimate.as_dict()}), indent=2))
     return 0
 
 
@@ -229,7 +217,7 @@ def _lyapunov_wing(args: argparse.Namespace) -> int:
                         **provenance(parameters={"aero": args.aero, "U": args.U, **params.to_mapping(),
                                                  "initial_state": args.initial_state, "benettin": estimate.as_dict()}))
         write_dataset(ds, args.out)
-    print(json.dumps(_json_safe({"model": "wing", "aero": args.aero, "U": args.U, **estimate.as_dict(), **survived}),
+    print(json.dumps(json_safe({"model": "wing", "aero": args.aero, "U": args.U, **estimate.as_dict(), **survived}),
                      indent=2))
     return 0
 

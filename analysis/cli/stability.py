@@ -23,15 +23,14 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
-from typing import Any, Sequence
+from typing import Sequence
 
 import numpy as np
 
 from solver import Parameters
 from solver.cli import output_path
-from solver.io import write_dataset, write_text
+from solver.io import json_safe, write_dataset, write_text
 
 from ..dynamics.bifurcation_models import RosslerFlow, VanDerPolType
 from ..dynamics.models import VectorState
@@ -53,25 +52,11 @@ def _log(message: str) -> None:
     print(message, file=sys.stderr, flush=True)
 
 
-def _json_safe(value: Any) -> Any:
-    if isinstance(value, dict):
-        return {str(k): _json_safe(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return [_json_safe(v) for v in value]
-    if isinstance(value, (complex, np.complexfloating)):
-        return [_json_safe(value.real), _json_safe(value.imag)]
-    if isinstance(value, (float, np.floating)):
-        return None if not math.isfinite(float(value)) else float(value)
-    if isinstance(value, (np.integer, np.bool_)):
-        return value.item()
-    return value
-
-
 def _emit(result: dict, path: str | None) -> None:
     """Print ``result`` as JSON and, with ``path``, write it there atomically
     (:func:`solver.io.write_text`; the folder is made if missing), so that hours of
     continuation are not lost to a missing folder and no half file looks complete."""
-    text = json.dumps(_json_safe(result), indent=2)
+    text = json.dumps(json_safe(result), indent=2)
     if path:
         write_text(path, text + "\n")
     print(text)

@@ -28,7 +28,7 @@ import numpy as np
 import xarray as xr
 
 from solver.cli import output_path
-from solver.io import atomic_path, provenance, read_dataset, read_run, write_dataset, write_text
+from solver.io import atomic_path, canonical, provenance, read_dataset, read_run, write_dataset, write_text
 
 from ..response.chaos import run_separation, separation_exponent
 from ..response.lifetimes import lifetimes_table
@@ -48,12 +48,6 @@ __all__ = [
 
 #: Regimes that say nothing yet about the long-time response.
 UNKNOWN_REGIMES = ("unsettled", "too short", "no run")
-
-
-def _canonical(value: float) -> float:
-    """10 significant digits, as in the workflow's file names (so 15 + 7 * 0.1 is 15.7)."""
-    value = float(f"{float(value):.10g}")
-    return 0.0 if value == 0 else value
 
 
 def _label(regime: str, period_number: int, branch_sign: int) -> str | None:
@@ -110,8 +104,8 @@ def refinement_plan(summary: xr.Dataset, step: float) -> dict:
             boundaries.append({"branch": int(branch), "between": [U0, U1], "from": a, "to": b})
             if step > 0:
                 count = int(math.floor((U1 - U0) / step - 0.5))
-                refine.update(_canonical(U0 + j * step) for j in range(1, count + 1))
-    coarse = {_canonical(u) for u in summary["U"].values}
+                refine.update(canonical(U0 + j * step) for j in range(1, count + 1))
+    coarse = {canonical(u) for u in summary["U"].values}
     return {"refine_U": sorted(refine - coarse), "extend": extend, "boundaries": boundaries, "step": step}
 
 
@@ -132,9 +126,9 @@ def lifetimes_plan(summary: xr.Dataset, also: Iterable[float] = (), branch: floa
     """
     rows = _branch_rows(summary, branch)
     until = rows["aperiodic_until"].values if "aperiodic_until" in rows else np.full(rows.sizes["U"], np.nan)
-    found = sorted(_canonical(U) for U, regime, t in zip(rows["U"].values, rows["regime"].values.astype(str), until)
+    found = sorted(canonical(U) for U, regime, t in zip(rows["U"].values, rows["regime"].values.astype(str), until)
                    if _irregular(regime, float(t)))
-    extra = sorted({_canonical(U) for U in also})
+    extra = sorted({canonical(U) for U in also})
     return {"U": sorted(set(found) | set(extra)), "from_sweep": found, "also": extra, "branch": branch}
 
 
@@ -412,7 +406,7 @@ def _lifetime_kinds(lifetimes: xr.Dataset | None) -> dict[float, str]:
     """``{U: verdict}`` of a lifetimes table (:func:`analysis.response.lifetimes.lifetimes_table`), by speed."""
     if lifetimes is None or "verdict" not in lifetimes:
         return {}
-    return {_canonical(U): str(v) for U, v in zip(lifetimes["U"].values, lifetimes["verdict"].values)}
+    return {canonical(U): str(v) for U, v in zip(lifetimes["U"].values, lifetimes["verdict"].values)}
 
 
 def _first_at(sources, U: float, **selection) -> tuple[xr.Dataset | None, float]:
@@ -647,7 +641,7 @@ def reproduction_table(
         measured = _lifetime_kinds(lifetimes)
         if row is not None:
             regime_text = f"; regime {row['regime'].values}, 0-1 K = {_fmt(float(row['zero_one_K']), 3)}"
-            kind = measured.get(_canonical(used)) or chaos_kind(row)
+            kind = measured.get(canonical(used)) or chaos_kind(row)
             if kind:
                 regime_text += f"; in this model: {kind}"
         if measured:
@@ -801,8 +795,8 @@ def cmd_plan_lifetimes(args) -> int:
     """``plan-lifetimes``: the speeds of the lifetimes measurement, as JSON."""
     summary = _optional(read_summary, args.summary)
     plan = (lifetimes_plan(summary, args.also or []) if summary is not None else
-            {"U": sorted({_canonical(U) for U in args.also or []}), "from_sweep": [],
-             "also": sorted({_canonical(U) for U in args.also or []}), "branch": 1.0})
+            {"U": sorted({canonical(U) for U in args.also or []}), "from_sweep": [],
+             "also": sorted({canonical(U) for U in args.also or []}), "branch": 1.0})
     write_text(args.out, plan_to_json(plan) + "\n")
     print(f"wrote {args.out}: {len(plan['U'])} speeds ({len(plan['from_sweep'])} irregular in the sweep)",
           file=__import__("sys").stderr)

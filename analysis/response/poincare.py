@@ -5,7 +5,8 @@ The default section is the paper's: ``alpha_dot = 0`` crossed downwards
 ``(alpha, h, h_dot)``. Within a sample interval the section variable ``g`` is the cubic
 Hermite interpolant of ``g`` and ``dg/dt`` at both ends; its root gives the crossing
 time, and each state variable ``x`` is the cubic Hermite interpolant of ``x`` and
-``dx/dt`` there. Both are exact for cubics, so the crossing time and the section state
+``dx/dt`` there (:mod:`solver.hermite`, the project's one Hermite crossing). Both are
+exact for cubics, so the crossing time and the section state
 have O(dt^4) error (verified in the tests). Derivatives come from the dataset
 (``alpha_dot`` for ``alpha``, ...) or, where absent (``alpha_ddot``, ``h_ddot``), from
 4th-order finite differences (:func:`analysis.response.runs.time_derivative`).
@@ -18,98 +19,11 @@ from typing import Sequence
 import numpy as np
 import xarray as xr
 
+from solver.hermite import hermite_crossings, hermite_interpolate
+
 from .runs import derivative_name, finite_difference, time_derivative
 
-__all__ = ["hermite_crossings", "hermite_interpolate", "poincare_section", "peak_values", "lco_amplitudes"]
-
-_BISECTION_STEPS = 60  # halves [0, 1] to below 1e-18: the root is exact to round-off
-
-
-def _check_series(name: str, values: np.ndarray, size: int) -> np.ndarray:
-    array = np.asarray(values, dtype=np.float64)
-    if array.shape != (size,):
-        raise ValueError(f"{name} must be 1-D with {size} samples like time, got shape {array.shape}")
-    if not np.all(np.isfinite(array)):
-        raise ValueError(f"{name} contains non-finite values")
-    return array
-
-
-def _hermite(s: np.ndarray, h: np.ndarray, f0, d0, f1, d1) -> np.ndarray:
-    """Cubic Hermite interpolant on [0, 1] (``s``) of an interval of length ``h``."""
-    s2 = s * s
-    s3 = s2 * s
-    return ((2 * s3 - 3 * s2 + 1) * f0 + (s3 - 2 * s2 + s) * h * d0
-            + (-2 * s3 + 3 * s2) * f1 + (s3 - s2) * h * d1)
-
-
-def hermite_crossings(
-    time: np.ndarray,
-    g: np.ndarray,
-    g_dot: np.ndarray,
-    *,
-    level: float = 0.0,
-    direction: int = -1,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Times where ``g(t)`` crosses ``level``, located by cubic Hermite interpolation.
-
-    Parameters
-    ----------
-    time
-        Sample times (s), strictly increasing.
-    g, g_dot
-        Section variable and its time derivative at the samples (units of g, and per s).
-    level
-        Section value (units of g). Default 0.
-    direction
-        -1: downward crossings (g decreasing, e.g. ``alpha_dot = 0`` with ``alpha_ddot < 0``:
-        pitch maxima); +1: upward; 0: both.
-
-    Returns
-    -------
-    times, index, fraction
-        Crossing times (s), the index ``i`` of the interval ``[t_i, t_i+1]`` holding each,
-        and the position ``(t - t_i)/(t_i+1 - t_i)`` in it. A sample exactly on the level
-        counts once, in the interval that ends there.
-    """
-    t = np.asarray(time, dtype=np.float64)
-    if t.ndim != 1 or t.size < 2:
-        raise ValueError(f"time must be 1-D with at least 2 samples, got shape {t.shape}")
-    if not np.all(np.diff(t) > 0):
-        raise ValueError("time must be strictly increasing")
-    if direction not in (-1, 0, 1):
-        raise ValueError(f"direction must be -1, 0 or +1, got {direction!r}")
-    f = _check_series("g", g, t.size) - float(level)
-    d = _check_series("g_dot", g_dot, t.size)
-    down = (f[:-1] > 0) & (f[1:] <= 0)
-    up = (f[:-1] < 0) & (f[1:] >= 0)
-    mask = down if direction == -1 else up if direction == 1 else (down | up)
-    index = np.nonzero(mask)[0]
-    h = t[index + 1] - t[index]
-    f0, f1, d0, d1 = f[index], f[index + 1], d[index], d[index + 1]
-    lo = np.zeros(index.size)
-    hi = np.ones(index.size)
-    sign0 = np.sign(f0)
-    # Vectorised bisection: the bracket [0, 1] holds a sign change of the cubic by construction.
-    for _ in range(_BISECTION_STEPS):
-        mid = 0.5 * (lo + hi)
-        same = np.sign(_hermite(mid, h, f0, d0, f1, d1)) == sign0
-        lo = np.where(same, mid, lo)
-        hi = np.where(same, hi, mid)
-    fraction = 0.5 * (lo + hi)
-    return t[index] + fraction * h, index, fraction
-
-
-def hermite_interpolate(
-    time: np.ndarray, x: np.ndarray, x_dot: np.ndarray, index: np.ndarray, fraction: np.ndarray
-) -> np.ndarray:
-    """Cubic Hermite value of ``x`` (slopes ``x_dot``, per s) at ``t_i + fraction (t_i+1 - t_i)``."""
-    t = np.asarray(time, dtype=np.float64)
-    x = np.asarray(x, dtype=np.float64)
-    x_dot = np.asarray(x_dot, dtype=np.float64)
-    index = np.asarray(index, dtype=np.intp)
-    h = t[index + 1] - t[index]
-    return _hermite(np.asarray(fraction, dtype=np.float64), h, x[index], x_dot[index], x[index + 1], x_dot[index + 1])
-
+__all__ = ["poincare_section", "peak_values", "lco_amplitudes"]
 
 def _attrs(ds: xr.Dataset, name: str, suffix: str) -> dict:
     source = ds[name].attrs

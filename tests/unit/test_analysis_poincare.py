@@ -1,4 +1,4 @@
-"""Hermite-located Poincare crossings and peaks (analysis.response.poincare)."""
+"""Hermite-located Poincare crossings (solver.hermite) and peaks (analysis.response.poincare)."""
 
 from __future__ import annotations
 
@@ -7,14 +7,9 @@ import pytest
 from scipy.optimize import brentq
 
 from analysis.dynamics.models import synthetic_run
-from analysis.response.poincare import (
-    hermite_crossings,
-    hermite_interpolate,
-    lco_amplitudes,
-    peak_values,
-    poincare_section,
-)
+from analysis.response.poincare import lco_amplitudes, peak_values, poincare_section
 from analysis.response.runs import finite_difference
+from solver.hermite import hermite, hermite_crossings, hermite_interpolate, hermite_stationary
 
 OMEGA = 2 * np.pi * 2.2  # rad/s: the wing's LCO frequency
 
@@ -150,3 +145,22 @@ def test_peaks_and_lco_amplitudes():
     assert amplitudes["h_min"] == pytest.approx(-0.01, abs=1e-9)
     with pytest.raises(ValueError, match="kind"):
         peak_values(ds, "alpha", kind="mean")
+
+
+def test_the_interpolant_is_exact_for_cubics_and_its_stationary_point_is_the_cubic_s():
+    # y = (t - 0.3)^2 (t + 1) on [0, 1]: a cubic, reproduced to round-off (1e-15: a few
+    # ulps of values of order 1); its slope (t - 0.3)(3t + 1.7) vanishes at t = 0.3 only,
+    # inside the step, where the quadratic formula is exact to round-off
+    def y(t):
+        return (t - 0.3) ** 2 * (t + 1.0)
+
+    def dy(t):
+        return 2.0 * (t - 0.3) * (t + 1.0) + (t - 0.3) ** 2
+
+    s = np.linspace(0.0, 1.0, 11)
+    assert np.max(np.abs(hermite(s, 1.0, y(0.0), dy(0.0), y(1.0), dy(1.0)) - y(s))) < 1e-15
+    assert hermite_stationary(y(0.0), dy(0.0), y(1.0), dy(1.0), 1.0) == pytest.approx(0.3, abs=1e-14)
+    # on a step of h = 0.5 the fraction is that of the stationary time
+    t0, h = 0.1, 0.5
+    s_star = hermite_stationary(y(t0), dy(t0), y(t0 + h), dy(t0 + h), h)
+    assert t0 + s_star * h == pytest.approx(0.3, abs=1e-14)

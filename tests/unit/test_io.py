@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from solver.io import PARTIAL_SUFFIX, atomic_path, write_dataset, write_text
+from solver.io import PARTIAL_SUFFIX, atomic_path, canonical, json_safe, write_dataset, write_text
 
 #: 022 and 002 (the usual defaults), 027 and 077 (private groups/users): each gives another
 #: mode, so a writer that fixed one mode (0644, or mkstemp's 0600) fails at least three.
@@ -86,3 +86,17 @@ def test_partial_names_do_not_collide(tmp_path):
         second.write_text("second")
     assert (tmp_path / "a.nc").read_text() == "first"  # the last rename wins (the outer one)
     assert [p.name for p in tmp_path.iterdir()] == ["a.nc"]
+
+
+def test_json_safe_gives_strict_json():
+    import json
+
+    value = {1: [np.float64(np.nan), np.int64(3), np.bool_(True)], "z": 1 + 2j, "a": np.array([0.5, np.inf])}
+    safe = json_safe(value)
+    assert safe == {"1": [None, 3, True], "z": [1.0, 2.0], "a": [0.5, None]}
+    json.dumps(safe, allow_nan=False)  # raises if anything non-strict is left
+
+
+def test_canonical_rounds_to_ten_significant_digits():
+    assert canonical(15 + 7 * 0.1) == 15.7 and canonical(-0.0) == 0.0 and str(canonical(-0.0)) == "0.0"
+    assert canonical(1.23456789012345) == 1.234567890
