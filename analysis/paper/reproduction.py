@@ -21,6 +21,8 @@ import csv
 import json
 import math
 from dataclasses import dataclass
+from functools import cache
+from importlib import resources
 from pathlib import Path
 from typing import Iterable, Sequence
 
@@ -28,6 +30,7 @@ import numpy as np
 import xarray as xr
 
 from solver.cli import output_path
+from solver.parameters import load_yaml
 from solver.io import atomic_path, canonical, provenance, read_dataset, read_run, write_dataset, write_text
 
 from ..response.chaos import run_separation, separation_exponent
@@ -48,6 +51,12 @@ __all__ = [
 
 #: Regimes that say nothing yet about the long-time response.
 UNKNOWN_REGIMES = ("unsettled", "too short", "no run")
+
+
+@cache
+def paper_values() -> dict:
+    """The paper's numbers (``analysis/paper/paper.yaml``: MODEL.md section 6, as data)."""
+    return load_yaml(resources.files("analysis.paper").joinpath("paper.yaml").read_text(encoding="utf-8"))
 
 
 def _label(regime: str, period_number: int, branch_sign: int) -> str | None:
@@ -557,30 +566,34 @@ def reproduction_table(
             return "not available", ""
         return f"{stability[key]:.4g} m/s", _difference(stability[key], paper, "m/s")
 
-    s_text, s_diff = stab("pitchfork", 19.0)
-    rows.append(Row("R1", "static (pitchfork) bifurcation speed U_s", "19 m/s", _speed_text(speeds["pitchfork"]),
-                    s_text, _difference(speeds["pitchfork"].value, 19.0, "m/s") + (f"; stability {s_diff}" if s_diff else ""),
-                    "x_ea is calibrated so that the steady UVLM diverges at 19 m/s" + (f"; {eq_note}" if eq_note else "")))
-    h_text, h_diff = stab("hopf", 21.4)
+    paper = paper_values()
+    U_s, U_H = paper["divergence_speed"], paper["hopf_speed"]
+    (R3, R8) = ({"U": p["U"], "alpha": p["alpha"], "h": p["h"]} for p in paper["static_points"])
+    s_text, s_diff = stab("pitchfork", U_s)
+    rows.append(Row("R1", "static (pitchfork) bifurcation speed U_s", f"{U_s:g} m/s", _speed_text(speeds["pitchfork"]),
+                    s_text, _difference(speeds["pitchfork"].value, U_s, "m/s") + (f"; stability {s_diff}" if s_diff else ""),
+                    f"x_ea is calibrated so that the steady UVLM diverges at {U_s:g} m/s" + (f"; {eq_note}" if eq_note else "")))
+    h_text, h_diff = stab("hopf", U_H)
     if "hopf" in stability:
         located = "located to 0.01 m/s, " if stability.get("hopf_located") else ""
         h_text = (f"{stability['hopf']:.4g} m/s ({located}upper branch stable at {stability['hopf_bracket_low']:.6g}, "
                   f"unstable at {stability['hopf_bracket_high']:.6g})")
         if "hopf_frequency" in stability:
             h_text += f", {stability['hopf_frequency']:.4g} Hz"
-    rows.append(Row("R2", "Hopf speed U_H of the static branches", "21.4 m/s", _speed_text(speeds["hopf"]), h_text,
-                    _difference(speeds["hopf"].value, 21.4, "m/s") + (f"; stability {h_diff}" if h_diff else ""),
+    rows.append(Row("R2", "Hopf speed U_H of the static branches", f"{U_H:g} m/s", _speed_text(speeds["hopf"]), h_text,
+                    _difference(speeds["hopf"].value, U_H, "m/s") + (f"; stability {h_diff}" if h_diff else ""),
                     "both branches are in bifurcation.nc (branch = +1, -1)"))
 
-    row, used = _at(bifurcation, 22.0, branch=1.0)
+    row, used = _at(bifurcation, R3["U"], branch=1.0)
+    r3_title, r3_paper = f"mean pitch / plunge magnitude at {R3['U']:g} m/s", f"{R3['alpha']:g} rad / {R3['h']:g} m"
     if row is None:
-        rows.append(_missing("R3", "mean pitch / plunge magnitude at 22 m/s", "0.057 rad / 0.0058 m", 22.0))
+        rows.append(_missing("R3", r3_title, r3_paper, R3["U"]))
     else:
         a, h = abs(float(row["mean_alpha"])), abs(float(row["mean_h"]))
-        rows.append(Row("R3", "mean pitch / plunge magnitude at 22 m/s", "0.057 rad / 0.0058 m",
-                        f"{_fmt(a)} rad / {_fmt(h)} m ({row['regime'].values}){_used(used, 22.0)}",
-                        _equilibrium_at(equilibria, 22.0),
-                        f"{_difference(a, 0.057, 'rad')} / {_difference(h, 0.0058, 'm')}",
+        rows.append(Row("R3", r3_title, r3_paper,
+                        f"{_fmt(a)} rad / {_fmt(h)} m ({row['regime'].values}){_used(used, R3['U'])}",
+                        _equilibrium_at(equilibria, R3["U"]),
+                        f"{_difference(a, R3['alpha'], 'rad')} / {_difference(h, R3['h'], 'm')}",
                         "the plunge magnitude needs S C_La ~ 0.95 m2 (MODEL.md §6); expect the largest gap there"))
 
     upper = _branch_rows(bifurcation, 1.0)
@@ -605,7 +618,8 @@ def reproduction_table(
     sources = (dynamics, bifurcation)  # the long runs first
     row, used = _first_at(sources, 24.0, branch=1.0)
     if row is None:
-        rows.append(_missing("R5", "24 m/s: period-1 LCO, dominant frequency with harmonics", "period-1, 2.2 Hz", 24.0))
+        rows.append(_missing("R5", "24 m/s: period-1 LCO, dominant frequency with harmonics",
+                             f"period-1, {paper['hopf_frequency']:g} Hz", 24.0))
     else:
         f = float(row["frequency"])
         levels = ", ".join(f"{k} {float(row[v]):.3g} dB" for k, v in (("2f", "level_2f"), ("3f", "level_3f"))
@@ -613,10 +627,11 @@ def reproduction_table(
         f_text, f_diff = ("not available", "")
         if "hopf_frequency" in stability:
             f_text = f"Hopf frequency {stability['hopf_frequency']:.4g} Hz"
-        rows.append(Row("R5", "24 m/s: period-1 LCO, dominant frequency with harmonics", "period-1, 2.2 Hz",
+        rows.append(Row("R5", "24 m/s: period-1 LCO, dominant frequency with harmonics",
+                        f"period-1, {paper['hopf_frequency']:g} Hz",
                         f"{row['regime'].values}, {_fmt(f)} Hz{'; ' + levels if levels else ''}{_used(used, 24.0)}",
-                        f_text, _difference(f, 2.2, "Hz")))
-    for U, paper_k in ((25.0, 2), (26.0, 4)):
+                        f_text, _difference(f, paper["hopf_frequency"], "Hz")))
+    for U, paper_k in ((paper["period_doubling_speed"], 2), (paper["period_four_speed"], 4)):
         row, used = _first_at(sources, U, branch=1.0)
         if row is None:
             rows.append(_missing("R6", f"period at {U:g} m/s", f"period {paper_k}", U))
@@ -661,17 +676,18 @@ def reproduction_table(
                         f"lambda = {_fmt(lam, 3)} +- {_fmt(err, 2)} 1/s{window}{benettin_text}{regime_text}"
                         f"{_used(used, twin_U)}",
                         "not available", "agrees" if math.isfinite(lam) and lam - 2 * err > 0 else "differs"))
-    row, used = _at(bifurcation, 32.0, branch=1.0)
+    row, used = _at(bifurcation, R8["U"], branch=1.0)
+    r8_title, r8_paper = f"{R8['U']:g} m/s: static equilibrium again", f"{R8['alpha']:g} rad / {R8['h']:g} m"
     if row is None:
-        rows.append(_missing("R8", "32 m/s: static equilibrium again", "0.157 rad / 0.032 m", 32.0))
+        rows.append(_missing("R8", r8_title, r8_paper, R8["U"]))
     else:
         a, h = abs(float(row["mean_alpha"])), abs(float(row["mean_h"]))
-        rows.append(Row("R8", "32 m/s: static equilibrium again", "0.157 rad / 0.032 m",
-                        f"{row['regime'].values}: {_fmt(a)} rad / {_fmt(h)} m{_used(used, 32.0)}",
-                        _equilibrium_at(equilibria, 32.0) + (
+        rows.append(Row("R8", r8_title, r8_paper,
+                        f"{row['regime'].values}: {_fmt(a)} rad / {_fmt(h)} m{_used(used, R8['U'])}",
+                        _equilibrium_at(equilibria, R8["U"]) + (
                             f"; the static branches regain stability at {stability['restabilisation']:.4g} m/s"
                             if "restabilisation" in stability else ""),
-                        f"{_difference(a, 0.157, 'rad')} / {_difference(h, 0.032, 'm')}",
+                        f"{_difference(a, R8['alpha'], 'rad')} / {_difference(h, R8['h'], 'm')}",
                         "which initial states reach it: results/reproduction_basins.md (snakemake basins, docs/basins.md)"))
 
     outcomes = gust_outcomes(gust) if gust is not None else None

@@ -44,6 +44,7 @@ from solver.io import existing_file, provenance, read_dataset, write_dataset, wr
 from solver.parameters import load_yaml
 
 from ..figures import _pyplot, _save
+from .reproduction import paper_values
 from ..wing.equilibria import steady_loads_function
 from ..wing.stability import locate_wing_bifurcations, wing_equilibria
 
@@ -263,12 +264,6 @@ def collect(paths: Sequence[str | Path]) -> xr.Dataset:
 
 
 # ----------------------------------------------------------------------------- table and figure
-@cache
-def paper_values() -> dict:
-    """The paper's numbers (``analysis/paper/paper.yaml``)."""
-    return load_yaml(resources.files("analysis.paper").joinpath("paper.yaml").read_text(encoding="utf-8"))
-
-
 def _cell(value: float, digits: int = 2) -> str:
     return "–" if not math.isfinite(value) else f"{value:.{digits}f}"
 
