@@ -13,8 +13,8 @@ Kinds (paper figure in brackets): ``wake`` [3], ``polar`` [4], ``heave`` [5],
 speed) and ``basin_fractions`` (issue 8), and ``lifetimes``, the survival of chaotic
 transients (issue 17).
 
-The numbers drawn come from :mod:`analysis` (summaries, :func:`analysis.response.response.analyse_run`,
-:mod:`analysis.paper.reproduction`); nothing here changes them.
+The numbers drawn come from :mod:`analysis` (summaries, :func:`analysis.response.analyse_run`,
+:mod:`analysis.reproduction`); nothing here changes them.
 """
 
 from __future__ import annotations
@@ -32,12 +32,7 @@ from solver.coupled import checkpoint_run
 from solver.io import atomic_path, read_dataset, read_run
 
 from .paper.reproduction import (
-    UNKNOWN_REGIMES,
-    bifurcation_speeds,
-    gust_outcomes,
-    read_equilibria,
-    read_lifetimes_table,
-    read_lyapunov_table,
+    UNKNOWN_REGIMES, bifurcation_speeds, gust_outcomes, read_equilibria, read_lifetimes_table, read_lyapunov_table,
 )
 from .response.summary import read_summary
 from .settings import AnalysisSettings
@@ -422,7 +417,7 @@ def _mark_verdicts(ax, summary: xr.Dataset) -> None:
             ax.text(U, 0.90 if through else 0.86, f"{t:.0f} s", transform=top, fontsize=5, ha="center", va="top")
 
 
-#: Marker, colour and row (axes fraction) of each kind of :data:`analysis.response.lifetimes.KINDS`.
+#: Marker, colour and row (axes fraction) of each kind of :data:`analysis.lifetimes.KINDS`.
 _KIND_STYLE = {"chaotic attractor": ("^", "tab:olive", 0.97), "transient chaos": ("v", "tab:red", 0.93),
                "regular": ("o", "0.5", 0.97)}
 
@@ -883,13 +878,7 @@ def draw(kind: str, args) -> list[Path]:
 
 def cmd_figure(args) -> int:
     """``python -m analysis figure KIND ...``."""
-    values = {}
-    for pair in args.set or ():
-        if "=" not in pair:
-            raise ValueError(f"--set needs name=value, got {pair!r}")
-        key, value = pair.split("=", 1)
-        values[key.strip()] = value.strip()
-    args.settings = AnalysisSettings.from_strings(values)
+    args.settings = AnalysisSettings.from_overrides(args.set)
     if args.dpi < 50 or args.dpi > 600:
         raise ValueError(f"--dpi must be in [50, 600], got {args.dpi}")
     if args.U_range is not None and not args.U_range[0] < args.U_range[1]:

@@ -37,6 +37,7 @@ from solver.io import json_safe, provenance, read_run, write_dataset, write_text
 from .. import figures
 from ..dynamics.models import HenonMap, LogisticMap, LorenzFlow, VectorState
 from ..paper import reproduction, sensitivity
+from ..paper.basins import basin_rows
 from ..paper.reproduction import write_table
 from ..response.chaos import benettin_lyapunov, lyapunov_dataset, run_separation, separation_exponent
 from ..response.poincare import poincare_section
@@ -44,7 +45,7 @@ from ..response.response import analyse_run
 from ..response.summary import SWEEP_DIMS, summarise_runs
 from ..response.transients import cut_transient
 from ..settings import AnalysisSettings
-from ..wing.basins import IC_AXES, basin_map, basin_rows, read_basin_map
+from ..wing.basins import IC_AXES, basin_map, read_basin_map
 from ..wing.chaos import wing_lyapunov
 from ..wing.lifetimes import wing_escape, wing_lifetimes
 from . import stability

@@ -22,19 +22,9 @@ the arclength inside the step, to ``locate_tol`` in the scaled arclength.
 direction of ``[F_u, F_s]`` orthogonal to the current branch's tangent, on both sides
 (for the wing's pitchfork these are the two mirror branches, ``alpha -> -alpha``).
 
-The wing's static residual (:func:`wing_static_problem`) is the steady aeroelastic
-balance of Eq. 1 with steady loads::
-
-    F_h     = (k_h(h) h + L(alpha, U)) / k_h0           (m)
-    F_alpha = (k_alpha(alpha) alpha - M(alpha, U)) / k_alpha0   (rad)
-
-with ``L``, ``M`` (moment about the elastic axis) from the steady UVLM
-(:func:`solver.uvlm.steady`, the configured lattice) or from the Wagner strip model at
-its steady state (lag states at rest, circulatory lift at the quarter chord). Dividing
-by the linear stiffness makes the rows displacements; dividing again by the unknowns'
-scales makes them of order one. Stability of the equilibria is not decided here (a static
-Jacobian sees only divergence): :mod:`analysis.stability` linearises the coupled
-one-step map at each equilibrium.
+The wing's static residual and its branches are :mod:`analysis.wing.equilibria`. Stability
+of the equilibria is not decided here (a static Jacobian sees only divergence):
+:mod:`analysis.stability.linear` linearises a one-step map at each equilibrium.
 """
 
 from __future__ import annotations

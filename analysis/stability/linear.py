@@ -36,13 +36,8 @@ first Lyapunov coefficient of the continuous model where one exists
 (:func:`first_lyapunov_coefficient`, the strip model), or the fit of time-marched LCO
 amplitudes against ``sqrt(U - U_H)`` (:func:`hopf_amplitude_fit`).
 
-Wing equilibria as fixed points of the discrete map (:func:`wing_equilibrium_state`):
-the structure is held at a trial ``(h, alpha)`` at rest while the aerodynamic model is
-stepped (the UVLM sheds and convects its wake; a fixed-length wake converges
-geometrically), and the structural position is corrected every few steps by a Newton
-step with the steady-aeroelastic Jacobian of :mod:`analysis.stability.equilibria` (a
-Newton--Picard split: Picard iteration for the wake, Newton for the structure). The
-result is assembled into a :class:`solver.State` whose Hamming history is at rest.
+The wing's equilibria as fixed points of its one-step map, their spectra and crossings are
+:mod:`analysis.wing.stability`.
 """
 
 from __future__ import annotations

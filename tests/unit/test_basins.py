@@ -11,7 +11,8 @@ from scipy.integrate import solve_ivp
 
 from analysis.dynamics.models import duffing_run, synthetic_run
 from analysis.response.response import analyse_run
-from analysis.wing.basins import attractor_fractions, attractor_label, basin_map, basin_rows
+from analysis.paper.basins import basin_rows
+from analysis.wing.basins import attractor_fractions, attractor_label, basin_map
 from solver.io import write_dataset
 
 DELTA = 0.5

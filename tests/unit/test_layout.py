@@ -50,8 +50,9 @@ PENDING_FUNCTION_IMPORTS = {
 #: ``analysis.dynamics`` protocols only.
 GENERIC = ("analysis.dynamics", "analysis.response", "analysis.stability")
 #: What a generic module may import of the project: the protocols' package and its peers,
-#: the settings, and ``solver.io`` (reading and writing run files).
-GENERIC_MAY_IMPORT = GENERIC + ("analysis.settings", "solver.io")
+#: the settings, ``solver.io`` (reading and writing run files) and ``solver.hermite`` (the
+#: one Hermite section crossing, pure numerics shared with the solver's early stop).
+GENERIC_MAY_IMPORT = GENERIC + ("analysis.settings", "solver.io", "solver.hermite")
 
 
 def _modules() -> dict[str, Path]:
@@ -194,3 +195,29 @@ def test_generic_modules_import_only_the_protocols(module):
     project = [t for t, _, _ in _imports(module) if t.split(".")[0] in PACKAGES]
     foreign = [t for t in project if not any(t == g or t.startswith(g + ".") for g in GENERIC_MAY_IMPORT)]
     assert foreign == [], f"{module} (generic) imports {foreign}; the wing's side belongs in analysis.wing"
+
+
+#: The layers of ``analysis``, lowest first: a module imports only from its own layer or below
+#: (``analysis/__init__.py`` lists the same order).
+LAYERS = (
+    ("analysis.settings", "analysis.dynamics"),
+    ("analysis.response", "analysis.stability"),
+    ("analysis.wing",),
+    ("analysis.paper", "analysis.figures"),
+    ("analysis.cli",),
+    ("analysis.__main__",),
+)
+
+
+def _layer(module: str) -> int | None:
+    for rank, packages in enumerate(LAYERS):
+        if any(module == p or module.startswith(p + ".") for p in packages):
+            return rank
+    return None
+
+
+@pytest.mark.parametrize("module", sorted(m for m in MODULES if _layer(m) is not None))
+def test_analysis_layers_run_one_way(module):
+    rank = _layer(module)
+    upward = sorted({t for t, _, _ in _imports(module) if (_layer(t) or -1) > rank})
+    assert upward == [], f"{module} imports {upward} from a higher layer"
