@@ -199,6 +199,6 @@ def test_cli_commands_in_process(sweep, tmp_path, capsys):
     assert main(["classify", str(tmp_path / "missing.nc")]) == 2
     assert "missing.nc' does not exist" in capsys.readouterr().err
     assert main(["summarise", "--runs", *map(str, sweep), "--out", str(tmp_path / "x.nc"), "--set", "k_max=0"]) == 2
-    assert "k_max must be an integer" in capsys.readouterr().err
+    assert "'k_max': 0 is out of range; valid: an integer in [1, 1024]" in capsys.readouterr().err
     assert main(["spectrum", str(sweep[-1]), "--out", str(tmp_path / "none.nc")]) == 2  # the failed run
     assert "no spectrum" in capsys.readouterr().err
