@@ -624,7 +624,7 @@ def reproduction_table(
         f = float(row["frequency"])
         levels = ", ".join(f"{k} {float(row[v]):.3g} dB" for k, v in (("2f", "level_2f"), ("3f", "level_3f"))
                            if math.isfinite(float(row[v])))
-        f_text, f_diff = ("not available", "")
+        f_text = "not available"
         if "hopf_frequency" in stability:
             f_text = f"Hopf frequency {stability['hopf_frequency']:.4g} Hz"
         rows.append(Row("R5", "24 m/s: period-1 LCO, dominant frequency with harmonics",
