@@ -31,12 +31,12 @@ from solver.cli import output_path
 from solver.coupled import checkpoint_run
 from solver.io import atomic_path, read_dataset, read_run
 
-from .basins import read_basin_map
-from .reproduction import (
+from .paper.reproduction import (
     UNKNOWN_REGIMES, bifurcation_speeds, gust_outcomes, read_equilibria, read_lifetimes_table, read_lyapunov_table,
 )
+from .response.summary import read_summary
 from .settings import AnalysisSettings
-from .summary import read_summary
+from .wing.basins import read_basin_map
 
 #: matplotlib.pyplot, imported (with the Agg backend) by :func:`draw` only, so that
 #: ``python -m analysis`` commands that draw nothing do not pay for it.
@@ -308,7 +308,7 @@ def figure_stiffness_histories(args) -> plt.Figure:
 # ----------------------------------------------------------------------------- sweeps over U
 def _stability_speeds(args, equilibria: xr.Dataset | None) -> dict:
     """Speeds from the stability machinery (equilibria.nc and the period-doubling JSONs)."""
-    from .reproduction import read_period_doublings, stability_speeds
+    from .paper.reproduction import read_period_doublings, stability_speeds
 
     return stability_speeds(equilibria, read_period_doublings(getattr(args, "period_doubling", None)))
 
@@ -569,7 +569,7 @@ def figure_gust_jump_map(args) -> plt.Figure:
 # ----------------------------------------------------------------------------- dynamics
 def figure_dynamics(args) -> plt.Figure:
     """Fig. 9: per speed, time history, phase portrait, power spectrum and Poincare section."""
-    from .response import analyse_run
+    from .response.response import analyse_run
 
     settings = args.settings
     runs = sorted((read_run(p) for p in _require(args.runs, "--runs RUN.nc ...", "dynamics")), key=_speed_of)
@@ -620,7 +620,7 @@ def figure_dynamics(args) -> plt.Figure:
 
 def figure_separation(args) -> plt.Figure:
     """Fig. 10: growth of the separation d(t) between twin runs (initial plunge offset d0)."""
-    from .chaos import run_separation, separation_exponent
+    from .response.chaos import run_separation, separation_exponent
 
     paths = _require(args.pairs, "--pairs REFERENCE TWIN [...]", "separation")
     if len(paths) % 2:
@@ -781,7 +781,7 @@ def _cell_edges(values: np.ndarray) -> np.ndarray:
 
 def figure_basin_fractions(args) -> plt.Figure:
     """Beyond the paper (issue 8): per speed, the share of the initial-state grid each attractor takes."""
-    from .basins import attractor_fractions
+    from .wing.basins import attractor_fractions
 
     basins = read_basin_map(_require(args.basins, "--basins BASINS.nc", "basin_fractions"))
     shares = attractor_fractions(basins)
@@ -878,13 +878,7 @@ def draw(kind: str, args) -> list[Path]:
 
 def cmd_figure(args) -> int:
     """``python -m analysis figure KIND ...``."""
-    values = {}
-    for pair in args.set or ():
-        if "=" not in pair:
-            raise ValueError(f"--set needs name=value, got {pair!r}")
-        key, value = pair.split("=", 1)
-        values[key.strip()] = value.strip()
-    args.settings = AnalysisSettings.from_strings(values)
+    args.settings = AnalysisSettings.from_overrides(args.set)
     if args.dpi < 50 or args.dpi > 600:
         raise ValueError(f"--dpi must be in [50, 600], got {args.dpi}")
     if args.U_range is not None and not args.U_range[0] < args.U_range[1]:

@@ -18,7 +18,7 @@ Objects
     run configuration by :mod:`solver.parameters`, the workflow part against the one
     workflow schema, workflow/schemas/config.schema.yaml (whose $refs give a solver
     quantity the solver's range), its errors explained with the solver's range explainer
-    (:func:`solver.parameters.describe_node`).
+    (:func:`solver.parameters.describe_range`).
 
 Bad input raises :class:`ConfigError`, whose message names the key path and the valid range.
 """
@@ -69,7 +69,7 @@ def describe_valid(node: dict) -> str:
         return "a list of values or a range {start, stop, step}" + suffix
     if node.get("type") == "array":
         return "a non-empty list" + suffix
-    return solver_parameters.describe_node(node)
+    return solver_parameters.describe_range(node)
 
 
 def key_path(parts: Iterable) -> str:

@@ -1,4 +1,4 @@
-"""Regime classification, settling detection and the edge cases (analysis.classify, .transients)."""
+"""Regime classification, settling detection and the edge cases (analysis.response.classify, .transients)."""
 
 from __future__ import annotations
 
@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from analysis.classify import classify_points, classify_response, count_clusters, find_period
-from analysis.models import synthetic_run
+from analysis.dynamics.models import synthetic_run
+from analysis.response.classify import classify_points, classify_response, count_clusters, find_period
+from analysis.response.transients import cut_transient, fixed_point_settling, running_mean_settling
 from analysis.settings import AnalysisSettings
-from analysis.transients import cut_transient, fixed_point_settling, running_mean_settling
 
 F = 2.2  # Hz
 W = 2 * np.pi * F
@@ -235,15 +235,15 @@ def test_missing_variable_raises():
 
 
 def test_settings_are_validated_with_the_name_and_range():
-    with pytest.raises(ValueError, match=r"recurrence_rel_tol must be a real number in \(0, 0.5\]"):
+    with pytest.raises(ValueError, match=r"'recurrence_rel_tol': 0.0 is out of range; valid: \(0, 0.5\]"):
         AnalysisSettings(recurrence_rel_tol=0.0)
-    with pytest.raises(ValueError, match=r"k_max must be an integer in \[1, 1024\]"):
+    with pytest.raises(ValueError, match=r"'k_max': 0 is out of range; valid: an integer in \[1, 1024\]"):
         AnalysisSettings(k_max=0)
     with pytest.raises(ValueError, match="section_direction"):
         AnalysisSettings(section_direction=2)
     with pytest.raises(ValueError, match="unknown analysis setting 'kmax'"):
-        AnalysisSettings.from_strings({"kmax": "3"})
-    assert AnalysisSettings.from_strings({"section_state": "x,y", "k_max": "8"}).section_state == ("x", "y")
+        AnalysisSettings.from_overrides(["kmax=3"])
+    assert AnalysisSettings.from_overrides(["section_state=x,y", "k_max=8"]).section_state == ("x", "y")
 
 
 # ----------------------------------------------------------------- how long a verdict held
@@ -302,10 +302,10 @@ def test_aperiodic_through_the_end():
 
 
 def test_chaos_kind_names_the_three_kinds():
-    """R7 and the figures' words for a summary row (analysis.reproduction.chaos_kind)."""
+    """R7 and the figures' words for a summary row (analysis.paper.reproduction.chaos_kind)."""
     import xarray as xr
 
-    from analysis.reproduction import chaos_kind
+    from analysis.paper.reproduction import chaos_kind
 
     def row(regime, until):
         return xr.Dataset({"regime": ((), regime), "aperiodic_until": ((), until)})

@@ -41,7 +41,7 @@ def _relative(path: Path) -> str:
 #: reruns exactly the jobs it can affect (the solver schema holds every default).
 SOLVER_SOURCES = sorted(_relative(p) for p in (ROOT / "solver").glob("*.py")) + [
     _relative(ROOT / "solver" / "config.schema.yaml")]
-ANALYSIS_SOURCES = sorted(_relative(p) for p in (ROOT / "analysis").glob("*.py"))
+ANALYSIS_SOURCES = sorted(_relative(p) for p in (ROOT / "analysis").rglob("*.py"))
 WARM_MARKER = "results/.cache/numba-warm.txt"
 CONFIG_DIR = sweeps.CONFIG_DIR
 PLAN_FILE = "results/analysis/bifurcation_plan.json"

@@ -1,6 +1,6 @@
 """The paper's results R1-R14 (MODEL.md §6) against ours, and the sweep refinement they share.
 
-From the workflow's aggregates (``results/analysis/*.nc``, made by :func:`analysis.summary.summarise_runs`):
+From the workflow's aggregates (``results/analysis/*.nc``, made by :func:`analysis.response.summary.summarise_runs`):
 
 - :func:`response_labels` - one label per speed of a branch (regime, period, sign of the static offset);
 - :func:`refinement_plan` - the speeds to add between neighbouring points whose labels differ,
@@ -21,6 +21,8 @@ import csv
 import json
 import math
 from dataclasses import dataclass
+from functools import cache
+from importlib import resources
 from pathlib import Path
 from typing import Iterable, Sequence
 
@@ -28,10 +30,12 @@ import numpy as np
 import xarray as xr
 
 from solver.cli import output_path
-from solver.io import atomic_path, provenance, read_dataset, read_run, write_dataset, write_text
+from solver.parameters import load_yaml
+from solver.io import atomic_path, canonical, provenance, read_dataset, read_run, write_dataset, write_text
 
-from .lifetimes import lifetimes_table
-from .summary import read_summary
+from ..response.chaos import run_separation, separation_exponent
+from ..response.lifetimes import lifetimes_table
+from ..response.summary import read_summary
 
 __all__ = [
     "SpeedEstimate",
@@ -49,10 +53,10 @@ __all__ = [
 UNKNOWN_REGIMES = ("unsettled", "too short", "no run")
 
 
-def _canonical(value: float) -> float:
-    """10 significant digits, as in the workflow's file names (so 15 + 7 * 0.1 is 15.7)."""
-    value = float(f"{float(value):.10g}")
-    return 0.0 if value == 0 else value
+@cache
+def paper_values() -> dict:
+    """The paper's numbers (``analysis/paper/paper.yaml``: MODEL.md section 6, as data)."""
+    return load_yaml(resources.files("analysis.paper").joinpath("paper.yaml").read_text(encoding="utf-8"))
 
 
 def _label(regime: str, period_number: int, branch_sign: int) -> str | None:
@@ -109,8 +113,8 @@ def refinement_plan(summary: xr.Dataset, step: float) -> dict:
             boundaries.append({"branch": int(branch), "between": [U0, U1], "from": a, "to": b})
             if step > 0:
                 count = int(math.floor((U1 - U0) / step - 0.5))
-                refine.update(_canonical(U0 + j * step) for j in range(1, count + 1))
-    coarse = {_canonical(u) for u in summary["U"].values}
+                refine.update(canonical(U0 + j * step) for j in range(1, count + 1))
+    coarse = {canonical(u) for u in summary["U"].values}
     return {"refine_U": sorted(refine - coarse), "extend": extend, "boundaries": boundaries, "step": step}
 
 
@@ -131,9 +135,9 @@ def lifetimes_plan(summary: xr.Dataset, also: Iterable[float] = (), branch: floa
     """
     rows = _branch_rows(summary, branch)
     until = rows["aperiodic_until"].values if "aperiodic_until" in rows else np.full(rows.sizes["U"], np.nan)
-    found = sorted(_canonical(U) for U, regime, t in zip(rows["U"].values, rows["regime"].values.astype(str), until)
+    found = sorted(canonical(U) for U, regime, t in zip(rows["U"].values, rows["regime"].values.astype(str), until)
                    if _irregular(regime, float(t)))
-    extra = sorted({_canonical(U) for U in also})
+    extra = sorted({canonical(U) for U in also})
     return {"U": sorted(set(found) | set(extra)), "from_sweep": found, "also": extra, "branch": branch}
 
 
@@ -247,14 +251,12 @@ def bifurcation_speeds(summary: xr.Dataset, branch: float = 1.0) -> dict[str, Sp
 def separation_table(pairs: Sequence[tuple[str, str]]) -> xr.Dataset:
     """Twin-separation exponents over U from ``(reference run, twin run)`` file pairs.
 
-    For each pair, ``d(t)`` over the structural state (:func:`analysis.chaos.run_separation`)
+    For each pair, ``d(t)`` over the structural state (:func:`analysis.response.chaos.run_separation`)
     and the slope of ``ln d`` over its automatically found linear region
-    (:func:`analysis.chaos.separation_exponent`). Where ``d`` is not positive at every sample
+    (:func:`analysis.response.chaos.separation_exponent`). Where ``d`` is not positive at every sample
     (both runs settled onto the same fixed point to the last bit) or does not grow, the
     exponent is NaN and ``note`` says why. Dims ``U``.
     """
-    from .chaos import run_separation, separation_exponent
-
     if not pairs:
         raise ValueError("pairs must hold at least one (reference, twin) pair")
     rows = []
@@ -410,10 +412,10 @@ def _chaotic_speeds(sources) -> list[str]:
 
 
 def _lifetime_kinds(lifetimes: xr.Dataset | None) -> dict[float, str]:
-    """``{U: verdict}`` of a lifetimes table (:func:`analysis.lifetimes.lifetimes_table`), by speed."""
+    """``{U: verdict}`` of a lifetimes table (:func:`analysis.response.lifetimes.lifetimes_table`), by speed."""
     if lifetimes is None or "verdict" not in lifetimes:
         return {}
-    return {_canonical(U): str(v) for U, v in zip(lifetimes["U"].values, lifetimes["verdict"].values)}
+    return {canonical(U): str(v) for U, v in zip(lifetimes["U"].values, lifetimes["verdict"].values)}
 
 
 def _first_at(sources, U: float, **selection) -> tuple[xr.Dataset | None, float]:
@@ -552,7 +554,7 @@ def reproduction_table(
     """The rows R1-R14 (MODEL.md §6): paper value, ours from time marching, ours from the
     stability machinery where ``equilibria`` (and ``period_doubling``: the JSON results of
     ``python -m analysis floquet --system wing --pd``) are given, and the difference.
-    ``lifetimes`` (:func:`analysis.lifetimes.lifetimes_table`) gives R7 each speed's kind
+    ``lifetimes`` (:func:`analysis.response.lifetimes.lifetimes_table`) gives R7 each speed's kind
     from its measured lifetimes, in place of the single runs' verdicts."""
     speeds = bifurcation_speeds(bifurcation, 1.0)
     stability = stability_speeds(equilibria, period_doubling)
@@ -564,30 +566,34 @@ def reproduction_table(
             return "not available", ""
         return f"{stability[key]:.4g} m/s", _difference(stability[key], paper, "m/s")
 
-    s_text, s_diff = stab("pitchfork", 19.0)
-    rows.append(Row("R1", "static (pitchfork) bifurcation speed U_s", "19 m/s", _speed_text(speeds["pitchfork"]),
-                    s_text, _difference(speeds["pitchfork"].value, 19.0, "m/s") + (f"; stability {s_diff}" if s_diff else ""),
-                    "x_ea is calibrated so that the steady UVLM diverges at 19 m/s" + (f"; {eq_note}" if eq_note else "")))
-    h_text, h_diff = stab("hopf", 21.4)
+    paper = paper_values()
+    U_s, U_H = paper["divergence_speed"], paper["hopf_speed"]
+    (R3, R8) = ({"U": p["U"], "alpha": p["alpha"], "h": p["h"]} for p in paper["static_points"])
+    s_text, s_diff = stab("pitchfork", U_s)
+    rows.append(Row("R1", "static (pitchfork) bifurcation speed U_s", f"{U_s:g} m/s", _speed_text(speeds["pitchfork"]),
+                    s_text, _difference(speeds["pitchfork"].value, U_s, "m/s") + (f"; stability {s_diff}" if s_diff else ""),
+                    f"x_ea is calibrated so that the steady UVLM diverges at {U_s:g} m/s" + (f"; {eq_note}" if eq_note else "")))
+    h_text, h_diff = stab("hopf", U_H)
     if "hopf" in stability:
         located = "located to 0.01 m/s, " if stability.get("hopf_located") else ""
         h_text = (f"{stability['hopf']:.4g} m/s ({located}upper branch stable at {stability['hopf_bracket_low']:.6g}, "
                   f"unstable at {stability['hopf_bracket_high']:.6g})")
         if "hopf_frequency" in stability:
             h_text += f", {stability['hopf_frequency']:.4g} Hz"
-    rows.append(Row("R2", "Hopf speed U_H of the static branches", "21.4 m/s", _speed_text(speeds["hopf"]), h_text,
-                    _difference(speeds["hopf"].value, 21.4, "m/s") + (f"; stability {h_diff}" if h_diff else ""),
+    rows.append(Row("R2", "Hopf speed U_H of the static branches", f"{U_H:g} m/s", _speed_text(speeds["hopf"]), h_text,
+                    _difference(speeds["hopf"].value, U_H, "m/s") + (f"; stability {h_diff}" if h_diff else ""),
                     "both branches are in bifurcation.nc (branch = +1, -1)"))
 
-    row, used = _at(bifurcation, 22.0, branch=1.0)
+    row, used = _at(bifurcation, R3["U"], branch=1.0)
+    r3_title, r3_paper = f"mean pitch / plunge magnitude at {R3['U']:g} m/s", f"{R3['alpha']:g} rad / {R3['h']:g} m"
     if row is None:
-        rows.append(_missing("R3", "mean pitch / plunge magnitude at 22 m/s", "0.057 rad / 0.0058 m", 22.0))
+        rows.append(_missing("R3", r3_title, r3_paper, R3["U"]))
     else:
         a, h = abs(float(row["mean_alpha"])), abs(float(row["mean_h"]))
-        rows.append(Row("R3", "mean pitch / plunge magnitude at 22 m/s", "0.057 rad / 0.0058 m",
-                        f"{_fmt(a)} rad / {_fmt(h)} m ({row['regime'].values}){_used(used, 22.0)}",
-                        _equilibrium_at(equilibria, 22.0),
-                        f"{_difference(a, 0.057, 'rad')} / {_difference(h, 0.0058, 'm')}",
+        rows.append(Row("R3", r3_title, r3_paper,
+                        f"{_fmt(a)} rad / {_fmt(h)} m ({row['regime'].values}){_used(used, R3['U'])}",
+                        _equilibrium_at(equilibria, R3["U"]),
+                        f"{_difference(a, R3['alpha'], 'rad')} / {_difference(h, R3['h'], 'm')}",
                         "the plunge magnitude needs S C_La ~ 0.95 m2 (MODEL.md §6); expect the largest gap there"))
 
     upper = _branch_rows(bifurcation, 1.0)
@@ -612,18 +618,20 @@ def reproduction_table(
     sources = (dynamics, bifurcation)  # the long runs first
     row, used = _first_at(sources, 24.0, branch=1.0)
     if row is None:
-        rows.append(_missing("R5", "24 m/s: period-1 LCO, dominant frequency with harmonics", "period-1, 2.2 Hz", 24.0))
+        rows.append(_missing("R5", "24 m/s: period-1 LCO, dominant frequency with harmonics",
+                             f"period-1, {paper['hopf_frequency']:g} Hz", 24.0))
     else:
         f = float(row["frequency"])
         levels = ", ".join(f"{k} {float(row[v]):.3g} dB" for k, v in (("2f", "level_2f"), ("3f", "level_3f"))
                            if math.isfinite(float(row[v])))
-        f_text, f_diff = ("not available", "")
+        f_text = "not available"
         if "hopf_frequency" in stability:
             f_text = f"Hopf frequency {stability['hopf_frequency']:.4g} Hz"
-        rows.append(Row("R5", "24 m/s: period-1 LCO, dominant frequency with harmonics", "period-1, 2.2 Hz",
+        rows.append(Row("R5", "24 m/s: period-1 LCO, dominant frequency with harmonics",
+                        f"period-1, {paper['hopf_frequency']:g} Hz",
                         f"{row['regime'].values}, {_fmt(f)} Hz{'; ' + levels if levels else ''}{_used(used, 24.0)}",
-                        f_text, _difference(f, 2.2, "Hz")))
-    for U, paper_k in ((25.0, 2), (26.0, 4)):
+                        f_text, _difference(f, paper["hopf_frequency"], "Hz")))
+    for U, paper_k in ((paper["period_doubling_speed"], 2), (paper["period_four_speed"], 4)):
         row, used = _first_at(sources, U, branch=1.0)
         if row is None:
             rows.append(_missing("R6", f"period at {U:g} m/s", f"period {paper_k}", U))
@@ -648,7 +656,7 @@ def reproduction_table(
         measured = _lifetime_kinds(lifetimes)
         if row is not None:
             regime_text = f"; regime {row['regime'].values}, 0-1 K = {_fmt(float(row['zero_one_K']), 3)}"
-            kind = measured.get(_canonical(used)) or chaos_kind(row)
+            kind = measured.get(canonical(used)) or chaos_kind(row)
             if kind:
                 regime_text += f"; in this model: {kind}"
         if measured:
@@ -668,17 +676,18 @@ def reproduction_table(
                         f"lambda = {_fmt(lam, 3)} +- {_fmt(err, 2)} 1/s{window}{benettin_text}{regime_text}"
                         f"{_used(used, twin_U)}",
                         "not available", "agrees" if math.isfinite(lam) and lam - 2 * err > 0 else "differs"))
-    row, used = _at(bifurcation, 32.0, branch=1.0)
+    row, used = _at(bifurcation, R8["U"], branch=1.0)
+    r8_title, r8_paper = f"{R8['U']:g} m/s: static equilibrium again", f"{R8['alpha']:g} rad / {R8['h']:g} m"
     if row is None:
-        rows.append(_missing("R8", "32 m/s: static equilibrium again", "0.157 rad / 0.032 m", 32.0))
+        rows.append(_missing("R8", r8_title, r8_paper, R8["U"]))
     else:
         a, h = abs(float(row["mean_alpha"])), abs(float(row["mean_h"]))
-        rows.append(Row("R8", "32 m/s: static equilibrium again", "0.157 rad / 0.032 m",
-                        f"{row['regime'].values}: {_fmt(a)} rad / {_fmt(h)} m{_used(used, 32.0)}",
-                        _equilibrium_at(equilibria, 32.0) + (
+        rows.append(Row("R8", r8_title, r8_paper,
+                        f"{row['regime'].values}: {_fmt(a)} rad / {_fmt(h)} m{_used(used, R8['U'])}",
+                        _equilibrium_at(equilibria, R8["U"]) + (
                             f"; the static branches regain stability at {stability['restabilisation']:.4g} m/s"
                             if "restabilisation" in stability else ""),
-                        f"{_difference(a, 0.157, 'rad')} / {_difference(h, 0.032, 'm')}",
+                        f"{_difference(a, R8['alpha'], 'rad')} / {_difference(h, R8['h'], 'm')}",
                         "which initial states reach it: results/reproduction_basins.md (snakemake basins, docs/basins.md)"))
 
     outcomes = gust_outcomes(gust) if gust is not None else None
@@ -802,8 +811,8 @@ def cmd_plan_lifetimes(args) -> int:
     """``plan-lifetimes``: the speeds of the lifetimes measurement, as JSON."""
     summary = _optional(read_summary, args.summary)
     plan = (lifetimes_plan(summary, args.also or []) if summary is not None else
-            {"U": sorted({_canonical(U) for U in args.also or []}), "from_sweep": [],
-             "also": sorted({_canonical(U) for U in args.also or []}), "branch": 1.0})
+            {"U": sorted({canonical(U) for U in args.also or []}), "from_sweep": [],
+             "also": sorted({canonical(U) for U in args.also or []}), "branch": 1.0})
     write_text(args.out, plan_to_json(plan) + "\n")
     print(f"wrote {args.out}: {len(plan['U'])} speeds ({len(plan['from_sweep'])} irregular in the sweep)",
           file=__import__("sys").stderr)

@@ -1,0 +1,356 @@
+"""Command-line entry points: ``python -m analysis <command> ...``.
+
+Commands (``--help`` on each lists its options with units):
+
+- ``summarise --runs A.nc B.nc ... --out S.nc``  many runs -> one summary over the sweep dims
+- ``basins --runs A.nc B.nc ... --out B.nc``     basin-sweep runs -> attractor map over U x alpha0 x h0
+- ``basins-table --basins B.nc --csv --md``      R2 and R8 in the light of the basin map
+- ``classify RUN.nc``                             regime and numbers of one run, as JSON
+- ``poincare RUN.nc --out P.nc``                  Poincare section points of one run
+- ``spectrum RUN.nc --out F.nc``                  power spectrum of one run, lines in the attributes
+- ``separation REF.nc TWIN.nc --out D.nc``        twin-run separation d(t) and its fitted exponent
+- ``lyapunov --model lorenz``                     Benettin's exponent of a reference system, as JSON
+- ``lifetimes --U 22 --aero strip --out L.nc``    lifetimes of the wing's chaotic transients (analysis.wing.lifetimes)
+- ``figure KIND --out FIG.png ...``               one workflow figure, PNG and PDF (analysis.figures)
+- ``plan-refinement``, ``lyapunov-table``, ``reproduce``   the workflow's sweep refinement, twin-separation
+  table and reproduction table R1-R14 (analysis.paper.reproduction)
+- ``equilibria``, ``stability``, ``floquet``       static branches and their stability, bifurcation
+  speeds, periodic orbits and Floquet multipliers (analysis.cli.stability)
+
+Analysis settings are changed with ``--set name=value`` (see ``analysis.settings``),
+e.g. ``--set transient=5 --set k_max=32``. Bad input gives a one-line error and exit 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from typing import Any, Sequence
+
+import numpy as np
+
+from solver.cli import output_path, run
+from solver.io import json_safe, provenance, read_run, write_dataset, write_text
+
+from .. import figures
+from ..dynamics.models import HenonMap, LogisticMap, LorenzFlow, VectorState
+from ..paper import reproduction, sensitivity
+from ..paper.basins import basin_rows
+from ..paper.reproduction import write_table
+from ..response.chaos import benettin_lyapunov, lyapunov_dataset, run_separation, separation_exponent
+from ..response.poincare import poincare_section
+from ..response.response import analyse_run
+from ..response.summary import SWEEP_DIMS, summarise_runs
+from ..response.transients import cut_transient
+from ..settings import AnalysisSettings
+from ..wing.basins import IC_AXES, basin_map, read_basin_map
+from ..wing.chaos import wing_lyapunov
+from ..wing.lifetimes import wing_escape, wing_lifetimes
+from . import stability
+from .stability import wing_parameters
+
+
+def _settings(pairs: Sequence[str] | None) -> AnalysisSettings:
+    return AnalysisSettings.from_overrides(pairs)
+
+
+def _attrs(settings: AnalysisSettings, **extra: Any) -> dict:
+    return provenance(parameters={"analysis": settings.as_dict(), **extra})
+
+
+def cmd_summarise(args: argparse.Namespace) -> int:
+    settings = _settings(args.set)
+    summary = summarise_runs(args.runs, settings, dims=args.dims, parallel=args.parallel)  # provenance included
+    write_dataset(summary, args.out)
+    print(f"wrote {args.out}: {dict(summary.sizes)}", file=sys.stderr)
+    return 0
+
+
+def cmd_basins(args: argparse.Namespace) -> int:
+    axes = [next((k for k, v in IC_AXES.items() if v[0] == name), name) for name in args.axes]
+    basins = basin_map(args.runs, _settings(args.set), axes=axes, match_tol=args.match_tol)
+    write_dataset(basins, args.out)
+    counts = {float(U): int((basins["attractor_label"].sel(U=U) != "").sum()) for U in basins["U"].values}
+    print(f"wrote {args.out}: {dict(basins.sizes)}; attractors per speed {counts}", file=sys.stderr)
+    return 0
+
+
+def cmd_basins_table(args: argparse.Namespace) -> int:
+    basins = read_basin_map(args.basins)
+    rows = basin_rows(basins)
+    header = ("R2 and R8 of Ghommem et al. (2012) in the light of the basin maps "
+              f"({args.basins}; `python -m analysis basins-table`, the workflow's `basins` target).")
+    write_table(rows, args.csv, args.md, header=header)
+    print(f"wrote {args.csv} and {args.md}: {len(rows)} rows", file=sys.stderr)
+    return 0
+
+
+def cmd_classify(args: argparse.Namespace) -> int:
+    settings = _settings(args.set)
+    result = analyse_run(read_run(args.run), settings)
+    text = json.dumps(json_safe({"run": args.run, **result.as_dict()}), indent=2, ensure_ascii=False)
+    if args.json:
+        write_text(args.json, text + "\n")
+    print(text)
+    return 0
+
+
+def cmd_poincare(args: argparse.Namespace) -> int:
+    settings = _settings(args.set)
+    record = cut_transient(read_run(args.run), settings.transient)
+    section = poincare_section(record, variable=settings.section_variable, direction=settings.section_direction,
+                               level=settings.section_level, state=settings.section_state)
+    section.attrs.update(_attrs(settings, run=args.run))
+    write_dataset(section, args.out)
+    print(f"wrote {args.out}: {section.sizes['crossing']} crossings", file=sys.stderr)
+    return 0
+
+
+def cmd_spectrum(args: argparse.Namespace) -> int:
+    settings = _settings(args.set)
+    result = analyse_run(read_run(args.run), settings)
+    if result.spectrum is None:
+        raise ValueError(f"no spectrum for a run whose regime is {result.classification.regime!r} "
+                         f"({result.classification.reason})")
+    spectrum = result.spectrum.copy()
+    lines = result.spectral
+    spectrum.attrs.update(_attrs(settings, run=args.run))
+    spectrum.attrs.update({
+        "regime": result.classification.regime,
+        "dominant_frequency": lines.dominant_frequency,
+        "dominant_amplitude": lines.dominant_amplitude,
+        "resolved": int(lines.resolved),
+        "resolution_message": lines.message,
+        **{f"level_{k.replace('/', '_over_')}_dB": v for k, v in lines.levels.items()},
+    })
+    write_dataset(spectrum, args.out)
+    print(f"wrote {args.out}: f0 = {lines.dominant_frequency:.6g} Hz; {lines.message}", file=sys.stderr)
+    return 0
+
+
+def cmd_separation(args: argparse.Namespace) -> int:
+    reference = read_run(args.reference)
+    twin = read_run(args.twin, aero=reference.attrs.get("aero_model"))  # a twin differs in its initial state only
+    distance = run_separation(reference, twin, args.variables, args.weights)
+    fit = separation_exponent(distance)
+    out = distance.to_dataset()
+    out.attrs.update(provenance(parameters={"reference": args.reference, "twin": args.twin,
+                                            "variables": list(args.variables)}))
+    out.attrs.update({"exponent": fit.exponent, "exponent_uncertainty": fit.uncertainty,
+                      "fit_t_start": fit.t_start, "fit_t_end": fit.t_end, "fit_r_squared": fit.r_squared,
+                      "fit_note": fit.reason or "least-squares slope of ln d over the automatic linear region"})
+    write_dataset(out, args.out)
+    print(f"wrote {args.out}: exponent {fit.exponent:.4g} +- {fit.uncertainty:.2g} 1/s "
+          f"over [{fit.t_start:.4g}, {fit.t_end:.4g}] s {fit.reason}", file=sys.stderr)
+    return 0
+
+
+_MODELS = {
+    "lorenz": (lambda: LorenzFlow(), (1.0, 1.0, 1.0), 1.0, 20.0),
+    "henon": (lambda: HenonMap(), (0.1, 0.1), 10, 100),
+    "logistic": (lambda: LogisticMap(), (0.3,), 1, 100),
+}
+
+
+def _check_lyapunov_counts(args: argparse.Namespace) -> None:
+    """--n, --interval and --perturbation: a given 0 is refused, not read as "the default"."""
+    if args.segments < 2:
+        raise ValueError(f"--segments must be an integer >= 2, got {args.segments}")
+    if args.n is not None and args.n < args.segments:
+        raise ValueError(f"--n must be an integer >= --segments ({args.segments}), got {args.n}")
+    for option, value in (("--interval", args.interval), ("--perturbation", args.perturbation)):
+        if value is not None and not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{option} must be a finite number > 0, got {value}")
+
+
+def cmd_lyapunov(args: argparse.Namespace) -> int:
+    _check_lyapunov_counts(args)
+    if args.model == "wing":
+        return _lyapunov_wing(args)
+    if args.U is not None or args.out or args.param or args.transient is not None or args.initial_state:
+        raise ValueError("--U, --out, --param, --transient and --initial-state are for --model wing only")
+    make, initial, interval, transient = _MODELS[args.model]
+    estimate = benettin_lyapunov(
+        make(), VectorState(0.0, initial), renormalisation_interval=interval if args.interval is None else args.interval,
+        n_renormalisations=2000 if args.n is None else args.n, perturbation=1e-8 if args.perturbation is None else args.perturbation,
+        transient=transient,
+        n_segments=args.segments)
+    print(json.dumps(json_safe({"model": args.model, **estimate.as_dict()}), indent=2))
+    return 0
+
+
+#: Renormalisations of the wing's Benettin run before averaging starts (part of its window).
+_WING_ALIGNMENT = 10
+
+
+def _lyapunov_wing(args: argparse.Namespace) -> int:
+    """Benettin's exponent of the coupled wing at --U, as JSON and (--out) a one-speed netCDF
+    that ``lyapunov-table --benettin`` gathers."""
+    if args.U is None:
+        raise ValueError("--model wing needs --U (m/s)")
+    params = wing_parameters(args.param)
+    transient = 5.0 if args.transient is None else args.transient
+    interval = 0.1 if args.interval is None else args.interval
+    offset = 1e-6 if args.perturbation is None else args.perturbation
+    estimate = wing_lyapunov(params, args.U, aero=args.aero, initial_state=args.initial_state,
+                             transient=transient, interval=interval,
+                             n_renormalisations=150 if args.n is None else args.n, plunge_offset=offset,
+                             n_segments=args.segments, alignment=_WING_ALIGNMENT)
+    # Was the reference still aperiodic through the window? The same start, run with the
+    # early stop to the window's end (issue 17: an exponent of a transient says so).
+    window_end = transient + (_WING_ALIGNMENT + estimate.n_renormalisations) * estimate.renormalisation_interval
+    escape = wing_escape(params, args.U, aero=args.aero, initial_state=args.initial_state, t_end=window_end)
+    survived = {"window": [transient, window_end], "aperiodic_through_window": not escape.escaped,
+                "note": (f"measured on a trajectory still aperiodic through [{transient:g}, {window_end:g}] s"
+                         if not escape.escaped else
+                         f"the trajectory settled inside the window ({escape.words()}): the exponent is not "
+                         "that of an aperiodic set alone")}
+    if args.out:
+        ds = lyapunov_dataset([(args.U, estimate)], transient=transient, plunge_offset=offset)
+        # a variable over U, so that lyapunov-table's concatenation keeps it per speed
+        ds["benettin_aperiodic_through_window"] = ("U", np.array([int(survived["aperiodic_through_window"])], np.int8), {
+            "units": "1", "long_name": "1: the trajectory was still aperiodic through the measurement window; 0: it "
+                                       "settled on a fixed point or periodic orbit inside it",
+            "window_end": window_end})
+        ds.attrs.update(aero_model=args.aero, benettin_window_note=survived["note"],
+                        **provenance(parameters={"aero": args.aero, "U": args.U, **params.to_mapping(),
+                                                 "initial_state": args.initial_state, "benettin": estimate.as_dict()}))
+        write_dataset(ds, args.out)
+    print(json.dumps(json_safe({"model": "wing", "aero": args.aero, "U": args.U, **estimate.as_dict(), **survived}),
+                     indent=2))
+    return 0
+
+
+def cmd_lifetimes(args: argparse.Namespace) -> int:
+    ds = wing_lifetimes(wing_parameters(args.param), args.U, aero=args.aero, n_runs=args.n, horizon=args.horizon, t0=args.t0,
+                        seed_time=args.seed_time, spread=args.spread, initial_state=args.initial_state,
+                        seed=args.seed, settings=_settings(args.set),
+                        log=None if args.quiet else lambda line: print(line, file=sys.stderr))
+    write_dataset(ds, args.out)
+    print(f"wrote {args.out}: {ds.attrs['fit']}", file=sys.stderr)
+    if args.figure:
+        figures.draw("lifetimes", argparse.Namespace(lifetimes=args.out, out=args.figure, dpi=150, label=None))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``python -m analysis`` argument parser."""
+    parser = argparse.ArgumentParser(
+        prog="python -m analysis",
+        description="Response analysis of coupled-wing runs: regimes, LCO peaks, spectra, Poincare sections, "
+        "chaos diagnostics. SI units: s, m, rad, Hz.")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    set_help = "change an analysis setting, e.g. transient=5 (s), k_max=32; repeatable"
+
+    p = sub.add_parser("summarise", aliases=["summarize"], help="many run files -> one summary dataset")
+    p.add_argument("--runs", nargs="+", required=True, metavar="RUN.nc", help="run files (netCDF)")
+    p.add_argument("--out", type=output_path, required=True, metavar="SUMMARY.nc", help="summary file to write (atomic)")
+    p.add_argument("--dims", nargs="+", choices=SWEEP_DIMS, default=None,
+                   help="sweep dimensions (default U plus those that vary)")
+    p.add_argument("--parallel", action="store_true", help="open and reduce the runs in parallel (dask)")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    p.set_defaults(func=cmd_summarise)
+
+    p = sub.add_parser("basins", help="basin-sweep run files -> attractor labels over U and the initial conditions")
+    p.add_argument("--runs", nargs="+", required=True, metavar="RUN.nc", help="run files (netCDF)")
+    p.add_argument("--out", type=output_path, required=True, metavar="BASINS.nc", help="basin map to write (atomic)")
+    p.add_argument("--axes", nargs="+", default=["alpha0", "h0"],
+                   choices=["alpha0", "h0", "alpha_dot0", "h_dot0"],
+                   help="initial-condition dims of the grid (default alpha0 h0)")
+    p.add_argument("--match-tol", type=float, default=0.02,
+                   help="same attractor when section points agree within this fraction of the range (default 0.02)")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    p.set_defaults(func=cmd_basins)
+
+    p = sub.add_parser("basins-table", help="rows R2 and R8 of the reproduction table from a basin map (CSV, Markdown)")
+    p.add_argument("--basins", required=True, metavar="BASINS.nc")
+    p.add_argument("--csv", type=output_path, required=True, metavar="TABLE.csv")
+    p.add_argument("--md", type=output_path, required=True, metavar="TABLE.md")
+    p.set_defaults(func=cmd_basins_table)
+
+    p = sub.add_parser("classify", help="regime and numbers of one run, printed as JSON")
+    p.add_argument("run", metavar="RUN.nc")
+    p.add_argument("--json", type=output_path, metavar="OUT.json", help="also write the JSON here")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    p.set_defaults(func=cmd_classify)
+
+    p = sub.add_parser("poincare", help="Poincare section points of one run (after the transient cut)")
+    p.add_argument("run", metavar="RUN.nc")
+    p.add_argument("--out", type=output_path, required=True, metavar="SECTION.nc")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    p.set_defaults(func=cmd_poincare)
+
+    p = sub.add_parser("spectrum", help="power spectrum of one run's pitch; lines (Hz, dB) in the attributes")
+    p.add_argument("run", metavar="RUN.nc")
+    p.add_argument("--out", type=output_path, required=True, metavar="SPECTRUM.nc")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    p.set_defaults(func=cmd_spectrum)
+
+    p = sub.add_parser("separation", help="separation d(t) of two runs from nearby initial states, fitted exponent (1/s)")
+    p.add_argument("reference", metavar="REF.nc")
+    p.add_argument("twin", metavar="TWIN.nc")
+    p.add_argument("--out", type=output_path, required=True, metavar="SEPARATION.nc")
+    p.add_argument("--variables", nargs="+", default=["h", "h_dot", "alpha", "alpha_dot"],
+                   help="state variables in the distance (default h h_dot alpha alpha_dot)")
+    p.add_argument("--weights", nargs="+", type=float, default=None,
+                   help="one weight per variable, 1/unit (default 1)")
+    p.set_defaults(func=cmd_separation)
+
+    p = sub.add_parser("lyapunov", help="Benettin's largest Lyapunov exponent of a reference system or of the wing (JSON)")
+    p.add_argument("--model", choices=sorted(_MODELS) + ["wing"], required=True)
+    p.add_argument("--n", type=int, default=None, help="renormalisations averaged (default 2000; the wing 150)")
+    p.add_argument("--interval", type=float, default=None,
+                   help="time (or iterations) between renormalisations (default: 1 Lorenz, 10 Henon, 1 logistic, "
+                        "0.1 s the wing)")
+    p.add_argument("--perturbation", type=float, default=None,
+                   help="initial separation (default 1e-8; the wing: plunge offset in m, default 1e-6)")
+    p.add_argument("--segments", type=int, default=10, help="segments for the s.d. (default 10)")
+    p.add_argument("--U", type=float, default=None, help="the wing: speed (m/s)")
+    p.add_argument("--aero", choices=["uvlm", "strip"], default="uvlm", help="the wing: aerodynamic model")
+    p.add_argument("--transient", type=float, default=None, help="the wing: time marched first (s, default 5)")
+    p.add_argument("--initial-state", type=float, nargs=4, default=None, metavar=("H", "H_DOT", "ALPHA", "ALPHA_DOT"),
+                   help="the wing: initial state in m, m/s, rad, rad/s (default: the config's default)")
+    p.add_argument("--param", action="append", metavar="KEY=VALUE",
+                   help="the wing: parameter change (dotted config keys), repeatable")
+    p.add_argument("--out", type=output_path, metavar="LYAPUNOV_U.nc", help="the wing: also write a one-speed netCDF (atomic)")
+    p.set_defaults(func=cmd_lyapunov)
+
+    p = sub.add_parser("lifetimes", help="lifetimes of the wing's chaotic transients: N runs from the aperiodic "
+                       "set, escape times, survival and its exponential fit (netCDF, figure)")
+    p.add_argument("--U", type=float, required=True, help="speed (m/s)")
+    p.add_argument("--aero", choices=["uvlm", "strip"], default="strip", help="aerodynamic model (default strip)")
+    p.add_argument("--n", type=int, default=32, help="runs (default 32)")
+    p.add_argument("--horizon", type=float, default=100.0, help="longest run after the start (s, default 100)")
+    p.add_argument("--t0", type=float, default=5.0, help="escapes before this time are not fitted (s, default 5)")
+    p.add_argument("--seed-time", type=float, default=10.0,
+                   help="time the seed run marches onto the aperiodic set (s, default 10)")
+    p.add_argument("--spread", type=float, default=1e-3, help="largest plunge offset of a start (m, default 1e-3)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the offsets (default 0)")
+    p.add_argument("--initial-state", type=float, nargs=4, default=None, metavar=("H", "H_DOT", "ALPHA", "ALPHA_DOT"),
+                   help="the seed run's initial state in m, m/s, rad, rad/s (default: the config's)")
+    p.add_argument("--param", action="append", metavar="KEY=VALUE", help="parameter change (dotted config keys)")
+    p.add_argument("--out", type=output_path, required=True, metavar="LIFETIMES.nc", help="dataset to write (atomic)")
+    p.add_argument("--figure", type=output_path, metavar="FIG.png", help="also draw survival against time (PNG and PDF)")
+    p.add_argument("--quiet", action="store_true", help="no line per run on stderr")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
+    p.set_defaults(func=cmd_lifetimes)
+
+    # The workflow's figures and reproduction table (issue 6): figure, plan-refinement,
+    # lyapunov-table, reproduce (figures imports matplotlib only when it draws).
+    figures.register(sub, set_help)
+    reproduction.register(sub, set_help)
+
+    # Equilibria, stability and periodic orbits (issue 5): equilibria, stability, floquet.
+    stability.register(sub)
+
+    # The readings study (issue 14): sensitivity-reading, sensitivity.
+    sensitivity.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit code (2 for bad input)."""
+    return run(build_parser(), argv)
+
