@@ -11,7 +11,8 @@ Commands (``--help`` on each lists its options with units):
 - ``separation REF.nc TWIN.nc --out D.nc``        twin-run separation d(t) and its fitted exponent
 - ``lyapunov --model lorenz``                     Benettin's exponent of a reference system, as JSON
 - ``lifetimes --U 22 --aero strip --out L.nc``    lifetimes of the wing's chaotic transients (analysis.wing_lifetimes)
-- ``figure KIND --out FIG.png ...``               one workflow figure, PNG and PDF (analysis.figures)
+- ``figure KIND --out FIG.png ...``               one workflow figure, PNG and PDF (analysis.figures.cli)
+- ``figures --jobs JOBS.json``                    several figures in one process (the workflow's figure groups)
 - ``plan-refinement``, ``lyapunov-table``, ``reproduce``   the workflow's sweep refinement, twin-separation
   table and reproduction table R1-R14 (analysis.reproduction)
 - ``equilibria``, ``stability``, ``floquet``       static branches and their stability, bifurcation
@@ -35,6 +36,9 @@ from solver.cli import output_path, run
 from solver.io import provenance, read_run, write_dataset, write_text
 
 from .chaos import benettin_lyapunov, lyapunov_dataset, run_separation, separation_exponent, wing_lyapunov
+from .figures.cli import register as register_figures
+from .figures.lifetimes import read_survival, survival
+from .figures.style import check_output, house_style, save_figure
 from .models import HenonMap, LogisticMap, LorenzFlow, VectorState
 from .poincare import poincare_section
 from .response import analyse_run
@@ -240,11 +244,16 @@ def _lyapunov_wing(args: argparse.Namespace) -> int:
     return 0
 
 
+#: Resolution (dots per inch) of the lifetimes command's figure.
+_LIFETIMES_DPI = 150
+
+
 def cmd_lifetimes(args: argparse.Namespace) -> int:
     from .cli_stability import _params
-    from .figures import draw
     from .wing_lifetimes import wing_lifetimes
 
+    if args.figure:
+        check_output(args.figure, _LIFETIMES_DPI)  # before the runs
     ds = wing_lifetimes(_params(args.param), args.U, aero=args.aero, n_runs=args.n, horizon=args.horizon, t0=args.t0,
                         seed_time=args.seed_time, spread=args.spread, initial_state=args.initial_state,
                         seed=args.seed, settings=_settings(args.set),
@@ -252,7 +261,8 @@ def cmd_lifetimes(args: argparse.Namespace) -> int:
     write_dataset(ds, args.out)
     print(f"wrote {args.out}: {ds.attrs['fit']}", file=sys.stderr)
     if args.figure:
-        draw("lifetimes", argparse.Namespace(lifetimes=args.out, out=args.figure, dpi=150, label=None))
+        with house_style():
+            save_figure(survival(read_survival(args.out)), args.figure, _LIFETIMES_DPI)
     return 0
 
 
@@ -358,11 +368,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
     p.set_defaults(func=cmd_lifetimes)
 
-    # The workflow's figures and reproduction table (issue 6): figure, plan-refinement,
-    # lyapunov-table, reproduce (figures imports matplotlib only when it draws).
-    from . import figures, reproduction
+    # The workflow's figures (figure, figures; matplotlib is imported only when one is drawn)
+    # and reproduction table (issue 6): plan-refinement, lyapunov-table, reproduce.
+    from . import reproduction
 
-    figures.register(sub, set_help)
+    register_figures(sub, set_help, _settings)
     reproduction.register(sub, set_help)
 
     # Equilibria, stability and periodic orbits (issue 5): equilibria, stability, floquet.

@@ -44,7 +44,7 @@ from solver.io import existing_file, provenance, read_dataset, write_dataset, wr
 from solver.parameters import load_yaml
 
 from .equilibria import locate_wing_bifurcations, steady_loads_function, wing_equilibria
-from .figures import _pyplot, _save
+from .figures.style import save_figure, subplots
 
 #: Speeds (m/s) whose static points the paper gives: R3 (22 m/s) and R8 (32 m/s).
 STATIC_POINT_SPEEDS = (22.0, 32.0)
@@ -311,10 +311,9 @@ def draw(ds: xr.Dataset, out: str | Path, dpi: int = 150) -> list[Path]:
     """The flutter window of each reading: U_H to U_R as a bar per (reading, model), with
     the paper's U_H and the paper's static 32 m/s as lines."""
     paper = paper_values()
-    plt = _pyplot()
     readings = list(ds.reading.values)
     models = list(ds.model.values)
-    fig, ax = plt.subplots(figsize=(7.5, 0.32 * len(readings) * len(models) + 1.5))
+    fig, ax = subplots(figsize=(7.5, 0.32 * len(readings) * len(models) + 1.5))
     colours = {"uvlm": "C0", "strip": "C1"}
     y = 0
     ticks, labels = [], []
@@ -346,7 +345,7 @@ def draw(ds: xr.Dataset, out: str | Path, dpi: int = 150) -> list[Path]:
     ax.set_title(f"Flutter window of each reading (x_ea calibrated to U_s = {paper['divergence_speed']:g} m/s)")
     ax.legend(fontsize=7, loc="lower right")
     fig.tight_layout()
-    return _save(fig, out, dpi)
+    return save_figure(fig, out, dpi)
 
 
 # ----------------------------------------------------------------------------- command line

@@ -1,0 +1,143 @@
+"""Basins of attraction (issue 8) from a basin map (:func:`analysis.basins.read_basin_map`):
+the attractor reached from each initial state at one speed, and per speed the share of the
+initial-state grid each attractor takes."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+import xarray as xr
+
+from ..basins import attractor_fractions
+from .style import DEFAULT_OPTIONS, SPEED, FigureOptions, finite_speed, subplots
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+#: Colour of each attractor label (issue 8); period-k and others fall back to a cycle.
+BASIN_COLORS = {"rest": "0.55", "static +": "tab:blue", "static -": "tab:red", "small LCO +": "lightskyblue",
+                "small LCO -": "lightsalmon", "large symmetric LCO": "tab:orange", "aperiodic": "tab:olive",
+                "not settled": "white", "failed": "black", "no run": "0.92"}
+_EXTRA_COLORS = ("tab:purple", "tab:brown", "tab:pink", "tab:cyan", "tab:green", "gold", "darkviolet", "teal")
+
+
+def _basin_color(label: str, seen: dict) -> str:
+    if label in BASIN_COLORS:
+        return BASIN_COLORS[label]
+    if label not in seen:
+        seen[label] = _EXTRA_COLORS[len(seen) % len(_EXTRA_COLORS)]
+    return seen[label]
+
+
+def _attractor_words(row: xr.Dataset, i: int) -> str:
+    label = str(row["attractor_label"].values[i])
+    mean = float(row["attractor_mean_alpha"].values[i])
+    amplitude = float(row["attractor_alpha_amplitude"].values[i])
+    detail = f"mean {mean:+.3g} rad" if "static" in label or label == "rest" else \
+        f"mean {mean:+.3g}, amplitude {amplitude:.3g} rad"
+    return f"{label} ({detail}), {100 * float(row['attractor_fraction'].values[i]):.0f} %"
+
+
+def _cell_edges(values: np.ndarray) -> np.ndarray:
+    """Edges of the cells centred on sorted grid values: midpoints, half a spacing beyond the ends."""
+    values = np.asarray(values, dtype=float)
+    if values.size == 1:
+        return np.array([values[0] - 0.5, values[0] + 0.5]) if values[0] == 0 else values[0] * np.array([0.5, 1.5])
+    mid = 0.5 * (values[1:] + values[:-1])
+    return np.concatenate([[values[0] - (mid[0] - values[0])], mid, [values[-1] + (values[-1] - mid[-1])]])
+
+
+@dataclass(frozen=True)
+class BasinOptions(FigureOptions):
+    """Options of the one-speed basin map. ``U``: the speed drawn (m/s), one of the map's;
+    None is refused by :func:`basins`, which names the speeds the map has."""
+
+    U: float | None = None
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.U is not None:
+            object.__setattr__(self, "U", finite_speed("U", self.U))
+
+
+def basins(basin_map: xr.Dataset, options: BasinOptions) -> Figure:
+    """Beyond the paper (issue 8): the attractor reached from each initial state at ``options.U``."""
+    # matplotlib's artists: imported with pyplot, lazily (a heavy import, see style.pyplot)
+    from matplotlib.patches import Patch, Rectangle
+
+    speeds = ", ".join(f"{u:g}" for u in basin_map["U"].values)
+    if options.U is None:
+        raise ValueError(f"figure 'basins' needs U (--U, m/s), one of {speeds}")
+    if not np.isclose(basin_map["U"].values, options.U).any():
+        raise ValueError(f"U = {options.U:g} m/s is not a speed of the basin map; valid: {speeds}")
+    row = basin_map.sel(U=options.U, method="nearest")
+    xdim, ydim = [d for d in row["label"].dims]
+    labels = row["label"].transpose(ydim, xdim).values.astype(str)
+    attractors = row["attractor"].transpose(ydim, xdim).values
+    n = int((row["attractor_label"].values.astype(str) != "").sum())
+    # one colour per attractor; two attractors with one label get the label's colour, hatched
+    seen: dict = {}
+    colors, hatches, words = [], [], []
+    used_labels: dict = {}
+    for i in range(n):
+        label = str(row["attractor_label"].values[i])
+        colors.append(_basin_color(label, seen))
+        hatches.append("" if label not in used_labels else "//")
+        used_labels[label] = True
+        words.append(_attractor_words(row, i))
+    x, y = row[xdim].values, row[ydim].values
+    fig, ax = subplots(figsize=(7.0, 6.0))
+    xe, ye = _cell_edges(x), _cell_edges(y)  # grids need not be uniform
+    handles = []
+    for j in range(y.size):
+        for i in range(x.size):
+            k = attractors[j, i]
+            if k >= 0:
+                face, hatch = colors[k], hatches[k]
+            else:
+                face, hatch = _basin_color(labels[j, i], seen), ""
+            ax.add_patch(Rectangle((xe[i], ye[j]), xe[i + 1] - xe[i], ye[j + 1] - ye[j], facecolor=face,
+                                   hatch=hatch, edgecolor="0.3", lw=0.3))
+    for k in range(n):
+        handles.append(Patch(facecolor=colors[k], hatch=hatches[k], edgecolor="0.3", label=words[k]))
+    for other in sorted(set(labels[attractors < 0])):
+        handles.append(Patch(facecolor=_basin_color(other, seen), edgecolor="0.3", label=other))
+    ax.set_xlim(xe[0], xe[-1])
+    ax.set_ylim(ye[0], ye[-1])
+    names = {"alpha0": r"initial pitch $\alpha_0$ (rad)", "h0": r"initial plunge $h_0$ (m, positive down)",
+             "alpha_dot0": r"initial pitch rate (rad/s)", "h_dot0": r"initial plunge rate (m/s)"}
+    ax.set_xlabel(names.get(xdim, xdim))
+    ax.set_ylabel(names.get(ydim, ydim))
+    ax.set_title(f"{options.title('Basins of attraction')}: U = {float(row['U']):g} m/s, "
+                 f"{x.size} x {y.size} initial states"
+                 + ("" if {"alpha_dot0", "h_dot0"} & {xdim, ydim} else ", rates zero"), fontsize=10)
+    ax.legend(handles=handles, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2)
+    fig.tight_layout()
+    return fig
+
+
+def basin_fractions(basin_map: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS) -> Figure:
+    """Beyond the paper (issue 8): per speed, the share of the initial-state grid each attractor takes."""
+    shares = attractor_fractions(basin_map)
+    speeds = list(shares)
+    labels = sorted({lab for s in shares.values() for lab in s}, key=lambda lab: list(BASIN_COLORS).index(lab)
+                    if lab in BASIN_COLORS else len(BASIN_COLORS))
+    fig, ax = subplots(figsize=(7.5, 4.2))
+    bottom = np.zeros(len(speeds))
+    seen: dict = {}
+    for lab in labels:
+        values = np.array([shares[U].get(lab, 0.0) for U in speeds])
+        color = _basin_color(lab, seen) if lab != "not settled / failed" else "white"
+        ax.bar(range(len(speeds)), 100 * values, bottom=100 * bottom, color=color, edgecolor="0.3", lw=0.5, label=lab)
+        bottom += values
+    ax.set_xticks(range(len(speeds)), [f"{U:g}" for U in speeds])
+    ax.set_xlabel(SPEED)
+    ax.set_ylabel("share of the initial-state grid (%)")
+    ax.set_ylim(0, 100)
+    ax.set_title(f"{options.title('Attractor shares')}: fraction of initial states reaching each attractor",
+                 fontsize=10)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
+    fig.tight_layout()
+    return fig
