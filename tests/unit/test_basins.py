@@ -9,7 +9,9 @@ import pytest
 import xarray as xr
 from scipy.integrate import solve_ivp
 
-from analysis.basins import attractor_fractions, attractor_label, basin_map, basin_rows
+from analysis.basins import attractor_fractions, attractor_label, basin_map, basin_rows, read_basin_map
+from analysis.figures import basins as basin_figures
+from analysis.figures.style import save_figure
 from analysis.models import duffing_run, synthetic_run
 from analysis.response import analyse_run
 from solver.io import write_dataset
@@ -134,17 +136,15 @@ def test_reproduction_rows_and_figures(duffing, tmp_path):
     assert "static + 50 %" in rows[0].ours or "static - 50 %" in rows[0].ours
     assert rows[1].difference.startswith("100 % of the initial states reach a static equilibrium")
 
-    import argparse
-
-    from analysis.figures import draw
-
     path = write_dataset(basins, tmp_path / "basins.nc")
-    for kind, extra in (("basins", {"U": 1.0}), ("basin_fractions", {"U": None})):
-        args = argparse.Namespace(basins=str(path), label=None, dpi=60, out=str(tmp_path / f"{kind}.png"), **extra)
-        png, pdf = draw(kind, args)
+    reread = read_basin_map(path)
+    for name, fig in (("basins", basin_figures.basins(reread, basin_figures.BasinOptions(U=1.0))),
+                      ("basin_fractions", basin_figures.basin_fractions(reread))):
+        png, pdf = save_figure(fig, tmp_path / f"{name}.png", dpi=60)
         assert png.read_bytes()[:4] == b"\x89PNG" and pdf.read_bytes()[:4] == b"%PDF"
-    args = argparse.Namespace(basins=str(path), label=None, dpi=60, out=str(tmp_path / "x.png"), U=5.0)
-    with pytest.raises(ValueError, match="not a speed of"):
-        draw("basins", args)
+    with pytest.raises(ValueError, match="U = 5 m/s is not a speed of the basin map; valid: 1"):
+        basin_figures.basins(reread, basin_figures.BasinOptions(U=5.0))
+    with pytest.raises(ValueError, match=r"figure 'basins' needs U \(--U, m/s\), one of 1"):
+        basin_figures.basins(reread, basin_figures.BasinOptions())
     with xr.open_dataset(path) as reread:
         assert reread["label"].dtype.kind in "UO"

@@ -205,12 +205,11 @@ def test_plan_and_table_commands(tmp_path):
 def test_figures_mark_each_speed_with_its_kind(tmp_path):
     """The LLE(U) figure with a lifetimes table: one legend entry per kind present, the
     transient's tau written at its speed, the unmeasured speed drawn as regular."""
-    import argparse
-
     import xarray as xr
 
-    from analysis import figures
+    from analysis.figures import chaos, style
     from analysis.lifetimes import lifetimes_table
+    from analysis.reproduction import read_lifetimes_table, read_lyapunov_table
 
     rng = np.random.default_rng(5)
     life = 8.0 + rng.exponential(10.0, 50)
@@ -220,9 +219,8 @@ def test_figures_mark_each_speed_with_its_kind(tmp_path):
     lyapunov = xr.Dataset({"benettin_exponent": ("U", [-0.5, 2.2, 0.8]), "benettin_standard_error": ("U", [0.1] * 3),
                            "benettin_interval": ("U", [0.1] * 3)}, coords={"U": [20.0, 24.0, 27.0]})
     lyapunov.to_netcdf(tmp_path / "lyapunov.nc")
-    figures._pyplot()
-    fig = figures.FIGURE_KINDS["lyapunov"](argparse.Namespace(lyapunov=str(tmp_path / "lyapunov.nc"),
-                                                              lifetimes_table=str(tmp_path / "lifetimes.nc"), label=None))
+    fig = chaos.lyapunov(read_lyapunov_table(tmp_path / "lyapunov.nc"),
+                         lifetimes=read_lifetimes_table(tmp_path / "lifetimes.nc"))
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert any(l.startswith("chaotic attractor") for l in labels)
     assert any(l.startswith("transient chaos") for l in labels)
@@ -230,4 +228,4 @@ def test_figures_mark_each_speed_with_its_kind(tmp_path):
     texts = [t.get_text() for t in fig.axes[0].texts]
     assert f"{float(table.sel(U=24.0)['lifetime']):.2g}±{float(table.sel(U=24.0)['lifetime_se']):.1g} s" in texts
     assert ">40 s" in texts
-    figures.plt.close(fig)
+    style.pyplot().close(fig)

@@ -3,7 +3,7 @@
 #
 # Runs (rule simulate / simulate_batch of simulate.smk) stop early once settled (names end
 # in _settle; numerics.settle_stop, solver/settling.py), the map is reduced by
-# `python -m analysis basins`, drawn by `python -m analysis figures`, and R2 and R8 are
+# `python -m analysis basins`, drawn by `python -m analysis figures --jobs` (figures.smk), and R2 and R8 are
 # restated in its light by `python -m analysis basins-table`.
 
 BASIN_FIGURES = [f"results/figures/basins_U{number_text(U)}" for U in BASIN_U] + ["results/figures/basin_fractions"]
@@ -38,12 +38,11 @@ rule summarise_basins:
         " {params.settings} --out {output} > {log} 2>&1"
 
 
-def _basin_jobs() -> str:
-    common = f"--basins results/analysis/basins.nc {ANALYSIS_SETTINGS} --dpi {FIG['dpi']}"
-    jobs = [f"basins --U {number_text(U)} {common} --out results/figures/basins_U{number_text(U)}.png"
+def _basin_jobs() -> list:
+    common = {"basins": "results/analysis/basins.nc"}
+    jobs = [figure_job("basins", f"results/figures/basins_U{number_text(U)}.png", U=canonical(U), **common)
             for U in BASIN_U]
-    jobs.append(f"basin_fractions {common} --out results/figures/basin_fractions.png")
-    return " ".join(quoted(["--job", job]) for job in jobs)
+    return jobs + [figure_job("basin_fractions", "results/figures/basin_fractions.png", **common)]
 
 
 rule figures_basins:
@@ -55,14 +54,15 @@ rule figures_basins:
         png=[report(f"{stem}.png", caption="../report/basins.rst", category="Basins of attraction")
              for stem in BASIN_FIGURES],
         pdf=[f"{stem}.pdf" for stem in BASIN_FIGURES],
+        jobs="results/figures/jobs/basins.json",
     params:
         jobs=_basin_jobs(),
     log:
         "results/logs/figures/basins.log",
     benchmark:
         "results/benchmarks/figures/basins.tsv"
-    shell:
-        "python -m analysis figures {params.jobs} > {log} 2>&1"
+    run:
+        draw_figures(params.jobs, output.jobs, log[0])
 
 
 rule reproduction_basins:
