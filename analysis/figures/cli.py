@@ -245,10 +245,12 @@ def _job(path: Path, i: int, job: Any) -> tuple[argparse.Namespace, AnalysisSett
     settings = job.get("settings", {})
     if not isinstance(settings, dict):
         _refuse(where, "settings", "an object of analysis settings", settings)
-    names = [f.name for f in dataclasses.fields(AnalysisSettings)]
-    unknown = sorted(set(settings) - set(names))
+    defaults = {f.name: f.default for f in dataclasses.fields(AnalysisSettings)}
+    unknown = sorted(set(settings) - set(defaults))
     if unknown:
-        raise ValueError(f"{where}, key 'settings.{unknown[0]}': not an analysis setting; valid: {', '.join(names)}")
+        raise ValueError(f"{where}, key 'settings.{unknown[0]}': not an analysis setting; valid: {', '.join(defaults)}")
+    # JSON writes 5.0 as 5: a whole number for a real-valued setting is that real, as `--set` reads it
+    settings = {k: float(v) if isinstance(defaults[k], float) and _real(v) else v for k, v in settings.items()}
     try:
         check_output(out, values["dpi"])
         return argparse.Namespace(**values), AnalysisSettings(**settings)
