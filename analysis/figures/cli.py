@@ -249,7 +249,7 @@ def _job(path: Path, i: int, job: Any) -> tuple[argparse.Namespace, AnalysisSett
     unknown = sorted(set(settings) - set(defaults))
     if unknown:
         raise ValueError(f"{where}, key 'settings.{unknown[0]}': not an analysis setting; valid: {', '.join(defaults)}")
-    # JSON writes 5.0 as 5: a whole number for a real-valued setting is that real, as `--set` reads it
+    # a config may say `transient: 5`: a whole number for a real-valued setting is that real, as `--set` reads it
     settings = {k: float(v) if isinstance(defaults[k], float) and _real(v) else v for k, v in settings.items()}
     try:
         check_output(out, values["dpi"])

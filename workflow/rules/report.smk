@@ -18,7 +18,7 @@ rule reproduction:
         csv=report("results/reproduction.csv", caption="../report/reproduction.rst", category="Reproduction"),
         md="results/reproduction.md",
     params:
-        equilibria=_equilibria_option,
+        equilibria=f" --equilibria {_EQUILIBRIA[0]}" if _EQUILIBRIA else "",
         settings=ANALYSIS_SETTINGS,
         twin_U=number_text(TWIN_U[0]),
         period_doubling=(" --period-doubling " + " ".join(PD_FILES)) if PD_FILES else "",
