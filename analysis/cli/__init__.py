@@ -4,8 +4,10 @@ and calls the analysis (``python -m analysis --help`` lists the commands).
 - :mod:`analysis.cli.main`       the parser, the response, chaos, basin and lifetime commands;
   :func:`main` is the entry point
 - :mod:`analysis.cli.stability`  ``equilibria``, ``stability``, ``floquet``
+- :mod:`analysis.cli.figures`    ``figure KIND``, ``figures --jobs JOBS.json`` (the figures
+  of :mod:`analysis.figures`)
 
-``figure``/``figures`` (:mod:`analysis.figures`), ``plan-refinement``, ``plan-lifetimes``,
+``plan-refinement``, ``plan-lifetimes``,
 ``lifetimes-table``, ``lyapunov-table``, ``reproduce`` (:mod:`analysis.paper.reproduction`)
 and ``sensitivity-reading``, ``sensitivity`` (:mod:`analysis.paper.sensitivity`) register
 their own sub-commands, which :func:`analysis.cli.main.build_parser` gathers.

@@ -11,7 +11,8 @@ Commands (``--help`` on each lists its options with units):
 - ``separation REF.nc TWIN.nc --out D.nc``        twin-run separation d(t) and its fitted exponent
 - ``lyapunov --model lorenz``                     Benettin's exponent of a reference system, as JSON
 - ``lifetimes --U 22 --aero strip --out L.nc``    lifetimes of the wing's chaotic transients (analysis.wing.lifetimes)
-- ``figure KIND --out FIG.png ...``               one workflow figure, PNG and PDF (analysis.figures)
+- ``figure KIND --out FIG.png ...``               one workflow figure, PNG and PDF (analysis.cli.figures)
+- ``figures --jobs JOBS.json``                    several figures in one process (the workflow's figure groups)
 - ``plan-refinement``, ``lyapunov-table``, ``reproduce``   the workflow's sweep refinement, twin-separation
   table and reproduction table R1-R14 (analysis.paper.reproduction)
 - ``equilibria``, ``stability``, ``floquet``       static branches and their stability, bifurcation
@@ -34,7 +35,8 @@ import numpy as np
 from solver.cli import output_path, run
 from solver.io import json_safe, provenance, read_run, write_dataset, write_text
 
-from .. import figures
+from ..figures.lifetimes import read_survival, survival
+from ..figures.style import check_output, house_style, save_figure
 from ..dynamics.models import HenonMap, LogisticMap, LorenzFlow, VectorState
 from ..paper import reproduction, sensitivity
 from ..paper.basins import basin_rows
@@ -48,7 +50,7 @@ from ..settings import AnalysisSettings
 from ..wing.basins import IC_AXES, basin_map, read_basin_map
 from ..wing.chaos import wing_lyapunov
 from ..wing.lifetimes import wing_escape, wing_lifetimes
-from . import stability
+from . import figures, stability
 from .stability import wing_parameters
 
 
@@ -223,7 +225,13 @@ def _lyapunov_wing(args: argparse.Namespace) -> int:
     return 0
 
 
+#: Resolution (dots per inch) of the lifetimes command's figure.
+_LIFETIMES_DPI = 150
+
+
 def cmd_lifetimes(args: argparse.Namespace) -> int:
+    if args.figure:
+        check_output(args.figure, _LIFETIMES_DPI)  # before the runs
     ds = wing_lifetimes(wing_parameters(args.param), args.U, aero=args.aero, n_runs=args.n, horizon=args.horizon, t0=args.t0,
                         seed_time=args.seed_time, spread=args.spread, initial_state=args.initial_state,
                         seed=args.seed, settings=_settings(args.set),
@@ -231,7 +239,8 @@ def cmd_lifetimes(args: argparse.Namespace) -> int:
     write_dataset(ds, args.out)
     print(f"wrote {args.out}: {ds.attrs['fit']}", file=sys.stderr)
     if args.figure:
-        figures.draw("lifetimes", argparse.Namespace(lifetimes=args.out, out=args.figure, dpi=150, label=None))
+        with house_style():
+            save_figure(survival(read_survival(args.out)), args.figure, _LIFETIMES_DPI)
     return 0
 
 
@@ -337,9 +346,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
     p.set_defaults(func=cmd_lifetimes)
 
-    # The workflow's figures and reproduction table (issue 6): figure, plan-refinement,
-    # lyapunov-table, reproduce (figures imports matplotlib only when it draws).
-    figures.register(sub, set_help)
+    # The workflow's figures (figure, figures; matplotlib is imported only when one is drawn)
+    # and reproduction table (issue 6): plan-refinement, lyapunov-table, reproduce.
+    figures.register(sub, set_help, _settings)
     reproduction.register(sub, set_help)
 
     # Equilibria, stability and periodic orbits (issue 5): equilibria, stability, floquet.

@@ -3,7 +3,7 @@
 #
 # Runs (rule simulate / simulate_batch of simulate.smk) stop early once settled (names end
 # in _settle; numerics.settle_stop, solver/settling.py), the map is reduced by
-# `python -m analysis basins`, drawn by `python -m analysis figures`, and R2 and R8 are
+# `python -m analysis basins`, drawn by `python -m analysis figures --jobs` (figures.smk), and R2 and R8 are
 # restated in its light by `python -m analysis basins-table`.
 
 BASIN_FIGURES = [f"results/figures/basins_U{number_text(U)}" for U in BASIN_U] + ["results/figures/basin_fractions"]
@@ -49,16 +49,15 @@ rule figures_basins:
         png=[report(f"{stem}.png", caption="../report/basins.rst", category="Basins of attraction")
              for stem in BASIN_FIGURES],
         pdf=[f"{stem}.pdf" for stem in BASIN_FIGURES],
+        jobs="results/figures/jobs/basins.json",
     params:
-        jobs=basin_figure_jobs(BASIN_FIGURES),
+        jobs=basin_figure_jobs(),
     log:
         "results/logs/figures/basins.log",
     benchmark:
         "results/benchmarks/figures/basins.tsv"
-    conda:
-        ENVIRONMENT
-    shell:
-        "python -m analysis figures {params.jobs} > {log} 2>&1"
+    run:
+        draw_figures(params.jobs, output.jobs, log[0])
 
 
 rule reproduction_basins:

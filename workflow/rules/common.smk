@@ -172,9 +172,10 @@ def lattice_options(n_chord: int, n_span: int) -> str:
     return options + (" --full-span" if n_span % 2 else "")
 
 
-def basin_figure_jobs(figures: list[str]) -> str:
-    """`python -m analysis figures` jobs of the basin maps: one per speed, the attractor shares."""
-    common = f"--basins results/analysis/basins.nc {ANALYSIS_SETTINGS} --dpi {FIG['dpi']}"
-    jobs = [f"basins --U {number_text(U)} {common} --out {stem}.png" for U, stem in zip(BASIN_U, figures)]
-    jobs.append(f"basin_fractions {common} --out {figures[-1]}.png")
-    return " ".join(quoted(["--job", job]) for job in jobs)
+def basin_figure_jobs() -> list:
+    """The jobs of the basin figures (`python -m analysis figures --jobs`): one map per
+    speed, and the attractor shares (figure_job, figures.smk)."""
+    common = {"basins": "results/analysis/basins.nc"}
+    jobs = [figure_job("basins", f"results/figures/basins_U{number_text(U)}.png", U=canonical(U), **common)
+            for U in BASIN_U]
+    return jobs + [figure_job("basin_fractions", "results/figures/basin_fractions.png", **common)]
