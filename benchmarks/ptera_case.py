@@ -393,10 +393,10 @@ def main(argv: list[str] | None = None) -> None:
     arguments = parse_arguments(argv)
     if arguments.numba_threads is not None:
         os.environ["NUMBA_NUM_THREADS"] = str(arguments.numba_threads)
+    from importlib.metadata import version
+
     import numba
     import numpy as np
-    import pterasoftware as ps
-    from importlib.metadata import version
     from pterasoftware import _aerodynamics_functions
 
     case = BenchmarkCase()

@@ -16,17 +16,31 @@ Modules, one concern each:
 __version__ = "0.1.0"
 
 # The coupled wing (issue 3): parameters, structure, integrator, gust, aerodynamic models, runs.
-from .parameters import (  # noqa: E402
-    GustSettings, InitialCondition, LatticeSettings, NumericalSettings, Parameters, RunConfig,
-    StripSettings, WakeSettings,
-)
-from .structure import Modes, Structure  # noqa: E402
-from .integrator import (  # noqa: E402
-    CorrectorDidNotConverge, HammingHistory, HammingIntegrator, IntegrationFailure, NonFiniteState,
-)
-from .gust import OneMinusCosineGust  # noqa: E402
 from .aero import (  # noqa: E402
-    AerodynamicModel, NoAerodynamics, StabilityBoundary, WagnerStrip, strip_eigenvalues,
+    AerodynamicModel,
+    NoAerodynamics,
+    StabilityBoundary,
+    WagnerStrip,
+    strip_eigenvalues,
     strip_stability_boundary,
 )
 from .coupled import CoupledDynamics, State, simulate  # noqa: E402
+from .gust import OneMinusCosineGust  # noqa: E402
+from .integrator import (  # noqa: E402
+    CorrectorDidNotConverge,
+    HammingHistory,
+    HammingIntegrator,
+    IntegrationFailure,
+    NonFiniteState,
+)
+from .parameters import (  # noqa: E402
+    GustSettings,
+    InitialCondition,
+    LatticeSettings,
+    NumericalSettings,
+    Parameters,
+    RunConfig,
+    StripSettings,
+    WakeSettings,
+)
+from .structure import Modes, Structure  # noqa: E402

@@ -125,7 +125,7 @@ class AerodynamicModel(abc.ABC):
         """Aerodynamic states at the start of a run (impulsive start: zeros)."""
         return np.zeros(self.n_states)
 
-    def begin_step(self, t_new: float) -> None:
+    def begin_step(self, t_new: float) -> None:  # noqa: B027 (a hook: most models keep no step state)
         """Called once per time level before its first :meth:`loads` call.
 
         Work that depends only on the accepted past (the wake) and the time, not on the

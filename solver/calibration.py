@@ -21,6 +21,7 @@ import math
 import numpy as np
 import scipy.optimize
 
+from .aero_uvlm import wing_from  # the lattice as the coupled runs build it
 from .parameters import Parameters, check_value
 from .uvlm import steady
 
@@ -30,8 +31,6 @@ _PROBE_ALPHA = 1e-4
 
 def _slopes(params: Parameters) -> tuple[float, float, float]:
     """(dL/dalpha per unit q (m^2/rad), dM/dalpha about the leading edge per unit q (m^3/rad), x_ref)."""
-    from .aero_uvlm import wing_from  # the lattice as the coupled runs build it
-
     wing = wing_from(params)
     ds = steady(wing, _PROBE_ALPHA, U=1.0, rho=2.0, x_ref=0.0)  # q = rho U^2 / 2 = 1 Pa
     lift_slope = float(ds.CL[0]) * wing.area / _PROBE_ALPHA

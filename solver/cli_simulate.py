@@ -22,7 +22,10 @@ import shlex
 import sys
 from pathlib import Path
 
+import numba
+
 from .cli import output_path
+from .coupled import checkpoint_run, simulate, write_run
 from .parameters import RunConfig, check_value, load_manifest
 
 
@@ -102,8 +105,6 @@ def _run_settings(args: argparse.Namespace) -> dict:
         return run_settings(config)
     if args.config is not None or args.overrides:
         raise ValueError("--resume takes the configuration from the checkpoint; drop --config and --set")
-    from .coupled import checkpoint_run  # lazy, heavy (numba, xarray): bad input and --help stay fast
-
     settings = checkpoint_run(args.resume)
     if args.aero is not None and args.aero != settings["aero"]:
         raise ValueError(f"--aero {args.aero}: the checkpoint was written with aero = {settings['aero']}")
@@ -116,8 +117,6 @@ def set_threads(threads: int) -> None:
     """Numba threads of the Biot-Savart kernels (at most what numba was started with)."""
     if threads < 1:
         raise ValueError(f"--threads must be an integer >= 1; got {threads}")
-    import numba  # lazy, heavy: only once the input is known to be good
-
     numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
 
 
@@ -125,8 +124,6 @@ def simulate_to_file(settings: dict, out: str | Path, *, command: str | None, qu
                      checkpoint=None, checkpoint_every: float = 60.0, resume=None) -> int:
     """One run to its netCDF file; the exit code: 0 ok, 1 the run failed (file written,
     marked failed). What `simulate` and each run of `simulate-batch` do."""
-    from .coupled import simulate, write_run  # lazy, heavy (numba, xarray): see checkpoint_run above
-
     ds = simulate(
         **settings,
         checkpoint=checkpoint,

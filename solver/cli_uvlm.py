@@ -26,7 +26,8 @@ def _angles_deg(text: str) -> np.ndarray:
         else:
             angles = np.array([float(v) for v in text.split(",")])
     except ValueError:
-        raise argparse.ArgumentTypeError(f"--alpha must be START:STOP:STEP (STEP > 0) or a comma list of degrees, got {text!r}")
+        raise argparse.ArgumentTypeError(
+            f"--alpha must be START:STOP:STEP (STEP > 0) or a comma list of degrees, got {text!r}") from None
     if not (np.all(np.isfinite(angles)) and np.all(np.abs(angles) < 90.0)):
         raise argparse.ArgumentTypeError(f"--alpha must lie in (-90, 90) degrees, got {text!r}")
     return angles

@@ -245,7 +245,7 @@ class HammingIntegrator:
 
         self.begin_step(t_new)
         residual = np.inf
-        for iteration in range(1, self.max_iter + 1):
+        for iteration in range(1, self.max_iter + 1):  # noqa: B007 (returned: the step's iteration count)
             corrected = correct(self._evaluate(t_new, trial))
             change = np.abs(corrected - trial)
             residual = float(change.max())

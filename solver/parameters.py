@@ -22,6 +22,7 @@ Bad input (unknown key, wrong type, non-finite number, value out of range) raise
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import math
 import re
@@ -29,16 +30,14 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Iterable, Mapping
+from typing import Any, Iterable, Mapping
 
 import jsonschema
 import numpy as np
 import yaml
 
+from .gust import OneMinusCosineGust
 from .io import existing_file, write_text
-
-if TYPE_CHECKING:  # pragma: no cover
-    from .gust import OneMinusCosineGust
 
 SCHEMA_RESOURCE = "config.schema.yaml"
 
@@ -525,10 +524,8 @@ class GustSettings(_Section):
     wavelength_chords: float = _default("gust.wavelength_chords")  #: in chords
     front_time: float = _default("gust.front_time")  #: s
 
-    def build(self, chord: float, U: float) -> "OneMinusCosineGust | None":
+    def build(self, chord: float, U: float) -> OneMinusCosineGust | None:
         """The gust field for this chord (m) and speed (m/s); ``None`` when the amplitude is 0."""
-        from .gust import OneMinusCosineGust
-
         if self.amplitude == 0.0:
             return None
         return OneMinusCosineGust(
@@ -692,8 +689,6 @@ def default_config_yaml() -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """``python -m solver.parameters --write-defaults PATH``: (re)generate the default config."""
-    import argparse
-
     parser = argparse.ArgumentParser(prog="python -m solver.parameters", description=main.__doc__)
     parser.add_argument("--write-defaults", metavar="PATH", required=True,
                         help="write the schema defaults as YAML to PATH (e.g. config/config.yaml)")

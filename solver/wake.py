@@ -13,8 +13,8 @@ wing then moves to ``t_{n+1}`` and a new row opens between its trailing edge and
 convected line, carrying the trailing-edge circulation ``G_TE(t_n)``.
 
 Far-wake policy (:class:`solver.parameters.WakeSettings`, the config's ``wake``
-section): the newest ``free_rows`` rows roll up freely (nodes move with free stream + external field + all induced velocity); older rows
-are *frozen*: convected with the free stream and external field only, so their
+section): the newest ``free_rows`` rows roll up freely (nodes move with free stream +
+external field + all induced velocity); older rows are *frozen*: convected with the free stream and external field only, so their
 shape is kept but nobody pays for their induced velocity at their own nodes; rows
 beyond ``max_rows`` are truncated. Dropping the oldest ring keeps the ring
 lattice closed (the new last row's rear edge carries the lumped starting vortex), so

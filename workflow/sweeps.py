@@ -41,6 +41,7 @@ from jsonschema.exceptions import ValidationError, best_match
 from referencing import Registry, Resource
 
 from solver import parameters as solver_parameters
+from solver.coupled import AERO_MODELS
 
 ROOT = Path(__file__).resolve().parents[1]
 WORKFLOW_SCHEMA_FILE = ROOT / "workflow" / "schemas" / "config.schema.yaml"
@@ -56,6 +57,11 @@ def _load_yaml(path) -> Any:
 
 
 WORKFLOW_SCHEMA = _load_yaml(WORKFLOW_SCHEMA_FILE)
+#: Config sections that belong to one aerodynamic model (lattice and wake: the UVLM's; strip:
+#: the strip model's): a run of another model leaves them at their defaults.
+MODEL_SECTIONS = frozenset(section for model in AERO_MODELS.values() for section in model.config_sections)
+#: The analysis settings' one declaration (the workflow schema's ``analysis`` is a $ref to it).
+ANALYSIS_SCHEMA_FILE = ROOT / "analysis" / "settings.schema.yaml"
 WORKFLOW_KEYS = tuple(WORKFLOW_SCHEMA["properties"])
 SOLVER_KEYS = tuple(solver_parameters.config_schema()["properties"])
 
@@ -332,6 +338,10 @@ class Sweeps:
             self._named[("wake", run.name)] = run
         if self.runs_per_job > 1:
             self._make_batches(self.static_runs)
+        #: Every analysis setting the commands use: the schema's defaults, then the config's.
+        self.analysis_effective = {**{key: node["default"] for key, node in
+                                      _load_yaml(ANALYSIS_SCHEMA_FILE)["properties"].items()},
+                                   **self.wf["analysis"]}
         self.sensitivity = sweeps.get("sensitivity", {"readings": "config/readings.yaml", "models": ["strip", "uvlm"]})
         if plan_file is not None and Path(plan_file).is_file():
             # A job started on its own (a cluster job re-reads the Snakefile) finds the plan's runs too.
@@ -477,7 +487,7 @@ class Sweeps:
             if key in PER_RUN_KEYS or value == self.default_flat.get(key):
                 continue
             section = key.split(".")[0]
-            if (section in ("lattice", "wake") and aero != "uvlm") or (section == "strip" and aero != "strip"):
+            if section in MODEL_SECTIONS and section not in AERO_MODELS[aero].config_sections:
                 continue
             if section == "gust" and gust == 0:
                 continue

@@ -33,17 +33,17 @@ from typing import TYPE_CHECKING, Any
 from solver.cli import output_path
 from solver.io import existing_file, read_run
 
-from ..wing.basins import read_basin_map
+from ..figures import basins, bifurcation, chaos, histories, lifetimes, stiffness, uvlm
+from ..figures.style import FigureOptions, check_output, house_style, save_figure
 from ..paper.reproduction import (
     read_equilibria,
     read_lifetimes_table,
     read_lyapunov_table,
     read_period_doublings,
 )
-from ..settings import AnalysisSettings
 from ..response.summary import read_summary
-from ..figures import basins, bifurcation, chaos, histories, lifetimes, stiffness, uvlm
-from ..figures.style import FigureOptions, check_output, house_style, save_figure
+from ..settings import AnalysisSettings
+from ..wing.basins import read_basin_map
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure

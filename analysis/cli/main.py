@@ -35,9 +35,9 @@ import numpy as np
 from solver.cli import output_path, run
 from solver.io import json_safe, provenance, read_run, write_dataset, write_text
 
+from ..dynamics.models import HenonMap, LogisticMap, LorenzFlow, VectorState
 from ..figures.lifetimes import read_survival, survival
 from ..figures.style import check_output, house_style, save_figure
-from ..dynamics.models import HenonMap, LogisticMap, LorenzFlow, VectorState
 from ..paper import reproduction, sensitivity
 from ..paper.basins import basin_rows
 from ..paper.reproduction import write_table
@@ -176,7 +176,8 @@ def cmd_lyapunov(args: argparse.Namespace) -> int:
     make, initial, interval, transient = _MODELS[args.model]
     estimate = benettin_lyapunov(
         make(), VectorState(0.0, initial), renormalisation_interval=interval if args.interval is None else args.interval,
-        n_renormalisations=2000 if args.n is None else args.n, perturbation=1e-8 if args.perturbation is None else args.perturbation,
+        n_renormalisations=2000 if args.n is None else args.n,
+        perturbation=1e-8 if args.perturbation is None else args.perturbation,
         transient=transient,
         n_segments=args.segments)
     print(json.dumps(json_safe({"model": args.model, **estimate.as_dict()}), indent=2))

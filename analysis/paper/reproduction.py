@@ -30,8 +30,8 @@ import numpy as np
 import xarray as xr
 
 from solver.cli import output_path
-from solver.parameters import load_yaml
 from solver.io import atomic_path, canonical, provenance, read_dataset, read_run, write_dataset, write_text
+from solver.parameters import load_yaml
 
 from ..response.chaos import run_separation, separation_exponent
 from ..response.lifetimes import lifetimes_table
@@ -741,7 +741,8 @@ def reproduction_table(
             parts.append(f"{U:g} m/s: d|alpha_s|/dk = {slope_mean:+.3g}, dA/dk = {_fmt(slope_amp, 3)} rad/(N m rad-3)")
         more = ""
         if 22.0 in magnitudes and 24.0 in magnitudes:
-            more = "; the change is larger at 24 m/s" if magnitudes[24.0] > magnitudes[22.0] else "; the change is larger at 22 m/s"
+            larger = 24.0 if magnitudes[24.0] > magnitudes[22.0] else 22.0
+            more = f"; the change is larger at {larger:g} m/s"
         rows.append(Row("R14", "larger k_alpha2 lowers static deflections and LCO amplitudes, more at 24 than 22 m/s",
                         "trend", "; ".join(parts) + more, "not available",
                         "agrees" if verdicts and all(verdicts) and "larger at 24" in more else "differs"))

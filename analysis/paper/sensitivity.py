@@ -188,7 +188,8 @@ LOCATED = (
                                                              "unstable, see trivial_flutter_speed)"),
     ("hopf_speed", "hopf_speed", "m s-1", "Hopf speed U_H: the static branches lose stability through a complex pair"),
     ("hopf_frequency", "hopf_frequency", "Hz", "frequency f_H of the pair at the Hopf speed"),
-    ("restabilisation_speed", "restabilisation_speed", "m s-1", "restabilisation speed U_R: the static branches regain stability"),
+    ("restabilisation_speed", "restabilisation_speed", "m s-1",
+     "restabilisation speed U_R: the static branches regain stability"),
     ("trivial_flutter_speed", "trivial_flutter_speed", "m s-1", "flutter speed of the trivial branch (NaN: none in the grid)"),
     ("trivial_stable_below_divergence", "", "1", "1 if the trivial branch is stable at every grid speed below U_s (R1), "
                                                  "else 0"),

@@ -16,11 +16,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from solver.theory import (KUSSNER_TABLE, THEODORSEN_TABLE, WAGNER_TABLE, helmbold_lift_slope,  # noqa: E402
-                           kussner, wagner_jones)
+from solver.theory import KUSSNER_TABLE, THEODORSEN_TABLE, WAGNER_TABLE, helmbold_lift_slope, kussner, wagner_jones  # noqa: E402
 from solver.uvlm import RectangularWing, prescribed, steady  # noqa: E402
-from solver.verification import (TWO_D_SPAN, first_harmonic, gust_2d, heave_2d, impulsive_start,  # noqa: E402
-                                 lift_slope)
+from solver.verification import TWO_D_SPAN, gust_2d, heave_2d, impulsive_start, lift_slope  # noqa: E402
 
 FIG = Path(__file__).resolve().parents[1] / "figures"
 NUMBERS: dict = {}

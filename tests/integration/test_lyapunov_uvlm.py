@@ -6,7 +6,6 @@ is perturbed and renormalised with the rest: the code path the chaos diagnostics
 speed, 19 m/s) the rest state is stable, so the largest exponent must be negative.
 """
 
-import numpy as np
 
 import solver
 from analysis.response.chaos import benettin_lyapunov

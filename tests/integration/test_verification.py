@@ -8,10 +8,8 @@ reference's own approximations, rounded up.
 import numpy as np
 import pytest
 
-from solver.theory import (KUSSNER_TABLE, THEODORSEN_TABLE, WAGNER_TABLE, helmbold_lift_slope, kussner,
-                           theodorsen)
+from solver.theory import KUSSNER_TABLE, THEODORSEN_TABLE, WAGNER_TABLE, helmbold_lift_slope, kussner, theodorsen
 from solver.uvlm import RectangularWing, prescribed
-
 from solver.verification import TWO_D_SPAN, first_harmonic, gust_2d, heave_2d, impulsive_start, lift_slope
 
 LATTICES = [(4, 16), (8, 32), (16, 64)]

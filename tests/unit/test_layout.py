@@ -21,29 +21,10 @@ PACKAGES = ("solver", "analysis")
 #: Only an optional or heavy dependency, loaded where it is needed so that the commands
 #: which never need it do not pay for it, belongs here.
 ALLOWED_FUNCTION_IMPORTS = {
-    ("analysis.figures", "matplotlib"): "heavy: only the commands that draw load it",
-    ("analysis.figures", "matplotlib.pyplot"): "heavy: only the commands that draw load it",
+    ("analysis.figures.style", "matplotlib"): "heavy: only the commands that draw load it",
+    ("analysis.figures.style", "matplotlib.pyplot"): "heavy: only the commands that draw load it",
+    ("analysis.figures.basins", "matplotlib.patches"): "heavy: only the commands that draw load it",
     ("analysis.response.summary", "dask"): "optional: only --parallel summaries use it",
-}
-
-#: Function-level imports that predate issue 15 in modules its other branches rewrite
-#: (analysis/figures.py: the figures package; solver/: the aerodynamic-model interface and
-#: the workflow's runs as data). Each entry is to go with that rewrite; none may be added.
-PENDING_FUNCTION_IMPORTS = {
-    ("analysis.figures", "analysis.paper.reproduction"),
-    ("analysis.figures", "analysis.response.response"),
-    ("analysis.figures", "analysis.response.chaos"),
-    ("analysis.figures", "analysis.wing.basins"),
-    ("analysis.figures", "argparse"),
-    ("analysis.figures", "matplotlib.patches"),
-    ("analysis.figures", "shlex"),
-    ("solver.calibration", "solver.aero_uvlm"),
-    ("solver.cli_batch", "solver.__main__"),
-    ("solver.cli_simulate", "solver.coupled"),
-    ("solver.cli_simulate", "numba"),
-    ("solver.coupled", "solver.aero_uvlm"),
-    ("solver.parameters", "argparse"),
-    ("solver.parameters", "solver.gust"),
 }
 
 #: Subpackages of ``analysis`` that are generic: they see a system through the
@@ -168,7 +149,7 @@ def test_the_cycle_finder_finds_a_cycle():
 def test_no_function_level_imports():
     found = {(m, target): line for m in MODULES for target, inside, line in _imports(m) if inside}
     unexpected = sorted(f"{MODULES[m].relative_to(REPO)}:{line} imports {t}" for (m, t), line in found.items()
-                        if (m, t) not in ALLOWED_FUNCTION_IMPORTS and (m, t) not in PENDING_FUNCTION_IMPORTS)
+                        if (m, t) not in ALLOWED_FUNCTION_IMPORTS)
     assert unexpected == [], "imports inside functions (move them to the top; a loop they dodge is a layering bug)"
 
 

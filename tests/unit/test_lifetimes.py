@@ -172,7 +172,7 @@ def test_lifetimes_table_gives_each_speed_its_kind(tmp_path):
     assert "2 of 4 runs never escaped" in str(mixed["verdict"].values[0])
 
 
-def _coarse_summary() -> "xr.Dataset":
+def _coarse_summary():
     import xarray as xr
 
     regimes = [["fixed point", "fixed point"], ["period≥7", "period-1"], ["period-1", "period-1"],
@@ -228,9 +228,9 @@ def test_figures_mark_each_speed_with_its_kind(tmp_path):
     fig = chaos.lyapunov(read_lyapunov_table(tmp_path / "lyapunov.nc"),
                          lifetimes=read_lifetimes_table(tmp_path / "lifetimes.nc"))
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
-    assert any(l.startswith("chaotic attractor") for l in labels)
-    assert any(l.startswith("transient chaos") for l in labels)
-    assert any(l.startswith("regular") for l in labels)
+    assert any(label.startswith("chaotic attractor") for label in labels)
+    assert any(label.startswith("transient chaos") for label in labels)
+    assert any(label.startswith("regular") for label in labels)
     texts = [t.get_text() for t in fig.axes[0].texts]
     assert f"{float(table.sel(U=24.0)['lifetime']):.2g}±{float(table.sel(U=24.0)['lifetime_se']):.1g} s" in texts
     assert ">40 s" in texts

@@ -39,7 +39,8 @@ rule effective_config:
     output:
         report("results/config.yaml", caption="../report/config.rst", category="Configuration"),
     params:
-        text=yaml.safe_dump({"run_configuration": BASE.to_mapping(), **WF}, sort_keys=False),
+        text=yaml.safe_dump({"run_configuration": BASE.to_mapping(), **WF, "analysis": SW.analysis_effective},
+                            sort_keys=False),
     log:
         "results/logs/effective_config.log",
     run:
