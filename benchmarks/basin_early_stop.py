@@ -3,7 +3,7 @@
 For each initial state of a grid, the same run is made twice in this process, once to
 ``t_end`` and once with the early stop, on one thread; the script reports the total wall
 time of each mode, their ratio, the fraction of steps saved, and whether both modes give
-the same attractor label (``analysis.basins.attractor_label``). Runs alternate between
+the same attractor label (``analysis.wing.basins.attractor_label``). Runs alternate between
 the two modes, so load from other processes falls on both alike.
 
     python benchmarks/basin_early_stop.py --aero strip --speeds 17 22.5 --grid 5

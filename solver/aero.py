@@ -72,7 +72,7 @@ class AerodynamicModel(abc.ABC):
         Short name written to run files (``aero_model`` attribute), the model's key in
         :data:`solver.coupled.AERO_MODELS`.
     mirror_lower_spectra:
-        ``True``: the equilibria (``analysis.equilibria.wing_equilibria``) copy the upper
+        ``True``: the equilibria (``analysis.wing.stability.wing_equilibria``) copy the upper
         static branch's spectra to the lower branch, its mirror image
         ``(h, alpha) -> (-h, -alpha)``, instead of computing them. Set where the spectra
         are costly (the UVLM); the cheap strip model computes both, which checks the

@@ -612,7 +612,7 @@ class Sweeps:
     # -------------------------------------------------------------------------- the readings study
     def sensitivity_parts(self) -> list[str]:
         """One file per (reading, model) of the readings study. Only the names and models are
-        read here, by a plain YAML read: importing analysis.sensitivity (load_readings, which
+        read here, by a plain YAML read: importing analysis.paper.sensitivity (load_readings, which
         the jobs use to validate the file whole) costs about 2.3 s, at every parse."""
         readings = _load_yaml(self.sensitivity["readings"]) or {}
         return [f"results/analysis/sensitivity/{model}/{reading['name']}.nc"

@@ -1,4 +1,4 @@
-"""Basins of attraction (issue 8) from a basin map (:func:`analysis.basins.read_basin_map`):
+"""Basins of attraction (issue 8) from a basin map (:func:`analysis.wing.basins.read_basin_map`):
 the attractor reached from each initial state at one speed, and per speed the share of the
 initial-state grid each attractor takes."""
 

@@ -1,4 +1,4 @@
-"""Diagrams over the flow speed U from sweep summaries (:func:`analysis.summary.read_summary`):
+"""Diagrams over the flow speed U from sweep summaries (:func:`analysis.response.summary.read_summary`):
 the static bifurcation diagram (Fig. 7), the LCO amplitudes (Fig. 8), the orbit diagram
 and the gust jump map, with the marks they share (bifurcation speeds, the chaos verdicts
 and the measured lifetimes' kinds, also used by :mod:`analysis.figures.chaos`)."""
@@ -95,7 +95,7 @@ def mark_verdicts(ax, summary: xr.Dataset) -> None:
             ax.text(U, 0.90 if through else 0.86, f"{t:.0f} s", transform=top, fontsize=5, ha="center", va="top")
 
 
-#: Marker, colour and row (axes fraction) of each kind of :data:`analysis.lifetimes.KINDS`.
+#: Marker, colour and row (axes fraction) of each kind of :data:`analysis.response.lifetimes.KINDS`.
 _KIND_STYLE = {"chaotic attractor": ("^", "tab:olive", 0.97), "transient chaos": ("v", "tab:red", 0.93),
                "regular": ("o", "0.5", 0.97)}
 
@@ -141,9 +141,9 @@ def bifurcation(summary: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS, *
     """Fig. 7: mean pitch and plunge against U on both branches of the sweep ``summary``.
     Time marching: static equilibria (fixed points) solid with dots, means of oscillating
     responses as open circles. With ``equilibria`` (issue 5,
-    :func:`analysis.reproduction.read_equilibria`): equilibrium branches, stable solid,
+    :func:`analysis.paper.reproduction.read_equilibria`): equilibrium branches, stable solid,
     unstable dashed. The speeds of the stability machinery (``equilibria`` and the
-    ``period_doublings``, :func:`analysis.reproduction.read_period_doublings`) are marked."""
+    ``period_doublings``, :func:`analysis.paper.reproduction.read_period_doublings`) are marked."""
     fig, axes = subplots(2, 1, figsize=(7.5, 7), sharex=True)
     for branch in branches(summary):
         rows = branch_rows(summary, branch)
@@ -243,7 +243,7 @@ def orbit_diagram(summary: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS,
     """Beyond the paper: Poincare points (alpha at alpha_dot = 0, downward) against U, the
     settled points of every run of the bifurcation sweep ``summary`` (and of the long runs,
     the summary ``dynamics``). Along the top: each speed's kind from the measured
-    ``lifetimes`` table (:func:`analysis.reproduction.read_lifetimes_table`) where given,
+    ``lifetimes`` table (:func:`analysis.paper.reproduction.read_lifetimes_table`) where given,
     else the single runs' verdicts."""
     fig, ax = subplots(figsize=(8, 5))
     sources = [(summary, False)]
@@ -280,7 +280,7 @@ def orbit_diagram(summary: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS,
 
 def gust_jump_map(gust: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS) -> Figure:
     """Beyond the paper: for each (U, gust amplitude) of the gust summary, did the gust move
-    the wing to the other branch (:func:`analysis.reproduction.gust_outcomes`)?"""
+    the wing to the other branch (:func:`analysis.paper.reproduction.gust_outcomes`)?"""
     outcomes = gust_outcomes(gust)["outcome"].transpose("gust_amplitude", "U")
     colors = {-1: "0.9", 0: "tab:blue", 1: "tab:red", 2: "tab:orange"}
     words = {-1: "no run / not settled", 0: "stays on its branch", 1: "jumps to the other branch",

@@ -190,7 +190,7 @@ _VARIABLES = {
     "frequency": ("Hz", "dominant frequency of the pitch"),
     "period_number": ("1", "period k in section crossings (0 fixed point, -1 none)"),
     "settling_time": ("s", "time at which the response was judged settled"),
-    "aperiodic_until": ("s", "time until which the motion was aperiodic (analysis.classify; NaN none)"),
+    "aperiodic_until": ("s", "time until which the motion was aperiodic (analysis.response.classify; NaN none)"),
     "end_time": ("s", "last time of the run (earlier than t_end when it stopped early)"),
     "stopped_early": ("1", "1 when the run stopped early on numerics.settle_stop"),
 }
@@ -278,7 +278,7 @@ def basin_map(
             first_amplitude[j, i] = q.numbers["alpha_amplitude"]
 
     data = {
-        "label": (dims, label.astype(str), {"long_name": "attractor label (analysis.basins)", "units": "1"}),
+        "label": (dims, label.astype(str), {"long_name": "attractor label (analysis.wing.basins)", "units": "1"}),
         "attractor": (dims, attractor, {"long_name": "attractor index at this speed (-1: none)", "units": "1"}),
         **{name: (dims, numbers[name], {"units": u, "long_name": ln}) for name, (u, ln) in _VARIABLES.items()},
         "source_file": (dims, source.astype(str), {"long_name": "run file", "units": "1"}),

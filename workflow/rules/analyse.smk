@@ -251,7 +251,7 @@ checkpoint plan_lifetimes:
 
 rule lifetimes:
     """Lifetimes at one speed: sweeps.lifetimes.n_runs runs from the aperiodic set, each
-    stopped once settled, escape times and the fitted tau (analysis.wing_lifetimes)."""
+    stopped once settled, escape times and the fitted tau (analysis.wing.lifetimes)."""
     input:
         warm=WARM_MARKER,
         sources=SOLVER_SOURCES + ANALYSIS_SOURCES,

@@ -3,7 +3,7 @@
 # One job per (model, reading) of sweeps.sensitivity (`python -m analysis sensitivity-reading`:
 # x_ea recalibrated to U_s, then the equilibria, their stability and the located bifurcation
 # speeds), then the study's dataset, table and figure (`python -m analysis sensitivity`). The
-# readings file is validated whole by the job (analysis.sensitivity.load_readings); the jobs'
+# readings file is validated whole by the job (analysis.paper.sensitivity.load_readings); the jobs'
 # names and models come from workflow/sweeps.py (Sweeps.sensitivity_parts).
 
 SENSITIVITY_PARTS = SW.sensitivity_parts()

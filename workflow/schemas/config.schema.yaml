@@ -146,7 +146,7 @@ properties:
             additionalProperties: false
             default: {transient: 5.0, interval: 0.1, renormalisations: 150, segments: 10}
             description: >-
-              Benettin's method (analysis.chaos.wing_lyapunov): the reference is marched
+              Benettin's method (analysis.wing.chaos.wing_lyapunov): the reference is marched
               `transient` s from the upper branch's initial state, the twin starts with its
               plunge larger by sweeps.twins.plunge_offset, and the whole twin state (wing,
               Hamming history, wake) is pulled back along the separation every `interval` s;
@@ -531,7 +531,7 @@ properties:
             units: "1"
             description: >-
               Two runs with the same label are one attractor when their settled Poincare
-              points agree within this fraction of the speed's range (analysis.basins).
+              points agree within this fraction of the speed's range (analysis.wing.basins).
           aero:
             $ref: "#/$defs/aero"
       polar:
