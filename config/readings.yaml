@@ -27,6 +27,9 @@ readings:
   - name: load-factor-0.675
     question: "an effective density (load factor 0.675: the paper's static points give S C_L,alpha = 0.93 m2/rad)"
     changes: {rho: 0.826875}
+  - name: calibrated-r8
+    question: "the effective density that makes the steady lift balance the plunge spring at R8's static point (32 m/s, 0.157 rad, 0.032 m): config/calibrated.yaml"
+    changes: {rho: 0.810086489}
   - name: effective-span-0.9
     question: "an effective span of 0.9 m (the lift per radian of the paper's static points)"
     changes: {span: 0.9}

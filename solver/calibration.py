@@ -12,6 +12,19 @@ does not enter (a steady rigid wing's loads do not depend on ``h``) and neither 
 cubic spring (it vanishes at alpha = 0). The moment slope is linear in ``x_ea``
 (``dM_ea/dalpha = dM_ref/dalpha + dL/dalpha (x_ea - x_ref)``), so the calibration has a
 single root when the elastic axis lies behind the aerodynamic centre.
+
+A second calibration (issue 14), on the paper's static point at 32 m/s (R8), fixes the
+lift magnitude. At a static equilibrium of Eq. 1 the plunge spring carries the steady
+lift, ``k_h(h_s) h_s + L(alpha_s, U) = 0``, and neither the elastic axis nor the inertia
+enters that row; so the paper's own (U, alpha_s, |h_s|) = (32 m/s, 0.157 rad, 0.032 m)
+measure its lift per radian, ``L / (q alpha_s)`` = 0.93 m^2/rad, where this project's
+lattice gives 1.4. :func:`calibrate_density` finds the effective air density (every
+aerodynamic load scales with it, and nothing else does) that makes this project's steady
+lift balance the paper's spring there: a closed form, since the steady coefficients do not
+depend on the density. :func:`calibrate_static` then recalibrates ``x_ea`` on U_s with
+that density, so that both of the paper's static results hold (R1 and R8's plunge row;
+R8's pitch row, ``alpha_s``, follows from R1 and the cubic spring whatever the lift, so it
+is a check, not a target).
 """
 
 from __future__ import annotations
@@ -23,6 +36,7 @@ import scipy.optimize
 
 from .aero_uvlm import wing_from  # the lattice as the coupled runs build it
 from .parameters import Parameters, check_value
+from .structure import Structure
 from .uvlm import steady
 
 #: Small pitch angle for the steady slopes (rad): the loads are linear to ~1e-8 there.
@@ -94,6 +108,50 @@ def static_branch(params: Parameters, U: float) -> tuple[float, float]:
     return alpha, -q * lift_slope * alpha / params.k_h0
 
 
+def steady_lift(params: Parameters, U: float, alpha: float) -> float:
+    """Steady lift (N, up) of the configured wing at pitch ``alpha`` (rad) and speed ``U``
+    (m/s): the steady UVLM on the lattice the coupled runs use."""
+    wing = wing_from(params)
+    ds = steady(wing, [alpha], U=U, rho=params.rho, x_ref=params.x_ea)
+    return float(ds.CL[0]) * 0.5 * params.rho * U**2 * wing.area
+
+
+def check_static_point(static_point) -> tuple[float, float, float]:
+    """``(U m/s, alpha_s rad, |h_s| m)``, checked: a nose-up pitch lifts the wing, so the
+    plunge is given as its magnitude (the paper's R3 and R8 do the same)."""
+    try:
+        U, alpha, h = (float(v) for v in static_point)
+    except (TypeError, ValueError):
+        raise ValueError(f"static point must be three numbers (U m/s, alpha rad, |h| m); got {static_point!r}") from None
+    U = check_value("U", U)
+    if not (math.isfinite(alpha) and 0.0 < alpha < 0.5 * math.pi):
+        raise ValueError(f"static point pitch alpha must be in (0, pi/2) rad; got {alpha!r}")
+    if not (math.isfinite(h) and 0.0 < h <= 10.0):
+        raise ValueError(f"static point plunge |h| must be in (0, 10] m; got {h!r}")
+    return U, alpha, h
+
+
+def calibrate_density(params: Parameters, static_point) -> float:
+    """The effective air density (kg/m^3) whose steady lift at ``static_point`` = (U m/s,
+    alpha_s rad, |h_s| m) balances the plunge spring there: ``L = -k_h(h_s) h_s`` with
+    ``h_s = -|h_s|`` (a nose-up wing lifts, and ``h`` is positive down). The steady
+    coefficients do not depend on the density, so this is exact in one steady solve."""
+    U, alpha, h = check_static_point(static_point)
+    spring_force, _ = Structure(params).restoring_force(-h, alpha)
+    unit_density_lift = steady_lift(params.replace(rho=1.0), U, alpha)
+    if not unit_density_lift > 0.0:
+        raise ValueError(f"the wing has no positive lift at alpha = {alpha} rad; no density balances the spring")
+    return -spring_force / unit_density_lift
+
+
+def calibrate_static(params: Parameters, target_divergence_speed: float, static_point) -> tuple[float, float]:
+    """``(rho kg/m^3, x_ea m)``: the effective density from ``static_point``
+    (:func:`calibrate_density`; independent of ``x_ea``, since the lift is), then the
+    elastic axis whose divergence speed with that density is the target (m/s)."""
+    rho = calibrate_density(params, static_point)
+    return rho, calibrate_elastic_axis(params.replace(rho=rho), target_divergence_speed)
+
+
 def _main_values(params: Parameters, U: float) -> dict[str, float]:
     x_ea = calibrate_elastic_axis(params, U)
     return {"x_ea": x_ea, "x_ea_over_chord": x_ea / params.chord, "aerodynamic_centre": aerodynamic_centre(params),
@@ -101,5 +159,5 @@ def _main_values(params: Parameters, U: float) -> dict[str, float]:
 
 
 __all__ = ["divergence_speed", "calibrate_elastic_axis", "aerodynamic_centre", "aerodynamic_pitch_stiffness",
-           "static_branch"]
+           "static_branch", "steady_lift", "check_static_point", "calibrate_density", "calibrate_static"]
 _ = np  # numpy is used through the steady dataset

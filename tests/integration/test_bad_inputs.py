@@ -100,6 +100,9 @@ CASES: dict[str, Case] = {
         S, "prescribed --aspect-ratio 4 --reduced-frequency -0.1 --out out.nc", ("--reduced-frequency", ">= 0")),
     "solver: a negative divergence speed": Case(
         S, "calibrate --divergence-speed -5", ("--divergence-speed", "(0, 100] m/s"), out=None),
+    "solver: a static point with a nose-down pitch": Case(
+        S, "calibrate --divergence-speed 19 --static-point 32 -0.157 0.032",
+        ("--static-point", "alpha", "(0, pi/2) rad", "-0.157"), out=None),
     "solver: a batch without its manifest": Case(
         S, "simulate-batch --manifest missing.yaml --out-dir batch",
         ("run manifest", "'missing.yaml'", "does not exist"), out="batch"),
