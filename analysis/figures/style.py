@@ -3,7 +3,7 @@ the options every figure has (:class:`FigureOptions`) and the atomic PNG + PDF w
 
 A figure function builds its figure with :func:`new_figure` or :func:`subplots` and returns
 it; the caller writes it with :func:`save_figure` (the workflow's figures inside
-:func:`house_style`, see :mod:`analysis.figures.cli`).
+:func:`house_style`, see :mod:`analysis.cli.figures`).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 # Stage 3: figures, PNG and PDF, named by the paper's numbering (results/figures/figNN_*.png)
 # plus the beyond-the-paper diagrams, drawn by `python -m analysis figures --jobs JOBS.json`
-# (analysis/figures/cli.py); the rules only name inputs, outputs and each figure's options.
+# (analysis/cli/figures.py); the rules only name inputs, outputs and each figure's options.
 # Figures drawn from the same data are one job, so that a group pays for importing the stack
 # (about 2.5 s) once: figures_uvlm, figures_bifurcation, figures_dynamics, figures_gust,
 # figures_stiffness. A group's options cross to the command as data: the job writes them as a
