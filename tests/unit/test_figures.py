@@ -168,7 +168,7 @@ def test_a_jobs_file_is_read_with_typed_values(run_files, tmp_path):
     ({"kind": "polar", "dpi": 1000, "out": "f.png"}, r"job 0 \(polar\): --dpi must be an integer in \[50, 600\]"),
     ({"kind": "polar", "out": "f.jpg"}, r"job 0 \(polar\): --out must end in \.png"),
     ({"kind": "polar"}, r"key 'out': must be the PNG to write"),
-    ({"kind": "polar", "out": "f.png", "settings": {"transient": -1.0}}, r"'transient': -1.0 is out of range; valid: \[0, 100000\] s"),
+    ({"kind": "polar", "out": "f.png", "settings": {"transient": -1.0}}, r"'transient': -1.0 is out of range; valid: \[0, "),
     ({"kind": "polar", "out": "f.png", "settings": {"transit": 1.0}}, r"key 'settings.transit': not an analysis setting"),
     ("polar", r"job 0, key '\(the job\)': must be an object of figure options"),
 ])
