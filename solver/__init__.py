@@ -1,16 +1,33 @@
 """Physics and numerics of an elastically mounted wing in a flow.
 
-Modules, one concern each:
+Modules, one concern each (lowest layer first):
 
-- :mod:`solver.lattice`   rectangular vortex-ring lattice, camber lines, spacing
-- :mod:`solver.kernels`   numba Biot--Savart kernels (regularised vortex segments)
-- :mod:`solver.wake`      shed, free-convected wake with a far-wake policy
-- :mod:`solver.loads`     Katz & Plotkin pressure-difference loads
-- :mod:`solver.uvlm`      public UVLM API: :class:`RectangularWing`, :func:`steady`,
+- :mod:`solver.parameters`  the run configuration, declared once in ``config.schema.yaml``
+  (every setting with type, unit, range, default and reason), overrides, dumps, manifests
+- :mod:`solver.io`          netCDF with CF attributes and provenance, the one atomic writer,
+  the readers of run files
+- :mod:`solver.hermite`     the cubic Hermite interpolant and section crossings (shared with
+  :mod:`analysis`)
+- :mod:`solver.lattice`     rectangular vortex-ring lattice, camber lines, spacing
+- :mod:`solver.kernels`     numba Biot--Savart kernels (regularised vortex segments)
+- :mod:`solver.wake`        shed, free-convected wake with a far-wake policy
+- :mod:`solver.loads`       Katz & Plotkin pressure-difference loads
+- :mod:`solver.uvlm`        public UVLM API: :class:`RectangularWing`, :func:`steady`,
   :func:`prescribed`, and the time stepper :class:`UnsteadyVLM`
-- :mod:`solver.io`        netCDF writing with CF attributes and provenance
+- :mod:`solver.gust`        the one-minus-cosine gust convected with the flow
+- :mod:`solver.structure`   Eq. 1-4: the plunge-pitch structure with its polynomial springs
+- :mod:`solver.integrator`  Hamming's predictor-corrector (knows nothing about wings)
+- :mod:`solver.aero`        the aerodynamic-model interface, the Wagner strip model and none
+- :mod:`solver.aero_uvlm`   the UVLM behind that interface
+- :mod:`solver.coupled`     structure + model as one system: the model registry, runs, states,
+  checkpoints
+- :mod:`solver.settling`    the early stop of a settled run
+- :mod:`solver.calibration` static divergence and the calibrations of x_ea and the density
+- :mod:`solver.theory`, :mod:`solver.verification`  classical results and verification cases of the UVLM
+- :mod:`solver.cli` and ``cli_*``  ``python -m solver`` (``__main__``): polar, prescribed,
+  simulate, simulate-batch, calibrate
 
-``solver`` never imports ``analysis`` or snakemake.
+``solver`` never imports ``analysis`` or snakemake (``tests/unit/test_layout.py``).
 """
 
 __version__ = "0.1.0"
