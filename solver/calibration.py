@@ -34,7 +34,7 @@ import math
 import numpy as np
 import scipy.optimize
 
-from .aero_uvlm import wing_from  # the lattice as the coupled runs build it
+from .aero_uvlm import UVLMAero, wing_from  # the lattice as the coupled runs build it
 from .parameters import Parameters, check_value
 from .structure import Structure
 from .uvlm import steady
@@ -110,10 +110,10 @@ def static_branch(params: Parameters, U: float) -> tuple[float, float]:
 
 def steady_lift(params: Parameters, U: float, alpha: float) -> float:
     """Steady lift (N, up) of the configured wing at pitch ``alpha`` (rad) and speed ``U``
-    (m/s): the steady UVLM on the lattice the coupled runs use."""
-    wing = wing_from(params)
-    ds = steady(wing, [alpha], U=U, rho=params.rho, x_ref=params.x_ea)
-    return float(ds.CL[0]) * 0.5 * params.rho * U**2 * wing.area
+    (m/s): the UVLM model's own steady loads (:meth:`solver.aero_uvlm.UVLMAero.steady_loads`,
+    the lattice the coupled runs use), which the equilibria use too."""
+    lift, _ = UVLMAero.steady_loads(params)(0.0, alpha, U)
+    return lift
 
 
 def check_static_point(static_point) -> tuple[float, float, float]:
