@@ -76,6 +76,8 @@ numerics:
   corrector_tol: 1.0e-09
   # Corrector iterations after which the step counts as diverged and the run stops, marked failed. Valid: an integer in [1, 10000].
   corrector_max_iter: 50
+  # How the first three steps, before Hamming's formulas have their four past values, are taken. rk4 (default, decided in issue 16): classical Runge-Kutta 4, local error O(dt^5), so the whole scheme converges at order 4 or better (measured 4.0-4.9 on the linear oscillator, tests/unit/test_integrator.py). paper: MODEL.md §4's Euler / modified-Euler step, then the Adams-Bashforth / Adams-Moulton pairs of orders 3 and 4; its first step's one-time O(dt^3) error limits the whole scheme to order 3 (measured 2.94-3.00), docs/coupling.md §3. Valid: one of rk4, paper.
+  startup: rk4
   # Stop the run before t_end once it has settled onto a fixed point or a periodic orbit (solver/settling.py states the rule); the run's status stays ok and its settle_stop attribute says when and why it stopped. Meant for basin maps: many runs whose end state is all that matters. Off for time histories. The workflow sets it per run (on for the basins sweep only), whatever this file says. Valid: true or false.
   settle_stop: false
   # Early stop: relative tolerance. A fixed point moves by less than this fraction of its excursion over the last quarter of the run; a periodic orbit's section points repeat within this fraction of the range of alpha and of h. Ten times tighter than the response analysis' 1e-3, so the shortened record classifies as the full one would. Valid: (0, 0.1].

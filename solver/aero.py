@@ -9,7 +9,11 @@ The coupled run (:mod:`solver.coupled`) sees the flow only through
                                       then once more at the final value
     accept(t_new, x_final, z_final)   once, with the same (t, x, z) as the last loads call
 
-The initial time ``t0`` gets the same sequence (one ``loads`` call). ``loads`` must not
+The initial time ``t0`` gets the same sequence (one ``loads`` call). In the three
+start-up steps of the default Runge--Kutta start-up (``numerics.startup = rk4``) the
+``loads`` calls of a step are its stages instead: two at the midpoint ``t_new - dt/2``,
+then two at ``t_new`` (the last at the final value), all between the step's
+``begin_step`` and ``accept``. ``loads`` must not
 change the model; ``accept`` advances it (the UVLM sheds and convects its wake there).
 Models with continuous states (the Wagner lag states) declare ``n_states > 0``; those
 states ``z`` are integrated by Hamming together with the structure, so they are part of

@@ -76,6 +76,8 @@ class UVLMAero(AerodynamicModel):
         self.reuse_wake_velocity = reuse_wake_velocity
         self._older_rows_velocity: np.ndarray | None = None
         self._last: Solution | None = None
+        #: the time level being solved for (s), set by begin_step; None outside a step
+        self._step_time: float | None = None
 
     @property
     def dt(self) -> float:
@@ -116,6 +118,7 @@ class UVLMAero(AerodynamicModel):
 
     def begin_step(self, t_new: float) -> None:
         self._older_rows_velocity = None
+        self._step_time = float(t_new)
 
     def solve(self, t: float, x: np.ndarray) -> Solution:
         """Full UVLM solution at a trial state (does not change the wake)."""
@@ -124,7 +127,14 @@ class UVLMAero(AerodynamicModel):
         if self._older_rows_velocity is None or not self.reuse_wake_velocity:
             self._older_rows_velocity = self.vlm.wake_velocity(placement, rows="older")
         velocity = self._older_rows_velocity + self.vlm.wake_velocity(placement, rows="newest")
-        return self.vlm.solve(t, kin, wake_velocity=velocity, placement=placement)
+        # dG/dt over the time since the last accepted state: dt at the step's own time
+        # (exactly: t == _step_time), less at a Runge-Kutta start-up midpoint stage. The
+        # wake seen there is the step's (convected to its end), an O(dt) inconsistency of
+        # the size of the wake's own first-order time discretisation (docs/first-look.md).
+        interval = None
+        if self._step_time is not None and t != self._step_time:
+            interval = self.dt - (self._step_time - t)
+        return self.vlm.solve(t, kin, wake_velocity=velocity, placement=placement, rate_interval=interval)
 
     def loads(self, t: float, x: np.ndarray, z: np.ndarray) -> tuple[float, float, np.ndarray]:
         try:
@@ -144,6 +154,7 @@ class UVLMAero(AerodynamicModel):
         except SolutionDiverged as err:
             raise NonFiniteState(t, str(err)) from err
         self._older_rows_velocity = None
+        self._step_time = None
 
     def get_state(self) -> dict:
         return self.vlm.get_state()
@@ -152,3 +163,4 @@ class UVLMAero(AerodynamicModel):
         self.vlm.set_state(state)
         self._older_rows_velocity = None
         self._last = None
+        self._step_time = None

@@ -64,7 +64,8 @@ VARIABLE_ATTRS = {
     "moment": ("N m", "aerodynamic moment about the elastic axis, positive nose up"),
     "CL": ("1", "lift coefficient, lift / (0.5 rho U^2 chord span)"),
     "CM": ("1", "moment coefficient about the elastic axis, moment / (0.5 rho U^2 chord^2 span)"),
-    "corrector_iterations": ("1", "Hamming corrector iterations of the step ending at this time (0 at the start)"),
+    "corrector_iterations": ("1", "Hamming corrector iterations of the step ending at this time "
+                                  "(0 at the start and in the RK4 start-up steps, which have no corrector)"),
     "U": ("m s-1", "free-stream speed"),
     "gust_amplitude": ("1", "peak gust speed as a fraction of the free-stream speed"),
     "k_alpha2": ("N m rad-3", "cubic pitch-stiffness coefficient k_alpha2"),
@@ -288,7 +289,7 @@ class CoupledDynamics:
         self.dt = params.time_step(self.U)
         self.integrator = HammingIntegrator(
             self._rhs, self.dt, tol=params.numerics.corrector_tol, max_iter=params.numerics.corrector_max_iter,
-            begin_step=self.aero.begin_step, accept=self._accept,
+            begin_step=self.aero.begin_step, accept=self._accept, startup=params.numerics.startup,
         )
         self._pristine_aero = _copy_aero(self.aero.get_state())  # the model as built: no wake
         self._trial_loads = (math.nan, math.nan)

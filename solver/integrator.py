@@ -19,6 +19,16 @@ i >= 3      Hamming (Eq. 7) ``y(i-3) + 4dt/3           Hamming (Eq. 10) ``(9y(i)
             modifier (Eq. 8) ``m = p + 112/9 te(i)``
 ==========  =========================================  ==================================================
 
+That table's start-up rows are the paper's (``startup="paper"``). The default start-up
+(``startup="rk4"``) fills the same three steps with classical Runge--Kutta 4 instead:
+``k1 = f(i)``, ``k2 = f(t(i) + dt/2, y(i) + dt/2 k1)``, ``k3 = f(t(i) + dt/2, y(i) + dt/2 k2)``,
+``k4 = f(t(i+1), y(i) + dt k3)``, ``y(i+1) = y(i) + dt/6 (k1 + 2k2 + 2k3 + k4)``, with no
+corrector (its iteration count is 0) and ``te = 0``. Its local error is O(dt^5), so it no
+longer limits the global order (below). Its two midpoint stages are the only evaluations
+at a time that is not a step's ``t(i+1)``; they fall between ``begin_step(t(i+1))`` and
+``accept``, so a model that holds per-step state (the UVLM's wake) sees them inside the
+step they belong to.
+
 "Two-step" and "three-step" Adams--Moulton are read as the k-step formulas that use the
 k past values available at that point (orders 3 and 4); the Euler/modified-Euler pair is
 the one-step member of the same family. The corrector is iterated from ``y^0 = p`` (``m``
@@ -36,12 +46,13 @@ therefore costs ``iterations + 1`` evaluations.
 
 Accuracy (measured in ``tests/unit/test_integrator.py``): the Hamming phase with the
 truncation-error correction and a converged corrector has local error O(dt^6), so from
-exact starting values the global error is O(dt^5). The first start-up step
-(modified Euler, local error ``dt^3 y'''/12``) is a one-time O(dt^3) error that no
+exact starting values the global error is O(dt^5). With the paper's start-up the first
+step (modified Euler, local error ``dt^3 y'''/12``) is a one-time O(dt^3) error that no
 later step removes, so the scheme as a whole converges at order 3 on a fixed interval.
-For the aeroelastic runs this is a perturbation of the initial condition of order
-1e-7 rad at the default step; attractors (LCO amplitudes, static branches) do not
-depend on it.
+With the RK4 start-up the one-time errors are O(dt^5), and the whole scheme converges at
+order 4 or better (measured on the linear oscillator). For the aeroelastic runs the
+paper's start-up error is a perturbation of the initial condition of order 1e-7 rad at
+the default step; attractors (LCO amplitudes, static branches) do not depend on it.
 """
 
 from __future__ import annotations
@@ -58,6 +69,9 @@ MODIFIER_COEFFICIENT = 112.0 / 9.0
 TRUNCATION_COEFFICIENT = 9.0 / 121.0
 #: Number of start-up steps before Hamming's formulas take over.
 STARTUP_STEPS = 3
+#: Start-up methods (``numerics.startup``): classical Runge--Kutta 4 (the default) or the
+#: paper's Euler / Adams pairs (the table above).
+STARTUP_METHODS = ("rk4", "paper")
 
 
 class IntegrationFailure(RuntimeError):
@@ -156,6 +170,9 @@ class HammingIntegrator:
     accept:
         ``accept(t, y, f)``, called once per time level with the final value and its
         right-hand side, after the last evaluation at exactly that ``(t, y)``.
+    startup:
+        ``"rk4"`` (default: classical Runge--Kutta 4 for the first three steps) or
+        ``"paper"`` (Euler / modified Euler, then the Adams pairs; global order 3).
     """
 
     def __init__(
@@ -167,6 +184,7 @@ class HammingIntegrator:
         max_iter: int = 50,
         begin_step: Callable[[float], None] | None = None,
         accept: Callable[[float, np.ndarray, np.ndarray], None] | None = None,
+        startup: str = "rk4",
     ):
         if not (np.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be a finite number > 0 (s); got {dt!r}")
@@ -174,6 +192,9 @@ class HammingIntegrator:
             raise ValueError(f"tol must be a finite number > 0; got {tol!r}")
         if int(max_iter) != max_iter or max_iter < 1:
             raise ValueError(f"max_iter must be an integer >= 1; got {max_iter!r}")
+        if startup not in STARTUP_METHODS:
+            raise ValueError(f"startup must be one of {', '.join(STARTUP_METHODS)}; got {startup!r}")
+        self.startup = startup
         self.rhs = rhs
         self.dt = float(dt)
         self.tol = float(tol)
@@ -214,6 +235,8 @@ class HammingIntegrator:
         t_new = history.t0 + (i + 1) * dt
         y_i, y_im1, y_im2, y_im3 = history.y
         f_i, f_im1, f_im2 = history.f
+        if i < STARTUP_STEPS and self.startup == "rk4":
+            return self._runge_kutta_step(history), 0
 
         if i == 0:  # Euler / modified Euler
             predicted = y_i + dt * f_i
@@ -261,6 +284,25 @@ class HammingIntegrator:
         else:
             te_new = np.zeros_like(corrected)
             y_new = corrected
+        return self._finish(history, y_new, te_new), iteration
+
+    def _runge_kutta_step(self, history: HammingHistory) -> HammingHistory:
+        """One classical RK4 step (the default start-up); ``k1`` is the stored ``f(i)``."""
+        dt = self.dt
+        t_half = history.time + 0.5 * dt
+        t_new = history.t0 + (history.step + 1) * dt
+        y_i = history.y[0]
+        k1 = history.f[0]
+        self.begin_step(t_new)
+        k2 = self._evaluate(t_half, y_i + 0.5 * dt * k1)
+        k3 = self._evaluate(t_half, y_i + 0.5 * dt * k2)
+        k4 = self._evaluate(t_new, y_i + dt * k3)
+        y_new = y_i + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        return self._finish(history, y_new, np.zeros_like(y_new))
+
+    def _finish(self, history: HammingHistory, y_new: np.ndarray, te_new: np.ndarray) -> HammingHistory:
+        """Evaluate ``f(i+1)`` at the final value, accept it and shift the history."""
+        t_new = history.t0 + (history.step + 1) * self.dt
         if not np.all(np.isfinite(y_new)):
             raise NonFiniteState(t_new, "state is not finite")
         f_new = self._evaluate(t_new, y_new)  # f(i+1) at the final value
@@ -272,7 +314,7 @@ class HammingIntegrator:
         f = np.empty_like(history.f)
         f[0] = f_new
         f[1:] = history.f[:-1]
-        return HammingHistory(history.t0, dt, i + 1, y, f, te_new), iteration
+        return HammingHistory(history.t0, self.dt, history.step + 1, y, f, te_new)
 
     def integrate(self, t0: float, y0: np.ndarray, n_steps: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Convenience driver: ``n_steps`` steps from ``(t0, y0)``.

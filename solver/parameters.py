@@ -305,6 +305,8 @@ class NumericalSettings(_Section):
     corrector_tol: float = _default("numerics.corrector_tol")
     #: iterations after which the corrector counts as diverged (1)
     corrector_max_iter: int = _default("numerics.corrector_max_iter")
+    #: start-up of the first three steps: "rk4" or "paper" (solver.integrator)
+    startup: str = _default("numerics.startup")
     #: stop once settled onto a fixed point or periodic orbit (solver.settling)
     settle_stop: bool = _default("numerics.settle_stop")
     #: early-stop tolerance on alpha (rad) and h (m)

@@ -249,13 +249,17 @@ class UnsteadyVLM:
 
     # ------------------------------------------------------------------ solve
     def solve(self, t: float, kin: Kinematics, *, wake_velocity: np.ndarray | None = None,
-              placement: Placement | None = None, _influence_lu=None, _steady_wake: tuple | None = None) -> Solution:
+              placement: Placement | None = None, rate_interval: float | None = None,
+              _influence_lu=None, _steady_wake: tuple | None = None) -> Solution:
         """Bound circulation and loads at time ``t`` (s) with the wing at ``kin``.
 
         Does not change the solver. ``wake_velocity`` (nc, nh, 3), if given, is used
         instead of recomputing the wake-induced velocity at the control points (the
         coupled integrator reuses part of it within a step); ``placement``, if given,
-        must be ``self.placement(kin)``.
+        must be ``self.placement(kin)``. ``rate_interval`` (s, > 0; default ``dt``) is the
+        time since the last accepted state, over which ``dG/dt`` is differenced: ``dt`` at
+        a step's own time, ``dt/2`` at a Runge--Kutta midpoint stage (the start-up,
+        :mod:`solver.integrator`).
         """
         pl = self.placement(kin) if placement is None else placement
         if _steady_wake is not None:
@@ -274,11 +278,15 @@ class UnsteadyVLM:
             gamma_w = gamma[-1:].copy()
             wake_velocity = self._lattice_velocity(pl.control_points, nodes, gamma_w)
             q = kinematic + wake_velocity
-        dp = panel_pressure(gamma, gamma_previous, self.dt, q, pl.chord_tangent, pl.span_tangent,
+        interval = self.dt if rate_interval is None else float(rate_interval)
+        if not (math.isfinite(interval) and interval > 0):
+            raise ValueError(f"rate_interval must be a finite time > 0 s (since the last accepted state); "
+                             f"got {rate_interval!r}")
+        dp = panel_pressure(gamma, gamma_previous, interval, q, pl.chord_tangent, pl.span_tangent,
                             self._chord_length, self._span_length, self.rho, self.symmetric)
         wash = (self._trailing_wash @ gamma.ravel()).reshape(gamma.shape) \
             + np.einsum("ijk,ijk->ij", wake_velocity, pl.normals)
-        totals = integrate_loads(dp, gamma, gamma_previous, self.dt, wash, pl.normals, pl.body_z,
+        totals = integrate_loads(dp, gamma, gamma_previous, interval, wash, pl.normals, pl.body_z,
                                  self.wing.areas, self._span_length, pl.force_points, pl.moment_point,
                                  self.rho, self.symmetric)
         if not (np.all(np.isfinite(gamma)) and all(math.isfinite(v) for v in totals.values())):

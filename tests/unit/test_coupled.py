@@ -54,7 +54,8 @@ def test_dataset_layout(run):
     assert attrs["dt"] == dt
     np.testing.assert_array_equal(ds.time.values, np.arange(ds.sizes["time"]) * dt)
     assert ds.time.values[-1] <= 1.0 < ds.time.values[-1] + dt
-    assert ds.corrector_iterations.values[0] == 0 and ds.corrector_iterations.values[1:].min() >= 1
+    # 0 at the start and in the three RK4 start-up steps (no corrector), >= 1 after
+    assert np.all(ds.corrector_iterations.values[:4] == 0) and ds.corrector_iterations.values[4:].min() >= 1
     # coefficients
     q_area = 0.5 * PARAMS.rho * U**2 * PARAMS.area
     np.testing.assert_allclose(ds.CL.values, ds.lift.values / q_area, rtol=1e-15)
@@ -134,12 +135,13 @@ def test_continuing_from_a_state_gives_the_rest_of_the_run():
 
 def test_corrector_failure_marks_the_run_failed_with_its_time():
     """One corrector iteration can never meet a 1e-15 tolerance on a moving wing: the
-    first step fails, and the dataset says so (and holds only the initial sample)."""
+    first corrected step fails (step 4 after the RK4 start-up, which has no corrector),
+    and the dataset says so (and holds only the samples before it)."""
     params = PARAMS.updated({"numerics.corrector_max_iter": 1, "numerics.corrector_tol": 1e-15})
     ds = simulate(params, U=U, t_end=0.5, aero="strip", initial_state=[0.0, 0.0, 0.02, 0.0])
     dt = params.time_step(U)
-    assert ds.attrs["status"] == f"failed: corrector did not converge at t={dt:.6g} s"
-    assert ds.sizes["time"] == 1
+    assert ds.attrs["status"] == f"failed: corrector did not converge at t={4 * dt:.6g} s"
+    assert ds.sizes["time"] == 4
 
 
 def test_gust_acts_only_after_its_front_reaches_the_wing():
@@ -199,7 +201,8 @@ def test_custom_model_gets_the_documented_call_sequence():
     kinds = [e[0] for e in spy.log]
     assert kinds.count("begin") == kinds.count("accept") == ds.sizes["time"] == 6
     assert ds.attrs["aero_model"] == "spy"
-    assert kinds.count("loads") == int(ds.corrector_iterations.sum()) + 6  # iterations + 1 per level
+    # iterations + 1 per level, and RK4's three stages in each of the three start-up steps
+    assert kinds.count("loads") == int(ds.corrector_iterations.sum()) + 6 + 3 * 3
 
 
 def _growth_rate(ds) -> float:

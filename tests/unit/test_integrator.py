@@ -35,7 +35,7 @@ def test_each_step_is_the_fixed_point_of_its_corrector_with_the_paper_coefficien
     compare. Tolerance: the corrector stops at |dy| < 1e-15 with contraction
     3 dt |lam| / 8 ~ 0.04, so the result is the fixed point to ~1e-16."""
     lam, dt = -0.7, 0.1
-    integ = HammingIntegrator(lambda t, y: lam * y, dt, tol=1e-15, max_iter=200)
+    integ = HammingIntegrator(lambda t, y: lam * y, dt, tol=1e-15, max_iter=200, startup="paper")
     _, ys, _ = integ.integrate(0.0, [1.0], 6)
     y = [1.0]
     f = [lam]
@@ -85,6 +85,33 @@ def test_modifier_sets_the_first_corrector_guess():
 
 
 # ------------------------------------------------------------------ observed order
+def test_rk4_start_up_steps_are_classical_runge_kutta_with_no_corrector():
+    """The default start-up on y' = lam y: each of the first three steps multiplies y by
+    RK4's stability polynomial 1 + z + z^2/2 + z^3/6 + z^4/24 (z = lam dt), to round-off
+    (a few ulps of 1), and reports 0 corrector iterations; the fourth is Hamming's."""
+    lam, dt = -0.7, 0.1
+    _, ys, iterations = HammingIntegrator(lambda t, y: lam * y, dt, tol=1e-15, max_iter=200).integrate(0.0, [1.0], 4)
+    z = lam * dt
+    growth = 1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24
+    np.testing.assert_allclose(ys[:4, 0], growth ** np.arange(4), rtol=4e-16, atol=0)
+    assert list(iterations[:4]) == [0, 0, 0, 0] and iterations[4] >= 1
+
+
+def test_observed_order_of_the_full_scheme_with_the_rk4_start_up_is_that_of_the_hamming_phase():
+    """Linear oscillator over 10 periods, dt halved three times, default start-up. Theory:
+    RK4's local error is O(dt^5), committed three times, a one-time O(dt^5) error; the
+    Hamming phase is order 5 (next test), so the whole scheme is order 5, not the paper
+    start-up's 3. The issue's requirement is >= 3.8; 4.8 is what theory allows for the
+    same pre-asymptotic spread as the Hamming-phase test (5.27, 5.09)."""
+    T = 10.0
+    errors = []
+    for dt in (0.02, 0.01, 0.005, 0.0025):
+        _, ys, _ = HammingIntegrator(oscillator, dt, tol=1e-13, max_iter=100).integrate(0.0, [1.0, 0.0], round(T / dt))
+        errors.append(np.linalg.norm(ys[-1] - oscillator_exact(T)))
+    orders = observed_orders(np.array(errors))
+    assert np.all((orders > 4.8) & (orders < 5.4)), orders
+
+
 def test_observed_order_of_the_full_scheme_is_three_limited_by_the_modified_euler_start():
     """Linear oscillator over 10 periods, dt halved three times. Theory: the first step
     (modified Euler, local error dt^3 y'''/12) leaves a one-time O(dt^3) error that the
@@ -93,7 +120,8 @@ def test_observed_order_of_the_full_scheme_is_three_limited_by_the_modified_eule
     T = 10.0
     errors = []
     for dt in (0.02, 0.01, 0.005, 0.0025):
-        _, ys, _ = HammingIntegrator(oscillator, dt, tol=1e-13, max_iter=100).integrate(0.0, [1.0, 0.0], round(T / dt))
+        integ = HammingIntegrator(oscillator, dt, tol=1e-13, max_iter=100, startup="paper")
+        _, ys, _ = integ.integrate(0.0, [1.0, 0.0], round(T / dt))
         errors.append(np.linalg.norm(ys[-1] - oscillator_exact(T)))
     orders = observed_orders(np.array(errors))
     assert np.all((orders > 2.9) & (orders < 3.1)), orders
@@ -129,21 +157,29 @@ def duffing(t: float, y: np.ndarray) -> np.ndarray:
     return np.array([y[1], 0.5 * np.cos(1.2 * t) - 0.1 * y[1] - y[0] - y[0] ** 3])
 
 
-def test_duffing_against_dop853():
-    """Reference: DOP853 at rtol 1e-12 (its error ~1e-11, far below ours). Our error at
-    dt = 0.01 over 20 s must be the start-up error size: |dt^3 y'''(0)|/12 ~ 1e-7 for
-    y(0) = (1, 0), amplified by the flow's sensitivity over 20 s (a few); bound it by
-    1e-6, and check it falls at order ~3 when dt halves."""
+@pytest.mark.parametrize("startup", ["paper", "rk4"])
+def test_duffing_against_dop853(startup):
+    """Reference: DOP853 at rtol 1e-12 (its error ~1e-11, far below ours). With the
+    paper's start-up our error at dt = 0.01 over 20 s must be the start-up error size:
+    |dt^3 y'''(0)|/12 ~ 1e-7 for y(0) = (1, 0), amplified by the flow's
+    sensitivity over 20 s (a few); bound it by 1e-6, and check it falls at order ~3 when
+    dt halves. With the RK4 start-up the start-up error is O(dt^5) ~ 1e-10 and the
+    Hamming phase's O(dt^5) global error is of the same size: bound 1e-8 (two orders
+    below the paper start-up's) and order 4.5-5.5 (an order-5 error's pre-asymptotic
+    spread, as on the oscillator)."""
     y0 = [1.0, 0.0]
     T = 20.0
     reference = solve_ivp(duffing, (0.0, T), y0, method="DOP853", rtol=1e-12, atol=1e-12, dense_output=True)
     errors = []
     for dt in (0.01, 0.005):
-        t, ys, iterations = HammingIntegrator(duffing, dt, tol=1e-12, max_iter=100).integrate(0.0, y0, round(T / dt))
+        integ = HammingIntegrator(duffing, dt, tol=1e-12, max_iter=100, startup=startup)
+        t, ys, iterations = integ.integrate(0.0, y0, round(T / dt))
         errors.append(np.abs(ys - reference.sol(t).T).max())
-        assert iterations[0] == 0 and np.all(iterations[1:] >= 1)
-    assert errors[0] < 1e-6, errors
-    assert 2.7 < np.log2(errors[0] / errors[1]) < 3.3, errors
+        first_corrected = 1 if startup == "paper" else 4
+        assert np.all(iterations[:first_corrected] == 0) and np.all(iterations[first_corrected:] >= 1)
+    bound, (low, high) = (1e-6, (2.7, 3.3)) if startup == "paper" else (1e-8, (4.5, 5.5))
+    assert errors[0] < bound, errors
+    assert low < np.log2(errors[0] / errors[1]) < high, errors
 
 
 # ------------------------------------------------------------------ iterations, failures, hooks
@@ -155,16 +191,18 @@ def test_corrector_iterations_are_recorded_and_grow_with_a_tighter_tolerance():
     assert counts[1] > counts[0]
 
 
-def test_non_convergence_raises_with_the_time_of_the_step():
+@pytest.mark.parametrize(("startup", "failing_step"), [("paper", 1), ("rk4", 4)])
+def test_non_convergence_raises_with_the_time_of_the_step(startup, failing_step):
     """y' = -k y with 3 dt k / 8 = 1.5 > 1: the fixed-point iteration of the Hamming
-    corrector diverges. Start-up contractions are dt k/2 = 2, so step 1 fails."""
+    corrector diverges. The paper's start-up contractions are dt k/2 = 2, so step 1
+    fails; the RK4 start-up has no corrector, so the first Hamming step (4) fails."""
     dt, k = 0.1, 40.0
-    integ = HammingIntegrator(lambda t, y: -k * y, dt, tol=1e-10, max_iter=30)
+    integ = HammingIntegrator(lambda t, y: -k * y, dt, tol=1e-10, max_iter=30, startup=startup)
     with pytest.raises(CorrectorDidNotConverge) as info:
         integ.integrate(0.0, [1.0], 10)
-    assert info.value.time == pytest.approx(dt)
+    assert info.value.time == pytest.approx(failing_step * dt)
     assert info.value.iterations == 30
-    assert info.value.status == "failed: corrector did not converge at t=0.1 s"
+    assert info.value.status == f"failed: corrector did not converge at t={failing_step * dt:g} s"
 
 
 def test_non_finite_right_hand_side_raises_with_its_time():
@@ -177,15 +215,17 @@ def test_non_finite_right_hand_side_raises_with_its_time():
     assert info.value.status.startswith("failed: non-finite state at t=0.3")
 
 
-def test_hooks_are_called_once_per_time_level_and_accept_sees_the_final_value():
+@pytest.mark.parametrize("startup", ["paper", "rk4"])
+def test_hooks_are_called_once_per_time_level_and_accept_sees_the_final_value(startup):
     events: list[tuple] = []
+    dt = 0.01
 
     def rhs(t, y):
         events.append(("loads", t, y.copy()))
         return oscillator(t, y)
 
-    integ = HammingIntegrator(rhs, 0.01, tol=1e-12, begin_step=lambda t: events.append(("begin", t)),
-                              accept=lambda t, y, f: events.append(("accept", t, y.copy())))
+    integ = HammingIntegrator(rhs, dt, tol=1e-12, begin_step=lambda t: events.append(("begin", t)),
+                              accept=lambda t, y, f: events.append(("accept", t, y.copy())), startup=startup)
     history = integ.start(0.0, [1.0, 0.0])
     for _ in range(6):
         history, _ = integ.step(history)
@@ -199,13 +239,20 @@ def test_hooks_are_called_once_per_time_level_and_accept_sees_the_final_value():
             np.testing.assert_array_equal(events[i - 1][2], event[2])
         if event[0] == "begin":  # nothing but loads between a begin and its accept
             j = i + 1
+            times = []
             while events[j][0] == "loads":
-                assert events[j][1] == event[1]
+                times.append(events[j][1])
                 j += 1
             assert events[j][0] == "accept"
+            step = round(event[1] / dt)
+            if startup == "rk4" and 1 <= step <= 3:  # RK4 stages: two at the midpoint, k4 and the final value
+                assert times == [pytest.approx(event[1] - dt / 2)] * 2 + [event[1]] * 2
+            else:
+                assert times and all(time == event[1] for time in times)
 
 
-@pytest.mark.parametrize("kwargs", [dict(dt=0.0), dict(dt=np.nan), dict(tol=0.0), dict(max_iter=0), dict(max_iter=2.5)])
+@pytest.mark.parametrize("kwargs", [dict(dt=0.0), dict(dt=np.nan), dict(tol=0.0), dict(max_iter=0), dict(max_iter=2.5),
+                                    dict(startup="euler")])
 def test_bad_settings_are_refused(kwargs):
     settings = dict(dt=0.1, tol=1e-9, max_iter=10) | kwargs
     with pytest.raises(ValueError, match=next(iter(kwargs))):
