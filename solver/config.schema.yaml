@@ -431,3 +431,17 @@ properties:
         default: 0.05
         units: "1"
         description: UVLM setting. Vatistas (n = 2) core radius of every vortex segment, as a fraction of the lattice's smallest panel side.
+      shed_weight:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.0
+        units: "1"
+        description: >-
+          UVLM setting. Weight of the current step's trailing-edge circulation in the newest
+          wake row's circulation, (1 - w) G_TE(t_n) + w G_TE(t_n+1). 0 is Katz & Plotkin's
+          explicit shedding (the previous step's value, a lag that makes the loads first
+          order in dt); 0.5 lumps the vorticity shed during the step half onto each edge of
+          the newest row (trapezoidal), which is second order (docs/first-look.md); 1 is
+          fully implicit. w > 0 solves the wing's circulation with the newest row's part
+          in the system (a rank n_span update of the factored matrix).

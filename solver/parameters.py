@@ -369,11 +369,12 @@ class WakeSettings(_Section):
     free_rows: int | None = _default("wake.free_rows")
     max_rows: int | None = _default("wake.max_rows")
     core_radius_fraction: float = _default("wake.core_radius_fraction")
+    shed_weight: float = _default("wake.shed_weight")
 
     def __post_init__(self) -> None:
-        for name in ("free_rows", "max_rows", "core_radius_fraction"):
+        for name in ("free_rows", "max_rows", "core_radius_fraction", "shed_weight"):
             value = getattr(self, name)
-            if value is None and name != "core_radius_fraction":
+            if value is None and name in ("free_rows", "max_rows"):
                 continue  # unlimited (stand-alone UVLM only; see the class docstring)
             object.__setattr__(self, name, check_value(f"wake.{name}", value))
 

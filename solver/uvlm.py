@@ -270,7 +270,11 @@ class UnsteadyVLM:
         kinematic = self._free_stream(pl.control_points, t) - pl.body_velocity
         q = kinematic + wake_velocity
         rhs = -np.einsum("ijk,ijk->ij", q, pl.normals).ravel()
-        gamma = scipy.linalg.lu_solve(_influence_lu or self._lu, rhs, check_finite=False).reshape(self.gamma_previous.shape)
+        shed = self.settings.shed_weight if (_steady_wake is None and self.wake.n_rows) else 0.0
+        if shed:
+            gamma, wake_velocity = self._solve_with_newest_row(pl, rhs, wake_velocity, shed, _influence_lu or self._lu)
+        else:
+            gamma = scipy.linalg.lu_solve(_influence_lu or self._lu, rhs, check_finite=False).reshape(self.gamma_previous.shape)
         gamma_previous = gamma if _steady_wake is not None else self.gamma_previous
         if _steady_wake is not None:
             # A steady wake carries the trailing-edge circulation to infinity.
@@ -295,12 +299,48 @@ class UnsteadyVLM:
         return Solution(time=t, kinematics=kin, placement=pl, gamma=gamma, wake_velocity=wake_velocity,
                         pressure=dp, **totals)
 
+    def _solve_with_newest_row(self, pl: Placement, rhs: np.ndarray, wake_velocity: np.ndarray, shed: float,
+                               lu) -> tuple[np.ndarray, np.ndarray]:
+        """Bound circulation with the newest wake row carrying ``(1 - w) G_prev + w G_TE``
+        (``w = wake.shed_weight``), where ``G_prev`` is its stored circulation (the previous
+        step's trailing-edge value, already in ``rhs`` and ``wake_velocity``) and ``G_TE``
+        the unknown trailing-edge row of this solve.
+
+        The system ``(A + w B S) G = rhs + w B G_prev`` (``B``: the newest row's normal
+        influence per unit ring circulation, ``S``: the selection of the trailing-edge
+        panels) is solved by the Woodbury identity on the factored rigid-wing matrix ``A``,
+        a rank-``n_span`` update. Returns the circulation and the wake velocity at the
+        control points with the newest row's final circulation."""
+        nodes, gamma_w = self._wake_lattice(pl)
+        newest = nodes[:2]
+        g_prev = gamma_w[0]
+        n_te = g_prev.size
+        te = slice(self.gamma_previous.size - n_te, None)  # the trailing-edge row, row-major last
+        update = shed * ring_influence(pl.control_points, pl.normals, newest, self.core_radius, self.symmetric)
+        base = scipy.linalg.lu_solve(lu, rhs + update @ g_prev, check_finite=False)
+        z = scipy.linalg.lu_solve(lu, update, check_finite=False)
+        capacitance = np.eye(n_te) + z[te]
+        gamma = base - z @ np.linalg.solve(capacitance, base[te])
+        change = (shed * (gamma[te] - g_prev))[None]
+        wake_velocity = wake_velocity + self._lattice_velocity(pl.control_points, newest, change)
+        return gamma.reshape(self.gamma_previous.shape), wake_velocity
+
+    def newest_row_circulation(self, solution: Solution) -> np.ndarray:
+        """The newest wake row's circulation (m^2/s) in ``solution``: the stored previous
+        trailing-edge value, moved by ``wake.shed_weight`` towards the solution's own."""
+        g_prev = self.wake.gamma[0]
+        return g_prev + self.settings.shed_weight * (solution.gamma[-1] - g_prev)
+
     # ------------------------------------------------------------------ advance
     def advance(self, solution: Solution) -> None:
         """Accept ``solution`` as the state at its time: convect the wake over one step
         and shed the trailing-edge circulation into a new row."""
         t = solution.time
         pl = solution.placement
+        if self.settings.shed_weight and self.wake.n_rows:
+            # the newest row keeps the circulation it had in the accepted solution
+            self.wake.gamma = self.wake.gamma.copy()
+            self.wake.gamma[0] = self.newest_row_circulation(solution)
         wake_nodes, wake_gamma = self._wake_lattice(pl)          # TE line first
         n_nodes = wake_nodes.shape[0]
         free = n_nodes if self.settings.free_rows is None else min(n_nodes, self.settings.free_rows + 1)
@@ -330,6 +370,9 @@ class UnsteadyVLM:
         says they sum to zero.
         """
         nodes, gamma_w = self._wake_lattice(solution.placement)
+        if gamma_w.shape[0]:
+            gamma_w = gamma_w.copy()
+            gamma_w[0] = self.newest_row_circulation(solution)
         wing_nodes = solution.placement.ring_nodes
         all_nodes = np.concatenate((wing_nodes, nodes[1:]), axis=0)
         all_gamma = np.concatenate((solution.gamma, gamma_w), axis=0)
@@ -426,6 +469,7 @@ Motion = Callable[[float], Sequence[float]]
 def prescribed(wing: RectangularWing, motion: Motion, U: float, dt: float, t_end: float, *,
                rho: float = 1.225, pivot: float | None = None, x_ref: float | None = None,
                free_rows: int | None = WakeSettings.free_rows, max_rows: int | None = WakeSettings.max_rows,
+               shed_weight: float = WakeSettings.shed_weight,
                core_radius: float | None = None, external_velocity: ExternalVelocity | None = None,
                progress: Callable[[int, int], None] | None = None) -> xr.Dataset:
     """Run the UVLM with prescribed rigid motion.
@@ -434,7 +478,7 @@ def prescribed(wing: RectangularWing, motion: Motion, U: float, dt: float, t_end
     ``t`` (s). Loads are computed at ``t = 0, dt, ..., t_end``; the wing starts
     impulsively at ``t = 0`` with no wake. ``pivot``: pitch axis, ``x_ref``: moment
     reference, both m from the leading edge (defaults: quarter chord). The wake
-    settings (``free_rows``, ``max_rows``, ``core_radius``) default to the values of the
+    settings (``free_rows``, ``max_rows``, ``shed_weight``, ``core_radius``) default to the values of the
     convergence study (``docs/wake-convergence.md``); ``free_rows=None,
     max_rows=None`` is an untruncated free wake.
 
@@ -449,8 +493,8 @@ def prescribed(wing: RectangularWing, motion: Motion, U: float, dt: float, t_end
     if n_steps < 1:
         raise ValueError(f"t_end must be at least one time step dt = {dt} s, got {t_end}")
     stepper = UnsteadyVLM(wing, U=U, dt=dt, rho=rho, pivot=pivot, moment_point=x_ref,
-                          wake=WakeSettings(free_rows=free_rows, max_rows=max_rows), core_radius=core_radius,
-                          external_velocity=external_velocity)
+                          wake=WakeSettings(free_rows=free_rows, max_rows=max_rows, shed_weight=shed_weight),
+                          core_radius=core_radius, external_velocity=external_velocity)
     n = n_steps + 1
     record = {k: np.empty(n) for k in ("CL", "CDi", "CM", "CN", "lift", "moment", "h", "alpha", "wake_rows")}
     q_area = 0.5 * stepper.rho * stepper.U**2 * wing.area

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from solver.kernels import ring_influence
 from solver.uvlm import Kinematics, RectangularWing, SolutionDiverged, UnsteadyVLM, WakeSettings, prescribed, steady
 
 
@@ -125,3 +126,50 @@ def test_state_round_trip_is_bit_identical():
         assert sa.lift == sb.lift and sa.moment == sb.moment
         a.advance(sa)
         b.advance(sb)
+
+
+@pytest.mark.parametrize("shed_weight", [0.5, 1.0])
+def test_newest_row_in_the_system_solves_the_dense_system(shed_weight):
+    """wake.shed_weight > 0 (the newest row carries (1 - w) G_prev + w G_TE): the Woodbury
+    solve equals a dense solve of (A + w B S) G = rhs + w B G_prev, assembled here from the
+    same influence functions, to round-off of a 28 x 28 solve (condition ~1e2: 1e-12)."""
+    wing = RectangularWing(0.27, 1.3, 4, 14)
+    dt = 0.27 / 80
+    vlm = UnsteadyVLM(wing, U=20.0, dt=dt, wake=WakeSettings(free_rows=5, max_rows=12, shed_weight=shed_weight))
+    for step in range(6):
+        vlm.advance(vlm.solve(step * dt, Kinematics(*pitching(step * dt))))
+    kin = Kinematics(*pitching(6 * dt))
+    sol = vlm.solve(6 * dt, kin)
+    pl = vlm.placement(kin)
+    nodes, gamma_w = vlm.wake.lattice(pl.trailing_edge)
+    wake_velocity = vlm.wake_velocity(pl)  # the newest row at its stored G_prev
+    rhs = -np.einsum("ijk,ijk->ij", vlm._free_stream(pl.control_points, 6 * dt) - pl.body_velocity + wake_velocity,
+                     pl.normals).ravel()
+    B = shed_weight * ring_influence(pl.control_points, pl.normals, nodes[:2], vlm.core_radius, vlm.symmetric)
+    S = np.zeros((B.shape[1], vlm._influence.shape[0]))
+    S[np.arange(B.shape[1]), np.arange(vlm._influence.shape[0] - B.shape[1], vlm._influence.shape[0])] = 1.0
+    dense = np.linalg.solve(vlm._influence + B @ S, rhs + B @ gamma_w[0])
+    np.testing.assert_allclose(sol.gamma.ravel(), dense, rtol=0, atol=1e-12 * np.abs(dense).max())
+    # the newest row's circulation moves towards the new trailing-edge value by w
+    newest = vlm.newest_row_circulation(sol)
+    np.testing.assert_allclose(newest, gamma_w[0] + shed_weight * (sol.gamma[-1] - gamma_w[0]), rtol=0, atol=0)
+
+
+def test_kelvin_circulation_conserved_with_the_newest_row_in_the_system():
+    """As above, with wake.shed_weight = 0.5: bound plus wake (the newest row at its
+    in-solve circulation) is zero strip by strip, and after each step the row the wing
+    left behind keeps the circulation it had in the accepted solution."""
+    wing = RectangularWing(0.27, 1.3, 4, 12)
+    dt = 0.27 / 80
+    vlm = UnsteadyVLM(wing, U=20.0, dt=dt, wake=WakeSettings(free_rows=5, max_rows=12, shed_weight=0.5))
+    for step in range(30):
+        t = step * dt
+        sol = vlm.solve(t, Kinematics(*pitching(t)))
+        bound, wake = vlm.circulation_budget(sol)
+        scale = np.max(np.abs(sol.gamma))
+        assert np.max(np.abs(bound + wake)) <= 1e-13 * scale
+        newest = vlm.newest_row_circulation(sol) if vlm.wake.n_rows else None
+        vlm.advance(sol)
+        if newest is not None:
+            assert np.array_equal(vlm.wake.gamma[1], newest)
+        assert np.array_equal(vlm.wake.gamma[0], sol.gamma[-1])  # the new row starts at G_TE
