@@ -299,6 +299,8 @@ SECONDS_PER_STEP = {"uvlm": 7.0e-3, "strip": 1.0e-4, "none": 5.0e-5}
 #: Where the workflow writes what each run is computed with: one run configuration per
 #: single run (RunConfig.dump), one manifest per batch (solver.parameters.dump_manifest).
 CONFIG_DIR = "results/configs"
+#: The bifurcation refinement's plan, written by the plan_bifurcation checkpoint.
+PLAN_FILE = "results/analysis/bifurcation_plan.json"
 
 
 def _digest(text: str) -> str:

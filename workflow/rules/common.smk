@@ -44,7 +44,7 @@ SOLVER_SOURCES = sorted(_relative(p) for p in (ROOT / "solver").glob("*.py")) + 
 ANALYSIS_SOURCES = sorted(_relative(p) for p in (ROOT / "analysis").rglob("*.py"))
 WARM_MARKER = "results/.cache/numba-warm.txt"
 CONFIG_DIR = sweeps.CONFIG_DIR
-PLAN_FILE = "results/analysis/bifurcation_plan.json"
+PLAN_FILE = sweeps.PLAN_FILE
 LIFETIMES_PLAN = "results/analysis/lifetimes_plan.json"
 LIFETIMES_TABLE = "results/analysis/lifetimes.nc"
 #: The software of every job: the project's environment (lint: one per rule).

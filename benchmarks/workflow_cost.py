@@ -1,0 +1,150 @@
+"""What a workflow config will cost before it runs (issue 16): planned steps x measured cost.
+
+Plans the DAG of a config as Snakemake would (``workflow.sweeps.Sweeps``, the same code the
+rules use), counts every coupled run's time steps, measures the cost of one time step of
+each aerodynamic model on this machine (one thread, as a sweep job runs), and prints the
+planned CPU time per sweep. Jobs that are not plain runs (equilibria, Floquet period
+doublings, Benettin exponents, chaotic-transient lifetimes, summaries, figures) cannot be
+counted in steps before they run; their CPU seconds are read from the last run's
+``results/benchmarks/`` files where those exist.
+
+Usage::
+
+    python benchmarks/workflow_cost.py                                   # the default config
+    python benchmarks/workflow_cost.py --configfile config/quick.yaml    # as snakemake --configfile
+    python benchmarks/workflow_cost.py --no-measure --seconds-per-step uvlm=2.7e-3
+
+The bifurcation refinement is planned after a checkpoint; its runs are counted from the
+plan file of the last run (``results/analysis/bifurcation_plan.json``) when there is one,
+else reported as unknown. Runs with the early stop (``numerics.settle_stop``) are counted
+at full length: an upper bound.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import statistics
+import time
+from pathlib import Path
+
+import numba
+
+from solver import CoupledDynamics, Parameters
+from workflow.sweeps import PLAN_FILE, Sweeps, load_config_files
+
+DEFAULT_CONFIGS = ("config/config.yaml", "config/workflow.yaml")
+#: Per-job start-up (CPU s): importing numpy, numba, xarray and the solver (docs/performance.md).
+JOB_START_CPU = 1.5
+#: Rules whose cost is not a number of coupled steps, with their benchmark files (globs).
+OTHER_JOBS = {
+    "equilibria and located speeds": "equilibria.tsv",
+    "period doublings (Floquet)": "period_doubling/*.tsv",
+    "Benettin exponents": "lyapunov/*.tsv",
+    "chaotic-transient lifetimes": "lifetimes/*.tsv",
+    "summaries": "summarise/*.tsv",
+    "figures": "figures/*.tsv",
+}
+
+
+def seconds_per_step(aero: str, U: float = 24.0, timed_steps: int = 200, repeats: int = 5) -> float:
+    """Median CPU seconds of one coupled step of ``aero`` at the default configuration, with
+    the wake (if any) at its full kept length, so the cost is the one a long run pays."""
+    params = Parameters()
+    dynamics = CoupledDynamics(params, U=U, aero=aero)
+    state = dynamics.initial_state([0.0, 0.0, 0.02, 0.0])
+    warm = params.wake.max_rows + 10 if aero == "uvlm" else 10
+    state = dynamics.advance(state, warm * dynamics.dt)
+    samples = []
+    for _ in range(repeats):
+        start = time.process_time()
+        state = dynamics.advance(state, timed_steps * dynamics.dt)
+        samples.append((time.process_time() - start) / timed_steps)
+    return statistics.median(samples)
+
+
+def measured_cpu(folder: Path, pattern: str) -> tuple[int, float] | None:
+    """(jobs, summed cpu_time s) of the benchmark files matching ``pattern``, or None."""
+    files = sorted(folder.glob(pattern))
+    if not files:
+        return None
+    total = 0.0
+    for path in files:
+        with path.open(encoding="utf-8") as handle:
+            rows = list(csv.DictReader(handle, delimiter="\t"))
+        total += sum(float(row["cpu_time"]) for row in rows if row.get("cpu_time") not in (None, "", "NA"))
+    return len(files), total
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--configfile", nargs="*", default=[], help="extra config files, as snakemake --configfile")
+    parser.add_argument("--no-measure", action="store_true", help="do not time a step; use --seconds-per-step")
+    parser.add_argument("--seconds-per-step", nargs="*", default=[], metavar="MODEL=S",
+                        help="CPU seconds per step of a model, e.g. uvlm=2.7e-3 (overrides the measurement)")
+    parser.add_argument("--cores", type=int, default=2, help="cores for the wall-time estimate")
+    parser.add_argument("--results", default="results", help="folder of the last run (plan and benchmark files)")
+    args = parser.parse_args()
+    numba.set_num_threads(1)
+
+    sweeps = Sweeps(load_config_files([*DEFAULT_CONFIGS, *args.configfile]))
+    per_sweep: dict[tuple[str, str], list] = {}
+    for run in sweeps.static_runs:
+        if sweeps.sweep_of[run] == "basins":
+            continue  # a separate target (snakemake basins), not part of `all`
+        per_sweep.setdefault((sweeps.sweep_of[run], run.aero), []).append(run)
+    for run in sweeps.wake_runs:
+        per_sweep.setdefault(("wake", run.aero), []).append(run)
+    plan = Path(args.results) / Path(PLAN_FILE).relative_to("results")
+    refinement_known = plan.is_file()
+    if refinement_known:
+        coarse = set(sweeps.bifurcation_coarse)
+        extra = [r for r in sweeps.bifurcation_runs(plan) if r not in coarse]
+        if extra:
+            per_sweep[("refinement (last plan)", extra[0].aero)] = extra
+
+    cost = dict(item.split("=", 1) for item in args.seconds_per_step)
+    cost = {model: float(value) for model, value in cost.items()}
+    for model in sorted({aero for _, aero in per_sweep}):
+        if model not in cost:
+            if args.no_measure:
+                parser.error(f"--seconds-per-step {model}=S is needed with --no-measure")
+            cost[model] = seconds_per_step(model)
+
+    print("Cost per coupled step (CPU s, one thread, wake at full length):")
+    for model, seconds in sorted(cost.items()):
+        print(f"  {model:6s} {seconds * 1e3:8.3f} ms")
+    print()
+    header = f"{'sweep':28s} {'model':6s} {'runs':>5s} {'steps':>11s} {'CPU s':>9s}"
+    print(header)
+    print("-" * len(header))
+    total_cpu = 0.0
+    longest = max((r for runs in per_sweep.values() for r in runs), key=lambda r: sweeps.run_steps(r) * cost[r.aero])
+    for (sweep, model), runs in sorted(per_sweep.items()):
+        steps = sum(sweeps.run_steps(r) for r in runs)
+        jobs = math.ceil(len(runs) / sweeps.runs_per_job)  # batches share one start-up
+        cpu = steps * cost[model] + JOB_START_CPU * jobs
+        total_cpu += cpu
+        print(f"{sweep:28s} {model:6s} {len(runs):5d} {steps:11,d} {cpu:9.0f}")
+    if not refinement_known:
+        print(f"{'refinement':28s} {'':6s} {'?':>5s} {'?':>11s} {'?':>9s}   (planned after the coarse sweep)")
+    print()
+    print(f"Jobs not counted in steps, CPU of the last run ({args.results}/benchmarks):")
+    for label, pattern in OTHER_JOBS.items():
+        found = measured_cpu(Path(args.results) / "benchmarks", pattern)
+        if found is None:
+            print(f"  {label:32s} not measured")
+        else:
+            jobs, cpu = found
+            total_cpu += cpu
+            print(f"  {label:32s} {jobs:4d} jobs {cpu:9.0f} CPU s")
+    print()
+    print(f"Total: {total_cpu:,.0f} CPU s, at least {total_cpu / args.cores / 60:.1f} min of wall time on "
+          f"{args.cores} cores (all busy all the time).")
+    print(f"Longest single run: {longest.name} ({longest.aero}), {sweeps.run_steps(longest):,d} steps, "
+          f"{sweeps.run_steps(longest) * cost[longest.aero]:.0f} CPU s; a serial job (a period doubling) can be longer.")
+
+
+if __name__ == "__main__":
+    main()
