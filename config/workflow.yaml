@@ -18,8 +18,9 @@ sweeps:
     U: {start: 15.0, stop: 33.0, step: 0.5}   # m/s
     branches: [1, -1]         # sign of the initial pitch (magnitude: |initial_state.alpha|)
     t_end: 20.0               # s
-    refine_step: 0.1          # m/s between neighbouring speeds whose responses differ; 0 = off
+    refine_step: 0.1          # m/s, boundaries located to this by bisection where responses differ; 0 = off
     extended_t_end: 40.0      # s, for the refined points and the coarse runs not settled by t_end
+    settle_stop: true         # stop settled runs early (not those figures draw as time histories)
   dynamics:                   # Fig. 9
     U: [24.0, 25.0, 26.0, 27.0]
     t_end: 100.0
@@ -53,10 +54,12 @@ sweeps:
       U: [20.0, 21.0, 22.0, 23.0, 24.0]
       amplitudes: [0.03, 0.06, 0.09, 0.12, 0.15]
     t_end: 20.0
+    settle_stop: true         # stop settled runs early (not the gust cases: Figs. 13-16)
   stiffness:                  # Figs. 17-19; k_alpha2 in N m/rad^3
     U: [22.0, 24.0]
     k_alpha2: [100.0, 250.0, 500.0, 750.0, 1000.0, 1500.0, 2000.0]
     t_end: 20.0
+    settle_stop: true         # stop settled runs early (not those at figures.stiffness_history_U)
   wake:                       # Fig. 3 (always UVLM): static deflection and oscillating wing
     U: [20.0, 24.0]
     t_end: 10.0

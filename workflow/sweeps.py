@@ -250,8 +250,9 @@ class Run:
 
     Units: U m/s, alpha0 rad (its sign is the branch), h0 m, gust (fraction of U),
     k_alpha2 N m/rad^3, t_end s. Floats are canonical (10 significant digits). ``settle``
-    runs stop early once settled (numerics.settle_stop; the basin sweep), and their names
-    end in ``_settle``.
+    runs stop early once settled (numerics.settle_stop: the basin sweep, and the bifurcation,
+    refinement, gust and stiffness runs that no figure draws as a time history; issue 16),
+    and their names end in ``_settle``.
     """
 
     aero: str
@@ -296,6 +297,31 @@ PER_RUN_KEYS = ("U", "t_end", "aero", "initial_state.alpha", "initial_state.h", 
 #: UVLM on the default 4 x 14 lattice, strip model; with a factor 3 of margin below.
 SECONDS_PER_STEP = {"uvlm": 7.0e-3, "strip": 1.0e-4, "none": 5.0e-5}
 
+#: The folder of the refinement plans, one per bisection round (:meth:`Sweeps.plan_file`).
+PLAN_DIR = "results/analysis/bifurcation_plan"
+
+
+def refinement_rounds(coarse_U: Iterable[float], step: float) -> int:
+    """Checkpoint rounds of the bifurcation refinement for a coarse grid and ``step`` (m/s).
+
+    Round 1 lengthens the coarse runs not settled by t_end and bisects between neighbouring
+    coarse speeds whose responses differ; each later round bisects again, on the grid
+    ``U0 + j step`` of the coarse interval (:func:`analysis.paper.reproduction.refinement_grid`).
+    An interval of m grid gaps needs ceil(log2 m) bisections, and one next to a lengthened run
+    starts a round late, so: 1 + max over the coarse intervals of ceil(log2 m). 1 when ``step``
+    is 0 (no refinement) or no interval holds a grid point.
+    """
+    speeds = sorted(canonical(u) for u in coarse_U)
+    if step <= 0:
+        return 1
+    deepest = 0
+    for low, high in zip(speeds, speeds[1:]):
+        gaps = int(math.floor((high - low) / step - 0.5)) + 1  # interior grid points + 1
+        if gaps >= 2:
+            deepest = max(deepest, math.ceil(math.log2(gaps)))
+    return 1 + deepest
+
+
 #: Where the workflow writes what each run is computed with: one run configuration per
 #: single run (RunConfig.dump), one manifest per batch (solver.parameters.dump_manifest).
 CONFIG_DIR = "results/configs"
@@ -313,7 +339,7 @@ class Sweeps:
     of a batch when ``batching.runs_per_job > 1``.
     """
 
-    def __init__(self, config: Mapping, *, plan_file: str | Path | None = None):
+    def __init__(self, config: Mapping, *, plan_dir: str | Path | None = None):
         self.base, self.wf = split_config(config)
         base = self.base
         self.base_flat = _flat(base.to_mapping())
@@ -343,11 +369,18 @@ class Sweeps:
                                       _load_yaml(ANALYSIS_SCHEMA_FILE)["properties"].items()},
                                    **self.wf["analysis"]}
         self.sensitivity = sweeps.get("sensitivity", {"readings": "config/readings.yaml", "models": ["strip", "uvlm"]})
-        if plan_file is not None and Path(plan_file).is_file():
-            # A job started on its own (a cluster job re-reads the Snakefile) finds the plan's runs too.
+        if plan_dir is not None:
+            # A job started on its own (a cluster job re-reads the Snakefile) finds the plans' runs
+            # too: those of the rounds already planned, in order.
+            plans = []
+            for round_ in range(1, self.refine_rounds + 1):
+                path = Path(plan_dir) / Path(self.plan_file(round_)).name
+                if not path.is_file():
+                    break
+                plans.append(path)
             try:
-                self.bifurcation_runs(plan_file)
-            except (ValueError, KeyError):  # an unreadable plan: the checkpoint reruns and rewrites it
+                self.bifurcation_runs(plans)
+            except (ValueError, KeyError, TypeError):  # an unreadable plan: its checkpoint reruns and rewrites it
                 pass
 
     # -------------------------------------------------------------------------- the sweeps
@@ -371,6 +404,9 @@ class Sweeps:
         self.bifurcation_coarse = [Run(self.aero("bifurcation"), U, b * self.pitch0, self.plunge0, self.gust0,
                                        self.k2_0, self.bifurcation_t_end)
                                    for U in self.bifurcation_U for b in self.branches]
+        #: Bisection rounds of the refinement (checkpoints plan_bifurcation round 1..N; see
+        #: :func:`refinement_rounds`).
+        self.refine_rounds = refinement_rounds(self.bifurcation_U, float(bif["refine_step"]))
         self.dynamics = [upper(self.aero("dynamics"), U, sweeps["dynamics"]["t_end"])
                          for U in grid_values(sweeps["dynamics"]["U"], "sweeps.dynamics.U")]
         self.twin_U = grid_values(sweeps["twins"]["U"], "sweeps.twins.U")
@@ -397,6 +433,7 @@ class Sweeps:
         self.stiffness_k = grid_values(stiff["k_alpha2"], "sweeps.stiffness.k_alpha2")
         self.stiffness_runs = [upper(self.aero("stiffness"), U, stiff["t_end"], k_alpha2=k)
                                for U in self.stiffness_U for k in self.stiffness_k]
+        self._settle_stop_runs()
 
         self.equilibria_U = grid_values(sweeps["equilibria"]["U"], "sweeps.equilibria.U")
         self.period_doubling = sweeps["period_doubling"]
@@ -430,6 +467,40 @@ class Sweeps:
             for run in runs:
                 self.sweep_of.setdefault(run, sweep)
         self.static_runs = sorted(self.sweep_of)
+
+    def _settle_stop_runs(self) -> None:
+        """Mark the runs of the bifurcation, gust and stiffness sweeps that stop once settled
+        (``sweeps.SWEEP.settle_stop``), all but :attr:`full_length_runs`: those a figure draws
+        as a time history (Fig. 6: the upper coarse runs at figures.time_history_U; Fig. 11: the
+        upper run at figures.decay_U; Figs. 13-16: the gust cases and their references; Fig. 17:
+        the stiffness runs at figures.stiffness_history_U), the twins (their separation is the
+        measurement) and the dynamics runs (Fig. 9). A run shared by two sweeps (a gust
+        reference or a twin reference is a coarse bifurcation run) is one run, full length
+        when any of them needs it. The refined runs follow the bifurcation sweep's setting
+        (:meth:`bifurcation_runs`)."""
+        figures = self.wf["figures"]
+        history_U = {canonical(U) for U in figures["time_history_U"]} | {canonical(figures["decay_U"])}
+        drawn = [r for r in self.bifurcation_coarse if r.U in history_U and r.branch == 1]
+        drawn += [r for r in self.gust_runs if r.U in self.gust_cases and (r.gust == 0 or r.gust in self.gust_cases[r.U])]
+        drawn += [r for r in self.stiffness_runs if r.U == canonical(figures["stiffness_history_U"])]
+        #: Runs kept at their full length whatever the sweeps' settle_stop (as non-stopping runs).
+        self.full_length_runs = frozenset(drawn)
+        twins = [r for pair in self.twins.values() for r in pair]
+        # One run per identity: it stops early only if every sweep that holds it lets it.
+        stops: dict[Run, bool] = {}
+        for sweep, runs in (("bifurcation", self.bifurcation_coarse), ("gust", self.gust_runs),
+                            ("stiffness", self.stiffness_runs), ("twins", twins), ("dynamics", self.dynamics)):
+            allowed = bool(self.sweeps[sweep].get("settle_stop", False))  # twins and dynamics: never
+            for run in runs:
+                stops[run] = stops.get(run, True) and allowed and run not in self.full_length_runs
+        self.bifurcation_settle = bool(self.sweeps["bifurcation"]["settle_stop"])
+
+        def marked(runs: list[Run]) -> list[Run]:
+            return [r.with_(settle=True) if stops[r] else r for r in runs]
+
+        self.bifurcation_coarse = marked(self.bifurcation_coarse)
+        self.gust_runs = marked(self.gust_runs)
+        self.stiffness_runs = marked(self.stiffness_runs)
 
     def _twin_pair(self, U: float) -> tuple[Run, Run]:
         """(reference, twin) at U: the twin starts with its plunge larger by plunge_offset."""
@@ -507,7 +578,18 @@ class Sweeps:
                          "initial_state.h": run.h0, "gust.amplitude": run.gust, "k_alpha2": run.k_alpha2})
         if run.settle:
             settings["numerics.settle_stop"] = True
+            if run.gust > 0:  # no stop before the gust has passed: settle_min_time after it, as after the start
+                settings["numerics.settle_min_time"] = self.gust_settle_min_time(run.U)
         return solver_parameters.RunConfig.from_mapping(solver_parameters.parse_overrides(settings))
+
+    def gust_settle_min_time(self, U: float) -> float:
+        """Earliest early stop (s) of a gust run at ``U`` (m/s): the gust's front reaches the
+        leading edge at gust.front_time and has passed the trailing edge (1 + wavelength_chords)
+        chords later; the run may stop numerics.settle_min_time after that, as an ungusted run
+        may after its start."""
+        base = self.base
+        passage = (1.0 + base.gust.wavelength_chords) * base.parameters.chord / U
+        return canonical(base.gust.front_time + passage + base.parameters.numerics.settle_min_time)
 
     def config_mapping(self, runs: Iterable[Run]) -> dict:
         """``{name: full config mapping}`` of ``runs``: what a config file or manifest holds (and
@@ -588,20 +670,27 @@ class Sweeps:
         return f"results/runs/wake/{run.name}{suffix}"
 
     # -------------------------------------------------------------------------- checkpoints
-    def bifurcation_runs(self, plan_path: str | Path) -> list[Run]:
-        """The final bifurcation sweep: the coarse runs, the unsettled ones replaced by their
-        extended runs, and the refined points on every branch (at the extended end time)."""
-        plan = json.loads(Path(plan_path).read_text(encoding="utf-8"))
+    def plan_file(self, round_: int) -> str:
+        """The refinement plan of bisection round ``round_`` (1 .. :attr:`refine_rounds`)."""
+        return f"{PLAN_DIR}/round~{round_}.json"
+
+    def bifurcation_runs(self, plan_paths: Iterable[str | Path]) -> list[Run]:
+        """The bifurcation sweep after the refinement rounds whose plans ``plan_paths`` name (in
+        round order; :func:`analysis.paper.reproduction.refinement_plan`): the coarse runs, those
+        a plan extends replaced by their runs to extended_t_end, and each plan's refined points
+        ``[U, branch]`` (at extended_t_end, stopped once settled when the sweep's settle_stop)."""
         runs = {(r.U, r.branch): r for r in self.bifurcation_coarse}
-        for U, branch in plan["extend"]:
-            key = (canonical(U), int(branch))
-            if key in runs:
-                runs[key] = runs[key].with_(t_end=self.bifurcation_extended_t_end)
         aero = self.aero("bifurcation")
-        for U in plan["refine_U"]:
-            for b in self.branches:
-                runs.setdefault((canonical(U), b), Run(aero, U, b * self.pitch0, self.plunge0, self.gust0, self.k2_0,
-                                                       self.bifurcation_extended_t_end))
+        for path in plan_paths:
+            plan = json.loads(Path(path).read_text(encoding="utf-8"))
+            for U, branch in plan["extend"]:
+                key = (canonical(U), int(branch))
+                if key in runs:
+                    runs[key] = runs[key].with_(t_end=self.bifurcation_extended_t_end)
+            for U, branch in plan["refine"]:
+                runs.setdefault((canonical(U), int(branch)),
+                                Run(aero, U, int(branch) * self.pitch0, self.plunge0, self.gust0, self.k2_0,
+                                    self.bifurcation_extended_t_end, settle=self.bifurcation_settle))
         final = [runs[k] for k in sorted(runs)]
         for run in final:
             self._register(run)

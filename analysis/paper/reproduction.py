@@ -3,8 +3,9 @@
 From the workflow's aggregates (``results/analysis/*.nc``, made by :func:`analysis.response.summary.summarise_runs`):
 
 - :func:`response_labels` - one label per speed of a branch (regime, period, sign of the static offset);
-- :func:`refinement_plan` - the speeds to add between neighbouring points whose labels differ,
-  and the runs to lengthen because they had not settled (the workflow's ``plan_bifurcation``);
+- :func:`refinement_plan` - one bisection round: the points to add between neighbouring points
+  whose labels differ, down to the refinement step, and the runs to lengthen because they had
+  not settled (the workflow's ``plan_bifurcation`` checkpoints, one per round);
 - :func:`bifurcation_speeds` - pitchfork, Hopf, period-doubling and chaos-onset speeds read
   from the time-marched sweep (with brackets), for the table and the figures;
 - :func:`separation_table` - the twin-separation exponent over U (``results/analysis/lyapunov.nc``);
@@ -40,6 +41,7 @@ from ..response.summary import read_summary
 __all__ = [
     "SpeedEstimate",
     "response_labels",
+    "refinement_grid",
     "refinement_plan",
     "lifetimes_plan",
     "bifurcation_speeds",
@@ -86,36 +88,73 @@ def response_labels(summary: xr.Dataset, branch: float) -> list[tuple[float, str
     return out
 
 
-def refinement_plan(summary: xr.Dataset, step: float) -> dict:
-    """Where to refine a coarse speed sweep and which runs to lengthen.
+def refinement_grid(coarse_U: Iterable[float], step: float) -> list[list[float]]:
+    """The points a refinement may add, per interval of the coarse grid: ``[U0, U0 + step, ...,
+    U1]`` for each pair of neighbouring coarse speeds ``U0 < U1`` (m/s), the added points
+    strictly inside and at least ``step / 2`` below ``U1`` (10 significant digits), as the
+    0.1 m/s grid refinement placed them. ``step = 0``: the coarse intervals alone."""
+    speeds = sorted({canonical(u) for u in coarse_U})
+    grids = []
+    for low, high in zip(speeds, speeds[1:]):
+        count = int(math.floor((high - low) / step - 0.5)) if step > 0 else 0
+        grids.append([low] + [canonical(low + j * step) for j in range(1, count + 1)] + [high])
+    return grids
 
-    Between two neighbouring speeds of a branch whose labels (:func:`response_labels`)
-    differ, or where either is unknown (not settled), speeds ``step`` apart are added
-    (strictly inside the interval, 10 significant digits). Runs that are unsettled or too
-    short are listed for lengthening. ``step = 0`` adds no speeds.
 
-    Returns ``{"refine_U": [...], "extend": [[U, branch], ...], "boundaries": [...], "step": step}``.
+def _known_rows(summary: xr.Dataset, branch: float) -> list[tuple[float, str | None]]:
+    """:func:`response_labels` of the speeds of ``branch`` that have a run (a refined point is
+    run on the branch whose boundary it bisects only; the other branch reads "no run")."""
+    rows = summary.sel(branch=branch) if "branch" in summary.dims else summary
+    has_run = np.asarray(rows["regime"].values).astype(str) != "no run"
+    return [row for row, run in zip(response_labels(summary, branch), has_run) if run]
+
+
+def refinement_plan(summary: xr.Dataset, coarse_U: Iterable[float], step: float, round_: int = 1) -> dict:
+    """One bisection round of the refinement of a speed sweep, and the runs to lengthen.
+
+    ``summary`` holds every run of the sweep so far (coarse, lengthened and refined; dims U,
+    branch), ``coarse_U`` the coarse grid (m/s). On each branch, for each pair of neighbouring
+    speeds that have a run and whose labels (:func:`response_labels`) differ, or where either
+    is unknown (not settled), the middle point of :func:`refinement_grid` between them is
+    added, on that branch only; a pair with no grid point between them is a located boundary
+    (bracketed to ``step``). Round 1 also lists the coarse runs that are unsettled or too short
+    for lengthening, and leaves the pairs next to them to the next round, which reads their
+    lengthened runs. With one change of label per coarse interval the rounds end on the same
+    bracket as running every grid point (the grid refinement): an interval of m grid gaps takes
+    ceil(log2 m) rounds and at most that many runs per branch, against m - 1 on each branch.
+    Two changes that restore the label between two points already run are not seen (the
+    grid refinement would see them if they were ``step`` apart or more).
+
+    Returns ``{"round": round_, "refine": [[U, branch], ...], "extend": [[U, branch], ...],
+    "boundaries": [{"branch", "between", "from", "to", "located"}, ...], "step": step}``.
     """
     if not (math.isfinite(step) and step >= 0):
         raise ValueError(f"step must be a speed >= 0 m/s, got {step!r}")
+    if round_ < 1:
+        raise ValueError(f"round must be >= 1, got {round_!r}")
+    grids = refinement_grid(coarse_U, step)
+    coarse = {canonical(u) for u in coarse_U}
     branches = summary["branch"].values.tolist() if "branch" in summary.dims else [float(summary["branch"].values)]
-    refine: set[float] = set()
+    refine: list[list[float]] = []
     extend: list[list[float]] = []
     boundaries = []
     for branch in branches:
-        labels = response_labels(summary, branch)
-        for U, label in labels:
-            if label is None:
-                extend.append([U, int(branch)])
+        labels = [(canonical(U), label) for U, label in _known_rows(summary, branch)]
+        pending = {U for U, label in labels if label is None and U in coarse} if round_ == 1 else set()
+        extend += [[U, int(branch)] for U in sorted(pending)]
         for (U0, a), (U1, b) in zip(labels, labels[1:]):
             if a is not None and a == b:
                 continue
-            boundaries.append({"branch": int(branch), "between": [U0, U1], "from": a, "to": b})
-            if step > 0:
-                count = int(math.floor((U1 - U0) / step - 0.5))
-                refine.update(canonical(U0 + j * step) for j in range(1, count + 1))
-    coarse = {canonical(u) for u in summary["U"].values}
-    return {"refine_U": sorted(refine - coarse), "extend": extend, "boundaries": boundaries, "step": step}
+            grid = next((g for g in grids if g[0] <= U0 and U1 <= g[-1]), None)
+            if grid is None or U0 not in grid or U1 not in grid:
+                raise ValueError(f"speeds {U0:g} and {U1:g} m/s of branch {int(branch)} are not neighbours on the "
+                                 f"refinement grid of step {step:g} m/s: a summary of another coarse grid or step?")
+            i0, i1 = grid.index(U0), grid.index(U1)
+            located = i1 - i0 < 2
+            boundaries.append({"branch": int(branch), "between": [U0, U1], "from": a, "to": b, "located": located})
+            if not located and not ({U0, U1} & pending):
+                refine.append([grid[(i0 + i1) // 2], int(branch)])
+    return {"round": round_, "refine": sorted(refine), "extend": extend, "boundaries": boundaries, "step": step}
 
 
 def _irregular(regime: str, aperiodic_until: float) -> bool:
@@ -801,9 +840,12 @@ def _optional(read, path: str | None, *dims: str) -> xr.Dataset | None:
 def cmd_plan_refinement(args) -> int:
     """``plan-refinement``: the refinement plan of a coarse bifurcation summary, as JSON."""
     summary = _optional(read_summary, args.summary)
-    plan = refinement_plan(summary, args.step)
+    coarse = read_summary(args.coarse) if args.coarse else summary
+    plan = refinement_plan(summary, coarse["U"].values, args.step, args.round)
     write_text(args.out, plan_to_json(plan) + "\n")
-    print(f"wrote {args.out}: {len(plan['refine_U'])} speeds to add, {len(plan['extend'])} runs to lengthen",
+    located = sum(b["located"] for b in plan["boundaries"])
+    print(f"wrote {args.out}: round {args.round}, {len(plan['refine'])} points to add, {len(plan['extend'])} runs "
+          f"to lengthen, {located} of {len(plan['boundaries'])} boundaries located to {args.step:g} m/s",
           file=__import__("sys").stderr)
     return 0
 
@@ -902,9 +944,15 @@ def _aero_of(summary: xr.Dataset) -> str:
 def register(sub, set_help: str) -> None:
     """Add ``plan-refinement``, ``plan-lifetimes``, ``lifetimes-table``, ``lyapunov-table`` and ``reproduce``
     to ``python -m analysis``."""
-    p = sub.add_parser("plan-refinement", help="speeds to add around the bifurcations of a coarse sweep, runs to lengthen (JSON)")
-    p.add_argument("--summary", required=True, metavar="COARSE.nc", help="summary with dims U, branch")
-    p.add_argument("--step", type=float, required=True, help="spacing of the added speeds in m/s (0: none)")
+    p = sub.add_parser("plan-refinement", help="one bisection round of the refinement of a speed sweep: points to "
+                       "add between neighbours whose responses differ, runs to lengthen (JSON)")
+    p.add_argument("--summary", required=True, metavar="SWEEP.nc", help="summary of the sweep so far, dims U, branch")
+    p.add_argument("--coarse", metavar="COARSE.nc", help="summary of the coarse sweep, whose U is the coarse grid "
+                   "(default: --summary)")
+    p.add_argument("--step", type=float, required=True, help="tolerance of the located boundaries in m/s: the "
+                   "spacing of the refinement grid (0: no refinement)")
+    p.add_argument("--round", type=int, default=1, help="bisection round, from 1 (round 1 also lengthens the "
+                   "unsettled coarse runs)")
     p.add_argument("--out", type=output_path, required=True, metavar="PLAN.json")
     p.set_defaults(func=cmd_plan_refinement)
 

@@ -1,9 +1,11 @@
 # Stage 2: run files -> aggregates with sweep dims (results/analysis/*.nc), by
 # `python -m analysis summarise` (one dask task per run file) and friends.
 #
-# The bifurcation sweep is refined where it found something: the coarse grid is
-# summarised, a checkpoint (plan_bifurcation) lists the speeds between neighbouring
-# points whose responses differ and the runs that had not settled, and the final
+# The bifurcation sweep is refined where it found something, by bisection: the coarse grid
+# is summarised; a chain of checkpoints (plan_bifurcation, round 1 .. REFINE_ROUNDS) each
+# reads the summary of the sweep so far and adds the middle point of the refinement grid
+# between neighbouring points whose responses differ (round 1 also lengthens the runs that
+# had not settled), until each boundary is bracketed to refine_step; the final
 # bifurcation.nc holds the coarse, extended and refined runs together.
 
 
@@ -29,23 +31,50 @@ rule summarise_bifurcation_coarse:
 
 
 checkpoint plan_bifurcation:
-    """Speeds to add (refine_step apart) between neighbouring coarse speeds whose responses
-    differ, and the coarse runs to lengthen because they had not settled."""
+    """One bisection round (``python -m analysis plan-refinement``): the points to add between
+    neighbouring speeds whose responses differ, on the branch where they differ, and (round 1)
+    the coarse runs to lengthen because they had not settled."""
     input:
-        summary="results/analysis/bifurcation_coarse.nc",
+        summary=lambda wc: round_summary(int(wc.round) - 1),
+        coarse="results/analysis/bifurcation_coarse.nc",
         sources=ANALYSIS_SOURCES,
     output:
-        PLAN_FILE,
+        f"{PLAN_DIR}/round~{{round}}.json",
+    wildcard_constraints:
+        round="[0-9]+",
     params:
         step=BIF["refine_step"],
     log:
-        "results/logs/plan_bifurcation.log",
+        "results/logs/plan_bifurcation/round~{round}.log",
     benchmark:
-        "results/benchmarks/plan_bifurcation.tsv"
+        "results/benchmarks/plan_bifurcation/round~{round}.tsv"
     conda:
         ENVIRONMENT
     shell:
-        "python -m analysis plan-refinement --summary {input.summary} --step {params.step}"
+        "python -m analysis plan-refinement --summary {input.summary} --coarse {input.coarse} --step {params.step}"
+        " --round {wildcards.round} --out {output} > {log} 2>&1"
+
+
+rule summarise_bifurcation_round:
+    """The bifurcation sweep after refinement round ROUND (before the last), read by the next round."""
+    input:
+        runs=lambda wc: [run_target(r) for r in bifurcation_runs_after(int(wc.round))],
+        sources=ANALYSIS_SOURCES,
+    output:
+        f"{PLAN_DIR}/summary_round~{{round}}.nc",
+    wildcard_constraints:
+        round="[0-9]+",
+    params:
+        runs=lambda wc: files(bifurcation_runs_after(int(wc.round))),
+        settings=ANALYSIS_SETTINGS,
+    log:
+        "results/logs/summarise/bifurcation_round~{round}.log",
+    benchmark:
+        "results/benchmarks/summarise/bifurcation_round~{round}.tsv"
+    conda:
+        ENVIRONMENT
+    shell:
+        "python -m analysis summarise --runs {params.runs} --dims U branch {params.settings}"
         " --out {output} > {log} 2>&1"
 
 

@@ -44,19 +44,21 @@ SOLVER_SOURCES = sorted(_relative(p) for p in (ROOT / "solver").glob("*.py")) + 
 ANALYSIS_SOURCES = sorted(_relative(p) for p in (ROOT / "analysis").rglob("*.py"))
 WARM_MARKER = "results/.cache/numba-warm.txt"
 CONFIG_DIR = sweeps.CONFIG_DIR
-PLAN_FILE = "results/analysis/bifurcation_plan.json"
+PLAN_DIR = sweeps.PLAN_DIR
 LIFETIMES_PLAN = "results/analysis/lifetimes_plan.json"
 LIFETIMES_TABLE = "results/analysis/lifetimes.nc"
 #: The software of every job: the project's environment (lint: one per rule).
 ENVIRONMENT = "../envs/wingflutter.yaml"
 
 sweeps.retype_command_line_config(config, workflow.config_settings.config)
-SW = sweeps.Sweeps(config, plan_file=PLAN_FILE)
+SW = sweeps.Sweeps(config, plan_dir=PLAN_DIR)
 BASE, WF = SW.base, SW.wf
 
 # The names the rule files use (figures.smk among them).
 SWEEPS, FIG = SW.sweeps, WF["figures"]
 BIF, BIF_COARSE, BRANCHES = SW.bifurcation, SW.bifurcation_coarse, SW.branches
+#: Bisection rounds of the bifurcation refinement (one plan_bifurcation checkpoint each).
+REFINE_ROUNDS = SW.refine_rounds
 PITCH0, PLUNGE0 = SW.pitch0, SW.plunge0
 DYNAMICS, TWIN_U, TWINS, LYAPUNOV_U = SW.dynamics, SW.twin_U, SW.twins, SW.lyapunov_U
 BENETTIN, BENETTIN_FILES, TWIN_OFFSET = SW.benettin, SW.benettin_files, SW.twin_offset
@@ -86,9 +88,27 @@ def files(runs) -> str:
     return quoted(run_file(r) for r in runs)
 
 
+def bifurcation_runs_after(rounds: int) -> list:
+    """The bifurcation sweep after the first ``rounds`` refinement checkpoints (0: coarse)."""
+    if not 0 <= rounds <= REFINE_ROUNDS:
+        raise ValueError(f"refinement round {rounds} is not one of 0..{REFINE_ROUNDS}")
+    return SW.bifurcation_runs([checkpoints.plan_bifurcation.get(round=str(r)).output[0]
+                                for r in range(1, rounds + 1)])
+
+
+def round_summary(rounds: int) -> str:
+    """The summary of the bifurcation sweep after ``rounds`` refinement rounds, which the next
+    round's plan reads: the coarse summary, then one per round, the last bifurcation.nc."""
+    if rounds == 0:
+        return "results/analysis/bifurcation_coarse.nc"
+    if rounds == REFINE_ROUNDS:
+        return "results/analysis/bifurcation.nc"
+    return f"{PLAN_DIR}/summary_round~{rounds}.nc"
+
+
 def final_bifurcation_runs(wildcards=None) -> list:
-    """The bifurcation sweep after its refinement checkpoint."""
-    return SW.bifurcation_runs(checkpoints.plan_bifurcation.get().output[0])
+    """The bifurcation sweep after its last refinement checkpoint."""
+    return bifurcation_runs_after(REFINE_ROUNDS)
 
 
 def planned_lifetimes(wildcards=None) -> list[str]:

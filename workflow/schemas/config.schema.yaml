@@ -80,15 +80,23 @@ properties:
             default: 0.1
             units: m s-1
             description: >-
-              Spacing of the points added between two neighbouring speeds of the coarse grid
-              whose responses differ (regime, period or branch sign), on both branches. 0
-              switches the refinement off.
+              Tolerance to which the refinement locates a regime boundary: the spacing of the
+              grid U0 + j refine_step inside each interval of neighbouring coarse speeds whose
+              responses differ (regime, period or branch sign). The grid is bisected, on the
+              branch where the responses differ only, one checkpoint round at a time, until
+              the neighbours that differ are adjacent grid points: the bracket that running
+              every grid point gives, at ceil(log2 m) runs for m grid gaps instead of m - 1 on
+              each branch (analysis.paper.reproduction.refinement_plan). The rounds are
+              1 + max ceil(log2 m) (workflow.sweeps.refinement_rounds). 0 switches the
+              refinement off.
           extended_t_end:
             $ref: "#/$defs/end_time"
             default: 40.0
             description: >-
               End time (s) of the refined points and of the coarse runs that have not
               settled (or were too short to classify) by t_end; at least t_end.
+          settle_stop:
+            $ref: "#/$defs/settle_stop"
           aero:
             $ref: "#/$defs/aero"
       dynamics:
@@ -309,6 +317,8 @@ properties:
           t_end:
             $ref: "#/$defs/end_time"
             default: 20.0
+          settle_stop:
+            $ref: "#/$defs/settle_stop"
           aero:
             $ref: "#/$defs/aero"
       stiffness:
@@ -336,6 +346,8 @@ properties:
           t_end:
             $ref: "#/$defs/end_time"
             default: 20.0
+          settle_stop:
+            $ref: "#/$defs/settle_stop"
           aero:
             $ref: "#/$defs/aero"
       wake:
@@ -641,6 +653,18 @@ properties:
         units: "1"
         description: Resolution of the PNG figures (the PDFs are vector graphics).
 $defs:
+  settle_stop:
+    type: boolean
+    default: true
+    units: "1"
+    description: >-
+      Stop this sweep's runs once settled (numerics.settle_stop, solver/settling.py: a tolerance ten
+      times tighter than the analysis' tolerance, ten orbits repeating, so the shortened record
+      classifies as the full one; a gust run not before settle_min_time after the gust has
+      passed). The runs a figure draws as a time history (figures.time_history_U,
+      decay_U, the gust cases, stiffness_history_U), the twins and the dynamics runs keep
+      their full length (workflow.sweeps.Sweeps.full_length_runs); a run two sweeps share
+      stops only when both allow it. false: every run to its t_end.
   speed:
     $ref: "../../solver/config.schema.yaml#/properties/U"
   end_time:
