@@ -123,18 +123,27 @@ def test_aggregates_have_the_documented_dims_and_variables(quick, name):
 
 
 def test_bifurcation_sweep_is_refined_between_differing_responses(quick):
-    """The plan adds points between neighbouring coarse speeds whose labels differ, on both
-    branches, and names in the files have no float noise (15 + i * 0.75 is exact here)."""
-    plan = yaml.safe_load((quick / "results" / "analysis" / "bifurcation_plan.json").read_text())
+    """The plans (one per bisection round) add points between neighbouring speeds whose labels
+    differ, on the branch where they differ; bifurcation.nc holds exactly the coarse and the
+    planned points, every boundary of the last round is located to refine_step, and names in
+    the files have no float noise (15 + i * 0.75 is exact here)."""
+    folder = quick / "results" / "analysis" / "bifurcation_plan"
+    plans = [yaml.safe_load((folder / f"round~{r}.json").read_text()) for r in (1, 2)]  # 1 + ceil(log2 2)
+    assert not (folder / "round~3.json").exists()
+    planned = {(U, b) for plan in plans for U, b in plan["refine"]}
+    assert planned and all(b["located"] for b in plans[-1]["boundaries"]), plans
     with xr.open_dataset(quick / "results" / "analysis" / "bifurcation.nc") as ds:
         speeds = set(np.round(ds["U"].values, 9).tolist())
         assert set(ds["branch"].values.tolist()) == {-1.0, 1.0}
         coarse = {15.0 + 1.5 * i for i in range(7)}
         assert coarse <= speeds
-        assert set(plan["refine_U"]) <= speeds and plan["refine_U"], plan
-        assert speeds - coarse == set(plan["refine_U"])
+        runs = {(float(U), int(b)) for U in ds["U"].values for b in ds["branch"].values
+                if str(ds["regime"].sel(U=U, branch=b).values) != "no run"}
+        assert runs - {(U, b) for U in coarse for b in (1, -1)} == planned
     names = [p.name for p in (quick / "results" / "runs").rglob("U~*.nc")]
     assert names and not [n for n in names if re.search(r"\d{11,}", n)], "unrounded floats in file names"
+    # the runs no figure draws as a time history stopped once settled (numerics.settle_stop)
+    assert [n for n in names if n.endswith("_settle.nc")]
 
 
 def test_second_run_does_nothing(quick):

@@ -141,18 +141,58 @@ def test_one_more_grid_point_regroups_only_its_own_batch():
     assert all(after.batch_of[r] == before.batch_of[r] for r in before.bifurcation_coarse)
 
 
-def test_the_refinement_plan_adds_and_extends_runs_and_batches_them(quick, tmp_path):
-    plan = tmp_path / "plan.json"
+def test_the_refinement_plans_add_and_extend_runs_and_batch_them(quick, tmp_path):
+    """Each round's plan adds its points on the branch it names only; the rounds' plans are
+    read in order, and the refined runs stop once settled as the coarse sweep's do."""
     first = quick.bifurcation_U[0]
-    plan.write_text(json.dumps({"extend": [[first, 1]], "refine_U": [first + 0.25]}), encoding="utf-8")
-    final = quick.bifurcation_runs(plan)
+    plans = [tmp_path / "round~1.json", tmp_path / "round~2.json"]
+    plans[0].write_text(json.dumps({"extend": [[first, 1]], "refine": [[first + 0.25, 1]]}), encoding="utf-8")
+    plans[1].write_text(json.dumps({"extend": [], "refine": [[first + 0.5, -1]]}), encoding="utf-8")
+    final = quick.bifurcation_runs(plans)
     extended = [r for r in final if r.U == first and r.branch == 1]
     assert [r.t_end for r in extended] == [quick.bifurcation_extended_t_end]
-    refined = [r for r in final if r.U == canonical(first + 0.25)]
-    assert sorted(r.branch for r in refined) == sorted(quick.branches)
+    refined = [r for r in final if r.U in (canonical(first + 0.25), canonical(first + 0.5))]
+    assert [(r.U, r.branch) for r in refined] == [(canonical(first + 0.25), 1), (canonical(first + 0.5), -1)]
+    assert all(r.settle and r.t_end == quick.bifurcation_extended_t_end for r in refined)
     for run in refined + extended:
         assert quick.run_named(run.aero, run.name) == run and run in quick.batch_of
-    assert len(final) == len(quick.bifurcation_coarse) + len(quick.branches)
+    assert len(final) == len(quick.bifurcation_coarse) + 2
+    assert quick.bifurcation_runs(plans[:1]) == [r for r in final if r != refined[1]]
+    # a Sweeps made while the chain is under way (a cluster job) finds the rounds already planned
+    folder = tmp_path / "plans"
+    folder.mkdir()
+    (folder / "round~1.json").write_text(plans[0].read_text(encoding="utf-8"), encoding="utf-8")
+    again = Sweeps(sweeps.load_config_files(QUICK_FILES), plan_dir=folder)
+    assert again.run_named(refined[0].aero, refined[0].name) == refined[0]
+
+
+def test_settled_runs_stop_early_but_those_figures_draw_keep_their_length(default_config):
+    """Issue 16: the bifurcation, gust and stiffness runs stop once settled, except the time
+    histories of Figs. 6, 11, 13-17, the twins and the dynamics runs; a run that two sweeps
+    share is one run; a gust run may not stop before its gust has passed."""
+    sw = Sweeps(default_config)
+    figures = default_config["figures"]
+    drawn = {r for r in sw.bifurcation_coarse if r.branch == 1 and r.U in figures["time_history_U"] + [figures["decay_U"]]}
+    drawn |= {r for r in sw.gust_runs if r.U in sw.gust_cases and (r.gust == 0 or r.gust in sw.gust_cases[r.U])}
+    drawn |= {r for r in sw.stiffness_runs if r.U == figures["stiffness_history_U"]}
+    twins = {r for pair in sw.twins.values() for r in pair}
+    assert drawn and not any(r.settle for r in drawn | twins | set(sw.dynamics))
+    assert drawn <= sw.full_length_runs
+    others = [r for r in sw.bifurcation_coarse + sw.gust_runs + sw.stiffness_runs if r not in drawn | twins]
+    assert others and all(r.settle for r in others)
+    assert all(r.name.endswith("_settle") for r in others)
+    # the gust reference at a jump-map speed is the coarse bifurcation run there: one run
+    coarse = {(r.U, r.branch): r for r in sw.bifurcation_coarse}
+    for run in sw.gust_runs:
+        if run.gust == 0:
+            assert run == coarse[(run.U, 1)]
+    gusted = next(r for r in others if r.gust > 0)
+    numerics = sw.run_config(gusted).to_mapping()["numerics"]
+    assert numerics["settle_stop"] and numerics["settle_min_time"] > default_config["gust"]["front_time"] + 3.0
+    assert sw.run_config(coarse[(15.0, -1)]).to_mapping()["numerics"]["settle_min_time"] == 3.0
+    # settle_stop: false keeps every run of that sweep full length
+    full = Sweeps(with_changes(default_config, {"sweeps": {"gust": {"settle_stop": False}}}))
+    assert not any(r.settle for r in full.gust_runs if r.gust > 0)
 
 
 def test_the_readings_study_plans_each_reading_for_its_listed_models(quick, monkeypatch):
