@@ -76,7 +76,7 @@ numerics:
   corrector_tol: 1.0e-09
   # Corrector iterations after which the step counts as diverged and the run stops, marked failed. Valid: an integer in [1, 10000].
   corrector_max_iter: 50
-  # Stop the run before t_end once it has settled onto a fixed point or a periodic orbit (solver/settling.py states the rule); the run's status stays ok and its settle_stop attribute says when and why it stopped. Meant for basin maps: many runs whose end state is all that matters. Off for time histories. The workflow sets it per run (on for the basins sweep only), whatever this file says. Valid: true or false.
+  # Stop the run before t_end once it has settled onto a fixed point or a periodic orbit (solver/settling.py states the rule); the run's status stays ok and its settle_stop attribute says when and why it stopped. Meant for basin maps: many runs whose end state is all that matters. Off for time histories. The workflow sets it per run, whatever this file says: on for the basins sweep, and for the bifurcation, refinement, gust and stiffness runs that no figure draws as a time history (sweeps.SWEEP.settle_stop, workflow/schemas/config.schema.yaml). Valid: true or false.
   settle_stop: false
   # Early stop: relative tolerance. A fixed point moves by less than this fraction of its excursion over the last quarter of the run; a periodic orbit's section points repeat within this fraction of the range of alpha and of h. Ten times tighter than the response analysis' 1e-3, so the shortened record classifies as the full one would. Valid: (0, 0.1].
   settle_tolerance: 0.0001

@@ -292,7 +292,9 @@ properties:
           orbit (solver/settling.py states the rule); the run's status stays ok and its
           settle_stop attribute says when and why it stopped. Meant for basin maps: many
           runs whose end state is all that matters. Off for time histories. The workflow
-          sets it per run (on for the basins sweep only), whatever this file says.
+          sets it per run, whatever this file says: on for the basins sweep, and for the
+          bifurcation, refinement, gust and stiffness runs that no figure draws as a time
+          history (sweeps.SWEEP.settle_stop, workflow/schemas/config.schema.yaml).
       settle_tolerance:
         type: number
         exclusiveMinimum: 0
