@@ -47,7 +47,7 @@ def main() -> int:
     for branch in summary["branch"].values:
         labels = response_labels(summary, float(branch))
         extend += [(U, int(branch)) for U, label in labels if label is None]
-        for grid, ((U0, a), (U1, b)) in zip(grids, zip(labels, labels[1:])):
+        for grid, ((_, a), (_, b)) in zip(grids, zip(labels, labels[1:])):  # the coarse summary: one grid per pair
             if a is not None and a == b:
                 continue
             grid_points |= {U for U in grid[1:-1]}
