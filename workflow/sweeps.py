@@ -691,12 +691,13 @@ class Sweeps:
                 runs.setdefault((canonical(U), int(branch)),
                                 Run(aero, U, int(branch) * self.pitch0, self.plunge0, self.gust0, self.k2_0,
                                     self.bifurcation_extended_t_end, settle=self.bifurcation_settle))
-        final = [runs[k] for k in sorted(runs)]
-        for run in final:
-            self._register(run)
-        if self.runs_per_job > 1:  # the plan's new runs are batched among themselves
-            self._make_batches([r for r in final if r not in self.batch_of])
-        return final
+            for run in runs.values():
+                self._register(run)
+            if self.runs_per_job > 1:
+                # Each round's new runs are batched among themselves, whatever rounds this call
+                # reads: the batches (and their ids) do not depend on the order of the calls.
+                self._make_batches([r for r in runs.values() if r not in self.batch_of])
+        return [runs[k] for k in sorted(runs)]
 
     # -------------------------------------------------------------------------- the readings study
     def sensitivity_parts(self) -> list[str]:

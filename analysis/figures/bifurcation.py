@@ -50,8 +50,13 @@ def branches(summary: xr.Dataset) -> list[float]:
 
 
 def branch_rows(summary: xr.Dataset, branch: float) -> xr.Dataset:
-    """The rows of one branch (the whole summary if it has no branch dimension)."""
-    return summary.sel(branch=branch) if "branch" in summary.dims else summary
+    """The rows of one branch that have a run (the whole summary if it has no branch
+    dimension). The refinement runs a point on the branch whose boundary it bisects only,
+    so the other branch's row reads "no run": dropped, it would break a branch's line."""
+    rows = summary.sel(branch=branch) if "branch" in summary.dims else summary
+    if "regime" not in rows or "U" not in rows.dims:
+        return rows
+    return rows.isel(U=np.nonzero(np.asarray(rows["regime"].values).astype(str) != "no run")[0])
 
 
 def known(rows: xr.Dataset) -> np.ndarray:

@@ -165,7 +165,7 @@ def test_changing_a_solver_file_reruns_the_simulations(quick):
         os.utime(source, ns=(before.st_atime_ns, before.st_mtime_ns))
     # every batch known before the refinement checkpoint (the refined runs end at 15 s)
     static = [d for d in (quick / "results" / "runs" / "strip").glob("batch~*")
-              if not list(d.glob("*_T~15.0.nc"))]
+              if not list(d.glob("*_T~15.0*.nc"))]
     assert jobs.get("warm_numba_cache") == 1, jobs
     assert jobs.get("simulate_batch") == len(static) >= 5, (len(static), jobs)
     for rule, count in (("simulate_wake", 2), ("uvlm_polar", 1), ("uvlm_heave", 2),

@@ -164,6 +164,11 @@ def test_the_refinement_plans_add_and_extend_runs_and_batch_them(quick, tmp_path
     (folder / "round~1.json").write_text(plans[0].read_text(encoding="utf-8"), encoding="utf-8")
     again = Sweeps(sweeps.load_config_files(QUICK_FILES), plan_dir=folder)
     assert again.run_named(refined[0].aero, refined[0].name) == refined[0]
+    # the batches of a round do not depend on whether the rounds were read one call at a time
+    fresh = Sweeps(sweeps.load_config_files(QUICK_FILES))
+    fresh.bifurcation_runs(plans[:1])  # round 1 first, as the chain of checkpoints reads them
+    fresh.bifurcation_runs(plans)
+    assert {r: quick.batch_of[r] for r in final} == {r: fresh.batch_of[r] for r in final}
 
 
 def test_settled_runs_stop_early_but_those_figures_draw_keep_their_length(default_config):
