@@ -21,6 +21,8 @@ import pytest
 import xarray as xr
 import yaml
 
+from analysis.paper.reproduction import refinement_plan
+from analysis.response.summary import read_summary
 from workflow.sweeps import Sweeps, load_config_files
 
 from .workflow_run import (
@@ -125,13 +127,18 @@ def test_aggregates_have_the_documented_dims_and_variables(quick, name):
 def test_bifurcation_sweep_is_refined_between_differing_responses(quick):
     """The plans (one per bisection round) add points between neighbouring speeds whose labels
     differ, on the branch where they differ; bifurcation.nc holds exactly the coarse and the
-    planned points, every boundary of the last round is located to refine_step, and names in
+    planned points, every boundary is located to refine_step after the last round, and names in
     the files have no float noise (15 + i * 0.75 is exact here)."""
     folder = quick / "results" / "analysis" / "bifurcation_plan"
     plans = [yaml.safe_load((folder / f"round~{r}.json").read_text()) for r in (1, 2)]  # 1 + ceil(log2 2)
     assert not (folder / "round~3.json").exists()
     planned = {(U, b) for plan in plans for U, b in plan["refine"]}
-    assert planned and all(b["located"] for b in plans[-1]["boundaries"]), plans
+    assert planned, plans
+    # another round would add nothing: every pair of neighbours that differ is a located bracket
+    analysis = quick / "results" / "analysis"
+    again = refinement_plan(read_summary(analysis / "bifurcation.nc"),
+                            read_summary(analysis / "bifurcation_coarse.nc")["U"].values, 0.75, 3)
+    assert again["refine"] == [] and all(b["located"] for b in again["boundaries"]), again
     with xr.open_dataset(quick / "results" / "analysis" / "bifurcation.nc") as ds:
         speeds = set(np.round(ds["U"].values, 9).tolist())
         assert set(ds["branch"].values.tolist()) == {-1.0, 1.0}

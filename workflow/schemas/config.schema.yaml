@@ -97,6 +97,7 @@ properties:
               settled (or were too short to classify) by t_end; at least t_end.
           settle_stop:
             $ref: "#/$defs/settle_stop"
+            default: true
           aero:
             $ref: "#/$defs/aero"
       dynamics:
@@ -319,6 +320,7 @@ properties:
             default: 20.0
           settle_stop:
             $ref: "#/$defs/settle_stop"
+            default: true
           aero:
             $ref: "#/$defs/aero"
       stiffness:
@@ -348,6 +350,7 @@ properties:
             default: 20.0
           settle_stop:
             $ref: "#/$defs/settle_stop"
+            default: true
           aero:
             $ref: "#/$defs/aero"
       wake:
