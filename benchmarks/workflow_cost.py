@@ -14,10 +14,13 @@ Usage::
     python benchmarks/workflow_cost.py --configfile config/quick.yaml    # as snakemake --configfile
     python benchmarks/workflow_cost.py --no-measure --seconds-per-step uvlm=2.7e-3
 
-The bifurcation refinement is planned after a checkpoint; its runs are counted from the
-plan file of the last run (``results/analysis/bifurcation_plan.json``) when there is one,
-else reported as unknown. Runs with the early stop (``numerics.settle_stop``) are counted
-at full length: an upper bound.
+The bifurcation refinement is planned after checkpoints (bisection rounds); its runs are
+counted from the round plans of the last run (``results/analysis/bifurcation_plan/``) when
+there are any. Without them, ``--summary COARSE.nc`` (a coarse bifurcation summary) counts
+what the refinement can add: the runs to lengthen, and at most ceil(log2 m) bisection points
+per differing branch and coarse interval of m grid gaps, against the grid refinement's
+points. Runs with the early stop (``numerics.settle_stop``) are counted at full length, an
+upper bound, and shown apart.
 """
 
 from __future__ import annotations
@@ -31,8 +34,10 @@ from pathlib import Path
 
 import numba
 
+from analysis.paper.reproduction import refinement_grid, response_labels
+from analysis.response.summary import read_summary
 from solver import CoupledDynamics, Parameters
-from workflow.sweeps import PLAN_FILE, Sweeps, load_config_files
+from workflow.sweeps import Run, Sweeps, load_config_files
 
 DEFAULT_CONFIGS = ("config/config.yaml", "config/workflow.yaml")
 #: Per-job start-up (CPU s): importing numpy, numba, xarray and the solver (docs/performance.md).
@@ -77,6 +82,34 @@ def measured_cpu(folder: Path, pattern: str) -> tuple[int, float] | None:
     return len(files), total
 
 
+def refinement_bound(sweeps: Sweeps, summary_path: str) -> dict[str, list[Run]]:
+    """What the refinement can add after the coarse summary ``summary_path``: the runs to
+    lengthen, and the bisection's points at most (ceil(log2 m) per differing branch and
+    coarse interval of m grid gaps, placed at the interval's middle for the count), beside
+    the grid refinement's (every refine_step on both branches), for comparison."""
+    summary = read_summary(summary_path)
+    step, t_ext = float(sweeps.bifurcation["refine_step"]), sweeps.bifurcation_extended_t_end
+    aero = sweeps.aero("bifurcation")
+
+    def run(U: float, branch: int) -> Run:
+        return Run(aero, U, branch * sweeps.pitch0, sweeps.plunge0, sweeps.gust0, sweeps.k2_0, t_ext,
+                   settle=sweeps.bifurcation_settle)
+
+    grids = refinement_grid(summary["U"].values, step)
+    extend, bisection, grid_points = [], [], set()
+    for branch in summary["branch"].values:
+        labels = response_labels(summary, float(branch))
+        extend += [run(U, int(branch)) for U, label in labels if label is None]
+        for grid, ((_, a), (_, b)) in zip(grids, zip(labels, labels[1:])):  # one grid per coarse pair
+            if (a is not None and a == b) or len(grid) <= 2:
+                continue
+            grid_points |= set(grid[1:-1])
+            bisection += [run(grid[len(grid) // 2], int(branch))] * math.ceil(math.log2(len(grid) - 1))
+    grid_runs = [run(U, b) for U in sorted(grid_points) for b in sweeps.branches]
+    return {"refinement: lengthened runs": extend, "refinement: bisection, at most": bisection,
+            "(grid refinement, for comparison)": grid_runs}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--configfile", nargs="*", default=[], help="extra config files, as snakemake --configfile")
@@ -85,6 +118,7 @@ def main() -> None:
                         help="CPU seconds per step of a model, e.g. uvlm=2.7e-3 (overrides the measurement)")
     parser.add_argument("--cores", type=int, default=2, help="cores for the wall-time estimate")
     parser.add_argument("--results", default="results", help="folder of the last run (plan and benchmark files)")
+    parser.add_argument("--summary", help="a coarse bifurcation summary (dims U, branch) to bound the refinement")
     args = parser.parse_args()
     numba.set_num_threads(1)
 
@@ -96,13 +130,19 @@ def main() -> None:
         per_sweep.setdefault((sweeps.sweep_of[run], run.aero), []).append(run)
     for run in sweeps.wake_runs:
         per_sweep.setdefault(("wake", run.aero), []).append(run)
-    plan = Path(args.results) / Path(PLAN_FILE).relative_to("results")
-    refinement_known = plan.is_file()
+    plans = [Path(args.results) / Path(sweeps.plan_file(r)).relative_to("results")
+             for r in range(1, sweeps.refine_rounds + 1)]
+    plans = [p for p in plans if p.is_file()]
+    refinement_known = bool(plans)
     if refinement_known:
         coarse = set(sweeps.bifurcation_coarse)
-        extra = [r for r in sweeps.bifurcation_runs(plan) if r not in coarse]
+        extra = [r for r in sweeps.bifurcation_runs(plans) if r not in coarse]
         if extra:
-            per_sweep[("refinement (last plan)", extra[0].aero)] = extra
+            per_sweep[(f"refinement ({len(plans)} plans)", extra[0].aero)] = extra
+    elif args.summary:
+        for label, runs in refinement_bound(sweeps, args.summary).items():
+            per_sweep[(label, sweeps.aero("bifurcation"))] = runs
+        refinement_known = True
 
     cost = dict(item.split("=", 1) for item in args.seconds_per_step)
     cost = {model: float(value) for model, value in cost.items()}
@@ -116,19 +156,22 @@ def main() -> None:
     for model, seconds in sorted(cost.items()):
         print(f"  {model:6s} {seconds * 1e3:8.3f} ms")
     print()
-    header = f"{'sweep':28s} {'model':6s} {'runs':>5s} {'steps':>11s} {'CPU s':>9s}"
+    header = f"{'sweep':34s} {'model':6s} {'runs':>5s} {'steps':>11s} {'of which settle-stop':>20s} {'CPU s':>9s}"
     print(header)
     print("-" * len(header))
     total_cpu = 0.0
     longest = max((r for runs in per_sweep.values() for r in runs), key=lambda r: sweeps.run_steps(r) * cost[r.aero])
     for (sweep, model), runs in sorted(per_sweep.items()):
         steps = sum(sweeps.run_steps(r) for r in runs)
+        settle = sum(sweeps.run_steps(r) for r in runs if r.settle)
         jobs = math.ceil(len(runs) / sweeps.runs_per_job)  # batches share one start-up
         cpu = steps * cost[model] + JOB_START_CPU * jobs
-        total_cpu += cpu
-        print(f"{sweep:28s} {model:6s} {len(runs):5d} {steps:11,d} {cpu:9.0f}")
+        if not sweep.startswith("("):  # a comparison row, not part of the plan
+            total_cpu += cpu
+        print(f"{sweep:34s} {model:6s} {len(runs):5d} {steps:11,d} {settle:20,d} {cpu:9.0f}")
     if not refinement_known:
-        print(f"{'refinement':28s} {'':6s} {'?':>5s} {'?':>11s} {'?':>9s}   (planned after the coarse sweep)")
+        print(f"{'refinement':34s} {'':6s} {'?':>5s} {'?':>11s} {'':>20s} {'?':>9s}   (planned after the coarse sweep; "
+              "give --summary)")
     print()
     print(f"Jobs not counted in steps, CPU of the last run ({args.results}/benchmarks):")
     for label, pattern in OTHER_JOBS.items():
