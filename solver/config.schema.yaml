@@ -431,3 +431,10 @@ properties:
         default: 0.05
         units: "1"
         description: UVLM setting. Vatistas (n = 2) core radius of every vortex segment, as a fraction of the lattice's smallest panel side.
+      lump_ratio:
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0
+        units: "1"
+        description: UVLM setting. Lumped far field. For their induced velocity (at the free rows' nodes and at the control points) the frozen rows are merged into groups of at most lump_ratio times the group's distance (in rows) behind the last free row, each group one vortex line at the mean position of its lines carrying their summed circulation; the frozen rows themselves are convected unchanged. 0 is the exact far field (every row). Error and cost measured in docs/performance.md (issue 16).

@@ -362,18 +362,20 @@ class WakeSettings(_Section):
     stand-alone UVLM only: a config file cannot give it, and :class:`Parameters` refuses
     it, since a run's state must have a bounded size. ``core_radius_fraction`` is the
     Vatistas n = 2 core radius as a fraction of the lattice's smallest panel side;
-    :meth:`core_radius` turns it into metres for the kernels.
+    :meth:`core_radius` turns it into metres for the kernels. ``lump_ratio`` lumps the
+    frozen rows for their induced velocity (:func:`solver.wake.far_field`; 0: exact).
     """
 
     _path = "wake"
     free_rows: int | None = _default("wake.free_rows")
     max_rows: int | None = _default("wake.max_rows")
     core_radius_fraction: float = _default("wake.core_radius_fraction")
+    lump_ratio: float = _default("wake.lump_ratio")
 
     def __post_init__(self) -> None:
-        for name in ("free_rows", "max_rows", "core_radius_fraction"):
+        for name in ("free_rows", "max_rows", "core_radius_fraction", "lump_ratio"):
             value = getattr(self, name)
-            if value is None and name != "core_radius_fraction":
+            if value is None and name in ("free_rows", "max_rows"):
                 continue  # unlimited (stand-alone UVLM only; see the class docstring)
             object.__setattr__(self, name, check_value(f"wake.{name}", value))
 

@@ -28,7 +28,7 @@ from .kernels import lattice_segments, lattice_velocity, ring_influence
 from .lattice import RectangularWing
 from .loads import integrate_loads, panel_pressure
 from .parameters import WakeSettings
-from .wake import Wake
+from .wake import Wake, far_field
 
 __all__ = [
     "RectangularWing", "WakeSettings", "Kinematics", "UnsteadyVLM", "SolutionDiverged",
@@ -227,13 +227,21 @@ class UnsteadyVLM:
     def _wake_lattice(self, placement: Placement) -> tuple[np.ndarray, np.ndarray]:
         return self.wake.lattice(placement.trailing_edge)
 
+    def _inducing_lattice(self, nodes: np.ndarray, gamma: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The wake lattice as it induces velocity: the frozen rows lumped by the settings'
+        ``lump_ratio`` (:func:`solver.wake.far_field`; unchanged at 0 or with no frozen rows)."""
+        if self.settings.free_rows is None:
+            return nodes, gamma
+        return far_field(nodes, gamma, min(self.settings.free_rows, nodes.shape[0] - 1), self.settings.lump_ratio)
+
     def wake_velocity(self, placement: Placement, rows: str = "all") -> np.ndarray:
         """Velocity (m/s) the wake induces at the control points of ``placement``.
 
         ``rows``: ``"all"``, ``"newest"`` (the row attached to the trailing edge, which
-        moves with the wing) or ``"older"`` (every other row; fixed within a step).
+        moves with the wing) or ``"older"`` (every other row; fixed within a step). The
+        frozen rows induce as the settings' ``lump_ratio`` lumps them.
         """
-        nodes, gamma = self._wake_lattice(placement)
+        nodes, gamma = self._inducing_lattice(*self._wake_lattice(placement))
         if rows == "newest":
             nodes, gamma = nodes[:2], gamma[:1]
         elif rows == "older":
@@ -306,9 +314,11 @@ class UnsteadyVLM:
         free = n_nodes if self.settings.free_rows is None else min(n_nodes, self.settings.free_rows + 1)
         velocity = self._free_stream(wake_nodes, t)
         if free:
-            # Everything induces: the wing rings and the wake rows, merged into one lattice.
-            all_nodes = np.concatenate((pl.ring_nodes, wake_nodes[1:]), axis=0)
-            all_gamma = np.concatenate((solution.gamma, wake_gamma), axis=0)
+            # Everything induces: the wing rings and the wake rows (the frozen ones lumped
+            # as the settings say), merged into one lattice.
+            inducing_nodes, inducing_gamma = self._inducing_lattice(wake_nodes, wake_gamma)
+            all_nodes = np.concatenate((pl.ring_nodes, inducing_nodes[1:]), axis=0)
+            all_gamma = np.concatenate((solution.gamma, inducing_gamma), axis=0)
             velocity[:free] += self._lattice_velocity(wake_nodes[:free], all_nodes, all_gamma)
         moved = wake_nodes + self.dt * velocity
         if not np.all(np.isfinite(moved)):
@@ -426,7 +436,8 @@ Motion = Callable[[float], Sequence[float]]
 def prescribed(wing: RectangularWing, motion: Motion, U: float, dt: float, t_end: float, *,
                rho: float = 1.225, pivot: float | None = None, x_ref: float | None = None,
                free_rows: int | None = WakeSettings.free_rows, max_rows: int | None = WakeSettings.max_rows,
-               core_radius: float | None = None, external_velocity: ExternalVelocity | None = None,
+               lump_ratio: float = WakeSettings.lump_ratio, core_radius: float | None = None,
+               external_velocity: ExternalVelocity | None = None,
                progress: Callable[[int, int], None] | None = None) -> xr.Dataset:
     """Run the UVLM with prescribed rigid motion.
 
@@ -434,7 +445,7 @@ def prescribed(wing: RectangularWing, motion: Motion, U: float, dt: float, t_end
     ``t`` (s). Loads are computed at ``t = 0, dt, ..., t_end``; the wing starts
     impulsively at ``t = 0`` with no wake. ``pivot``: pitch axis, ``x_ref``: moment
     reference, both m from the leading edge (defaults: quarter chord). The wake
-    settings (``free_rows``, ``max_rows``, ``core_radius``) default to the values of the
+    settings (``free_rows``, ``max_rows``, ``lump_ratio``, ``core_radius``) default to the values of the
     convergence study (``docs/wake-convergence.md``); ``free_rows=None,
     max_rows=None`` is an untruncated free wake.
 
@@ -449,7 +460,8 @@ def prescribed(wing: RectangularWing, motion: Motion, U: float, dt: float, t_end
     if n_steps < 1:
         raise ValueError(f"t_end must be at least one time step dt = {dt} s, got {t_end}")
     stepper = UnsteadyVLM(wing, U=U, dt=dt, rho=rho, pivot=pivot, moment_point=x_ref,
-                          wake=WakeSettings(free_rows=free_rows, max_rows=max_rows), core_radius=core_radius,
+                          wake=WakeSettings(free_rows=free_rows, max_rows=max_rows, lump_ratio=lump_ratio),
+                          core_radius=core_radius,
                           external_velocity=external_velocity)
     n = n_steps + 1
     record = {k: np.empty(n) for k in ("CL", "CDi", "CM", "CN", "lift", "moment", "h", "alpha", "wake_rows")}
@@ -484,5 +496,6 @@ def prescribed(wing: RectangularWing, motion: Motion, U: float, dt: float, t_end
     _coefficient_attrs(ds, wing, stepper.U, stepper.rho)
     ds.attrs.update(dt=dt, t_end=t_end, pivot=stepper.pivot, x_ref=stepper.moment_point,
                     free_rows=-1 if free_rows is None else free_rows,
-                    max_rows=-1 if max_rows is None else max_rows, core_radius=stepper.core_radius)
+                    max_rows=-1 if max_rows is None else max_rows, lump_ratio=stepper.settings.lump_ratio,
+                    core_radius=stepper.core_radius)
     return ds
