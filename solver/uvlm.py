@@ -28,7 +28,7 @@ from .kernels import lattice_segments, lattice_velocity, ring_influence
 from .lattice import RectangularWing
 from .loads import integrate_loads, panel_pressure
 from .parameters import WakeSettings
-from .wake import Wake, far_field
+from .wake import TARGET_LINES, Wake, far_field
 
 __all__ = [
     "RectangularWing", "WakeSettings", "Kinematics", "UnsteadyVLM", "SolutionDiverged",
@@ -227,21 +227,31 @@ class UnsteadyVLM:
     def _wake_lattice(self, placement: Placement) -> tuple[np.ndarray, np.ndarray]:
         return self.wake.lattice(placement.trailing_edge)
 
-    def _inducing_lattice(self, nodes: np.ndarray, gamma: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The wake lattice as it induces velocity: the frozen rows lumped by the settings'
-        ``lump_ratio`` (:func:`solver.wake.far_field`; unchanged at 0 or with no frozen rows)."""
-        if self.settings.free_rows is None:
-            return nodes, gamma
-        return far_field(nodes, gamma, min(self.settings.free_rows, nodes.shape[0] - 1), self.settings.lump_ratio)
+    def _target_blocks(self, n_nodes: int) -> list[tuple[int, int]]:
+        """The free node lines ``(first, last)`` of each block of points that shares one
+        inducing lattice (:data:`solver.wake.TARGET_LINES` lines a block)."""
+        n_free = n_nodes if self.settings.free_rows is None else min(n_nodes, self.settings.free_rows + 1)
+        if self.settings.lump_ratio == 0.0 or n_free <= TARGET_LINES:
+            return [(0, n_free - 1)] if n_free else []
+        return [(i, min(i + TARGET_LINES, n_free) - 1) for i in range(0, n_free, TARGET_LINES)]
+
+    def _inducing_lattice(self, nodes: np.ndarray, gamma: np.ndarray, block: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+        """The wake lattice as it induces velocity at the node lines ``block`` = ``(first,
+        last)`` and near them: the other rows lumped by the settings' ``lump_ratio``
+        (:func:`solver.wake.far_field`; unchanged at 0)."""
+        return far_field(nodes, gamma, block[0], block[1], self.settings.lump_ratio)
 
     def wake_velocity(self, placement: Placement, rows: str = "all") -> np.ndarray:
         """Velocity (m/s) the wake induces at the control points of ``placement``.
 
         ``rows``: ``"all"``, ``"newest"`` (the row attached to the trailing edge, which
         moves with the wing) or ``"older"`` (every other row; fixed within a step). The
-        frozen rows induce as the settings' ``lump_ratio`` lumps them.
+        rows induce as the settings' ``lump_ratio`` lumps them for the first block of free
+        node lines (the frozen rows behind it, at the defaults).
         """
-        nodes, gamma = self._inducing_lattice(*self._wake_lattice(placement))
+        nodes, gamma = self._wake_lattice(placement)
+        blocks = self._target_blocks(nodes.shape[0])
+        nodes, gamma = self._inducing_lattice(nodes, gamma, blocks[0] if blocks else (0, 0))
         if rows == "newest":
             nodes, gamma = nodes[:2], gamma[:1]
         elif rows == "older":
@@ -311,15 +321,14 @@ class UnsteadyVLM:
         pl = solution.placement
         wake_nodes, wake_gamma = self._wake_lattice(pl)          # TE line first
         n_nodes = wake_nodes.shape[0]
-        free = n_nodes if self.settings.free_rows is None else min(n_nodes, self.settings.free_rows + 1)
         velocity = self._free_stream(wake_nodes, t)
-        if free:
-            # Everything induces: the wing rings and the wake rows (the frozen ones lumped
-            # as the settings say), merged into one lattice.
-            inducing_nodes, inducing_gamma = self._inducing_lattice(wake_nodes, wake_gamma)
+        for first, last in self._target_blocks(n_nodes):
+            # Everything induces: the wing rings and the wake rows (lumped far from this
+            # block of free node lines as the settings say), merged into one lattice.
+            inducing_nodes, inducing_gamma = self._inducing_lattice(wake_nodes, wake_gamma, (first, last))
             all_nodes = np.concatenate((pl.ring_nodes, inducing_nodes[1:]), axis=0)
             all_gamma = np.concatenate((solution.gamma, inducing_gamma), axis=0)
-            velocity[:free] += self._lattice_velocity(wake_nodes[:free], all_nodes, all_gamma)
+            velocity[first:last + 1] += self._lattice_velocity(wake_nodes[first:last + 1], all_nodes, all_gamma)
         moved = wake_nodes + self.dt * velocity
         if not np.all(np.isfinite(moved)):
             raise SolutionDiverged(self.step, t, "non-finite wake node positions")

@@ -22,23 +22,29 @@ the total circulation, bound plus wake, stays zero strip by strip. ``None`` mean
 unlimited. The defaults, declared once in the config schema, come from the convergence
 study in ``docs/wake-convergence.md``.
 
-Lumped far field (``lump_ratio``, :func:`far_field`): for their *induced velocity* (at
-the free rows' nodes and at the wing's control points) the frozen rows are merged into
-coarser rows; their own positions and circulations are kept exactly and are what is
-convected. Counting node lines from the trailing edge (line 0), the lines behind the
-last free line ``F`` are split into consecutive groups; a group that starts ``d`` lines
-behind ``F`` holds ``max(1, floor(lump_ratio * d))`` lines, so a group's length is at most
-``lump_ratio`` times its distance from the nearest free node line, and the first rows
-behind the free ones stay single. Each group becomes one node line at the mean position
-of its lines, carrying the sum of their spanwise vortex strengths (the ring lattice
-does this by itself: the ring behind a group line carries the circulation of the ring
-behind the group's last line). The sum is exact and, the line sitting at the centroid
-of equally spaced lines, the dipole error vanishes: what is left is second order in
-the group's length over the distance to the point and over the shed wavelength; the
-trailing (chordwise) legs between two group lines carry the circulation of the row
-halfway between them (midpoint rule, also second order). The start and the end of the
-lattice are unchanged, so Kelvin's theorem still holds strip by strip.
-``lump_ratio = 0`` is the exact far field (every row).
+Lumped far field (``lump_ratio``, :func:`far_field`): for their *induced velocity*, the
+wake rows far from the points where it is wanted are merged into coarser rows; the
+rows' own positions and circulations are kept exactly, and they are what is convected.
+Counting node lines from the trailing edge (line 0), the points are the free node lines
+(in blocks of :data:`TARGET_LINES` lines: one block at the default 11 free lines) and the
+control points (which see the lumping of the first block). For a block of lines
+``first..last``, the lines behind ``last`` are split into consecutive groups, a group that
+starts ``d`` lines behind ``last`` holding ``max(1, floor(lump_ratio * d))`` lines, and so
+are the lines ahead of ``first`` (towards the trailing edge); a group's length is then at
+most ``lump_ratio`` times its distance from the block, and the rows next to the block stay
+single. Each group becomes one node line at the mean position of its lines, carrying the
+sum of their spanwise vortex strengths (the ring lattice does this by itself: the ring
+behind a group line carries the circulation of the row behind the group's last line).
+The sum is exact and, the line sitting at the centroid of equally spaced lines, the
+dipole error vanishes: what is left is second order in the group's length over its
+distance to the point and over the shed wavelength. The trailing (chordwise) legs
+between two group lines carry the circulation of the row halfway between them
+(midpoint rule, also second order). Line 0 (the trailing edge, shared with the wing)
+and the last line, which carries the whole circulation of the last row (the lumped
+starting vortex of a truncated wake), are never grouped: a line that strong, moved to
+a group's centroid, would make a first-order error. With both ends in place the
+lattice stays closed, so Kelvin's theorem holds strip by strip. ``lump_ratio = 0`` is
+the exact far field (every row, the code before issue 16).
 """
 
 from __future__ import annotations
@@ -47,7 +53,12 @@ import numpy as np
 
 from .parameters import WakeSettings
 
-__all__ = ["Wake", "far_field"]
+__all__ = ["Wake", "far_field", "TARGET_LINES"]
+
+#: Free node lines per block of points that share one lumped lattice (module docstring).
+#: The default's 11 free lines are one block; a long free wake (the untruncated case)
+#: is split, so that each block sees the rows far from it lumped.
+TARGET_LINES = 16
 
 
 class Wake:
@@ -83,28 +94,32 @@ class Wake:
         self.gamma = np.array(state["gamma"], dtype=float)
 
 
-def far_field(nodes: np.ndarray, gamma: np.ndarray, last_free_line: int,
+def far_field(nodes: np.ndarray, gamma: np.ndarray, first: int, last: int,
               lump_ratio: float) -> tuple[np.ndarray, np.ndarray]:
-    """The ring lattice ``(nodes (R+1, n_y, 3) m, gamma (R, n_y-1) m^2/s)`` with its node
-    lines behind ``last_free_line`` lumped into groups (module docstring: lumped far field).
+    """The ring lattice ``(nodes (R+1, n_y, 3) m, gamma (R, n_y-1) m^2/s)`` as it induces
+    velocity at points on or near its node lines ``first..last``: the lines ahead of
+    ``first`` and behind ``last`` lumped into groups (module docstring: lumped far field).
 
     ``lump_ratio`` in [0, 1): 0 returns the inputs themselves (the exact far field). Lines
-    up to ``last_free_line`` and the last line are returned unchanged, and so is every
-    group of one line.
+    ``first..last``, line 0, the last line and every group of one line are unchanged.
     """
-    n_rows = gamma.shape[0]
-    first = last_free_line + 1
-    if lump_ratio == 0.0 or first >= n_rows:
+    if lump_ratio == 0.0:
         return nodes, gamma
-    starts = []
-    line = first
+    n_rows = gamma.shape[0]
+    last = min(last, n_rows)
+    ahead = []  # group starts ahead of the block, walking from it towards line 1
+    line = first - 1
+    while line >= 1:
+        start = max(1, line - max(1, int(lump_ratio * (first - line))) + 1)
+        ahead.append(start)
+        line = start - 1
+    behind = []  # group starts behind the block, up to line R - 1
+    line = last + 1
     while line < n_rows:
-        starts.append(line)
-        line += max(1, int(lump_ratio * (line - last_free_line)))
-    starts.append(n_rows)  # the last line (the lumped starting vortex) stays where it is
-    starts_arr = np.array(starts)
-    sizes = np.diff(np.append(starts_arr, n_rows + 1))
-    lumped = np.add.reduceat(nodes[first:], starts_arr - first, axis=0) / sizes[:, None, None]
-    coarse_nodes = np.concatenate((nodes[:first], lumped), axis=0)
-    coarse_gamma = np.concatenate((gamma[:first], gamma[starts_arr[1:] - 1]), axis=0)
-    return coarse_nodes, coarse_gamma
+        behind.append(line)
+        line += max(1, int(lump_ratio * (line - last)))
+    starts = np.array([0] * (first > 0) + ahead[::-1] + list(range(first, last + 1)) + behind
+                      + [n_rows] * (last < n_rows))
+    sizes = np.diff(np.append(starts, n_rows + 1))
+    coarse_nodes = np.add.reduceat(nodes, starts, axis=0) / sizes[:, None, None]
+    return coarse_nodes, gamma[starts[1:] - 1]

@@ -35,9 +35,9 @@ def random_lattice(rows=40, n_y=5, seed=0):
 
 def test_exact_value_returns_the_lattice_itself_and_groups_sum_their_lines():
     nodes, gamma = random_lattice()
-    same_nodes, same_gamma = far_field(nodes, gamma, 6, 0.0)
+    same_nodes, same_gamma = far_field(nodes, gamma, 0, 6, 0.0)
     assert same_nodes is nodes and same_gamma is gamma
-    coarse_nodes, coarse_gamma = far_field(nodes, gamma, 6, 0.5)
+    coarse_nodes, coarse_gamma = far_field(nodes, gamma, 0, 6, 0.5)
     assert coarse_nodes.shape[0] == coarse_gamma.shape[0] + 1 < nodes.shape[0]
     # Lines up to the last free one, the single-line groups behind it and the last line
     # are unchanged (first group of two starts 4 lines behind line 6: floor(0.5 * 4) = 2).
@@ -66,7 +66,7 @@ def test_exact_far_field_reproduces_the_old_code_bit_for_bit(monkeypatch):
     wing = RectangularWing(0.27, 1.3, 4, 12)
     kwargs = dict(free_rows=3, max_rows=20, lump_ratio=0.0)  # frozen rows from step 5 on
     new = prescribed(wing, pitching, 20.0, 0.27 / 80, 60 * 0.27 / 80, **kwargs)
-    monkeypatch.setattr(UnsteadyVLM, "_inducing_lattice", lambda self, nodes, gamma: (nodes, gamma))
+    monkeypatch.setattr(UnsteadyVLM, "_inducing_lattice", lambda self, nodes, gamma, block: (nodes, gamma))
     old = prescribed(wing, pitching, 20.0, 0.27 / 80, 60 * 0.27 / 80, **kwargs)
     for name in ("CL", "CDi", "CM", "CN"):
         assert np.array_equal(new[name].values, old[name].values), name
