@@ -4,7 +4,8 @@ The case: chord 0.27 m, span 1.3 m, 4 x 13 panels over the full span (odd, so no
 mirror image), flat plate, U = 20 m/s, pitch 5 deg +- 2 deg at 5 Hz about the quarter
 chord, dt = c / (4 U).
 
-1. Ours with an untruncated free wake, 200 and 400 steps: wall time per step.
+1. Ours with an untruncated free wake, 200 and 400 steps: wall time per step; on one
+   thread also with the default lumped far field (``wake.lump_ratio``, issue 16).
 2. Ours with the default far-wake policy at 400 and 4000 steps, on one thread (as a
    sweep job runs).
 3. Interaction throughput of our lattice kernel (and of our generic segment kernel) on
@@ -40,6 +41,10 @@ OUT = HERE / "out"
 C, SPAN, U = 0.27, 1.3, 20.0
 DT = C / (4 * U)
 OMEGA = 2 * math.pi * 5.0
+#: The untruncated free wake with the exact far field (every row induces on every node).
+EXACT_FREE = WakeSettings(free_rows=None, max_rows=None, lump_ratio=0.0)
+#: The same wake with the schema's default lumped far field (issue 16; solver.wake.far_field).
+LUMPED_FREE = WakeSettings(free_rows=None, max_rows=None)
 
 
 def kinematics(t: float) -> Kinematics:
@@ -134,11 +139,11 @@ def main() -> None:
     parser.add_argument("--skip-ptera", action="store_true")
     args = parser.parse_args()
     OUT.mkdir(exist_ok=True)
-    run_ours(5, WakeSettings(free_rows=None, max_rows=None))  # compile / load the numba cache
+    run_ours(5, EXACT_FREE)  # compile / load the numba cache
     result = {"case": {"chord": C, "span": SPAN, "lattice": "4x13 full span", "U": U, "dt": DT,
                        "motion": "alpha = 5 + 2 sin(2 pi 5 t) deg about c/4"}, "machine": {"cpus": numba.config.NUMBA_NUM_THREADS}}
     for steps in (200, args.steps):
-        vlm, wall, cl = run_ours(steps, WakeSettings(free_rows=None, max_rows=None))
+        vlm, wall, cl = run_ours(steps, EXACT_FREE)
         result[f"ours_free_{steps}"] = {"per_step_s": per_step_summary(wall), "total_s": float(wall.sum()),
                                         "step_wall_s": wall.tolist(), "mean_CL_last_cycle": mean_last_cycle(cl)}
         print(f"ours untruncated {steps}: total {wall.sum():.2f} s, per step {per_step_summary(wall)}", flush=True)
@@ -147,9 +152,14 @@ def main() -> None:
     threads = numba.get_num_threads()
     numba.set_num_threads(1)  # PteraSoftware runs on one thread here (3/4 of a 2-thread pool)
     result["throughput_1_thread"] = throughput(vlm)
-    _, wall, _ = run_ours(args.steps, WakeSettings(free_rows=None, max_rows=None))
+    _, wall, _ = run_ours(args.steps, EXACT_FREE)
     result[f"ours_free_{args.steps}_1_thread"] = {"per_step_s": per_step_summary(wall), "total_s": float(wall.sum())}
     print("ours untruncated, 1 thread", result[f"ours_free_{args.steps}_1_thread"], flush=True)
+    _, wall, cl = run_ours(args.steps, LUMPED_FREE)
+    result[f"ours_free_lumped_{args.steps}_1_thread"] = {
+        "lump_ratio": LUMPED_FREE.lump_ratio, "per_step_s": per_step_summary(wall), "total_s": float(wall.sum()),
+        "mean_CL_last_cycle": mean_last_cycle(cl)}
+    print("ours untruncated, lumped far field, 1 thread", result[f"ours_free_lumped_{args.steps}_1_thread"], flush=True)
     numba.set_num_threads(threads)
     # The default policy as a sweep job runs it: one thread (one job per core).
     numba.set_num_threads(1)

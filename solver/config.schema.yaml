@@ -435,6 +435,6 @@ properties:
         type: number
         minimum: 0
         exclusiveMaximum: 1
-        default: 0
+        default: 0.3
         units: "1"
-        description: UVLM setting. Lumped far field. For their induced velocity (at the free rows' nodes and at the control points) the frozen rows are merged into groups of at most lump_ratio times the group's distance (in rows) behind the last free row, each group one vortex line at the mean position of its lines carrying their summed circulation; the frozen rows themselves are convected unchanged. 0 is the exact far field (every row). Error and cost measured in docs/performance.md (issue 16).
+        description: UVLM setting. Lumped far field. For their induced velocity (at the free rows' nodes and at the control points) the frozen rows are merged into groups of at most lump_ratio times the group's distance (in rows) behind the last free row, each group one vortex line at the mean position of its lines carrying their summed circulation; the frozen rows themselves are convected unchanged. 0 is the exact far field (every row), the code before issue 16. Default 0.3 from the measurements in docs/performance.md (issue 16), half the cost of a coupled step with LCO amplitudes and frequencies within 0.02 % of the exact far field.

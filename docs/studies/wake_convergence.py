@@ -47,8 +47,10 @@ def run(free_rows, max_rows, dt_factor=1.0, core_radius=None, t_end=2.5, n_chord
     wing = RectangularWing(C, SPAN, n_chord, n_span)
     dt = dt_factor * C / (n_chord * U)
     start = time.perf_counter()
+    # The exact far field (every row induces), as the study was measured; the lumped far
+    # field (wake.lump_ratio) is measured in benchmarks/far_wake.py.
     ds = prescribed(wing, motion, U, dt, t_end, pivot=0.35 * C, free_rows=free_rows, max_rows=max_rows,
-                    core_radius=core_radius)
+                    lump_ratio=0.0, core_radius=core_radius)
     wall = time.perf_counter() - start
     res = {"time": ds.time.values, "CL": ds.CL.values, "CM": ds.CM.values, "wall": np.array(wall)}
     CACHE.mkdir(exist_ok=True)

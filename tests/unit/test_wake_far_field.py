@@ -52,6 +52,21 @@ def test_exact_value_returns_the_lattice_itself_and_groups_sum_their_lines():
     np.testing.assert_allclose(coarse_span[10], exact_span[10:12].sum(axis=0), rtol=0, atol=1e-12)
 
 
+def test_a_block_inside_the_wake_sees_both_sides_lumped():
+    nodes, gamma = random_lattice(rows=60)
+    coarse_nodes, coarse_gamma = far_field(nodes, gamma, 24, 39, 0.5)
+    # Kept: line 0, the block 24..39 with three single lines on each side (floor(0.5 d) = 1
+    # for d < 4), and the last line; ahead, the group nearest the block is lines 19-20.
+    kept = [i for i in range(61) if any(np.array_equal(row, nodes[i]) for row in coarse_nodes)]
+    assert set(range(21, 43)) | {0, 60} <= set(kept) and 19 not in kept and 20 not in kept
+    assert any(np.array_equal(row, nodes[19:21].mean(axis=0)) for row in coarse_nodes)
+    n_y = nodes.shape[1]
+    exact_span = lattice_segments(nodes, gamma, False)[2][: nodes.shape[0] * (n_y - 1)].reshape(-1, n_y - 1)
+    coarse_span = lattice_segments(coarse_nodes, coarse_gamma, False)[2][
+        : coarse_nodes.shape[0] * (n_y - 1)].reshape(-1, n_y - 1)
+    np.testing.assert_allclose(np.cumsum(coarse_span, axis=0)[-1], np.cumsum(exact_span, axis=0)[-1], atol=1e-12)
+
+
 def test_lump_ratio_is_validated_with_its_key_and_range():
     for bad in (-0.1, 1.0, float("nan")):
         with pytest.raises(ValueError, match=r"wake.lump_ratio.*\[0, 1\)"):
@@ -76,10 +91,11 @@ def test_exact_far_field_reproduces_the_old_code_bit_for_bit(monkeypatch):
         assert float(new.CM[n]) == pytest.approx(cm, rel=1e-13)
 
 
-def test_lumped_runs_are_bit_identical():
+@pytest.mark.parametrize("free_rows, max_rows", [(3, 60), (None, None)])  # frozen rows; a free wake in blocks
+def test_lumped_runs_are_bit_identical(free_rows, max_rows):
     wing = RectangularWing(0.27, 1.3, 4, 12)
-    a, b = (prescribed(wing, pitching, 20.0, 0.27 / 80, 80 * 0.27 / 80, free_rows=3, max_rows=60, lump_ratio=0.5)
-            for _ in range(2))
+    a, b = (prescribed(wing, pitching, 20.0, 0.27 / 80, 80 * 0.27 / 80, free_rows=free_rows, max_rows=max_rows,
+                       lump_ratio=0.5) for _ in range(2))
     for name in ("CL", "CDi", "CM"):
         assert np.array_equal(a[name].values, b[name].values)
 
@@ -92,9 +108,9 @@ def test_lumping_error_is_second_order_and_below_its_bound():
     contribution changes by at most r^2/4 of itself; the loads change by at most r^2/4 of
     what the frozen rows contribute to them. That contribution is bounded here by how much
     the loads change when the frozen rows are dropped altogether (max_rows = free rows + 1).
-    On the LCO-like case at dt = c/(4U), 40 rows kept, the measured error is about 10x
-    below the bound (docs/performance.md, issue 16), and halving r should divide it by
-    about 4 (second order)."""
+    On the LCO-like case at dt = c/(4U), 5 free of 40 rows kept, the frozen rows are 7.8 %
+    of CL; the measured errors, 0.0036 % at r = 0.25 and 0.015 % at 0.5, are about 30x
+    below the bound, and halving r divides them by 4.2 (second order: 4)."""
     wing = RectangularWing(C, 1.3, 4, 12)
     dt = C / (4 * U)
 
