@@ -78,7 +78,7 @@ numerics:
   corrector_max_iter: 50
   # How the first three steps, before Hamming's formulas have their four past values, are taken. rk4 (default, decided in issue 16): classical Runge-Kutta 4, local error O(dt^5), so the whole scheme converges at order 4 or better (measured 4.0-4.9 on the linear oscillator, tests/unit/test_integrator.py). paper: MODEL.md §4's Euler / modified-Euler step, then the Adams-Bashforth / Adams-Moulton pairs of orders 3 and 4; its first step's one-time O(dt^3) error limits the whole scheme to order 3 (measured 2.94-3.00), docs/coupling.md §3. Valid: one of rk4, paper.
   startup: rk4
-  # Stop the run before t_end once it has settled onto a fixed point or a periodic orbit (solver/settling.py states the rule); the run's status stays ok and its settle_stop attribute says when and why it stopped. Meant for basin maps: many runs whose end state is all that matters. Off for time histories. The workflow sets it per run (on for the basins sweep only), whatever this file says. Valid: true or false.
+  # Stop the run before t_end once it has settled onto a fixed point or a periodic orbit (solver/settling.py states the rule); the run's status stays ok and its settle_stop attribute says when and why it stopped. Meant for basin maps: many runs whose end state is all that matters. Off for time histories. The workflow sets it per run, whatever this file says: on for the basins sweep, and for the bifurcation, refinement, gust and stiffness runs that no figure draws as a time history (sweeps.SWEEP.settle_stop, workflow/schemas/config.schema.yaml). Valid: true or false.
   settle_stop: false
   # Early stop: relative tolerance. A fixed point moves by less than this fraction of its excursion over the last quarter of the run; a periodic orbit's section points repeat within this fraction of the range of alpha and of h. Ten times tighter than the response analysis' 1e-3, so the shortened record classifies as the full one would. Valid: (0, 0.1].
   settle_tolerance: 0.0001
@@ -117,3 +117,5 @@ wake:
   max_rows: 160
   # UVLM setting. Vatistas (n = 2) core radius of every vortex segment, as a fraction of the lattice's smallest panel side. Valid: (0, 1].
   core_radius_fraction: 0.05
+  # UVLM setting. Lumped far field. For their induced velocity (at the free rows' nodes and at the control points) the frozen rows are merged into groups of at most lump_ratio times the group's distance (in rows) behind the last free row, each group one vortex line at the mean position of its lines carrying their summed circulation; the frozen rows themselves are convected unchanged. 0 is the exact far field (every row), the code before issue 16. Default 0.3 from the measurements in docs/performance.md (issue 16), half the cost of a coupled step with LCO amplitudes and frequencies within 0.02 % of the exact far field. Valid: [0, 1).
+  lump_ratio: 0.3

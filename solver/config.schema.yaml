@@ -305,7 +305,9 @@ properties:
           orbit (solver/settling.py states the rule); the run's status stays ok and its
           settle_stop attribute says when and why it stopped. Meant for basin maps: many
           runs whose end state is all that matters. Off for time histories. The workflow
-          sets it per run (on for the basins sweep only), whatever this file says.
+          sets it per run, whatever this file says: on for the basins sweep, and for the
+          bifurcation, refinement, gust and stiffness runs that no figure draws as a time
+          history (sweeps.SWEEP.settle_stop, workflow/schemas/config.schema.yaml).
       settle_tolerance:
         type: number
         exclusiveMinimum: 0
@@ -431,6 +433,13 @@ properties:
         default: 0.05
         units: "1"
         description: UVLM setting. Vatistas (n = 2) core radius of every vortex segment, as a fraction of the lattice's smallest panel side.
+      lump_ratio:
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.3
+        units: "1"
+        description: UVLM setting. Lumped far field. For their induced velocity (at the free rows' nodes and at the control points) the frozen rows are merged into groups of at most lump_ratio times the group's distance (in rows) behind the last free row, each group one vortex line at the mean position of its lines carrying their summed circulation; the frozen rows themselves are convected unchanged. 0 is the exact far field (every row), the code before issue 16. Default 0.3 from the measurements in docs/performance.md (issue 16), half the cost of a coupled step with LCO amplitudes and frequencies within 0.02 % of the exact far field.
       shed_weight:
         type: number
         minimum: 0
