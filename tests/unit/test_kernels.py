@@ -6,7 +6,7 @@ import numba
 import numpy as np
 import pytest
 
-from solver.kernels import induced_velocity, lattice_segments, lattice_velocity, ring_influence
+from solver.kernels import induced_velocity, lattice_segments, lattice_velocity, ring_influence, ring_normal_influence
 
 
 def test_finite_segment_matches_closed_form():
@@ -136,3 +136,21 @@ def test_lattice_kernel_equals_the_generic_kernel_on_merged_segments(symmetric):
     generic = induced_velocity(points, *lattice_segments(nodes, gamma, symmetric), 0.003, symmetric)
     lattice = lattice_velocity(points, nodes, gamma, 0.003, symmetric)
     np.testing.assert_allclose(lattice, generic, rtol=0, atol=1e-13 * np.max(np.abs(generic)))
+
+
+@pytest.mark.parametrize("symmetric", [True, False])
+def test_ring_by_ring_influence_equals_the_merged_edge_matrix(symmetric):
+    """ring_normal_influence (each ring's four legs, one compiled call) against
+    ring_influence (merged edges): the same law summed in another order, so equal to
+    round-off, 1e-14 of the largest entry (a few ulps per leg, four legs and an image)."""
+    rng = np.random.default_rng(3)
+    nodes = np.zeros((2, 8, 3))
+    nodes[:, :, 1] = np.linspace(0.0, 0.65, 8)
+    nodes[1, :, 0] = 0.04 + 0.01 * rng.random(8)  # a newest-row-like strip behind x = 0
+    nodes[1, :, 2] = 0.005 * rng.standard_normal(8)
+    points = np.column_stack([-0.27 * rng.random(20), 0.65 * rng.random(20), 0.01 * rng.standard_normal(20)])
+    normals = np.tile([0.0, 0.0, 1.0], (20, 1))
+    merged = ring_influence(points, normals, nodes, 0.003, symmetric)
+    by_ring = ring_normal_influence(points, normals, nodes, 0.003, symmetric)
+    assert by_ring.shape == merged.shape == (20, 7)
+    np.testing.assert_allclose(by_ring, merged, rtol=0, atol=1e-14 * np.abs(merged).max())
