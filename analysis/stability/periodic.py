@@ -42,8 +42,9 @@ brackets and refines (Brent) where the most negative multiplier passes ``-1``.
 from __future__ import annotations
 
 import math
+from contextlib import contextmanager
 from dataclasses import dataclass, field
-from typing import Any, Callable, Sequence
+from typing import Any, Callable, Iterator, Sequence
 
 import numpy as np
 import scipy.sparse.linalg
@@ -63,6 +64,7 @@ __all__ = [
     "locate_period_doubling",
     "section_crossings",
     "attach_multipliers",
+    "ritz_multipliers",
     "doubling_direction",
     "doubling_transient",
     "continue_with_halving",
@@ -84,6 +86,22 @@ class _PeriodMapBase:
             raise ValueError("scales and mask must have the shape of the template's vector()")
         self.active_scales = self.scales[self.mask]
         self.evaluations = 0
+        #: Evaluations by phase of the computation (:meth:`counting`); they sum to ``evaluations``.
+        self.counts: dict[str, int] = {}
+        self.phase = "other"
+
+    @contextmanager
+    def counting(self, phase: str) -> Iterator[None]:
+        """Count the evaluations made inside the block under ``phase`` (``counts[phase]``)."""
+        outer, self.phase = self.phase, phase
+        try:
+            yield
+        finally:
+            self.phase = outer
+
+    def _count(self) -> None:
+        self.evaluations += 1
+        self.counts[self.phase] = self.counts.get(self.phase, 0) + 1
 
     @property
     def size(self) -> int:
@@ -112,7 +130,7 @@ class FlowPeriodMap(_PeriodMapBase):
         self.dynamics = dynamics
 
     def __call__(self, x: np.ndarray, period: float) -> np.ndarray:
-        self.evaluations += 1
+        self._count()
         return self.scaled(self.dynamics.advance(self.full_state(x), float(period)))
 
 
@@ -148,7 +166,7 @@ class SteppedPeriodMap(_PeriodMapBase):
     def __call__(self, x: np.ndarray, period: float) -> np.ndarray:
         dynamics = self.dynamics(period)
         state = self.retime(self.full_state(x), dynamics.dt)
-        self.evaluations += 1
+        self._count()
         return self.scaled(dynamics.advance(state, self.steps * dynamics.dt))
 
 
@@ -175,6 +193,15 @@ class PeriodicOrbit:
     subspace: np.ndarray | None = field(default=None, repr=False)
     #: Section returns per period (period-k orbit), where known.
     returns: int | None = None
+    #: Period-map evaluations by phase (``residual``, ``subspace``, ``newton``, ``picard``,
+    #: ``multipliers``); they sum to ``evaluations``.
+    counts: dict[str, int] = field(default_factory=dict, repr=False)
+    #: ``Phi_T(x)`` at the converged ``x`` (scaled active coordinates), kept so the
+    #: multipliers' difference quotients need not recompute it.
+    image: np.ndarray | None = field(default=None, repr=False)
+    #: Largest relative eigen-residual ``|M v - mu v| / |v|`` of the leading multipliers
+    #: when they come from Rayleigh--Ritz on the subspace (:func:`ritz_multipliers`).
+    ritz_residual: float | None = None
 
     def nontrivial(self) -> np.ndarray:
         """The multipliers without the trivial one (the real one closest to 1)."""
@@ -202,7 +229,8 @@ class PeriodicOrbit:
                 "trivial_multiplier": [self.trivial_multiplier.real, self.trivial_multiplier.imag],
                 "multipliers_real": rest.real.tolist(), "multipliers_imag": rest.imag.tolist(),
                 "multipliers_modulus": np.abs(rest).tolist(), "stable": self.stable,
-                "bifurcation": orbit_bifurcation(self), "returns": self.returns}
+                "bifurcation": orbit_bifurcation(self), "returns": self.returns,
+                "evaluations_by_phase": dict(self.counts), "ritz_residual": self.ritz_residual}
 
 
 def orbit_bifurcation(orbit: PeriodicOrbit, imag_tol: float = 1e-6) -> str:
@@ -284,8 +312,8 @@ def _orthonormal_real(vectors: np.ndarray, size: int) -> np.ndarray:
 def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: float = 0.0, tol: float = 1e-10,
           max_iter: int = 25, method: str = "auto", dense_limit: int = 200, epsilon: float = 1e-6,
           subspace: int = 6, picard: int = 2, basis: np.ndarray | None = None, floquet: bool = True,
-          n_multipliers: int = 8, parameter: float | None = None, log: Callable[[str], None] | None = None
-          ) -> PeriodicOrbit:
+          n_multipliers: int = 8, multipliers: str = "arnoldi", ritz_tol: float = 1e-6,
+          parameter: float | None = None, log: Callable[[str], None] | None = None) -> PeriodicOrbit:
     """Newton (or Newton--Picard) shooting for the orbit through the section
     ``x[section] = level`` near ``(x0, period0)`` (module docstring).
 
@@ -293,8 +321,10 @@ def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: fl
     the residual. ``method``: ``dense``, ``newton-picard`` or ``auto`` (dense up to
     ``dense_limit`` unknowns). ``subspace``: size of the Newton subspace, ``picard``:
     Picard iterations per step in its complement, ``basis``: a starting basis
-    (e.g. from a nearby orbit). ``floquet``: compute the multipliers at the end
-    (``n_multipliers`` of them for large states). ``log``: progress messages.
+    (e.g. from a nearby orbit: no ARPACK run then). ``floquet``: compute the multipliers at
+    the end (``n_multipliers`` of them for large states; ``multipliers`` and ``ritz_tol`` as
+    in :func:`attach_multipliers`). ``log``: progress messages. The orbit's ``counts`` say
+    which phase spent the period maps.
     """
     x = np.array(x0, dtype=np.float64)
     T = float(period0)
@@ -308,11 +338,15 @@ def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: fl
     if method not in ("dense", "newton-picard"):
         raise ValueError(f"method must be 'auto', 'dense' or 'newton-picard'; got {method!r}")
     start_evaluations = period_map.evaluations
+    start_counts = dict(period_map.counts)
     residual = math.inf
     V = basis
+    if V is not None and V.shape[0] != n:
+        V = None  # a basis of another state layout: build a fresh one
     iteration = 0
     for iteration in range(max_iter + 1):
-        image = period_map(x, T)
+        with period_map.counting("residual"):
+            image = period_map(x, T)
         r = image - x
         g = x[section] - level
         residual = float(max(np.max(np.abs(r)), abs(g)))
@@ -325,7 +359,8 @@ def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: fl
         if iteration == max_iter:
             raise ShootingFailure(f"shooting did not converge in {max_iter} iterations (residual {residual:.3g})")
         if method == "dense":
-            M, b = _dense_monodromy(period_map, x, T, epsilon)
+            with period_map.counting("newton"):
+                M, b = _dense_monodromy(period_map, x, T, epsilon)
             A = np.zeros((n + 1, n + 1))
             A[:n, :n] = M - np.eye(n)
             A[:n, n] = b
@@ -340,12 +375,14 @@ def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: fl
         if V is None:
             op = scipy.sparse.linalg.LinearOperator((n, n), dtype=np.float64,
                                                     matvec=lambda d: _jvp(period_map, x, T, d, image, epsilon))
-            _, vecs = scipy.sparse.linalg.eigs(op, k=subspace, which="LM", ncv=min(n - 1, 2 * subspace + 4),
-                                               tol=1e-4, v0=np.random.default_rng(0).standard_normal(n))
+            with period_map.counting("subspace"):
+                _, vecs = scipy.sparse.linalg.eigs(op, k=subspace, which="LM", ncv=min(n - 1, 2 * subspace + 4),
+                                                   tol=1e-4, v0=np.random.default_rng(0).standard_normal(n))
             V = _orthonormal_real(vecs, subspace + 1)
-        W = np.column_stack([_jvp(period_map, x, T, V[:, k], image, epsilon) for k in range(V.shape[1])])
-        dT = epsilon * max(1.0, abs(T))
-        b = (period_map(x, T + dT) - image) / dT
+        with period_map.counting("newton"):
+            W = np.column_stack([_jvp(period_map, x, T, V[:, k], image, epsilon) for k in range(V.shape[1])])
+            dT = epsilon * max(1.0, abs(T))
+            b = (period_map(x, T + dT) - image) / dT
         S = V.T @ W
         # Picard in the complement. Q-projecting (M - I) dx + b dT = -r (with Q M V ~ 0) gives
         # dq = (I - QMQ)^-1 Q (r + b dT) = dq_r + dT dq_b: two Picard solves. The dT part
@@ -360,8 +397,9 @@ def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: fl
                 d = q + project(_jvp(period_map, x, T, d, image, epsilon))
             return d, _jvp(period_map, x, T, d, image, epsilon)
 
-        dq_r, M_dq_r = picard_solve(r)
-        dq_b, M_dq_b = picard_solve(b)
+        with period_map.counting("picard"):
+            dq_r, M_dq_r = picard_solve(r)
+            dq_b, M_dq_b = picard_solve(b)
         p = V.shape[1]
         A = np.zeros((p + 1, p + 1))
         A[:p, :p] = S - np.eye(p)
@@ -376,23 +414,77 @@ def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: fl
             raise ShootingFailure(f"the period left the physical range (T = {T:.4g}) at iteration {iteration}")
         # one subspace-iteration step: V <- orth(M V)
         V, _ = np.linalg.qr(W)
+    counts = {k: v - start_counts.get(k, 0) for k, v in period_map.counts.items() if v != start_counts.get(k, 0)}
     orbit = PeriodicOrbit(x=x, period=T, multipliers=np.zeros(0, dtype=complex), residual=residual,
                           iterations=iteration, method=method, evaluations=period_map.evaluations - start_evaluations,
-                          parameter=parameter, subspace=V)
+                          parameter=parameter, subspace=V, counts=counts, image=image)
     if floquet:
-        attach_multipliers(period_map, orbit, n_multipliers, epsilon=epsilon)
+        attach_multipliers(period_map, orbit, n_multipliers, epsilon=epsilon, method=multipliers, ritz_tol=ritz_tol)
     return orbit
 
 
-def attach_multipliers(period_map, orbit: PeriodicOrbit, n_multipliers: int, *, epsilon: float = 1e-6) -> None:
-    """Set the Floquet multipliers of a converged ``orbit`` by the method that shot it (dense
-    LAPACK after dense Newton, ARPACK after Newton--Picard); their period maps count in its
-    ``evaluations``."""
+def ritz_multipliers(period_map, orbit: PeriodicOrbit, *, epsilon: float = 1e-6, tol: float = 1e-6,
+                     floor: float = 1e-2, max_sweeps: int = 4) -> bool:
+    """The leading Floquet multipliers of a Newton--Picard ``orbit`` by Rayleigh--Ritz on its
+    own Newton subspace ``V`` (``p`` columns): ``W = M V`` at the converged orbit (``p``
+    period maps, the orbit's stored image as the base of the difference quotients), the
+    eigenvalues ``mu`` of ``V^T W``, and for each Ritz pair ``(mu, y)`` the relative
+    eigen-residual ``|W y - mu V y| / |V y|``, an a-posteriori bound of the multiplier's
+    error (for a well-conditioned one), measured on ``M`` itself.
+
+    The subspace is what the Newton iterations kept by subspace iteration (and what the
+    continuation carried from the previous orbit), so it spans the dominant multipliers to
+    the ratio of the first neglected one to them: then one application of ``M`` suffices.
+    While the largest residual among the multipliers with ``|mu| >= floor`` is above
+    ``tol``, the basis is iterated once more (``V <- orth(W)``, ``p`` more maps), up to
+    ``max_sweeps`` times. Sets ``orbit.multipliers`` (all ``p`` Ritz values, decreasing
+    ``|mu|``), ``orbit.ritz_residual`` and the improved ``orbit.subspace``, counts the maps
+    under ``multipliers``; returns whether ``tol`` was met (else the caller falls back to
+    ARPACK)."""
+    if orbit.subspace is None:
+        raise ValueError("Rayleigh-Ritz multipliers need a Newton-Picard orbit (orbit.subspace)")
+    x, T, V = orbit.x, orbit.period, orbit.subspace
+    with period_map.counting("multipliers"):
+        base = orbit.image if orbit.image is not None else period_map(x, T)
+        worst = math.inf
+        for _ in range(max(1, max_sweeps)):
+            W = np.column_stack([_jvp(period_map, x, T, V[:, k], base, epsilon) for k in range(V.shape[1])])
+            values, Y = np.linalg.eig(V.T @ W)
+            vectors = V @ Y
+            residuals = np.linalg.norm(W @ Y - vectors * values, axis=0) / np.linalg.norm(vectors, axis=0)
+            leading = np.abs(values) >= floor
+            worst = float(np.max(residuals[leading])) if np.any(leading) else 0.0
+            orbit.multipliers = values[np.argsort(-np.abs(values))]
+            orbit.ritz_residual = worst
+            if worst <= tol:
+                orbit.subspace = V
+                return True
+            V, _ = np.linalg.qr(W)
+        orbit.subspace = V
+    return False
+
+
+def attach_multipliers(period_map, orbit: PeriodicOrbit, n_multipliers: int, *, epsilon: float = 1e-6,
+                       method: str = "arnoldi", ritz_tol: float = 1e-6) -> None:
+    """Set the Floquet multipliers of a converged ``orbit`` by the method that shot it: dense
+    LAPACK after dense Newton; after Newton--Picard ARPACK (``method="arnoldi"``, the
+    ``n_multipliers`` largest) or Rayleigh--Ritz on the orbit's Newton subspace
+    (``method="ritz"``, :func:`ritz_multipliers` to eigen-residual ``ritz_tol``, ARPACK if
+    that is not met). Their period maps count in its ``evaluations`` (``counts["multipliers"]``)."""
+    if method not in ("arnoldi", "ritz"):
+        raise ValueError(f"multipliers must be 'arnoldi' or 'ritz'; got {method!r}")
     before = period_map.evaluations
-    orbit.multipliers = floquet_multipliers(period_map, orbit.x, orbit.period,
-                                            method="dense" if orbit.method == "dense" else "arnoldi",
-                                            n_eigs=n_multipliers, epsilon=epsilon)
-    orbit.evaluations += period_map.evaluations - before
+    done = False
+    if orbit.method != "dense" and method == "ritz":
+        done = ritz_multipliers(period_map, orbit, epsilon=epsilon, tol=ritz_tol)
+    if not done:
+        with period_map.counting("multipliers"):
+            orbit.multipliers = floquet_multipliers(period_map, orbit.x, orbit.period,
+                                                    method="dense" if orbit.method == "dense" else "arnoldi",
+                                                    n_eigs=n_multipliers, epsilon=epsilon)
+    spent = period_map.evaluations - before
+    orbit.evaluations += spent
+    orbit.counts["multipliers"] = orbit.counts.get("multipliers", 0) + spent
 
 
 # --------------------------------------------------------------------------- initial guesses

@@ -37,6 +37,7 @@ __all__ = [
     "wing_period_two",
     "distinct_returns",
     "continue_wing_orbit",
+    "secant_start",
     "locate_wing_period_doubling",
 ]
 
@@ -67,7 +68,7 @@ ALPHA_DOT_INDEX = 3
 
 def wing_orbit(params, U: float, *, aero: str = "uvlm", initial_state: Sequence[float] = (0.0, 0.0, 0.01, 0.0),
                transient: float = 8.0, returns: int | None = None, start=None, tol: float = 1e-9,
-               method: str = "auto", subspace: int = 6, n_multipliers: int = 8,
+               method: str = "auto", subspace: int = 6, n_multipliers: int = 8, multipliers: str = "arnoldi",
                log: Callable[[str], None] | None = None) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
     """The wing's LCO at ``U`` on the section ``alpha_dot = 0`` (downward: pitch maxima).
 
@@ -75,19 +76,20 @@ def wing_orbit(params, U: float, *, aero: str = "uvlm", initial_state: Sequence[
     step with the default time step at ``U``) for ``transient`` seconds, estimates the
     period of ``returns`` section crossings (default: found from the repeating section
     points, :func:`approach_orbit`), and shoots on the discrete map with
-    ``N = round(T / dt)`` steps per period.
+    ``N = round(T / dt)`` steps per period. ``multipliers``: how a Newton--Picard orbit's
+    multipliers are computed (:func:`analysis.stability.periodic.attach_multipliers`).
     Returns the orbit and its period map."""
     dynamics = wing_dynamics(params, U, aero)
     state = dynamics.initial_state(list(initial_state)) if start is None else start
     near, period, found = approach_orbit(dynamics, state, section=ALPHA_DOT_INDEX, direction=-1, sample=dynamics.dt,
                                          transient=transient, returns=returns, max_time=transient + 40.0)
     return _shoot_wing(params, U, near, period, found, dynamics.dt, aero=aero, tol=tol, method=method,
-                       subspace=subspace, n_multipliers=n_multipliers, log=log,
+                       subspace=subspace, n_multipliers=n_multipliers, multipliers=multipliers, log=log,
                        where=f"at U = {U:g} m/s after a {transient:g} s transient")
 
 
 def _shoot_wing(params, U: float, near, period: float, returns: int, dt: float, *, aero: str, tol: float,
-                method: str, subspace: int, n_multipliers: int, log, where: str
+                method: str, subspace: int, n_multipliers: int, multipliers: str, log, where: str
                 ) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
     """Shoot for the wing's orbit of ``returns`` section returns from the marched state
     ``near`` (on the section) and its period estimate: ``N = round(T / dt)`` steps per period."""
@@ -95,13 +97,13 @@ def _shoot_wing(params, U: float, near, period: float, returns: int, dt: float, 
     orbit = shoot(period_map, period_map.scaled(near), period, section=ALPHA_DOT_INDEX, tol=tol, method=method,
                   subspace=subspace, floquet=False, parameter=U, log=log)
     orbit.returns = returns
-    _accept_orbit(period_map, orbit, where, n_multipliers)
+    _accept_orbit(period_map, orbit, where, n_multipliers, multipliers)
     return orbit, period_map
 
 
 def wing_period_two(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, *, aero: str = "uvlm",
                     displacement: float = 0.1, transient: float | None = None, tol: float = 1e-9,
-                    method: str = "auto", subspace: int = 6, n_multipliers: int = 8,
+                    method: str = "auto", subspace: int = 6, n_multipliers: int = 8, multipliers: str = "arnoldi",
                     log: Callable[[str], None] | None = None) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
     """Branch switching at a period doubling: the period-2 orbit born from the wing's
     period-1 ``orbit`` (at its speed ``orbit.parameter``, past the doubling: a multiplier
@@ -129,7 +131,7 @@ def wing_period_two(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, 
     near, period, found = approach_orbit(dynamics, start, section=ALPHA_DOT_INDEX, direction=-1, sample=dynamics.dt,
                                          transient=duration, returns=2, max_time=duration + 40.0)
     return _shoot_wing(params, U, near, period, found, dynamics.dt, aero=aero, tol=tol, method=method,
-                       subspace=subspace, n_multipliers=n_multipliers, log=log,
+                       subspace=subspace, n_multipliers=n_multipliers, multipliers=multipliers, log=log,
                        where=f"switched from the period-1 orbit at U = {U:g} m/s")
 
 
@@ -158,7 +160,8 @@ def distinct_returns(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, returns
     return returns
 
 
-def _accept_orbit(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, where: str, n_multipliers: int) -> None:
+def _accept_orbit(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, where: str, n_multipliers: int,
+                  multipliers: str = "arnoldi") -> None:
     """Refuse a k-return orbit that is a shorter orbit traversed several times; then (not
     before: they cost more than the check) attach the Floquet multipliers of one that is
     not, as :func:`shoot` would have."""
@@ -169,39 +172,79 @@ def _accept_orbit(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, where: str
             f"the period-{k} orbit {where} converged onto the period-{d} orbit traversed {k // d} times "
             f"(its multipliers are the {k // d}-th powers of that orbit's); march longer, start nearer the "
             f"period-{k} orbit, or switch onto it from the period-{d} orbit (wing_period_two)")
-    attach_multipliers(period_map, orbit, n_multipliers)
+    attach_multipliers(period_map, orbit, n_multipliers, method=multipliers)
 
 
 def continue_wing_orbit(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, U: float, *,
                         aero: str = "uvlm", tol: float = 1e-9, method: str = "auto", subspace: int = 6,
-                        n_multipliers: int = 8, log: Callable[[str], None] | None = None
-                        ) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
+                        n_multipliers: int = 8, multipliers: str = "arnoldi",
+                        previous: tuple[PeriodicOrbit, SteppedPeriodMap] | None = None,
+                        log: Callable[[str], None] | None = None) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
     """The orbit at a new speed ``U`` (m/s) from a converged one (natural-parameter
-    continuation): the previous orbit's state and period start the shooting, with the same
-    steps per period, and its Newton subspace is reused. Unstable orbits are followed too."""
+    continuation), with the same steps per period; its Newton subspace is reused (no ARPACK
+    basis). The shooting starts from the previous orbit's state and period or, given a
+    second converged orbit ``previous`` of the same branch (another speed, the same steps
+    per period and state layout), from the secant through the two (:func:`secant_start`),
+    linear in U: an error of second order in the step instead of first. Unstable orbits
+    are followed too."""
     template = period_map.state_at(orbit.x, orbit.period)
+    period = orbit.period
+    if previous is not None:
+        template, period = secant_start((orbit, period_map), previous, U)
     new_map = wing_period_map(params, U, template, period_map.steps, aero)
-    new = shoot(new_map, new_map.scaled(template), orbit.period, section=ALPHA_DOT_INDEX, tol=tol, method=method,
+    new = shoot(new_map, new_map.scaled(template), period, section=ALPHA_DOT_INDEX, tol=tol, method=method,
                 subspace=subspace, basis=orbit.subspace if method != "dense" else None,
                 floquet=False, parameter=U, log=log)
     new.returns = orbit.returns
-    _accept_orbit(new_map, new, f"continued from {orbit.parameter:g} to {U:g} m/s", n_multipliers)
+    _accept_orbit(new_map, new, f"continued from {orbit.parameter:g} to {U:g} m/s", n_multipliers, multipliers)
     return new, new_map
+
+
+def secant_start(nearest: tuple[PeriodicOrbit, SteppedPeriodMap], other: tuple[PeriodicOrbit, SteppedPeriodMap],
+                 U: float):
+    """Start of the shooting at ``U`` (m/s) on the secant through two converged orbits of a
+    branch, ``nearest`` and ``other`` (at other speeds): their full solver states (wing,
+    Hamming history, wake) and periods interpolated or extrapolated linearly in U.
+    Returns ``(state, period)``, the state marked with the nearest orbit's step. Falls back to
+    the nearest orbit itself where the two cannot be combined (another number of steps per
+    period or state layout, or the same speed)."""
+    (o1, m1), (o0, m0) = nearest, other
+    s1 = m1.state_at(o1.x, o1.period)
+    if (o0.parameter is None or o1.parameter is None or o0.parameter == o1.parameter or m0.steps != m1.steps
+            or o0.x.shape != o1.x.shape):
+        return s1, o1.period
+    v1, v0 = s1.vector(), m0.state_at(o0.x, o0.period).vector()
+    if v0.shape != v1.shape:
+        return s1, o1.period
+    w = (float(U) - o1.parameter) / (o1.parameter - o0.parameter)
+    period = o1.period + w * (o1.period - o0.period)
+    if not period > 0:
+        return s1, o1.period
+    return s1.with_vector(v1 + w * (v1 - v0)), period
 
 
 def locate_wing_period_doubling(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, low: float, high: float,
                                 *, aero: str = "uvlm", tol: float = 0.01, grid: Sequence[float] | None = None,
-                                max_halvings: int = 3, log: Callable[[str], None] | None = None,
-                                **options) -> tuple[Crossing, dict]:
+                                max_halvings: int = 3, secant: bool = False, orbit_tol: float = 1e-9,
+                                log: Callable[[str], None] | None = None, **options) -> tuple[Crossing, dict]:
     """Speed (m/s) in ``[low, high]`` where the wing's orbit branch through ``orbit``
     (found at a speed in the bracket or near it) doubles its period, to ``tol`` m/s.
-    Natural-parameter continuation from the nearest orbit computed so far; a failed step is
-    retried through its midpoint, up to ``max_halvings`` times (then :class:`ShootingFailure`).
-    Returns the crossing and the orbits computed, by speed."""
+    Natural-parameter continuation from the nearest orbit computed so far (``secant``: from
+    the secant through the two nearest, :func:`secant_start`); a failed step is retried
+    through its midpoint, up to ``max_halvings`` times (then :class:`ShootingFailure`).
+    ``orbit_tol``: the orbits' shooting tolerance (scaled residual); ``options`` go to
+    :func:`continue_wing_orbit`. Returns the crossing and the orbits
+    computed, by speed."""
     orbits: dict[float, tuple[PeriodicOrbit, SteppedPeriodMap]] = {float(orbit.parameter): (orbit, period_map)}
 
     def step(entry, U: float):
-        return continue_wing_orbit(*entry, params, U, aero=aero, log=log, **options)
+        previous = None
+        if secant:
+            others = [q for q in orbits if orbits[q] is not entry]
+            if others:
+                previous = orbits[min(others, key=lambda q: abs(q - U))]
+        return continue_wing_orbit(*entry, params, U, aero=aero, tol=orbit_tol, previous=previous, log=log,
+                                   **options)
 
     def orbit_at(U: float) -> PeriodicOrbit:
         continue_with_halving(orbits, U, step, max_halvings=max_halvings, log=log)

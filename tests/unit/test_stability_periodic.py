@@ -19,6 +19,7 @@ from analysis.stability.periodic import (
     PeriodicOrbit,
     ShootingFailure,
     approach_orbit,
+    attach_multipliers,
     locate_period_doubling,
     orbit_bifurcation,
     shoot,
@@ -122,6 +123,40 @@ def test_newton_picard_agrees_with_dense_newton():
     T = dense.period
     expected = sorted([1.0, float(np.sort(dense.multipliers.real)[-2]), *np.exp(-flow.kappa * T)], reverse=True)
     np.testing.assert_allclose(np.sort(dense.multipliers.real)[::-1][:4], expected[:4], atol=1e-7)
+
+
+def test_ritz_multipliers_on_the_newton_picard_subspace_match_arpack_with_fewer_maps():
+    # The orbit of test_newton_picard_agrees_with_dense_newton. Its multipliers again, by
+    # Rayleigh--Ritz on the Newton subspace the shooting kept (4 vectors: 1, 0.28, 0.012 and
+    # the next mode's 8e-5) instead of ARPACK: the same values to the difference quotients'
+    # truncation (2.4e-7, see that test; 1e-6 is four times it), each with an eigen-residual
+    # measured on M itself below the 1e-5 asked, in fewer period maps than ARPACK's.
+    flow = VanDerPolWithModes()
+    start = VectorState(0.0, np.concatenate([[0.9, 0.0], np.zeros(8)]))
+    near, period, _ = approach_orbit(flow, start, section=1, direction=-1, sample=0.02, transient=60.0, returns=1)
+    period_map = FlowPeriodMap(flow, near)
+    x0 = period_map.scaled(near)
+    dense = shoot(period_map, x0, period, section=1, method="dense", tol=1e-11)
+    ritz = shoot(period_map, x0, period, section=1, method="newton-picard", subspace=3, tol=1e-11,
+                 multipliers="ritz")
+    arnoldi = shoot(period_map, x0, period, section=1, method="newton-picard", subspace=3, tol=1e-11,
+                    n_multipliers=4)
+    np.testing.assert_allclose(ritz.multipliers[:3], dense.multipliers[:3], atol=1e-6)
+    assert ritz.ritz_residual is not None and ritz.ritz_residual < 1e-5
+    assert ritz.counts["multipliers"] < arnoldi.counts["multipliers"]
+    # the phases account for every period map, and only the multipliers' phase differs
+    for orbit in (ritz, arnoldi):
+        assert sum(orbit.counts.values()) == orbit.evaluations
+        assert set(orbit.counts) == {"residual", "subspace", "newton", "picard", "multipliers"}
+    assert {k: v for k, v in ritz.counts.items() if k != "multipliers"} == \
+        {k: v for k, v in arnoldi.counts.items() if k != "multipliers"}
+    # a dense orbit has no subspace: "ritz" falls back to the dense multipliers
+    again = PeriodicOrbit(x=dense.x, period=dense.period, multipliers=np.zeros(0, dtype=complex), residual=0.0,
+                          iterations=0, method="dense", evaluations=0)
+    attach_multipliers(period_map, again, 4, method="ritz")
+    np.testing.assert_allclose(again.multipliers, dense.multipliers, atol=1e-12)
+    with pytest.raises(ValueError, match="multipliers must be 'arnoldi' or 'ritz'"):
+        attach_multipliers(period_map, again, 4, method="lapack")
 
 
 def test_orbit_bifurcation_labels():
