@@ -39,6 +39,15 @@ from ..wing.equilibria import wing_branches
 from ..wing.orbits import continue_wing_orbit, locate_wing_period_doubling, wing_orbit, wing_period_two
 from ..wing.stability import locate_wing_bifurcations, wing_crossing, wing_equilibria, wing_spectrum
 
+#: Shooting tolerance (scaled max-norm residual) of the orbits continued by ``floquet --pd``
+#: for the wing. Measured on the strip wing at 19.66 m/s (benchmarks/floquet_cost.py
+#: --tol-scan, docs/performance.md "Issue 16: Floquet and Benettin"): the most negative
+#: multiplier moves by about 0.4 x the residual, and d mu / dU ~ -1 per m/s there (UVLM
+#: -1.2), so a residual of 1e-5 moves the located speed by ~4e-6 m/s, far inside the 0.01 m/s
+#: tolerance (Brent stops at a quarter of it). Newton-Picard's residuals fall by ~1e-3 an
+#: iteration, so 1e-5 instead of 1e-9 saves about one iteration in three.
+WING_PD_ORBIT_TOL = 1e-5
+
 #: (branch, eigenvalue kind, direction) of each ``stability --locate`` target.
 LOCATE = {
     "pitchfork": ("trivial", "real", 1),
@@ -117,22 +126,29 @@ def cmd_floquet(args: argparse.Namespace) -> int:
         if args.switch_at is not None and args.returns not in (None, 1):
             raise ValueError(f"--switch-at starts from the period-1 orbit: --returns must be 1 or left out, "
                              f"got {args.returns}")
+        if not (args.orbit_tol > 0):
+            raise ValueError(f"--orbit-tol must be a scaled residual > 0, got {args.orbit_tol}")
         orbit, period_map = wing_orbit(params, args.U, aero=args.aero,
                                        transient=8.0 if args.transient is None else args.transient,
-                                       returns=1 if args.switch_at is not None else args.returns, log=_log)
+                                       returns=1 if args.switch_at is not None else args.returns,
+                                       multipliers=args.multipliers, log=_log)
         switched = {}
         if args.switch_at is not None:
             first = {args.U: (orbit, period_map)}
             continue_with_halving(first, args.switch_at,
-                                  lambda entry, U: continue_wing_orbit(*entry, params, U, aero=args.aero, log=_log),
+                                  lambda entry, U: continue_wing_orbit(*entry, params, U, aero=args.aero,
+                                                                       multipliers=args.multipliers, log=_log),
                                   log=_log)
             switched = {"switched_from": {"U": args.U, "period_one": first[args.switch_at][0].as_dict()}}
-            orbit, period_map = wing_period_two(*first[args.switch_at], params, aero=args.aero, log=_log)
+            orbit, period_map = wing_period_two(*first[args.switch_at], params, aero=args.aero,
+                                                multipliers=args.multipliers, log=_log)
         result = {"system": "wing", "aero": args.aero, "U": orbit.parameter, **orbit.as_dict(), **switched}
         if args.pd:
             crossing, orbits = locate_wing_period_doubling(
                 orbit, period_map, params, args.pd[0], args.pd[1], aero=args.aero,
-                tol=0.01 if args.tol is None else args.tol, grid=args.grid, log=_log)
+                tol=0.01 if args.tol is None else args.tol, grid=args.grid, secant=not args.no_secant,
+                orbit_tol=args.orbit_tol, multipliers=args.multipliers, log=_log)
+            result["period_maps_by_phase"] = _phase_totals(orbits.values())
             result["period_doubling"] = crossing.as_dict()
             result["orbits"] = {f"{U:g}": o.as_dict() for U, o in sorted(orbits.items())}
         _emit(result, args.json)
@@ -162,6 +178,15 @@ def cmd_floquet(args: argparse.Namespace) -> int:
         result["period_doubling"] = crossing.as_dict()
     _emit(result, args.json)
     return 0
+
+
+def _phase_totals(orbits) -> dict[str, int]:
+    """Period maps by phase summed over the orbits (``PeriodicOrbit.counts``)."""
+    totals: dict[str, int] = {}
+    for orbit in orbits:
+        for phase, count in orbit.counts.items():
+            totals[phase] = totals.get(phase, 0) + count
+    return totals
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -225,6 +250,15 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "follows the period-2 branch")
     p.add_argument("--tol", type=float, default=None,
                    help="parameter tolerance of --pd (default 1e-7 for the flows, 0.01 m/s for the wing)")
+    p.add_argument("--orbit-tol", dest="orbit_tol", type=float, default=WING_PD_ORBIT_TOL,
+                   help="the wing's --pd: shooting tolerance (scaled residual) of the continued orbits "
+                        f"(default {WING_PD_ORBIT_TOL:g}; see WING_PD_ORBIT_TOL)")
+    p.add_argument("--multipliers", choices=("ritz", "arnoldi"), default="ritz",
+                   help="the wing's Newton-Picard multipliers: Rayleigh-Ritz on the Newton subspace (default; "
+                        "ARPACK if its eigen-residual stays above 1e-6) or ARPACK from scratch")
+    p.add_argument("--no-secant", dest="no_secant", action="store_true",
+                   help="the wing's --pd: start each continued orbit from the nearest one, not from the secant "
+                        "through the two nearest")
     p.add_argument("--param", action="append", metavar="KEY=VALUE", help=param_help)
     p.add_argument("--json", type=output_path, metavar="OUT.json", help="also write the JSON here")
     p.set_defaults(func=cmd_floquet)

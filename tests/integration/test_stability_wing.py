@@ -23,7 +23,7 @@ from analysis.stability.equilibria import continue_branch
 from analysis.stability.linear import linear_stability
 from analysis.stability.periodic import orbit_bifurcation
 from analysis.wing.equilibria import wing_static_problem
-from analysis.wing.orbits import wing_orbit
+from analysis.wing.orbits import continue_wing_orbit, secant_start, wing_orbit
 from analysis.wing.stability import structural_steps, wing_dynamics, wing_equilibrium_state
 
 PARAMS = solver.Parameters()
@@ -81,6 +81,47 @@ def test_strip_wing_lco_by_newton_picard_on_the_stepped_map():
     state = period_map.state_at(orbit.x, orbit.period)
     alpha, alpha_dot = state.vector()[2], state.vector()[3]
     assert abs(alpha_dot) < 1e-9 * 1.0 / period_map.active_scales[3] and alpha > 0.25   # on the section, at a pitch maximum
+
+
+def test_secant_start_and_ritz_multipliers_give_the_same_orbit_in_fewer_maps():
+    # The strip wing's small LCO near its first doubling (19.661 m/s), shot on the stepped map
+    # by Newton--Picard: the orbits at 19.6 and 19.7 m/s, then the one at 19.65 m/s twice from
+    # 19.7: from that orbit (the previous default) and from the secant through both (linear
+    # in U: a start error of second order in the 0.05 m/s step, not first). Same orbit to the
+    # shooting tolerance, 1e-10 scaled (x and T move by less than ~10 x the residual: the
+    # contraction of the Newton--Picard step), from a start whose residual is smaller (measured
+    # 7.0 against 0.043 scaled, 160x; 10x asked), in fewer period maps (residuals to 1e-10 in 3
+    # iterations instead of 4).
+    options = {"aero": "strip", "method": "newton-picard", "n_multipliers": 5}
+    first, first_map = wing_orbit(PARAMS, 19.6, transient=8.0, returns=1, **options)
+    high, high_map = continue_wing_orbit(first, first_map, PARAMS, 19.7, tol=1e-10, **options)
+    residuals: dict[str, list[float]] = {"nearest": [], "secant": []}
+
+    def log_to(name):
+        return lambda line: residuals[name].append(float(line.rsplit(" ", 1)[1]))
+
+    plain, _ = continue_wing_orbit(high, high_map, PARAMS, 19.65, tol=1e-10, log=log_to("nearest"), **options)
+    secant, secant_map = continue_wing_orbit(high, high_map, PARAMS, 19.65, tol=1e-10, previous=(first, first_map),
+                                             multipliers="ritz", log=log_to("secant"), **options)
+    assert secant.period == pytest.approx(plain.period, abs=1e-9 * plain.period)
+    np.testing.assert_allclose(secant.x, plain.x, atol=1e-9)
+    assert residuals["secant"][0] < 0.1 * residuals["nearest"][0]
+    assert secant.iterations <= plain.iterations
+    shooting = {name: sum(v for k, v in orbit.counts.items() if k != "multipliers")
+                for name, orbit in (("nearest", plain), ("secant", secant))}
+    assert shooting["secant"] < shooting["nearest"]
+    # Rayleigh--Ritz on the subspace the shooting kept: one sweep of p maps instead of ARPACK's
+    # restarts, with the multipliers ARPACK gives. Their difference: ARPACK's own noise on
+    # these forward differences, ~3e-7 (benchmarks/floquet_cost.py --tol-scan), and the Ritz
+    # values' eigen-residual (<= 1e-6 asked) times the condition of the multipliers (measured
+    # ~50 on this orbit; measured differences 8e-7 and 3e-6): 1e-4 allows a condition of 100; it moves a located doubling by
+    # 1e-4 / |d mu / dU| = 1e-4 m/s.
+    assert secant.counts["multipliers"] < plain.counts["multipliers"]
+    assert secant.ritz_residual is not None and secant.ritz_residual <= 1e-6
+    np.testing.assert_allclose(secant.nontrivial()[:2].real, plain.nontrivial()[:2].real, atol=1e-4)
+    # the secant needs two orbits of the same steps per period: otherwise the nearest one
+    state, period = secant_start((high, high_map), (high, high_map), 19.65)
+    assert period == high.period and np.array_equal(state.vector(), high_map.state_at(high.x, high.period).vector())
 
 
 def test_cli_equilibria_writes_the_dataset(tmp_path):
