@@ -35,8 +35,10 @@ Writes benchmarks/out/floquet_cost_<aero>_<method>.json.
 from __future__ import annotations
 
 import argparse
+import copy
 import json
 import resource
+import sys
 import time
 from pathlib import Path
 
@@ -76,9 +78,16 @@ def summarise(orbits: dict, first: float, points: set[float]) -> dict:
         for phase, count in orbit.counts.items():
             group[phase] = group.get(phase, 0) + count
         iterations[f"{U:.6f}"] = orbit.iterations
+        if orbit.ritz_error is not None:
+            iterations[f"{U:.6f} ritz_error"] = orbit.ritz_error
     totals = {name: sum(group.values()) for name, group in groups.items()}
     return {"by_phase": groups, "maps": totals, "total_maps": sum(totals.values()),
             "orbits": len(orbits) - 1, "newton_iterations": iterations}
+
+
+def progress(line: str) -> None:
+    """The continuation's orbit lines and the shooting's residuals, to stderr."""
+    print(line, file=sys.stderr, flush=True)
 
 
 def most_negative(orbit) -> float:
@@ -103,11 +112,11 @@ def tolerance_scan(orbit, period_map, params, args) -> dict:
         row = {"tol": tol, "residual": new.residual, "iterations": new.iterations,
                "x_error": float(np.max(np.abs(new.x - reference.x))), "period_error": new.period - reference.period,
                "mu_error_arnoldi": mu - mu_ref, "mu_error_ritz": most_negative(new) - mu_ref,
-               "ritz_residual": new.ritz_residual}
+               "ritz_error": new.ritz_error}
         rows.append(row)
         print(f"orbit tol {tol:.0e}: residual {new.residual:.2e} after {new.iterations} iterations, "
               f"|x - x_ref| {row['x_error']:.2e}, mu error {row['mu_error_arnoldi']:+.2e} (ARPACK), "
-              f"{row['mu_error_ritz']:+.2e} (Ritz, eigen-residual {new.ritz_residual:.1e})", flush=True)
+              f"{row['mu_error_ritz']:+.2e} (Ritz, error estimate {new.ritz_error:.1e})", flush=True)
     print(f"reference mu {mu_ref:.8f} (ARPACK), {mu_ref_ritz:.8f} (Ritz); d mu / dU = {slope:.4f} per m/s "
           f"between {args.low} and {args.high}: 0.001 m/s is a multiplier change of {abs(slope) * 1e-3:.1e}")
     return {"U": args.tol_scan, "mu_reference": mu_ref, "mu_reference_ritz": mu_ref_ritz, "slope": slope,
@@ -141,6 +150,16 @@ def main() -> int:
              "multipliers": orbit.nontrivial()[:4].tolist()}
     print(f"first orbit at {args.U} m/s: {orbit.x.size} unknowns, {period_map.steps} steps per period, "
           f"maps {orbit.counts}, {first['cpu_s']:.1f} CPU s", flush=True)
+    if orbit.subspace is not None:
+        # the same orbit's multipliers by Rayleigh-Ritz on its subspace, against ARPACK's
+        ritz = copy.copy(orbit)
+        ritz.counts = {}
+        attach_multipliers(period_map, ritz, 8, method="ritz")
+        rest, arpack = ritz.nontrivial()[:3], orbit.nontrivial()[:3]
+        first.update(ritz_multipliers=rest.tolist(), ritz_error=ritz.ritz_error, ritz_maps=ritz.counts,
+                     ritz_minus_arpack=(rest - arpack).tolist())
+        print(f"  Ritz on its subspace: {np.round(rest, 6)} (ARPACK {np.round(arpack, 6)}), error estimate "
+              f"{ritz.ritz_error:.1e}, maps {ritz.counts}", flush=True)
     scan = tolerance_scan(orbit, period_map, params, args) if args.tol_scan is not None else None
     points = {args.low, args.high, *(args.grid or [])}
     rows = {}
@@ -155,7 +174,7 @@ def main() -> int:
         start = orbit
         cpu, wall = cpu_seconds(), time.perf_counter()
         crossing, orbits = locate_wing_period_doubling(start, period_map, params, args.low, args.high,
-                                                       aero=args.aero, tol=args.tol, grid=args.grid,
+                                                       aero=args.aero, tol=args.tol, grid=args.grid, log=progress,
                                                        secant=bool(lever.get("secant")), **options)
         row = {"speed": crossing.speed, "bracket": [crossing.low, crossing.high], "options": options,
                "secant": bool(lever.get("secant")), "cpu_s": cpu_seconds() - cpu,

@@ -199,9 +199,9 @@ class PeriodicOrbit:
     #: ``Phi_T(x)`` at the converged ``x`` (scaled active coordinates), kept so the
     #: multipliers' difference quotients need not recompute it.
     image: np.ndarray | None = field(default=None, repr=False)
-    #: Largest relative eigen-residual ``|M v - mu v| / |v|`` of the leading multipliers
-    #: when they come from Rayleigh--Ritz on the subspace (:func:`ritz_multipliers`).
-    ritz_residual: float | None = None
+    #: Largest error estimate (condition number x relative eigen-residual) of the leading
+    #: multipliers when they come from Rayleigh--Ritz on the subspace (:func:`ritz_multipliers`).
+    ritz_error: float | None = None
 
     def nontrivial(self) -> np.ndarray:
         """The multipliers without the trivial one (the real one closest to 1)."""
@@ -230,7 +230,7 @@ class PeriodicOrbit:
                 "multipliers_real": rest.real.tolist(), "multipliers_imag": rest.imag.tolist(),
                 "multipliers_modulus": np.abs(rest).tolist(), "stable": self.stable,
                 "bifurcation": orbit_bifurcation(self), "returns": self.returns,
-                "evaluations_by_phase": dict(self.counts), "ritz_residual": self.ritz_residual}
+                "evaluations_by_phase": dict(self.counts), "ritz_error": self.ritz_error}
 
 
 def orbit_bifurcation(orbit: PeriodicOrbit, imag_tol: float = 1e-6) -> str:
@@ -312,7 +312,7 @@ def _orthonormal_real(vectors: np.ndarray, size: int) -> np.ndarray:
 def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: float = 0.0, tol: float = 1e-10,
           max_iter: int = 25, method: str = "auto", dense_limit: int = 200, epsilon: float = 1e-6,
           subspace: int = 6, picard: int = 2, basis: np.ndarray | None = None, floquet: bool = True,
-          n_multipliers: int = 8, multipliers: str = "arnoldi", ritz_tol: float = 1e-6,
+          n_multipliers: int = 8, multipliers: str = "arnoldi", ritz_tol: float = 1e-4,
           parameter: float | None = None, log: Callable[[str], None] | None = None) -> PeriodicOrbit:
     """Newton (or Newton--Picard) shooting for the orbit through the section
     ``x[section] = level`` near ``(x0, period0)`` (module docstring).
@@ -423,54 +423,61 @@ def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: fl
     return orbit
 
 
-def ritz_multipliers(period_map, orbit: PeriodicOrbit, *, epsilon: float = 1e-6, tol: float = 1e-6,
-                     floor: float = 1e-2, max_sweeps: int = 4) -> bool:
+def ritz_multipliers(period_map, orbit: PeriodicOrbit, *, epsilon: float = 1e-6, tol: float = 1e-4,
+                     floor: float = 1e-2, max_sweeps: int = 3) -> bool:
     """The leading Floquet multipliers of a Newton--Picard ``orbit`` by Rayleigh--Ritz on its
     own Newton subspace ``V`` (``p`` columns): ``W = M V`` at the converged orbit (``p``
-    period maps, the orbit's stored image as the base of the difference quotients), the
-    eigenvalues ``mu`` of ``V^T W``, and for each Ritz pair ``(mu, y)`` the relative
-    eigen-residual ``|W y - mu V y| / |V y|``, an a-posteriori bound of the multiplier's
-    error (for a well-conditioned one), measured on ``M`` itself.
+    period maps, the orbit's stored image as the base of the difference quotients) and the
+    eigenvalues ``mu`` of ``V^T W = Y diag(mu) Y^-1``.
 
-    The subspace is what the Newton iterations kept by subspace iteration (and what the
-    continuation carried from the previous orbit), so it spans the dominant multipliers to
-    the ratio of the first neglected one to them: then one application of ``M`` suffices.
-    While the largest residual among the multipliers with ``|mu| >= floor`` is above
-    ``tol``, the basis is iterated once more (``V <- orth(W)``, ``p`` more maps), up to
-    ``max_sweeps`` times. Sets ``orbit.multipliers`` (all ``p`` Ritz values, decreasing
-    ``|mu|``), ``orbit.ritz_residual`` and the improved ``orbit.subspace``, counts the maps
-    under ``multipliers``; returns whether ``tol`` was met (else the caller falls back to
-    ARPACK)."""
+    Each Ritz pair's error is estimated as ``kappa_j r_j``: ``r_j = |W y_j - mu_j V y_j| / |y_j|``
+    is its eigen-residual, measured on ``M`` itself, and ``kappa_j = |y_j| |(Y^-1)_j|`` the
+    condition number of ``mu_j`` in the subspace (first-order perturbation theory; a
+    non-normal ``M`` has ``kappa >> 1``: measured ~50 on the strip wing's LCO, where a residual
+    of 2e-7 left the multiplier 1e-5 from ARPACK's). The subspace is what the Newton
+    iterations kept by subspace iteration (and the continuation carried from the previous
+    orbit), so it spans the dominant multipliers to the ratio of the first neglected one to
+    them, and one application of ``M`` usually suffices. While the largest estimate among the
+    multipliers with ``|mu| >= floor`` is above ``tol``, the basis is iterated once more
+    (``V <- orth(W)``, ``p`` more maps), up to ``max_sweeps`` applications, and not after an
+    estimate that did not halve (the difference quotients' noise, ~1e-6 relative, is the
+    floor). Sets ``orbit.multipliers`` (all ``p`` Ritz values, decreasing ``|mu|``),
+    ``orbit.ritz_error`` (the largest estimate) and the improved ``orbit.subspace``, counts
+    the maps under ``multipliers``; returns whether ``tol`` was met (else the caller falls
+    back to ARPACK)."""
     if orbit.subspace is None:
         raise ValueError("Rayleigh-Ritz multipliers need a Newton-Picard orbit (orbit.subspace)")
     x, T, V = orbit.x, orbit.period, orbit.subspace
+    previous = math.inf
     with period_map.counting("multipliers"):
         base = orbit.image if orbit.image is not None else period_map(x, T)
-        worst = math.inf
         for _ in range(max(1, max_sweeps)):
             W = np.column_stack([_jvp(period_map, x, T, V[:, k], base, epsilon) for k in range(V.shape[1])])
             values, Y = np.linalg.eig(V.T @ W)
-            vectors = V @ Y
-            residuals = np.linalg.norm(W @ Y - vectors * values, axis=0) / np.linalg.norm(vectors, axis=0)
+            norms = np.linalg.norm(Y, axis=0)
+            residuals = np.linalg.norm(W @ Y - (V @ Y) * values, axis=0) / norms
+            kappa = norms * np.linalg.norm(np.linalg.inv(Y), axis=1)
             leading = np.abs(values) >= floor
-            worst = float(np.max(residuals[leading])) if np.any(leading) else 0.0
+            worst = float(np.max((kappa * residuals)[leading])) if np.any(leading) else 0.0
             orbit.multipliers = values[np.argsort(-np.abs(values))]
-            orbit.ritz_residual = worst
-            if worst <= tol:
-                orbit.subspace = V
-                return True
+            orbit.ritz_error = worst
+            orbit.subspace = V
+            if worst <= tol or worst > 0.5 * previous:
+                break
+            previous = worst
             V, _ = np.linalg.qr(W)
-        orbit.subspace = V
-    return False
+    return worst <= tol
 
 
 def attach_multipliers(period_map, orbit: PeriodicOrbit, n_multipliers: int, *, epsilon: float = 1e-6,
-                       method: str = "arnoldi", ritz_tol: float = 1e-6) -> None:
+                       method: str = "arnoldi", ritz_tol: float = 1e-4) -> None:
     """Set the Floquet multipliers of a converged ``orbit`` by the method that shot it: dense
     LAPACK after dense Newton; after Newton--Picard ARPACK (``method="arnoldi"``, the
     ``n_multipliers`` largest) or Rayleigh--Ritz on the orbit's Newton subspace
-    (``method="ritz"``, :func:`ritz_multipliers` to eigen-residual ``ritz_tol``, ARPACK if
-    that is not met). Their period maps count in its ``evaluations`` (``counts["multipliers"]``)."""
+    (``method="ritz"``, :func:`ritz_multipliers` to the error estimate ``ritz_tol``, ARPACK if
+    that is not met; 1e-4 moves a located period doubling by 1e-4 / |d mu / dU|, ~1e-4 m/s for
+    the wing, a hundredth of its 0.01 m/s tolerance). Their period maps count in its
+    ``evaluations`` (``counts["multipliers"]``)."""
     if method not in ("arnoldi", "ritz"):
         raise ValueError(f"multipliers must be 'arnoldi' or 'ritz'; got {method!r}")
     before = period_map.evaluations

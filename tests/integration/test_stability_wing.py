@@ -113,11 +113,10 @@ def test_secant_start_and_ritz_multipliers_give_the_same_orbit_in_fewer_maps():
     # Rayleigh--Ritz on the subspace the shooting kept: one sweep of p maps instead of ARPACK's
     # restarts, with the multipliers ARPACK gives. Their difference: ARPACK's own noise on
     # these forward differences, ~3e-7 (benchmarks/floquet_cost.py --tol-scan), and the Ritz
-    # values' eigen-residual (<= 1e-6 asked) times the condition of the multipliers (measured
-    # ~50 on this orbit; measured differences 8e-7 and 3e-6): 1e-4 allows a condition of 100; it moves a located doubling by
-    # 1e-4 / |d mu / dU| = 1e-4 m/s.
+    # values' error, estimated as condition number x eigen-residual (<= 1e-4 asked; measured
+    # differences 8e-7 and 3e-6). 1e-4 moves a located doubling by 1e-4 / |d mu / dU| = 1e-4 m/s.
     assert secant.counts["multipliers"] < plain.counts["multipliers"]
-    assert secant.ritz_residual is not None and secant.ritz_residual <= 1e-6
+    assert secant.ritz_error is not None and secant.ritz_error <= 1e-4
     np.testing.assert_allclose(secant.nontrivial()[:2].real, plain.nontrivial()[:2].real, atol=1e-4)
     # the secant needs two orbits of the same steps per period: otherwise the nearest one
     state, period = secant_start((high, high_map), (high, high_map), 19.65)
