@@ -32,7 +32,7 @@ sweeps:
     benettin:                 # renormalised twin (analysis.wing.chaos.wing_lyapunov)
       transient: 5.0          # s
       interval: 0.1           # s between renormalisations
-      renormalisations: 150
+      renormalisations: 100    # 10 s averaged: SE 0.32 1/s at 24 m/s against 0.27 for 15 s (schema)
       segments: 10
   lifetimes:                  # chaotic-transient lifetimes (issue 17) at the coarse sweep's irregular speeds
     from_sweep: true          # the upper-branch speeds where the coarse sweep is irregular (checkpoint)

@@ -310,7 +310,7 @@ def _orthonormal_real(vectors: np.ndarray, size: int) -> np.ndarray:
 
 
 def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: float = 0.0, tol: float = 1e-10,
-          max_iter: int = 25, method: str = "auto", dense_limit: int = 200, epsilon: float = 1e-6,
+          max_iter: int = 25, method: str = "auto", dense_limit: int = 24, epsilon: float = 1e-6,
           subspace: int = 6, picard: int = 2, basis: np.ndarray | None = None, floquet: bool = True,
           n_multipliers: int = 8, multipliers: str = "arnoldi", ritz_tol: float = 1e-4,
           parameter: float | None = None, log: Callable[[str], None] | None = None) -> PeriodicOrbit:
@@ -319,7 +319,10 @@ def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: fl
 
     ``x0`` in the period map's scaled active coordinates; ``tol`` on the scaled max-norm of
     the residual. ``method``: ``dense``, ``newton-picard`` or ``auto`` (dense up to
-    ``dense_limit`` unknowns). ``subspace``: size of the Newton subspace, ``picard``:
+    ``dense_limit`` unknowns: a dense iteration costs ``2 n + 2`` period maps and its
+    multipliers ``2 n`` more, a Newton--Picard one about ``2 subspace + 7`` and its Ritz
+    multipliers ``subspace + 1``; measured on the strip wing, 48 unknowns, 1,584 maps dense
+    against 152 for its first period doubling, docs/performance.md). ``subspace``: size of the Newton subspace, ``picard``:
     Picard iterations per step in its complement, ``basis``: a starting basis
     (e.g. from a nearby orbit: no ARPACK run then). ``floquet``: compute the multipliers at
     the end (``n_multipliers`` of them for large states; ``multipliers`` and ``ritz_tol`` as

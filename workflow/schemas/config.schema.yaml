@@ -135,8 +135,10 @@ properties:
           runs (offset and end time from sweeps.twins) and Benettin's renormalised-twin
           estimate (`python -m analysis lyapunov --model wing`, settings below, initial state
           of the upper branch). UVLM cost of one Benettin estimate: transient + 2 (10 +
-          renormalisations) interval seconds of simulated time, about 1.5-2 min of CPU
-          with the defaults.
+          renormalisations) interval seconds of simulated time, plus the escape check's run
+          to the window's end (transient + (10 + renormalisations) interval, shorter where
+          it settles): at most 43 simulated s with the defaults, about 2.4 CPU s per
+          simulated s at 24 m/s (measured, loaded machine).
         properties:
           U:
             $ref: "#/$defs/speed_grid"
@@ -144,7 +146,7 @@ properties:
           benettin:
             type: object
             additionalProperties: false
-            default: {transient: 5.0, interval: 0.1, renormalisations: 150, segments: 10}
+            default: {transient: 5.0, interval: 0.1, renormalisations: 100, segments: 10}
             description: >-
               Benettin's method (analysis.wing.chaos.wing_lyapunov): the reference is marched
               `transient` s from the upper branch's initial state, the twin starts with its
@@ -173,9 +175,20 @@ properties:
                 type: integer
                 minimum: 2
                 maximum: 100000
-                default: 150
+                default: 100
                 units: "1"
-                description: Renormalisations averaged (at least `segments`).
+                description: >-
+                  Renormalisations averaged (at least `segments`). 100 (10 s at the default
+                  interval; 150 until issue 16), chosen by the measured standard error
+                  (benchmarks/benettin_error.py, docs/performance.md "Issue 16: Floquet and
+                  Benettin"): at 24 m/s (UVLM) 10 s give 2.24 +- 0.32 1/s, 15 s 2.06 +- 0.27,
+                  20 s 2.00 +- 0.20 (SE ~ 1/sqrt(window)); the exponent moves by less than one
+                  SE, it stays 7 SE above 0 (what the table reads: chaos or not), and the
+                  estimate costs 26 % less (the two trajectories and the window's escape
+                  check each 5 s shorter). The interval does not change the cost or, in the
+                  linear regime, the exponent; the transient stays 5 s (at 24 m/s 1 s gave the
+                  same within one SE; at other speeds a shorter one could average the growth
+                  off the unstable equilibrium, not measured).
               segments:
                 type: integer
                 minimum: 2
