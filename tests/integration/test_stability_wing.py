@@ -255,8 +255,11 @@ def test_a_genuine_period_two_orbit_branch_switching_onto_it_and_its_own_doublin
     # orbit's multipliers are within ~5 delta, two independent orbits within 2 x 5 delta
     # = 1e-5 (the fresh machine's difference was 2.4e-6; 1e-6 was delta itself). The
     # trivial multipliers check the premise delta <~ 1e-6 on the machine running this.
+    # (Hence ARPACK here too: the command's default Rayleigh-Ritz multipliers are accurate to
+    # their error estimate, <= 1e-4, test_secant_start_and_ritz_multipliers_give_the_same_orbit_in_fewer_maps.)
     capsys.readouterr()
-    assert main(["floquet", "--system", "wing", "--aero", "strip", "--U", "19.5", "--switch-at", "20.0"]) == 0
+    assert main(["floquet", "--system", "wing", "--aero", "strip", "--U", "19.5", "--switch-at", "20.0",
+                 "--multipliers", "arnoldi"]) == 0
     switched = json.loads(capsys.readouterr().out)
     assert switched["returns"] == 2 and switched["U"] == 20.0
     assert switched["switched_from"]["period_one"]["multipliers_real"][0] < -1.0

@@ -404,8 +404,9 @@ properties:
           table's R6 stability column lists them in order of speed (first: period 2, second:
           period 4). An empty list skips it. Default: the UVLM's first doubling (period-1
           orbit) and its second (the period-2 orbit, marched 30 s at 21.9 m/s and followed
-          in 0.1 m/s steps). UVLM cost: about 45 min of CPU for the first entry, about
-          60 min for the second.
+          in 0.1 m/s steps). UVLM cost: about 6-7 min of CPU for the first entry (measured
+          with issue 16's secant starts, Rayleigh-Ritz multipliers and orbit tolerance 1e-5,
+          docs/performance.md; 43 min before), the second not re-measured (60 min before).
         properties:
           orbits:
             type: array
