@@ -261,14 +261,17 @@ properties:
         type: number
         exclusiveMinimum: 0
         maximum: 100
-        default: 0.5
+        default: 1.0
         units: "1"
         description: >-
           Time step dt = dt_factor c / (lattice.n_chord U), i.e. dt_factor chordwise panels
-          of wake per step. Default 0.5 from the coupled convergence study
-          (docs/first-look.md): at 24 m/s from alpha0 = 0.01 rad, dt_factor 1 lands on a
-          different attractor (the large symmetric LCO) than 0.5 and 0.25, which agree
-          (2.144 and 2.154 Hz).
+          of wake per step. Default 1 (c/(4U) on the default lattice) since issue 16, from
+          the coupled convergence study with the second-order shedding (wake.shed_weight
+          0.5; docs/first-look.md): on the large LCO at 24 m/s, pitch amplitude, plunge
+          amplitude and frequency lie 0.28 %, 2.2 % and 0.63 % from their extrapolated
+          limits, closer than the explicit shedding's at dt_factor 0.5 (0.5 %, 3.5 %,
+          0.9 %). wake.free_rows and wake.max_rows count rows of U dt: halve them when
+          dt_factor doubles to keep the wake's length.
       corrector_tol:
         type: number
         exclusiveMinimum: 0
@@ -416,16 +419,16 @@ properties:
         type: integer
         minimum: 0
         maximum: 1000000
-        default: 10
+        default: 5
         units: "1"
-        description: UVLM setting. Newest wake rows that move with the local velocity (free wake); default from the wake convergence study (docs/wake-convergence.md).
+        description: UVLM setting. Newest wake rows that move with the local velocity (free wake). Default 5 rows, 1.25 chords at the default step (rows are U dt long), the free length of the wake convergence study (docs/wake-convergence.md, 10 rows at dt_factor 0.5).
       max_rows:
         type: integer
         minimum: 1
         maximum: 1000000
-        default: 160
+        default: 80
         units: "1"
-        description: UVLM setting. Wake rows kept in total; rows older than free_rows are convected with the free stream (and the gust), rows beyond max_rows are dropped. Default from the wake convergence study.
+        description: UVLM setting. Wake rows kept in total; rows older than free_rows are convected with the free stream (and the gust), rows beyond max_rows are dropped. Default 80 rows, 20 chords at the default step, the kept length of the wake convergence study (160 rows at dt_factor 0.5).
       core_radius_fraction:
         type: number
         exclusiveMinimum: 0
@@ -444,7 +447,7 @@ properties:
         type: number
         minimum: 0
         maximum: 1
-        default: 0.0
+        default: 0.5
         units: "1"
         description: >-
           UVLM setting. Weight of the current step's trailing-edge circulation in the newest
