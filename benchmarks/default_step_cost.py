@@ -1,8 +1,9 @@
-"""Cost of one simulated second of the coupled wing: issue 16's defaults against the old ones.
+"""Cost of one simulated second of the coupled wing: the default against the second-order shedding at c/(4U).
 
-Old: explicit shedding (wake.shed_weight 0), dt = c/(8U) (numerics.dt_factor 0.5), 10 free
-and 160 kept rows, exact far field (wake.lump_ratio 0). New: the defaults (trapezoidal
-shedding, c/(4U), 5 and 80 rows, lumped far field). Same wake lengths in chords. Both at
+Default: explicit shedding (wake.shed_weight 0), dt = c/(8U) (numerics.dt_factor 0.5), 10 free
+and 160 kept rows, lumped far field. The option of issue 16 §3: trapezoidal shedding
+(wake.shed_weight 0.5) at c/(4U) with 5 and 80 rows, the same wake lengths in chords (not
+the default: docs/first-look.md says why). Both at
 24 m/s on the large LCO (from alpha0 = 0.3 rad, after the wake reached its kept length),
 one thread, alternated ``--repeats`` times in one process; CPU time (time.process_time).
 
@@ -19,8 +20,7 @@ import numba
 
 from solver import CoupledDynamics, Parameters
 
-OLD = {"wake.shed_weight": 0.0, "numerics.dt_factor": 0.5, "wake.free_rows": 10, "wake.max_rows": 160,
-       "wake.lump_ratio": 0.0}
+SECOND_ORDER = {"wake.shed_weight": 0.5, "numerics.dt_factor": 1.0, "wake.free_rows": 5, "wake.max_rows": 80}
 
 
 def main() -> None:
@@ -29,7 +29,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
     numba.set_num_threads(1)
-    cases = {"old defaults": Parameters().updated(OLD), "new defaults": Parameters()}
+    cases = {"default": Parameters(), "second order": Parameters().updated(SECOND_ORDER)}
     states, dynamics = {}, {}
     for name, params in cases.items():
         dyn = dynamics[name] = CoupledDynamics(params, U=24.0)
@@ -45,10 +45,10 @@ def main() -> None:
     for name, values in samples.items():
         dyn = dynamics[name]
         per_second = statistics.median(values) / args.seconds
-        print(f"{name:13s} dt = {dyn.dt * 1e3:.4f} ms: {per_second:6.2f} CPU s per simulated second, "
+        print(f"{name:12s} dt = {dyn.dt * 1e3:.4f} ms: {per_second:6.2f} CPU s per simulated second, "
               f"{per_second * dyn.dt * 1e3:.3f} ms per step")
-    ratio = statistics.median(samples["old defaults"]) / statistics.median(samples["new defaults"])
-    print(f"old / new: {ratio:.2f}")
+    ratio = statistics.median(samples["default"]) / statistics.median(samples["second order"])
+    print(f"default / second order: {ratio:.2f}")
 
 
 if __name__ == "__main__":

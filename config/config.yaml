@@ -70,8 +70,8 @@ gust:
 
 # numerics: Time stepping and the strong-coupling corrector (MODEL.md §4).
 numerics:
-  # Time step dt = dt_factor c / (lattice.n_chord U), i.e. dt_factor chordwise panels of wake per step. Default 1 (c/(4U) on the default lattice) since issue 16, from the coupled convergence study with the second-order shedding (wake.shed_weight 0.5; docs/first-look.md): on the large LCO at 24 m/s, pitch amplitude, plunge amplitude and frequency lie 0.28 %, 2.2 % and 0.63 % from their extrapolated limits, closer than the explicit shedding's at dt_factor 0.5 (0.5 %, 3.5 %, 0.9 %). wake.free_rows and wake.max_rows count rows of U dt: halve them when dt_factor doubles to keep the wake's length. Valid: (0, 100].
-  dt_factor: 1.0
+  # Time step dt = dt_factor c / (lattice.n_chord U), i.e. dt_factor chordwise panels of wake per step. Default 0.5 from the coupled convergence study (docs/first-look.md): at 24 m/s from alpha0 = 0.01 rad, dt_factor 1 lands on a different attractor (the large symmetric LCO) than 0.5 and 0.25, which agree (2.144 and 2.154 Hz). Valid: (0, 100].
+  dt_factor: 0.5
   # Absolute corrector tolerance |y^k - y^(k-1)| on every state component (in its own SI unit), Eq. 11. Valid: (0, 0.01].
   corrector_tol: 1.0e-09
   # Corrector iterations after which the step counts as diverged and the run stops, marked failed. Valid: an integer in [1, 10000].
@@ -111,13 +111,13 @@ lattice:
 
 # wake: Wake model and far-wake policy (UVLM settings).
 wake:
-  # UVLM setting. Newest wake rows that move with the local velocity (free wake). Default 5 rows, 1.25 chords at the default step (rows are U dt long), the free length of the wake convergence study (docs/wake-convergence.md, 10 rows at dt_factor 0.5). Valid: an integer in [0, 1e+06].
-  free_rows: 5
-  # UVLM setting. Wake rows kept in total; rows older than free_rows are convected with the free stream (and the gust), rows beyond max_rows are dropped. Default 80 rows, 20 chords at the default step, the kept length of the wake convergence study (160 rows at dt_factor 0.5). Valid: an integer in [1, 1e+06].
-  max_rows: 80
+  # UVLM setting. Newest wake rows that move with the local velocity (free wake); default from the wake convergence study (docs/wake-convergence.md). Valid: an integer in [0, 1e+06].
+  free_rows: 10
+  # UVLM setting. Wake rows kept in total; rows older than free_rows are convected with the free stream (and the gust), rows beyond max_rows are dropped. Default from the wake convergence study. Valid: an integer in [1, 1e+06].
+  max_rows: 160
   # UVLM setting. Vatistas (n = 2) core radius of every vortex segment, as a fraction of the lattice's smallest panel side. Valid: (0, 1].
   core_radius_fraction: 0.05
   # UVLM setting. Lumped far field. For their induced velocity (at the free rows' nodes and at the control points) the frozen rows are merged into groups of at most lump_ratio times the group's distance (in rows) behind the last free row, each group one vortex line at the mean position of its lines carrying their summed circulation; the frozen rows themselves are convected unchanged. 0 is the exact far field (every row), the code before issue 16. Default 0.3 from the measurements in docs/performance.md (issue 16), half the cost of a coupled step with LCO amplitudes and frequencies within 0.02 % of the exact far field. Valid: [0, 1).
   lump_ratio: 0.3
-  # UVLM setting. Weight of the current step's trailing-edge circulation in the newest wake row's circulation, (1 - w) G_TE(t_n) + w G_TE(t_n+1). 0 is Katz & Plotkin's explicit shedding (the previous step's value, a lag that makes the loads first order in dt); 0.5 lumps the vorticity shed during the step half onto each edge of the newest row (trapezoidal), which is second order (docs/first-look.md); 1 is fully implicit. w > 0 solves the wing's circulation with the newest row's part in the system (a rank n_span update of the factored matrix). Valid: [0, 1].
-  shed_weight: 0.5
+  # UVLM setting. Weight of the current step's trailing-edge circulation in the newest wake row's circulation, (1 - w) G_TE(t_n) + w G_TE(t_n+1). 0 is Katz & Plotkin's explicit shedding (the previous step's value, a lag that makes the loads first order in dt at a fixed lattice); 0.5 lumps the vorticity shed during the step half onto each edge of the newest row (trapezoidal), second order in dt at a fixed lattice; 1 is fully implicit. w > 0 solves the wing's circulation with the newest row's part in the system (a rank n_span update of the factored matrix). Default 0: the second-order limit is the fixed lattice's, and in the 2-D verification it lies further from Theodorsen (heave at k = 0.3, 16 panels: |CL| ratio 1.074 as dt -> 0) than the explicit shedding with wake rows as long as the panels (1.019), whose time and lattice errors cancel in part (docs/first-look.md, issue 16). Valid: [0, 1].
+  shed_weight: 0.0
