@@ -451,8 +451,9 @@ properties:
           wake row's circulation, (1 - w) G_TE(t_n) + w G_TE(t_n+1). 0 is Katz & Plotkin's
           explicit shedding (the previous step's value, a lag that makes the loads first
           order in dt at a fixed lattice); 0.5 lumps the vorticity shed during the step half
-          onto each edge of the newest row (trapezoidal), second order in dt at a fixed
-          lattice; 1 is fully implicit. w > 0 solves the wing's circulation with the newest
+          onto each edge of the newest row (trapezoidal): second order on the 24 m/s LCO,
+          first order with the opposite sign on a 3-D heave case (docs/first-look.md); 1 is
+          fully implicit. w > 0 solves the wing's circulation with the newest
           row's part in the system (a rank n_span update of the factored matrix). Default 0:
           the second-order limit is the fixed lattice's, and in the 2-D verification it lies
           further from Theodorsen (heave at k = 0.3, 16 panels: |CL| ratio 1.074 as dt -> 0)

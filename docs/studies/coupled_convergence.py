@@ -24,7 +24,8 @@ def lco(dt_factor: float, t_end: float, U: float = 24.0, alpha0: float = 0.01, s
     wall = time.perf_counter() - start
     result = analyse_run(ds)
     amp = result.amplitudes
-    return {"settings": list(settings), "alpha0": alpha0, "dt_factor": dt_factor, "dt": params.time_step(U), "steps": ds.sizes["time"], "wall_s": wall,
+    return {"settings": list(settings),
+            "alpha0": alpha0, "dt_factor": dt_factor, "dt": params.time_step(U), "steps": ds.sizes["time"], "wall_s": wall,
             "regime": result.classification.regime, "frequency": result.frequency,
             "alpha_amplitude": 0.5 * (amp["alpha_max"] - amp["alpha_min"]),
             "h_amplitude": 0.5 * (amp["h_max"] - amp["h_min"]), "mean_iterations": float(ds.corrector_iterations.mean())}
