@@ -251,11 +251,14 @@ class UnsteadyVLM:
         node lines (the frozen rows behind it, at the defaults).
         """
         nodes, gamma = self._wake_lattice(placement)
+        if rows == "newest":
+            # Lines 0 and 1 are never lumped (solver.wake.far_field keeps line 0, the first
+            # block's lines and groups of one unchanged, bit for bit): skip the lumping,
+            # which this per-iteration call would otherwise pay for in full.
+            return self._lattice_velocity(placement.control_points, nodes[:2], gamma[:1])
         blocks = self._target_blocks(nodes.shape[0])
         nodes, gamma = self._inducing_lattice(nodes, gamma, blocks[0] if blocks else (0, 0))
-        if rows == "newest":
-            nodes, gamma = nodes[:2], gamma[:1]
-        elif rows == "older":
+        if rows == "older":
             nodes, gamma = nodes[1:], gamma[1:]
         elif rows != "all":
             raise ValueError(f"rows must be 'all', 'newest' or 'older', got {rows!r}")

@@ -49,6 +49,8 @@ the exact far field (every row, the code before issue 16).
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from .parameters import WakeSettings
@@ -105,7 +107,16 @@ def far_field(nodes: np.ndarray, gamma: np.ndarray, first: int, last: int,
     """
     if lump_ratio == 0.0:
         return nodes, gamma
-    n_rows = gamma.shape[0]
+    starts, sizes = _groups(gamma.shape[0], first, last, lump_ratio)
+    coarse_nodes = np.add.reduceat(nodes, starts, axis=0) / sizes[:, None, None]
+    return coarse_nodes, gamma[starts[1:] - 1]
+
+
+@functools.lru_cache(maxsize=64)
+def _groups(n_rows: int, first: int, last: int, lump_ratio: float) -> tuple[np.ndarray, np.ndarray]:
+    """The first line of every group of :func:`far_field` and the group sizes (lines). They
+    depend on the lattice's length and the block only, so they are computed once per
+    length (a run's wake grows to max_rows, then keeps it): the same arrays every call."""
     last = min(last, n_rows)
     ahead = []  # group starts ahead of the block, walking from it towards line 1
     line = first - 1
@@ -121,5 +132,6 @@ def far_field(nodes: np.ndarray, gamma: np.ndarray, first: int, last: int,
     starts = np.array([0] * (first > 0) + ahead[::-1] + list(range(first, last + 1)) + behind
                       + [n_rows] * (last < n_rows))
     sizes = np.diff(np.append(starts, n_rows + 1))
-    coarse_nodes = np.add.reduceat(nodes, starts, axis=0) / sizes[:, None, None]
-    return coarse_nodes, gamma[starts[1:] - 1]
+    starts.setflags(write=False)  # shared between calls through the cache
+    sizes.setflags(write=False)
+    return starts, sizes
