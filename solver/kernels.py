@@ -212,39 +212,22 @@ def ring_influence(points: np.ndarray, normals: np.ndarray, nodes: np.ndarray, c
 @numba.njit(cache=True, error_model="numpy")
 def _ring_normal_influence(px, py, pz, nx, ny, nz, nodes, rc4, mirror, out):
     n_rows, n_cols = nodes.shape[0] - 1, nodes.shape[1] - 1
-    n_images = 2 if mirror else 1
     corners = ((0, 0), (0, 1), (1, 1), (1, 0), (0, 0))  # ring order, as lattice_segments
+    ax, ay, az = np.empty(4), np.empty(4), np.empty(4)
+    bx, by, bz = np.empty(4), np.empty(4), np.empty(4)
+    unit = np.ones(4)
+    ux, uy, uz = np.empty(px.size), np.empty(px.size), np.empty(px.size)
     for i in range(n_rows):
         for j in range(n_cols):
-            r = i * n_cols + j
-            for leg in range(4):
+            for leg in range(4):  # the ring's four legs at unit circulation
                 ia, ja = corners[leg]
                 ib, jb = corners[leg + 1]
-                for image in range(n_images):
-                    sign = 1.0 if image == 0 else -1.0
-                    x0 = nodes[i + ia, j + ja, 0]
-                    y0 = sign * nodes[i + ia, j + ja, 1]
-                    z0 = nodes[i + ia, j + ja, 2]
-                    x1 = nodes[i + ib, j + jb, 0]
-                    y1 = sign * nodes[i + ib, j + jb, 1]
-                    z1 = nodes[i + ib, j + jb, 2]
-                    strength = sign / FOUR_PI
-                    r0x = x1 - x0
-                    r0y = y1 - y0
-                    r0z = z1 - z0
-                    l2 = r0x * r0x + r0y * r0y + r0z * r0z
-                    core = rc4 * l2 * l2
-                    for k in range(px.size):
-                        r1x = px[k] - x0
-                        r1y = py[k] - y0
-                        r1z = pz[k] - z0
-                        r2x = px[k] - x1
-                        r2y = py[k] - y1
-                        r2z = pz[k] - z1
-                        inv1 = 1.0 / math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z + _TINY2)
-                        inv2 = 1.0 / math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z + _TINY2)
-                        vx, vy, vz = _pair(r0x, r0y, r0z, r1x, r1y, r1z, inv1, r2x, r2y, r2z, inv2, strength, core)
-                        out[k, r] += vx * nx[k] + vy * ny[k] + vz * nz[k]
+                ax[leg], ay[leg], az[leg] = nodes[i + ia, j + ja, 0], nodes[i + ia, j + ja, 1], nodes[i + ia, j + ja, 2]
+                bx[leg], by[leg], bz[leg] = nodes[i + ib, j + jb, 0], nodes[i + ib, j + jb, 1], nodes[i + ib, j + jb, 2]
+            for start in range(0, px.size, _BLOCK):  # the generic kernel's blocks, images included
+                _block(start, min(start + _BLOCK, px.size), px, py, pz, ax, ay, az, bx, by, bz, unit, rc4, mirror,
+                       ux, uy, uz)
+            out[:, i * n_cols + j] = ux * nx + uy * ny + uz * nz
 
 
 def ring_normal_influence(points: np.ndarray, normals: np.ndarray, nodes: np.ndarray, core_radius: float,
@@ -252,9 +235,10 @@ def ring_normal_influence(points: np.ndarray, normals: np.ndarray, nodes: np.nda
     """:func:`ring_influence` (``legs="all"``) in one compiled call: every ring's four legs
     (and their mirror images), for the small lattices whose matrix changes at every solve
     (the newest wake row, :meth:`solver.uvlm.UnsteadyVLM.solve` with ``wake.shed_weight``).
-    The same law as every kernel here; it sums legs ring by ring rather than over merged
-    edges, so it agrees with :func:`ring_influence` to round-off (tests/unit/test_kernels.py),
-    not bit for bit; the root legs of a symmetric lattice cancel against their images."""
+    Each ring's legs go through the generic kernel's block (``_block``), ring by ring rather
+    than over merged edges, so it agrees with :func:`ring_influence` to round-off
+    (tests/unit/test_kernels.py), not bit for bit; the root legs of a symmetric lattice
+    cancel against their images."""
     pts = np.ascontiguousarray(np.asarray(points, dtype=np.float64).reshape(-1, 3))
     nrm = np.ascontiguousarray(np.asarray(normals, dtype=np.float64).reshape(-1, 3))
     lattice = np.ascontiguousarray(nodes, dtype=np.float64)

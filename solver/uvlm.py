@@ -294,7 +294,7 @@ class UnsteadyVLM:
         rhs = -np.einsum("ijk,ijk->ij", q, pl.normals).ravel()
         shed = self.settings.shed_weight if (_steady_wake is None and self.wake.n_rows) else 0.0
         if shed:
-            gamma, wake_velocity = self._solve_with_newest_row(pl, rhs, wake_velocity, shed, _influence_lu or self._lu)
+            gamma, wake_velocity = self._solve_with_newest_row(pl, rhs, wake_velocity, shed)
         else:
             gamma = scipy.linalg.lu_solve(_influence_lu or self._lu, rhs, check_finite=False).reshape(self.gamma_previous.shape)
         gamma_previous = gamma if _steady_wake is not None else self.gamma_previous
@@ -321,8 +321,8 @@ class UnsteadyVLM:
         return Solution(time=t, kinematics=kin, placement=pl, gamma=gamma, wake_velocity=wake_velocity,
                         pressure=dp, **totals)
 
-    def _solve_with_newest_row(self, pl: Placement, rhs: np.ndarray, wake_velocity: np.ndarray, shed: float,
-                               lu) -> tuple[np.ndarray, np.ndarray]:
+    def _solve_with_newest_row(self, pl: Placement, rhs: np.ndarray, wake_velocity: np.ndarray,
+                               shed: float) -> tuple[np.ndarray, np.ndarray]:
         """Bound circulation with the newest wake row carrying ``(1 - w) G_prev + w G_TE``
         (``w = wake.shed_weight``), where ``G_prev`` is its stored circulation (the previous
         step's trailing-edge value, already in ``rhs`` and ``wake_velocity``) and ``G_TE``
@@ -330,8 +330,8 @@ class UnsteadyVLM:
 
         The system ``(A + w B S) G = rhs + w B G_prev`` (``B``: the newest row's normal
         influence per unit ring circulation, ``S``: the selection of the trailing-edge
-        panels) is solved by the Woodbury identity on the factored rigid-wing matrix ``A``,
-        a rank-``n_span`` update. Returns the circulation and the wake velocity at the
+        panels) is solved by the Woodbury identity on the rigid wing's own matrix ``A``
+        (its factors and inverse), a rank-``n_span`` update. Returns the circulation and the wake velocity at the
         control points with the newest row's final circulation."""
         nodes, gamma_w = self._wake_lattice(pl)
         newest = nodes[:2]
@@ -339,7 +339,7 @@ class UnsteadyVLM:
         n_te = g_prev.size
         te = slice(self.gamma_previous.size - n_te, None)  # the trailing-edge row, row-major last
         update = shed * ring_normal_influence(pl.control_points, pl.normals, newest, self.core_radius, self.symmetric)
-        base = scipy.linalg.lu_solve(lu, rhs + update @ g_prev, check_finite=False)
+        base = scipy.linalg.lu_solve(self._lu, rhs + update @ g_prev, check_finite=False)
         if self._inverse is None:
             # A^-1 B by one small product: LAPACK's solve with a matrix right-hand side costs
             # milliseconds here (measured 4 ms against 20 us for the product, 28 x 7).
