@@ -100,16 +100,22 @@ class VanDerPolWithModes:
         return VectorState(state.time + duration, u)
 
 
-def test_newton_picard_agrees_with_dense_newton():
-    # Same period map, two solvers: dense Newton on the bordered (n+1) system, and
-    # Newton--Picard with a 3-vector subspace (multipliers 1, 0.28, 0.012) and Picard
-    # iteration on the rest (multipliers <= exp(-1.5 T) = 8e-5). Both converge to 1e-11.
+def _van_der_pol_orbit():
+    """The Van der Pol flow with decaying modes, the period map near its LCO, the start
+    ``(x0, period)`` and the orbit by dense Newton to 1e-11."""
     flow = VanDerPolWithModes()
     start = VectorState(0.0, np.concatenate([[0.9, 0.0], np.zeros(8)]))
     near, period, _ = approach_orbit(flow, start, section=1, direction=-1, sample=0.02, transient=60.0, returns=1)
     period_map = FlowPeriodMap(flow, near)
     x0 = period_map.scaled(near)
-    dense = shoot(period_map, x0, period, section=1, method="dense", tol=1e-11)
+    return flow, period_map, x0, period, shoot(period_map, x0, period, section=1, method="dense", tol=1e-11)
+
+
+def test_newton_picard_agrees_with_dense_newton():
+    # Same period map, two solvers: dense Newton on the bordered (n+1) system, and
+    # Newton--Picard with a 3-vector subspace (multipliers 1, 0.28, 0.012) and Picard
+    # iteration on the rest (multipliers <= exp(-1.5 T) = 8e-5). Both converge to 1e-11.
+    flow, period_map, x0, period, dense = _van_der_pol_orbit()
     picard = shoot(period_map, x0, period, section=1, method="newton-picard", subspace=3, tol=1e-11,
                    n_multipliers=4)
     assert picard.period == pytest.approx(dense.period, abs=1e-9)
@@ -132,12 +138,7 @@ def test_ritz_multipliers_on_the_newton_picard_subspace_match_arpack_with_fewer_
     # truncation (2.4e-7, see that test; 1e-6 is four times it), each with an error estimate
     # (condition number x eigen-residual measured on M itself) below the 1e-4 asked, in
     # fewer period maps than ARPACK's.
-    flow = VanDerPolWithModes()
-    start = VectorState(0.0, np.concatenate([[0.9, 0.0], np.zeros(8)]))
-    near, period, _ = approach_orbit(flow, start, section=1, direction=-1, sample=0.02, transient=60.0, returns=1)
-    period_map = FlowPeriodMap(flow, near)
-    x0 = period_map.scaled(near)
-    dense = shoot(period_map, x0, period, section=1, method="dense", tol=1e-11)
+    _, period_map, x0, period, dense = _van_der_pol_orbit()
     ritz = shoot(period_map, x0, period, section=1, method="newton-picard", subspace=3, tol=1e-11,
                  multipliers="ritz")
     arnoldi = shoot(period_map, x0, period, section=1, method="newton-picard", subspace=3, tol=1e-11,

@@ -90,13 +90,17 @@ def test_half_span_with_image_equals_full_span():
         assert float(steady_half[name][0]) == pytest.approx(float(steady_full[name][0]), rel=1e-10)
 
 
-def test_kelvin_circulation_conserved_every_step():
-    # Issue §4e. Bound plus wake circulation is zero strip by strip (to round-off),
-    # and each wake spanwise vortex is exactly the change of the bound circulation
-    # in the step that shed it, also through truncation of the far wake.
+@pytest.mark.parametrize("shed_weight", [0.0, 0.5])
+def test_kelvin_circulation_conserved_every_step(shed_weight):
+    # Issue §4e. Bound plus wake circulation (the newest row at its in-solve circulation)
+    # is zero strip by strip (to round-off), also through truncation of the far wake, and
+    # each row keeps the circulation it had in the accepted solution that shed it. With the
+    # explicit shedding (wake.shed_weight 0) that is the trailing-edge circulation of the
+    # step that shed it, so each wake spanwise vortex is exactly the change of the bound
+    # circulation in that step; with 0.5 the newest row solves with the wing (issue 16).
     wing = RectangularWing(0.27, 1.3, 4, 12)
     dt = 0.27 / 80
-    vlm = UnsteadyVLM(wing, U=20.0, dt=dt, wake=WakeSettings(free_rows=5, max_rows=12))
+    vlm = UnsteadyVLM(wing, U=20.0, dt=dt, wake=WakeSettings(free_rows=5, max_rows=12, shed_weight=shed_weight))
     history = []
     for step in range(30):
         t = step * dt
@@ -106,10 +110,14 @@ def test_kelvin_circulation_conserved_every_step():
         assert np.max(np.abs(bound + wake)) <= 1e-13 * scale
         assert np.max(np.abs(bound)) > 0.1 * scale  # not trivially zero
         history.append(sol.gamma[-1].copy())
-        # Rows carry the trailing-edge circulation of the step that shed them.
-        for k in range(vlm.wake.n_rows):
-            assert np.array_equal(vlm.wake.gamma[k], history[-2 - k])
+        if shed_weight == 0.0:  # rows carry the trailing-edge circulation of the step that shed them
+            for k in range(vlm.wake.n_rows):
+                assert np.array_equal(vlm.wake.gamma[k], history[-2 - k])
+        newest = vlm.newest_row_circulation(sol) if vlm.wake.n_rows else None
         vlm.advance(sol)
+        if newest is not None:
+            assert np.array_equal(vlm.wake.gamma[1], newest)
+        assert np.array_equal(vlm.wake.gamma[0], sol.gamma[-1])  # the new row starts at G_TE
 
 
 def test_state_round_trip_is_bit_identical():
@@ -153,23 +161,3 @@ def test_newest_row_in_the_system_solves_the_dense_system(shed_weight):
     # the newest row's circulation moves towards the new trailing-edge value by w
     newest = vlm.newest_row_circulation(sol)
     np.testing.assert_allclose(newest, gamma_w[0] + shed_weight * (sol.gamma[-1] - gamma_w[0]), rtol=0, atol=0)
-
-
-def test_kelvin_circulation_conserved_with_the_newest_row_in_the_system():
-    """As above, with wake.shed_weight = 0.5: bound plus wake (the newest row at its
-    in-solve circulation) is zero strip by strip, and after each step the row the wing
-    left behind keeps the circulation it had in the accepted solution."""
-    wing = RectangularWing(0.27, 1.3, 4, 12)
-    dt = 0.27 / 80
-    vlm = UnsteadyVLM(wing, U=20.0, dt=dt, wake=WakeSettings(free_rows=5, max_rows=12, shed_weight=0.5))
-    for step in range(30):
-        t = step * dt
-        sol = vlm.solve(t, Kinematics(*pitching(t)))
-        bound, wake = vlm.circulation_budget(sol)
-        scale = np.max(np.abs(sol.gamma))
-        assert np.max(np.abs(bound + wake)) <= 1e-13 * scale
-        newest = vlm.newest_row_circulation(sol) if vlm.wake.n_rows else None
-        vlm.advance(sol)
-        if newest is not None:
-            assert np.array_equal(vlm.wake.gamma[1], newest)
-        assert np.array_equal(vlm.wake.gamma[0], sol.gamma[-1])  # the new row starts at G_TE
