@@ -291,8 +291,8 @@ properties:
         description: >-
           How the first three steps, before Hamming's formulas have their four past values,
           are taken. rk4 (default, decided in issue 16): classical Runge-Kutta 4, local error
-          O(dt^5), so the whole scheme converges at order 4 or better (measured 4.0-4.9 on the
-          linear oscillator, tests/unit/test_integrator.py). paper: MODEL.md §4's Euler /
+          O(dt^5), so the whole scheme converges at the Hamming phase's order 5 (measured
+          5.25, 5.06, 5.01 on the linear oscillator, tests/unit/test_integrator.py). paper: MODEL.md §4's Euler /
           modified-Euler step, then the Adams-Bashforth / Adams-Moulton pairs of orders 3
           and 4; its first step's one-time O(dt^3) error limits the whole scheme to order 3
           (measured 2.94-3.00), docs/coupling.md §3.

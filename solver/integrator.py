@@ -50,7 +50,7 @@ exact starting values the global error is O(dt^5). With the paper's start-up the
 step (modified Euler, local error ``dt^3 y'''/12``) is a one-time O(dt^3) error that no
 later step removes, so the scheme as a whole converges at order 3 on a fixed interval.
 With the RK4 start-up the one-time errors are O(dt^5), and the whole scheme converges at
-order 4 or better (measured on the linear oscillator). For the aeroelastic runs the
+the Hamming phase's order 5 (5.25, 5.06, 5.01 measured on the linear oscillator). For the aeroelastic runs the
 paper's start-up error is a perturbation of the initial condition of order 1e-7 rad at
 the default step; attractors (LCO amplitudes, static branches) do not depend on it.
 """

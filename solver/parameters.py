@@ -363,7 +363,9 @@ class WakeSettings(_Section):
     it, since a run's state must have a bounded size. ``core_radius_fraction`` is the
     Vatistas n = 2 core radius as a fraction of the lattice's smallest panel side;
     :meth:`core_radius` turns it into metres for the kernels. ``lump_ratio`` lumps the
-    frozen rows for their induced velocity (:func:`solver.wake.far_field`; 0: exact).
+    frozen rows for their induced velocity (:func:`solver.wake.far_field`; 0: exact);
+    ``shed_weight`` is the current trailing-edge circulation's weight in the newest row's
+    (0: Katz & Plotkin's explicit shedding; :meth:`solver.uvlm.UnsteadyVLM.solve`).
     """
 
     _path = "wake"
