@@ -29,6 +29,7 @@ import argparse
 import csv
 import math
 import statistics
+import sys
 import time
 from pathlib import Path
 
@@ -37,7 +38,10 @@ import numba
 from analysis.paper.reproduction import refinement_grid, response_labels
 from analysis.response.summary import read_summary
 from solver import CoupledDynamics, Parameters
-from workflow.sweeps import Run, Sweeps, load_config_files
+
+# workflow/ is the Snakefile's code, not an installed package: import it from this checkout.
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from workflow.sweeps import Run, Sweeps, load_config_files  # noqa: E402
 
 DEFAULT_CONFIGS = ("config/config.yaml", "config/workflow.yaml")
 #: Per-job start-up (CPU s): importing numpy, numba, xarray and the solver (docs/performance.md).

@@ -6,7 +6,9 @@ UVLM-alone figures) runs once, in a copy of the repository in a temporary direct
 the other checks are dry runs (``snakemake -n``) on that copy, so that they stay cheap.
 The killed-job check uses a second copy and two long strip runs in one batch; the
 killed-sweep check (issue 13 §5) a third copy, killed three times and resumed, against the
-uninterrupted run of the first.
+uninterrupted run of the first. That check makes the bifurcation and gust aggregates only
+(:data:`RESUME_TARGETS`: batches, a checkpoint and its refinement rounds), not the whole
+DAG: the whole DAG a second time put 5.5 of the 15 minutes of CI on the shared worker.
 """
 
 from __future__ import annotations
@@ -308,14 +310,21 @@ def _finished_outputs(workdir: Path) -> dict[Path, tuple[int, int]]:
     return stamps
 
 
+#: What the killed and resumed sweep makes: the quick DAG's bifurcation sweep (batched strip
+#: runs, the coarse summary, the refinement checkpoint and its rounds) and the gust sweep,
+#: about a third of the quick DAG's cost, and the effective config.
+RESUME_TARGETS = ["results/analysis/bifurcation.nc", "results/analysis/gust.nc", "results/config.yaml"]
+
+
 def test_a_sweep_killed_three_times_and_resumed_equals_the_uninterrupted_run(quick_workflow, tmp_path):
-    """`kill -9` of Snakemake and its jobs at ~20 %, ~50 % and ~80 % of the quick DAG, each
-    time with a job running, then the resume a user would type: `snakemake --unlock` (the
-    killed Snakemake's lock refuses a new call, shown at the first kill) and the same command
-    again. No file a finished job made is made again (same inode and mtime at the end), the
-    resumed DAG is complete, and its datasets equal the uninterrupted run's, provenance aside."""
+    """`kill -9` of Snakemake and its jobs at ~20 %, ~50 % and ~80 % of the jobs that make
+    :data:`RESUME_TARGETS`, each time with a job running, then the resume a user would type:
+    `snakemake --unlock` (the killed Snakemake's lock refuses a new call, shown at the first
+    kill) and the same command again. No file a finished job made is made again (same inode
+    and mtime at the end), the resumed DAG is complete, and its datasets equal the
+    uninterrupted quick DAG's, provenance aside."""
     workdir = copy_repository(tmp_path / "repo")
-    command = ["--cores", "2", *QUICK]
+    command = [*RESUME_TARGETS, "--cores", "2", *QUICK]  # targets first: --configfile takes several values
     done, total, finished = 0, None, {}
     for call, share in enumerate(KILL_AT):
         log = tmp_path / f"call{call}.log"
@@ -347,7 +356,7 @@ def test_a_sweep_killed_three_times_and_resumed_equals_the_uninterrupted_run(qui
             refused = snakemake(workdir, *command, check=False)
             assert refused.returncode != 0 and "cannot be locked" in refused.stdout + refused.stderr, \
                 (refused.stdout + refused.stderr)[-3000:]
-        snakemake(workdir, "--unlock", *QUICK)
+        snakemake(workdir, *RESUME_TARGETS, "--unlock", *QUICK)
     snakemake(workdir, *command)  # the last resume runs to the end
 
     after = _finished_outputs(workdir)
@@ -356,15 +365,15 @@ def test_a_sweep_killed_three_times_and_resumed_equals_the_uninterrupted_run(qui
     runs = [path for path in finished if path.parts[1] == "runs" and path.suffix == ".nc"]
     assert len(runs) >= 10, runs  # the check is not empty: most run files were made before the last kill
     assert not incomplete_outputs(workdir)
-    again = snakemake(workdir, "-n", *QUICK)
+    again = snakemake(workdir, *RESUME_TARGETS, "-n", *QUICK)
     assert "Nothing to be done" in again.stdout + again.stderr, planned_jobs(again.stdout)
     # The reference also holds what other tests made from it (basins, the report): compare
-    # what the resumed DAG made, which is everything `all` needs (nothing to be done).
+    # what the resumed DAG made, which is everything the targets need (nothing to be done).
     datasets = sorted(path.relative_to(workdir) for path in (workdir / "results").rglob("*.nc"))
-    assert datasets and all((quick_workflow / path).is_file() for path in datasets), datasets
+    assert all(Path(target) in datasets for target in RESUME_TARGETS if target.endswith(".nc")), datasets
+    assert all((quick_workflow / path).is_file() for path in datasets), datasets
     assert_same_datasets(quick_workflow, workdir, datasets)
-    for table in ("reproduction.csv", "config.yaml"):
-        assert (workdir / "results" / table).read_text() == (quick_workflow / "results" / table).read_text(), table
+    assert (workdir / "results/config.yaml").read_text() == (quick_workflow / "results/config.yaml").read_text()
 
 
 # ----------------------------------------------------------------------------- bad configs
