@@ -343,12 +343,54 @@ def _lattice_velocity_parallel(px, py, pz, nx, ny, nz, span_g, chord_g, first_co
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _lattice_velocity_serial(px, py, pz, nx, ny, nz, span_g, chord_g, first_col, rc, mirror, ux, uy, uz):
-    n_blocks = (px.size + _BLOCK - 1) // _BLOCK
+def _edge_circulations(gamma):
+    """The circulation of every lattice edge from the ring circulations ``gamma`` (R, N):
+    spanwise edges (R+1, N), ``G[i] - G[i-1]``, and chordwise edges (R, N+1),
+    ``G[:, j-1] - G[:, j]``, with zero circulation outside the lattice. The same
+    subtractions, in the same order, as differencing the zero-padded array."""
+    n_rows, n_cols = gamma.shape
+    span_g = np.empty((n_rows + 1, n_cols))
+    chord_g = np.empty((n_rows, n_cols + 1))
+    for j in range(n_cols):
+        span_g[0, j] = gamma[0, j] - 0.0
+        for i in range(1, n_rows):
+            span_g[i, j] = gamma[i, j] - gamma[i - 1, j]
+        span_g[n_rows, j] = 0.0 - gamma[n_rows - 1, j]
+    for i in range(n_rows):
+        chord_g[i, 0] = 0.0 - gamma[i, 0]
+        for j in range(1, n_cols):
+            chord_g[i, j] = gamma[i, j - 1] - gamma[i, j]
+        chord_g[i, n_cols] = gamma[i, n_cols - 1] - 0.0
+    return span_g, chord_g
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _lattice_velocity_points(points, nodes, gamma, first_col, rc, mirror):
+    """The serial kernel with its set-up compiled too: ``points`` (M, 3), ``nodes``
+    (R+1, N+1, 3), ``gamma`` (R, N) in, velocity (M, 3) out. The per-call set-up (edge
+    circulations, coordinate arrays) cost more than the kernel itself on the small
+    lattices of a coupled step's solves (issue 16: measured 37 us a call in NumPy)."""
+    span_g, chord_g = _edge_circulations(gamma)
+    px = np.ascontiguousarray(points[:, 0])
+    py = np.ascontiguousarray(points[:, 1])
+    pz = np.ascontiguousarray(points[:, 2])
+    nx = np.ascontiguousarray(nodes[:, :, 0])
+    ny = np.ascontiguousarray(nodes[:, :, 1])
+    nz = np.ascontiguousarray(nodes[:, :, 2])
+    m = px.size
+    ux = np.empty(m)
+    uy = np.empty(m)
+    uz = np.empty(m)
+    n_blocks = (m + _BLOCK - 1) // _BLOCK
     for block in range(n_blocks):
         start = block * _BLOCK
-        _lattice_block(start, min(start + _BLOCK, px.size), px, py, pz, nx, ny, nz, span_g, chord_g, first_col,
+        _lattice_block(start, min(start + _BLOCK, m), px, py, pz, nx, ny, nz, span_g, chord_g, first_col,
                        rc**4, mirror, ux, uy, uz)
+    out = np.empty((m, 3))
+    out[:, 0] = ux
+    out[:, 1] = uy
+    out[:, 2] = uz
+    return out
 
 
 def lattice_velocity(points: np.ndarray, nodes: np.ndarray, gamma: np.ndarray, core_radius: float,
@@ -357,21 +399,23 @@ def lattice_velocity(points: np.ndarray, nodes: np.ndarray, gamma: np.ndarray, c
     (R+1, N+1, 3), ring circulations ``gamma`` (R, N), Vatistas n = 2 core ``core_radius``
     (m, > 0); ``symmetric`` adds the mirror image about ``y = 0`` (and drops the root
     column's chordwise edges, which cancel against it). The same velocity as
-    :func:`induced_velocity` on :func:`lattice_segments`, about twice as fast."""
+    :func:`induced_velocity` on :func:`lattice_segments`, about twice as fast. Serial
+    and parallel paths give the same bits (one thread per block of points, each summed
+    in the same order)."""
     if not core_radius > 0.0:
         raise ValueError(f"core_radius must be > 0 m, got {core_radius!r}")
     n_rows, n_cols = gamma.shape
-    padded = np.zeros((n_rows + 2, n_cols + 2))
-    padded[1:-1, 1:-1] = gamma
-    span_g = np.ascontiguousarray(padded[1:, 1:-1] - padded[:-1, 1:-1])   # (R+1, N)
-    chord_g = np.ascontiguousarray(padded[1:-1, :-1] - padded[1:-1, 1:])  # (R, N+1)
-    p = np.ascontiguousarray(np.asarray(points, dtype=np.float64).reshape(-1, 3).T)
+    flat = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     n = np.asarray(nodes, dtype=np.float64)
+    g = np.asarray(gamma, dtype=np.float64)
+    pairs = flat.shape[0] * ((n_rows + 1) * n_cols + n_rows * (n_cols + 1))
+    if not (pairs > PARALLEL_THRESHOLD and numba.get_num_threads() > 1):
+        return _lattice_velocity_points(flat, n, g, 1 if symmetric else 0, float(core_radius),
+                                        bool(symmetric)).reshape(np.shape(points))
+    span_g, chord_g = _edge_circulations(g)
+    p = np.ascontiguousarray(flat.T)
     nx, ny, nz = (np.ascontiguousarray(n[..., c]) for c in range(3))
     out = np.empty_like(p)
-    pairs = p.shape[1] * (span_g.size + chord_g.size)
-    parallel = numba.get_num_threads() > 1 and pairs > PARALLEL_THRESHOLD
-    kernel = _lattice_velocity_parallel if parallel else _lattice_velocity_serial
-    kernel(p[0], p[1], p[2], nx, ny, nz, span_g, chord_g, 1 if symmetric else 0, float(core_radius),
-           bool(symmetric), out[0], out[1], out[2])
+    _lattice_velocity_parallel(p[0], p[1], p[2], nx, ny, nz, span_g, chord_g, 1 if symmetric else 0,
+                               float(core_radius), bool(symmetric), out[0], out[1], out[2])
     return out.T.reshape(np.shape(points))

@@ -31,6 +31,7 @@ All loads are for the whole wing (a symmetric half is doubled).
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 __all__ = ["panel_pressure", "integrate_loads"]
@@ -44,14 +45,35 @@ def panel_pressure(gamma: np.ndarray, gamma_previous: np.ndarray, dt: float, q_v
     ``q_velocity`` (n_chord, n_half, 3): kinematic + wake-induced velocity at the control
     points (m/s). ``gamma_previous`` is the circulation one step ``dt`` (s) earlier.
     """
-    d_chord = np.diff(gamma, axis=0, prepend=0.0)
-    # Spanwise neighbours: image (same value) at a symmetric root, zero past a tip.
-    left = np.concatenate((gamma[:, :1] if symmetric else np.zeros_like(gamma[:, :1]), gamma[:, :-1]), axis=1)
-    right = np.concatenate((gamma[:, 1:], np.zeros_like(gamma[:, :1])), axis=1)
-    d_span = 0.5 * (right - left)  # mean of backward and forward differences
-    q_c = np.einsum("ijk,ijk->ij", q_velocity, chord_tangent)
-    q_s = np.einsum("ijk,ijk->ij", q_velocity, span_tangent)
-    return rho * (q_c * d_chord / chord_length + q_s * d_span / span_length + (gamma - gamma_previous) / dt)
+    return _panel_pressure(gamma, gamma_previous, float(dt), q_velocity, chord_tangent, span_tangent, chord_length,
+                           span_length, float(rho), bool(symmetric))
+
+
+# Compiled: a coupled step solves twice, and on the 4 x 14 default lattice the NumPy form of
+# these two functions (a dozen small array operations each) cost 0.2 ms a solve, about a
+# fifth of the step (issue 16, docs/performance.md "per-solve overhead").
+@numba.njit(cache=True, error_model="numpy")
+def _panel_pressure(gamma, gamma_previous, dt, q, chord_tangent, span_tangent, chord_length, span_length, rho,
+                    symmetric):
+    n_chord, n_half = gamma.shape
+    dp = np.empty((n_chord, n_half))
+    for i in range(n_chord):
+        for j in range(n_half):
+            d_chord = gamma[i, j] - (gamma[i - 1, j] if i > 0 else 0.0)
+            # Spanwise neighbours: image (same value) at a symmetric root, zero past a tip.
+            if j > 0:
+                left = gamma[i, j - 1]
+            else:
+                left = gamma[i, 0] if symmetric else 0.0
+            right = gamma[i, j + 1] if j < n_half - 1 else 0.0
+            d_span = 0.5 * (right - left)  # mean of backward and forward differences
+            q_c = q[i, j, 0] * chord_tangent[i, j, 0] + q[i, j, 1] * chord_tangent[i, j, 1] \
+                + q[i, j, 2] * chord_tangent[i, j, 2]
+            q_s = q[i, j, 0] * span_tangent[i, j, 0] + q[i, j, 1] * span_tangent[i, j, 1] \
+                + q[i, j, 2] * span_tangent[i, j, 2]
+            dp[i, j] = rho * (q_c * d_chord / chord_length[i, j] + q_s * d_span / span_length[i, j]
+                              + (gamma[i, j] - gamma_previous[i, j]) / dt)
+    return dp
 
 
 def integrate_loads(dp: np.ndarray, gamma: np.ndarray, gamma_previous: np.ndarray, dt: float,
@@ -68,17 +90,34 @@ def integrate_loads(dp: np.ndarray, gamma: np.ndarray, gamma_previous: np.ndarra
     ``moment_point``, positive nose up). The x-force of a panel is its drag (normal
     force tilt plus suction), the z-force its normal force's z-component.
     """
+    lift, drag, normal_force, moment = _integrate_loads(dp, gamma, gamma_previous, float(dt), normal_wash, normals,
+                                                        body_z, areas, span_length, force_points, moment_point,
+                                                        float(rho))
     factor = 2.0 if symmetric else 1.0
-    force = (dp * areas)[..., None] * normals                                  # (nc, nh, 3)
-    d_chord = np.diff(gamma, axis=0, prepend=0.0)
-    drag_panel = rho * (-normal_wash * d_chord * span_length
-                        + (gamma - gamma_previous) / dt * areas * normals[..., 0])
-    arm = force_points - moment_point
-    # y-moment (r x F)_y = r_z F_x - r_x F_z of the panel forces.
-    moment = np.sum(arm[..., 2] * drag_panel - arm[..., 0] * force[..., 2])
-    return {
-        "lift": factor * float(force[..., 2].sum()),
-        "drag": factor * float(drag_panel.sum()),
-        "normal_force": factor * float(np.einsum("ijk,k->ij", force, body_z).sum()),
-        "moment": factor * float(moment),
-    }
+    return {"lift": factor * lift, "drag": factor * drag, "normal_force": factor * normal_force,
+            "moment": factor * moment}
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _integrate_loads(dp, gamma, gamma_previous, dt, normal_wash, normals, body_z, areas, span_length, force_points,
+                     moment_point, rho):
+    """The half's (or whole wing's) lift, drag, normal force and y-moment, summed panel by
+    panel in row-major order."""
+    lift = drag = normal_force = moment = 0.0
+    n_chord, n_half = dp.shape
+    for i in range(n_chord):
+        for j in range(n_half):
+            f = dp[i, j] * areas[i, j]
+            fx = f * normals[i, j, 0]
+            fy = f * normals[i, j, 1]
+            fz = f * normals[i, j, 2]
+            d_chord = gamma[i, j] - (gamma[i - 1, j] if i > 0 else 0.0)
+            drag_panel = rho * (-normal_wash[i, j] * d_chord * span_length[i, j]
+                                + (gamma[i, j] - gamma_previous[i, j]) / dt * areas[i, j] * normals[i, j, 0])
+            # y-moment (r x F)_y = r_z F_x - r_x F_z of the panel forces.
+            moment += (force_points[i, j, 2] - moment_point[2]) * drag_panel \
+                - (force_points[i, j, 0] - moment_point[0]) * fz
+            lift += fz
+            drag += drag_panel
+            normal_force += fx * body_z[0] + fy * body_z[1] + fz * body_z[2]
+    return lift, drag, normal_force, moment

@@ -20,6 +20,7 @@ import math
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
+import numba
 import numpy as np
 import scipy.linalg
 import xarray as xr
@@ -58,10 +59,13 @@ class Kinematics:
     alpha_dot: float = 0.0
 
     def __post_init__(self) -> None:
-        for name in ("h", "h_dot", "alpha", "alpha_dot"):
-            value = getattr(self, name)
-            if not math.isfinite(value):
-                raise ValueError(f"{name} must be finite, got {value!r}")
+        # one test on the common path (two per coupled step), the name only on failure
+        if not (math.isfinite(self.h) and math.isfinite(self.h_dot) and math.isfinite(self.alpha)
+                and math.isfinite(self.alpha_dot)):
+            for name in ("h", "h_dot", "alpha", "alpha_dot"):
+                value = getattr(self, name)
+                if not math.isfinite(value):
+                    raise ValueError(f"{name} must be finite, got {value!r}")
 
 
 def _check_finite_positive(name: str, value: float) -> float:
@@ -104,6 +108,55 @@ class Solution:
     drag: float                  # N (induced, with leading-edge suction)
     normal_force: float          # N
     moment: float                # N m about the moment point, nose up
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _moved(points, ca, sa, pivot, h):
+    """``points`` (..., 3) in the body frame, rotated by the pitch (cosine ``ca``, sine
+    ``sa``) about the axis ``x = pivot`` and lowered by the plunge ``h`` (m, down)."""
+    flat = points.reshape(-1, 3)
+    out = np.empty_like(flat)
+    for n in range(flat.shape[0]):
+        rx = flat[n, 0] - pivot
+        out[n, 0] = ca * rx + sa * flat[n, 2] + pivot
+        out[n, 1] = flat[n, 1]
+        out[n, 2] = ca * flat[n, 2] - sa * rx - h
+    return out.reshape(points.shape)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _turned(vectors, ca, sa):
+    """``vectors`` (..., 3) rotated by the pitch, about +y."""
+    flat = vectors.reshape(-1, 3)
+    out = np.empty_like(flat)
+    for n in range(flat.shape[0]):
+        out[n, 0] = ca * flat[n, 0] + sa * flat[n, 2]
+        out[n, 1] = flat[n, 1]
+        out[n, 2] = ca * flat[n, 2] - sa * flat[n, 0]
+    return out.reshape(vectors.shape)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _rigid_placement(ring_nodes, control_points, normals, chord_tangent, span_tangent, force_points, pivot,
+                     moment_x, h, h_dot, alpha, alpha_dot):
+    """The body-frame lattice placed at the wing state: the fields of :class:`Placement`,
+    in its order. One compiled call: the NumPy form (seven small products and a dozen
+    allocations) cost about 0.1 ms a solve (issue 16)."""
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    cps = _moved(control_points, ca, sa, pivot, h)
+    # Rigid-body velocity: plunge (down is -z) plus omega x r with omega = (0, alpha_dot, 0),
+    # r from the pivot (pivot, 0, -h).
+    velocity = np.empty_like(cps)
+    flat_cps = cps.reshape(-1, 3)
+    flat_velocity = velocity.reshape(-1, 3)
+    for n in range(flat_cps.shape[0]):
+        flat_velocity[n, 0] = alpha_dot * (flat_cps[n, 2] + h)
+        flat_velocity[n, 1] = 0.0
+        flat_velocity[n, 2] = -h_dot - alpha_dot * (flat_cps[n, 0] - pivot)
+    body_z = np.array([sa, 0.0, ca])
+    moment_point = _moved(np.array([moment_x, 0.0, 0.0]), ca, sa, pivot, h)
+    return (_moved(ring_nodes, ca, sa, pivot, h), cps, _turned(normals, ca, sa), _turned(chord_tangent, ca, sa),
+            _turned(span_tangent, ca, sa), _moved(force_points, ca, sa, pivot, h), velocity, body_z, moment_point)
 
 
 class UnsteadyVLM:
@@ -165,14 +218,20 @@ class UnsteadyVLM:
         span_vec = 0.5 * ((panel[:-1, 1:] - panel[:-1, :-1]) + (panel[1:, 1:] - panel[1:, :-1]))
         self._chord_length = np.linalg.norm(chord_vec, axis=-1)
         self._span_length = np.linalg.norm(span_vec, axis=-1)
-        self._chord_tangent = chord_vec / self._chord_length[..., None]
-        self._span_tangent = span_vec / self._span_length[..., None]
-        self._force_points = 0.5 * (ring[:-1, :-1] + ring[:-1, 1:])
+        self._chord_tangent = np.ascontiguousarray(chord_vec / self._chord_length[..., None])
+        self._span_tangent = np.ascontiguousarray(span_vec / self._span_length[..., None])
+        self._force_points = np.ascontiguousarray(0.5 * (ring[:-1, :-1] + ring[:-1, 1:]))
+        self._body_ring_nodes = np.ascontiguousarray(ring, dtype=np.float64)
+        self._body_control_points = np.ascontiguousarray(wing.control_points, dtype=np.float64)
+        self._body_normals = np.ascontiguousarray(wing.normals, dtype=np.float64)
 
         # The wing's own influence is invariant under rigid motion: factor it once.
         cps, normals = wing.control_points, wing.normals
         self._influence = ring_influence(cps, normals, ring, self.core_radius, self.symmetric)
         self._lu = scipy.linalg.lu_factor(self._influence)
+        # LAPACK's getrs on those factors, as scipy.linalg.lu_solve calls it (the same bits),
+        # without lu_solve's checks, which cost 60 us a solve against the solve's 5 us.
+        self._getrs = scipy.linalg.get_lapack_funcs("getrs", (self._lu[0],))
         self._inverse: np.ndarray | None = None  # A^-1, built on first use (wake.shed_weight > 0)
         self._trailing_wash = ring_influence(cps, normals, ring, self.core_radius, self.symmetric,
                                              legs="trailing")
@@ -185,31 +244,9 @@ class UnsteadyVLM:
     # ------------------------------------------------------------------ geometry
     def placement(self, kin: Kinematics) -> Placement:
         """Inertial lattice at wing state ``kin``."""
-        ca, sa = math.cos(kin.alpha), math.sin(kin.alpha)
-        rotation = np.array([[ca, 0.0, sa], [0.0, 1.0, 0.0], [-sa, 0.0, ca]])
-        pivot = np.array([self.pivot, 0.0, 0.0])
-        shift = pivot + np.array([0.0, 0.0, -kin.h])
-
-        def move(points: np.ndarray) -> np.ndarray:
-            return (points - pivot) @ rotation.T + shift
-
-        def turn(vectors: np.ndarray) -> np.ndarray:
-            return vectors @ rotation.T
-
-        w = self.wing
-        cps = move(w.control_points)
-        arm = cps - shift  # from the pivot
-        # Rigid-body velocity: plunge (down is -z) plus omega x r with omega = (0, alpha_dot, 0).
-        velocity = np.empty_like(cps)
-        velocity[..., 0] = kin.alpha_dot * arm[..., 2]
-        velocity[..., 1] = 0.0
-        velocity[..., 2] = -kin.h_dot - kin.alpha_dot * arm[..., 0]
-        return Placement(
-            ring_nodes=move(w.ring_nodes), control_points=cps, normals=turn(w.normals),
-            chord_tangent=turn(self._chord_tangent), span_tangent=turn(self._span_tangent),
-            force_points=move(self._force_points), body_velocity=velocity,
-            body_z=rotation[:, 2].copy(), moment_point=move(np.array([self.moment_point, 0.0, 0.0])),
-        )
+        return Placement(*_rigid_placement(self._body_ring_nodes, self._body_control_points, self._body_normals,
+                                           self._chord_tangent, self._span_tangent, self._force_points, self.pivot,
+                                           self.moment_point, kin.h, kin.h_dot, kin.alpha, kin.alpha_dot))
 
     def _external(self, points: np.ndarray, t: float) -> np.ndarray:
         if self.external_velocity is None:
@@ -250,12 +287,13 @@ class UnsteadyVLM:
         rows induce as the settings' ``lump_ratio`` lumps them for the first block of free
         node lines (the frozen rows behind it, at the defaults).
         """
-        nodes, gamma = self._wake_lattice(placement)
         if rows == "newest":
             # Lines 0 and 1 are never lumped (solver.wake.far_field keeps line 0, the first
             # block's lines and groups of one unchanged, bit for bit): skip the lumping,
-            # which this per-iteration call would otherwise pay for in full.
-            return self._lattice_velocity(placement.control_points, nodes[:2], gamma[:1])
+            # and the copy of the whole wake, which this per-solve call would pay for.
+            nodes, gamma = self.wake.lattice(placement.trailing_edge, rows=1)
+            return self._lattice_velocity(placement.control_points, nodes, gamma)
+        nodes, gamma = self._wake_lattice(placement)
         blocks = self._target_blocks(nodes.shape[0])
         nodes, gamma = self._inducing_lattice(nodes, gamma, blocks[0] if blocks else (0, 0))
         if rows == "older":
@@ -296,7 +334,7 @@ class UnsteadyVLM:
         if shed:
             gamma, wake_velocity = self._solve_with_newest_row(pl, rhs, wake_velocity, shed)
         else:
-            gamma = scipy.linalg.lu_solve(_influence_lu or self._lu, rhs, check_finite=False).reshape(self.gamma_previous.shape)
+            gamma = self._solve_influence(rhs, _influence_lu).reshape(self.gamma_previous.shape)
         gamma_previous = gamma if _steady_wake is not None else self.gamma_previous
         if _steady_wake is not None:
             # A steady wake carries the trailing-edge circulation to infinity.
@@ -321,6 +359,15 @@ class UnsteadyVLM:
         return Solution(time=t, kinematics=kin, placement=pl, gamma=gamma, wake_velocity=wake_velocity,
                         pressure=dp, **totals)
 
+    def _solve_influence(self, rhs: np.ndarray, factors=None) -> np.ndarray:
+        """``A^-1 rhs`` from the LU factors of the wing's matrix (or ``factors``, another
+        matrix's ``scipy.linalg.lu_factor``)."""
+        lu, piv = self._lu if factors is None else factors
+        x, info = self._getrs(lu, piv, rhs)
+        if info != 0:
+            raise ValueError(f"LAPACK getrs: illegal value in argument {-info}")
+        return x
+
     def _solve_with_newest_row(self, pl: Placement, rhs: np.ndarray, wake_velocity: np.ndarray,
                                shed: float) -> tuple[np.ndarray, np.ndarray]:
         """Bound circulation with the newest wake row carrying ``(1 - w) G_prev + w G_TE``
@@ -339,7 +386,7 @@ class UnsteadyVLM:
         n_te = g_prev.size
         te = slice(self.gamma_previous.size - n_te, None)  # the trailing-edge row, row-major last
         update = shed * ring_normal_influence(pl.control_points, pl.normals, newest, self.core_radius, self.symmetric)
-        base = scipy.linalg.lu_solve(self._lu, rhs + update @ g_prev, check_finite=False)
+        base = self._solve_influence(rhs + update @ g_prev)
         if self._inverse is None:
             # A^-1 B by one small product: LAPACK's solve with a matrix right-hand side costs
             # milliseconds here (measured 4 ms against 20 us for the product, 28 x 7).

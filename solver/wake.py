@@ -74,10 +74,12 @@ class Wake:
     def n_rows(self) -> int:
         return self.gamma.shape[0]
 
-    def lattice(self, trailing_edge: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def lattice(self, trailing_edge: np.ndarray, rows: int | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Ring lattice ``(nodes (n_rows+1, n_y, 3), gamma (n_rows, n_y-1))`` with the
-        newest row attached to ``trailing_edge`` (n_y, 3)."""
-        return np.concatenate((trailing_edge[None], self.nodes), axis=0), self.gamma
+        newest row attached to ``trailing_edge`` (n_y, 3); ``rows``: only the newest
+        ``rows`` rows (fewer if the wake is shorter), without copying the others."""
+        nodes, gamma = (self.nodes, self.gamma) if rows is None else (self.nodes[:rows], self.gamma[:rows])
+        return np.concatenate((trailing_edge[None], nodes), axis=0), gamma
 
     def shed(self, moved_nodes: np.ndarray, trailing_edge_gamma: np.ndarray, settings: WakeSettings) -> None:
         """Accept a step: ``moved_nodes`` (n_rows+1, n_y, 3) are the convected lattice nodes

@@ -7,3 +7,10 @@ rerun-incomplete: true        # a job killed mid-way is run again, not trusted
 keep-going: true              # one failed run does not stop the others
 printshellcmds: false         # command lines are in each rule's log and in each run file
 show-failed-logs: true
+# Snakemake's job-rate limiter (default 100/1s) re-runs the job selection one `timespan` after
+# every selection, and every finished job starts another such chain of timers: after n
+# jobs, n selections a second, each stat-ing every ready job's inputs. On the full default
+# the Snakemake process itself used 42 % of a core after 90 jobs, and more as jobs finish
+# (issue 16, docs/performance.md "Snakemake's own CPU"). A job still starts the moment
+# another ends; with an hour as the timespan, the chains fire once an hour.
+max-jobs-per-timespan: "10000/1h"
