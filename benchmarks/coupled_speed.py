@@ -9,10 +9,15 @@
 4. The default sweep estimate: 1e6 steps on 2 cores.
 
 Writes benchmarks/out/coupled_speed.json. Run: python benchmarks/coupled_speed.py
+
+``--run-only SECONDS`` times one run of that length alone and prints its milliseconds per
+step: the number to compare between two checkouts of the project, run alternately in each
+(a code change's A/B; docs/performance.md, "the per-solve overhead, compiled").
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import time
@@ -61,9 +66,22 @@ def coupled_step_cost(params: Parameters, steps: int = 600):
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--run-only", type=float, metavar="SECONDS",
+                        help="time one coupled run of SECONDS at 24 m/s alone; print ms per step")
+    args = parser.parse_args()
+    if args.run_only is not None and not (math.isfinite(args.run_only) and args.run_only > 0):
+        parser.error(f"--run-only must be a finite time > 0 s, got {args.run_only}")
     numba.set_num_threads(1)
     params = Parameters()
     simulate(params, U=U, t_end=0.02)  # load the numba cache
+    if args.run_only is not None:
+        start = time.perf_counter()
+        ds = simulate(params, U=U, t_end=args.run_only)
+        wall = time.perf_counter() - start
+        print(f"{args.run_only:g} s run at {U:g} m/s: {ds.sizes['time']} steps, {wall:.3f} s, "
+              f"{1e3 * wall / ds.sizes['time']:.3f} ms per step ({ds.attrs['status']})")
+        return
     uvlm = uvlm_step_cost(params)
     coupled, iterations, by_count = coupled_step_cost(params)
     start = time.perf_counter()

@@ -160,21 +160,27 @@ def main() -> None:
     for model, seconds in sorted(cost.items()):
         print(f"  {model:6s} {seconds * 1e3:8.3f} ms")
     print()
-    header = f"{'sweep':34s} {'model':6s} {'runs':>5s} {'steps':>11s} {'of which settle-stop':>20s} {'CPU s':>9s}"
+    header = (f"{'sweep':34s} {'model':6s} {'runs':>5s} {'mirrored':>8s} {'steps':>11s} {'of which settle-stop':>20s} "
+              f"{'CPU s':>9s}")
     print(header)
     print("-" * len(header))
     total_cpu = 0.0
     longest = max((r for runs in per_sweep.values() for r in runs), key=lambda r: sweeps.run_steps(r) * cost[r.aero])
     for (sweep, model), runs in sorted(per_sweep.items()):
-        steps = sum(sweeps.run_steps(r) for r in runs)
-        settle = sum(sweeps.run_steps(r) for r in runs if r.settle)
-        jobs = math.ceil(len(runs) / sweeps.runs_per_job)  # batches share one start-up
+        # A lower-branch bifurcation run made as its upper twin's mirror image costs one job's
+        # start-up, not its steps (sweeps.bifurcation.mirror_lower_branch).
+        bifurcation = sweep == "bifurcation" or sweep.startswith(("refinement", "(grid"))
+        simulated = [r for r in runs if not (bifurcation and sweeps.is_mirror_image(r))]
+        images = len(runs) - len(simulated)
+        steps = sum(sweeps.run_steps(r) for r in simulated)
+        settle = sum(sweeps.run_steps(r) for r in simulated if r.settle)
+        jobs = math.ceil(len(simulated) / sweeps.runs_per_job) + images  # batches share one start-up
         cpu = steps * cost[model] + JOB_START_CPU * jobs
         if not sweep.startswith("("):  # a comparison row, not part of the plan
             total_cpu += cpu
-        print(f"{sweep:34s} {model:6s} {len(runs):5d} {steps:11,d} {settle:20,d} {cpu:9.0f}")
+        print(f"{sweep:34s} {model:6s} {len(runs):5d} {images:8d} {steps:11,d} {settle:20,d} {cpu:9.0f}")
     if not refinement_known:
-        print(f"{'refinement':34s} {'':6s} {'?':>5s} {'?':>11s} {'':>20s} {'?':>9s}   (planned after the coarse sweep; "
+        print(f"{'refinement':34s} {'':6s} {'?':>5s} {'?':>8s} {'?':>11s} {'':>20s} {'?':>9s}   (planned after the coarse sweep; "
               "give --summary)")
     print()
     print(f"Jobs not counted in steps, CPU of the last run ({args.results}/benchmarks):")

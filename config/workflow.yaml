@@ -21,6 +21,7 @@ sweeps:
     refine_step: 0.1          # m/s, boundaries located to this by bisection where responses differ; 0 = off
     extended_t_end: 40.0      # s, for the refined points and the coarse runs not settled by t_end
     settle_stop: true         # stop settled runs early (not those figures draw as time histories)
+    mirror_lower_branch: true # the lower branch as the mirror image of the upper (where the model is symmetric)
   dynamics:                   # Fig. 9
     U: [24.0, 25.0, 26.0, 27.0]
     t_end: 100.0

@@ -14,7 +14,8 @@ import sys
 from .cli import run
 
 # Modules that contribute sub-commands, in the order they appear in --help.
-COMMAND_MODULES = ("solver.cli_uvlm", "solver.cli_simulate", "solver.cli_batch", "solver.cli_calibrate")
+COMMAND_MODULES = ("solver.cli_uvlm", "solver.cli_simulate", "solver.cli_batch", "solver.cli_mirror",
+                   "solver.cli_calibrate")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -8,6 +8,8 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
+import numba
+
 
 def run(parser: argparse.ArgumentParser, argv: Sequence[str] | None = None) -> int:
     """Parse ``argv`` and call the chosen command's ``func``; returns its exit code.
@@ -17,10 +19,21 @@ def run(parser: argparse.ArgumentParser, argv: Sequence[str] | None = None) -> i
     """
     args = parser.parse_args(argv)
     try:
+        if getattr(args, "threads", None) is not None:
+            set_threads(args.threads)  # before any kernel runs: a command's --threads
         return int(args.func(args) or 0)
     except ValueError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
+
+
+def set_threads(threads: int) -> None:
+    """Numba threads of the Biot-Savart kernels (at most what numba was started with): a
+    command's ``--threads``, default 1 everywhere, because a sweep runs one job per core and
+    oversubscribed parallel kernels are slower than serial ones (docs/performance.md)."""
+    if isinstance(threads, bool) or not isinstance(threads, int) or threads < 1:
+        raise ValueError(f"--threads must be an integer >= 1; got {threads}")
+    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
 
 
 def output_path(text: str) -> str:

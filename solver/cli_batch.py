@@ -24,7 +24,7 @@ import sys
 import time
 from pathlib import Path
 
-from .cli_simulate import run_settings, set_threads, simulate_to_file
+from .cli_simulate import run_settings, simulate_to_file
 from .parameters import load_manifest
 
 
@@ -46,7 +46,6 @@ def run(args: argparse.Namespace) -> int:
     settings = {name: run_settings(config) for name, config in runs.items()}
     if args.out_dir.exists() and not args.out_dir.is_dir():
         raise ValueError(f"--out-dir {str(args.out_dir)!r} is a file; valid: a folder (made if missing)")
-    set_threads(args.threads)
     args.out_dir.mkdir(parents=True, exist_ok=True)
     batch = "python -m solver " + shlex.join(["simulate-batch", "--manifest", str(args.manifest), "--out-dir",
                                              str(args.out_dir)])

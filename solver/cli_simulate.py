@@ -22,8 +22,6 @@ import shlex
 import sys
 from pathlib import Path
 
-import numba
-
 from .cli import output_path
 from .coupled import checkpoint_run, simulate, write_run
 from .parameters import RunConfig, check_value, load_manifest
@@ -113,13 +111,6 @@ def _run_settings(args: argparse.Namespace) -> dict:
     return settings
 
 
-def set_threads(threads: int) -> None:
-    """Numba threads of the Biot-Savart kernels (at most what numba was started with)."""
-    if threads < 1:
-        raise ValueError(f"--threads must be an integer >= 1; got {threads}")
-    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
-
-
 def simulate_to_file(settings: dict, out: str | Path, *, command: str | None, quiet: bool,
                      checkpoint=None, checkpoint_every: float = 60.0, resume=None) -> int:
     """One run to its netCDF file; the exit code: 0 ok, 1 the run failed (file written,
@@ -144,7 +135,6 @@ def simulate_to_file(settings: dict, out: str | Path, *, command: str | None, qu
 
 def run(args: argparse.Namespace) -> int:
     settings = _run_settings(args)  # every ValueError here: exit 2, nothing written
-    set_threads(args.threads)
     if not args.checkpoint_every > 0:
         raise ValueError(f"--checkpoint-every must be > 0 s; got {args.checkpoint_every}")
     command = "python -m solver " + shlex.join(sys.argv[1:]) if sys.argv[1:] else None

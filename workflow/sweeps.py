@@ -42,6 +42,7 @@ from referencing import Registry, Resource
 
 from solver import parameters as solver_parameters
 from solver.coupled import AERO_MODELS
+from solver.symmetry import asymmetry
 
 ROOT = Path(__file__).resolve().parents[1]
 WORKFLOW_SCHEMA_FILE = ROOT / "workflow" / "schemas" / "config.schema.yaml"
@@ -358,12 +359,20 @@ class Sweeps:
         self.batch_of: dict[Run, str] = {}
         self.batches: dict[tuple[str, str], list[Run]] = {}
         self._named: dict[tuple[str, str], Run] = {}
+        #: Lower-branch bifurcation runs made as the mirror image of their upper twin -> that twin
+        #: (:meth:`mirror_source`; empty when sweeps.bifurcation.mirror_lower_branch is off or the
+        #: runs are not symmetric, :attr:`mirror_off`).
+        self.mirrored: dict[Run, Run] = {}
+        self.mirror_off = self._mirror_off()
+        self._mirror(self.bifurcation_coarse)
         for run in self.static_runs:
+            self._register(run)
+        for run in self.mirrored.values():
             self._register(run)
         for run in self.wake_runs:
             self._named[("wake", run.name)] = run
         if self.runs_per_job > 1:
-            self._make_batches(self.static_runs)
+            self._make_batches(self.simulated(dict.fromkeys(self.static_runs + list(self.mirrored.values()))))
         #: Every analysis setting the commands use: the schema's defaults, then the config's.
         self.analysis_effective = {**{key: node["default"] for key, node in
                                       _load_yaml(ANALYSIS_SCHEMA_FILE)["properties"].items()},
@@ -501,6 +510,49 @@ class Sweeps:
         self.bifurcation_coarse = marked(self.bifurcation_coarse)
         self.gust_runs = marked(self.gust_runs)
         self.stiffness_runs = marked(self.stiffness_runs)
+
+    def _mirror_off(self) -> str | None:
+        """Why the lower branch is simulated rather than mirrored (None: it is mirrored)."""
+        bif = self.sweeps["bifurcation"]
+        if not bif.get("mirror_lower_branch", True):
+            return "sweeps.bifurcation.mirror_lower_branch is false"
+        state = self.base.initial_state
+        if state.h != 0 or state.h_dot != 0 or state.alpha_dot != 0:
+            return ("the branches start from (h, h_dot, +-alpha, alpha_dot) with a nonzero h, h_dot or alpha_dot "
+                    "(initial_state), which are not each other's mirror image")
+        aero = self.aero("bifurcation")
+        return asymmetry(self.run_config(self.bifurcation_coarse[0]).parameters, aero, self.gust0)
+
+    def _mirror(self, runs: Iterable[Run]) -> None:
+        """Record the lower-branch runs among ``runs`` (one sweep's, or one refinement round's)
+        as mirror images of their upper twins: the upper run among ``runs`` with the same speed,
+        model, length and stiffness (whether or not it stops once settled: a full-length twin,
+        one a figure draws, serves a settle-stopped lower run too), else that run made for it."""
+        if self.mirror_off is not None:
+            return
+        runs = list(runs)
+        upper = {(r.aero, r.U, r.t_end, r.k_alpha2, r.gust, r.alpha0, r.h0): r for r in runs if r.branch == 1}
+        for run in runs:
+            if self.is_mirror_image(run):
+                image = run.with_(alpha0=-run.alpha0, h0=-run.h0)
+                key = (image.aero, image.U, image.t_end, image.k_alpha2, image.gust, image.alpha0, image.h0)
+                self.mirrored[run] = upper.get(key, image)
+
+    def is_mirror_image(self, run: Run) -> bool:
+        """Whether a run of the bifurcation sweep (coarse or refined) is made as a mirror image
+        under this config: a lower-branch run without a gust, where mirroring is on."""
+        return self.mirror_off is None and run.branch == -1 and run.gust == 0
+
+    def mirror_source(self, run: Run) -> Run:
+        """The upper-branch run whose mirror image ``run`` is (``ValueError`` if it is simulated)."""
+        try:
+            return self.mirrored[run]
+        except KeyError:
+            raise ValueError(f"{run.aero}/{run.name} is simulated, not a mirror image") from None
+
+    def simulated(self, runs: Iterable[Run]) -> list[Run]:
+        """``runs`` without the mirror images (the runs a simulation job makes)."""
+        return [r for r in runs if r not in self.mirrored]
 
     def _twin_pair(self, U: float) -> tuple[Run, Run]:
         """(reference, twin) at U: the twin starts with its plunge larger by plunge_offset."""
@@ -654,7 +706,9 @@ class Sweeps:
                     batch = []
 
     def run_file(self, run: Run) -> str:
-        """The netCDF file of a run."""
+        """The netCDF file of a run (a mirror image's in the model's ``mirror/`` folder)."""
+        if run in self.mirrored:
+            return f"results/runs/{run.aero}/mirror/{run.name}.nc"
         if run in self.batch_of:
             return f"results/runs/{run.aero}/batch~{self.batch_of[run]}/{run.name}.nc"
         return f"results/runs/{run.aero}/{run.name}.nc"
@@ -691,12 +745,14 @@ class Sweeps:
                 runs.setdefault((canonical(U), int(branch)),
                                 Run(aero, U, int(branch) * self.pitch0, self.plunge0, self.gust0, self.k2_0,
                                     self.bifurcation_extended_t_end, settle=self.bifurcation_settle))
-            for run in runs.values():
+            self._mirror(runs.values())
+            for run in list(runs.values()) + list(self.mirrored.values()):
                 self._register(run)
             if self.runs_per_job > 1:
                 # Each round's new runs are batched among themselves, whatever rounds this call
                 # reads: the batches (and their ids) do not depend on the order of the calls.
-                self._make_batches([r for r in runs.values() if r not in self.batch_of])
+                self._make_batches([r for r in self.simulated(dict.fromkeys([*runs.values(), *self.mirrored.values()]))
+                                    if r not in self.batch_of])
         return [runs[k] for k in sorted(runs)]
 
     # -------------------------------------------------------------------------- the readings study

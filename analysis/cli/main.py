@@ -251,6 +251,10 @@ def build_parser() -> argparse.ArgumentParser:
         prog="python -m analysis",
         description="Response analysis of coupled-wing runs: regimes, LCO peaks, spectra, Poincare sections, "
         "chaos diagnostics. SI units: s, m, rad, Hz.")
+    parser.add_argument("--threads", metavar="N", type=int, default=1,
+                        help="numba threads of the solver's kernels in the commands that run it (floquet, lyapunov, "
+                        "lifetimes, equilibria, stability, basins; default 1, as python -m solver simulate: the "
+                        "workflow runs one job per core, and oversubscribed parallel kernels are slower)")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     set_help = "change an analysis setting, e.g. transient=5 (s), k_max=32; repeatable"
 

@@ -106,6 +106,10 @@ CASES: dict[str, Case] = {
     "solver: a batch without its manifest": Case(
         S, "simulate-batch --manifest missing.yaml --out-dir batch",
         ("run manifest", "'missing.yaml'", "does not exist"), out="batch"),
+    "solver: a polar given to mirror": Case(
+        S, "mirror --run polar.nc --out out.nc", ("--run", "'polar.nc'", "a steady UVLM polar", "a coupled-wing run")),
+    "solver: a missing run to mirror": Case(
+        S, "mirror --run missing.nc --out out.nc", ("--run", "'missing.nc'", "does not exist")),
     # ------------------------------------------------------------------ python -m analysis
     "analysis: a missing run file": Case(
         A, "classify missing.nc --json out.json", ("'missing.nc'", "does not exist", "a coupled-wing run"), out="out.json"),

@@ -140,3 +140,25 @@ def test_simulate_takes_a_manifest_row_and_nothing_else_with_it(tmp_path, capsys
     assert main(["simulate", "--manifest", str(manifest), "--out", out]) == 2
     assert "--manifest and --run go together" in capsys.readouterr().err
     assert not (tmp_path / "x.nc").exists()
+
+
+def test_mirror_writes_the_image_of_a_run_and_refuses_another_kind_of_file(tmp_path, capsys):
+    """`python -m solver mirror` (the workflow's lower bifurcation branch): the image of a
+    strip run equals the simulated run from the mirrored start, bit for bit (the model is odd
+    in the state, tests/unit/test_symmetry.py); a file that is not a run is refused, exit 2."""
+    upper, lower, image = (tmp_path / name for name in ("upper.nc", "lower.nc", "mirror/image.nc"))
+    for alpha, out in ((0.01, upper), (-0.01, lower)):
+        assert main(["simulate", "--quiet", "--aero", "strip", "--set", "U=21", "--set", f"initial_state.alpha={alpha}",
+                     "--t-end", "2", "--out", str(out)]) == 0
+    assert main(["mirror", "--run", str(upper), "--out", str(image)]) == 0
+    with xr.open_dataset(image) as mirrored, xr.open_dataset(lower) as simulated:
+        for name in ("h", "h_dot", "alpha", "alpha_dot", "lift", "moment"):
+            np.testing.assert_array_equal(mirrored[name].values, simulated[name].values)
+        assert mirrored.attrs["mirrored_from"] == str(upper)
+        assert mirrored.attrs["command"].startswith("python -m solver mirror --run")
+    polar = tmp_path / "polar.nc"
+    assert main(["polar", "--aspect-ratio", "2", "--n-chord", "2", "--n-span", "4", "--alpha", "0,2",
+                 "--out", str(polar)]) == 0
+    capsys.readouterr()
+    assert main(["mirror", "--run", str(polar), "--out", str(tmp_path / "bad.nc")]) == 2
+    assert "is a steady UVLM polar" in capsys.readouterr().err and not (tmp_path / "bad.nc").exists()

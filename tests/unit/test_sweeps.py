@@ -4,6 +4,7 @@ and batches, and the messages of a bad config."""
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -122,7 +123,9 @@ def test_a_bad_manifest_names_the_file_and_the_run(tmp_path):
 def test_batches_cover_every_run_once_and_stay_near_runs_per_job(quick):
     assert quick.runs_per_job > 1
     members = [r for runs in quick.batches.values() for r in runs]
-    assert sorted(members) == quick.static_runs
+    # every simulated run once; the mirror images (the lower bifurcation branch) are in none
+    assert sorted(members) == quick.simulated(quick.static_runs)
+    assert quick.mirrored and not set(quick.mirrored) & set(members)
     assert all(1 <= len(runs) <= 2 * quick.runs_per_job for runs in quick.batches.values())
     for (aero, ident), runs in quick.batches.items():
         assert {r.aero for r in runs} == {aero} and len({r.t_end for r in runs}) == 1
@@ -138,7 +141,7 @@ def test_one_more_grid_point_regroups_only_its_own_batch():
     after = Sweeps(with_changes(config, {"sweeps": {"stiffness": {"k_alpha2": [*grid, grid[-1] * 2]}}}))
     changed = set(after.batches) ^ set(before.batches)
     assert 1 <= len(changed) <= 4, changed  # at most the two batches of the new point, old and new id each
-    assert all(after.batch_of[r] == before.batch_of[r] for r in before.bifurcation_coarse)
+    assert all(after.batch_of[r] == before.batch_of[r] for r in before.simulated(before.bifurcation_coarse))
 
 
 def test_the_refinement_plans_add_and_extend_runs_and_batch_them(quick, tmp_path):
@@ -155,7 +158,9 @@ def test_the_refinement_plans_add_and_extend_runs_and_batch_them(quick, tmp_path
     assert [(r.U, r.branch) for r in refined] == [(canonical(first + 0.25), 1), (canonical(first + 0.5), -1)]
     assert all(r.settle and r.t_end == quick.bifurcation_extended_t_end for r in refined)
     for run in refined + extended:
-        assert quick.run_named(run.aero, run.name) == run and run in quick.batch_of
+        # a refined lower-branch run is its upper twin's mirror image: the twin is batched
+        simulated = quick.mirror_source(run) if run in quick.mirrored else run
+        assert quick.run_named(run.aero, run.name) == run and simulated in quick.batch_of
     assert len(final) == len(quick.bifurcation_coarse) + 2
     assert quick.bifurcation_runs(plans[:1]) == [r for r in final if r != refined[1]]
     # a Sweeps made while the chain is under way (a cluster job) finds the rounds already planned
@@ -168,7 +173,36 @@ def test_the_refinement_plans_add_and_extend_runs_and_batch_them(quick, tmp_path
     fresh = Sweeps(sweeps.load_config_files(QUICK_FILES))
     fresh.bifurcation_runs(plans[:1])  # round 1 first, as the chain of checkpoints reads them
     fresh.bifurcation_runs(plans)
-    assert {r: quick.batch_of[r] for r in final} == {r: fresh.batch_of[r] for r in final}
+    simulated = quick.simulated(final) + [quick.mirror_source(r) for r in final if r in quick.mirrored]
+    assert {r: quick.batch_of[r] for r in simulated} == {r: fresh.batch_of[r] for r in simulated}
+
+
+def test_the_lower_branch_is_the_upper_branch_mirrored_where_the_model_is_symmetric(default_config):
+    """sweeps.bifurcation.mirror_lower_branch: each lower-branch run is made from its upper
+    twin (same speed and length; a full-length twin where a figure draws the upper run),
+    unsimulated; every asymmetry of the model, or the switch, turns it off with its reason."""
+    sw = Sweeps(default_config)
+    assert sw.mirror_off is None
+    lower = [r for r in sw.bifurcation_coarse if r.branch == -1]
+    assert set(sw.mirrored) == set(lower)
+    upper = {(r.U, r.t_end): r for r in sw.bifurcation_coarse if r.branch == 1}
+    for run in lower:
+        source = sw.mirror_source(run)
+        assert source == upper[(run.U, run.t_end)] and source.alpha0 == -run.alpha0 and source.h0 == -run.h0
+        assert sw.run_file(run) == f"results/runs/{run.aero}/mirror/{run.name}.nc"
+        assert sw.run_named(run.aero, run.name) == run
+    drawn = [r for r in lower if not sw.mirror_source(r).settle]
+    assert drawn and all(r.settle for r in drawn)  # settle-stopped lower run, full-length twin (Fig. 6)
+    with pytest.raises(ValueError, match="is simulated, not a mirror image"):
+        sw.mirror_source(upper[next(iter(upper))])
+    for changes, reason in (
+            ({"sweeps": {"bifurcation": {"mirror_lower_branch": False}}}, "mirror_lower_branch is false"),
+            ({"initial_state": {"h": 0.001}}, "nonzero h, h_dot or alpha_dot"),
+            ({"k_alpha3": 10.0}, r"odd-index coefficients \(k_alpha3 != 0\)"),
+            ({"lattice": {"camber": "NACA23012"}}, "cambered lattice")):
+        off = Sweeps(with_changes(default_config, changes))
+        assert off.mirrored == {} and re.search(reason, off.mirror_off), off.mirror_off
+        assert all(off.run_file(r).count("/mirror/") == 0 for r in off.bifurcation_coarse)
 
 
 def test_settled_runs_stop_early_but_those_figures_draw_keep_their_length(default_config):

@@ -8,6 +8,8 @@
 # simulate          one coupled-wing run per job: results/runs/AERO/NAME.nc
 # simulate_batch    batching.runs_per_job > 1: that many runs in one process and one job,
 #                   results/runs/AERO/batch~ID/NAME.nc
+# mirror_run        a lower-branch bifurcation run as the mirror image of its upper twin
+#                   (sweeps.bifurcation.mirror_lower_branch): results/runs/AERO/mirror/NAME.nc
 # simulate_wake     a UVLM run that also saves its final state (wake geometry) for Fig. 3
 # uvlm_polar, uvlm_heave   the UVLM alone (Figs. 4 and 5)
 # warm_numba_cache  compiles the numba kernels once, before the fan-out
@@ -123,6 +125,33 @@ rule simulate_batch:
         ENVIRONMENT
     shell:
         "python -m solver simulate-batch --quiet --manifest {input.manifest} --out-dir {output} > {log} 2>&1"
+
+
+rule mirror_run:
+    """A lower-branch bifurcation run as the mirror image (h, alpha) -> (-h, -alpha) of its
+    upper-branch twin, where the model is symmetric (sweeps.bifurcation.mirror_lower_branch;
+    solver.symmetry): the twin's file with the odd variables negated, in about a second."""
+    input:
+        source=lambda wc: run_target(SW.mirror_source(SW.run_named(wc.aero, wc.name))),
+        sources=SOLVER_SOURCES,
+    output:
+        "results/runs/{aero}/mirror/{name}.nc",
+    wildcard_constraints:
+        aero="uvlm|strip|none",
+        name=RUN_NAME_PATTERN,
+    params:
+        run=lambda wc: run_file(SW.mirror_source(SW.run_named(wc.aero, wc.name))),
+    log:
+        "results/logs/simulate/{aero}/mirror/{name}.log",
+    benchmark:
+        "results/benchmarks/simulate/{aero}/mirror/{name}.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+    conda:
+        ENVIRONMENT
+    shell:
+        "python -m solver mirror --run {params.run} --out {output} > {log} 2>&1"
 
 
 rule simulate_wake:

@@ -98,6 +98,19 @@ properties:
           settle_stop:
             $ref: "#/$defs/settle_stop"
             default: true
+          mirror_lower_branch:
+            type: boolean
+            default: true
+            units: "1"
+            description: >-
+              Make each lower-branch run (-|initial_state.alpha|) as the mirror image
+              (h, alpha) -> (-h, -alpha) of its upper-branch twin (python -m solver mirror,
+              solver.symmetry) instead of simulating it, which halves the sweep's cost. The
+              equations are odd in the state, so the image is the run from the mirrored start
+              to the round-off of the simulation itself. Applies only where that holds: no
+              odd-index stiffness coefficient (k_h1, k_h3, k_alpha1, k_alpha3), no gust, a flat
+              UVLM lattice, and initial h, h_dot, alpha_dot zero; otherwise both branches are
+              simulated whatever this says. false simulates both.
           aero:
             $ref: "#/$defs/aero"
       dynamics:
