@@ -9,8 +9,9 @@ printshellcmds: false         # command lines are in each rule's log and in each
 show-failed-logs: true
 # Snakemake's job-rate limiter (default 100/1s) re-runs the job selection one `timespan` after
 # every selection, and every finished job starts another such chain of timers: after n
-# jobs, n selections a second, each stat-ing every ready job's inputs. On the full default
-# the Snakemake process itself used 42 % of a core after 90 jobs, and more as jobs finish
-# (issue 16, docs/performance.md "Snakemake's own CPU"). A job still starts the moment
-# another ends; with an hour as the timespan, the chains fire once an hour.
-max-jobs-per-timespan: "10000/1h"
+# jobs, about n/timespan selections a second, each stat-ing every ready job's inputs. With
+# the default the Snakemake process itself used 42 % of a core after 90 jobs of the full
+# default, and more as jobs finish (issue 16, docs/performance.md "Snakemake's own CPU"). A
+# job still starts the moment another ends. The last timer also holds Snakemake's exit back
+# by up to one timespan (its threads are not daemons): 10 s is the compromise.
+max-jobs-per-timespan: "1000/10s"
