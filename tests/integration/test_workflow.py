@@ -299,12 +299,16 @@ PROGRESS = re.compile(r"^(\d+) of (\d+) steps \(.*\) done$", re.MULTILINE)
 def _finished_outputs(workdir: Path) -> dict[Path, tuple[int, int]]:
     """Inode and mtime of every file of results/ that a finished job made: not under an output
     Snakemake marked incomplete, not a stray '.part' file of a killed atomic write, not a log or
-    benchmark (a killed job's log is half-written and rewritten by design)."""
+    benchmark (a killed job's log is half-written and rewritten by design), not the numba
+    warm-up's scratch folder (``results/.cache/warm``: files that job writes and deletes on the
+    way to its one output, the marker; a kill during it leaves them, and the rerun remakes them)."""
     in_flight = incomplete_outputs(workdir)
+    scratch = Path("results/.cache/warm")
     stamps = {}
     for path in (workdir / "results").rglob("*"):
         relative = path.relative_to(workdir)
         if (path.is_file() and relative.parts[1] not in ("logs", "benchmarks") and not path.name.endswith(".part")
+                and scratch not in relative.parents
                 and not any(relative == p or p in relative.parents for p in in_flight)):
             stamps[relative] = (path.stat().st_ino, path.stat().st_mtime_ns)
     return stamps
