@@ -18,10 +18,8 @@ from __future__ import annotations
 import argparse
 import shlex
 
-import xarray as xr
-
 from .cli import output_path
-from .io import RUN_VARIABLES, dataset_kind, existing_file, write_dataset
+from .io import read_run, write_dataset
 from .symmetry import mirrored_run
 
 
@@ -35,11 +33,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    file = existing_file(args.run, "--run", "a coupled-wing run file (python -m solver simulate)")
-    with xr.open_dataset(file) as ds:
-        if not ("time" in ds.dims and all(name in ds.variables for name in RUN_VARIABLES)):
-            raise ValueError(f"--run {args.run!r} is {dataset_kind(ds)}; valid: a coupled-wing run file "
-                             "(python -m solver simulate)")
+    try:
+        ds = read_run(args.run)  # the one reader of run files: what it is, if not a run
+    except ValueError as err:
+        raise ValueError(f"--run: {err}") from None
+    with ds:
         image = mirrored_run(ds.load(), source=str(args.run),
                              command="python -m solver " + shlex.join(["mirror", "--run", str(args.run),
                                                                        "--out", str(args.out)]))
