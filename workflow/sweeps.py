@@ -538,6 +538,19 @@ class Sweeps:
                 key = (image.aero, image.U, image.t_end, image.k_alpha2, image.gust, image.alpha0, image.h0)
                 self.mirrored[run] = upper.get(key, image)
 
+    def _both_branches(self, points: Iterable) -> list[tuple[float, int]]:
+        """A plan's ``[U, branch]`` points, each on every swept branch when the lower branch is
+        the mirror image of the upper: a point on either branch then costs one simulated run
+        either way (the upper run, or the upper run the lower one mirrors), and the two branches
+        keep the same speeds. Otherwise the points as planned. (The branches' regimes can be
+        read differently from the same motion: the section is at pitch maxima, which a mirror
+        image turns into minima; a record that has not settled can then be `period≥k` on one
+        branch and `unsettled` on the other, so their plans differ.)"""
+        points = [(float(U), int(branch)) for U, branch in points]
+        if self.mirror_off is not None:
+            return points
+        return list(dict.fromkeys((U, b * sign) for U, b in points for sign in (1, -1) if b * sign in self.branches))
+
     def is_mirror_image(self, run: Run) -> bool:
         """Whether a run of the bifurcation sweep (coarse or refined) is made as a mirror image
         under this config: a lower-branch run without a gust, where mirroring is on."""
@@ -737,11 +750,11 @@ class Sweeps:
         aero = self.aero("bifurcation")
         for path in plan_paths:
             plan = json.loads(Path(path).read_text(encoding="utf-8"))
-            for U, branch in plan["extend"]:
+            for U, branch in self._both_branches(plan["extend"]):
                 key = (canonical(U), int(branch))
                 if key in runs:
                     runs[key] = runs[key].with_(t_end=self.bifurcation_extended_t_end)
-            for U, branch in plan["refine"]:
+            for U, branch in self._both_branches(plan["refine"]):
                 runs.setdefault((canonical(U), int(branch)),
                                 Run(aero, U, int(branch) * self.pitch0, self.plunge0, self.gust0, self.k2_0,
                                     self.bifurcation_extended_t_end, settle=self.bifurcation_settle))

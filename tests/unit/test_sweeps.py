@@ -145,24 +145,38 @@ def test_one_more_grid_point_regroups_only_its_own_batch():
 
 
 def test_the_refinement_plans_add_and_extend_runs_and_batch_them(quick, tmp_path):
-    """Each round's plan adds its points on the branch it names only; the rounds' plans are
-    read in order, and the refined runs stop once settled as the coarse sweep's do."""
+    """Each round's plan adds its points on the branch it names, and on the other branch too
+    where that one is the mirror image (the same simulated run serves both); the rounds' plans
+    are read in order, and the refined runs stop once settled as the coarse sweep's do."""
     first = quick.bifurcation_U[0]
     plans = [tmp_path / "round~1.json", tmp_path / "round~2.json"]
     plans[0].write_text(json.dumps({"extend": [[first, 1]], "refine": [[first + 0.25, 1]]}), encoding="utf-8")
     plans[1].write_text(json.dumps({"extend": [], "refine": [[first + 0.5, -1]]}), encoding="utf-8")
+    assert quick.mirror_off is None
     final = quick.bifurcation_runs(plans)
-    extended = [r for r in final if r.U == first and r.branch == 1]
-    assert [r.t_end for r in extended] == [quick.bifurcation_extended_t_end]
+    extended = [r for r in final if r.U == first]
+    assert [(r.branch, r.t_end) for r in extended] == [(-1, quick.bifurcation_extended_t_end),
+                                                        (1, quick.bifurcation_extended_t_end)]
     refined = [r for r in final if r.U in (canonical(first + 0.25), canonical(first + 0.5))]
-    assert [(r.U, r.branch) for r in refined] == [(canonical(first + 0.25), 1), (canonical(first + 0.5), -1)]
+    assert [(r.U, r.branch) for r in refined] == [(canonical(first + 0.25), -1), (canonical(first + 0.25), 1),
+                                                  (canonical(first + 0.5), -1), (canonical(first + 0.5), 1)]
     assert all(r.settle and r.t_end == quick.bifurcation_extended_t_end for r in refined)
     for run in refined + extended:
         # a refined lower-branch run is its upper twin's mirror image: the twin is batched
         simulated = quick.mirror_source(run) if run in quick.mirrored else run
         assert quick.run_named(run.aero, run.name) == run and simulated in quick.batch_of
-    assert len(final) == len(quick.bifurcation_coarse) + 2
-    assert quick.bifurcation_runs(plans[:1]) == [r for r in final if r != refined[1]]
+    # each point costs one simulated run: the lower ones are the upper ones mirrored
+    assert {quick.mirror_source(r) for r in refined if r.branch == -1} == {r for r in refined if r.branch == 1}
+    assert len(final) == len(quick.bifurcation_coarse) + 4
+    assert quick.bifurcation_runs(plans[:1]) == [r for r in final if r not in refined[2:]]
+    # with both branches simulated, a point is on the branch its plan names only
+    separate = Sweeps(with_changes(sweeps.load_config_files(QUICK_FILES),
+                                   {"sweeps": {"bifurcation": {"mirror_lower_branch": False}}}))
+    own = separate.bifurcation_runs(plans)
+    assert [(r.U, r.branch) for r in own if r.U in (canonical(first + 0.25), canonical(first + 0.5))] == \
+        [(canonical(first + 0.25), 1), (canonical(first + 0.5), -1)]
+    assert [(r.branch, r.t_end) for r in own if r.U == first] == [(-1, separate.bifurcation_t_end),
+                                                                   (1, separate.bifurcation_extended_t_end)]
     # a Sweeps made while the chain is under way (a cluster job) finds the rounds already planned
     folder = tmp_path / "plans"
     folder.mkdir()

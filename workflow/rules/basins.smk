@@ -51,13 +51,15 @@ rule figures_basins:
         pdf=[f"{stem}.pdf" for stem in BASIN_FIGURES],
         jobs="results/figures/jobs/basins.json",
     params:
-        jobs=basin_figure_jobs(),
+        jobs=jobs_text(basin_figure_jobs()),
     log:
         "results/logs/figures/basins.log",
     benchmark:
         "results/benchmarks/figures/basins.tsv"
-    run:
-        draw_figures(params.jobs, output.jobs, log[0])
+    conda:
+        ENVIRONMENT
+    shell:
+        DRAW_FIGURES
 
 
 rule reproduction_basins:

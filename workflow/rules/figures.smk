@@ -44,10 +44,17 @@ def run_files(runs) -> list[str]:
     return [run_file(r) for r in runs]
 
 
-def draw_figures(jobs: list, jobs_file: str, log: str) -> None:
-    """The body of a figure group's job: write its jobs file, then draw them in one process."""
-    write_text(jobs_file, json.dumps(jobs, indent=1) + "\n")
-    shell("python -m analysis figures --jobs {jobs_file:q} > {log:q} 2>&1")
+def jobs_text(jobs: list) -> str:
+    """A figure group's jobs file, as the text its shell command writes (a few kB: the options
+    name aggregates and a handful of run files, far below the kernel's 128 kB per argument)."""
+    return json.dumps(jobs, indent=1)
+
+
+#: The command of a figure group's job: write its jobs file, then draw them in one process. A
+#: shell command, not a `run:` block, so that the job's benchmark file measures its own process
+#: tree (the default profile runs `run:` blocks as threads of Snakemake itself: force-use-threads).
+DRAW_FIGURES = ("printf '%s\\n' {params.jobs:q} > {output.jobs}"
+                " && python -m analysis figures --jobs {output.jobs:q} > {log:q} 2>&1")
 
 
 def _upper_coarse(U: float) -> Run:
@@ -129,7 +136,7 @@ for _figure in FIGURES:
 
 
 def _group_jobs(figures):
-    return lambda wildcards: [f.job(wildcards) for f in figures]
+    return lambda wildcards: jobs_text([f.job(wildcards) for f in figures])
 
 
 for _group, _figures in FIGURE_GROUPS.items():
@@ -152,5 +159,7 @@ for _group, _figures in FIGURE_GROUPS.items():
             f"results/logs/figures/{_group}.log",
         benchmark:
             f"results/benchmarks/figures/{_group}.tsv"
-        run:
-            draw_figures(params.jobs, output.jobs, log[0])
+        conda:
+            ENVIRONMENT
+        shell:
+            DRAW_FIGURES

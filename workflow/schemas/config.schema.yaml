@@ -231,12 +231,11 @@ properties:
           escape times give the mean lifetime tau +- SE. Each speed is then a chaotic
           attractor (no escape within the horizon), transient chaos (tau) or regular, in the
           orbit diagram, the LLE(U) figure and R7. Cost per speed: at most seed_time +
-          n_runs x horizon simulated seconds (runs that escape stop early); with the UVLM
-          about 0.095 U seconds of one core per simulated second (3.2 ms per coupled step,
-          docs/performance.md), so the defaults cost at most 330 s x 2.3 = 12.5 core-minutes
-          at 24 m/s, and the default sweep's irregular speeds (22-24.5 and 27 m/s, 7 speeds)
-          at most about 90 core-minutes, 45 minutes on 2 cores: this does NOT fit the full
-          default run's 30-minute budget, and 8 runs of 40 s are a modest measurement (the
+          n_runs x horizon simulated seconds (runs that escape stop early). Measured in the
+          full default of 2026-12-17 (docs/performance.md): 78-363 s of one core per speed
+          (the most where no run escapes), 1,502 s for its 6 speeds (22-24 and 27 m/s), 21 %
+          of that run's 61 minutes on 2 cores; the 30-minute budget of issue 16 is not met
+          with them, and 8 runs of 40 s are a modest measurement (the
           SE of tau is at least tau/sqrt(escapes); a transient longer than 40 s reads as
           "no escape within 40 s"). For a measurement, n_runs 32 and horizon 100 cost up
           to about 2 core-hours per speed. No speeds (from_sweep false, U empty) switch it off.

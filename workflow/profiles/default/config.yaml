@@ -15,3 +15,10 @@ show-failed-logs: true
 # job still starts the moment another ends. The last timer also holds Snakemake's exit back
 # by up to one timespan (its threads are not daemons): 10 s is the compromise.
 max-jobs-per-timespan: "1000/10s"
+# A `run:` block (the rules that write a run's configuration, a batch manifest, the effective
+# config, the docs copy) runs as a thread of Snakemake, not as a new Snakemake process: by
+# default each such job starts a whole Snakemake and parses the workflow again, 6 s of a job
+# slot to write a few-kB YAML, 123 jobs and 673 s of the full default's job time (issue 16,
+# docs/performance.md "run: blocks as threads"). Every `run:` block only writes small files,
+# atomically; what computes is a shell command in its own process.
+force-use-threads: true
