@@ -18,7 +18,14 @@ run may stop. The rule, applied only after ``numerics.settle_min_time`` seconds:
    equals the point ``k`` crossings before it, and the last point equals the one
    ``settle_cycles`` orbits before it (so a slowly decaying or growing oscillation,
    whose successive maxima differ little, does not pass), within ``settle_tolerance``
-   times the range of ``alpha`` and of ``h`` since the start.
+   times the range of ``alpha`` and of ``h`` since the start. And the orbit's own pitch
+   range (max - min over its last k crossings) is within ``AMPLITUDE_STEADINESS`` (1 %) of
+   that range ``settle_cycles`` orbits before: a decaying oscillation whose amplitude has
+   fallen far below the range since the start passes the tests above while it still decays
+   by a large fraction of itself per orbit. Near a Hopf speed such a record, stopped as
+   period-1 at an amplitude of 1e-6 rad, classified as period-1, where the full record
+   decays to a fixed point (the full default of 2026-12-17, 20.4 and 20.5 m/s). It runs on
+   instead, until the fixed-point test passes.
 
 Anything else (aperiodic motion, long periods, slow drifts) runs to ``t_end``. Both
 tests mirror the response analysis' own (:mod:`analysis.response.classify`: a fixed point moves
@@ -35,7 +42,13 @@ import numpy as np
 
 from .hermite import hermite, hermite_stationary
 
-__all__ = ["MAX_PERIOD", "SettleDetector"]
+__all__ = ["AMPLITUDE_STEADINESS", "MAX_PERIOD", "SettleDetector"]
+
+#: Largest relative change of an orbit's pitch range over ``settle_cycles`` orbits for the
+#: periodic test to pass: a mode decaying or growing by more than about 0.1 % per orbit (over
+#: the default 10 orbits) is a transient, whatever its absolute size. A settled limit cycle's
+#: range is steady to round-off, far inside it.
+AMPLITUDE_STEADINESS = 0.01
 
 #: Largest orbit period (in section crossings) the periodic test looks for.
 MAX_PERIOD = 8
@@ -116,6 +129,19 @@ class SettleDetector:
                 return k
         return 0
 
+    def _steady_amplitude(self, time: np.ndarray, x: np.ndarray, n: int, k: int) -> bool:
+        """Whether the pitch range of the last orbit (its last k crossings, to sample n) is
+        within AMPLITUDE_STEADINESS of the range of the orbit ``settle_cycles`` orbits before."""
+        m = self.cycles * k
+        if len(self.points) < m + k + 1:
+            return False
+        def pitch_range(first: int, last: int) -> float:
+            i, j = np.searchsorted(time[:n], [self.points[first][0], self.points[last][0]])
+            return float(np.ptp(x[i:j + 1, 2])) if j > i else 0.0
+        now = pitch_range(-1 - k, -1)
+        then = pitch_range(-1 - m - k, -1 - m)
+        return abs(now - then) <= AMPLITUDE_STEADINESS * now
+
     def update(self, time: np.ndarray, x: np.ndarray, n: int) -> bool:
         """Whether the run may stop after its first ``n`` samples.
 
@@ -136,7 +162,7 @@ class SettleDetector:
             return True
         if len(self.points) > crossings_before:
             k = self._periodic()
-            if k:
+            if k and self._steady_amplitude(time, x, n, k):
                 self.reason = (f"period-{k}: the last {self.cycles * k} section points repeat every {k} "
                                f"crossing(s) within {self.tolerance:g} of the range, stopped at t={t:.6g} s")
                 return True

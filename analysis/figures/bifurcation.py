@@ -94,10 +94,28 @@ def mark_verdicts(ax, summary: xr.Dataset) -> None:
                 continue
             through = r == "aperiodic"
             kind = "aperiodic through the record" if through else "aperiodic, then left (transient chaos)"
-            ax.plot(U, 0.97 if through else 0.93, "^" if through else "v", transform=top, ms=5, ls="none",
-                    color="tab:olive" if through else "tab:red", label=None if kind in seen else kind, clip_on=False)
-            seen.add(kind)
+            marker, color = ("^", "tab:olive") if through else ("v", "tab:red")
+            ax.plot(U, 0.97 if through else 0.93, marker, transform=top, ms=5, ls="none", color=color, clip_on=False)
+            _legend_entry(ax, seen, kind, marker, color)
             ax.text(U, 0.90 if through else 0.86, f"{t:.0f} s", transform=top, fontsize=5, ha="center", va="top")
+
+
+def _legend_entry(ax, seen: set, label: str, marker: str, color, ms: float = 5) -> None:
+    """One legend entry per label, drawn by an empty proxy in data coordinates: a marker drawn
+    in axes coordinates (the marks along the top) would come out in the legend scaled by that
+    transform, many times its size."""
+    if label not in seen:
+        ax.plot([], [], marker, ms=ms, color=color, ls="none", label=label)
+        seen.add(label)
+
+
+def lifetime_text(lifetime: float, standard_error: float) -> str:
+    """tau +- SE in seconds, the SE to two significant digits and tau to the same decimal
+    place (45.2 +- 22.6 s -> "45±23 s", 2.43 +- 1.09 s -> "2.4±1.1 s")."""
+    if not (math.isfinite(standard_error) and standard_error > 0):
+        return f"{lifetime:.3g} s"
+    decimals = max(0, 1 - math.floor(math.log10(standard_error)))
+    return f"{lifetime:.{decimals}f}±{standard_error:.{decimals}f} s"
 
 
 #: Marker, colour and row (axes fraction) of each kind of :data:`analysis.response.lifetimes.KINDS`.
@@ -114,18 +132,17 @@ def mark_kinds(ax, table: xr.Dataset, speeds) -> None:
     top = ax.get_xaxis_transform()  # x in data, y in axes fraction
     measured = {float(U): i for i, U in enumerate(table["U"].values)}
     seen = set()
+    texts = 0
     for U in sorted({float(u) for u in speeds} | set(measured)):
         if U not in measured:
-            label = "regular (no aperiodic motion in the sweep)"
-            ax.plot(U, 0.97, ".", ms=2, color="0.6", transform=top, ls="none", clip_on=False,
-                    label=None if label in seen else label)
-            seen.add(label)
+            ax.plot(U, 0.97, ".", ms=2, color="0.6", transform=top, ls="none", clip_on=False)
+            _legend_entry(ax, seen, "regular (no aperiodic motion in the sweep)", ".", "0.6", ms=2)
             continue
         row = table.isel(U=measured[U])
         kind = str(row["kind"].values)
         marker, color, y = _KIND_STYLE[kind]
         if kind == "transient chaos":
-            text = f"{float(row['lifetime']):.2g}±{float(row['lifetime_se']):.1g} s"
+            text = lifetime_text(float(row["lifetime"]), float(row["lifetime_se"]))
         elif kind == "chaotic attractor":
             text = f">{float(row['horizon']):.0f} s"
         else:
@@ -133,11 +150,12 @@ def mark_kinds(ax, table: xr.Dataset, speeds) -> None:
         label = {"chaotic attractor": "chaotic attractor: no escape within the horizon",
                  "transient chaos": r"transient chaos: mean lifetime $\tau$ $\pm$ s.e.",
                  "regular": "regular: every lifetime run settled within t0"}[kind]
-        ax.plot(U, y, marker, ms=5, color=color, transform=top, ls="none", clip_on=False,
-                label=None if label in seen else label)
-        seen.add(label)
+        ax.plot(U, y, marker, ms=5, color=color, transform=top, ls="none", clip_on=False)
+        _legend_entry(ax, seen, label, marker, color)
         if text:
-            ax.text(U, y - 0.04, text, transform=top, fontsize=5, ha="center", va="top")
+            # neighbouring speeds' texts on alternate rows: 0.5 m/s apart they would overlap
+            ax.text(U, 0.89 - 0.035 * (texts % 2), text, transform=top, fontsize=5, ha="center", va="top")
+            texts += 1
 
 
 # ----------------------------------------------------------------------------- figures
@@ -251,6 +269,7 @@ def orbit_diagram(summary: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS,
     ``lifetimes`` table (:func:`analysis.paper.reproduction.read_lifetimes_table`) where given,
     else the single runs' verdicts."""
     fig, ax = subplots(figsize=(8, 5))
+    seen: set = set()
     sources = [(summary, False)]
     if dynamics is not None:
         sources.append((dynamics, True))
@@ -263,8 +282,10 @@ def orbit_diagram(summary: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS,
             U = np.broadcast_to(rows["U"].values[:, None], points.shape)
             ok = np.isfinite(points)
             label = ("long runs (dynamics sweep)" if b == 0 else None) if long_runs else style["label"]
-            ax.plot(U[ok], points[ok], "_" if long_runs else ".", ms=4 if long_runs else 1.5, color=color,
-                    ls="none", label=label)
+            marker, ms = ("_", 4) if long_runs else (".", 1.5)
+            ax.plot(U[ok], points[ok], marker, ms=ms, color=color, ls="none")
+            if label:
+                _legend_entry(ax, seen, label, marker, color, ms=4 * ms)  # the 1.5-point dots, legible
             fixed = known(rows) & (rows["period_number"].values == 0)
             ax.plot(rows["U"].values[fixed], rows["mean_alpha"].values[fixed], "s", ms=2.5, color=color, ls="none")
     mark_speeds([ax], bifurcation_speeds(summary), stability_speeds(None, period_doublings))
@@ -278,7 +299,7 @@ def orbit_diagram(summary: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS,
     ax.set_title(f"{options.title('Orbit diagram')}: Poincare points against U (squares: static equilibria)",
                  fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, markerscale=4)
+    ax.legend(fontsize=7)
     fig.tight_layout()
     return fig
 

@@ -128,9 +128,10 @@ def test_aggregates_have_the_documented_dims_and_variables(quick, name):
 
 def test_bifurcation_sweep_is_refined_between_differing_responses(quick):
     """The plans (one per bisection round) add points between neighbouring speeds whose labels
-    differ, on the branch where they differ; bifurcation.nc holds exactly the coarse and the
-    planned points, every boundary is located to refine_step after the last round, and names in
-    the files have no float noise (15 + i * 0.75 is exact here)."""
+    differ, on the branch where they differ, and the sweep runs each on both branches (the quick
+    config's lower branch is mirrored: the point costs one run either way); bifurcation.nc holds
+    exactly the coarse and the planned points, every boundary is located to refine_step after
+    the last round, and names in the files have no float noise (15 + i * 0.75 is exact here)."""
     folder = quick / "results" / "analysis" / "bifurcation_plan"
     plans = [yaml.safe_load((folder / f"round~{r}.json").read_text()) for r in (1, 2)]  # 1 + ceil(log2 2)
     assert not (folder / "round~3.json").exists()
@@ -148,7 +149,7 @@ def test_bifurcation_sweep_is_refined_between_differing_responses(quick):
         assert coarse <= speeds
         runs = {(float(U), int(b)) for U in ds["U"].values for b in ds["branch"].values
                 if str(ds["regime"].sel(U=U, branch=b).values) != "no run"}
-        assert runs - {(U, b) for U in coarse for b in (1, -1)} == planned
+        assert runs - {(U, b) for U in coarse for b in (1, -1)} == {(U, b) for U, _ in planned for b in (1, -1)}
     names = [p.name for p in (quick / "results" / "runs").rglob("U~*.nc")]
     assert names and not [n for n in names if re.search(r"\d{11,}", n)], "unrounded floats in file names"
     # the runs no figure draws as a time history stopped once settled (numerics.settle_stop)

@@ -214,6 +214,7 @@ def test_figures_mark_each_speed_with_its_kind(tmp_path):
     import xarray as xr
 
     from analysis.figures import chaos, style
+    from analysis.figures.bifurcation import lifetime_text
     from analysis.paper.reproduction import read_lifetimes_table, read_lyapunov_table
     from analysis.response.lifetimes import lifetimes_table
 
@@ -232,6 +233,37 @@ def test_figures_mark_each_speed_with_its_kind(tmp_path):
     assert any(label.startswith("transient chaos") for label in labels)
     assert any(label.startswith("regular") for label in labels)
     texts = [t.get_text() for t in fig.axes[0].texts]
-    assert f"{float(table.sel(U=24.0)['lifetime']):.2g}±{float(table.sel(U=24.0)['lifetime_se']):.1g} s" in texts
+    assert lifetime_text(float(table.sel(U=24.0)["lifetime"]), float(table.sel(U=24.0)["lifetime_se"])) in texts
     assert ">40 s" in texts
+    style.pyplot().close(fig)
+
+
+@pytest.mark.parametrize("lifetime, standard_error, text", [
+    (45.217955, 22.608978, "45±23 s"), (2.428863, 1.086221, "2.4±1.1 s"), (110.558535, 78.176690, "111±78 s"),
+    (0.41234, 0.0123, "0.412±0.012 s"), (7.0, float("nan"), "7 s")])
+def test_a_lifetime_is_written_to_its_standard_errors_two_digits(lifetime, standard_error, text):
+    from analysis.figures.bifurcation import lifetime_text
+    assert lifetime_text(lifetime, standard_error) == text
+
+
+def test_the_kinds_along_the_top_keep_neighbouring_texts_apart_with_one_legend_entry_each():
+    """Four measured speeds 0.5 m/s apart (the default's spacing): their texts alternate
+    between two rows (on one row, "45±23 s" and "111±78 s" overlapped in the full default's
+    orbit diagram), and each kind has one legend entry at the marks' own size."""
+    from analysis.figures import style
+    from analysis.figures.bifurcation import mark_kinds
+    from analysis.response.lifetimes import lifetimes_table
+
+    rng = np.random.default_rng(3)
+    life = 8.0 + rng.exponential(10.0, 16)
+    table = lifetimes_table([_speed(U, np.minimum(life, 40.0), life < 40.0, 8.0, 40.0) for U in (22.0, 22.5, 23.0)]
+                            + [_speed(23.5, [40.0] * 8, [False] * 8, 8.0, 40.0)])
+    fig, ax = style.pyplot().subplots()
+    mark_kinds(ax, table, [21.0, 22.0, 22.5, 23.0, 23.5])
+    ax.legend()
+    heights = [t.get_position()[1] for t in sorted(ax.texts, key=lambda t: t.get_position()[0])]
+    assert len(heights) == 4 and all(a != b for a, b in zip(heights, heights[1:]))
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert len(labels) == len(set(labels)) == 3, labels  # regular (unmeasured), transient, attractor
+    assert max(h.get_markersize() for h in ax.get_legend().legend_handles) <= 5
     style.pyplot().close(fig)

@@ -68,20 +68,19 @@ def test_section_points_are_located_to_order_dt4():
 
 def test_a_slowly_decaying_oscillation_is_not_taken_for_an_orbit():
     """Successive maxima of a lightly damped oscillation differ by A (1 - r) per cycle, under
-    the tolerance once A is small; the drift test over `cycles` orbits still sees it decay,
-    so the detector waits until the motion has gone (then it is a fixed point)."""
+    the tolerance once A is small, and the drift over `cycles` orbits falls under it too; but
+    the orbit's own range still falls by 2.2 % per cycle, far more than AMPLITUDE_STEADINESS
+    over 10 orbits, so the detector never stops it as an orbit: it runs on until the motion
+    has gone (a fixed point), which at this damping is beyond 200 s."""
     t = np.arange(0, 200, DT)
     sigma = 0.05  # 1/s: the amplitude falls by 2.2 % per cycle
     alpha = 0.02 + 0.05 * np.exp(-sigma * t) * np.cos(OMEGA * t)
     alpha_dot = np.gradient(alpha, DT)
     detector = SettleDetector(1e-4, 10, 1.0, 3.0, DT)
     n = _first_stop(detector, t, _states(alpha, alpha_dot))
-    assert n is not None
-    amplitude = 0.05 * math.exp(-sigma * t[n - 1])
-    # stopped only when what is left moves by less than 1e-4 of the excursion (0.05 rad):
-    # 2 x amplitude <= 1e-4 x 0.05 within the quarter-run window, or a drift under the
-    # tolerance over 10 orbits (amplitude x (1 - exp(-sigma 10 T)) <= 1e-4 x 0.1)
-    assert amplitude < 1e-4 * 0.1 / (1 - math.exp(-sigma * 10 / 2.2)) + 1e-12
+    # the fixed-point test needs 2 x amplitude <= 1e-4 x 0.05 over the last quarter of the run:
+    # 0.05 exp(-sigma t) <= 2.5e-6 from t = ln(2e4) / sigma = 198 s, at the end of the record
+    assert n is None
 
 
 def test_aperiodic_motion_never_stops():
@@ -142,3 +141,32 @@ def test_a_resumed_run_stops_where_the_uninterrupted_one_does(tmp_path):
     resumed = simulate(params, U=23.0, t_end=40.0, aero="strip", resume=checkpoint)
     xr.testing.assert_equal(whole[["alpha", "h"]], resumed[["alpha", "h"]])
     assert whole.attrs["settle_stop"] == resumed.attrs["settle_stop"]
+
+
+def test_a_decaying_oscillation_far_below_the_range_is_not_stopped_as_an_orbit():
+    """The full default's 20.4 m/s run (2026-12-17): a pitch excursion of 0.05 rad at the start,
+    then an oscillation decaying at 0.3 1/s (1e-5 -> 1e-6 rad). Its maxima drift by less than
+    1e-4 of the range over 10 orbits, so it passed the periodic test and stopped as period-1.
+    The orbit's own range falls by far more than 1 % over those orbits, so it runs on until the
+    fixed-point test passes."""
+    t = np.arange(0, 40, DT)
+    sigma = 0.3  # 1/s: 13 % per cycle
+    alpha = 0.04 + 0.05 * np.exp(-2.0 * t) * np.cos(OMEGA * t) + 1e-4 * np.exp(-sigma * t) * np.cos(OMEGA * t)
+    alpha_dot = np.gradient(alpha, DT)
+    detector = SettleDetector(1e-4, 10, 1.0, 3.0, DT)
+    n = _first_stop(detector, t, _states(alpha, alpha_dot))
+    assert n is not None and detector.reason.startswith("fixed point"), detector.reason
+
+
+def test_a_limit_cycle_still_stops_as_an_orbit_soon_after_it_settles():
+    """A steady period-1 orbit after a decaying transient (the settled LCO): its range is
+    steady, so the periodic test stops it within a few orbits beyond the settle_cycles ones."""
+    t = np.arange(0, 40, DT)
+    alpha = 0.04 + 0.05 * np.exp(-2.0 * t) * np.cos(1.3 * OMEGA * t) + 0.01 * np.cos(OMEGA * t)
+    alpha_dot = np.gradient(alpha, DT)
+    detector = SettleDetector(1e-4, 10, 1.0, 3.0, DT)
+    n = _first_stop(detector, t, _states(alpha, alpha_dot))
+    assert n is not None and detector.reason.startswith("period-1"), detector.reason
+    # the transient is below 1e-4 x range of the section points from t = ln(0.05/(1e-4 x 0.12))/2 = 4.2 s,
+    # then 11 orbits (settle_cycles + 1) of 0.45 s
+    assert t[n - 1] < 4.2 + 12 / 2.2 + 1.0

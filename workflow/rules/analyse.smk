@@ -33,7 +33,8 @@ rule summarise_bifurcation_coarse:
 checkpoint plan_bifurcation:
     """One bisection round (``python -m analysis plan-refinement``): the points to add between
     neighbouring speeds whose responses differ, on the branch where they differ, and (round 1)
-    the coarse runs to lengthen because they had not settled."""
+    the coarse runs to lengthen because they had not settled. Where the lower branch is
+    mirrored, the sweep puts each point on both branches (Sweeps._both_branches)."""
     input:
         summary=lambda wc: round_summary(int(wc.round) - 1),
         coarse="results/analysis/bifurcation_coarse.nc",
