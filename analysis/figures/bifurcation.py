@@ -101,9 +101,10 @@ def mark_verdicts(ax, summary: xr.Dataset) -> None:
 
 
 def _legend_entry(ax, seen: set, label: str, marker: str, color, ms: float = 5) -> None:
-    """One legend entry per label, drawn by an empty proxy in data coordinates: a marker drawn
-    in axes coordinates (the marks along the top) would come out in the legend scaled by that
-    transform, many times its size."""
+    """One legend entry per label, drawn by an empty proxy with its own marker size: the
+    orbit diagram's 1.5-point Poincare dots need a larger one to be legible, and the legend's
+    `markerscale` (once 4 for them) would have scaled every other entry too, the kinds' 5-point
+    marks to 20 points."""
     if label not in seen:
         ax.plot([], [], marker, ms=ms, color=color, ls="none", label=label)
         seen.add(label)
