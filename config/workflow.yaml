@@ -45,6 +45,7 @@ sweeps:
     seed_time: 10.0           # s
     spread: 1.0e-3            # m
     seed: 0
+    survivors: 3              # Benettin on the first 3 runs aperiodic through its window (sweeps.lyapunov.benettin)
   gust:                       # Figs. 13-16 and the jump map; amplitudes as fractions of U
     cases:
       - {U: 19.0, amplitudes: [0.05, 0.08, 0.10]}

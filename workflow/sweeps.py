@@ -582,6 +582,10 @@ class Sweeps:
             raise ConfigError(f"config key 'sweeps.lyapunov.benettin.renormalisations': "
                               f"{benettin['renormalisations']} is below sweeps.lyapunov.benettin.segments = "
                               f"{benettin['segments']}; valid: >= segments")
+        life = self.lifetimes
+        if life["survivors"] > life["n_runs"]:
+            raise ConfigError(f"config key 'sweeps.lifetimes.survivors': {life['survivors']} is above "
+                              f"sweeps.lifetimes.n_runs = {life['n_runs']}; valid: 0 to n_runs")
         for i, entry in enumerate(self.period_doubling["orbits"]):
             if not entry["low"] < entry["high"]:
                 raise ConfigError(f"config key 'sweeps.period_doubling.orbits[{i}]': low {entry['low']:g} >= high "
@@ -671,10 +675,13 @@ class Sweeps:
         return int(math.ceil(3 * seconds / 60.0)) + 5
 
     def lifetimes_cost_run(self, U: float) -> Run:
-        """A run as long as one speed's lifetimes at most (seed + n_runs x horizon), for the
+        """A run as long as one speed's lifetimes at most (seed + n_runs x horizon + the survivors'
+        Benettin), for the
         scheduler's runtime (:meth:`runtime_minutes`)."""
-        life = self.lifetimes
-        return self.upper(self.aero("lifetimes"), U, life["seed_time"] + life["n_runs"] * life["horizon"])
+        life, benettin = self.lifetimes, self.benettin
+        # each measured survivor: reference and twin through the Benettin window (10 alignment renormalisations)
+        survivors = 2 * life["survivors"] * (10 + benettin["renormalisations"]) * benettin["interval"]
+        return self.upper(self.aero("lifetimes"), U, life["seed_time"] + life["n_runs"] * life["horizon"] + survivors)
 
     # -------------------------------------------------------------------------- names and batches
     def _register(self, run: Run) -> None:

@@ -48,6 +48,7 @@ from ..response.summary import SWEEP_DIMS, summarise_runs
 from ..response.transients import cut_transient
 from ..settings import AnalysisSettings
 from ..wing.basins import IC_AXES, basin_map, read_basin_map
+from ..wing.chaos import ALIGNMENT as BENETTIN_ALIGNMENT
 from ..wing.chaos import wing_lyapunov
 from ..wing.lifetimes import wing_escape, wing_lifetimes
 from . import figures, stability
@@ -184,10 +185,6 @@ def cmd_lyapunov(args: argparse.Namespace) -> int:
     return 0
 
 
-#: Renormalisations of the wing's Benettin run before averaging starts (part of its window).
-_WING_ALIGNMENT = 10
-
-
 def _lyapunov_wing(args: argparse.Namespace) -> int:
     """Benettin's exponent of the coupled wing at --U, as JSON and (--out) a one-speed netCDF
     that ``lyapunov-table --benettin`` gathers."""
@@ -200,10 +197,10 @@ def _lyapunov_wing(args: argparse.Namespace) -> int:
     estimate = wing_lyapunov(params, args.U, aero=args.aero, initial_state=args.initial_state,
                              transient=transient, interval=interval,
                              n_renormalisations=150 if args.n is None else args.n, plunge_offset=offset,
-                             n_segments=args.segments, alignment=_WING_ALIGNMENT)
+                             n_segments=args.segments, alignment=BENETTIN_ALIGNMENT)
     # Was the reference still aperiodic through the window? The same start, run with the
     # early stop to the window's end (issue 17: an exponent of a transient says so).
-    window_end = transient + (_WING_ALIGNMENT + estimate.n_renormalisations) * estimate.renormalisation_interval
+    window_end = transient + (BENETTIN_ALIGNMENT + estimate.n_renormalisations) * estimate.renormalisation_interval
     escape = wing_escape(params, args.U, aero=args.aero, initial_state=args.initial_state, t_end=window_end)
     survived = {"window": [transient, window_end], "aperiodic_through_window": not escape.escaped,
                 "note": (f"measured on a trajectory still aperiodic through [{transient:g}, {window_end:g}] s"
@@ -235,7 +232,9 @@ def cmd_lifetimes(args: argparse.Namespace) -> int:
         check_output(args.figure, _LIFETIMES_DPI)  # before the runs
     ds = wing_lifetimes(wing_parameters(args.param), args.U, aero=args.aero, n_runs=args.n, horizon=args.horizon, t0=args.t0,
                         seed_time=args.seed_time, spread=args.spread, initial_state=args.initial_state,
-                        seed=args.seed, settings=_settings(args.set),
+                        seed=args.seed, settings=_settings(args.set), survivors=args.survivors,
+                        interval=args.interval, renormalisations=args.renormalisations, segments=args.segments,
+                        plunge_offset=args.plunge_offset,
                         log=None if args.quiet else lambda line: print(line, file=sys.stderr))
     write_dataset(ds, args.out)
     print(f"wrote {args.out}: {ds.attrs['fit']}", file=sys.stderr)
@@ -344,6 +343,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0, help="seed of the offsets (default 0)")
     p.add_argument("--initial-state", type=float, nargs=4, default=None, metavar=("H", "H_DOT", "ALPHA", "ALPHA_DOT"),
                    help="the seed run's initial state in m, m/s, rad, rad/s (default: the config's)")
+    p.add_argument("--survivors", type=int, default=0,
+                   help="also measure Benettin's exponent on the first K runs still aperiodic through its window "
+                        "(issue 17; default 0: off)")
+    p.add_argument("--interval", type=float, default=0.1, help="the survivors' Benettin: s between renormalisations "
+                   "(default 0.1)")
+    p.add_argument("--renormalisations", type=int, default=100,
+                   help="the survivors' Benettin: renormalisations averaged (default 100; the window is "
+                        f"({BENETTIN_ALIGNMENT} + this) x interval)")
+    p.add_argument("--segments", type=int, default=10, help="the survivors' Benettin: segments for the s.d. (default 10)")
+    p.add_argument("--plunge-offset", type=float, default=1e-6,
+                   help="the survivors' Benettin: the twin's plunge offset (m, default 1e-6)")
     p.add_argument("--param", action="append", metavar="KEY=VALUE", help="parameter change (dotted config keys)")
     p.add_argument("--out", type=output_path, required=True, metavar="LIFETIMES.nc", help="dataset to write (atomic)")
     p.add_argument("--figure", type=output_path, metavar="FIG.png", help="also draw survival against time (PNG and PDF)")

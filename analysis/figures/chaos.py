@@ -129,7 +129,8 @@ def lyapunov(table: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS, *,
     """Beyond the paper: the largest Lyapunov exponent against U (``table``:
     :func:`analysis.paper.reproduction.read_lyapunov_table`), by Benettin's method (the
     renormalised twin, where computed) and by the slope of the twin runs' separation; with a
-    ``lifetimes`` table, each speed's kind along the top."""
+    ``lifetimes`` table, each speed's kind along the top and, where measured, the exponent on
+    the lifetime runs that stayed aperiodic through the Benettin window (issue 17 §3)."""
     fig, ax = subplots(figsize=(7, 4.2))
     U = table["U"].values
     methods = []
@@ -153,6 +154,15 @@ def lyapunov(table: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS, *,
         if (~ok).any():
             ax.plot(U[~ok], np.zeros((~ok).sum()), "x", color="0.4", label="twin runs: no exponential growth (no fit)")
         methods.append(f"twin runs d0 = {float(np.nanmax(table['d0'].values)):.2g} in plunge")
+    if lifetimes is not None and "survivor_exponent" in lifetimes:  # issue 17 §3: the saddle's own exponent
+        lam = lifetimes["survivor_exponent"].values
+        ok = np.isfinite(lam)
+        if ok.any():
+            err = np.nan_to_num(lifetimes["survivor_exponent_se"].values[ok], nan=0.0)
+            ax.errorbar(lifetimes["U"].values[ok], lam[ok], yerr=2 * err, fmt="D", capsize=3, color="tab:green",
+                        mfc="none", label=r"Benettin on the lifetime runs still aperiodic through its window, "
+                                          r"$\pm$ 2 s.e.")
+            methods.append("survivors")
     if lifetimes is not None:
         mark_kinds(ax, lifetimes, U)
     ax.axhline(0, color="k", lw=0.8)

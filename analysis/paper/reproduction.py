@@ -457,6 +457,45 @@ def _lifetime_kinds(lifetimes: xr.Dataset | None) -> dict[float, str]:
     return {canonical(U): str(v) for U, v in zip(lifetimes["U"].values, lifetimes["verdict"].values)}
 
 
+def _aperiodic_note(lifetimes: xr.Dataset | None, speeds: Iterable[float]) -> str:
+    """The note of a row whose runs sit at speeds that the lifetimes measured as chaotic
+    (issue 17): there the state a run ends in is one sample of the aperiodic motion's escape,
+    and the cell can change with round-off; empty where no such speed is in the row."""
+    if lifetimes is None or "kind" not in lifetimes or not lifetimes.sizes.get("U", 0):
+        return ""
+    parts = []
+    for U in sorted({canonical(float(u)) for u in speeds if math.isfinite(float(u))}):
+        near = lifetimes["U"].values[np.isclose(lifetimes["U"].values, U, rtol=0, atol=1e-9)]
+        if not near.size:
+            continue
+        row = lifetimes.sel(U=near[0])
+        kind = str(row["kind"].values)
+        if kind == "regular":
+            continue
+        tau = float(row["lifetime"])
+        parts.append(f"{U:g} m/s {kind}" + (f" (tau = {_fmt(tau, 3)} s)" if math.isfinite(tau) else ""))
+    if not parts:
+        return ""
+    return (f"at {', '.join(parts)} (lifetimes) the state a run ends in is one sample of the aperiodic motion and its "
+            "escape, not a number with a numerical error: round-off can change this cell")
+
+
+def _survivor_exponents(lifetimes: xr.Dataset) -> dict[float, str]:
+    """``{U: ", Benettin on survivors ..."}`` where the lifetimes table measured the exponent on
+    the runs still aperiodic through the Benettin window (issue 17 §3)."""
+    if "survivor_exponent" not in lifetimes:
+        return {}
+    out = {}
+    for U, lam, se, n, pool in zip(lifetimes["U"].values, lifetimes["survivor_exponent"].values,
+                                   lifetimes["survivor_exponent_se"].values, lifetimes["survivor_n"].values,
+                                   lifetimes["survivor_candidates"].values):
+        if math.isfinite(float(lam)):
+            spread = f" +- {_fmt(float(se), 2)}" if math.isfinite(float(se)) else ""
+            out[canonical(U)] = (f", Benettin on {int(n)} of the {int(pool)} runs aperiodic through its window "
+                                 f"{_fmt(float(lam), 3)}{spread} 1/s")
+    return out
+
+
 def _first_at(sources, U: float, **selection) -> tuple[xr.Dataset | None, float]:
     """:func:`_at` in the first summary that has a run near U."""
     for summary in sources:
@@ -699,8 +738,9 @@ def reproduction_table(
             if kind:
                 regime_text += f"; in this model: {kind}"
         if measured:
+            on_survivors = _survivor_exponents(lifetimes)
             regime_text += "; lifetimes (N runs from the aperiodic set): " + "; ".join(
-                f"{U:g} m/s {words}" for U, words in measured.items())
+                f"{U:g} m/s {words}{on_survivors.get(U, '')}" for U, words in measured.items())
         else:
             chaotic = _chaotic_speeds(sources)
             if chaotic:
@@ -749,7 +789,8 @@ def reproduction_table(
                     f"smallest jumping amplitude: 24 m/s {_fmt(100 * s24, 3)} %, 22 m/s {_fmt(100 * s22, 3)} %",
                     "not available",
                     "n/a (no jump at either speed)" if not (math.isfinite(s24) or math.isfinite(s22)) else
-                    "agrees" if math.isfinite(s24) and (not math.isfinite(s22) or s24 < s22) else "differs"))
+                    "agrees" if math.isfinite(s24) and (not math.isfinite(s22) or s24 < s22) else "differs",
+                    _aperiodic_note(lifetimes, [smallest[22.0][1], smallest[24.0][1]])))
     if gust is not None:
         regime = gust["period_number"].astype(int)
         reference = regime.sel(gust_amplitude=0.0)
@@ -759,7 +800,8 @@ def reproduction_table(
         rows.append(Row("R13", "a gust changes mean values, not the regime", "trend",
                         f"{same} of {total} settled gust runs keep the no-gust period number", "not available",
                         "agrees" if total and same == total else "differs" if total else "n/a",
-                        "a branch jump keeps the regime (mirror image)"))
+                        "; ".join(filter(None, ["a branch jump keeps the regime (mirror image)",
+                                                _aperiodic_note(lifetimes, gust["U"].values)]))))
 
     if stiffness is not None and "k_alpha2" in stiffness.dims and stiffness.sizes["k_alpha2"] >= 2:
         parts, verdicts, magnitudes = [], [], {}
@@ -784,7 +826,8 @@ def reproduction_table(
             more = f"; the change is larger at {larger:g} m/s"
         rows.append(Row("R14", "larger k_alpha2 lowers static deflections and LCO amplitudes, more at 24 than 22 m/s",
                         "trend", "; ".join(parts) + more, "not available",
-                        "agrees" if verdicts and all(verdicts) and "larger at 24" in more else "differs"))
+                        "agrees" if verdicts and all(verdicts) and "larger at 24" in more else "differs",
+                        _aperiodic_note(lifetimes, stiffness["U"].values)))
     return rows
 
 

@@ -257,7 +257,7 @@ class SurvivorLyapunov:
                 "n_started": self.n_started, "window": list(self.window), "note": self.note}
 
 
-def survivor_lyapunov(dynamics: Dynamics, states: Sequence[State], escaped: Callable[[State], bool], *,
+def survivor_lyapunov(dynamics: Dynamics, states: Sequence[State], escaped: Callable[[State], bool] | None, *,
                       renormalisation_interval: float, n_renormalisations: int, transient: float = 0.0,
                       alignment: int = 10, **benettin) -> SurvivorLyapunov:
     """Benettin's exponent on the trajectories still in the aperiodic set through the window.
@@ -266,11 +266,12 @@ def survivor_lyapunov(dynamics: Dynamics, states: Sequence[State], escaped: Call
     ``alignment``, ``renormalisation_interval``, ``n_renormalisations`` and the other
     keywords as there) with the dynamics guarded by ``escaped``: a trajectory for which
     ``escaped(state)`` holds after any advance (the transient included) is discarded.
-    ``ValueError`` when none survives. The window is
+    ``ValueError`` when none survives. ``escaped`` None: the caller has selected states
+    that it knows survive the window (from their own records), and none is discarded. The window is
     ``[transient, transient + (alignment + n_renormalisations) * interval]`` after each
     state's own time.
     """
-    guarded = _Guarded(dynamics, escaped)
+    guarded = dynamics if escaped is None else _Guarded(dynamics, escaped)
     estimates = []
     for state in states:
         try:
@@ -350,8 +351,10 @@ def lifetimes_table(datasets: Sequence[xr.Dataset]) -> xr.Dataset:
     """One row per speed of :func:`lifetime_dataset` outputs that carry a ``U`` coordinate
     (``python -m analysis lifetimes``): the fit (``lifetime``, ``lifetime_se``,
     ``lifetime_lower_bound`` in s, ``escape_rate`` in 1/s, ``events``, ``escapes``,
-    ``n_runs``, ``horizon``, ``t0``, ``surviving_fraction``) and the verdict
-    (:func:`lifetime_kind`: ``kind``, ``verdict``) over ``U`` (m/s), sorted. No datasets
+    ``n_runs``, ``horizon``, ``t0``, ``surviving_fraction``), the verdict
+    (:func:`lifetime_kind`: ``kind``, ``verdict``) and, where measured, the exponent on the
+    survivors (``survivor_exponent`` +- ``survivor_exponent_se`` in 1/s, ``survivor_n`` of
+    ``survivor_candidates``, ``survivor_note``) over ``U`` (m/s), sorted. No datasets
     give a table with zero speeds (the workflow's plan may name none)."""
     rows = []
     for ds in datasets:
@@ -371,6 +374,9 @@ def lifetimes_table(datasets: Sequence[xr.Dataset]) -> xr.Dataset:
     def column(key, dtype=np.float64):
         return np.array([r[4][f"fit_{key}"] for r in rows], dtype=dtype)
 
+    def survivor(key, missing, dtype=np.float64):
+        return np.array([r[4].get(f"survivor_{key}", missing) for r in rows], dtype=dtype)
+
     data = {
         "lifetime": ("U", column("lifetime"), {"units": "s", "long_name": "mean lifetime tau of the transient "
                                                "(NaN: no escape after t0)"}),
@@ -389,6 +395,16 @@ def lifetimes_table(datasets: Sequence[xr.Dataset]) -> xr.Dataset:
         "kind": ("U", np.array([r[2] for r in rows], dtype=str),
                  {"units": "1", "long_name": "chaotic attractor / transient chaos / regular (lifetime_kind)"}),
         "verdict": ("U", np.array([r[3] for r in rows], dtype=str), {"units": "1", "long_name": "the kind in words"}),
+        # the exponent on survivors (analysis.wing.lifetimes, issue 17 §3); absent from a dataset: not measured
+        "survivor_exponent": ("U", survivor("exponent", math.nan), {
+            "units": "s-1", "long_name": "Benettin's exponent on the runs still aperiodic through its window (mean)"}),
+        "survivor_exponent_se": ("U", survivor("exponent_se", math.nan), {
+            "units": "s-1", "long_name": "standard error of the survivors' mean exponent (NaN with one survivor)"}),
+        "survivor_n": ("U", survivor("n", 0, np.int32), {"units": "1", "long_name": "survivors measured"}),
+        "survivor_candidates": ("U", survivor("candidates", 0, np.int32), {
+            "units": "1", "long_name": "runs still aperiodic through the Benettin window (the survivors to choose from)"}),
+        "survivor_note": ("U", np.array([r[4].get("survivor_note", "not measured") for r in rows], dtype=str),
+                          {"units": "1", "long_name": "the survivors' exponent in words"}),
     }
     table = xr.Dataset(data, coords={"U": ("U", U, {"units": "m s-1", "long_name": "free-stream speed"})})
     table.attrs["title"] = "Lifetimes of chaotic transients against the free-stream speed"

@@ -17,8 +17,13 @@ import numpy as np
 from solver import CoupledDynamics
 
 from ..response.chaos import LyapunovEstimate, benettin_lyapunov
+from ..response.lifetimes import SurvivorLyapunov, survivor_lyapunov
 
-__all__ = ["structural_weights", "wing_lyapunov"]
+__all__ = ["structural_weights", "plunge_perturbation", "wing_lyapunov", "wing_survivor_lyapunov", "ALIGNMENT"]
+
+#: Renormalisations of a wing Benettin run before averaging starts (part of its window): the
+#: separation turns onto the most expanding direction within a few e-folding times.
+ALIGNMENT = 10
 
 
 def structural_weights(state) -> np.ndarray:
@@ -33,9 +38,16 @@ def structural_weights(state) -> np.ndarray:
     return weights
 
 
+def plunge_perturbation(state, plunge_offset: float) -> np.ndarray:
+    """The twin's offset from ``state`` as a state vector: the plunge larger by ``plunge_offset``
+    (m), as the paper's Fig. 10, and nothing else. States with the same layout (the same
+    wake length) get the same vector."""
+    return state.perturb("h", plunge_offset).vector() - state.vector()
+
+
 def wing_lyapunov(params, U: float, *, aero: str = "uvlm", initial_state: Sequence[float] | None = None,
                   transient: float = 5.0, interval: float = 0.1,
-                  n_renormalisations: int = 150, plunge_offset: float = 1e-6, alignment: int = 10,
+                  n_renormalisations: int = 150, plunge_offset: float = 1e-6, alignment: int = ALIGNMENT,
                   n_segments: int = 10) -> LyapunovEstimate:
     """Largest Lyapunov exponent (1/s) of the coupled wing at ``U`` (m/s) by Benettin's method.
 
@@ -59,9 +71,35 @@ def wing_lyapunov(params, U: float, *, aero: str = "uvlm", initial_state: Sequen
     interval = max(1, round(interval / dynamics.dt)) * dynamics.dt
     start = dynamics.initial_state(None if initial_state is None else list(initial_state))
     reference = dynamics.advance(start, transient) if transient > 0 else start
-    offset = reference.perturb("h", plunge_offset).vector() - reference.vector()
     return benettin_lyapunov(dynamics, reference, renormalisation_interval=interval,
-                             n_renormalisations=n_renormalisations, perturbation=offset,
+                             n_renormalisations=n_renormalisations,
+                             perturbation=plunge_perturbation(reference, plunge_offset),
                              weights=structural_weights, alignment=alignment, n_segments=n_segments)
+
+
+def wing_survivor_lyapunov(dynamics: CoupledDynamics, starts: Sequence, *, interval: float = 0.1,
+                           n_renormalisations: int = 100, plunge_offset: float = 1e-6,
+                           alignment: int = ALIGNMENT, n_segments: int = 10) -> SurvivorLyapunov:
+    """Benettin's exponent (1/s) on wing trajectories known to stay aperiodic through the window.
+
+    ``starts`` are states of ``dynamics`` (the same time and wake length, so one plunge
+    offset vector serves all) whose own runs were still aperiodic ``(alignment +
+    n_renormalisations) * interval`` seconds after the start: the caller selected them
+    (:func:`analysis.wing.lifetimes.wing_lifetimes` does, on the lifetime runs, which are
+    these very trajectories: the same start, the same dynamics). Each is the reference of
+    one renormalised twin as in :func:`wing_lyapunov`, with no transient (the starts are on
+    the aperiodic set already); the result is the survivors' mean and its standard error
+    (:func:`analysis.response.lifetimes.survivor_lyapunov`). ``interval`` is rounded to whole
+    time steps (at least one).
+    """
+    if not starts:
+        raise ValueError("wing_survivor_lyapunov needs at least one start")
+    for name, value in (("interval", interval), ("plunge_offset", plunge_offset)):
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a finite number > 0; got {value!r}")
+    interval = max(1, round(interval / dynamics.dt)) * dynamics.dt
+    return survivor_lyapunov(dynamics, list(starts), None, renormalisation_interval=interval,
+                             n_renormalisations=n_renormalisations, alignment=alignment, n_segments=n_segments,
+                             perturbation=plunge_perturbation(starts[0], plunge_offset), weights=structural_weights)
 
 

@@ -19,9 +19,18 @@
    (:func:`analysis.wing.basins.attractor_label`) is kept.
 4. **Fit** (:func:`analysis.response.lifetimes.escape_rate_fit`, continuous time): the mean
    lifetime with its standard error and the fraction still aperiodic at the horizon.
+5. **The exponent on survivors** (issue 17 §3; ``survivors`` > 0): Benettin's exponent
+   (:func:`analysis.wing.chaos.wing_survivor_lyapunov`) on the first ``survivors`` runs, in run
+   order, whose escape or censoring time is at least the Benettin window
+   ``(alignment + renormalisations) * interval`` after the start. Those runs were still
+   aperiodic through the whole window by their own record, and Benettin's reference is that
+   very trajectory (the same start, the same dynamics), so the exponent is the aperiodic
+   set's and not a mixture with the attractor it escapes to. The dataset says how many
+   qualified and how many were measured.
 
 Cost: ``n_runs`` runs of at most ``horizon`` seconds each (plus the seed run), at the
-model's cost per step (docs/performance.md).
+model's cost per step (docs/performance.md), and ``2 * window`` seconds of simulated time
+(reference and twin) per measured survivor.
 """
 
 from __future__ import annotations
@@ -40,6 +49,7 @@ from ..response.lifetimes import escape_rate_fit, lifetime_dataset
 from ..response.response import analyse_run
 from ..settings import AnalysisSettings
 from .basins import attractor_label
+from .chaos import ALIGNMENT, wing_survivor_lyapunov
 
 __all__ = ["wing_lifetimes", "wing_escape", "Escape", "ESCAPED_REGIMES"]
 
@@ -86,12 +96,19 @@ def wing_escape(params: Parameters, U: float, *, aero: str, initial_state, t_end
 def wing_lifetimes(params: Parameters, U: float, *, aero: str = "strip", n_runs: int = 32, horizon: float = 100.0,
                    t0: float = 5.0, seed_time: float = 10.0, spread: float = 1e-3,
                    initial_state: Sequence[float] | None = None, seed: int = 0,
-                   settings: AnalysisSettings | None = None,
+                   settings: AnalysisSettings | None = None, survivors: int = 0, interval: float = 0.1,
+                   renormalisations: int = 100, segments: int = 10, plunge_offset: float = 1e-6,
                    log: Callable[[str], None] | None = None) -> xr.Dataset:
     """Escape times of ``n_runs`` runs started on the aperiodic set at ``U`` (m/s), and their
     fit (module docstring). Times in s (``seed_time`` rounded to whole steps), ``spread`` in m. Returns the dataset of
     :func:`analysis.response.lifetimes.lifetime_dataset` with ``U``, ``start_offset`` (m) per run and
-    provenance."""
+    provenance. With ``survivors`` > 0 (step 5 of the module docstring; ``interval`` in s,
+    ``renormalisations``, ``segments`` and ``plunge_offset`` (m) as
+    :func:`analysis.wing.chaos.wing_lyapunov`) it also
+    carries the exponent on the survivors: the attributes ``survivor_exponent`` and
+    ``survivor_exponent_se`` (1/s; NaN where none qualified), ``survivor_n``,
+    ``survivor_candidates``, ``survivor_window_end`` (s) and ``survivor_note``, and the
+    per-run flag ``benettin_survivor``."""
     for name, value, low in (("horizon", horizon, 0.0), ("seed_time", seed_time, 0.0), ("spread", spread, 0.0)):
         if not (isinstance(value, (int, float)) and math.isfinite(value) and value > low):
             raise ValueError(f"{name} must be a finite number > {low:g}; got {value!r}")
@@ -99,6 +116,13 @@ def wing_lifetimes(params: Parameters, U: float, *, aero: str = "strip", n_runs:
         raise ValueError(f"t0 must lie in [0, horizon = {horizon:g}) s; got {t0!r}")
     if int(n_runs) != n_runs or n_runs < 2:
         raise ValueError(f"n_runs must be a whole number >= 2; got {n_runs!r}")
+    if int(survivors) != survivors or not 0 <= survivors <= n_runs:
+        raise ValueError(f"survivors must be a whole number in [0, n_runs = {n_runs}]; got {survivors!r}")
+    if not (isinstance(interval, (int, float)) and math.isfinite(interval) and interval > 0):
+        raise ValueError(f"interval must be a finite number > 0 s; got {interval!r}")
+    for name, value, low in (("renormalisations", renormalisations, 1), ("segments", segments, 2)):
+        if int(value) != value or value < low:
+            raise ValueError(f"{name} must be a whole number >= {low}; got {value!r}")
     s = settings if settings is not None else AnalysisSettings()
     params = params.updated(["numerics.settle_stop=true"])
     dynamics = CoupledDynamics(params, U=U, aero=aero)
@@ -119,13 +143,51 @@ def wing_lifetimes(params: Parameters, U: float, *, aero: str = "strip", n_runs:
     fit = escape_rate_fit(times, escaped, t0=t0, horizon=max(float(horizon), max(times)))
     ds = lifetime_dataset(times, escaped, fit, regimes=labels)
     ds["start_offset"] = ("run", offsets, {"units": "m", "long_name": "plunge offset of the start from the seed state"})
+    if survivors:
+        _survivor_exponent(ds, dynamics, [from_state.perturb("h", float(o)) for o in offsets], times, int(survivors),
+                           interval, int(renormalisations), int(segments), plunge_offset, log)
     ds = ds.assign_coords(U=((), float(U), {"units": "m s-1", "long_name": "free-stream speed"}))
     ds.attrs.update(provenance(parameters={
         "aero": aero, "U": U, "n_runs": int(n_runs), "horizon": horizon, "t0": t0, "seed_time": seed_time,
         "spread": spread, "seed": seed, "initial_state": None if initial_state is None else list(initial_state),
-        "analysis": s.as_dict(), **params.to_mapping()}, command=None))
+        "survivors": int(survivors), "interval": interval, "renormalisations": int(renormalisations),
+        "segments": int(segments), "plunge_offset": plunge_offset, "analysis": s.as_dict(), **params.to_mapping()}, command=None))
     ds.attrs.update(title=f"Lifetimes of chaotic transients of the wing at U = {U:g} m/s ({aero})",
                     aero_model=aero, escape_rule="escaped: the run ended on a fixed point or a period-k orbit "
                     "(escape time = its settling time); otherwise censored at the run's end")
     return ds
 
+
+
+def _survivor_exponent(ds: xr.Dataset, dynamics: CoupledDynamics, starts: list, times: list[float], survivors: int,
+                       interval: float, renormalisations: int, segments: int, plunge_offset: float,
+                       log: Callable[[str], None] | None) -> None:
+    """Step 5 of the module docstring, into ``ds``: the first ``survivors`` runs that stayed
+    aperiodic through the Benettin window, and their exponent."""
+    step_interval = max(1, round(interval / dynamics.dt)) * dynamics.dt
+    window_end = (ALIGNMENT + renormalisations) * step_interval
+    # a run's escape or censoring time is measured from its start, as the window is
+    candidates = [i for i, t in enumerate(times) if t >= window_end]
+    chosen = candidates[:survivors]
+    flag = np.zeros(len(times), dtype=np.int8)
+    flag[chosen] = 1
+    ds["benettin_survivor"] = ("run", flag, {
+        "units": "1", "long_name": "1: Benettin's exponent was measured on this run (still aperiodic through "
+                                   "the window by its own record)", "flag_values": np.array([0, 1], dtype=np.int8),
+        "flag_meanings": "not_measured measured"})
+    if chosen:
+        result = wing_survivor_lyapunov(dynamics, [starts[i] for i in chosen], interval=interval,
+                                        n_renormalisations=renormalisations, n_segments=segments,
+                                        plunge_offset=plunge_offset)
+        exponent, se = result.exponent, result.standard_error
+        note = (f"Benettin on {len(chosen)} of the {len(candidates)} runs (of {len(times)} started) still aperiodic "
+                f"through [0, {window_end:.4g}] s after their start, by their own records: "
+                + (f"{exponent:.3g} +- {se:.2g} 1/s" if math.isfinite(se) else f"{exponent:.3g} 1/s (one run, no SE)"))
+    else:
+        exponent = se = math.nan
+        note = (f"no run of {len(times)} stayed aperiodic through the Benettin window [0, {window_end:.4g}] s: "
+                "no exponent of the aperiodic set")
+    if log:
+        log(note)
+    ds.attrs.update(survivor_exponent=exponent, survivor_exponent_se=se, survivor_n=len(chosen),
+                    survivor_candidates=len(candidates), survivor_window_end=window_end, survivor_note=note)

@@ -39,7 +39,43 @@ def test_short_horizon_censors_and_says_so(tmp_path):
 
 
 @pytest.mark.parametrize("args, word", [(["--n", "1"], "n_runs"), (["--t0", "200"], "t0"),
-                                        (["--horizon", "-1"], "horizon")])
+                                        (["--horizon", "-1"], "horizon"), (["--n", "2", "--survivors", "3"], "survivors"),
+                                        (["--survivors", "1", "--interval", "0"], "interval"),
+                                        (["--survivors", "1", "--segments", "1"], "segments")])
 def test_bad_input_is_refused_before_work(tmp_path, capsys, args, word):
     assert main(["lifetimes", "--U", "22", "--out", str(tmp_path / "x.nc"), *args]) == 2
     assert word in capsys.readouterr().err
+
+
+def test_exponent_on_survivors_is_measured_on_runs_aperiodic_through_the_window(tmp_path):
+    """Issue 17 §3 on the strip wing at 22 m/s: with a 2 s Benettin window (10 alignment + 10
+    averaged renormalisations of 0.1 s) the survivors are exactly the runs whose escape or
+    censoring time is at least 2 s, the first ``--survivors`` of them are measured, and
+    their exponent is that of the aperiodic motion: positive (the strip wing's saddle
+    has lambda ~ 2 1/s, docs/analysis.md; a regular orbit gives <= 0 within the
+    window's noise)."""
+    out = tmp_path / "l.nc"
+    assert main(["lifetimes", "--U", "22", "--n", "3", "--horizon", "25", "--t0", "0", "--seed-time", "10",
+                 "--survivors", "2", "--renormalisations", "10", "--segments", "2", "--out", str(out),
+                 "--quiet"]) == 0
+    ds = xr.open_dataset(out)
+    window = ds.attrs["survivor_window_end"]
+    # 20 intervals of 0.1 s, each rounded to whole steps of dt = c/(8U) = 1.53 ms: within 20 dt/2
+    assert window == pytest.approx(2.0, abs=20 * 0.5 * 0.27 / (8 * 22))
+    qualified = np.flatnonzero(ds["escape_time"].values >= window)
+    assert ds.attrs["survivor_candidates"] == qualified.size
+    assert list(np.flatnonzero(ds["benettin_survivor"].values)) == list(qualified[:2])
+    assert ds.attrs["survivor_n"] == min(2, qualified.size) >= 1
+    assert ds.attrs["survivor_exponent"] > 0
+    assert f"on {ds.attrs['survivor_n']} of the {qualified.size} runs" in ds.attrs["survivor_note"]
+
+
+def test_no_survivor_when_the_window_outlasts_every_run(tmp_path):
+    """A 1 s horizon is shorter than the 11 s default window: no run can qualify, the
+    exponent is NaN and the note says why (not an exponent of a mixture)."""
+    out = tmp_path / "l.nc"
+    assert main(["lifetimes", "--U", "22", "--n", "2", "--horizon", "1", "--t0", "0", "--seed-time", "10",
+                 "--survivors", "2", "--out", str(out), "--quiet"]) == 0
+    ds = xr.open_dataset(out)
+    assert ds.attrs["survivor_n"] == 0 and np.isnan(ds.attrs["survivor_exponent"])
+    assert int(ds["benettin_survivor"].sum()) == 0 and "no run of 2 stayed aperiodic" in ds.attrs["survivor_note"]

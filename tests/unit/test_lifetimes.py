@@ -166,6 +166,9 @@ def test_lifetimes_table_gives_each_speed_its_kind(tmp_path):
     with pytest.raises(ValueError, match="without its speed"):
         lifetimes_table([transient.drop_vars("U")])
     assert lifetimes_table([]).sizes["U"] == 0
+    # no survivor measured (datasets without the attributes): NaN and 0, "not measured"
+    assert np.isnan(table["survivor_exponent"].values).all() and (table["survivor_n"].values == 0).all()
+    assert set(table["survivor_note"].values.tolist()) == {"not measured"}
     # two settled at once, two never escaped: an attractor beside another, not "regular"
     mixed = lifetimes_table([_speed(25.0, [3.0, 4.0, 40.0, 40.0], [True, True, False, False], 8.0, 40.0)])
     assert mixed["kind"].values.tolist() == ["chaotic attractor"]
@@ -220,8 +223,12 @@ def test_figures_mark_each_speed_with_its_kind(tmp_path):
 
     rng = np.random.default_rng(5)
     life = 8.0 + rng.exponential(10.0, 50)
-    table = lifetimes_table([_speed(24.0, np.minimum(life, 40.0), life < 40.0, 8.0, 40.0),
-                             _speed(27.0, [40.0] * 8, [False] * 8, 8.0, 40.0)])
+    measured = _speed(24.0, np.minimum(life, 40.0), life < 40.0, 8.0, 40.0)
+    measured.attrs.update(survivor_exponent=2.1, survivor_exponent_se=0.3, survivor_n=3, survivor_candidates=20,
+                          survivor_window_end=11.0, survivor_note="Benettin on 3 of the 20 runs")
+    table = lifetimes_table([measured, _speed(27.0, [40.0] * 8, [False] * 8, 8.0, 40.0)])
+    assert float(table.sel(U=24.0)["survivor_exponent"]) == 2.1 and int(table.sel(U=24.0)["survivor_n"]) == 3
+    assert np.isnan(float(table.sel(U=27.0)["survivor_exponent"]))
     table.to_netcdf(tmp_path / "lifetimes.nc")
     lyapunov = xr.Dataset({"benettin_exponent": ("U", [-0.5, 2.2, 0.8]), "benettin_standard_error": ("U", [0.1] * 3),
                            "benettin_interval": ("U", [0.1] * 3)}, coords={"U": [20.0, 24.0, 27.0]})
@@ -232,6 +239,9 @@ def test_figures_mark_each_speed_with_its_kind(tmp_path):
     assert any(label.startswith("chaotic attractor") for label in labels)
     assert any(label.startswith("transient chaos") for label in labels)
     assert any(label.startswith("regular") for label in labels)
+    # the survivors' exponent, at the one speed that has it
+    survivors = [c for c in fig.axes[0].containers if c.get_label().startswith("Benettin on the lifetime runs")]
+    assert len(survivors) == 1 and survivors[0].lines[0].get_xdata().tolist() == [24.0]
     texts = [t.get_text() for t in fig.axes[0].texts]
     assert lifetime_text(float(table.sel(U=24.0)["lifetime"]), float(table.sel(U=24.0)["lifetime_se"])) in texts
     assert ">40 s" in texts
@@ -267,3 +277,30 @@ def test_the_kinds_along_the_top_keep_neighbouring_texts_apart_with_one_legend_e
     assert len(labels) == len(set(labels)) == 3, labels  # regular (unmeasured), transient, attractor
     assert max(h.get_markersize() for h in ax.get_legend().legend_handles) <= 5
     style.pyplot().close(fig)
+
+
+def test_r7_names_the_exponent_on_survivors_where_measured():
+    """R7's lifetimes list gives a speed's survivor exponent, with how many runs it is on,
+    and nothing for a speed where none was measured."""
+    from analysis.paper.reproduction import _survivor_exponents
+    from analysis.response.lifetimes import lifetimes_table
+
+    measured = _speed(23.0, [40.0] * 8, [False] * 8, 8.0, 40.0)
+    measured.attrs.update(survivor_exponent=1.864, survivor_exponent_se=0.21, survivor_n=3, survivor_candidates=8)
+    words = _survivor_exponents(lifetimes_table([measured, _speed(27.0, [3.0] * 4, [True] * 4, 8.0, 40.0)]))
+    assert list(words) == [23.0]
+    assert "Benettin on 3 of the 8 runs aperiodic through its window 1.86 +- 0.21 1/s" in words[23.0]
+
+
+def test_rows_at_chaotic_speeds_say_their_cells_are_samples():
+    """R12-R14's note names the speeds the lifetimes found chaotic, and only those."""
+    from analysis.paper.reproduction import _aperiodic_note
+    from analysis.response.lifetimes import lifetimes_table
+
+    rng = np.random.default_rng(5)
+    life = 8.0 + rng.exponential(10.0, 50)
+    table = lifetimes_table([_speed(24.0, np.minimum(life, 40.0), life < 40.0, 8.0, 40.0),
+                             _speed(27.0, [3.0] * 4, [True] * 4, 8.0, 40.0)])
+    note = _aperiodic_note(table, [22.0, 24.0, 27.0])
+    assert note.startswith("at 24 m/s transient chaos (tau = ") and "27 m/s" not in note
+    assert _aperiodic_note(table, [22.0, 27.0]) == "" and _aperiodic_note(None, [24.0]) == ""

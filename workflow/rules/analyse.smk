@@ -294,7 +294,9 @@ rule lifetimes:
         initial=initial_state_text(),
         settings=(f"--n {LIFE['n_runs']} --horizon {number_text(LIFE['horizon'])} --t0 {number_text(LIFE['t0'])}"
                   f" --seed-time {number_text(LIFE['seed_time'])} --spread {number_text(LIFE['spread'])}"
-                  f" --seed {LIFE['seed']}"),
+                  f" --seed {LIFE['seed']} --survivors {LIFE['survivors']}"
+                  f" --interval {number_text(BENETTIN['interval'])} --renormalisations {BENETTIN['renormalisations']}"
+                  f" --segments {BENETTIN['segments']} --plunge-offset {number_text(TWIN_OFFSET)}"),
         parameters=parameter_options(SW.aero("lifetimes")),
         analysis=ANALYSIS_SETTINGS,
     log:

@@ -298,6 +298,22 @@ properties:
             default: 0
             units: "1"
             description: Seed of the start offsets (deterministic).
+          survivors:
+            type: integer
+            minimum: 0
+            maximum: 10000
+            default: 3
+            units: "1"
+            description: >-
+              Benettin's exponent on the survivors (issue 17 §3): measured on the first
+              `survivors` runs, in run order, whose own record stayed aperiodic through the
+              Benettin window (sweeps.lyapunov.benettin: (10 + renormalisations) x interval
+              after the start, 11 s by default), with that section's interval,
+              renormalisations and segments and no transient (the starts are on the aperiodic
+              set). Each costs 2 x the window in simulated seconds (reference and twin); the
+              mean over the survivors with its standard error goes into the lifetimes table,
+              the LLE(U) figure and R7. At most n_runs; 0 switches it off. 3 gives a standard
+              error from the spread of three trajectories for 66 simulated s per speed.
           aero:
             $ref: "#/$defs/aero"
       gust:
