@@ -45,6 +45,9 @@ readings:
   - name: x_alpha-0.2
     question: "a smaller inertial coupling, x_alpha = 0.2"
     changes: {x_alpha: 0.2}
+  - name: calibrated-r8-x_alpha-0.2
+    question: "both levers together: R8's effective density (the lift magnitude) and x_alpha = 0.2 (the inertial coupling), the next reading docs/fidelity.md named"
+    changes: {rho: 0.810086489, x_alpha: 0.2}
   - name: plunge-mass-wing
     question: "m_W as the plunging mass (m_T = m_W: the supports do not plunge)"
     changes: {m_total: 2.049}
