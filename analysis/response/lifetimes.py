@@ -354,7 +354,9 @@ def lifetimes_table(datasets: Sequence[xr.Dataset]) -> xr.Dataset:
     ``n_runs``, ``horizon``, ``t0``, ``surviving_fraction``), the verdict
     (:func:`lifetime_kind`: ``kind``, ``verdict``) and, where measured, the exponent on the
     survivors (``survivor_exponent`` +- ``survivor_exponent_se`` in 1/s, ``survivor_n`` of
-    ``survivor_candidates``, ``survivor_note``) over ``U`` (m/s), sorted. No datasets
+    ``survivor_candidates``, ``survivor_note``) over ``U`` (m/s), sorted. Where that exponent is
+    not positive by two standard errors, the verdict says so: the motion stayed aperiodic
+    through the window but is not shown chaotic. No datasets
     give a table with zero speeds (the workflow's plan may name none)."""
     rows = []
     for ds in datasets:
@@ -365,6 +367,12 @@ def lifetimes_table(datasets: Sequence[xr.Dataset]) -> xr.Dataset:
         kind, words = lifetime_kind(escapes, int(a["fit_events"]), int(a["fit_n"]), float(a["fit_horizon"]),
                                     float(a["fit_t0"]), float(a["fit_lifetime"]), float(a["fit_lifetime_se"]),
                                     float(a["fit_lifetime_lower_bound"]))
+        lam, se = float(a.get("survivor_exponent", math.nan)), float(a.get("survivor_exponent_se", math.nan))
+        if kind != KINDS[2] and math.isfinite(lam) and lam - 2 * (se if math.isfinite(se) else 0.0) <= 0:
+            # aperiodic for the whole window, but not measurably chaotic: a slow regular transient
+            # (or quasi-periodic motion) reads the same to the escape test
+            words += (f"; but the exponent on its survivors is not positive ({lam:.3g} +- {se:.2g} 1/s): "
+                      "aperiodic, not shown chaotic")
         rows.append((float(ds["U"]), escapes, kind, words, a))
     rows.sort(key=lambda r: r[0])
     U = np.array([r[0] for r in rows], dtype=np.float64)

@@ -229,6 +229,10 @@ def test_figures_mark_each_speed_with_its_kind(tmp_path):
     table = lifetimes_table([measured, _speed(27.0, [40.0] * 8, [False] * 8, 8.0, 40.0)])
     assert float(table.sel(U=24.0)["survivor_exponent"]) == 2.1 and int(table.sel(U=24.0)["survivor_n"]) == 3
     assert np.isnan(float(table.sel(U=27.0)["survivor_exponent"]))
+    assert "not positive" not in str(table.sel(U=24.0)["verdict"].values)  # 2.1 - 2 x 0.3 > 0
+    measured.attrs.update(survivor_exponent=-0.4, survivor_exponent_se=0.1)
+    assert "not positive (-0.4 +- 0.1 1/s): aperiodic, not shown chaotic" in str(
+        lifetimes_table([measured])["verdict"].values[0])
     table.to_netcdf(tmp_path / "lifetimes.nc")
     lyapunov = xr.Dataset({"benettin_exponent": ("U", [-0.5, 2.2, 0.8]), "benettin_standard_error": ("U", [0.1] * 3),
                            "benettin_interval": ("U", [0.1] * 3)}, coords={"U": [20.0, 24.0, 27.0]})

@@ -53,7 +53,8 @@ def jobs_text(jobs: list) -> str:
 #: The command of a figure group's job: write its jobs file, then draw them in one process. A
 #: shell command, not a `run:` block, so that the job's benchmark file measures its own process
 #: tree (the default profile runs `run:` blocks as threads of Snakemake itself: force-use-threads).
-DRAW_FIGURES = ("printf '%s\\n' {params.jobs:q} > {output.jobs}"
+# the jobs file is written beside its name, then renamed (write, then rename: never half a file)
+DRAW_FIGURES = ("printf '%s\\n' {params.jobs:q} > {output.jobs:q}.part && mv {output.jobs:q}.part {output.jobs:q}"
                 " && python -m analysis figures --jobs {output.jobs:q} > {log:q} 2>&1")
 
 
