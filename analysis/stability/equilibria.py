@@ -173,14 +173,25 @@ def _bounded(delta: np.ndarray, bound: float = MAX_NEWTON_STEP) -> np.ndarray:
     return delta * (bound / size) if size > bound else delta
 
 
+#: A Newton that has used its iterations without reaching ``tol`` still returns its best
+#: iterate when that one's residual is below this many times ``tol``: the iteration has
+#: stalled at the residual's round-off floor, which grows with the loads (the wing read with
+#: twice the span stalled at a scaled residual of 1.7e-13 against the corrector's 1e-13).
+#: Only runs that used to raise take this path, so every converged result is unchanged.
+ROUND_OFF_ALLOWANCE = 100.0
+
+
 def _newton(problem: StaticProblem, y0: np.ndarray, *, normal: np.ndarray | None, anchor: np.ndarray | None,
             tol: float, max_iter: int, fixed_parameter: bool = False) -> tuple[np.ndarray, int]:
     """Newton on ``F = 0`` plus one scalar condition, steps bounded by :data:`MAX_NEWTON_STEP`.
 
     ``fixed_parameter``: the condition is ``s = s0`` (plain Newton in ``u``); otherwise it
-    is the hyperplane ``normal . (y - anchor) = 0`` (pseudo-arclength)."""
+    is the hyperplane ``normal . (y - anchor) = 0`` (pseudo-arclength). After ``max_iter``
+    iterations the best iterate is returned if its residual is within
+    :data:`ROUND_OFF_ALLOWANCE` x ``tol`` (stalled at round-off), else :class:`NewtonFailure`."""
     y = y0.copy()
     residual = math.inf
+    best, best_residual = y.copy(), math.inf
     for iteration in range(1, max_iter + 1):
         F = problem.scaled_residual(y)
         condition = 0.0 if fixed_parameter else float(normal @ (y - anchor))
@@ -189,12 +200,16 @@ def _newton(problem: StaticProblem, y0: np.ndarray, *, normal: np.ndarray | None
             break
         if residual < tol:
             return y, iteration - 1
+        if residual < best_residual:
+            best, best_residual = y.copy(), residual
         J = static_jacobian(problem, y)
         if fixed_parameter:
             y[:-1] += _bounded(np.linalg.solve(J[:, :-1], -F))
         else:
             A = np.vstack([J, normal])
             y += _bounded(np.linalg.solve(A, -np.concatenate([F, [condition]])))
+    if best_residual < ROUND_OFF_ALLOWANCE * tol:
+        return best, max_iter
     raise NewtonFailure(f"Newton did not converge in {max_iter} iterations", residual)
 
 

@@ -181,3 +181,25 @@ def test_the_wing_static_residual_uses_the_one_stiffness_polynomial():
     problem = wing_static_problem(params, "none")  # no aerodynamic loads: the springs alone
     residual = problem.residual(np.array([h, alpha]), 10.0)
     assert residual[0] == spring_h / params.k_h0 and residual[1] == spring_alpha / params.k_alpha0
+
+
+@pytest.mark.parametrize("floor, converges", [(3e-13, True), (3e-11, False)])
+def test_newton_stalled_at_round_off_returns_its_best_iterate_and_no_further(floor, converges):
+    """F(x) = x - 1 plus a deterministic "round-off" of size ``floor`` that no iterate can go
+    below: within ROUND_OFF_ALLOWANCE x tol (1e-11 for tol 1e-13) Newton returns its best
+    iterate, within ``floor`` of the root; a floor beyond that still raises."""
+    from analysis.stability.equilibria import ROUND_OFF_ALLOWANCE, NewtonFailure, _newton
+
+    def residual(x, p):  # |F| >= floor everywhere, with the root at 1 inside the jump
+        return np.array([x[0] - 1.0 + (floor if x[0] >= 1.0 else -floor)])
+
+    problem = StaticProblem(residual, np.array([1.0]), 1.0, ("x",), ("m",))
+    assert floor < ROUND_OFF_ALLOWANCE * 1e-13 or not converges
+    if converges:
+        y, _ = _newton(problem, np.array([0.5, 1.0]), normal=None, anchor=None, tol=1e-13, max_iter=12,
+                       fixed_parameter=True)
+        assert abs(y[0] - 1.0) <= ROUND_OFF_ALLOWANCE * 1e-13
+    else:
+        with pytest.raises(NewtonFailure):
+            _newton(problem, np.array([0.5, 1.0]), normal=None, anchor=None, tol=1e-13, max_iter=12,
+                    fixed_parameter=True)
