@@ -97,6 +97,10 @@ sweeps:
     reduced_frequencies: [0.1, 0.3, 0.5]
     periods: 2
 
+reproduction:
+  label: as-read               # this run's reading, in the table's column titles
+  compare: {}                  # other readings side by side: {label: path/to/their/results/reproduction.csv}
+
 figures:
   time_history_U: [18.0, 20.0, 22.0, 24.0]   # Fig. 6 (bifurcation points)
   lco_U: [18.0, 25.0]                         # Fig. 8 range

@@ -831,19 +831,58 @@ def reproduction_table(
     return rows
 
 
-def write_table(rows: Iterable[Row], csv_path: str | Path, md_path: str | Path, *, header: str = "") -> None:
-    """Write the rows as CSV (one column per field) and as a Markdown table."""
+def read_table(path: str | Path) -> list[Row]:
+    """The rows of a reproduction CSV (:func:`write_table`), e.g. another reading's full run."""
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"file not found: {path} (a results/reproduction.csv of another reading's full run)")
+    with open(path, newline="", encoding="utf-8") as handle:
+        reader = csv.DictReader(handle)
+        if reader.fieldnames is None or tuple(reader.fieldnames) != Row.FIELDS:
+            raise ValueError(f"{path} is not a reproduction table: columns {reader.fieldnames}, expected {Row.FIELDS}")
+        return [Row(**entry) for entry in reader]
+
+
+def matching_row(row: Row, occurrence: int, others: Sequence[Row]) -> Row | None:
+    """The row of ``others`` that answers the same result as ``row``: the same result and
+    quantity, else the ``occurrence``-th row (from 0) with the same result (a quantity that
+    names another speed), else None."""
+    same = [o for o in others if o.result == row.result]
+    exact = [o for o in same if o.quantity == row.quantity]
+    if exact:
+        return exact[0]
+    return same[occurrence] if occurrence < len(same) else None
+
+
+def write_table(rows: Iterable[Row], csv_path: str | Path, md_path: str | Path, *, header: str = "",
+                label: str = "ours", compare: dict[str, Sequence[Row]] | None = None) -> None:
+    """Write the rows as CSV (one column per field) and as a Markdown table. ``label`` names
+    this run's reading in the Markdown's column titles; ``compare`` (label -> rows of other
+    readings, :func:`read_table`) adds each one's time-marching and stability columns beside
+    this run's, row by row (:func:`matching_row`). The CSV holds this run's rows only."""
     rows = list(rows)
+    compare = dict(compare or {})
     with atomic_path(csv_path) as partial, open(partial, "w", newline="", encoding="utf-8") as handle:
         writer = csv.DictWriter(handle, fieldnames=Row.FIELDS)
         writer.writeheader()
         for row in rows:
             writer.writerow(row.as_dict())
-    titles = ("#", "what", "paper", "ours (time marching)", "ours (stability)", "difference", "note")
+    titles = ["#", "what", "paper", f"{label} (time marching)", f"{label} (stability)"]
+    for other in compare:
+        titles += [f"{other} (time marching)", f"{other} (stability)"]
+    titles += [f"difference ({label})" if compare else "difference", "note"]
     lines = [header.rstrip() + "\n" if header else "", "| " + " | ".join(titles) + " |",
              "|" + "---|" * len(titles)]
+    seen: dict[str, int] = {}
     for row in rows:
-        cells = [str(v).replace("|", "\\|").replace("\n", " ") for v in row.as_dict().values()]
+        occurrence = seen.get(row.result, 0)
+        seen[row.result] = occurrence + 1
+        values = [row.result, row.quantity, row.paper, row.ours, row.stability]
+        for other_rows in compare.values():
+            match = matching_row(row, occurrence, other_rows)
+            values += [match.ours, match.stability] if match is not None else ["n/a", "n/a"]
+        values += [row.difference, row.note]
+        cells = [str(v).replace("|", "\\|").replace("\n", " ") for v in values]
         lines.append("| " + " | ".join(cells) + " |")
     write_text(md_path, "\n".join(line for line in lines if line is not None) + "\n")
 
@@ -958,6 +997,15 @@ def cmd_lyapunov_table(args) -> int:
 
 def cmd_reproduce(args) -> int:
     """``reproduce``: results/reproduction.csv and .md from the aggregates."""
+    # the other readings first: a bad --compare is refused before any work
+    compare = {}
+    for entry in args.compare or []:
+        name, sep, path = entry.partition("=")
+        if not sep or not name or not path:
+            raise ValueError(f"--compare takes LABEL=PATH (a reproduction CSV); got {entry!r}")
+        if name == args.label or name in compare:
+            raise ValueError(f"--compare label {name!r} repeats a column's label; give each reading its own")
+        compare[name] = read_table(path)
     bifurcation = _optional(read_summary, args.bifurcation)
     doublings = read_period_doublings(args.period_doubling)
     rows = reproduction_table(bifurcation, _optional(read_summary, args.dynamics),
@@ -966,10 +1014,13 @@ def cmd_reproduce(args) -> int:
                               _optional(read_lyapunov_table, args.lyapunov),
                               _optional(read_equilibria, args.equilibria), twin_U=args.twin_U, period_doubling=doublings,
                               lifetimes=_optional(read_lifetimes_table, args.lifetimes))
+    readings = "".join(f"; beside it, {name}: {path}" for name, path in
+                       (e.partition("=")[::2] for e in args.compare or []))
     header = ("Reproduction of Ghommem et al. (2012), results R1-R14 of MODEL.md §6. "
               f"Aerodynamic model of the sweep: {bifurcation.attrs.get('aero_model', _aero_of(bifurcation))}. "
+              f"This run's reading: {args.label}{readings}. "
               "Made by `python -m analysis reproduce` (the workflow's `reproduction` rule).")
-    write_table(rows, args.csv, args.md, header=header)
+    write_table(rows, args.csv, args.md, header=header, label=args.label, compare=compare)
     print(f"wrote {args.csv} and {args.md}: {len(rows)} rows", file=__import__("sys").stderr)
     return 0
 
@@ -1032,6 +1083,9 @@ def register(sub, set_help: str) -> None:
                    help="`lifetimes-table` output: R7 names each speed's kind from its lifetimes (optional)")
     p.add_argument("--period-doubling", nargs="+", metavar="PD.json",
                    help="period-doubling speeds from `python -m analysis floquet --system wing --pd` (optional)")
+    p.add_argument("--label", default="ours", help="this run's reading, in the column titles (default ours)")
+    p.add_argument("--compare", action="append", metavar="LABEL=TABLE.csv",
+                   help="another reading's reproduction CSV (its own full run), shown beside this one; repeatable")
     p.add_argument("--csv", type=output_path, required=True, metavar="TABLE.csv")
     p.add_argument("--md", type=output_path, required=True, metavar="TABLE.md")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help + " (recorded only)")

@@ -87,8 +87,17 @@ class EquilibriumInfo:
     aero_change: float
 
 
+#: The clamped wing's relaxation onto the map's fixed point is a flow time, not a step count:
+#: the default budget is this many chord lengths of flow (3000 steps at the default
+#: dt = c/(8U); a step of c/(16U) needs twice the steps for the same wake relaxation, and
+#: the dt-0.25 reading ran out of 3000 steps at 20 m/s), and never below the 3000 steps
+#: that every coarser step had, so those results do not change.
+MAX_SETTLE_CHORDS = 375.0
+MAX_SETTLE_STEPS = 3000
+
+
 def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, jacobian: np.ndarray | None = None,
-                           update_every: int = 40, min_steps: int | None = None, max_steps: int = 3000,
+                           update_every: int = 40, min_steps: int | None = None, max_steps: int | None = None,
                            tol: float = 1e-12, scales: Sequence[float] = (0.01, 0.1), max_correction: float = 0.1):
     """The fixed point of the coupled one-step map with the wing at rest near
     ``x_guess = (h, alpha)`` (m, rad), as a ``solver.State`` at step ``N`` (Hamming phase).
@@ -109,7 +118,8 @@ def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, j
     0.01 scaled on the paper's branches): next to a static bifurcation the steady
     Jacobian is near-singular and an unbounded step sends the wing to infinity. Raises
     :class:`EquilibriumNotFound` if the state becomes non-finite or the criteria are not
-    met in ``max_steps`` steps (no fixed point of the map near the guess; e.g. the steady
+    met in ``max_steps`` steps (default: :data:`MAX_SETTLE_CHORDS` chord lengths of flow, at
+    least :data:`MAX_SETTLE_STEPS`) (no fixed point of the map near the guess; e.g. the steady
     branch just past its pitchfork where the unsteady map's pitchfork is still ahead).
     Returns ``(state, info)``.
     """
@@ -118,6 +128,8 @@ def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, j
     sc = np.asarray(scales, dtype=np.float64)
     if min_steps is None:
         min_steps = aero.settle_steps
+    if max_steps is None:
+        max_steps = max(MAX_SETTLE_STEPS, math.ceil(MAX_SETTLE_CHORDS * params.chord / (dynamics.U * dynamics.dt)))
     h, alpha = (float(v) for v in x_guess)
     if jacobian is None:
         if h == 0.0 and alpha == 0.0:

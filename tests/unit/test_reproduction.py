@@ -1,4 +1,4 @@
-"""The stability column of the reproduction table: which speeds it takes from equilibria.nc."""
+"""The reproduction table: the stability column (which speeds it takes from equilibria.nc) and the readings side by side."""
 
 from __future__ import annotations
 
@@ -64,3 +64,47 @@ def test_floquet_refuses_an_empty_speed_bracket(capsys):
 
     assert main(["floquet", "--system", "wing", "--aero", "strip", "--U", "19.6", "--pd", "19.8", "19.5"]) == 2
     assert "--pd needs LOW < HIGH" in capsys.readouterr().err
+
+
+def _rows(tag: str):
+    from analysis.paper.reproduction import Row
+
+    return [Row("R1", "U_s", "19 m/s", f"{tag} 19.0", f"{tag} 19"),
+            Row("R6", "period at 25 m/s (first period-2 speed)", "period 2", f"{tag} p1", f"{tag} 21.6"),
+            Row("R6", "period at 26 m/s (first period-4 speed)", "period 4", f"{tag} p1", f"{tag} 22.3")]
+
+
+def test_readings_side_by_side_match_row_by_row(tmp_path):
+    """Another reading's table (read back from its CSV) is placed beside this run's, each row
+    beside the same result; the CSV keeps this run's rows only; a row the other reading lacks
+    reads n/a."""
+    from analysis.paper.reproduction import read_table, write_table
+
+    write_table(_rows("B"), tmp_path / "b.csv", tmp_path / "b.md")
+    other = read_table(tmp_path / "b.csv")
+    assert [r.ours for r in other] == ["B 19.0", "B p1", "B p1"]
+    rows = _rows("A") + [_rows("A")[0].__class__("R9", "gust at 19 m/s", "none", "A none")]
+    write_table(rows, tmp_path / "a.csv", tmp_path / "a.md", label="as-read", compare={"calibrated": other})
+    lines = [line for line in (tmp_path / "a.md").read_text().splitlines() if line]
+    assert lines[0].startswith("| # | what | paper | as-read (time marching) | as-read (stability) | "
+                               "calibrated (time marching) | calibrated (stability) | difference (as-read) |")
+    assert "| A p1 | A 22.3 | B p1 | B 22.3 |" in lines[4]
+    assert "| A none | not available | n/a | n/a |" in lines[5]
+    assert [r.ours for r in read_table(tmp_path / "a.csv")] == ["A 19.0", "A p1", "A p1", "A none"]
+
+
+def test_compare_refuses_what_is_not_a_reproduction_table(tmp_path, capsys):
+    from analysis.cli import main
+    from analysis.paper.reproduction import read_table
+
+    bad = tmp_path / "x.csv"
+    bad.write_text("a,b\n1,2\n")
+    with pytest.raises(ValueError, match="not a reproduction table"):
+        read_table(bad)
+    with pytest.raises(ValueError, match="file not found"):
+        read_table(tmp_path / "missing.csv")
+    summary = tmp_path / "s.nc"
+    xr.Dataset({"regime": (("U", "branch"), [["fixed point"]])}, coords={"U": [20.0], "branch": [1.0]}).to_netcdf(summary)
+    assert main(["reproduce", "--bifurcation", str(summary), "--compare", "no-equals-sign",
+                 "--csv", str(tmp_path / "t.csv"), "--md", str(tmp_path / "t.md")]) == 2
+    assert "LABEL=PATH" in capsys.readouterr().err

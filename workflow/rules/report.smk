@@ -13,6 +13,7 @@ rule reproduction:
         equilibria="results/analysis/equilibria.nc",
         period_doubling=PD_FILES,
         lifetimes=LIFETIMES_TABLE,
+        compare=list(WF["reproduction"]["compare"].values()),
         sources=ANALYSIS_SOURCES,
     output:
         csv=report("results/reproduction.csv", caption="../report/reproduction.rst", category="Reproduction"),
@@ -21,6 +22,8 @@ rule reproduction:
         settings=ANALYSIS_SETTINGS,
         twin_U=number_text(TWIN_U[0]),
         period_doubling=(" --period-doubling " + " ".join(PD_FILES)) if PD_FILES else "",
+        readings=" ".join([f"--label {shlex.quote(WF['reproduction']['label'])}"]
+                          + [f"--compare {shlex.quote(f'{k}={v}')}" for k, v in WF["reproduction"]["compare"].items()]),
     log:
         "results/logs/reproduction.log",
     benchmark:
@@ -31,7 +34,8 @@ rule reproduction:
         "python -m analysis reproduce --bifurcation {input.bifurcation} --dynamics {input.dynamics}"
         " --gust {input.gust} --stiffness {input.stiffness} --lyapunov {input.lyapunov} --equilibria {input.equilibria}"
         "{params.period_doubling}"
-        " --twin-U {params.twin_U} --lifetimes {input.lifetimes} {params.settings} --csv {output.csv} --md {output.md} > {log} 2>&1"
+        " --twin-U {params.twin_U} --lifetimes {input.lifetimes} {params.readings} {params.settings}"
+        " --csv {output.csv} --md {output.md} > {log} 2>&1"
 
 
 rule effective_config:

@@ -665,6 +665,36 @@ properties:
             default: 2
             units: "1"
             description: Periods run; the last one is drawn.
+  # -------------------------------------------------------------- reproduction
+  reproduction:
+    type: object
+    additionalProperties: false
+    description: >-
+      The reproduction table (results/reproduction.md, `python -m analysis reproduce`):
+      this run's reading and, beside it, other readings' tables (issue 14 §3).
+    properties:
+      label:
+        type: string
+        minLength: 1
+        maxLength: 40
+        default: as-read
+        units: "1"
+        description: >-
+          Name of this run's reading in the table's column titles (for the calibrated
+          reading: --config 'reproduction={"label": "calibrated", "compare": {}}'; the
+          calibrated file itself holds run-configuration keys only, so that python -m solver
+          takes it too).
+      compare:
+        type: object
+        additionalProperties: {type: string, minLength: 1}
+        default: {}
+        units: "1"
+        description: >-
+          Other readings to show side by side: label -> the results/reproduction.csv of that
+          reading's own full run (for example {calibrated: ../calibrated/results/reproduction.csv},
+          a second clone run with --configfile config/calibrated.yaml). Each adds that
+          reading's time-marching and stability columns to results/reproduction.md, row by row;
+          this run's CSV stays its own. Empty: this run only.
   # -------------------------------------------------------------- figures
   figures:
     type: object
