@@ -131,7 +131,7 @@ def lyapunov(table: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS, *,
     renormalised twin, where computed) and by the slope of the twin runs' separation; with a
     ``lifetimes`` table, each speed's kind along the top and, where measured, the exponent on
     the lifetime runs that stayed aperiodic through the Benettin window (issue 17 §3)."""
-    fig, ax = subplots(figsize=(7, 4.2))
+    fig, ax = subplots(figsize=(7.5, 7.2))
     U = table["U"].values
     methods = []
     if "benettin_exponent" in table:
@@ -170,6 +170,7 @@ def lyapunov(table: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS, *,
     ax.set_ylabel(r"$\lambda$ (1/s)")
     ax.set_title(f"{options.title('Largest Lyapunov exponent')}: {'; '.join(methods)}", fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    # below the axes: every speed from 22 m/s on carries a marker, so no corner is free
+    ax.legend(fontsize=7.5, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=1, frameon=False)
     fig.tight_layout()
     return fig
