@@ -286,3 +286,16 @@ def test_command_line_config_values_are_typed_again():
     config = {"lattice": {"n_chord": 4, "n_span": 14}, "U": 18.0}
     sweeps.retype_command_line_config(config, {"lattice": {"n_chord": "8"}, "U": 20.0})
     assert config == {"lattice": {"n_chord": 8, "n_span": 14}, "U": 18.0}
+
+
+def test_the_calibrated_reading_is_a_valid_workflow_config():
+    """config/calibrated.yaml with its workflow overlay is what `snakemake --configfile` of the
+    two makes: valid, labelled for the side-by-side table, and its period-doubling brackets
+    lie past the calibrated wing's Hopf speed (above the default's orbits)."""
+    files = [*CONFIG_FILES, REPO / "config" / "calibrated.yaml", REPO / "config" / "calibrated-workflow.yaml"]
+    calibrated = Sweeps(sweeps.load_config_files(files))
+    default = Sweeps(sweeps.load_config_files(CONFIG_FILES))
+    assert calibrated.wf["reproduction"]["label"] == "calibrated"
+    assert calibrated.base.parameters.rho < default.base.parameters.rho
+    for ours, theirs in zip(calibrated.period_doubling["orbits"], default.period_doubling["orbits"]):
+        assert theirs["high"] < ours["low"] < ours["high"]
