@@ -27,7 +27,7 @@ from solver.coupled import aero_model_type
 from solver.integrator import IntegrationFailure
 from solver.io import provenance
 
-from ..stability.equilibria import NewtonFailure, static_jacobian
+from ..stability.equilibria import ROUND_OFF_ALLOWANCE, NewtonFailure, static_jacobian
 from ..stability.linear import CLOCK_KEYS, Crossing, linear_stability, locate_crossing
 from .equilibria import WING_BRANCHES, WingBranches, wing_branches, wing_static_problem
 
@@ -123,7 +123,9 @@ def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, j
     Jacobian is near-singular and an unbounded step sends the wing to infinity. Raises
     :class:`EquilibriumNotFound` if the state becomes non-finite or the criteria are not
     met in ``max_steps`` steps (default: :data:`MAX_SETTLE_CHORDS` chord lengths of flow, at
-    least :data:`MAX_SETTLE_STEPS`) (no fixed point of the map near the guess; e.g. the steady
+    least :data:`MAX_SETTLE_STEPS`; in the last ``update_every`` of them the aerodynamic change
+    need only be below ``ROUND_OFF_ALLOWANCE`` x ``tol``, its round-off floor on fine
+    discretisations) (no fixed point of the map near the guess; e.g. the steady
     branch just past its pitchfork where the unsteady map's pitchfork is still ahead).
     Returns ``(state, info)``.
     """
@@ -198,7 +200,11 @@ def wing_equilibrium_state(dynamics, x_guess: Sequence[float] = (0.0, 0.0), *, j
             x[2] += delta[1]
             z = aero.states_at_rest(t, x)
             continue
-        if step >= min_steps and change < tol and (jacobian is None or (correction < tol and residual < 10 * tol)):
+        # in the budget's last correction interval the aerodynamic change may stall at its
+        # round-off floor (the 8 x 28 lattice and dt = c/(16U) at 20 m/s: 6.3e-12 against 1e-12
+        # after 24,000 steps, position converged); the position criteria stay as they are
+        aero_tol = tol if step <= max_steps - update_every else ROUND_OFF_ALLOWANCE * tol
+        if step >= min_steps and change < aero_tol and (jacobian is None or (correction < tol and residual < 10 * tol)):
             break
     else:
         step = max_steps + 1
