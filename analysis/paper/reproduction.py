@@ -61,6 +61,24 @@ def paper_values() -> dict:
     return load_yaml(resources.files("analysis.paper").joinpath("paper.yaml").read_text(encoding="utf-8"))
 
 
+@cache
+def explanations() -> dict[str, str]:
+    """Row -> the sentence that explains its difference from the paper
+    (``analysis/paper/explanations.yaml``: the readings study's evidence, issue 14 §4)."""
+    data = load_yaml(resources.files("analysis.paper").joinpath("explanations.yaml").read_text(encoding="utf-8"))
+    return {str(key): " ".join(str(value).split()) for key, value in (data or {}).items()}
+
+
+def explained(rows: list["Row"]) -> list["Row"]:
+    """``rows`` with each differing row's explanation (:func:`explanations`) added to its note;
+    a row that reads "agrees" is left as it is."""
+    sentences = explanations()
+    for row in rows:
+        if row.difference != "agrees" and row.result in sentences:
+            row.note = "; ".join(filter(None, [row.note, sentences[row.result]]))
+    return rows
+
+
 def _label(regime: str, period_number: int, branch_sign: int) -> str | None:
     if regime in UNKNOWN_REGIMES:
         return None
@@ -633,7 +651,8 @@ def reproduction_table(
     stability machinery where ``equilibria`` (and ``period_doubling``: the JSON results of
     ``python -m analysis floquet --system wing --pd``) are given, and the difference.
     ``lifetimes`` (:func:`analysis.response.lifetimes.lifetimes_table`) gives R7 each speed's kind
-    from its measured lifetimes, in place of the single runs' verdicts."""
+    from its measured lifetimes, in place of the single runs' verdicts. A row that does not
+    agree carries its explanation in its note (:func:`explained`)."""
     speeds = bifurcation_speeds(bifurcation, 1.0)
     stability = stability_speeds(equilibria, period_doubling)
     eq_note = "" if equilibria is not None else "stability machinery (issue 5) not run"
@@ -828,7 +847,7 @@ def reproduction_table(
                         "trend", "; ".join(parts) + more, "not available",
                         "agrees" if verdicts and all(verdicts) and "larger at 24" in more else "differs",
                         _aperiodic_note(lifetimes, stiffness["U"].values)))
-    return rows
+    return explained(rows)
 
 
 def read_table(path: str | Path) -> list[Row]:

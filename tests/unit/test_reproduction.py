@@ -108,3 +108,17 @@ def test_compare_refuses_what_is_not_a_reproduction_table(tmp_path, capsys):
     assert main(["reproduce", "--bifurcation", str(summary), "--compare", "no-equals-sign",
                  "--csv", str(tmp_path / "t.csv"), "--md", str(tmp_path / "t.md")]) == 2
     assert "LABEL=PATH" in capsys.readouterr().err
+
+
+def test_a_row_that_differs_carries_the_studys_explanation_and_one_that_agrees_does_not():
+    """analysis/paper/explanations.yaml: rows of the table by id (R1-R14), one non-empty
+    sentence each; `explained` appends it to a differing row's note, after what was there."""
+    from analysis.paper.reproduction import Row, explained, explanations
+
+    sentences = explanations()
+    assert sentences and set(sentences) <= {f"R{i}" for i in range(1, 15)}
+    assert all(text and text.endswith((".", ")")) for text in sentences.values())
+    key = sorted(sentences)[0]
+    rows = explained([Row(key, "q", "p", "o", difference="differs", note="before"),
+                      Row(key, "q", "p", "o", difference="agrees", note="kept")])
+    assert rows[0].note == f"before; {sentences[key]}" and rows[1].note == "kept"
