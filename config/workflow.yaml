@@ -39,7 +39,7 @@ sweeps:
   lifetimes:                  # chaotic-transient lifetimes (issue 17) at the coarse sweep's irregular speeds
     from_sweep: true          # the upper-branch speeds where the coarse sweep is irregular (checkpoint)
     U: [27.0]                 # m/s, measured whatever the sweep found (the paper's chaos speed, R7)
-    n_runs: 8                 # a modest N: 78-363 s of one core per speed with the UVLM (measured); see the schema
+    n_runs: 8                 # a modest N: 32-165 s of one core per speed with the UVLM (measured 2026-12-24); see the schema
     horizon: 40.0             # s
     t0: 8.0                   # s, escapes before it are not fitted
     seed_time: 10.0           # s

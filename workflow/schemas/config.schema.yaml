@@ -232,10 +232,10 @@ properties:
           attractor (no escape within the horizon), transient chaos (tau) or regular, in the
           orbit diagram, the LLE(U) figure and R7. Cost per speed: at most seed_time +
           n_runs x horizon simulated seconds (runs that escape stop early). Measured in the
-          full default of 2026-12-17 (docs/performance.md): 78-363 s of one core per speed
-          (the most where no run escapes), 1,502 s for its 6 speeds (22-24 and 27 m/s), 21 %
-          of that run's 61 minutes on 2 cores; the 30-minute budget of issue 16 is not met
-          with them, and 8 runs of 40 s are a modest measurement (the
+          full default of 2026-12-24 (docs/performance.md): 32-165 s of one core per speed
+          (the most where no run escapes), 667 s for its 6 speeds (22-24 and 27 m/s) with
+          Benettin on 3 survivors each, 27 % of the job time of that run's 21.5 minutes on 2
+          cores (the 30 minutes of issue 16 hold with them); 8 runs of 40 s are a modest measurement (the
           SE of tau is at least tau/sqrt(escapes); a transient longer than 40 s reads as
           "no escape within 40 s"). For a measurement, n_runs 32 and horizon 100 cost up
           to about 2 core-hours per speed. No speeds (from_sweep false, U empty) switch it off.
