@@ -481,17 +481,13 @@ def _aperiodic_note(lifetimes: xr.Dataset | None, speeds: Iterable[float]) -> st
     and the cell can change with round-off; empty where no such speed is in the row."""
     if lifetimes is None or "kind" not in lifetimes or not lifetimes.sizes.get("U", 0):
         return ""
+    measured = {canonical(float(U)): (str(kind), float(tau)) for U, kind, tau in
+                zip(lifetimes["U"].values, lifetimes["kind"].values, lifetimes["lifetime"].values)}
     parts = []
     for U in sorted({canonical(float(u)) for u in speeds if math.isfinite(float(u))}):
-        near = lifetimes["U"].values[np.isclose(lifetimes["U"].values, U, rtol=0, atol=1e-9)]
-        if not near.size:
-            continue
-        row = lifetimes.sel(U=near[0])
-        kind = str(row["kind"].values)
-        if kind == "regular":
-            continue
-        tau = float(row["lifetime"])
-        parts.append(f"{U:g} m/s {kind}" + (f" (tau = {_fmt(tau, 3)} s)" if math.isfinite(tau) else ""))
+        kind, tau = measured.get(U, ("regular", math.nan))  # a speed not measured reads regular, as in the figures
+        if kind != "regular":
+            parts.append(f"{U:g} m/s {kind}" + (f" (tau = {_fmt(tau, 3)} s)" if math.isfinite(tau) else ""))
     if not parts:
         return ""
     return (f"at {', '.join(parts)} (lifetimes) the state a run ends in is one sample of the aperiodic motion and its "
@@ -1017,14 +1013,15 @@ def cmd_lyapunov_table(args) -> int:
 def cmd_reproduce(args) -> int:
     """``reproduce``: results/reproduction.csv and .md from the aggregates."""
     # the other readings first: a bad --compare is refused before any work
-    compare = {}
+    sources: dict[str, str] = {}
     for entry in args.compare or []:
         name, sep, path = entry.partition("=")
         if not sep or not name or not path:
             raise ValueError(f"--compare takes LABEL=PATH (a reproduction CSV); got {entry!r}")
-        if name == args.label or name in compare:
+        if name == args.label or name in sources:
             raise ValueError(f"--compare label {name!r} repeats a column's label; give each reading its own")
-        compare[name] = read_table(path)
+        sources[name] = path
+    compare = {name: read_table(path) for name, path in sources.items()}
     bifurcation = _optional(read_summary, args.bifurcation)
     doublings = read_period_doublings(args.period_doubling)
     rows = reproduction_table(bifurcation, _optional(read_summary, args.dynamics),
@@ -1033,8 +1030,7 @@ def cmd_reproduce(args) -> int:
                               _optional(read_lyapunov_table, args.lyapunov),
                               _optional(read_equilibria, args.equilibria), twin_U=args.twin_U, period_doubling=doublings,
                               lifetimes=_optional(read_lifetimes_table, args.lifetimes))
-    readings = "".join(f"; beside it, {name}: {path}" for name, path in
-                       (e.partition("=")[::2] for e in args.compare or []))
+    readings = "".join(f"; beside it, {name}: {path}" for name, path in sources.items())
     header = ("Reproduction of Ghommem et al. (2012), results R1-R14 of MODEL.md §6. "
               f"Aerodynamic model of the sweep: {bifurcation.attrs.get('aero_model', _aero_of(bifurcation))}. "
               f"This run's reading: {args.label}{readings}. "

@@ -19,7 +19,8 @@ from solver import CoupledDynamics
 from ..response.chaos import LyapunovEstimate, benettin_lyapunov
 from ..response.lifetimes import SurvivorLyapunov, survivor_lyapunov
 
-__all__ = ["structural_weights", "plunge_perturbation", "wing_lyapunov", "wing_survivor_lyapunov", "ALIGNMENT"]
+__all__ = ["structural_weights", "renormalisation_interval", "plunge_perturbation", "wing_lyapunov",
+           "wing_survivor_lyapunov", "ALIGNMENT"]
 
 #: Renormalisations of a wing Benettin run before averaging starts (part of its window): the
 #: separation turns onto the most expanding direction within a few e-folding times.
@@ -36,6 +37,15 @@ def structural_weights(state) -> np.ndarray:
         if name == "history.y":
             weights[block.start:block.start + 4] = 1.0
     return weights
+
+
+def renormalisation_interval(dynamics: CoupledDynamics, interval: float, plunge_offset: float) -> float:
+    """``interval`` (s) rounded to whole time steps of ``dynamics`` (at least one), after
+    checking it and the twin's ``plunge_offset`` (m) are finite and > 0."""
+    for name, value in (("interval", interval), ("plunge_offset", plunge_offset)):
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a finite number > 0; got {value!r}")
+    return max(1, round(interval / dynamics.dt)) * dynamics.dt
 
 
 def plunge_perturbation(state, plunge_offset: float) -> np.ndarray:
@@ -68,7 +78,7 @@ def wing_lyapunov(params, U: float, *, aero: str = "uvlm", initial_state: Sequen
             raise ValueError(f"{name} must be a finite number > 0; got {value!r}")
     dynamics = CoupledDynamics(params, U=U, aero=aero)
     transient = round(transient / dynamics.dt) * dynamics.dt
-    interval = max(1, round(interval / dynamics.dt)) * dynamics.dt
+    interval = renormalisation_interval(dynamics, interval, plunge_offset)
     start = dynamics.initial_state(None if initial_state is None else list(initial_state))
     reference = dynamics.advance(start, transient) if transient > 0 else start
     return benettin_lyapunov(dynamics, reference, renormalisation_interval=interval,
@@ -94,11 +104,8 @@ def wing_survivor_lyapunov(dynamics: CoupledDynamics, starts: Sequence, *, inter
     """
     if not starts:
         raise ValueError("wing_survivor_lyapunov needs at least one start")
-    for name, value in (("interval", interval), ("plunge_offset", plunge_offset)):
-        if not (math.isfinite(value) and value > 0):
-            raise ValueError(f"{name} must be a finite number > 0; got {value!r}")
-    interval = max(1, round(interval / dynamics.dt)) * dynamics.dt
-    return survivor_lyapunov(dynamics, list(starts), None, renormalisation_interval=interval,
+    return survivor_lyapunov(dynamics, list(starts), None,
+                             renormalisation_interval=renormalisation_interval(dynamics, interval, plunge_offset),
                              n_renormalisations=n_renormalisations, alignment=alignment, n_segments=n_segments,
                              perturbation=plunge_perturbation(starts[0], plunge_offset), weights=structural_weights)
 

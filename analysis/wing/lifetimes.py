@@ -49,7 +49,7 @@ from ..response.lifetimes import escape_rate_fit, lifetime_dataset
 from ..response.response import analyse_run
 from ..settings import AnalysisSettings
 from .basins import attractor_label
-from .chaos import ALIGNMENT, wing_survivor_lyapunov
+from .chaos import ALIGNMENT, renormalisation_interval, wing_survivor_lyapunov
 
 __all__ = ["wing_lifetimes", "wing_escape", "Escape", "ESCAPED_REGIMES"]
 
@@ -144,8 +144,8 @@ def wing_lifetimes(params: Parameters, U: float, *, aero: str = "strip", n_runs:
     ds = lifetime_dataset(times, escaped, fit, regimes=labels)
     ds["start_offset"] = ("run", offsets, {"units": "m", "long_name": "plunge offset of the start from the seed state"})
     if survivors:
-        _survivor_exponent(ds, dynamics, [from_state.perturb("h", float(o)) for o in offsets], times, int(survivors),
-                           interval, int(renormalisations), int(segments), plunge_offset, log)
+        _survivor_exponent(ds, dynamics, from_state, offsets, times, int(survivors), interval,
+                           int(renormalisations), int(segments), plunge_offset, log)
     ds = ds.assign_coords(U=((), float(U), {"units": "m s-1", "long_name": "free-stream speed"}))
     ds.attrs.update(provenance(parameters={
         "aero": aero, "U": U, "n_runs": int(n_runs), "horizon": horizon, "t0": t0, "seed_time": seed_time,
@@ -158,14 +158,13 @@ def wing_lifetimes(params: Parameters, U: float, *, aero: str = "strip", n_runs:
     return ds
 
 
-
-def _survivor_exponent(ds: xr.Dataset, dynamics: CoupledDynamics, starts: list, times: list[float], survivors: int,
-                       interval: float, renormalisations: int, segments: int, plunge_offset: float,
-                       log: Callable[[str], None] | None) -> None:
-    """Step 5 of the module docstring, into ``ds``: the first ``survivors`` runs that stayed
-    aperiodic through the Benettin window, and their exponent."""
-    step_interval = max(1, round(interval / dynamics.dt)) * dynamics.dt
-    window_end = (ALIGNMENT + renormalisations) * step_interval
+def _survivor_exponent(ds: xr.Dataset, dynamics: CoupledDynamics, from_state, offsets: np.ndarray,
+                       times: list[float], survivors: int, interval: float, renormalisations: int, segments: int,
+                       plunge_offset: float, log: Callable[[str], None] | None) -> None:
+    """Step 5 of the module docstring, into ``ds``: the first ``survivors`` runs (started at
+    ``from_state`` with the plunge offset by ``offsets``) that stayed aperiodic through the
+    Benettin window, and their exponent."""
+    window_end = (ALIGNMENT + renormalisations) * renormalisation_interval(dynamics, interval, plunge_offset)
     # a run's escape or censoring time is measured from its start, as the window is
     candidates = [i for i, t in enumerate(times) if t >= window_end]
     chosen = candidates[:survivors]
@@ -176,7 +175,8 @@ def _survivor_exponent(ds: xr.Dataset, dynamics: CoupledDynamics, starts: list, 
                                    "the window by its own record)", "flag_values": np.array([0, 1], dtype=np.int8),
         "flag_meanings": "not_measured measured"})
     if chosen:
-        result = wing_survivor_lyapunov(dynamics, [starts[i] for i in chosen], interval=interval,
+        result = wing_survivor_lyapunov(dynamics, [from_state.perturb("h", float(offsets[i])) for i in chosen],
+                                        interval=interval,
                                         n_renormalisations=renormalisations, n_segments=segments,
                                         plunge_offset=plunge_offset)
         exponent, se = result.exponent, result.standard_error
