@@ -371,8 +371,8 @@ def lifetimes_table(datasets: Sequence[xr.Dataset]) -> xr.Dataset:
         if kind != KINDS[2] and math.isfinite(lam) and lam - 2 * (se if math.isfinite(se) else 0.0) <= 0:
             # aperiodic for the whole window, but not measurably chaotic: a slow regular transient
             # (or quasi-periodic motion) reads the same to the escape test
-            words += (f"; but the exponent on its survivors is not positive ({lam:.3g} +- {se:.2g} 1/s): "
-                      "aperiodic, not shown chaotic")
+            value = f"{lam:.3g} +- {se:.2g} 1/s" if math.isfinite(se) else f"{lam:.3g} 1/s, one run"
+            words += f"; but the exponent on its survivors is not positive ({value}): aperiodic, not shown chaotic"
         rows.append((float(ds["U"]), escapes, kind, words, a))
     rows.sort(key=lambda r: r[0])
     U = np.array([r[0] for r in rows], dtype=np.float64)

@@ -233,6 +233,8 @@ def test_figures_mark_each_speed_with_its_kind(tmp_path):
     measured.attrs.update(survivor_exponent=-0.4, survivor_exponent_se=0.1)
     assert "not positive (-0.4 +- 0.1 1/s): aperiodic, not shown chaotic" in str(
         lifetimes_table([measured])["verdict"].values[0])
+    measured.attrs.update(survivor_exponent_se=float("nan"))  # one survivor: no SE to print
+    assert "not positive (-0.4 1/s, one run)" in str(lifetimes_table([measured])["verdict"].values[0])
     table.to_netcdf(tmp_path / "lifetimes.nc")
     lyapunov = xr.Dataset({"benettin_exponent": ("U", [-0.5, 2.2, 0.8]), "benettin_standard_error": ("U", [0.1] * 3),
                            "benettin_interval": ("U", [0.1] * 3)}, coords={"U": [20.0, 24.0, 27.0]})
