@@ -118,8 +118,9 @@ def wing_lifetimes(params: Parameters, U: float, *, aero: str = "strip", n_runs:
         raise ValueError(f"n_runs must be a whole number >= 2; got {n_runs!r}")
     if int(survivors) != survivors or not 0 <= survivors <= n_runs:
         raise ValueError(f"survivors must be a whole number in [0, n_runs = {n_runs}]; got {survivors!r}")
-    if not (isinstance(interval, (int, float)) and math.isfinite(interval) and interval > 0):
-        raise ValueError(f"interval must be a finite number > 0 s; got {interval!r}")
+    for name, value in (("interval", interval), ("plunge_offset", plunge_offset)):  # before any run
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a finite number > 0; got {value!r}")
     for name, value, low in (("renormalisations", renormalisations, 1), ("segments", segments, 2)):
         if int(value) != value or value < low:
             raise ValueError(f"{name} must be a whole number >= {low}; got {value!r}")

@@ -41,6 +41,7 @@ def test_short_horizon_censors_and_says_so(tmp_path):
 @pytest.mark.parametrize("args, word", [(["--n", "1"], "n_runs"), (["--t0", "200"], "t0"),
                                         (["--horizon", "-1"], "horizon"), (["--n", "2", "--survivors", "3"], "survivors"),
                                         (["--survivors", "1", "--interval", "0"], "interval"),
+                                        (["--survivors", "1", "--plunge-offset", "0"], "plunge_offset"),
                                         (["--survivors", "1", "--segments", "1"], "segments")])
 def test_bad_input_is_refused_before_work(tmp_path, capsys, args, word):
     assert main(["lifetimes", "--U", "22", "--out", str(tmp_path / "x.nc"), *args]) == 2
