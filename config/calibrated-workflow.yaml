@@ -13,6 +13,6 @@ sweeps:
   # past it and its doubling sought in the next 0.1-0.5 m/s, as the default's are.
   period_doubling:
     orbits:
-      - {U: 22.5, low: 22.3, high: 22.9}
+      - {U: 22.5, low: 22.3, high: 22.9, continue_to: 24.0}
       - {U: 22.95, low: 23.05, high: 23.45, returns: 2, transient: 30.0, grid: [23.15, 23.25, 23.35]}
     tol: 0.01

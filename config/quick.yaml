@@ -45,6 +45,7 @@ sweeps:
       U: [16.5, 18.0]
       amplitudes: [0.05, 0.10, 0.15]
     t_end: 10.0
+    long_runs: {U: [18.0], t_end: 20.0}   # exercises the long outcome runs beside the figures' shorter ones
   stiffness:
     U: [18.0, 19.5]
     k_alpha2: [250.0, 500.0, 1000.0]

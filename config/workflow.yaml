@@ -56,6 +56,9 @@ sweeps:
       U: [20.0, 21.0, 22.0, 23.0, 24.0]
       amplitudes: [0.03, 0.06, 0.09, 0.12, 0.15]
     t_end: 20.0
+    long_runs:                # next to U_s and U_H the response settles slowly: outcome runs to 600 s, stopped once settled (R9, R10)
+      U: [19.0, 21.0]
+      t_end: 600.0            # s; measured: settled at 489 s (19 m/s) and 81 s (21 m/s)
     settle_stop: true         # stop settled runs early (not the gust cases: Figs. 13-16)
   stiffness:                  # Figs. 17-19; k_alpha2 in N m/rad^3
     U: [22.0, 24.0]
@@ -70,7 +73,7 @@ sweeps:
     locate: true              # bisect the bracketed bifurcation speeds to 0.01 m/s
   period_doubling:            # period-doubling speeds by Floquet multipliers (issue 5): R6, Fig. 7 marks
     orbits:                   # the orbit at U, continued; a multiplier through -1 in [low, high]
-      - {U: 21.5, low: 21.3, high: 21.7}
+      - {U: 21.5, low: 21.3, high: 21.7, continue_to: 24.0}   # R5: the period-1 orbit about the branch at 24 m/s
       - {U: 21.9, low: 22.0, high: 22.4, returns: 2, transient: 30.0, grid: [22.1, 22.2, 22.3]}   # the period-2 orbit: second doubling
     tol: 0.01                 # m/s
   basins:                     # basin maps (issue 8): `snakemake --cores 2 basins` only, not part of `all`

@@ -435,7 +435,20 @@ class Sweeps:
         points = {(U, a) for U, amps in self.gust_cases.items() for a in amps}
         points |= {(U, a) for U in self.gust_map_U for a in self.gust_map_amplitudes}
         points |= {(U, 0.0) for U, _ in list(points)}
-        self.gust_runs = [upper(self.aero("gust"), U, gust["t_end"], gust=a) for U, a in sorted(points)]
+        long_runs = gust["long_runs"]
+        #: Speeds next to a bifurcation whose gust outcome runs go on to long_runs.t_end (R9, R10).
+        self.gust_long_U = grid_values(long_runs["U"], "sweeps.gust.long_runs.U")
+        self.gust_long_t_end = float(long_runs["t_end"])
+
+        def outcome_t_end(U: float) -> float:
+            return self.gust_long_t_end if U in self.gust_long_U else float(gust["t_end"])
+
+        #: The gust sweep's outcome runs (results/analysis/gust.nc): one per (U, amplitude).
+        self.gust_runs = [upper(self.aero("gust"), U, outcome_t_end(U), gust=a) for U, a in sorted(points)]
+        #: The runs Figs. 13-16 draw: each case and its reference, gust.t_end long. The same
+        #: runs as the outcome runs except at the long-run speeds, where they are shorter ones.
+        self.gust_case_runs = [upper(self.aero("gust"), U, gust["t_end"], gust=a) for U, a in sorted(points)
+                               if U in self.gust_cases and (a == 0.0 or a in self.gust_cases[U])]
 
         stiff = self.stiffness = sweeps["stiffness"]
         self.stiffness_U = grid_values(stiff["U"], "sweeps.stiffness.U")
@@ -471,7 +484,7 @@ class Sweeps:
         #: runs). The bifurcation refinement adds more runs after its checkpoint.
         self.sweep_of: dict[Run, str] = {}
         for sweep, runs in (("bifurcation", self.bifurcation_coarse), ("dynamics", self.dynamics),
-                            ("twins", [r for pair in self.twins.values() for r in pair]), ("gust", self.gust_runs),
+                            ("twins", [r for pair in self.twins.values() for r in pair]), ("gust", self.gust_runs + self.gust_case_runs),
                             ("stiffness", self.stiffness_runs), ("basins", self.basin_runs)):
             for run in runs:
                 self.sweep_of.setdefault(run, sweep)
@@ -490,14 +503,14 @@ class Sweeps:
         figures = self.wf["figures"]
         history_U = {canonical(U) for U in figures["time_history_U"]} | {canonical(figures["decay_U"])}
         drawn = [r for r in self.bifurcation_coarse if r.U in history_U and r.branch == 1]
-        drawn += [r for r in self.gust_runs if r.U in self.gust_cases and (r.gust == 0 or r.gust in self.gust_cases[r.U])]
+        drawn += self.gust_case_runs
         drawn += [r for r in self.stiffness_runs if r.U == canonical(figures["stiffness_history_U"])]
         #: Runs kept at their full length whatever the sweeps' settle_stop (as non-stopping runs).
         self.full_length_runs = frozenset(drawn)
         twins = [r for pair in self.twins.values() for r in pair]
         # One run per identity: it stops early only if every sweep that holds it lets it.
         stops: dict[Run, bool] = {}
-        for sweep, runs in (("bifurcation", self.bifurcation_coarse), ("gust", self.gust_runs),
+        for sweep, runs in (("bifurcation", self.bifurcation_coarse), ("gust", self.gust_runs + self.gust_case_runs),
                             ("stiffness", self.stiffness_runs), ("twins", twins), ("dynamics", self.dynamics)):
             allowed = bool(self.sweeps[sweep].get("settle_stop", False))  # twins and dynamics: never
             for run in runs:
@@ -509,6 +522,7 @@ class Sweeps:
 
         self.bifurcation_coarse = marked(self.bifurcation_coarse)
         self.gust_runs = marked(self.gust_runs)
+        self.gust_case_runs = marked(self.gust_case_runs)
         self.stiffness_runs = marked(self.stiffness_runs)
 
     def _mirror_off(self) -> str | None:
@@ -577,6 +591,14 @@ class Sweeps:
         if self.bifurcation_extended_t_end < self.bifurcation_t_end:
             raise ConfigError(f"config key 'sweeps.bifurcation.extended_t_end': {self.bifurcation_extended_t_end:g} "
                               f"is out of range; valid: >= sweeps.bifurcation.t_end = {self.bifurcation_t_end:g} s")
+        gust_speeds = set(self.gust_cases) | set(self.gust_map_U)
+        for U in self.gust_long_U:
+            if U not in gust_speeds:
+                raise ConfigError(f"config key 'sweeps.gust.long_runs.U': {U:g} m/s is not a speed of the gust "
+                                  f"cases or the jump map; valid: one of {sorted(gust_speeds)} m s-1")
+        if self.gust_long_t_end < float(self.gust["t_end"]):
+            raise ConfigError(f"config key 'sweeps.gust.long_runs.t_end': {self.gust_long_t_end:g} is out of range; "
+                              f"valid: >= sweeps.gust.t_end = {float(self.gust['t_end']):g} s")
         benettin = self.benettin
         if benettin["renormalisations"] < benettin["segments"]:
             raise ConfigError(f"config key 'sweeps.lyapunov.benettin.renormalisations': "
@@ -594,6 +616,10 @@ class Sweeps:
                 raise ConfigError(f"config key 'sweeps.period_doubling.orbits[{i}].grid': {entry['grid']} leaves "
                                   f"(low, high); valid: speeds strictly between {entry['low']:g} and "
                                   f"{entry['high']:g} m s-1")
+            if "continue_to" in entry and ("switch_at" in entry or int(entry.get("returns", 1)) != 1):
+                raise ConfigError(f"config key 'sweeps.period_doubling.orbits[{i}].continue_to': with "
+                                  f"{'switch_at' if 'switch_at' in entry else 'returns ' + str(entry['returns'])}; "
+                                  f"valid: only on a period-1 entry (returns 1, no switch_at)")
             if "switch_at" in entry and int(entry.get("returns", 1)) != 1:
                 raise ConfigError(f"config key 'sweeps.period_doubling.orbits[{i}].returns': {entry['returns']} "
                                   f"with switch_at; valid: 1 (branch switching starts from the period-1 orbit)")

@@ -36,7 +36,8 @@ from ..dynamics.bifurcation_models import RosslerFlow, VanDerPolType
 from ..dynamics.models import VectorState
 from ..stability.periodic import FlowPeriodMap, approach_orbit, continue_with_halving, locate_period_doubling, shoot
 from ..wing.equilibria import wing_branches
-from ..wing.orbits import continue_wing_orbit, locate_wing_period_doubling, wing_orbit, wing_period_two
+from ..wing.orbits import (continue_wing_orbit, continue_wing_orbit_to, locate_wing_period_doubling, orbit_extent,
+                           wing_orbit, wing_period_two)
 from ..wing.stability import locate_wing_bifurcations, wing_crossing, wing_equilibria, wing_spectrum
 
 #: Shooting tolerance (scaled max-norm residual) of the orbits continued by ``floquet --pd``
@@ -123,6 +124,11 @@ def cmd_floquet(args: argparse.Namespace) -> int:
         params = wing_parameters(args.param)
         if args.pd and not (args.pd[0] < args.pd[1]):
             raise ValueError(f"--pd needs LOW < HIGH (m/s), got {args.pd}")
+        if args.continue_to is not None and (args.switch_at is not None or args.returns not in (None, 1)):
+            raise ValueError(f"--continue-to follows the period-1 orbit: leave out --switch-at and set --returns "
+                             f"to 1, got --switch-at {args.switch_at} --returns {args.returns}")
+        if args.continue_to is not None and not (0 < args.continue_to <= 100):
+            raise ValueError(f"--continue-to must be a speed in (0, 100] m/s, got {args.continue_to}")
         if args.switch_at is not None and args.returns not in (None, 1):
             raise ValueError(f"--switch-at starts from the period-1 orbit: --returns must be 1 or left out, "
                              f"got {args.returns}")
@@ -143,6 +149,7 @@ def cmd_floquet(args: argparse.Namespace) -> int:
             orbit, period_map = wing_period_two(*first[args.switch_at], params, aero=args.aero,
                                                 multipliers=args.multipliers, log=_log)
         result = {"system": "wing", "aero": args.aero, "U": orbit.parameter, **orbit.as_dict(), **switched}
+        known = {float(orbit.parameter): (orbit, period_map)}
         if args.pd:
             crossing, orbits = locate_wing_period_doubling(
                 orbit, period_map, params, args.pd[0], args.pd[1], aero=args.aero,
@@ -151,6 +158,11 @@ def cmd_floquet(args: argparse.Namespace) -> int:
             result["period_maps_by_phase"] = _phase_totals(orbits.values())
             result["period_doubling"] = crossing.as_dict()
             result["orbits"] = {f"{U:g}": o.as_dict() for U, o in sorted(orbits.items())}
+            known.update(orbits)
+        if args.continue_to is not None:
+            far, far_map = continue_wing_orbit_to(known, params, args.continue_to, aero=args.aero,
+                                                  multipliers=args.multipliers, log=_log)
+            result["continued"] = {"U": far.parameter, **far.as_dict(), **orbit_extent(far, far_map)}
         _emit(result, args.json)
         return 0
     if args.system == "vdp":
@@ -248,6 +260,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="the wing: continue the period-1 orbit found at --U to this speed (m/s), past its period "
                         "doubling, and switch onto the period-2 orbit born there (its -1 eigenvector); --pd then "
                         "follows the period-2 branch")
+    p.add_argument("--continue-to", dest="continue_to", type=float, metavar="U",
+                   help="the wing: continue the period-1 orbit's branch (after --pd, from its nearest orbit) to "
+                        "this speed (m/s) in steps of at most 0.5 m/s, stable or not, and report it under "
+                        "'continued' with its Floquet multipliers and its pitch and plunge extremes")
     p.add_argument("--tol", type=float, default=None,
                    help="parameter tolerance of --pd (default 1e-7 for the flows, 0.01 m/s for the wing)")
     p.add_argument("--orbit-tol", dest="orbit_tol", type=float, default=WING_PD_ORBIT_TOL,

@@ -310,7 +310,7 @@ def gust_jump_map(gust: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS) ->
     the wing to the other branch (:func:`analysis.paper.reproduction.gust_outcomes`)?"""
     outcomes = gust_outcomes(gust)["outcome"].transpose("gust_amplitude", "U")
     colors = {-1: "0.9", 0: "tab:blue", 1: "tab:red", 2: "tab:orange"}
-    words = {-1: "no run / not settled", 0: "stays on its branch", 1: "jumps to the other branch",
+    words = {-1: "no run / not settled", 0: "stays on its branch (or back to rest)", 1: "jumps to the other branch",
              2: "settles elsewhere (other regime)"}
     U = gust["U"].values
     amplitudes = gust["gust_amplitude"].values

@@ -15,9 +15,12 @@ R4: >-
   Both readings run in full give a falling mean plunge past U_H, and no reading of the study
   was found that makes it rise.
 R5: >-
-  At 24 m/s this model is past the onset of its large symmetric LCO (reached from 0.3 rad at
-  every speed from 10 to 40 m/s); the calibrated reading is on the cross-well motion there, and
-  no reading of the study puts a period-1 LCO about the branch at 24 m/s (docs/fidelity.md).
+  The paper's attractor, the period-1 LCO about the branch near 2.2 Hz, exists here at 24 m/s
+  (stability column) but is unstable from the first period doubling on, so no initial state
+  settles on it; the upper-branch start reaches the large symmetric LCO, which coexists with it
+  (reached from 0.3 rad at every speed from 10 to 40 m/s), after a chaotic transient (R7's
+  lifetimes at 24 m/s), and no reading of the study keeps a period-1 LCO about the branch stable
+  to 24 m/s (docs/fidelity.md).
 R6: >-
   In every reading of the study the first period doubling comes 0.75-1.2 m/s past that
   reading's Hopf speed (Floquet; the paper's is 3.6 m/s past), so no reading reproduces period 2
@@ -27,11 +30,14 @@ R8: >-
   x_alpha = 0.2), and at 38 m/s, where they are stable, 34 of 35 initial states reach the large
   LCO: no reading makes the wing static at 32 m/s (docs/fidelity.md).
 R9: >-
-  At 19 m/s (U_s) every gust run ends within 1 % of the no-gust run (no lasting effect), but the
-  decay at the pitchfork is critically slow and none settles in 20 s (docs/fidelity.md, Status).
+  At 19 m/s (U_s) the pitch decays at 0.021 1/s, so the gust runs are run to 600 s and settle
+  by about 490 s (sweeps.gust.long_runs); a run that settles elsewhere is a lasting effect the
+  study has no reading to remove.
 R10: >-
-  At 21 m/s the LCO born at U_H is still growing at 20 s in the default, and the calibrated
-  reading's runs, which settle, do not jump up to 15 % (docs/fidelity.md, Status).
+  At 21 m/s every gust run settles (sweeps.gust.long_runs: the LCO born at U_H grows for about a
+  minute) on its own branch: up to 15 % no gust moves this small LCO (pitch range about 0.02 rad
+  about 0.053 rad) across, and the calibrated reading's runs do not jump up to 15 % either
+  (docs/fidelity.md).
 R11: >-
   Neither reading run in full jumps at 22 m/s (the default's runs up to 15 %; the calibrated
   reading's do not settle there), and the study has no reading that was run to R11.

@@ -361,9 +361,11 @@ def gust_outcomes(gust: xr.Dataset) -> xr.Dataset:
     """Per (U, gust_amplitude): did the gust move the wing to the other static branch?
 
     ``outcome``: 1 jumped to the other branch (settled branch sign opposite to the no-gust
-    run's at that speed), 0 stayed, 2 settled elsewhere (another regime or a sign of 0),
-    -1 unknown (no run, not settled, or no usable reference). ``reference_sign`` is the
-    no-gust run's settled branch sign.
+    run's at that speed), 0 stayed (the same branch sign; where the no-gust run settles on
+    the trivial branch, as below U_s, the same regime too: the gust left no lasting effect),
+    2 settled elsewhere (another regime, or a sign of 0 where the reference has one), -1
+    unknown (no run, or it or the reference not settled). ``reference_sign`` is the no-gust
+    run's settled branch sign.
     """
     if "gust_amplitude" not in gust.dims:
         raise ValueError("the gust summary needs a gust_amplitude dimension")
@@ -373,10 +375,15 @@ def gust_outcomes(gust: xr.Dataset) -> xr.Dataset:
     regime = gust["regime"].astype(str)
     reference = gust.sel(gust_amplitude=0.0)
     ref_sign = reference["branch_sign"].astype(int)
-    ref_known = ~reference["regime"].astype(str).isin(UNKNOWN_REGIMES + ("failed",))
+    ref_regime = reference["regime"].astype(str)
+    ref_known = ~ref_regime.isin(UNKNOWN_REGIMES + ("failed",))
     known = ~regime.isin(UNKNOWN_REGIMES + ("failed",))
-    outcome = xr.where(sign == ref_sign, 0, xr.where((sign == -ref_sign) & (sign != 0), 1, 2))
-    outcome = xr.where(known & ref_known & (ref_sign != 0), outcome, -1).astype(np.int8)
+    # From a branch the question is the side; from rest (sign 0) a symmetric LCO has sign 0
+    # too, so there the regime must match as well.
+    on_branch = xr.where(sign == ref_sign, 0, xr.where(sign == -ref_sign, 1, 2))
+    from_rest = xr.where((sign == 0) & (regime == ref_regime), 0, 2)
+    outcome = xr.where(ref_sign != 0, on_branch, from_rest)
+    outcome = xr.where(known & ref_known, outcome, -1).astype(np.int8)
     outcome.attrs = {"units": "1", "long_name": "gust outcome: 1 jumped branch, 0 stayed, 2 settled elsewhere, -1 unknown"}
     ref_sign = ref_sign.astype(np.int8)
     ref_sign.attrs = {"units": "1", "long_name": "settled branch sign without gust"}
@@ -603,6 +610,34 @@ def stability_speeds(equilibria: xr.Dataset | None, period_doubling: Sequence[di
     return out
 
 
+def _continued_orbit(period_doubling: Sequence[dict], U: float) -> dict | None:
+    """The period-1 orbit continued nearest to ``U`` (m/s) by ``floquet --continue-to``
+    (within :data:`NEAREST_SPEED`), or None."""
+    orbits = [d["continued"] for d in period_doubling if "continued" in d]
+    orbits = [o for o in orbits if abs(float(o["U"]) - U) <= NEAREST_SPEED]
+    return min(orbits, key=lambda o: abs(float(o["U"]) - U)) if orbits else None
+
+
+def _orbit_text(orbit: dict, U: float) -> str:
+    """The R5 stability cell: the period-1 orbit about the branch, and whether anything reaches it."""
+    moduli = orbit["multipliers_modulus"]
+    leading = complex(orbit["multipliers_real"][0], orbit["multipliers_imag"][0]) if moduli else None
+    if leading is None:
+        verdict = "multipliers not computed"
+    elif orbit["stable"]:
+        verdict = f"stable (leading Floquet multiplier {_complex_text(leading)})"
+    else:
+        verdict = (f"unstable (leading Floquet multiplier {_complex_text(leading)}, |mu| = {abs(leading):.3g}): "
+                   f"no initial state settles on it")
+    return (f"period-1 LCO about the branch (shooting, continued from the LCO born at U_H): "
+            f"{float(orbit['frequency']):.4g} Hz, pitch {orbit['alpha_min']:.3g} to {orbit['alpha_max']:.3g} rad, "
+            f"{verdict}{_used(float(orbit['U']), U)}")
+
+
+def _complex_text(mu: complex) -> str:
+    return f"{mu.real:.3g}" if abs(mu.imag) < 1e-12 else f"{mu.real:.3g}{mu.imag:+.3g}i"
+
+
 def _equilibrium_at(equilibria: xr.Dataset | None, U: float) -> str:
     """The upper static equilibrium nearest to U, in words, for the R3/R8 rows."""
     if equilibria is None or "branch" not in equilibria.dims or "upper" not in equilibria["branch"].values:
@@ -627,7 +662,8 @@ def _jumps(gust: xr.Dataset | None, outcomes: xr.Dataset | None, U: float) -> tu
         return f"no gust run within {NEAREST_SPEED:g} m/s of {U:g} m/s", {}, math.nan
     amplitudes = [a for a in row["gust_amplitude"].values if a > 0 and int(row["outcome"].sel(gust_amplitude=a)) != -1]
     result = {float(a): int(row["outcome"].sel(gust_amplitude=a)) for a in amplitudes}
-    words = {0: "no jump", 1: "jump", 2: "settles elsewhere"}
+    at_rest = int(row["reference_sign"]) == 0
+    words = {0: "no lasting effect (back to rest)" if at_rest else "no jump", 1: "jump", 2: "settles elsewhere"}
     text = "; ".join(f"{100 * a:g} %: {words[o]}" for a, o in result.items()) or "no settled gust run"
     return text, result, used
 
@@ -720,6 +756,9 @@ def reproduction_table(
         f_text = "not available"
         if "hopf_frequency" in stability:
             f_text = f"Hopf frequency {stability['hopf_frequency']:.4g} Hz"
+        orbit = _continued_orbit(period_doubling, 24.0)
+        if orbit is not None:
+            f_text = _orbit_text(orbit, 24.0) + "; " + f_text
         rows.append(Row("R5", "24 m/s: period-1 LCO, dominant frequency with harmonics",
                         f"period-1, {paper['hopf_frequency']:g} Hz",
                         f"{row['regime'].values}, {_fmt(f)} Hz{'; ' + levels if levels else ''}{_used(used, 24.0)}",
@@ -791,7 +830,9 @@ def reproduction_table(
     for result, (U, paper_text, expected) in paper_jumps.items():
         text, got, used = _jumps(gust, outcomes, U)
         compared = [a for a in expected if a in got]
-        agree = compared and all((got[a] == 1) == (expected[a] == 1) for a in compared)
+        # R9 asks for no lasting effect (outcome 0 exactly); R10 and R11 only whether it jumps
+        agree = compared and all(got[a] == expected[a] if result == "R9" else (got[a] == 1) == (expected[a] == 1)
+                                 for a in compared)
         rows.append(Row(result, f"gust at {U:g} m/s", paper_text, text + _used(used, U), "not available",
                         ("agrees" if agree else "differs") if compared else "n/a"))
     smallest = {}

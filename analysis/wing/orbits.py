@@ -39,6 +39,8 @@ __all__ = [
     "continue_wing_orbit",
     "secant_start",
     "locate_wing_period_doubling",
+    "orbit_extent",
+    "continue_wing_orbit_to",
 ]
 
 
@@ -256,3 +258,47 @@ def locate_wing_period_doubling(orbit: PeriodicOrbit, period_map: SteppedPeriodM
 
     crossing = locate_period_doubling(orbit_at, low, high, tol=tol, grid=grid)
     return crossing, {U: o for U, (o, _) in orbits.items()}
+
+
+def orbit_extent(orbit: PeriodicOrbit, period_map: SteppedPeriodMap) -> dict[str, float]:
+    """Smallest and largest pitch (rad) and plunge (m) over one period of a converged orbit,
+    marched step by step from its section state (the extremes at the samples: the step is
+    the period over ``period_map.steps``)."""
+    dynamics = period_map.dynamics(orbit.period)
+    state = period_map.state_at(orbit.x, orbit.period)
+    samples = [state.structural]
+    for _ in range(period_map.steps):
+        state, _ = dynamics.step(state)
+        samples.append(state.structural)
+    y = np.asarray(samples)
+    return {"alpha_min": float(y[:, 2].min()), "alpha_max": float(y[:, 2].max()),
+            "h_min": float(y[:, 0].min()), "h_max": float(y[:, 0].max())}
+
+
+#: Largest natural-parameter step (m/s) of :func:`continue_wing_orbit_to`: the UVLM's LCO
+#: branch continued from 21.5 to 24 m/s in steps of 0.5 m/s converged in 3-8 Newton
+#: iterations each (measured 2026-12-24); a failed step is halved up to three times.
+CONTINUATION_STEP = 0.5
+
+
+def continue_wing_orbit_to(known: dict[float, tuple[PeriodicOrbit, SteppedPeriodMap]], params, U: float, *,
+                           aero: str = "uvlm", multipliers: str = "ritz",
+                           log: Callable[[str], None] | None = None) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
+    """The orbit of the branch in ``known`` (speed -> (orbit, map), converged) at ``U`` (m/s),
+    by natural-parameter continuation from the nearest known speed in steps of at most
+    :data:`CONTINUATION_STEP`, each from the secant through the two nearest orbits
+    (:func:`continue_wing_orbit`, :func:`secant_start`), unstable orbits too. ``known``
+    gains every orbit computed."""
+    start = min(known, key=lambda u: abs(u - U))
+    count = int(np.ceil(abs(U - start) / CONTINUATION_STEP - 1e-9))
+    for target in np.linspace(start, U, count + 1)[1:]:
+        target = float(target)
+
+        def step(entry, u, target=target):
+            others = [v for v in known if v != entry[0].parameter]
+            previous = known[min(others, key=lambda v: abs(v - u))] if others else None
+            return continue_wing_orbit(*entry, params, u, aero=aero, multipliers=multipliers,
+                                       previous=previous, log=log)
+
+        continue_with_halving(known, target, step, log=log)
+    return known[float(U)] if float(U) in known else known[min(known, key=lambda u: abs(u - U))]

@@ -275,3 +275,26 @@ def test_a_genuine_period_two_orbit_branch_switching_onto_it_and_its_own_doublin
     # switching starts from the period-1 orbit: another returns is refused before any work
     assert main(["floquet", "--system", "wing", "--aero", "strip", "--U", "19.5", "--switch-at", "20.0",
                  "--returns", "2"]) == 2
+
+
+def test_continue_to_follows_the_period_one_orbit_past_its_doubling(capsys):
+    """R5 (`floquet --continue-to`): the strip wing's LCO found at 19.5 m/s, continued past its
+    period doubling (19.661 m/s, quick.yaml) to 20.2 m/s in steps of at most 0.5 m/s, is the
+    same orbit as two plain continuation steps from the orbit at 19.5 give (to the shooting
+    tolerance: 1e-9 scaled residual, far below the 1e-6 compared), and is unstable: its
+    leading multiplier has passed -1. Its extremes bracket its section point (the pitch
+    maximum, the section alpha_dot = 0 downwards)."""
+    assert main(["floquet", "--system", "wing", "--aero", "strip", "--U", "19.5", "--continue-to", "20.2"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    far = result["continued"]
+    assert far["U"] == 20.2 and far["returns"] == 1 and not far["stable"]
+    assert far["multipliers_real"][0] < -1.0 and result["stable"]
+    assert far["alpha_min"] < far["alpha_max"] and far["h_min"] < far["h_max"]
+    orbit, period_map = wing_orbit(PARAMS, 19.5, aero="strip")
+    middle = continue_wing_orbit(orbit, period_map, PARAMS, 19.85, aero="strip", multipliers="ritz")
+    direct, _ = continue_wing_orbit(*middle, PARAMS, 20.2, aero="strip", multipliers="ritz")
+    assert far["period"] == pytest.approx(direct.period, rel=1e-6)
+    assert far["multipliers_real"][0] == pytest.approx(direct.nontrivial().real[0], abs=1e-4)
+    # the period-1 branch only: another number of returns is refused before any work
+    assert main(["floquet", "--system", "wing", "--aero", "strip", "--U", "19.5", "--continue-to", "20.2",
+                 "--returns", "2"]) == 2

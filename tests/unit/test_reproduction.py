@@ -122,3 +122,84 @@ def test_a_row_that_differs_carries_the_studys_explanation_and_one_that_agrees_d
     rows = explained([Row(key, "q", "p", "o", difference="differs", note="before"),
                       Row(key, "q", "p", "o", difference="agrees", note="kept")])
     assert rows[0].note == f"before; {sentences[key]}" and rows[1].note == "kept"
+
+
+def _gust_summary(rows: dict) -> xr.Dataset:
+    """A gust summary at one speed: amplitude -> (regime, branch_sign)."""
+    amplitudes = sorted(rows)
+    regime = [[rows[a][0] for a in amplitudes]]
+    sign = [[rows[a][1] for a in amplitudes]]
+    return xr.Dataset({"regime": (("U", "gust_amplitude"), np.array(regime, dtype=object).astype(str)),
+                       "branch_sign": (("U", "gust_amplitude"), np.array(sign, dtype=np.int32)),
+                       "period_number": (("U", "gust_amplitude"),
+                                         [[0 if rows[a][0] == "fixed point" else 1 for a in amplitudes]])},
+                      coords={"U": [19.0], "gust_amplitude": amplitudes})
+
+
+@pytest.mark.parametrize("rows, expected", [
+    # on a branch: the side decides (1: jumped), whatever the regime
+    ({0.0: ("fixed point", 1), 0.05: ("fixed point", 1), 0.08: ("fixed point", -1), 0.1: ("period-1", 0)},
+     [0, 1, 2]),
+    # from rest (below U_s): back to rest is no lasting effect; a symmetric LCO (sign 0 too) is not
+    ({0.0: ("fixed point", 0), 0.05: ("fixed point", 0), 0.08: ("period-1", 0), 0.1: ("fixed point", 1)},
+     [0, 2, 2]),
+    # a run or a reference that has not settled is unknown
+    ({0.0: ("fixed point", 0), 0.05: ("unsettled", 0), 0.08: ("fixed point", 0), 0.1: ("fixed point", 0)},
+     [-1, 0, 0]),
+    ({0.0: ("unsettled", 0), 0.05: ("fixed point", 0), 0.08: ("fixed point", 0), 0.1: ("fixed point", 0)},
+     [-1, -1, -1]),
+])
+def test_gust_outcomes_judge_the_side_from_a_branch_and_the_state_from_rest(rows, expected):
+    from analysis.paper.reproduction import gust_outcomes
+
+    out = gust_outcomes(_gust_summary(rows))
+    assert out["outcome"].sel(U=19.0).values[1:].tolist() == expected
+    assert int(out["reference_sign"].sel(U=19.0)) == rows[0.0][1]
+
+
+def test_r9_agrees_only_when_every_gust_leaves_no_lasting_effect():
+    """R9 (19 m/s): outcome 0 at 5, 8 and 10 % agrees; a run that settles elsewhere (2) is a
+    lasting effect, though not a jump."""
+    from analysis.paper.reproduction import gust_outcomes, reproduction_table
+
+    # the bifurcation summary of a single static run: enough for the table to be made
+    bifurcation = _gust_summary({0.0: ("fixed point", 0)}).isel(gust_amplitude=0, drop=True).expand_dims(branch=[1.0])
+    for name in ("mean_alpha", "mean_h", "alpha_max", "alpha_min", "h_max", "h_min", "frequency"):
+        bifurcation[name] = bifurcation["branch_sign"] * 0.0
+    rest = {0.0: ("fixed point", 0), 0.05: ("fixed point", 0), 0.08: ("fixed point", 0), 0.1: ("fixed point", 0)}
+
+    def r9(rows):
+        table = reproduction_table(bifurcation, gust=_gust_summary(rows))
+        return next(r for r in table if r.result == "R9")
+
+    row = r9(rest)
+    assert row.difference == "agrees" and row.ours.count("no lasting effect") == 3
+    assert r9({**rest, 0.08: ("period-1", 0)}).difference == "differs"
+    assert gust_outcomes(_gust_summary(rest))["outcome"].dtype == np.int8
+
+
+def test_r5_reports_the_continued_period_one_orbit_and_whether_anything_settles_on_it():
+    """R5's stability cell: the period-1 orbit about the branch at 24 m/s that `floquet
+    --continue-to 24` wrote, its frequency and extremes, and, unstable, that no initial state
+    settles on it; without such an orbit the cell keeps the Hopf frequency alone."""
+    from analysis.paper.reproduction import reproduction_table
+
+    bifurcation = _gust_summary({0.0: ("period-1", 0)}).isel(gust_amplitude=0, drop=True)
+    bifurcation = bifurcation.assign_coords(U=[24.0]).expand_dims(branch=[1.0])
+    for name in ("mean_alpha", "mean_h", "alpha_max", "alpha_min", "h_max", "h_min", "level_2f", "level_3f"):
+        bifurcation[name] = bifurcation["branch_sign"] * 0.0 - 20.0
+    bifurcation["frequency"] = bifurcation["branch_sign"] * 0.0 + 3.1
+    orbit = {"U": 24.0, "frequency": 2.125, "alpha_min": -0.012, "alpha_max": 0.11, "stable": False,
+             "multipliers_real": [-4.9, 0.45], "multipliers_imag": [0.0, 0.0], "multipliers_modulus": [4.9, 0.45]}
+    pd = {"period_doubling": {"speed": 21.65}, "continued": orbit}
+
+    def r5(doublings):
+        return next(r for r in reproduction_table(bifurcation, period_doubling=doublings) if r.result == "R5")
+
+    cell = r5([pd]).stability
+    assert "2.125 Hz" in cell and "-0.012 to 0.11 rad" in cell and "-4.9" in cell
+    assert "no initial state settles on it" in cell
+    assert "stable (leading" in r5([{**pd, "continued": {**orbit, "stable": True, "multipliers_real": [-0.8, 0.4],
+                                                          "multipliers_modulus": [0.8, 0.4]}}]).stability
+    far = {**pd, "continued": {**orbit, "U": 26.0}}  # farther than NEAREST_SPEED from 24 m/s
+    assert "period-1 LCO about the branch" not in r5([far]).stability

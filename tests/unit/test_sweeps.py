@@ -57,6 +57,26 @@ def test_the_quick_sweeps_have_the_config_grids(quick):
     assert {r.U for r in quick.gust_runs if r.gust == 0.0} == speeds
 
 
+def test_gust_outcomes_next_to_a_bifurcation_run_long_and_the_figures_keep_their_own_runs(default_config):
+    """R9, R10: at sweeps.gust.long_runs.U every outcome run (cases, jump map, reference) goes
+    to long_runs.t_end and stops once settled; Figs. 13-16 draw runs of gust.t_end there, and
+    elsewhere the figures' runs are the outcome runs themselves."""
+    sw = Sweeps(default_config)
+    gust = default_config["sweeps"]["gust"]
+    assert sw.gust_long_U and all(U in sw.gust_cases or U in sw.gust_map_U for U in sw.gust_long_U)
+    for run in sw.gust_runs:
+        long = run.U in sw.gust_long_U
+        assert run.t_end == (gust["long_runs"]["t_end"] if long else gust["t_end"])
+        assert run.settle or not long
+    outcomes = set(sw.gust_runs)
+    for run in sw.gust_case_runs:
+        assert run.t_end == gust["t_end"] and not run.settle
+        assert (run in outcomes) == (run.U not in sw.gust_long_U)
+    # exactly one outcome run per (U, amplitude), so that gust.nc has no duplicate
+    assert len({(r.U, r.gust) for r in sw.gust_runs}) == len(sw.gust_runs)
+    assert set(sw.gust_case_runs) <= set(sw.static_runs) and outcomes <= set(sw.static_runs)
+
+
 def test_every_run_name_is_unique_and_looked_up_not_parsed(quick):
     names = [(r.aero, r.name) for r in quick.static_runs]
     assert len(set(names)) == len(names) == len(quick.static_runs)
@@ -226,18 +246,20 @@ def test_settled_runs_stop_early_but_those_figures_draw_keep_their_length(defaul
     sw = Sweeps(default_config)
     figures = default_config["figures"]
     drawn = {r for r in sw.bifurcation_coarse if r.branch == 1 and r.U in figures["time_history_U"] + [figures["decay_U"]]}
-    drawn |= {r for r in sw.gust_runs if r.U in sw.gust_cases and (r.gust == 0 or r.gust in sw.gust_cases[r.U])}
+    drawn |= set(sw.gust_case_runs)
     drawn |= {r for r in sw.stiffness_runs if r.U == figures["stiffness_history_U"]}
     twins = {r for pair in sw.twins.values() for r in pair}
     assert drawn and not any(r.settle for r in drawn | twins | set(sw.dynamics))
     assert drawn <= sw.full_length_runs
     others = [r for r in sw.bifurcation_coarse + sw.gust_runs + sw.stiffness_runs if r not in drawn | twins]
+    assert {r.gust for r in drawn if r.U in sw.gust_cases} == {0.0} | set().union(*sw.gust_cases.values())
     assert others and all(r.settle for r in others)
     assert all(r.name.endswith("_settle") for r in others)
     # the gust reference at a jump-map speed is the coarse bifurcation run there: one run
+    # (not at the long-run speeds, whose outcome runs are longer)
     coarse = {(r.U, r.branch): r for r in sw.bifurcation_coarse}
     for run in sw.gust_runs:
-        if run.gust == 0:
+        if run.gust == 0 and run.U not in sw.gust_long_U:
             assert run == coarse[(run.U, 1)]
     gusted = next(r for r in others if r.gust > 0)
     numerics = sw.run_config(gusted).to_mapping()["numerics"]
@@ -270,6 +292,16 @@ BAD = {
     "a figure speed off its sweep": ({"figures": {"decay_U": 99.0}},
                                      "config key 'figures.decay_U': 99 m/s is not a point of sweeps.bifurcation.U"),
     "a zero initial pitch": ({"initial_state": {"alpha": 0.0}}, "config key 'initial_state.alpha': 0 gives no branch"),
+    "a continuation from a period-2 orbit": (
+        {"sweeps": {"period_doubling": {"orbits": [{"U": 21.9, "low": 22.0, "high": 22.4, "returns": 2,
+                                                    "continue_to": 24.0}]}}},
+        "config key 'sweeps.period_doubling.orbits[0].continue_to': with returns 2; valid: only on a period-1 entry"),
+    "a long gust run off the gust speeds": (
+        {"sweeps": {"gust": {"long_runs": {"U": [19.5], "t_end": 600.0}}}},
+        "config key 'sweeps.gust.long_runs.U': 19.5 m/s is not a speed of the gust cases or the jump map"),
+    "long gust runs shorter than the others": (
+        {"sweeps": {"gust": {"long_runs": {"U": [19.0], "t_end": 10.0}}}},
+        "config key 'sweeps.gust.long_runs.t_end': 10 is out of range; valid: >= sweeps.gust.t_end = 20 s"),
 }
 
 

@@ -62,7 +62,7 @@ REFINE_ROUNDS = SW.refine_rounds
 PITCH0, PLUNGE0 = SW.pitch0, SW.plunge0
 DYNAMICS, TWIN_U, TWINS, LYAPUNOV_U = SW.dynamics, SW.twin_U, SW.twins, SW.lyapunov_U
 BENETTIN, BENETTIN_FILES, TWIN_OFFSET = SW.benettin, SW.benettin_files, SW.twin_offset
-GUST_CASES, GUST_RUNS = SW.gust_cases, SW.gust_runs
+GUST_CASES, GUST_RUNS, GUST_CASE_RUNS = SW.gust_cases, SW.gust_runs, SW.gust_case_runs
 STIFF_U, STIFFNESS = SW.stiffness_U, SW.stiffness_runs
 EQUILIBRIA_U, PD, PD_FILES = SW.equilibria_U, SW.period_doubling, SW.period_doubling_files
 WAKE_RUNS = SW.wake_runs
@@ -184,6 +184,8 @@ def period_doubling_options(entry: dict) -> str:
         options += f" --switch-at {number_text(entry['switch_at'])}"
     if entry.get("grid"):
         options += " --grid " + " ".join(number_text(g) for g in entry["grid"])
+    if "continue_to" in entry:
+        options += f" --continue-to {number_text(entry['continue_to'])}"
     return options + f" --pd {entry['low']} {entry['high']}"
 
 

@@ -67,8 +67,7 @@ def _final_upper(U: float) -> Run:
 
 
 def _gust_case_runs(U: float) -> list:
-    amplitudes = {0.0} | GUST_CASES[U]
-    return [r for r in GUST_RUNS if r.U == U and r.gust in amplitudes]
+    return [r for r in GUST_CASE_RUNS if r.U == U]
 
 
 _BIFURCATION = "results/analysis/bifurcation.nc"

@@ -359,6 +359,27 @@ properties:
           t_end:
             $ref: "#/$defs/end_time"
             default: 20.0
+          long_runs:
+            type: object
+            additionalProperties: false
+            required: [U, t_end]
+            description: >-
+              Speeds next to a bifurcation, where the response settles slowly: there every gust
+              outcome run (the cases', the jump map's and the no-gust reference) runs to this
+              t_end, stopped once settled (sweeps.gust.settle_stop), so that R9 and R10 judge
+              settled runs. Figs. 13-16 still draw runs of sweeps.gust.t_end of their own.
+              Measured on the default (2026-12-24): at 19 m/s (U_s) the pitch decays at
+              0.021 1/s and the no-gust run settles at 489 s; at 21 m/s (0.1 m/s past U_H) the
+              LCO grows for about a minute and settles at 81 s. Each UVLM run at 19 m/s costs
+              about 160 s of one core.
+            properties:
+              U:
+                $ref: "#/$defs/speed_grid"
+              t_end:
+                $ref: "#/$defs/end_time"
+            default:
+              U: [19.0, 21.0]
+              t_end: 600.0
           settle_stop:
             $ref: "#/$defs/settle_stop"
             default: true
@@ -454,7 +475,7 @@ properties:
           orbits:
             type: array
             default:
-              - {U: 21.5, low: 21.3, high: 21.7}
+              - {U: 21.5, low: 21.3, high: 21.7, continue_to: 24.0}
               - {U: 21.9, low: 22.0, high: 22.4, returns: 2, transient: 30.0, grid: [22.1, 22.2, 22.3]}
             units: m s-1
             items:
@@ -502,6 +523,15 @@ properties:
                     multiplier (`floquet --switch-at`); [low, high] then brackets the period-2
                     orbit's own doubling, the second. Leave returns at 1. Unlike a start from
                     alpha0 (returns 2), it cannot fall onto the period-1 orbit traversed twice.
+                continue_to:
+                  $ref: "#/$defs/speed"
+                  description: >-
+                    Continue the period-1 orbit's branch past its doubling to this speed (optional;
+                    returns 1, no switch_at): the orbit there, stable or not, with its Floquet
+                    multipliers and extremes, under `continued` in the JSON (`floquet
+                    --continue-to`). The default continues to 24 m/s for R5: the paper's
+                    period-1 LCO about the branch there. About 240 s of one core with the UVLM
+                    (21.7 to 24 m/s in five steps, measured 2026-12-24).
           tol:
             type: number
             exclusiveMinimum: 0
