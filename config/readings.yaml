@@ -48,6 +48,9 @@ readings:
   - name: calibrated-r8-x_alpha-0.2
     question: "both levers together: R8's effective density (the lift magnitude) and x_alpha = 0.2 (the inertial coupling), the next reading docs/fidelity.md named"
     changes: {rho: 0.810086489, x_alpha: 0.2}
+  - name: x_alpha-negative
+    question: "the sign of x_alpha the other way: (CG - EA)/b = -0.331, the CG ahead of the axis"
+    changes: {x_alpha: -0.331}
   - name: plunge-mass-wing
     question: "m_W as the plunging mass (m_T = m_W: the supports do not plunge)"
     changes: {m_total: 2.049}

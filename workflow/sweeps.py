@@ -437,7 +437,7 @@ class Sweeps:
         points |= {(U, 0.0) for U, _ in list(points)}
         long_runs = gust["long_runs"]
         #: Speeds next to a bifurcation whose gust outcome runs go on to long_runs.t_end (R9, R10).
-        self.gust_long_U = grid_values(long_runs["U"], "sweeps.gust.long_runs.U")
+        self.gust_long_U = grid_values(long_runs["U"], "sweeps.gust.long_runs.U") if long_runs["U"] else []
         self.gust_long_t_end = float(long_runs["t_end"])
 
         def outcome_t_end(U: float) -> float:

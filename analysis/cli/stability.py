@@ -158,7 +158,6 @@ def cmd_floquet(args: argparse.Namespace) -> int:
             result["period_maps_by_phase"] = _phase_totals(orbits.values())
             result["period_doubling"] = crossing.as_dict()
             result["orbits"] = {f"{U:g}": o.as_dict() for U, o in sorted(orbits.items())}
-            known.update(orbits)
         if args.continue_to is not None:
             far, far_map = continue_wing_orbit_to(known, params, args.continue_to, aero=args.aero,
                                                   multipliers=args.multipliers, log=_log)
@@ -261,7 +260,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "doubling, and switch onto the period-2 orbit born there (its -1 eigenvector); --pd then "
                         "follows the period-2 branch")
     p.add_argument("--continue-to", dest="continue_to", type=float, metavar="U",
-                   help="the wing: continue the period-1 orbit's branch (after --pd, from its nearest orbit) to "
+                   help="the wing: continue the period-1 orbit found at --U (after any --pd) to "
                         "this speed (m/s) in steps of at most 0.5 m/s, stable or not, and report it under "
                         "'continued' with its Floquet multipliers and its pitch and plunge extremes")
     p.add_argument("--tol", type=float, default=None,

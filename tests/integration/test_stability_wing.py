@@ -278,14 +278,17 @@ def test_a_genuine_period_two_orbit_branch_switching_onto_it_and_its_own_doublin
 
 
 def test_continue_to_follows_the_period_one_orbit_past_its_doubling(capsys):
-    """R5 (`floquet --continue-to`): the strip wing's LCO found at 19.5 m/s, continued past its
+    """R5 (`floquet --pd --continue-to`): the strip wing's LCO found at 19.5 m/s, continued past its
     period doubling (19.661 m/s, quick.yaml) to 20.2 m/s in steps of at most 0.5 m/s, is the
     same orbit as two plain continuation steps from the orbit at 19.5 give (to the shooting
     tolerance: 1e-9 scaled residual, far below the 1e-6 compared), and is unstable: its
     leading multiplier has passed -1. Its extremes bracket its section point (the pitch
     maximum, the section alpha_dot = 0 downwards)."""
-    assert main(["floquet", "--system", "wing", "--aero", "strip", "--U", "19.5", "--continue-to", "20.2"]) == 0
+    # with --pd first, as the workflow's job runs it (quick.yaml's bracket and tolerance)
+    assert main(["floquet", "--system", "wing", "--aero", "strip", "--U", "19.5", "--pd", "19.55", "19.75",
+                 "--tol", "0.05", "--continue-to", "20.2"]) == 0
     result = json.loads(capsys.readouterr().out)
+    assert abs(result["period_doubling"]["speed"] - 19.661) < 0.05
     far = result["continued"]
     assert far["U"] == 20.2 and far["returns"] == 1 and not far["stable"]
     assert far["multipliers_real"][0] < -1.0 and result["stable"]

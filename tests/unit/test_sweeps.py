@@ -75,6 +75,10 @@ def test_gust_outcomes_next_to_a_bifurcation_run_long_and_the_figures_keep_their
     # exactly one outcome run per (U, amplitude), so that gust.nc has no duplicate
     assert len({(r.U, r.gust) for r in sw.gust_runs}) == len(sw.gust_runs)
     assert set(sw.gust_case_runs) <= set(sw.static_runs) and outcomes <= set(sw.static_runs)
+    # U = [] switches them off: the outcome runs are the figures' where they overlap
+    off = Sweeps(with_changes(default_config, {"sweeps": {"gust": {"long_runs": {"U": [], "t_end": 600.0}}}}))
+    assert off.gust_long_U == [] and all(r.t_end == gust["t_end"] for r in off.gust_runs)
+    assert set(off.gust_case_runs) <= set(off.gust_runs)
 
 
 def test_every_run_name_is_unique_and_looked_up_not_parsed(quick):

@@ -371,10 +371,14 @@ properties:
               Measured on the default (2026-12-24): at 19 m/s (U_s) the pitch decays at
               0.021 1/s and the no-gust run settles at 489 s; at 21 m/s (0.1 m/s past U_H) the
               LCO grows for about a minute and settles at 81 s. Each UVLM run at 19 m/s costs
-              about 160 s of one core.
+              about 160 s of one core, at 21 m/s about 35 s: together about 1,000 s of job time
+              in the full default (0.5 of its wall time on 2 cores); U = [] switches them off.
             properties:
               U:
-                $ref: "#/$defs/speed_grid"
+                type: array
+                items: {$ref: "#/$defs/speed"}
+                units: m s-1
+                description: Speeds (each one of the gust cases' or the jump map's); [] for none.
               t_end:
                 $ref: "#/$defs/end_time"
             default:
