@@ -35,8 +35,8 @@ R9: >-
   study has no reading to remove.
 R10: >-
   At 21 m/s every gust run settles (sweeps.gust.long_runs: the LCO born at U_H grows for about a
-  minute) on its own branch: up to 15 % no gust moves this small LCO (pitch range about 0.02 rad
-  about 0.053 rad) across, and the calibrated reading's runs do not jump up to 15 % either
+  minute) on its own branch: up to 15 % no gust moves this small LCO (pitch 0.041 to 0.064 rad,
+  mean 0.052 rad) across, and the calibrated reading's runs do not jump up to 15 % either
   (docs/fidelity.md).
 R11: >-
   Neither reading run in full jumps at 22 m/s (the default's runs up to 15 %; the calibrated
