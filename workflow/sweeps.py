@@ -483,8 +483,9 @@ class Sweeps:
         #: are made per sweep, so that a change of one sweep does not regroup another's
         #: runs). The bifurcation refinement adds more runs after its checkpoint.
         self.sweep_of: dict[Run, str] = {}
+        twins = [r for pair in self.twins.values() for r in pair]
         for sweep, runs in (("bifurcation", self.bifurcation_coarse), ("dynamics", self.dynamics),
-                            ("twins", [r for pair in self.twins.values() for r in pair]), ("gust", self.gust_runs + self.gust_case_runs),
+                            ("twins", twins), ("gust", self.gust_runs + self.gust_case_runs),
                             ("stiffness", self.stiffness_runs), ("basins", self.basin_runs)):
             for run in runs:
                 self.sweep_of.setdefault(run, sweep)

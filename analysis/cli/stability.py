@@ -36,8 +36,14 @@ from ..dynamics.bifurcation_models import RosslerFlow, VanDerPolType
 from ..dynamics.models import VectorState
 from ..stability.periodic import FlowPeriodMap, approach_orbit, continue_with_halving, locate_period_doubling, shoot
 from ..wing.equilibria import wing_branches
-from ..wing.orbits import (continue_wing_orbit, continue_wing_orbit_to, locate_wing_period_doubling, orbit_extent,
-                           wing_orbit, wing_period_two)
+from ..wing.orbits import (
+    continue_wing_orbit,
+    continue_wing_orbit_to,
+    locate_wing_period_doubling,
+    orbit_extent,
+    wing_orbit,
+    wing_period_two,
+)
 from ..wing.stability import locate_wing_bifurcations, wing_crossing, wing_equilibria, wing_spectrum
 
 #: Shooting tolerance (scaled max-norm residual) of the orbits continued by ``floquet --pd``

@@ -291,6 +291,8 @@ def continue_wing_orbit_to(known: dict[float, tuple[PeriodicOrbit, SteppedPeriod
     gains every orbit computed."""
     start = min(known, key=lambda u: abs(u - U))
     count = int(np.ceil(abs(U - start) / CONTINUATION_STEP - 1e-9))
+    if count == 0:
+        return known[start]
     for target in np.linspace(start, U, count + 1)[1:]:
         target = float(target)
 
@@ -301,4 +303,4 @@ def continue_wing_orbit_to(known: dict[float, tuple[PeriodicOrbit, SteppedPeriod
                                        previous=previous, log=log)
 
         continue_with_halving(known, target, step, log=log)
-    return known[float(U)] if float(U) in known else known[min(known, key=lambda u: abs(u - U))]
+    return known[float(U)]  # linspace ends exactly at U, and each step adds its target or raises
