@@ -165,9 +165,14 @@ def cmd_floquet(args: argparse.Namespace) -> int:
             result["period_doubling"] = crossing.as_dict()
             result["orbits"] = {f"{U:g}": o.as_dict() for U, o in sorted(orbits.items())}
         if args.continue_to is not None:
-            far, far_map = continue_wing_orbit_to(known, params, args.continue_to, aero=args.aero,
-                                                  multipliers=args.multipliers, log=_log)
-            result["continued"] = {"U": far.parameter, **far.as_dict(), **orbit_extent(far, far_map)}
+            # A continuation that fails is a result of its own: the doubling located above stands.
+            try:
+                far, far_map = continue_wing_orbit_to(known, params, args.continue_to, aero=args.aero,
+                                                      multipliers=args.multipliers, log=_log)
+                result["continued"] = {"U": far.parameter, **far.as_dict(), **orbit_extent(far, far_map)}
+            except RuntimeError as exc:  # ShootingFailure after the step halvings, or the solver's
+                result["continued"] = {"U": args.continue_to, "error": f"{type(exc).__name__}: {exc}"}
+                _log(f"continuation to {args.continue_to:g} m/s failed: {exc}")
         _emit(result, args.json)
         return 0
     if args.system == "vdp":

@@ -620,6 +620,8 @@ def _continued_orbit(period_doubling: Sequence[dict], U: float) -> dict | None:
 
 def _orbit_text(orbit: dict, U: float) -> str:
     """The R5 stability cell: the period-1 orbit about the branch, and whether anything reaches it."""
+    if "error" in orbit:
+        return f"period-1 LCO about the branch not continued to {float(orbit['U']):g} m/s ({orbit['error']})"
     moduli = orbit["multipliers_modulus"]
     leading = complex(orbit["multipliers_real"][0], orbit["multipliers_imag"][0]) if moduli else None
     if leading is None:

@@ -301,3 +301,20 @@ def test_continue_to_follows_the_period_one_orbit_past_its_doubling(capsys):
     # the period-1 branch only: another number of returns is refused before any work
     assert main(["floquet", "--system", "wing", "--aero", "strip", "--U", "19.5", "--continue-to", "20.2",
                  "--returns", "2"]) == 2
+
+
+def test_a_failed_continuation_is_reported_not_raised(monkeypatch, capsys):
+    """`--continue-to` whose continuation fails (ShootingFailure after its halvings) still
+    writes the orbit found at --U (and any doubling located) with the failure under
+    'continued', so that the workflow's period-doubling job and R6 stand."""
+    import analysis.cli.stability as stability
+    from analysis.stability.periodic import ShootingFailure
+
+    def fail(*args, **kwargs):
+        raise ShootingFailure("continuation from 19.5 to 20.2 failed after 3 step halvings")
+
+    monkeypatch.setattr(stability, "continue_wing_orbit_to", fail)
+    assert main(["floquet", "--system", "wing", "--aero", "strip", "--U", "19.5", "--continue-to", "20.2"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["stable"] and result["continued"]["U"] == 20.2
+    assert result["continued"]["error"].startswith("ShootingFailure: continuation from 19.5")

@@ -201,5 +201,7 @@ def test_r5_reports_the_continued_period_one_orbit_and_whether_anything_settles_
     assert "no initial state settles on it" in cell
     assert "stable (leading" in r5([{**pd, "continued": {**orbit, "stable": True, "multipliers_real": [-0.8, 0.4],
                                                           "multipliers_modulus": [0.8, 0.4]}}]).stability
+    failed = {**pd, "continued": {"U": 24.0, "error": "ShootingFailure: continuation from 23 to 24 failed"}}
+    assert "not continued to 24 m/s (ShootingFailure: continuation" in r5([failed]).stability
     far = {**pd, "continued": {**orbit, "U": 26.0}}  # farther than NEAREST_SPEED from 24 m/s
     assert "period-1 LCO about the branch" not in r5([far]).stability
