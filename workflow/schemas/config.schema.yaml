@@ -534,8 +534,9 @@ properties:
                     returns 1, no switch_at): the orbit there, stable or not, with its Floquet
                     multipliers and extremes, under `continued` in the JSON (`floquet
                     --continue-to`). The default continues to 24 m/s for R5: the paper's
-                    period-1 LCO about the branch there. About 240 s of one core with the UVLM
-                    (21.7 to 24 m/s in five steps, measured 2026-12-24).
+                    period-1 LCO about the branch there. About 160 s of one core with the UVLM
+                    (21.5 to 24 m/s in five steps, one of them halved; the full default of
+                    2026-12-24).
           tol:
             type: number
             exclusiveMinimum: 0
