@@ -225,6 +225,23 @@ def secant_start(nearest: tuple[PeriodicOrbit, SteppedPeriodMap], other: tuple[P
     return s1.with_vector(v1 + w * (v1 - v0)), period
 
 
+def _continuation_step(known: dict[float, tuple[PeriodicOrbit, SteppedPeriodMap]], params, *, secant: bool,
+                       **options) -> Callable:
+    """The step of :func:`continue_with_halving` along a branch whose converged orbits are
+    ``known`` (speed -> (orbit, map)): :func:`continue_wing_orbit` from ``entry``, and with
+    ``secant`` from the secant through it and the known orbit nearest the new speed."""
+
+    def step(entry, U: float):
+        previous = None
+        if secant:
+            others = [q for q in known if known[q] is not entry]
+            if others:
+                previous = known[min(others, key=lambda q: abs(q - U))]
+        return continue_wing_orbit(*entry, params, U, previous=previous, **options)
+
+    return step
+
+
 def locate_wing_period_doubling(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, low: float, high: float,
                                 *, aero: str = "uvlm", tol: float = 0.01, grid: Sequence[float] | None = None,
                                 max_halvings: int = 3, secant: bool = False, orbit_tol: float = 1e-9,
@@ -238,15 +255,7 @@ def locate_wing_period_doubling(orbit: PeriodicOrbit, period_map: SteppedPeriodM
     :func:`continue_wing_orbit`. Returns the crossing and the orbits
     computed, by speed."""
     orbits: dict[float, tuple[PeriodicOrbit, SteppedPeriodMap]] = {float(orbit.parameter): (orbit, period_map)}
-
-    def step(entry, U: float):
-        previous = None
-        if secant:
-            others = [q for q in orbits if orbits[q] is not entry]
-            if others:
-                previous = orbits[min(others, key=lambda q: abs(q - U))]
-        return continue_wing_orbit(*entry, params, U, aero=aero, tol=orbit_tol, previous=previous, log=log,
-                                   **options)
+    step = _continuation_step(orbits, params, secant=secant, aero=aero, tol=orbit_tol, log=log, **options)
 
     def orbit_at(U: float) -> PeriodicOrbit:
         continue_with_halving(orbits, U, step, max_halvings=max_halvings, log=log)
@@ -293,14 +302,7 @@ def continue_wing_orbit_to(known: dict[float, tuple[PeriodicOrbit, SteppedPeriod
     count = int(np.ceil(abs(U - start) / CONTINUATION_STEP - 1e-9))
     if count == 0:
         return known[start]
+    step = _continuation_step(known, params, secant=True, aero=aero, multipliers=multipliers, log=log)
     for target in np.linspace(start, U, count + 1)[1:]:
-        target = float(target)
-
-        def step(entry, u, target=target):
-            others = [v for v in known if v != entry[0].parameter]
-            previous = known[min(others, key=lambda v: abs(v - u))] if others else None
-            return continue_wing_orbit(*entry, params, u, aero=aero, multipliers=multipliers,
-                                       previous=previous, log=log)
-
-        continue_with_halving(known, target, step, log=log)
+        continue_with_halving(known, float(target), step, log=log)
     return known[float(U)]  # linspace ends exactly at U, and each step adds its target or raises
