@@ -35,7 +35,7 @@ from pathlib import Path
 
 import numba
 
-from analysis.paper.reproduction import refinement_grid, response_labels
+from analysis.paper.speeds import refinement_grid, response_labels
 from analysis.response.summary import read_summary
 from solver import CoupledDynamics, Parameters
 

@@ -307,7 +307,7 @@ def refinement_rounds(coarse_U: Iterable[float], step: float) -> int:
 
     Round 1 lengthens the coarse runs not settled by t_end and bisects between neighbouring
     coarse speeds whose responses differ; each later round bisects again, on the grid
-    ``U0 + j step`` of the coarse interval (:func:`analysis.paper.reproduction.refinement_grid`).
+    ``U0 + j step`` of the coarse interval (:func:`analysis.paper.speeds.refinement_grid`).
     An interval of m grid gaps needs ceil(log2 m) bisections, and one next to a lengthened run
     starts a round late, so: 1 + max over the coarse intervals of ceil(log2 m). 1 when ``step``
     is 0 (no refinement) or no interval holds a grid point.
@@ -777,7 +777,7 @@ class Sweeps:
 
     def bifurcation_runs(self, plan_paths: Iterable[str | Path]) -> list[Run]:
         """The bifurcation sweep after the refinement rounds whose plans ``plan_paths`` name (in
-        round order; :func:`analysis.paper.reproduction.refinement_plan`): the coarse runs, those
+        round order; :func:`analysis.paper.speeds.refinement_plan`): the coarse runs, those
         a plan extends replaced by their runs to extended_t_end, and each plan's refined points
         ``[U, branch]`` (at extended_t_end, stopped once settled when the sweep's settle_stop)."""
         runs = {(r.U, r.branch): r for r in self.bifurcation_coarse}

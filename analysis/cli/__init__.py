@@ -6,10 +6,10 @@ and calls the analysis (``python -m analysis --help`` lists the commands).
 - :mod:`analysis.cli.stability`  ``equilibria``, ``stability``, ``floquet``
 - :mod:`analysis.cli.figures`    ``figure KIND``, ``figures --jobs JOBS.json`` (the figures
   of :mod:`analysis.figures`)
+- :mod:`analysis.cli.paper`      ``plan-refinement``, ``plan-lifetimes``, ``lifetimes-table``,
+  ``lyapunov-table``, ``reproduce`` (the comparison with the paper, :mod:`analysis.paper`)
 
-``plan-refinement``, ``plan-lifetimes``,
-``lifetimes-table``, ``lyapunov-table``, ``reproduce`` (:mod:`analysis.paper.reproduction`)
-and ``sensitivity-reading``, ``sensitivity`` (:mod:`analysis.paper.sensitivity`) register
+``sensitivity-reading``, ``sensitivity`` (:mod:`analysis.paper.sensitivity`) register
 their own sub-commands, which :func:`analysis.cli.main.build_parser` gathers.
 """
 

@@ -35,7 +35,7 @@ from solver.io import existing_file, read_run
 
 from ..figures import basins, bifurcation, chaos, histories, lifetimes, stiffness, uvlm
 from ..figures.style import FigureOptions, check_output, house_style, save_figure
-from ..paper.reproduction import (
+from ..paper.evidence import (
     read_equilibria,
     read_lifetimes_table,
     read_lyapunov_table,

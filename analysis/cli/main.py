@@ -14,7 +14,7 @@ Commands (``--help`` on each lists its options with units):
 - ``figure KIND --out FIG.png ...``               one workflow figure, PNG and PDF (analysis.cli.figures)
 - ``figures --jobs JOBS.json``                    several figures in one process (the workflow's figure groups)
 - ``plan-refinement``, ``lyapunov-table``, ``reproduce``   the workflow's sweep refinement, twin-separation
-  table and reproduction table R1-R14 (analysis.paper.reproduction)
+  table and reproduction table R1-R14 (analysis.cli.paper)
 - ``equilibria``, ``stability``, ``floquet``       static branches and their stability, bifurcation
   speeds, periodic orbits and Floquet multipliers (analysis.cli.stability)
 
@@ -38,9 +38,9 @@ from solver.io import json_safe, provenance, read_run, write_dataset, write_text
 from ..dynamics.models import HenonMap, LogisticMap, LorenzFlow, VectorState
 from ..figures.lifetimes import read_survival, survival
 from ..figures.style import check_output, house_style, save_figure
-from ..paper import reproduction, sensitivity
+from ..paper import sensitivity
 from ..paper.basins import basin_rows
-from ..paper.reproduction import write_table
+from ..paper.table import write_table
 from ..response.chaos import benettin_lyapunov, lyapunov_dataset, run_separation, separation_exponent
 from ..response.poincare import poincare_section
 from ..response.response import analyse_run
@@ -51,7 +51,7 @@ from ..wing.basins import IC_AXES, basin_map, read_basin_map
 from ..wing.chaos import ALIGNMENT as BENETTIN_ALIGNMENT
 from ..wing.chaos import wing_lyapunov
 from ..wing.lifetimes import wing_escape, wing_lifetimes
-from . import figures, stability
+from . import figures, paper, stability
 from .stability import wing_parameters
 
 
@@ -364,7 +364,7 @@ def build_parser() -> argparse.ArgumentParser:
     # The workflow's figures (figure, figures; matplotlib is imported only when one is drawn)
     # and reproduction table (issue 6): plan-refinement, lyapunov-table, reproduce.
     figures.register(sub, set_help, _settings)
-    reproduction.register(sub, set_help)
+    paper.register(sub, set_help)
 
     # Equilibria, stability and periodic orbits (issue 5): equilibria, stability, floquet.
     stability.register(sub)

@@ -13,12 +13,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import xarray as xr
 
-from ..paper.reproduction import (
-    UNKNOWN_REGIMES,
-    bifurcation_speeds,
-    gust_outcomes,
-    stability_speeds,
-)
+from ..paper.evidence import gust_outcomes, stability_speeds
+from ..paper.speeds import UNKNOWN_REGIMES, bifurcation_speeds
 from .style import BRANCH_STYLE, DEFAULT_OPTIONS, SPEED, FigureOptions, subplots
 
 if TYPE_CHECKING:
@@ -165,9 +161,9 @@ def bifurcation(summary: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS, *
     """Fig. 7: mean pitch and plunge against U on both branches of the sweep ``summary``.
     Time marching: static equilibria (fixed points) solid with dots, means of oscillating
     responses as open circles. With ``equilibria`` (issue 5,
-    :func:`analysis.paper.reproduction.read_equilibria`): equilibrium branches, stable solid,
+    :func:`analysis.paper.evidence.read_equilibria`): equilibrium branches, stable solid,
     unstable dashed. The speeds of the stability machinery (``equilibria`` and the
-    ``period_doublings``, :func:`analysis.paper.reproduction.read_period_doublings`) are marked."""
+    ``period_doublings``, :func:`analysis.paper.evidence.read_period_doublings`) are marked."""
     fig, axes = subplots(2, 1, figsize=(7.5, 7), sharex=True)
     for branch in branches(summary):
         rows = branch_rows(summary, branch)
@@ -267,7 +263,7 @@ def orbit_diagram(summary: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS,
     """Beyond the paper: Poincare points (alpha at alpha_dot = 0, downward) against U, the
     settled points of every run of the bifurcation sweep ``summary`` (and of the long runs,
     the summary ``dynamics``). Along the top: each speed's kind from the measured
-    ``lifetimes`` table (:func:`analysis.paper.reproduction.read_lifetimes_table`) where given,
+    ``lifetimes`` table (:func:`analysis.paper.evidence.read_lifetimes_table`) where given,
     else the single runs' verdicts."""
     fig, ax = subplots(figsize=(8, 5))
     seen: set = set()
@@ -307,7 +303,7 @@ def orbit_diagram(summary: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS,
 
 def gust_jump_map(gust: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS) -> Figure:
     """Beyond the paper: for each (U, gust amplitude) of the gust summary, did the gust move
-    the wing to the other branch (:func:`analysis.paper.reproduction.gust_outcomes`)?"""
+    the wing to the other branch (:func:`analysis.paper.evidence.gust_outcomes`)?"""
     outcomes = gust_outcomes(gust)["outcome"].transpose("gust_amplitude", "U")
     colors = {-1: "0.9", 0: "tab:blue", 1: "tab:red", 2: "tab:orange"}
     words = {-1: "no run / not settled", 0: "stays on its branch (or back to rest)", 1: "jumps to the other branch",

@@ -127,7 +127,7 @@ def separation(pairs: Sequence[tuple[xr.Dataset, xr.Dataset]], options: FigureOp
 def lyapunov(table: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS, *,
              lifetimes: xr.Dataset | None = None) -> Figure:
     """Beyond the paper: the largest Lyapunov exponent against U (``table``:
-    :func:`analysis.paper.reproduction.read_lyapunov_table`), by Benettin's method (the
+    :func:`analysis.paper.evidence.read_lyapunov_table`), by Benettin's method (the
     renormalised twin, where computed) and by the slope of the twin runs' separation; with a
     ``lifetimes`` table, each speed's kind along the top and, where measured, the exponent on
     the lifetime runs that stayed aperiodic through the Benettin window (issue 17 §3)."""

@@ -1,5 +1,5 @@
 """The survival of the wing's chaotic transients at one speed (issue 17), from a lifetimes
-dataset (``python -m analysis lifetimes``; :func:`analysis.paper.reproduction.read_lifetimes`
+dataset (``python -m analysis lifetimes``; :func:`analysis.paper.evidence.read_lifetimes`
 checks one speed's file, :func:`read_survival` what this figure reads)."""
 
 from __future__ import annotations

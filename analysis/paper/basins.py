@@ -10,7 +10,8 @@ import numpy as np
 import xarray as xr
 
 from ..wing.basins import attractor_fractions
-from .reproduction import Row, paper_values
+from .reproduction import paper_values
+from .table import Row
 
 __all__ = ["basin_context", "basin_rows"]
 
@@ -60,7 +61,7 @@ def basin_rows(basins: xr.Dataset) -> list:
                         basin_context(basins, U), "not available",
                         f"+ side {100 * sides['+']:.0f} %, - side {100 * sides['-']:.0f} %, "
                         f"neither {100 * (1 - sides['+'] - sides['-']):.0f} %",
-                        "the paper's branches are two of these basins; the rest reach other attractors"))
+                        note="the paper's branches are two of these basins; the rest reach other attractors"))
     R8 = paper_values()["static_points"][1]  # R8: the static equilibrium again at 32 m/s
     U32 = min(speeds, key=lambda u: abs(u - R8["U"]))
     shares = attractor_fractions(basins)[U32]
@@ -69,5 +70,5 @@ def basin_rows(basins: xr.Dataset) -> list:
                     f"static equilibrium ({R8['alpha']:g} rad / {R8['h']:g} m)", basin_context(basins, R8["U"]),
                     "not available", f"{100 * static:.0f} % of the initial states reach a static equilibrium"
                     + ("" if U32 == R8["U"] else f" (at {U32:g} m/s, the grid speed nearest {R8['U']:g})"),
-                    "the paper ran one initial state per branch"))
+                    note="the paper ran one initial state per branch"))
     return rows

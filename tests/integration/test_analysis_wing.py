@@ -141,7 +141,7 @@ def test_wing_lyapunov_at_a_stable_equilibrium_is_the_leading_eigenvalue(tmp_pat
 
 def test_lyapunov_table_joins_benettin_and_twin_speeds(tmp_path):
     # Outer join on U: a speed with only one of the two estimates keeps NaN for the other.
-    from analysis.paper.reproduction import lyapunov_table
+    from analysis.paper.evidence import lyapunov_table
     from analysis.response.chaos import lyapunov_dataset
     from analysis.wing.chaos import wing_lyapunov
 

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 from analysis.cli import main as analysis_main
-from analysis.paper.reproduction import Row, write_table
+from analysis.paper.table import Row, write_table
 from solver.__main__ import main as solver_main
 
 REPO = Path(__file__).resolve().parents[2]

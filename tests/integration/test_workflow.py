@@ -23,7 +23,7 @@ import pytest
 import xarray as xr
 import yaml
 
-from analysis.paper.reproduction import refinement_plan
+from analysis.paper.speeds import refinement_plan
 from analysis.response.summary import read_summary
 from workflow.sweeps import Sweeps, load_config_files
 

@@ -189,7 +189,7 @@ def test_lifetimes_plan_takes_the_irregular_upper_branch_speeds():
     """Upper branch only: period≥k (21.5), an aperiodic phase then period-1 (22), aperiodic
     (23); not a fixed point, a period-k orbit or an unsettled run (24; the lower branch's
     period≥5 there is not the branch the seed run starts on). `also` joins, canonically."""
-    from analysis.paper.reproduction import lifetimes_plan
+    from analysis.paper.speeds import lifetimes_plan
 
     plan = lifetimes_plan(_coarse_summary(), also=[27.0, 15 + 7 * 0.1, 23.0])
     assert plan["from_sweep"] == [21.5, 22.0, 23.0]
@@ -218,7 +218,7 @@ def test_figures_mark_each_speed_with_its_kind(tmp_path):
 
     from analysis.figures import chaos, style
     from analysis.figures.bifurcation import lifetime_text
-    from analysis.paper.reproduction import read_lifetimes_table, read_lyapunov_table
+    from analysis.paper.evidence import read_lifetimes_table, read_lyapunov_table
     from analysis.response.lifetimes import lifetimes_table
 
     rng = np.random.default_rng(5)
@@ -295,7 +295,8 @@ def test_r7_names_the_exponent_on_survivors_where_measured():
     measured.attrs.update(survivor_exponent=1.864, survivor_exponent_se=0.21, survivor_n=3, survivor_candidates=8)
     words = _survivor_exponents(lifetimes_table([measured, _speed(27.0, [3.0] * 4, [True] * 4, 8.0, 40.0)]))
     assert list(words) == [23.0]
-    assert "Benettin on 3 of the 8 runs aperiodic through its window 1.86 +- 0.21 1/s" in words[23.0]
+    assert words[23.0][:2] == (1.864, 0.21)
+    assert "Benettin on 3 of the 8 runs aperiodic through its window 1.86 +- 0.21 1/s" in words[23.0][2]
 
 
 def test_rows_at_chaotic_speeds_say_their_cells_are_samples():

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from analysis.paper.reproduction import refinement_grid, refinement_plan, response_labels
+from analysis.paper.speeds import refinement_grid, refinement_plan, response_labels
 from solver.io import canonical
 from workflow.sweeps import grid_values, refinement_rounds
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from analysis.paper.reproduction import _equilibria_speeds
+from analysis.paper.evidence import _equilibria_speeds
 
 
 def _equilibria(located: bool) -> xr.Dataset:
@@ -42,7 +42,7 @@ def test_located_speeds_replace_the_grid_brackets():
 def test_period_doublings_in_order_of_speed(tmp_path):
     import json
 
-    from analysis.paper.reproduction import read_period_doublings, stability_speeds
+    from analysis.paper.evidence import read_period_doublings, stability_speeds
 
     paths = []
     for i, speed in enumerate((21.9, 21.65)):
@@ -67,7 +67,7 @@ def test_floquet_refuses_an_empty_speed_bracket(capsys):
 
 
 def _rows(tag: str):
-    from analysis.paper.reproduction import Row
+    from analysis.paper.table import Row
 
     return [Row("R1", "U_s", "19 m/s", f"{tag} 19.0", f"{tag} 19"),
             Row("R6", "period at 25 m/s (first period-2 speed)", "period 2", f"{tag} p1", f"{tag} 21.6"),
@@ -78,7 +78,7 @@ def test_readings_side_by_side_match_row_by_row(tmp_path):
     """Another reading's table (read back from its CSV) is placed beside this run's, each row
     beside the same result; the CSV keeps this run's rows only; a row the other reading lacks
     reads n/a."""
-    from analysis.paper.reproduction import read_table, write_table
+    from analysis.paper.table import read_table, write_table
 
     write_table(_rows("B"), tmp_path / "b.csv", tmp_path / "b.md")
     other = read_table(tmp_path / "b.csv")
@@ -87,15 +87,16 @@ def test_readings_side_by_side_match_row_by_row(tmp_path):
     write_table(rows, tmp_path / "a.csv", tmp_path / "a.md", label="as-read", compare={"calibrated": other})
     lines = [line for line in (tmp_path / "a.md").read_text().splitlines() if line]
     assert lines[0].startswith("| # | what | paper | as-read (time marching) | as-read (stability) | "
-                               "calibrated (time marching) | calibrated (stability) | difference (as-read) |")
+                               "calibrated (time marching) | calibrated (stability) | calibrated (verdict) | "
+                               "difference (as-read) | verdict (as-read) |")
     assert "| A p1 | A 22.3 | B p1 | B 22.3 |" in lines[4]
-    assert "| A none | not available | n/a | n/a |" in lines[5]
+    assert "| A none | not available | n/a | n/a | n/a |" in lines[5]
     assert [r.ours for r in read_table(tmp_path / "a.csv")] == ["A 19.0", "A p1", "A p1", "A none"]
 
 
 def test_compare_refuses_what_is_not_a_reproduction_table(tmp_path, capsys):
     from analysis.cli import main
-    from analysis.paper.reproduction import read_table
+    from analysis.paper.table import read_table
 
     bad = tmp_path / "x.csv"
     bad.write_text("a,b\n1,2\n")
@@ -113,14 +114,15 @@ def test_compare_refuses_what_is_not_a_reproduction_table(tmp_path, capsys):
 def test_a_row_that_differs_carries_the_studys_explanation_and_one_that_agrees_does_not():
     """analysis/paper/explanations.yaml: rows of the table by id (R1-R14), one non-empty
     sentence each; `explained` appends it to a differing row's note, after what was there."""
-    from analysis.paper.reproduction import Row, explained, explanations
+    from analysis.paper.reproduction import explained, explanations
+    from analysis.paper.table import Row
 
     sentences = explanations()
     assert sentences and set(sentences) <= {f"R{i}" for i in range(1, 15)}
     assert all(text and text.endswith((".", ")")) for text in sentences.values())
     key = sorted(sentences)[0]
-    rows = explained([Row(key, "q", "p", "o", difference="differs", note="before"),
-                      Row(key, "q", "p", "o", difference="agrees", note="kept")])
+    rows = explained([Row(key, "q", "p", "o", verdict="differs", note="before"),
+                      Row(key, "q", "p", "o", verdict="agrees", note="kept")])
     assert rows[0].note == f"before; {sentences[key]}" and rows[1].note == "kept"
 
 
@@ -150,7 +152,7 @@ def _gust_summary(rows: dict) -> xr.Dataset:
      [-1, -1, -1]),
 ])
 def test_gust_outcomes_judge_the_side_from_a_branch_and_the_state_from_rest(rows, expected):
-    from analysis.paper.reproduction import gust_outcomes
+    from analysis.paper.evidence import gust_outcomes
 
     out = gust_outcomes(_gust_summary(rows))
     assert out["outcome"].sel(U=19.0).values[1:].tolist() == expected
@@ -160,7 +162,8 @@ def test_gust_outcomes_judge_the_side_from_a_branch_and_the_state_from_rest(rows
 def test_r9_agrees_only_when_every_gust_leaves_no_lasting_effect():
     """R9 (19 m/s): outcome 0 at 5, 8 and 10 % agrees; a run that settles elsewhere (2) is a
     lasting effect, though not a jump."""
-    from analysis.paper.reproduction import gust_outcomes, reproduction_table
+    from analysis.paper.evidence import gust_outcomes
+    from analysis.paper.reproduction import reproduction_table
 
     # the bifurcation summary of a single static run: enough for the table to be made
     bifurcation = _gust_summary({0.0: ("fixed point", 0)}).isel(gust_amplitude=0, drop=True).expand_dims(branch=[1.0])
@@ -173,8 +176,9 @@ def test_r9_agrees_only_when_every_gust_leaves_no_lasting_effect():
         return next(r for r in table if r.result == "R9")
 
     row = r9(rest)
-    assert row.difference == "agrees" and row.ours.count("no lasting effect") == 3
-    assert r9({**rest, 0.08: ("period-1", 0)}).difference == "differs"
+    assert row.verdict == "agrees" and row.ours.count("no lasting effect") == 3
+    assert r9({**rest, 0.08: ("period-1", 0)}).verdict == "differs"
+    assert r9({**rest, 0.08: ("unsettled", 0)}).verdict == "not judged (no settled run at 8 %)"
     assert gust_outcomes(_gust_summary(rest))["outcome"].dtype == np.int8
 
 
