@@ -27,7 +27,7 @@ from ..paper.evidence import (
 )
 from ..paper.reproduction import reproduction_table
 from ..paper.speeds import lifetimes_plan, plan_to_json, refinement_plan
-from ..paper.table import read_table, write_table
+from ..paper.table import TABLE_MARKERS, paste_table, read_table, write_table
 from ..response.lifetimes import lifetimes_table
 from ..response.summary import read_summary
 
@@ -117,6 +117,13 @@ def cmd_reproduce(args) -> int:
     return 0
 
 
+def cmd_paste_table(args) -> int:
+    """``paste-table``: the reproduction table's Markdown into a documentation page, between its markers."""
+    paste_table(args.table, args.page)
+    print(f"pasted {args.table} into {args.page}", file=sys.stderr)
+    return 0
+
+
 def _aero_of(summary: xr.Dataset) -> str:
     """The aerodynamic model of the runs of a summary (from their stored parameters)."""
     try:
@@ -183,3 +190,9 @@ def register(sub, set_help: str) -> None:
     p.add_argument("--md", type=output_path, required=True, metavar="TABLE.md")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help + " (recorded only)")
     p.set_defaults(func=cmd_reproduce)
+
+    p = sub.add_parser("paste-table", help="put the reproduction table's Markdown into a page, between the lines "
+                       f"{TABLE_MARKERS[0]} and {TABLE_MARKERS[1]}")
+    p.add_argument("--table", required=True, metavar="TABLE.md", help="`reproduce --md` output")
+    p.add_argument("--page", required=True, metavar="PAGE.md", help="the page to update in place (docs/results.md)")
+    p.set_defaults(func=cmd_paste_table)

@@ -14,7 +14,7 @@ from typing import Iterable, Sequence
 
 from solver.io import atomic_path, write_text
 
-__all__ = ["VERDICTS", "Row", "matching_row", "read_table", "write_table"]
+__all__ = ["TABLE_MARKERS", "VERDICTS", "Row", "matching_row", "paste_table", "read_table", "write_table"]
 
 #: The words a verdict starts with (:mod:`analysis.paper.reproduction` states each row's rule).
 VERDICTS = ("agrees", "agrees in kind at another speed", "differs", "not judged")
@@ -96,3 +96,20 @@ def write_table(rows: Iterable[Row], csv_path: str | Path, md_path: str | Path, 
         lines.append("| " + " | ".join(cells) + " |")
     write_text(md_path, "\n".join(line for line in lines if line is not None) + "\n")
 
+
+
+#: The lines between which a documentation page holds the generated table (docs/results.md).
+TABLE_MARKERS = ("<!-- reproduction-table:start -->", "<!-- reproduction-table:end -->")
+
+
+def paste_table(table_md: str | Path, page: str | Path) -> None:
+    """Replace what stands between :data:`TABLE_MARKERS` in ``page`` with the Markdown table
+    ``table_md`` (:func:`write_table`'s), atomically; ValueError naming the page when it lacks
+    the two markers in order."""
+    text = Path(page).read_text(encoding="utf-8")
+    start, end = (text.find(marker) for marker in TABLE_MARKERS)
+    if start < 0 or end < start:
+        raise ValueError(f"{page} has no {TABLE_MARKERS[0]} ... {TABLE_MARKERS[1]} lines to paste the table between")
+    table = Path(table_md).read_text(encoding="utf-8").strip()
+    head = text[: start + len(TABLE_MARKERS[0])]
+    write_text(page, f"{head}\n{table}\n{text[end:]}")

@@ -209,3 +209,16 @@ def test_r5_reports_the_continued_period_one_orbit_and_whether_anything_settles_
     assert "not continued to 24 m/s (ShootingFailure: continuation" in r5([failed]).stability
     far = {**pd, "continued": {**orbit, "U": 26.0}}  # farther than NEAREST_SPEED from 24 m/s
     assert "period-1 LCO about the branch" not in r5([far]).stability
+
+
+def test_the_table_is_pasted_between_the_pages_markers_and_a_page_without_them_is_refused(tmp_path):
+    from analysis.paper.table import TABLE_MARKERS, paste_table
+
+    table, page = tmp_path / "t.md", tmp_path / "page.md"
+    table.write_text("| a |\n|---|\n| new |\n")
+    page.write_text(f"intro\n{TABLE_MARKERS[0]}\n| old |\n{TABLE_MARKERS[1]}\nafter\n")
+    paste_table(table, page)
+    assert page.read_text() == f"intro\n{TABLE_MARKERS[0]}\n| a |\n|---|\n| new |\n{TABLE_MARKERS[1]}\nafter\n"
+    page.write_text("no markers\n")
+    with pytest.raises(ValueError, match="no <!-- reproduction-table:start -->"):
+        paste_table(table, page)

@@ -1,5 +1,5 @@
-# Stage 4: the reproduction table (R1-R14 of MODEL.md), the effective config, and the copy of
-# the key figures into docs/figures/ for the README.
+# Stage 4: the reproduction table (R1-R14 of docs/model.md), the effective config, and the copy of
+# the key figures into docs/figures/ and of the table into docs/results.md.
 
 
 rule reproduction:
@@ -56,15 +56,20 @@ DOCS_FIGURES = ["fig07_bifurcation", "fig08_lco_amplitudes", "fig09_dynamics", "
 
 
 rule docs_figures:
-    """Copy the README's key figures and the reproduction table into docs/ (not in `all`:
-    docs/ is version-controlled, so updating it is a deliberate step)."""
+    """Copy the README's key figures into docs/figures/ and paste the reproduction table into
+    docs/results.md (not in `all`: docs/ is version-controlled, so updating it is a deliberate step)."""
     input:
         figures=[f"results/figures/{name}.png" for name in DOCS_FIGURES],
         table="results/reproduction.md",
     output:
         figures=[f"docs/figures/workflow_{name}.png" for name in DOCS_FIGURES],
-        table="docs/reproduction.md",
+        # docs/results.md is a written page whose table part is replaced in place, so it cannot be
+        # an output (Snakemake removes outputs before a job): this flag records the paste instead.
+        pasted=touch("results/logs/docs_results_table.done"),
+    params:
+        page="docs/results.md",
     log:
         "results/logs/docs_figures.log",
     run:
-        copy_files([*input.figures, input.table], [*output.figures, output.table], log[0])
+        copy_files(input.figures, output.figures, log[0])
+        shell("python -m analysis paste-table --table {input.table} --page {params.page} 2>> {log}")
