@@ -1,50 +1,52 @@
-# One sentence per result row of the reproduction table that differs from the paper (issue 14
-# §4): what the readings study (docs/fidelity.md, measured 2026-12-24 on the default and the
-# R1 + R8 calibration) shows would close it, or that no reading in it does. The table adds the
-# sentence to the row's note whenever the row does not read "agrees". Evidence of that study,
-# not of the run that makes the table: rerun the study when the model changes.
+# One sentence per result row of the reproduction table that does not agree with the paper: what
+# the readings study (docs/fidelity.md) and the two readings run in full (the default and R8's
+# effective density, config/calibrated.yaml) measured about it, each claim with its count. The
+# table adds the sentence to the row's note whenever its verdict is not "agrees". Evidence of
+# that study, not of the run that makes the table: rerun the study when the model changes.
 R2: >-
-  The readings study moves U_H from 20.89 to 28.9 m/s; R8's effective density alone puts it at
-  21.92 m/s (+2.4 %; 21.45 m/s by time marching), and no numerical choice moves it by more than
-  0.1 m/s (docs/fidelity.md).
+  Of the study's 21 UVLM readings, 15 have a Hopf of the static branches, at 20.89 to 28.86 m/s;
+  R8's effective density puts it at 21.92 m/s (+2.4 %), and the 7 numerical readings (lattice,
+  wake, vortex core, time step) move it by at most 0.1 m/s (docs/fidelity.md).
 R3: >-
-  R8's density brings the static plunge at 22 m/s from 0.0100 to 0.0066 m (the paper's 0.0058),
-  but it moves the Hopf speed to 21.92 m/s, so its 22 m/s run is still unsettled at 40 s
-  (docs/fidelity.md).
+  In the other reading run in full (R8's density) the static plunge at 22 m/s is 0.0066 m (the
+  paper's 0.0058, the default's 0.0100), but its Hopf speed moves to 21.92 m/s and its 22 m/s run
+  is still unsettled at 40 s (docs/fidelity.md).
 R4: >-
-  Both readings run in full give a falling mean plunge past U_H, and no reading of the study
-  was found that makes it rise.
+  Both readings run in full give a falling |mean plunge| past U_H; the study's other readings
+  were not run by time marching.
 R5: >-
-  The paper's attractor, the period-1 LCO about the branch near 2.2 Hz, exists here at 24 m/s
-  (stability column) but is unstable from the first period doubling on, so no initial state
-  settles on it; the upper-branch start reaches the large symmetric LCO, which coexists with it
-  (reached from 0.3 rad at every speed from 10 to 40 m/s), after a chaotic transient (R7's
-  lifetimes at 24 m/s), and no reading of the study keeps a period-1 LCO about the branch stable
-  to 24 m/s (docs/fidelity.md).
+  In both readings run in full the period-1 LCO about the branch near 2.2 Hz exists at 24 m/s
+  (stability column) but is unstable from the first period doubling on, and the upper-branch
+  start reaches the large symmetric LCO after a chaotic transient (R7's lifetimes at 24 m/s).
 R6: >-
-  In every reading of the study the first period doubling comes 0.75-1.2 m/s past that
-  reading's Hopf speed (Floquet; the paper's is 3.6 m/s past), so no reading reproduces period 2
-  at 25 m/s (docs/fidelity.md).
-R8: >-
-  No reading of the study restabilises the static branches below 32.68 m/s (R8's density with
-  x_alpha = 0.2), and at 38 m/s, where they are stable, 34 of 35 initial states reach the large
-  LCO: no reading makes the wing static at 32 m/s (docs/fidelity.md).
-R9: >-
-  At 19 m/s (U_s) the pitch decays at 0.021 1/s, so the gust runs are run to 600 s and settle
-  by about 490 s (sweeps.gust.long_runs); a run that settles elsewhere is a lasting effect the
-  study has no reading to remove.
-R10: >-
-  At 21 m/s every gust run settles (sweeps.gust.long_runs: the LCO born at U_H grows for about a
-  minute) on its own branch: up to 15 % no gust moves this small LCO (pitch 0.041 to 0.064 rad,
-  mean 0.052 rad) across, and the calibrated reading's runs do not jump up to 15 % either
+  The first period doubling was located by Floquet in 4 of the study's 21 UVLM readings,
+  0.75 to 1.17 m/s past that reading's Hopf speed, where the paper's is 3.6 m/s past
   (docs/fidelity.md).
+R7: >-
+  The lifetimes were measured in the two readings run in full; in both, every run at 27 m/s
+  settles within 8 s (docs/fidelity.md).
+R8: >-
+  None of the study's 21 UVLM readings restabilises the static branches below 32 m/s (the
+  lowest, 32.68 m/s, is R8's density with x_alpha = 0.2), and at 38 m/s, where the default's
+  branches are stable, 34 of 35 initial states of its basin map reach the large LCO
+  (docs/fidelity.md).
+R9: >-
+  At 19 m/s (U_s) the pitch returns to rest at about 0.021 1/s, so the gust runs there run long
+  (sweeps.gust.long_runs) and stop once settled.
+R10: >-
+  At 21 m/s every settled gust run of both readings run in full stays on its own branch up to
+  15 %: no gust moves the small LCO born at U_H across (docs/fidelity.md).
 R11: >-
   Neither reading run in full jumps at 22 m/s (the default's runs up to 15 %; the calibrated
-  reading's do not settle there), and the study has no reading that was run to R11.
+  reading's do not settle there), and no other reading of the study was run through the gusts.
+R12: >-
+  No gust run at 22 m/s jumps in either reading run in full (R11), so there is one jumping
+  amplitude to compare, not two.
 R13: >-
-  The calibrated reading keeps the period number in every settled gust run; the default's
-  changes sit at 22-24 m/s, where its motion is chaotic (transient or not).
+  The calibrated reading keeps the period number in 27 of 27 settled gust runs; the default's
+  runs that change it sit at 22-24 m/s, where the lifetimes find its motion chaotic (transient
+  or not).
 R14: >-
-  The default's 24 m/s runs are transient chaos, so its slopes there are samples; the calibrated
-  reading has too few settled runs at 22 m/s; no reading was found that makes the change larger
-  at 24 m/s.
+  The default's 24 m/s runs are transient chaos, so its slopes there are samples; the
+  calibrated reading has too few settled runs at 22 m/s; no other reading of the study was run
+  through the stiffness sweep.
