@@ -29,7 +29,7 @@ import xarray as xr
 
 from analysis.response.response import analyse_run
 from solver import simulate
-from solver.cli_simulate import run_settings
+from solver.cli.simulate import run_settings
 from solver.io import json_safe, write_text
 from solver.settling import SettleDetector
 from workflow import sweeps

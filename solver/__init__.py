@@ -24,8 +24,8 @@ Modules, one concern each (lowest layer first):
 - :mod:`solver.settling`    the early stop of a settled run
 - :mod:`solver.calibration` static divergence and the calibrations of x_ea and the density
 - :mod:`solver.theory`, :mod:`solver.verification`  classical results and verification cases of the UVLM
-- :mod:`solver.cli` and ``cli_*``  ``python -m solver`` (``__main__``): polar, prescribed,
-  simulate, simulate-batch, calibrate
+- :mod:`solver.cli`         ``python -m solver`` (``__main__``): polar, prescribed,
+  simulate, simulate-batch, mirror, calibrate, one module each
 
 ``solver`` never imports ``analysis`` or snakemake (``tests/unit/test_layout.py``).
 """

@@ -9,10 +9,10 @@ import time
 
 import numpy as np
 
-from .cli import output_path
-from .io import provenance, write_dataset
-from .parameters import WakeSettings
-from .uvlm import RectangularWing, prescribed, steady
+from ..io import provenance, write_dataset
+from ..parameters import WakeSettings
+from ..uvlm import RectangularWing, prescribed, steady
+from .main import output_path
 
 
 def _angles_deg(text: str) -> np.ndarray:

@@ -8,7 +8,7 @@ Usage (what the workflow's ``simulate_batch`` rule runs)::
 
 The manifest (:func:`solver.parameters.dump_manifest`) holds one full run configuration
 per run, keyed by the run's name; run NAME is written to ``DIR/NAME.nc``. Each run goes
-through the same function as ``python -m solver simulate`` (:func:`~solver.cli_simulate.
+through the same function as ``python -m solver simulate`` (:func:`~solver.cli.simulate.
 simulate_to_file`), so a batch computes exactly what the same runs would one per process,
 without paying Python's and the solver's import (about 1.5 s) per run. The whole manifest
 is read and validated before the first run starts. Exit codes follow the solver's: a run
@@ -24,8 +24,8 @@ import sys
 import time
 from pathlib import Path
 
-from .cli_simulate import run_settings, simulate_to_file
-from .parameters import load_manifest
+from ..parameters import load_manifest
+from .simulate import run_settings, simulate_to_file
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

@@ -18,9 +18,9 @@ from __future__ import annotations
 import argparse
 import shlex
 
-from .cli import output_path
-from .io import read_run, write_dataset
-from .symmetry import mirrored_run
+from ..io import read_run, write_dataset
+from ..symmetry import mirrored_run
+from .main import output_path
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

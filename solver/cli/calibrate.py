@@ -7,7 +7,7 @@ from __future__ import annotations
 import json
 import math
 
-from .calibration import (
+from ..calibration import (
     aerodynamic_centre,
     calibrate_elastic_axis,
     calibrate_static,
@@ -15,8 +15,8 @@ from .calibration import (
     divergence_speed,
     steady_lift,
 )
-from .parameters import RunConfig
-from .structure import Structure
+from ..parameters import RunConfig
+from ..structure import Structure
 
 
 def _calibrate(args) -> int:

@@ -22,9 +22,9 @@ import shlex
 import sys
 from pathlib import Path
 
-from .cli import output_path
-from .coupled import checkpoint_run, simulate, write_run
-from .parameters import RunConfig, check_value, load_manifest
+from ..coupled import checkpoint_run, simulate, write_run
+from ..parameters import RunConfig, check_value, load_manifest
+from .main import output_path
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

@@ -1,14 +1,42 @@
-"""What every ``python -m solver`` / ``python -m analysis`` command line shares."""
+"""The parser of ``python -m solver`` and what every ``python -m solver`` / ``python -m
+analysis`` command line shares: the runner, ``--threads`` and the output-path check.
+
+Each command lives in its own module of :mod:`solver.cli` that exposes
+``register(subparsers)``; the module registers its parser and sets ``func`` (called with
+the parsed namespace, returning an exit code).
+"""
 
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import sys
 from pathlib import Path
 from typing import Sequence
 
 import numba
+
+# Modules that contribute sub-commands, in the order they appear in --help.
+COMMAND_MODULES = ("solver.cli.uvlm", "solver.cli.simulate", "solver.cli.batch", "solver.cli.mirror",
+                   "solver.cli.calibrate")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="python -m solver",
+        description="UVLM aerodynamics and the aeroelastic wing of Ghommem et al. (2012). "
+        "SI units throughout: m, s, kg, rad unless an option says degrees.",
+    )
+    subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for name in COMMAND_MODULES:
+        importlib.import_module(name).register(subparsers)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """The entry point of ``python -m solver``; returns the exit code."""
+    return run(build_parser(), argv)
 
 
 def run(parser: argparse.ArgumentParser, argv: Sequence[str] | None = None) -> int:
