@@ -523,6 +523,28 @@ def _dataset(records: _Records, params: Parameters, U: float, gust_amplitude: fl
     return ds
 
 
+def _read_matching_checkpoint(resume: str | os.PathLike, run_map: dict, gust: OneMinusCosineGust | None,
+                              ) -> dict[str, np.ndarray]:
+    """The arrays of the checkpoint ``resume``, refused (``ValueError``) unless it is a run
+    checkpoint of this format written for the run ``run_map`` with ``gust``. The checkpoint's
+    initial state replaces ``run_map``'s (in place): a resumed run records where it began."""
+    with np.load(existing_file(resume, "checkpoint"), allow_pickle=False) as data:
+        if "checkpoint/meta" not in data:
+            raise ValueError(f"resume: {str(resume)!r} is not a run checkpoint")
+        resumed = {k: np.array(data[k]) for k in data.files}
+    meta = json.loads(str(resumed["checkpoint/meta"]))
+    if meta.get("format") != CHECKPOINT_FORMAT:
+        raise ValueError(f"resume: {str(resume)!r} has format {meta.get('format')!r}, expected {CHECKPOINT_FORMAT}")
+    saved = meta["config"]
+    run_map["initial_state"] = saved["initial_state"]
+    saved_cmp = {**_comparable(saved), "gust (exact)": meta["gust"]}
+    now_cmp = {**_comparable(json.loads(json.dumps(run_map))), "gust (exact)": _gust_exact(gust)}
+    if saved_cmp != now_cmp:
+        raise ValueError("resume: the checkpoint was written for a different run ("
+                         + _first_difference(saved_cmp, now_cmp) + ")")
+    return resumed
+
+
 def simulate(
     params: Parameters,
     *,
@@ -601,20 +623,7 @@ def simulate(
 
     resumed: dict[str, np.ndarray] | None = None
     if resume is not None:
-        with np.load(existing_file(resume, "checkpoint"), allow_pickle=False) as data:
-            if "checkpoint/meta" not in data:
-                raise ValueError(f"resume: {str(resume)!r} is not a run checkpoint")
-            resumed = {k: np.array(data[k]) for k in data.files}
-        meta = json.loads(str(resumed["checkpoint/meta"]))
-        if meta.get("format") != CHECKPOINT_FORMAT:
-            raise ValueError(f"resume: {str(resume)!r} has format {meta.get('format')!r}, expected {CHECKPOINT_FORMAT}")
-        saved = meta["config"]
-        run_map["initial_state"] = saved["initial_state"]
-        saved_cmp = {**_comparable(saved), "gust (exact)": meta["gust"]}
-        now_cmp = {**_comparable(json.loads(json.dumps(run_map))), "gust (exact)": _gust_exact(gust)}
-        if saved_cmp != now_cmp:
-            raise ValueError("resume: the checkpoint was written for a different run ("
-                             + _first_difference(saved_cmp, now_cmp) + ")")
+        resumed = _read_matching_checkpoint(resume, run_map, gust)
         start_state = State._from_arrays(resumed)
     if start_state is not None:
         dynamics._check(start_state)

@@ -257,6 +257,24 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     set_help = "change an analysis setting, e.g. transient=5 (s), k_max=32; repeatable"
 
+    _register_run_commands(sub, set_help)
+    _register_chaos_commands(sub, set_help)
+
+    # The workflow's figures (figure, figures; matplotlib is imported only when one is drawn)
+    # and reproduction table: plan-refinement, lyapunov-table, reproduce.
+    figures.register(sub, set_help, _settings)
+    reproduction.register(sub, set_help)
+
+    # Equilibria, stability and periodic orbits: equilibria, stability, floquet.
+    stability.register(sub)
+
+    # The readings study: sensitivity-reading, sensitivity.
+    sensitivity.register(sub)
+    return parser
+
+
+def _register_run_commands(sub: argparse._SubParsersAction, set_help: str) -> None:
+    """The commands on run files: summarise, basins, basins-table, classify, poincare, spectrum."""
     p = sub.add_parser("summarise", aliases=["summarize"], help="many run files -> one summary dataset")
     p.add_argument("--runs", nargs="+", required=True, metavar="RUN.nc", help="run files (netCDF)")
     p.add_argument("--out", type=output_path, required=True, metavar="SUMMARY.nc", help="summary file to write (atomic)")
@@ -301,6 +319,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
     p.set_defaults(func=cmd_spectrum)
 
+
+def _register_chaos_commands(sub: argparse._SubParsersAction, set_help: str) -> None:
+    """The chaos diagnostics: separation, lyapunov (Benettin), lifetimes of chaotic transients."""
     p = sub.add_parser("separation", help="separation d(t) of two runs from nearby initial states, fitted exponent (1/s)")
     p.add_argument("reference", metavar="REF.nc")
     p.add_argument("twin", metavar="TWIN.nc")
@@ -345,7 +366,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the seed run's initial state in m, m/s, rad, rad/s (default: the config's)")
     p.add_argument("--survivors", type=int, default=0,
                    help="also measure Benettin's exponent on the first K runs still aperiodic through its window "
-                        "(issue 17; default 0: off)")
+                        "(default 0: off)")
     p.add_argument("--interval", type=float, default=0.1, help="the survivors' Benettin: s between renormalisations "
                    "(default 0.1)")
     p.add_argument("--renormalisations", type=int, default=100,
@@ -360,18 +381,6 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no line per run on stderr")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help=set_help)
     p.set_defaults(func=cmd_lifetimes)
-
-    # The workflow's figures (figure, figures; matplotlib is imported only when one is drawn)
-    # and reproduction table (issue 6): plan-refinement, lyapunov-table, reproduce.
-    figures.register(sub, set_help, _settings)
-    reproduction.register(sub, set_help)
-
-    # Equilibria, stability and periodic orbits (issue 5): equilibria, stability, floquet.
-    stability.register(sub)
-
-    # The readings study (issue 14): sensitivity-reading, sensitivity.
-    sensitivity.register(sub)
-    return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
