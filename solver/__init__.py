@@ -32,7 +32,7 @@ Modules, one concern each (lowest layer first):
 
 __version__ = "0.1.0"
 
-# The coupled wing (issue 3): parameters, structure, integrator, gust, aerodynamic models, runs.
+# The coupled wing: parameters, structure, integrator, gust, aerodynamic models, runs.
 from .aero import (  # noqa: E402
     AerodynamicModel,
     NoAerodynamics,

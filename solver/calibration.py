@@ -13,7 +13,7 @@ cubic spring (it vanishes at alpha = 0). The moment slope is linear in ``x_ea``
 (``dM_ea/dalpha = dM_ref/dalpha + dL/dalpha (x_ea - x_ref)``), so the calibration has a
 single root when the elastic axis lies behind the aerodynamic centre.
 
-A second calibration (issue 14), on the paper's static point at 32 m/s (R8), fixes the
+A second calibration, on the paper's static point at 32 m/s (R8), fixes the
 lift magnitude. At a static equilibrium of Eq. 1 the plunge spring carries the steady
 lift, ``k_h(h_s) h_s + L(alpha_s, U) = 0``, and neither the elastic axis nor the inertia
 enters that row; so the paper's own (U, alpha_s, |h_s|) = (32 m/s, 0.157 rad, 0.032 m)

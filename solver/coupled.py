@@ -5,7 +5,7 @@ Public pieces
 :func:`simulate`
     One run from an initial condition (or a :class:`State`, or a checkpoint) to
     ``t_end``, returned as an ``xarray.Dataset`` with the variables, coordinates and
-    attributes fixed by issue 3 §4.
+    attributes of the run-file format (:func:`write_run`).
 :class:`State`
     The complete solver state at one time: the Hamming history (y and f history,
     truncation error), the time, and the aerodynamic model's state (the UVLM wake).

@@ -368,8 +368,8 @@ def _edge_circulations(gamma):
 def _lattice_velocity_points(points, nodes, gamma, first_col, rc, mirror):
     """The serial kernel with its set-up compiled too: ``points`` (M, 3), ``nodes``
     (R+1, N+1, 3), ``gamma`` (R, N) in, velocity (M, 3) out. The per-call set-up (edge
-    circulations, coordinate arrays) cost more than the kernel itself on the small
-    lattices of a coupled step's solves (issue 16: measured 37 us a call in NumPy)."""
+    circulations, coordinate arrays) costs more than the kernel itself on the small
+    lattices of a coupled step's solves (37 us a call in NumPy, docs/performance.md)."""
     span_g, chord_g = _edge_circulations(gamma)
     px = np.ascontiguousarray(points[:, 0])
     py = np.ascontiguousarray(points[:, 1])

@@ -14,11 +14,11 @@ __all__ = [
     "wagner_jones", "kussner", "theodorsen", "helmbold_lift_slope", "heave_lift_coefficient",
 ]
 
-#: Wagner's function phi(s), tabulated (issue 2 §4b; e.g. Bisplinghoff, Ashley & Halfman).
+#: Wagner's function phi(s), tabulated (e.g. Bisplinghoff, Ashley & Halfman).
 WAGNER_TABLE = {1.0: 0.601, 2.0: 0.669, 4.0: 0.758, 10.0: 0.875}
-#: Kussner's function psi(s), tabulated (issue 2 §4d).
+#: Kussner's function psi(s), tabulated (Bisplinghoff, Ashley & Halfman).
 KUSSNER_TABLE = {1.0: 0.417, 2.0: 0.551, 4.0: 0.695, 10.0: 0.856}
-#: Theodorsen's C(k) = F + iG (issue 2 §4c).
+#: Theodorsen's C(k) = F + iG, tabulated (Bisplinghoff, Ashley & Halfman).
 THEODORSEN_TABLE = {0.1: 0.8319 - 0.1723j, 0.2: 0.7276 - 0.1886j, 0.3: 0.6650 - 0.1793j, 0.5: 0.5979 - 0.1507j}
 
 

@@ -44,7 +44,7 @@ and the last line, which carries the whole circulation of the last row (the lump
 starting vortex of a truncated wake), are never grouped: a line that strong, moved to
 a group's centroid, would make a first-order error. With both ends in place the
 lattice stays closed, so Kelvin's theorem holds strip by strip. ``lump_ratio = 0`` is
-the exact far field (every row, the code before issue 16).
+the exact far field (every row).
 """
 
 from __future__ import annotations
