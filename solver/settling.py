@@ -23,8 +23,8 @@ run may stop. The rule, applied only after ``numerics.settle_min_time`` seconds:
    that range ``settle_cycles`` orbits before: a decaying oscillation whose amplitude has
    fallen far below the range since the start passes the tests above while it still decays
    by a large fraction of itself per orbit. Near a Hopf speed such a record, stopped as
-   period-1 at an amplitude of 1e-6 rad, classified as period-1, where the full record
-   decays to a fixed point (the full default of 2026-12-17, 20.4 and 20.5 m/s). It runs on
+   period-1 at an amplitude of 1e-6 rad, would be classified as period-1 where the full
+   record decays to a fixed point (the default wing at 20.4 and 20.5 m/s). It runs on
    instead, until the fixed-point test passes.
 
 Anything else (aperiodic motion, long periods, slow drifts) runs to ``t_end``. Both
