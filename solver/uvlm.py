@@ -141,7 +141,7 @@ def _rigid_placement(ring_nodes, control_points, normals, chord_tangent, span_ta
                      moment_x, h, h_dot, alpha, alpha_dot):
     """The body-frame lattice placed at the wing state: the fields of :class:`Placement`,
     in its order. One compiled call: the NumPy form (seven small products and a dozen
-    allocations) cost about 0.1 ms a solve (issue 16)."""
+    allocations) costs about 0.1 ms a solve."""
     ca, sa = math.cos(alpha), math.sin(alpha)
     cps = _moved(control_points, ca, sa, pivot, h)
     # Rigid-body velocity: plunge (down is -z) plus omega x r with omega = (0, alpha_dot, 0),
@@ -553,7 +553,7 @@ def prescribed(wing: RectangularWing, motion: Motion, U: float, dt: float, t_end
     impulsively at ``t = 0`` with no wake. ``pivot``: pitch axis, ``x_ref``: moment
     reference, both m from the leading edge (defaults: quarter chord). The wake
     settings (``free_rows``, ``max_rows``, ``lump_ratio``, ``shed_weight``, ``core_radius``) default to the values of the
-    convergence study (``docs/wake-convergence.md``) and of issue 16's measurements
+    convergence study (``docs/wake-convergence.md``) and of the cost measurements
     (``docs/performance.md``); ``free_rows=None, max_rows=None`` is an untruncated free
     wake, and ``lump_ratio=0`` makes every row induce exactly (:func:`solver.wake.far_field`).
 
