@@ -2,13 +2,11 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 $id: "urn:wingflutter:config.schema.yaml"
 title: Run configuration of the elastically mounted wing (Ghommem et al. 2012)
 description: >-
-  Every key of config/config.yaml, with its type, unit (the `units` annotation, CF
-  style), default, valid range and meaning. This file is the single place where keys
-  are declared: solver.parameters reads types, ranges and defaults from it, and
-  config/config.yaml is generated from it (python -m solver.parameters --write-defaults).
-  Table 1 values are those of MODEL.md §2. Keys marked "UVLM setting" are read by the
-  vortex-lattice model only; their defaults are placeholders until the UVLM convergence
-  study fixes them.
+  Every key of config/config.yaml with its type, unit (the `units` annotation, CF style),
+  default, valid range and meaning, declared only here: solver.parameters reads them, and
+  config/config.yaml is generated from this file (python -m solver.parameters --write-defaults).
+  The wing's defaults are the paper's Table 1; keys marked "UVLM setting" are read by the
+  vortex-lattice model only.
 type: object
 additionalProperties: false
 properties:
@@ -67,12 +65,10 @@ properties:
     default: 0.08572188
     units: m
     description: >-
-      Elastic-axis position, measured from the leading edge along the chord; must not
-      exceed the chord. Not given in the paper: calibrated so that the steady-aeroelastic
-      divergence speed on the default lattice is the paper's U_s = 19.0 m/s
-      (python -m solver calibrate --divergence-speed 19.0), i.e. 0.3175 c, behind the
-      aerodynamic centre at 0.2375 c. The NATA rig's 0.158 c would put it ahead of the
-      aerodynamic centre, where the wing cannot diverge.
+      Elastic-axis position from the leading edge along the chord (m), at most the chord. Not
+      given in the paper: the default, 0.3175 c, makes the steady-aeroelastic divergence speed
+      on the default lattice the paper's U_s = 19.0 m/s (python -m solver calibrate
+      --divergence-speed 19.0).
   # ---------------------------------------------------------------- structure (Table 1)
   x_alpha:
     type: number
@@ -264,11 +260,9 @@ properties:
         default: 0.5
         units: "1"
         description: >-
-          Time step dt = dt_factor c / (lattice.n_chord U), i.e. dt_factor chordwise panels
-          of wake per step. Default 0.5 from the coupled convergence study
-          (docs/first-look.md): at 24 m/s from alpha0 = 0.01 rad, dt_factor 1 lands on a
-          different attractor (the large symmetric LCO) than 0.5 and 0.25, which agree
-          (2.144 and 2.154 Hz).
+          Time step dt = dt_factor c / (lattice.n_chord U), i.e. dt_factor chordwise panels of
+          wake per step. Default 0.5 from the coupled convergence study (docs/first-look.md),
+          where 0.5 and 0.25 reach the same attractor and 1 does not.
       corrector_tol:
         type: number
         exclusiveMinimum: 0
@@ -289,25 +283,20 @@ properties:
         default: rk4
         units: "1"
         description: >-
-          How the first three steps, before Hamming's formulas have their four past values,
-          are taken. rk4 (default, decided in issue 16): classical Runge-Kutta 4, local error
-          O(dt^5), so the whole scheme converges at the Hamming phase's order 5 (measured
-          5.25, 5.06, 5.01 on the linear oscillator, tests/unit/test_integrator.py). paper: MODEL.md §4's Euler /
-          modified-Euler step, then the Adams-Bashforth / Adams-Moulton pairs of orders 3
-          and 4; its first step's one-time O(dt^3) error limits the whole scheme to order 3
-          (measured 2.94-3.00), docs/coupling.md §3.
+          How the first three steps, before Hamming's formulas have their four past values, are
+          taken: rk4 (classical Runge-Kutta 4, local error O(dt^5)) or paper (the paper's Euler
+          / modified-Euler step, then the Adams-Bashforth / Adams-Moulton pairs of orders 3 and
+          4). Default rk4: it keeps the Hamming phase's order 5, where the paper's first step's
+          one-time O(dt^3) error limits the whole scheme to order 3 (docs/coupling.md).
       settle_stop:
         type: boolean
         default: false
         units: "1"
         description: >-
-          Stop the run before t_end once it has settled onto a fixed point or a periodic
-          orbit (solver/settling.py states the rule); the run's status stays ok and its
-          settle_stop attribute says when and why it stopped. Meant for basin maps: many
-          runs whose end state is all that matters. Off for time histories. The workflow
-          sets it per run, whatever this file says: on for the basins sweep, and for the
-          bifurcation, refinement, gust and stiffness runs that no figure draws as a time
-          history (sweeps.SWEEP.settle_stop, workflow/schemas/config.schema.yaml).
+          Stop the run before t_end once it has settled onto a fixed point or a periodic orbit
+          (the rule: solver/settling.py), with status ok and a settle_stop attribute saying when
+          and why. Off by default because a time history needs its whole record; the workflow
+          sets it per run (sweeps.SWEEP.settle_stop, workflow/schemas/config.schema.yaml).
       settle_tolerance:
         type: number
         exclusiveMinimum: 0
@@ -315,11 +304,11 @@ properties:
         default: 1.0e-4
         units: "1"
         description: >-
-          Early stop: relative tolerance. A fixed point moves by less than this fraction
-          of its excursion over the last quarter of the run; a periodic orbit's section
-          points repeat within this fraction of the range of alpha and of h. Ten times
-          tighter than the response analysis' 1e-3, so the shortened record classifies
-          as the full one would.
+          Early stop's relative tolerance: a fixed point moves by less than this fraction of its
+          excursion over the last quarter of the run, and a periodic orbit's section points
+          repeat within this fraction of the ranges of alpha and h. Ten times tighter than the
+          response analysis' 1e-3, so that the shortened record classifies as the full one
+          would.
       settle_cycles:
         type: integer
         minimum: 2
@@ -439,7 +428,13 @@ properties:
         exclusiveMaximum: 1
         default: 0.3
         units: "1"
-        description: UVLM setting. Lumped far field. For their induced velocity (at the free rows' nodes and at the control points) the frozen rows are merged into groups of at most lump_ratio times the group's distance (in rows) behind the last free row, each group one vortex line at the mean position of its lines carrying their summed circulation; the frozen rows themselves are convected unchanged. 0 is the exact far field (every row), the code before issue 16. Default 0.3 from the measurements in docs/performance.md (issue 16), half the cost of a coupled step with LCO amplitudes and frequencies within 0.02 % of the exact far field.
+        description: >-
+          UVLM setting. For their induced velocity at the free rows' nodes and the control
+          points, the frozen rows are merged into groups of at most lump_ratio times the group's
+          distance (in rows) behind the last free row, each one vortex line at the mean position
+          of its lines with their summed circulation (0: every row exactly). Default 0.3
+          (docs/performance.md): it cuts a coupled step's cost with LCO amplitudes and
+          frequencies within 0.02 % of the exact far field.
       shed_weight:
         type: number
         minimum: 0
@@ -447,15 +442,10 @@ properties:
         default: 0.0
         units: "1"
         description: >-
-          UVLM setting. Weight of the current step's trailing-edge circulation in the newest
-          wake row's circulation, (1 - w) G_TE(t_n) + w G_TE(t_n+1). 0 is Katz & Plotkin's
-          explicit shedding (the previous step's value, a lag that makes the loads first
-          order in dt at a fixed lattice); 0.5 lumps the vorticity shed during the step half
-          onto each edge of the newest row (trapezoidal): second order on the 24 m/s LCO,
-          first order with the opposite sign on a 3-D heave case (docs/first-look.md); 1 is
-          fully implicit. w > 0 solves the wing's circulation with the newest
-          row's part in the system (a rank n_span update of the factored matrix). Default 0:
-          the second-order limit is the fixed lattice's, and in the 2-D verification it lies
-          further from Theodorsen (heave at k = 0.3, 16 panels: |CL| ratio 1.074 as dt -> 0)
-          than the explicit shedding with wake rows as long as the panels (1.019), whose
-          time and lattice errors cancel in part (docs/first-look.md, issue 16).
+          UVLM setting. Weight w of the current step's trailing-edge circulation in the newest
+          wake row's, (1 - w) G_TE(t_n) + w G_TE(t_n+1): 0 is Katz & Plotkin's explicit
+          shedding, 0.5 trapezoidal, 1 fully implicit (w > 0 solves the newest row with the
+          wing, a rank n_span update of the factored matrix). Default 0 because in the 2-D
+          verification against Theodorsen the explicit shedding with wake rows as long as the
+          panels lies closer than the dt -> 0 limit that w > 0 converges to
+          (docs/first-look.md).
