@@ -1,15 +1,11 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 title: Workflow settings of the wingflutter pipeline (sweeps, analysis, batching, figures)
 description: >-
-  The keys that the Snakemake workflow adds to the run configuration. The run
-  configuration itself (U, t_end, aero, Table 1, x_ea, numerics, strip, lattice, wake,
-  initial_state, gust) is declared once, in solver/config.schema.yaml, read from
-  config/config.yaml and validated by solver.parameters; it is the base of every run.
-  This schema declares only what the workflow adds. Where a workflow value stands for a
-  solver quantity (a speed, an end time, a gust amplitude, a cubic stiffness, an aerodynamic
-  model, a camber line) it references the solver's declaration with $ref, so its unit and
-  valid range are the solver's. Defaults are config/workflow.yaml (a test keeps the two
-  equal). Every leaf carries a `units` annotation (CF style, "1" for none).
+  The keys that the Snakemake workflow adds to the run configuration, which itself is
+  declared in solver/config.schema.yaml (config/config.yaml, the base of every run); a value
+  that stands for a solver quantity references the solver's declaration with $ref, so its
+  unit and valid range are the solver's. Defaults are config/workflow.yaml (a test keeps the
+  two equal), and every leaf carries a `units` annotation (CF style, "1" for none).
 type: object
 additionalProperties: false
 properties:
@@ -26,14 +22,13 @@ properties:
         default: 1
         units: "1"
         description: >-
-          Runs of the sweeps simulated one after the other in one job (one Python process,
-          one scheduler job). 1 = one job per run, files results/runs/AERO/NAME.nc. Above 1,
-          the runs of each sweep with the same model and end time are grouped about that many
-          per job (at most twice that), written to results/runs/AERO/batch~ID/NAME.nc; the
-          groups are cut where a run's name hashes to 0 modulo runs_per_job, so adding or
-          removing a grid point regroups only its own batch, and a batch is rerun as a
-          whole. Use it for short runs, whose process start-up (about 1.5 s) or scheduler
-          latency would otherwise dominate.
+          Runs of a sweep simulated one after the other in one job (one process, one scheduler
+          job): 1 writes results/runs/AERO/NAME.nc per job; above 1, runs with the same model
+          and end time are grouped about that many per job into
+          results/runs/AERO/batch~ID/NAME.nc, cut where a run's name hashes to 0 modulo
+          runs_per_job so that a grid point added or removed regroups only its own batch. Above
+          1 pays for short runs, whose process start-up or scheduler latency would otherwise
+          dominate.
   # -------------------------------------------------------------- analysis
   analysis:
     $ref: "../../analysis/settings.schema.yaml"
@@ -47,12 +42,11 @@ properties:
     type: object
     additionalProperties: false
     description: >-
-      The grids of runs. Every run takes the run configuration (config/config.yaml) and
-      changes only the keys named here. The branch of a run is the sign of its initial
-      pitch, whose magnitude is the configuration's |initial_state.alpha|; sweeps other than
-      the bifurcation sweep run on the upper branch (+). A run needed by several sweeps is
-      simulated once (its file name holds everything that varies, floats rounded to 10
-      significant digits).
+      The grids of runs: every run takes the run configuration (config/config.yaml) and changes
+      only the keys named here, on the branch of the sign of its initial pitch (sweeps other
+      than the bifurcation sweep: the upper branch, +). A run several sweeps need is simulated
+      once (its file name holds everything that varies, floats rounded to 10 significant
+      digits).
     properties:
       bifurcation:
         type: object
@@ -80,14 +74,10 @@ properties:
             default: 0.1
             units: m s-1
             description: >-
-              Tolerance to which the refinement locates a regime boundary: the spacing of the
-              grid U0 + j refine_step inside each interval of neighbouring coarse speeds whose
-              responses differ (regime, period or branch sign). The grid is bisected, on the
-              branch where the responses differ only, one checkpoint round at a time, until
-              the neighbours that differ are adjacent grid points: the bracket that running
-              every grid point gives, at ceil(log2 m) runs for m grid gaps instead of m - 1 on
-              each branch (analysis.paper.reproduction.refinement_plan). The rounds are
-              1 + max ceil(log2 m) (workflow.sweeps.refinement_rounds). 0 switches the
+              Tolerance (m/s) to which the refinement locates a regime boundary: each interval
+              of neighbouring coarse speeds whose responses differ is bisected on the grid U0 +
+              j refine_step, one checkpoint round at a time, until the differing neighbours are
+              adjacent grid points (analysis.paper.reproduction.refinement_plan). 0 switches the
               refinement off.
           extended_t_end:
             $ref: "#/$defs/end_time"
@@ -103,14 +93,12 @@ properties:
             default: true
             units: "1"
             description: >-
-              Make each lower-branch run (-|initial_state.alpha|) as the mirror image
-              (h, alpha) -> (-h, -alpha) of its upper-branch twin (python -m solver mirror,
-              solver.symmetry) instead of simulating it, which halves the sweep's cost. The
-              equations are odd in the state, so the image is the run from the mirrored start
-              to the round-off of the simulation itself. Applies only where that holds: no
-              odd-index stiffness coefficient (k_h1, k_h3, k_alpha1, k_alpha3), no gust, a flat
-              UVLM lattice, and initial h, h_dot, alpha_dot zero; otherwise both branches are
-              simulated whatever this says. false simulates both.
+              Make each lower-branch run as the mirror image (h, alpha) -> (-h, -alpha) of its
+              upper-branch twin (python -m solver mirror) instead of simulating it, which halves
+              the sweep's cost and is exact to round-off because the equations are odd in the
+              state. It applies only where that holds (no odd-index stiffness coefficient, no
+              gust, a flat UVLM lattice, initial h, h_dot, alpha_dot zero); false simulates both
+              branches.
           aero:
             $ref: "#/$defs/aero"
       dynamics:
@@ -200,17 +188,10 @@ properties:
                 default: 100
                 units: "1"
                 description: >-
-                  Renormalisations averaged (at least `segments`). 100 (10 s at the default
-                  interval; 150 until issue 16), chosen by the measured standard error
-                  (benchmarks/benettin_error.py, docs/performance.md "Issue 16: Floquet and
-                  Benettin"): at 24 m/s (UVLM) 10 s give 2.24 +- 0.32 1/s, 15 s 2.06 +- 0.27,
-                  20 s 2.00 +- 0.20 (SE ~ 1/sqrt(window)); the exponent moves by less than one
-                  SE, it stays 7 SE above 0 (what the table reads: chaos or not), and the
-                  estimate costs 26 % less (the two trajectories and the window's escape
-                  check each 5 s shorter). The interval does not change the cost or, in the
-                  linear regime, the exponent; the transient stays 5 s (at 24 m/s 1 s gave the
-                  same within one SE; at other speeds a shorter one could average the growth
-                  off the unstable equilibrium, not measured).
+                  Renormalisations averaged (at least `segments`). Default 100 (10 s at the
+                  default interval): the standard error it gives keeps the exponent well clear
+                  of 0, which is what the table reads (benchmarks/benettin_error.py,
+                  docs/performance.md).
               segments:
                 type: integer
                 minimum: 2
@@ -222,23 +203,13 @@ properties:
         type: object
         additionalProperties: false
         description: >-
-          Lifetimes of chaotic transients (issue 17; `python -m analysis lifetimes`,
-          docs/analysis.md): at every speed where the coarse bifurcation sweep's upper-branch
-          run is irregular (aperiodic, an aperiodic phase before a regular verdict, or no
-          period found up to k_max; checkpoint plan_lifetimes) and at the speeds U, n_runs
-          runs start from the aperiodic set (a seed run of seed_time s, plunge offsets up to
-          spread), each stops once settled on another attractor or at horizon, and the
-          escape times give the mean lifetime tau +- SE. Each speed is then a chaotic
-          attractor (no escape within the horizon), transient chaos (tau) or regular, in the
-          orbit diagram, the LLE(U) figure and R7. Cost per speed: at most seed_time +
-          n_runs x horizon simulated seconds (runs that escape stop early). Measured in the
-          full default of 2026-12-24 (docs/performance.md): 32-165 s of one core per speed
-          (the most where no run escapes), 667 s for its 6 speeds (22-24 and 27 m/s) with
-          Benettin on 3 survivors each, 27 % of the job time of that run's 21.5 minutes on 2
-          cores (the 30 minutes of issue 16 hold with them); 8 runs of 40 s are a modest measurement (the
-          SE of tau is at least tau/sqrt(escapes); a transient longer than 40 s reads as
-          "no escape within 40 s"). For a measurement, n_runs 32 and horizon 100 cost up
-          to about 2 core-hours per speed. No speeds (from_sweep false, U empty) switch it off.
+          Lifetimes of chaotic transients (`python -m analysis lifetimes`, docs/analysis.md): at
+          each speed where the coarse sweep's upper-branch run is irregular, and at the speeds
+          U, n_runs runs start from the aperiodic set and stop once settled or at horizon, and
+          their escape times give the mean lifetime tau +- SE (chaotic attractor, transient
+          chaos or regular in the orbit diagram, the LLE(U) figure and R7). Each speed costs at
+          most seed_time + n_runs x horizon simulated seconds (docs/performance.md); no speeds
+          (from_sweep false, U empty) switch it off.
         properties:
           from_sweep:
             type: boolean
@@ -305,15 +276,11 @@ properties:
             default: 3
             units: "1"
             description: >-
-              Benettin's exponent on the survivors (issue 17 §3): measured on the first
-              `survivors` runs, in run order, whose own record stayed aperiodic through the
-              Benettin window (sweeps.lyapunov.benettin: (10 + renormalisations) x interval
-              after the start, 11 s by default), with that section's interval,
-              renormalisations and segments and no transient (the starts are on the aperiodic
-              set). Each costs 2 x the window in simulated seconds (reference and twin); the
-              mean over the survivors with its standard error goes into the lifetimes table,
-              the LLE(U) figure and R7. At most n_runs; 0 switches it off. 3 gives a standard
-              error from the spread of three trajectories for 66 simulated s per speed.
+              Benettin's exponent on the survivors: on the first `survivors` runs, in run order,
+              whose record stayed aperiodic through the Benettin window
+              (sweeps.lyapunov.benettin, no transient), averaged with its standard error into
+              the lifetimes table, the LLE(U) figure and R7. At most n_runs, 0 switches it off;
+              3 is the fewest that give a standard error from the spread of trajectories.
           aero:
             $ref: "#/$defs/aero"
       gust:
@@ -321,9 +288,9 @@ properties:
         additionalProperties: false
         description: >-
           Gust runs on the upper branch (Figs. 13-16) and the jump map over U x amplitude
-          (beyond the paper: did the gust move the wing to the other branch?). The gust's
-          wavelength and front time are the run configuration's gust section. A run
-          without gust is added at every speed, as the reference.
+          (beyond the paper: whether the gust moves the wing to the other branch), with a
+          no-gust reference run at every speed. The gust's wavelength and front time are the run
+          configuration's gust section.
         properties:
           cases:
             type: array
@@ -366,13 +333,9 @@ properties:
             description: >-
               Speeds next to a bifurcation, where the response settles slowly: there every gust
               outcome run (the cases', the jump map's and the no-gust reference) runs to this
-              t_end, stopped once settled (sweeps.gust.settle_stop), so that R9 and R10 judge
-              settled runs. Figs. 13-16 still draw runs of sweeps.gust.t_end of their own.
-              Measured on the default (2026-12-24): at 19 m/s (U_s) the pitch decays at
-              0.021 1/s and the no-gust run settles at 489 s; at 21 m/s (0.1 m/s past U_H) the
-              LCO grows for about a minute and settles at 81 s. Each UVLM run at 19 m/s costs
-              about 160 s of one core, at 21 m/s about 35 s: together about 1,000 s of job time
-              in the full default (0.5 of its wall time on 2 cores); U = [] switches them off.
+              t_end (s), stopped once settled, so that R9 and R10 judge settled runs while Figs.
+              13-16 draw runs of sweeps.gust.t_end. U = [] switches them off (their cost:
+              docs/performance.md).
             properties:
               U:
                 type: array
@@ -436,14 +399,12 @@ properties:
         type: object
         additionalProperties: false
         description: >-
-          Speeds of the static equilibria and their linear stability (issue 5's
-          `python -m analysis equilibria`, with the bifurcation sweep's aerodynamic model):
-          the unstable branches of Fig. 7 and the stability column of the reproduction table.
-          Each speed costs one or two eigenvalue problems of the coupled one-step map.
-          A bifurcation is located only where two neighbouring speeds bracket it: the
-          default puts 20 m/s between the pitchfork (19.0) and the Hopf (20.90) and goes past
-          the bifurcation sweep to 39 m/s for the restabilisation (37.57); with a spacing of
-          2 m/s from 15 to 33 neither the Hopf nor the restabilisation is bracketed.
+          Speeds (m/s) of the static equilibria and their linear stability (`python -m analysis
+          equilibria`, with the bifurcation sweep's aerodynamic model): the unstable branches of
+          Fig. 7 and the stability column of the reproduction table. A bifurcation is located
+          only where two neighbouring speeds bracket it, so the default puts 20 m/s between the
+          pitchfork (19.0) and the Hopf (20.90) and reaches 39 m/s past the restabilisation
+          (37.57).
         properties:
           U:
             $ref: "#/$defs/speed_grid"
@@ -453,28 +414,22 @@ properties:
             default: true
             units: "1"
             description: >-
-              Refine each bifurcation speed that the grid brackets (pitchfork of the
-              coupled map, trivial-branch flutter, the Hopf of the static branches and their
-              restabilisation) by bisection on the eigenvalues to 0.01 m/s
-              (`python -m analysis equilibria --locate`); the reproduction table and Fig. 7
-              then use these speeds instead of the grid's brackets. Costs about 8 more
-              spectra per speed located.
+              Refine each bifurcation speed that the grid brackets (pitchfork, trivial-branch
+              flutter, the static branches' Hopf and restabilisation) by bisection on the
+              eigenvalues to 0.01 m/s (`python -m analysis equilibria --locate`), for the
+              reproduction table and Fig. 7. On by default because the grid's brackets are up to 3
+              m/s wide, for about 8 more spectra per speed located.
       period_doubling:
         type: object
         additionalProperties: false
         description: >-
-          Period-doubling speeds of the LCO branch by the stability machinery (issue 5):
-          for each entry, the periodic orbit at U (found by time marching from
-          alpha0 = 0.01 rad for `transient` s, then Newton-Picard shooting over `returns`
-          section returns) is continued in U and the
-          speed in [low, high] where a Floquet multiplier crosses -1 is located to tol
-          (`python -m analysis floquet --system wing --pd LOW HIGH`). The reproduction
-          table's R6 stability column lists them in order of speed (first: period 2, second:
-          period 4). An empty list skips it. Default: the UVLM's first doubling (period-1
-          orbit) and its second (the period-2 orbit, marched 30 s at 21.9 m/s and followed
-          in 0.1 m/s steps). UVLM cost: about 6-7 min of CPU for the first entry (measured
-          with issue 16's secant starts, Rayleigh-Ritz multipliers and orbit tolerance 1e-5,
-          docs/performance.md; 43 min before), the second not re-measured (60 min before).
+          Period-doubling speeds of the LCO branch: for each entry the periodic orbit at U
+          (marched from alpha0 = 0.01 rad for `transient` s, then Newton-Picard shooting over
+          `returns` section returns) is continued in U and the speed in [low, high] where a
+          Floquet multiplier crosses -1 is located to tol (`python -m analysis floquet --system
+          wing --pd LOW HIGH`), for R6 in order of speed. The default holds the UVLM's first
+          doubling (period-1 orbit) and its second (the period-2 orbit, marched 30 s at 21.9
+          m/s); an empty list skips it.
         properties:
           orbits:
             type: array
@@ -521,22 +476,20 @@ properties:
                 switch_at:
                   $ref: "#/$defs/speed"
                   description: >-
-                    Branch switching (optional): the period-1 orbit found at U is continued to
-                    this speed, which must lie past its period doubling, and the period-2 orbit
-                    born there is found from it displaced along the eigenvector of its -1
-                    multiplier (`floquet --switch-at`); [low, high] then brackets the period-2
-                    orbit's own doubling, the second. Leave returns at 1. Unlike a start from
-                    alpha0 (returns 2), it cannot fall onto the period-1 orbit traversed twice.
+                    Branch switching (optional): the period-1 orbit is continued to this speed
+                    (m/s), past its doubling, and the period-2 orbit born there is found from it
+                    displaced along the eigenvector of its -1 multiplier (`floquet
+                    --switch-at`), so that [low, high] brackets the second doubling. Leave
+                    returns at 1: unlike a start from alpha0 (returns 2), it cannot fall onto
+                    the period-1 orbit traversed twice.
                 continue_to:
                   $ref: "#/$defs/speed"
                   description: >-
-                    Continue the period-1 orbit's branch past its doubling to this speed (optional;
-                    returns 1, no switch_at): the orbit there, stable or not, with its Floquet
-                    multipliers and extremes, under `continued` in the JSON (`floquet
-                    --continue-to`). The default continues to 24 m/s for R5: the paper's
-                    period-1 LCO about the branch there. About 160 s of one core with the UVLM
-                    (21.5 to 24 m/s in five steps, one of them halved; the full default of
-                    2026-12-24).
+                    Continue the period-1 orbit's branch past its doubling to this speed (m/s;
+                    optional, returns 1, no switch_at): the orbit there, stable or not, with its
+                    Floquet multipliers and extremes, under `continued` in the JSON (`floquet
+                    --continue-to`). The default, 24 m/s, gives R5: the paper's period-1 LCO
+                    about the branch there.
           tol:
             type: number
             exclusiveMinimum: 0
@@ -550,7 +503,7 @@ properties:
         type: object
         additionalProperties: false
         description: >-
-          The readings study (issue 14), the `sensitivity` target only (`snakemake --cores 2
+          The readings study, the `sensitivity` target only (`snakemake --cores 2
           sensitivity`), not part of `all`: every reading of the readings file for each of its
           models that is listed here, one job each (`python -m analysis sensitivity-reading`), then
           results/analysis/sensitivity.nc, results/sensitivity.md and results/figures/sensitivity.png
@@ -571,7 +524,7 @@ properties:
         type: object
         additionalProperties: false
         description: >-
-          Basin maps (issue 8), the `basins` target only (`snakemake --cores 2 basins`), not
+          Basin maps, the `basins` target only (`snakemake --cores 2 basins`), not
           part of `all`: at each speed, one run from every initial pitch x initial plunge of
           the grid, rates zero, each stopped early once settled (numerics.settle_stop; the
           rule is in solver/settling.py, its tolerances in config/config.yaml). Cost: about
@@ -706,7 +659,7 @@ properties:
     additionalProperties: false
     description: >-
       The reproduction table (results/reproduction.md, `python -m analysis reproduce`):
-      this run's reading and, beside it, other readings' tables (issue 14 §3).
+      this run's reading and, beside it, other readings' tables.
     properties:
       label:
         type: string
@@ -725,10 +678,9 @@ properties:
         default: {}
         units: "1"
         description: >-
-          Other readings to show side by side: label -> the results/reproduction.csv of that
-          reading's own full run (for example {calibrated: ../calibrated/results/reproduction.csv},
-          a second clone run with --configfile config/calibrated.yaml). Each adds that
-          reading's time-marching and stability columns to results/reproduction.md, row by row;
+          Other readings shown side by side: label -> the results/reproduction.csv of that
+          reading's own full run (e.g. {calibrated: ../calibrated/results/reproduction.csv}),
+          each adding its time-marching and stability columns to results/reproduction.md while
           this run's CSV stays its own. Empty: this run only.
   # -------------------------------------------------------------- figures
   figures:
@@ -768,13 +720,11 @@ $defs:
     default: true
     units: "1"
     description: >-
-      Stop this sweep's runs once settled (numerics.settle_stop, solver/settling.py: a tolerance ten
-      times tighter than the analysis' tolerance, ten orbits repeating, so the shortened record
-      classifies as the full one; a gust run not before settle_min_time after the gust has
-      passed). The runs a figure draws as a time history (figures.time_history_U,
-      decay_U, the gust cases, stiffness_history_U), the twins and the dynamics runs keep
-      their full length (workflow.sweeps.Sweeps.full_length_runs); a run two sweeps share
-      stops only when both allow it. false: every run to its t_end.
+      Stop this sweep's runs once settled (numerics.settle_stop, solver/settling.py), so that
+      the shortened record classifies as the full one; the runs a figure draws as a time
+      history, the twins and the dynamics runs keep their full length
+      (workflow.sweeps.Sweeps.full_length_runs). A run two sweeps share stops only when both
+      allow it; false runs every run to its t_end.
   speed:
     $ref: "../../solver/config.schema.yaml#/properties/U"
   end_time:
