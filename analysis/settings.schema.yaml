@@ -3,12 +3,11 @@ $id: "urn:wingflutter:analysis-settings.schema.yaml"
 title: Settings of the response analysis (analysis.settings.AnalysisSettings)
 description: >-
   Every threshold the classification of a run uses, with its type, unit (the `units`
-  annotation, CF style, "1" for none), default, valid range and the reason for its default.
-  This file is the single place where the settings are declared: analysis.settings builds
-  and validates AnalysisSettings from it, `python -m analysis ... --set NAME=VALUE` changes
-  them, and the workflow schema's `analysis` section refers to it ($ref), so a workflow
-  config sets only what differs from these defaults. A summary dataset records every
-  value in its attributes (AnalysisSettings.as_dict).
+  annotation, CF style, "1" for none), default, valid range and the reason for its default,
+  declared only here: analysis.settings validates AnalysisSettings from it, `python -m
+  analysis ... --set NAME=VALUE` changes them and the workflow schema's `analysis` section
+  refers to it ($ref). A summary dataset records every value in its attributes
+  (AnalysisSettings.as_dict).
 type: object
 additionalProperties: false
 properties:
@@ -19,10 +18,10 @@ properties:
     default: 0.0
     units: s
     description: >-
-      Time cut from the start of every run before anything is measured. The automatic
-      settling detection then finds where the response is settled inside what is left, so
-      0 is safe; a positive cut saves work and removes start-up transients that happen to
-      look regular. At most the longest run (the solver schema's t_end maximum).
+      Time (s) cut from the start of every run before anything is measured, at most the solver
+      schema's t_end maximum. Default 0 because the automatic settling detection finds where the
+      response is settled inside what is left; a positive cut saves work and removes start-up
+      transients that happen to look regular.
   section_variable:
     type: string
     minLength: 1
@@ -66,7 +65,7 @@ properties:
     maximum: 1024
     default: 64
     units: "1"
-    description: Largest period k tested in the Poincare map (the issue's k <= 64).
+    description: Largest period k tested in the Poincare map; 64 because the section tolerance resolves periods up to about 64 (recurrence_rel_tol).
   min_cycles:
     type: integer
     minimum: 2

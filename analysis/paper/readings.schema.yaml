@@ -1,5 +1,5 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
-title: Readings of the paper's unstated choices (the sensitivity study, issue 14)
+title: Readings of the paper's unstated choices (the sensitivity study)
 description: >
   A readings file (config/readings.yaml): the speeds and the target of the elastic-axis
   calibration, and a list of named readings, each a set of changes to the run configuration.
@@ -49,10 +49,10 @@ properties:
           type: object
         inertia:
           description: >
-            How x_alpha and I_alpha follow the recalibrated axis. as_given (default): Table 1's values
-            about whatever axis is calibrated. cg_held: the CG stays where Table 1 puts it relative to
-            reference_axis, so x_alpha = (x_cg - x_ea)/b. cg_held_parallel_axis: that, and I_alpha
-            moved to the new axis by the parallel-axis theorem with the wing mass m_wing.
+            How x_alpha and I_alpha follow the recalibrated axis: as_given (default) keeps Table 1's
+            values about whatever axis is calibrated; cg_held keeps the CG where Table 1 puts it
+            relative to reference_axis, so x_alpha = (x_cg - x_ea)/b; cg_held_parallel_axis also moves
+            I_alpha to the new axis by the parallel-axis theorem with the wing mass m_wing.
           enum: [as_given, cg_held, cg_held_parallel_axis]
         models:
           description: "Aerodynamic models to compute the reading for (default both; numerics of the lattice and wake matter to the UVLM only)."
