@@ -5,8 +5,8 @@
 #   snakemake --cores 2 --configfile config/quick.yaml    the same DAG on tiny grids (minutes)
 #   snakemake -n                                          what would run, and why
 #   snakemake --report results/report.html                self-contained report
-#   snakemake --cores 2 basins                            basin maps (issue 8; not part of all)
-#   snakemake --cores 2 sensitivity                       the readings study (issue 14; not part of all)
+#   snakemake --cores 2 basins                            basin maps (not part of all)
+#   snakemake --cores 2 sensitivity                       the readings study (not part of all)
 #
 # The default profile (profiles/default -> workflow/profiles/default) sets rerun-incomplete,
 # keep-going and quiet shell commands. Stages: workflow/rules/{simulate,analyse,figures,report}.smk;

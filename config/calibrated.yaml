@@ -1,4 +1,4 @@
-# The paper's wing calibrated on two of its static results (issue 14; docs/fidelity.md):
+# The paper's wing calibrated on two of its static results (docs/fidelity.md):
 #   R1: the static divergence (pitchfork) speed U_s = 19 m/s       -> x_ea, as the default;
 #   R8: the static point at 32 m/s, alpha_s = 0.157 rad, |h_s| = 0.032 m. At a static
 #       equilibrium the plunge spring carries the steady lift (k_h0 |h_s| = L = 91.0 N),

@@ -36,10 +36,10 @@ sweeps:
       interval: 0.1           # s between renormalisations
       renormalisations: 100    # 10 s averaged: SE 0.32 1/s at 24 m/s against 0.27 for 15 s (schema)
       segments: 10
-  lifetimes:                  # chaotic-transient lifetimes (issue 17) at the coarse sweep's irregular speeds
+  lifetimes:                  # chaotic-transient lifetimes at the coarse sweep's irregular speeds
     from_sweep: true          # the upper-branch speeds where the coarse sweep is irregular (checkpoint)
     U: [27.0]                 # m/s, measured whatever the sweep found (the paper's chaos speed, R7)
-    n_runs: 8                 # a modest N: 32-165 s of one core per speed with the UVLM (measured 2026-12-24); see the schema
+    n_runs: 8                 # a modest N: each speed costs at most seed_time + n_runs x horizon simulated s
     horizon: 40.0             # s
     t0: 8.0                   # s, escapes before it are not fitted
     seed_time: 10.0           # s
@@ -68,21 +68,21 @@ sweeps:
   wake:                       # Fig. 3 (always UVLM): static deflection and oscillating wing
     U: [20.0, 24.0]
     t_end: 10.0
-  equilibria:                 # static equilibria and their stability (issue 5): Fig. 7, R1-R3, R8
+  equilibria:                 # static equilibria and their stability: Fig. 7, R1-R3, R8
     U: [15.0, 17.0, 19.0, 20.0, 21.0, 23.0, 25.0, 27.0, 29.0, 31.0, 33.0, 36.0, 39.0]   # m/s; brackets U_s, U_H and the restabilisation
     locate: true              # bisect the bracketed bifurcation speeds to 0.01 m/s
-  period_doubling:            # period-doubling speeds by Floquet multipliers (issue 5): R6, Fig. 7 marks
+  period_doubling:            # period-doubling speeds by Floquet multipliers: R6, Fig. 7 marks
     orbits:                   # the orbit at U, continued; a multiplier through -1 in [low, high]
       - {U: 21.5, low: 21.3, high: 21.7, continue_to: 24.0}   # R5: the period-1 orbit about the branch at 24 m/s
       - {U: 21.9, low: 22.0, high: 22.4, returns: 2, transient: 30.0, grid: [22.1, 22.2, 22.3]}   # the period-2 orbit: second doubling
     tol: 0.01                 # m/s
-  basins:                     # basin maps (issue 8): `snakemake --cores 2 basins` only, not part of `all`
+  basins:                     # basin maps: `snakemake --cores 2 basins` only, not part of `all`
     U: [24.0, 27.0, 30.0, 32.0]
     alpha0: {start: -0.3, stop: 0.3, step: 0.06}    # rad, 11 values
     h0: {start: -0.04, stop: 0.04, step: 0.008}     # m, 11 values
     t_end: 20.0               # s, longest run; runs stop early once settled
     match_tol: 0.02
-  sensitivity:                # the readings study (issue 14): `snakemake --cores 2 sensitivity` only
+  sensitivity:                # the readings study: `snakemake --cores 2 sensitivity` only
     readings: config/readings.yaml
     models: [strip, uvlm]
   polar:                      # Fig. 4 (steady UVLM)

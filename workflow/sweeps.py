@@ -252,7 +252,7 @@ class Run:
     Units: U m/s, alpha0 rad (its sign is the branch), h0 m, gust (fraction of U),
     k_alpha2 N m/rad^3, t_end s. Floats are canonical (10 significant digits). ``settle``
     runs stop early once settled (numerics.settle_stop: the basin sweep, and the bifurcation,
-    refinement, gust and stiffness runs that no figure draws as a time history; issue 16),
+    refinement, gust and stiffness runs that no figure draws as a time history),
     and their names end in ``_settle``.
     """
 

@@ -7,8 +7,8 @@ Kinds (paper figure in brackets): ``wake`` [3], ``polar`` [4], ``heave`` [5],
 ``separation`` [10], ``decay`` [11], ``gust_response`` [13-16], ``stiffness_histories``
 [17], ``stiffness_means`` [18], ``stiffness_amplitudes`` [19], and beyond the paper
 ``orbit_diagram``, ``lyapunov``, ``gust_jump_map``, the basin maps ``basins`` (one
-speed) and ``basin_fractions`` (issue 8), and ``lifetimes``, the survival of chaotic
-transients (issue 17).
+speed) and ``basin_fractions``, and ``lifetimes``, the survival of chaotic
+transients.
 
 A jobs file (the workflow writes one per group of figures, so that a group pays for
 importing the stack once) is a JSON list with one object per figure. Its keys are the
@@ -75,7 +75,7 @@ OPTIONS = (
     Option("polar", "path", "POLAR.nc", "python -m solver polar output (Fig. 4)"),
     Option("bifurcation", "path", "BIFURCATION.nc", "summary over U and branch"),
     Option("dynamics", "path", "DYNAMICS.nc", "summary of the long runs (orbit diagram)"),
-    Option("equilibria", "path", "EQUILIBRIA.nc", "equilibrium branches with stability (issue 5)"),
+    Option("equilibria", "path", "EQUILIBRIA.nc", "equilibrium branches with stability"),
     Option("gust", "path", "GUST.nc", "summary over U and gust amplitude"),
     Option("stiffness", "path", "STIFFNESS.nc", "summary over U and k_alpha2"),
     Option("lyapunov", "path", "LYAPUNOV.nc", "python -m analysis lyapunov-table output"),

@@ -199,7 +199,7 @@ def _lyapunov_wing(args: argparse.Namespace) -> int:
                              n_renormalisations=150 if args.n is None else args.n, plunge_offset=offset,
                              n_segments=args.segments, alignment=BENETTIN_ALIGNMENT)
     # Was the reference still aperiodic through the window? The same start, run with the
-    # early stop to the window's end (issue 17: an exponent of a transient says so).
+    # early stop to the window's end: an exponent of a transient says so.
     window_end = transient + (BENETTIN_ALIGNMENT + estimate.n_renormalisations) * estimate.renormalisation_interval
     escape = wing_escape(params, args.U, aero=args.aero, initial_state=args.initial_state, t_end=window_end)
     survived = {"window": [transient, window_end], "aperiodic_through_window": not escape.escaped,

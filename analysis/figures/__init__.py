@@ -21,8 +21,8 @@ Modules:
 - ``chaos``: ``dynamics`` (Fig. 9: history, phase portrait, spectrum, Poincare section),
   ``separation`` (Fig. 10), ``lyapunov`` (the exponent against U);
 - ``stiffness``: ``stiffness_means`` (Fig. 18), ``stiffness_amplitudes`` (Fig. 19);
-- ``basins``: ``basins`` (one speed's map) and ``basin_fractions`` (issue 8);
-- ``lifetimes``: ``survival``, the chaotic transients' survival at one speed (issue 17);
+- ``basins``: ``basins`` (one speed's map) and ``basin_fractions``;
+- ``lifetimes``: ``survival``, the chaotic transients' survival at one speed;
 
 Their command line (``python -m analysis figure KIND ...``, ``figures --jobs JOBS.json``)
 is :mod:`analysis.cli.figures`: it reads the files, builds the options, draws and saves.

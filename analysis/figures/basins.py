@@ -1,4 +1,4 @@
-"""Basins of attraction (issue 8) from a basin map (:func:`analysis.wing.basins.read_basin_map`):
+"""Basins of attraction from a basin map (:func:`analysis.wing.basins.read_basin_map`):
 the attractor reached from each initial state at one speed, and per speed the share of the
 initial-state grid each attractor takes."""
 
@@ -16,7 +16,7 @@ from .style import DEFAULT_OPTIONS, SPEED, FigureOptions, finite_speed, subplots
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-#: Colour of each attractor label (issue 8); period-k and others fall back to a cycle.
+#: Colour of each attractor label; period-k and others fall back to a cycle.
 BASIN_COLORS = {"rest": "0.55", "static +": "tab:blue", "static -": "tab:red", "small LCO +": "lightskyblue",
                 "small LCO -": "lightsalmon", "large symmetric LCO": "tab:orange", "aperiodic": "tab:olive",
                 "not settled": "white", "failed": "black", "no run": "0.92"}
@@ -63,7 +63,7 @@ class BasinOptions(FigureOptions):
 
 
 def basins(basin_map: xr.Dataset, options: BasinOptions) -> Figure:
-    """Beyond the paper (issue 8): the attractor reached from each initial state at ``options.U``."""
+    """Beyond the paper: the attractor reached from each initial state at ``options.U``."""
     # matplotlib's artists: imported with pyplot, lazily (a heavy import, see style.pyplot)
     from matplotlib.patches import Patch, Rectangle
 
@@ -119,7 +119,7 @@ def basins(basin_map: xr.Dataset, options: BasinOptions) -> Figure:
 
 
 def basin_fractions(basin_map: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS) -> Figure:
-    """Beyond the paper (issue 8): per speed, the share of the initial-state grid each attractor takes."""
+    """Beyond the paper: per speed, the share of the initial-state grid each attractor takes."""
     shares = attractor_fractions(basin_map)
     speeds = list(shares)
     labels = sorted({lab for s in shares.values() for lab in s}, key=lambda lab: list(BASIN_COLORS).index(lab)

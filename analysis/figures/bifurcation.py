@@ -77,7 +77,7 @@ def segments(mask: np.ndarray) -> list[slice]:
 
 
 def mark_verdicts(ax, summary: xr.Dataset) -> None:
-    """Issue 17: along the top, each run whose motion was aperiodic: through the end of its
+    """Along the top, each run whose motion was aperiodic: through the end of its
     record (a chaotic attractor as far as the record tells; triangle up, with the record's
     length) or only until it left for a regular regime (transient chaos; triangle down,
     with the time it left). Summaries written before the verdict existed carry nothing."""
@@ -125,7 +125,7 @@ _KIND_STYLE = {"chaotic attractor": ("^", "tab:olive", 0.97), "transient chaos":
 
 
 def mark_kinds(ax, table: xr.Dataset, speeds) -> None:
-    """Issue 17, from the measured lifetimes (`lifetimes-table`): along the top, each speed of
+    """From the measured lifetimes (`lifetimes-table`): along the top, each speed of
     the table as a chaotic attractor (triangle up, with the horizon that no run escaped
     within), transient chaos (triangle down, with tau +- SE) or regular (every run settled
     within t0), and each other speed in ``speeds`` as regular (small grey dot: the sweep
@@ -164,8 +164,8 @@ def bifurcation(summary: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS, *
                 equilibria: xr.Dataset | None = None, period_doublings: Sequence[dict] = ()) -> Figure:
     """Fig. 7: mean pitch and plunge against U on both branches of the sweep ``summary``.
     Time marching: static equilibria (fixed points) solid with dots, means of oscillating
-    responses as open circles. With ``equilibria`` (issue 5,
-    :func:`analysis.paper.reproduction.read_equilibria`): equilibrium branches, stable solid,
+    responses as open circles. With ``equilibria``
+    (:func:`analysis.paper.reproduction.read_equilibria`): equilibrium branches, stable solid,
     unstable dashed. The speeds of the stability machinery (``equilibria`` and the
     ``period_doublings``, :func:`analysis.paper.reproduction.read_period_doublings`) are marked."""
     fig, axes = subplots(2, 1, figsize=(7.5, 7), sharex=True)
@@ -184,7 +184,7 @@ def bifurcation(summary: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS, *
             ax.plot(U[moving], values[moving], "o", mfc="none", ms=5, color=style["color"],
                     label=f"{style['label']}: mean of the oscillation" if ax is axes[0] and moving.any() else None)
     if equilibria is not None:
-        # issue 5's equilibria.nc: branch labels trivial/upper/lower, stable 1/0 (-1 not computed)
+        # equilibria.nc: branch labels trivial/upper/lower, stable 1/0 (-1 not computed)
         drawn: set[str] = set()
         for branch in [str(b) for b in equilibria["branch"].values]:
             rows = equilibria.sel(branch=branch)
@@ -206,7 +206,7 @@ def bifurcation(summary: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS, *
     for ax in axes:
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7, loc="best")
-    note = "" if equilibria is not None else " (unstable branches need the stability machinery, issue 5)"
+    note = "" if equilibria is not None else " (unstable branches need the stability machinery)"
     axes[0].set_title(f"{options.title('Fig. 7')}: static bifurcation diagram{note}", fontsize=10)
     fig.tight_layout()
     return fig

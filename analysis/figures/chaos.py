@@ -130,7 +130,7 @@ def lyapunov(table: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS, *,
     :func:`analysis.paper.reproduction.read_lyapunov_table`), by Benettin's method (the
     renormalised twin, where computed) and by the slope of the twin runs' separation; with a
     ``lifetimes`` table, each speed's kind along the top and, where measured, the exponent on
-    the lifetime runs that stayed aperiodic through the Benettin window (issue 17 §3)."""
+    the lifetime runs that stayed aperiodic through the Benettin window."""
     fig, ax = subplots(figsize=(7.5, 7.2))
     U = table["U"].values
     methods = []
@@ -141,7 +141,7 @@ def lyapunov(table: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS, *,
                     label=r"Benettin (renormalised every "
                           rf"{float(np.nanmax(table['benettin_interval'].values)):.2g} s), $\pm$ 2 s.e.")
         methods.append("Benettin")
-        if "benettin_aperiodic_through_window" in table:  # issue 17: which exponents are of a transient
+        if "benettin_aperiodic_through_window" in table:  # which exponents are of a transient
             left = ok & (table["benettin_aperiodic_through_window"].values == 0)
             if left.any():
                 ax.plot(U[left], lam[left], "s", ms=11, mfc="none", color="k", ls="none",
@@ -154,7 +154,7 @@ def lyapunov(table: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS, *,
         if (~ok).any():
             ax.plot(U[~ok], np.zeros((~ok).sum()), "x", color="0.4", label="twin runs: no exponential growth (no fit)")
         methods.append(f"twin runs d0 = {float(np.nanmax(table['d0'].values)):.2g} in plunge")
-    if lifetimes is not None and "survivor_exponent" in lifetimes:  # issue 17 §3: the saddle's own exponent
+    if lifetimes is not None and "survivor_exponent" in lifetimes:  # the saddle's own exponent
         lam = lifetimes["survivor_exponent"].values
         ok = np.isfinite(lam)
         if ok.any():

@@ -1,4 +1,4 @@
-"""The survival of the wing's chaotic transients at one speed (issue 17), from a lifetimes
+"""The survival of the wing's chaotic transients at one speed, from a lifetimes
 dataset (``python -m analysis lifetimes``; :func:`analysis.paper.reproduction.read_lifetimes`
 checks one speed's file, :func:`read_survival` what this figure reads)."""
 
@@ -26,7 +26,7 @@ def read_survival(path: str | Path) -> xr.Dataset:
 
 
 def survival(ds: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS) -> Figure:
-    """Beyond the paper (issue 17): the fraction of runs still aperiodic against time, log
+    """Beyond the paper: the fraction of runs still aperiodic against time, log
     axis, with the fitted exponential tail beyond t0."""
     t, S = ds["survival_time"].values, ds["survival"].values
     horizon = float(ds.attrs["fit_horizon"])

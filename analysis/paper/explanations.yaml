@@ -1,6 +1,6 @@
-# One sentence per result row of the reproduction table that differs from the paper (issue 14
-# §4): what the readings study (docs/fidelity.md, measured 2026-12-24 on the default and the
-# R1 + R8 calibration) shows would close it, or that no reading in it does. The table adds the
+# One sentence per result row of the reproduction table that differs from the paper: what
+# the readings study (docs/fidelity.md, on the default and the R1 + R8 calibration) shows
+# would close it, or that no reading in it does. The table adds the
 # sentence to the row's note whenever the row does not read "agrees". Evidence of that study,
 # not of the run that makes the table: rerun the study when the model changes.
 R2: >-

@@ -319,7 +319,7 @@ def lifetime_dataset(times: Sequence[float], escaped: Sequence[bool], fit: Lifet
     return ds
 
 
-#: The three verdicts of a speed's lifetimes (issue 17), in the order the figures list them.
+#: The three verdicts of a speed's lifetimes, in the order the figures list them.
 KINDS = ("chaotic attractor", "transient chaos", "regular")
 
 
@@ -403,7 +403,7 @@ def lifetimes_table(datasets: Sequence[xr.Dataset]) -> xr.Dataset:
         "kind": ("U", np.array([r[2] for r in rows], dtype=str),
                  {"units": "1", "long_name": "chaotic attractor / transient chaos / regular (lifetime_kind)"}),
         "verdict": ("U", np.array([r[3] for r in rows], dtype=str), {"units": "1", "long_name": "the kind in words"}),
-        # the exponent on survivors (analysis.wing.lifetimes, issue 17 §3); absent from a dataset: not measured
+        # the exponent on survivors (analysis.wing.lifetimes); absent from a dataset: not measured
         "survivor_exponent": ("U", survivor("exponent", math.nan), {
             "units": "s-1", "long_name": "Benettin's exponent on the runs still aperiodic through its window (mean)"}),
         "survivor_exponent_se": ("U", survivor("exponent_se", math.nan), {

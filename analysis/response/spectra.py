@@ -1,6 +1,6 @@
 """Power spectra, dominant frequency with sub-bin interpolation, harmonic and subharmonic levels.
 
-Method (issue 4, item 5):
+Method:
 
 - the mean is removed and a periodic Hann window applied;
 - periodic responses: one periodogram over a whole number of orbit periods (the window

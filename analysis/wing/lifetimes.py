@@ -19,7 +19,7 @@
    (:func:`analysis.wing.basins.attractor_label`) is kept.
 4. **Fit** (:func:`analysis.response.lifetimes.escape_rate_fit`, continuous time): the mean
    lifetime with its standard error and the fraction still aperiodic at the horizon.
-5. **The exponent on survivors** (issue 17 §3; ``survivors`` > 0): Benettin's exponent
+5. **The exponent on survivors** (``survivors`` > 0): Benettin's exponent
    (:func:`analysis.wing.chaos.wing_survivor_lyapunov`) on the first ``survivors`` runs, in run
    order, whose escape or censoring time is at least the Benettin window
    ``(alignment + renormalisations) * interval`` after the start. Those runs were still

@@ -286,7 +286,7 @@ def orbit_extent(orbit: PeriodicOrbit, period_map: SteppedPeriodMap) -> dict[str
 
 #: Largest natural-parameter step (m/s) of :func:`continue_wing_orbit_to`: the UVLM's LCO
 #: branch continued from 21.5 to 24 m/s in steps of 0.5 m/s converged in 3-8 Newton
-#: iterations each (measured 2026-12-24); a failed step is halved up to three times.
+#: iterations each; a failed step is halved up to three times.
 CONTINUATION_STEP = 0.5
 
 

@@ -153,9 +153,9 @@ rule lyapunov_table:
         " > {log} 2>&1"
 
 
-# Issue 5 (equilibrium branches and their stability) provides `python -m analysis equilibria`.
-# `snakemake --cores 2 equilibria` makes only this. It is part of the default target (and
-# Fig. 7 draws the unstable branches dashed) when that entry point exists (EQUILIBRIA).
+# The equilibrium branches and their stability (`python -m analysis equilibria`).
+# `snakemake --cores 2 equilibria` makes only this. It is part of the default target, and
+# Fig. 7 draws the unstable branches dashed from it (EQUILIBRIA).
 rule equilibria:
     input:
         "results/analysis/equilibria.nc",
@@ -163,7 +163,7 @@ rule equilibria:
 
 rule equilibria_file:
     """Static equilibria on the trivial and both mirror branches, with the linear stability
-    of each (issue 5's machinery), on the speeds of sweeps.equilibria."""
+    of each, on the speeds of sweeps.equilibria."""
     input:
         warm=WARM_MARKER,
         sources=SOLVER_SOURCES + ANALYSIS_SOURCES,
@@ -190,7 +190,7 @@ rule equilibria_file:
 
 
 rule period_doubling:
-    """One period-doubling speed of the LCO branch by Floquet multipliers (issue 5's machinery):
+    """One period-doubling speed of the LCO branch by Floquet multipliers:
     the orbit at sweeps.period_doubling.orbits[i].U (or the period-2 orbit switched onto at its
     switch_at), continued in U, a multiplier through -1."""
     input:
@@ -252,7 +252,7 @@ rule benettin:
         " --out {output} > {log} 2>&1"
 
 
-# Issue 17: the lifetimes of chaotic transients where the coarse sweep found irregular
+# The lifetimes of chaotic transients where the coarse sweep found irregular
 # motion. A checkpoint (plan_lifetimes) lists the speeds; one job per speed runs
 # `python -m analysis lifetimes`; lifetimes.nc gathers them over U for the orbit diagram,
 # the LLE(U) figure and R7.

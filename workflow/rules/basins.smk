@@ -1,4 +1,4 @@
-# The basin maps (issue 8): `snakemake --cores 2 basins`. Not part of `all`, whose time
+# The basin maps: `snakemake --cores 2 basins`. Not part of `all`, whose time
 # budget they would exceed: sweeps.basins is len(U) x len(alpha0) x len(h0) runs.
 #
 # Runs (rule simulate / simulate_batch of simulate.smk) stop early once settled (names end

@@ -71,7 +71,7 @@ LIFE, LIFETIMES_ALSO = SW.lifetimes, SW.lifetimes_also
 POLAR, HEAVE = SWEEPS["polar"], SWEEPS["heave"]
 HEAVE_K = sorted({canonical(k) for k in HEAVE["reduced_frequencies"]})
 SENSITIVITY = SW.sensitivity
-#: `python -m analysis equilibria` is part of the default target (issue 5 landed).
+#: `python -m analysis equilibria` is part of the default target.
 EQUILIBRIA = True
 run_file, run_target, wake_file = SW.run_file, SW.run_target, SW.wake_file
 runtime_minutes = SW.runtime_minutes

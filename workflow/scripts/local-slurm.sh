@@ -24,8 +24,8 @@
 set -euo pipefail
 
 # runuser, munged, mungekey, slurmctld and slurmd live in sbin, which a stripped PATH (cron,
-# sudo's secure_path, CI runners: PATH=/usr/bin:/bin) leaves out: "runuser: command not found"
-# (issue 13). Appended, so that the caller's own PATH still comes first.
+# sudo's secure_path, CI runners: PATH=/usr/bin:/bin) leaves out, and without them a start
+# fails with "runuser: command not found". Appended, so that the caller's own PATH still comes first.
 SYSTEM_PATH=${LOCAL_SLURM_SYSTEM_PATH:-/usr/local/sbin:/usr/sbin:/sbin:/usr/local/bin:/usr/bin:/bin}
 export PATH="${PATH:+$PATH:}$SYSTEM_PATH"
 
