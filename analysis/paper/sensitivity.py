@@ -1,4 +1,4 @@
-"""The readings study (issue 14): each unstated or ambiguous choice of the paper against the
+"""The readings study: each unstated or ambiguous choice of the paper against the
 bifurcation speeds.
 
 A *reading* is a named set of changes to the run configuration (``config/readings.yaml``,
@@ -259,7 +259,7 @@ def collect(paths: Sequence[str | Path]) -> xr.Dataset:
                       {"long_name": "the choice each reading answers"})
     ds.attrs.update(provenance(parameters={"datasets": [str(p) for p in paths],
                                            "per_reading": [json.loads(p.attrs["parameters"]) for p in parts]}))
-    ds.attrs["title"] = "Readings of the paper's unstated choices against the bifurcation speeds (issue 14)"
+    ds.attrs["title"] = "Readings of the paper's unstated choices against the bifurcation speeds"
     return ds
 
 
