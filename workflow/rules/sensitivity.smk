@@ -1,4 +1,4 @@
-# The readings study (issue 14): `snakemake --cores 2 sensitivity`. Not part of `all`.
+# The readings study: `snakemake --cores 2 sensitivity`. Not part of `all`.
 #
 # One job per (model, reading) of sweeps.sensitivity (`python -m analysis sensitivity-reading`:
 # x_ea recalibrated to U_s, then the equilibria, their stability and the located bifurcation
