@@ -1,4 +1,4 @@
-# Readings of the paper's unstated or ambiguous choices (issue 14), for the sensitivity study:
+# Readings of the paper's unstated or ambiguous choices, for the sensitivity study:
 #   python -m analysis sensitivity-reading --readings config/readings.yaml --reading NAME --aero uvlm --out F.nc
 #   snakemake --cores 2 sensitivity            (every reading x model, then results/analysis/sensitivity.nc)
 # Schema: analysis/paper/readings.schema.yaml (every key, its unit and meaning). Each reading is a named set
