@@ -177,7 +177,7 @@ def _bounded(delta: np.ndarray, bound: float = MAX_NEWTON_STEP) -> np.ndarray:
 #: iterate when that one's residual is below this many times ``tol``: the iteration has
 #: stalled at the residual's round-off floor, which grows with the loads (the wing read with
 #: twice the span stalled at a scaled residual of 1.7e-13 against the corrector's 1e-13).
-#: Only runs that used to raise take this path, so every converged result is unchanged.
+#: Only a Newton that would otherwise raise takes this path, so every result within ``tol`` is unchanged.
 ROUND_OFF_ALLOWANCE = 100.0
 
 

@@ -88,13 +88,13 @@ class EquilibriumInfo:
 
 
 #: The clamped wing's relaxation onto the map's fixed point is a flow time, not a step count:
-#: the default budget is this many chord lengths of flow, and never below the 3000 steps it
-#: used to be. Next to the pitchfork (20 m/s, 1 m/s past U_s) the corrections contract
+#: the default budget is this many chord lengths of flow, and never below 3000 steps. Next to
+#: the pitchfork (20 m/s, 1 m/s past U_s) the corrections contract
 #: slowly: with dt = c/(16U) (the dt-0.25 reading) the correction was 2.6e-4 after 3000
 #: steps and 2.1e-6 after 6000, and on the 8 x 28 lattice the aerodynamic change was 1.5e-12
 #: against the 1e-12 tolerance at 6000 steps; 1500 chords (12,000 steps at the default dt,
 #: 24,000 at those two) let both converge. A fixed point found within 3000 steps is found at
-#: the same step as before, so no converged result changes; a wing with no fixed point near
+#: the same step as with a 3000-step budget; a wing with no fixed point near
 #: is refused earlier, when five corrections in a row grow.
 MAX_SETTLE_CHORDS = 1500.0
 MAX_SETTLE_STEPS = 3000
