@@ -20,14 +20,11 @@ from analysis.response.response import analyse_run
 from analysis.response.summary import summarise_runs
 from solver.io import write_dataset
 
-if not all(hasattr(solver, name) for name in ("CoupledDynamics", "simulate", "Parameters", "strip_eigenvalues")):
-    pytest.skip("solver's coupled API is not available", allow_module_level=True)
-
 PARAMS = solver.Parameters()
 # Speeds relative to the strip model's own stability boundary, so the test does not depend
 # on where the calibrated defaults put it (flutter or divergence): well below it the zero
 # solution is stable; at 1.5 times it the strip wing oscillates (a symmetric period-1 LCO
-# with the current defaults; checked at run time, the test skips if not periodic).
+# with the current defaults; a response that is not periodic there fails the tests that need one).
 BOUNDARY = solver.strip_stability_boundary(PARAMS).speed
 U_STABLE = round(0.8 * BOUNDARY, 1)
 U_OSCILLATING = round(1.5 * BOUNDARY, 1)
@@ -82,8 +79,7 @@ def test_benettin_on_a_limit_cycle_is_zero(oscillating_run):
     # O(1) /s of a chaotic response. The paper's "d0 = 1e-6 in plunge" offset: the
     # current h of the Hamming history.
     regime = analyse_run(oscillating_run).classification.regime
-    if not regime.startswith("period-"):
-        pytest.skip(f"strip wing at {U_OSCILLATING} m/s is {regime!r}, not periodic")
+    assert regime.startswith("period-"), f"strip wing at {U_OSCILLATING} m/s is {regime!r}, not periodic"
     dynamics = _dynamics(U_OSCILLATING)
     state = dynamics.advance(dynamics.initial_state(), _whole_steps(dynamics, 30.0))
     offset = state.perturb("h", 1e-6).vector() - state.vector()
@@ -104,8 +100,7 @@ def test_solver_runs_through_the_analysis_and_the_summary(tmp_path, oscillating_
     assert summary["git_commit"].sel(U=U_STABLE).item() == solver.io.git_commit()
     fast = summary.sel(U=U_OSCILLATING)
     k = int(fast["period_number"])
-    if k < 1:
-        pytest.skip(f"strip wing at {U_OSCILLATING} m/s is {fast['regime'].item()!r}, not periodic")
+    assert k >= 1, f"strip wing at {U_OSCILLATING} m/s is {fast['regime'].item()!r}, not periodic"
     # the dominant spectral line is a harmonic of the Poincare return frequency
     harmonic = fast["frequency"].item() * fast["period"].item()
     assert 1 <= round(harmonic) <= k and harmonic == pytest.approx(round(harmonic), abs=1e-3)
@@ -133,7 +128,7 @@ def test_wing_lyapunov_at_a_stable_equilibrium_is_the_leading_eigenvalue(tmp_pat
         lam = float(ds["benettin_exponent"].sel(U=U_STABLE))
         assert float(ds["benettin_interval"].sel(U=U_STABLE)) == pytest.approx(1.0, abs=_dynamics(U_STABLE).dt)
         assert ds.attrs["aero"] == "strip" and "git_commit" in ds.attrs
-        # issue 17: the exponent says whether its trajectory stayed aperiodic; rest is a fixed point
+        # the exponent says whether its trajectory stayed aperiodic; rest is a fixed point
         assert int(ds["benettin_aperiodic_through_window"].sel(U=U_STABLE)) == 0
         assert "settled inside the window" in ds.attrs["benettin_window_note"]
     assert lam == pytest.approx(expected, abs=0.03)

@@ -13,7 +13,7 @@ instead of hanging CI.
 
 The programs are looked for on ``PATH`` and then in the system folders (``SYSTEM_DIRS``, the
 ones local-slurm.sh appends to its own PATH): under a stripped PATH such as ``/usr/bin:/bin``
-the sbin programs (runuser, munged, slurmctld, slurmd) are still found (issue 13: "runuser:
+the sbin programs (runuser, munged, slurmctld, slurmd) are still found (no "runuser:
 command not found"). Where one is missing for good, the tests skip and the reason names it.
 The first tests below check that discovery cheaply, without slurm.
 """
@@ -137,7 +137,7 @@ def test_local_slurm_script_finds_its_programs_under_a_minimal_path():
     for name, where in report.items():
         assert where == (shutil.which(name, path=searched) or "missing"), (name, where)
     assert done.returncode == (4 if "missing" in report.values() else 0), done.stdout
-    # the program of the issue's failure: in sbin on Debian (util-linux), so not on the minimal PATH
+    # the program whose absence stops a start: in sbin on Debian (util-linux), so not on the minimal PATH
     if shutil.which("runuser", path=minimal) is None and shutil.which("runuser", path=searched):
         assert report["runuser"] != "missing"
 
@@ -256,8 +256,6 @@ def test_profile_runs_array_jobs_and_reports_a_failed_job(slurm_cluster, tmp_pat
 
 # ---------------------------------------------------------------------------------------------
 # The project's workflow on its quick config, through SLURM and locally: the same datasets.
-QUICK_CONFIG = REPO / "config" / "quick.yaml"
-SNAKEFILE = REPO / "Snakefile"
 #: What goes through SLURM: the quick config's stiffness aggregate and Fig. 19 drawn from it: the
 #: numba warm-up, the run batches it needs as one array job, the summary and the figure group --
 #: each kind of job of the DAG's fan-out/fan-in, 4 stages. The whole quick DAG (38 jobs, ~8
@@ -269,8 +267,6 @@ SLURM_TARGET = "results/figures/fig19_stiffness_amplitudes.png"
 
 @pytest.mark.slow
 @needs_slurm
-@pytest.mark.skipif(not (SNAKEFILE.exists() and QUICK_CONFIG.exists()),
-                    reason="the workflow (Snakefile, config/quick.yaml; issue 6) is not in the tree yet")
 def test_quick_workflow_on_slurm_equals_a_local_run(slurm_cluster, quick_workflow, tmp_path):
     # The local side is the session's quick-DAG run (`--cores 2`, default profile), which the
     # workflow tests inspect too; here only the SLURM run is paid for.
