@@ -1,4 +1,4 @@
-"""Issue 3 §5: coupled time-step convergence of the LCO at 24 m/s (lattice fixed).
+"""Coupled time-step convergence of the LCO at 24 m/s (lattice fixed).
 
 The large symmetric LCO (reached from alpha0 = 0.3 rad) is periodic, so its amplitude
 is a well-defined number to converge. docs/first-look.md gives the longer study

@@ -1,4 +1,4 @@
-"""Files the project writes are as readable as the user's umask says (issue 13, item 2).
+"""Files the project writes are as readable as the user's umask says.
 
 Every output goes through ``solver.io.atomic_path`` (temporary file beside the target, then a
 rename). Its temporary file is created as ``open()`` creates one, so the result has the mode

@@ -49,7 +49,7 @@ def test_bad_input_is_refused_before_work(tmp_path, capsys, args, word):
 
 
 def test_exponent_on_survivors_is_measured_on_runs_aperiodic_through_the_window(tmp_path):
-    """Issue 17 §3 on the strip wing at 22 m/s: with a 2 s Benettin window (10 alignment + 10
+    """The exponent on survivors, on the strip wing at 22 m/s: with a 2 s Benettin window (10 alignment + 10
     averaged renormalisations of 0.1 s) the survivors are exactly the runs whose escape or
     censoring time is at least 2 s, the first ``--survivors`` of them are measured, and
     their exponent is that of the aperiodic motion: positive (the strip wing's saddle

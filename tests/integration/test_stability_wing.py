@@ -1,4 +1,4 @@
-"""Equilibria, stability and periodic orbits on the coupled wing itself (issue 5's wing checks).
+"""Equilibria, stability and periodic orbits on the coupled wing itself (the wing checks).
 
 - UVLM (the default lattice; the default wake in the slow variant): the pitchfork speed of the steady continuation lies
   inside the time-marching onset bracket, and the trivial branch past it is flagged
@@ -184,11 +184,11 @@ def test_an_unreachable_fixed_point_is_refused_not_marched_to_infinity():
 
 @pytest.mark.slow
 def test_uvlm_equilibria_across_the_pitchfork_complete(tmp_path, capsys):
-    # issue 13: with the steady pitchfork at 19 m/s (rho, x_ea below) the grid point 19 m/s
+    # With the steady pitchfork at 19 m/s (rho, x_ea below) the grid point 19 m/s
     # is 2e-7 m/s past it; the one-step map (unsteady wake) is still before its own
-    # pitchfork there, so it has no fixed point near the upper steady branch. Before, the
-    # command ended in NonFiniteState (the unbounded correction overflowed the springs);
-    # now 19 m/s upper is left not computed and named, and 21 m/s is found (~1 min).
+    # pitchfork there, so it has no fixed point near the upper steady branch. The command
+    # leaves 19 m/s upper not computed and names it (a bounded correction, no NonFiniteState
+    # from overflowing springs), and finds 21 m/s (~1 min).
     out = tmp_path / "equilibria.nc"
     argv = ["equilibria", "--aero", "uvlm", "--speeds", "19", "21", "--param", "rho=0.826875",
             "--param", "x_ea=0.096118378", "--out", str(out)]

@@ -1,4 +1,4 @@
-"""Issue 2 §4: the UVLM against theory and published cases.
+"""The UVLM against theory and published cases.
 
 The tolerances come from convergence studies (docs/verification.md): each is the
 discretisation error observed at the lattice used here plus the spread between the

@@ -1,11 +1,11 @@
-"""The Snakemake workflow (issue 6 §5): the whole quick DAG, reruns, a killed job, a killed
+"""The Snakemake workflow: the whole quick DAG, reruns, a killed job, a killed
 and resumed sweep, bad configs.
 
 The quick DAG (config/quick.yaml: strip-model sweeps, two short UVLM wake runs and the
 UVLM-alone figures) runs once, in a copy of the repository in a temporary directory;
 the other checks are dry runs (``snakemake -n``) on that copy, so that they stay cheap.
 The killed-job check uses a second copy and two long strip runs in one batch; the
-killed-sweep check (issue 13 §5) a third copy, killed three times and resumed, against the
+killed-sweep check a third copy, killed three times and resumed, against the
 uninterrupted run of the first. That check makes the bifurcation and gust aggregates only
 (:data:`RESUME_TARGETS`: batches, a checkpoint and its refinement rounds), not the whole
 DAG: the whole DAG a second time put 5.5 of the 15 minutes of CI on the shared worker.

@@ -76,7 +76,7 @@ def test_indicial_response_is_jones_wagner_function():
 def test_harmonic_lift_follows_theodorsen_function():
     """Frequency response of the lag states, probed through the model: C(k) within the
     accuracy of Jones' two-term fit (2 % in magnitude, 1.5 deg in phase) of Theodorsen's
-    C(k) tabulated in issue 2 §4c."""
+    C(k) tabulated (solver.theory.THEODORSEN_TABLE)."""
     p = Parameters()
     model = WagnerStrip(p, U=U)
     b = p.semi_chord

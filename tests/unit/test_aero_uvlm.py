@@ -13,7 +13,7 @@ from solver.calibration import calibrate_elastic_axis, divergence_speed, static_
 
 
 def test_default_elastic_axis_is_the_calibrated_one():
-    # Issue 3 §1: the stored default reproduces U_s = 19.0 m/s to 1e-4 c.
+    # The stored default reproduces U_s = 19.0 m/s to 1e-4 c.
     params = Parameters()
     calibrated = calibrate_elastic_axis(params, 19.0)
     assert abs(params.x_ea - calibrated) < 1e-4 * params.chord
@@ -47,7 +47,7 @@ def test_calibrate_cli_prints_the_value():
 
 
 def test_reusing_the_older_wake_rows_within_a_step_is_below_the_corrector_tolerance():
-    # Issue 3 §2: the shortcut (older rows' induced velocity held within a step) against
+    # The shortcut (older rows' induced velocity held within a step) against
     # recomputing it at every trial state. From the same accepted states along a 0.3 s
     # run at 24 m/s, one step each way: the converged states differ by less than the
     # corrector tolerance (each is only defined to within it), the loads to 1e-6.
@@ -83,7 +83,7 @@ def test_non_finite_gust_marks_the_run_failed_with_its_time():
 
 
 def test_divergence_speed_converges_under_lattice_refinement():
-    # Issue 3 §5: one refinement level (twice the panels each way) moves U_s by < 2 %.
+    # One refinement level (twice the panels each way) moves U_s by < 2 %.
     # Measured (docs/first-look.md): 19.000, 19.048, 19.106, 19.145 m/s for 4x14 ... 32x112.
     params = Parameters()
     coarse = divergence_speed(params)

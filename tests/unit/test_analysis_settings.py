@@ -1,4 +1,4 @@
-"""The analysis settings are declared once, in analysis/settings.schema.yaml (issue 15 item 5):
+"""The analysis settings are declared once, in analysis/settings.schema.yaml:
 AnalysisSettings takes its fields' defaults and ranges from it, the workflow schema refers to
 it, and the CLI's --set goes through the solver's one override parser."""
 

@@ -1,4 +1,4 @@
-"""The calibration on two of the paper's static results (issue 14): the elastic axis on the
+"""The calibration on two of the paper's static results: the elastic axis on the
 divergence speed (R1) and the effective air density on the static point at 32 m/s (R8).
 
 The targets are read from the paper's numbers as data (analysis/paper/paper.yaml), the

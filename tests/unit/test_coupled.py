@@ -218,7 +218,7 @@ def _growth_rate(ds) -> float:
 
 
 def test_coupled_code_reproduces_the_strip_model_flutter_speed():
-    """Cross-model check (issue 3 §5): the strip model's flutter speed from its own
+    """Cross-model check: the strip model's flutter speed from its own
     eigenvalues vs the speed at which the coupled time marching's pitch oscillation stops
     decaying (growth rates at 0.99 and 1.01 U_F, interpolated linearly). Small initial
     pitch (1e-4 rad) keeps the cubic spring's effect ~1e-6. Requirement: 0.5 %; the

@@ -101,7 +101,7 @@ def test_observed_order_of_the_full_scheme_with_the_rk4_start_up_is_that_of_the_
     """Linear oscillator over 10 periods, dt halved three times, default start-up. Theory:
     RK4's local error is O(dt^5), committed three times, a one-time O(dt^5) error; the
     Hamming phase is order 5 (next test), so the whole scheme is order 5, not the paper
-    start-up's 3. The issue's requirement is >= 3.8; 4.8 is what theory allows for the
+    start-up's 3. The requirement is >= 3.8; 4.8 is what theory allows for the
     same pre-asymptotic spread as the Hamming-phase test (5.27, 5.09)."""
     T = 10.0
     errors = []

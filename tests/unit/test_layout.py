@@ -1,4 +1,4 @@
-"""The packages' layering (issue 15): no import cycle among the modules of ``solver`` and
+"""The packages' layering: no import cycle among the modules of ``solver`` and
 ``analysis``, no import hidden inside a function, ``solver`` never imports ``analysis``, and
 the generic analysis (``dynamics``, ``response``, ``stability``) never imports the wing.
 

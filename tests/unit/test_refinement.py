@@ -1,4 +1,4 @@
-"""The bifurcation sweep's refinement by bisection (issue 16): analysis.paper.reproduction.refinement_plan
+"""The bifurcation sweep's refinement by bisection: analysis.paper.reproduction.refinement_plan
 round by round on synthetic sweeps whose boundaries are known, against running every grid point."""
 
 from __future__ import annotations

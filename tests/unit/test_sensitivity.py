@@ -1,4 +1,4 @@
-"""The readings study (issue 14): the readings file, the calibration of every reading, the
+"""The readings study: the readings file, the calibration of every reading, the
 inertia rules, one strip reading end to end, and the study's dataset, table and figure."""
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ def _write(tmp_path: Path, text: str) -> Path:
     return path
 
 
-def test_the_shipped_readings_file_is_valid_and_covers_the_issue_s_choices():
+def test_the_shipped_readings_file_is_valid_and_covers_the_paper_s_unstated_choices():
     study = load_readings(READINGS)
     assert study.target_divergence_speed == 19.0
     assert {22.0, 32.0} <= set(study.speeds)           # the paper's static points

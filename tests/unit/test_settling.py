@@ -144,9 +144,9 @@ def test_a_resumed_run_stops_where_the_uninterrupted_one_does(tmp_path):
 
 
 def test_a_decaying_oscillation_far_below_the_range_is_not_stopped_as_an_orbit():
-    """The full default's 20.4 m/s run (2026-12-17): a pitch excursion of 0.05 rad at the start,
+    """The default wing at 20.4 m/s: a pitch excursion of 0.05 rad at the start,
     then an oscillation decaying at 0.3 1/s (1e-5 -> 1e-6 rad). Its maxima drift by less than
-    1e-4 of the range over 10 orbits, so it passed the periodic test and stopped as period-1.
+    1e-4 of the range over 10 orbits, so the periodic test alone would stop it as period-1.
     The orbit's own range falls by far more than 1 % over those orbits, so it runs on until the
     fixed-point test passes."""
     t = np.arange(0, 40, DT)

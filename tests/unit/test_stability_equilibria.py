@@ -28,7 +28,7 @@ from analysis.wing.equilibria import wing_branches, wing_static_problem
 P0 = 1.0
 # Newton stops at a scaled residual of 1e-13; with |dF/dx| = 2 x^2 on the nontrivial branch
 # the branch error is below 1e-13 / (2 x^2) <= 5e-10 for p - p0 >= 1e-4 (x >= 0.01), so
-# 1e-8 (the tolerance) has a margin of 20 there.
+# 1e-8 (the required tolerance) has a margin of 20 there.
 NEWTON_TOL = 1e-13
 
 

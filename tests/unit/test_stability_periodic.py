@@ -2,7 +2,7 @@
 
 Reference values: the van der Pol-type oscillator x'' - (p - x^2) x' + x = 0 at p = 0.2 has
 period 6.298877 and Floquet multipliers (1, 0.282827); the Rossler system (a = b = 0.2)
-doubles its period at c = 2.832445 and 3.837358 (the issue's values). The flows are RK4
+doubles its period at c = 2.832445 and 3.837358 (the required values). The flows are RK4
 with steps of 1e-3 (van der Pol) and 2e-3 (Rossler): global errors ~1e-11 and ~1e-10 on
 these orbits, far below the tolerances, so what is tested is the shooting itself.
 """
@@ -253,7 +253,7 @@ def test_doubling_transient_needs_a_multiplier_past_minus_one():
 
 def test_floquet_cli_locates_the_rossler_doubling_through_the_grid_it_is_given(tmp_path):
     # The grid's speeds are continued through in order: the sign change lies between 2.8 and
-    # 2.85, so Brent starts from that bracket; the issue's 2.832445 within 1e-4.
+    # 2.85, so Brent starts from that bracket; the required 2.832445 within 1e-4.
     import json
 
     from analysis.cli import main

@@ -244,7 +244,7 @@ def test_the_lower_branch_is_the_upper_branch_mirrored_where_the_model_is_symmet
 
 
 def test_settled_runs_stop_early_but_those_figures_draw_keep_their_length(default_config):
-    """Issue 16: the bifurcation, gust and stiffness runs stop once settled, except the time
+    """The bifurcation, gust and stiffness runs stop once settled, except the time
     histories of Figs. 6, 11, 13-17, the twins and the dynamics runs; a run that two sweeps
     share is one run; a gust run may not stop before its gust has passed."""
     sw = Sweeps(default_config)

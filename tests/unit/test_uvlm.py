@@ -74,7 +74,7 @@ def test_runs_are_bit_identical():
 
 
 def test_half_span_with_image_equals_full_span():
-    # Issue §4f: to 1e-10, with a free wake, over 40 steps (the roll-up is a smooth map
+    # To 1e-10, with a free wake, over 40 steps (the roll-up is a smooth map
     # over this horizon, so round-off differences stay near 1e-14).
     dt = 0.27 / 80
     kwargs = dict(free_rows=None, max_rows=None)
@@ -92,12 +92,12 @@ def test_half_span_with_image_equals_full_span():
 
 @pytest.mark.parametrize("shed_weight", [0.0, 0.5])
 def test_kelvin_circulation_conserved_every_step(shed_weight):
-    # Issue §4e. Bound plus wake circulation (the newest row at its in-solve circulation)
+    # Bound plus wake circulation (the newest row at its in-solve circulation)
     # is zero strip by strip (to round-off), also through truncation of the far wake, and
     # each row keeps the circulation it had in the accepted solution that shed it. With the
     # explicit shedding (wake.shed_weight 0) that is the trailing-edge circulation of the
     # step that shed it, so each wake spanwise vortex is exactly the change of the bound
-    # circulation in that step; with 0.5 the newest row solves with the wing (issue 16).
+    # circulation in that step; with 0.5 the newest row solves with the wing.
     wing = RectangularWing(0.27, 1.3, 4, 12)
     dt = 0.27 / 80
     vlm = UnsteadyVLM(wing, U=20.0, dt=dt, wake=WakeSettings(free_rows=5, max_rows=12, shed_weight=shed_weight))

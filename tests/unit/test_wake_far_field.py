@@ -73,11 +73,11 @@ def test_lump_ratio_is_validated_with_its_key_and_range():
             WakeSettings(lump_ratio=bad)
 
 
-def test_exact_far_field_reproduces_the_old_code_bit_for_bit(monkeypatch):
-    """lump_ratio = 0 is the code before the lumped far field: the same arithmetic on the
-    same arrays, compared bit for bit against the old code path (the wake lattice used as
-    it is), and against the old code's numbers (commit 2c6a519, computed on this project's
-    machine; to 1e-13 only, since LAPACK and numba may round differently elsewhere)."""
+def test_exact_far_field_equals_the_ungrouped_wake_bit_for_bit(monkeypatch):
+    """lump_ratio = 0 is the exact far field: the same arithmetic on the same arrays as the
+    wake lattice used as it is (no grouping), compared bit for bit, and against that code
+    path's recorded numbers (computed on this project's machine; to 1e-13 only, since LAPACK
+    and numba may round differently elsewhere)."""
     wing = RectangularWing(0.27, 1.3, 4, 12)
     kwargs = dict(free_rows=3, max_rows=20, lump_ratio=0.0)  # frozen rows from step 5 on
     new = prescribed(wing, pitching, 20.0, 0.27 / 80, 60 * 0.27 / 80, **kwargs)
