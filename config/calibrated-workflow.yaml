@@ -7,8 +7,8 @@ reproduction:
   compare: {}
 sweeps:
   # The calibrated wing's Hopf speed is 21.92 m/s (docs/fidelity.md), so its small LCO and its
-  # doublings sit about 1 m/s above the default's. The first doubling was located at
-  # 22.688 m/s (python -m analysis floquet --system wing --aero uvlm --U 22.5 --pd 22.2 23.4
+  # doublings sit about 1 m/s above the default's. Its first doubling is at 22.688 m/s
+  # (python -m analysis floquet --system wing --aero uvlm --U 22.5 --pd 22.2 23.4
   # --param rho=0.810086489 --param x_ea=0.096781333); the period-2 orbit is taken 0.26 m/s
   # past it and its doubling sought in the next 0.1-0.5 m/s, as the default's are.
   period_doubling:
