@@ -140,15 +140,13 @@ properties:
         type: object
         additionalProperties: false
         description: >-
-          Speeds of the largest Lyapunov exponent against U (beyond the paper; the twins'
-          own speeds are included): at each, the slope of the separation of a twin pair of
-          runs (offset and end time from sweeps.twins) and Benettin's renormalised-twin
-          estimate (`python -m analysis lyapunov --model wing`, settings below, initial state
-          of the upper branch). UVLM cost of one Benettin estimate: transient + 2 (10 +
-          renormalisations) interval seconds of simulated time, plus the escape check's run
-          to the window's end (transient + (10 + renormalisations) interval, shorter where
-          it settles): at most 43 simulated s with the defaults, about 2.4 CPU s per
-          simulated s at 24 m/s (measured, loaded machine).
+          Speeds of the largest Lyapunov exponent against U (beyond the paper; the twins' own
+          speeds are included): at each, the slope of the separation of a twin pair of runs
+          (offset and end time from sweeps.twins) and Benettin's renormalised-twin estimate
+          (`python -m analysis lyapunov --model wing`, settings below, initial state of the
+          upper branch). One Benettin estimate simulates transient + 2 (10 + renormalisations)
+          interval seconds plus the escape check's run to the window's end (its cost:
+          docs/performance.md).
         properties:
           U:
             $ref: "#/$defs/speed_grid"
@@ -507,8 +505,7 @@ properties:
           sensitivity`), not part of `all`: every reading of the readings file for each of its
           models that is listed here, one job each (`python -m analysis sensitivity-reading`), then
           results/analysis/sensitivity.nc, results/sensitivity.md and results/figures/sensitivity.png
-          (`python -m analysis sensitivity`). Cost: about 6 s of CPU per strip reading; the UVLM's
-          is in docs/fidelity.md.
+          (`python -m analysis sensitivity`). Its cost: docs/fidelity.md.
         properties:
           readings:
             type: string
@@ -528,8 +525,7 @@ properties:
           part of `all`: at each speed, one run from every initial pitch x initial plunge of
           the grid, rates zero, each stopped early once settled (numerics.settle_stop; the
           rule is in solver/settling.py, its tolerances in config/config.yaml). Cost: about
-          len(U) x len(alpha0) x len(h0) runs of at most t_end; with the UVLM about 2-3 s of
-          wall time per simulated second at 24-32 m/s on one core (docs/performance.md).
+          len(U) x len(alpha0) x len(h0) runs of at most t_end (docs/performance.md).
         properties:
           U:
             $ref: "#/$defs/speed_list"
