@@ -24,15 +24,15 @@ Modules, one concern each (lowest layer first):
 - :mod:`solver.settling`    the early stop of a settled run
 - :mod:`solver.calibration` static divergence and the calibrations of x_ea and the density
 - :mod:`solver.theory`, :mod:`solver.verification`  classical results and verification cases of the UVLM
-- :mod:`solver.cli` and ``cli_*``  ``python -m solver`` (``__main__``): polar, prescribed,
-  simulate, simulate-batch, calibrate
+- :mod:`solver.cli`         ``python -m solver`` (``__main__``): polar, prescribed,
+  simulate, simulate-batch, mirror, calibrate, one module each
 
 ``solver`` never imports ``analysis`` or snakemake (``tests/unit/test_layout.py``).
 """
 
 __version__ = "0.1.0"
 
-# The coupled wing (issue 3): parameters, structure, integrator, gust, aerodynamic models, runs.
+# The coupled wing: parameters, structure, integrator, gust, aerodynamic models, runs.
 from .aero import (  # noqa: E402
     AerodynamicModel,
     NoAerodynamics,
