@@ -1,4 +1,4 @@
-"""Early stop of basin runs (issue 8): wall time with numerics.settle_stop against fixed-length runs.
+"""Early stop of basin runs: wall time with numerics.settle_stop against fixed-length runs.
 
 For each initial state of a grid, the same run is made twice in this process, once to
 ``t_end`` and once with the early stop, on one thread; the script reports the total wall

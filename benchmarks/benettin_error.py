@@ -1,4 +1,4 @@
-"""Standard error of Benettin's exponent against its renormalisation settings (issue 16).
+"""Standard error of Benettin's exponent against its renormalisation settings.
 
 One Benettin run of the coupled wing at ``--U`` (``analysis.wing.chaos.wing_lyapunov``) with
 a short transient, the finest interval and every renormalisation kept as its own segment

@@ -1,4 +1,4 @@
-"""Coupled-step cost (issue 3 §6), measured in one process on one thread.
+"""Coupled-step cost, measured in one process on one thread.
 
 1. One UVLM step (solve + advance) on the default lattice and wake policy, with the
    wake at its full kept length (after 400 steps of the LCO-like motion).
@@ -12,7 +12,7 @@ Writes benchmarks/out/coupled_speed.json. Run: python benchmarks/coupled_speed.p
 
 ``--run-only SECONDS`` times one run of that length alone and prints its milliseconds per
 step: the number to compare between two checkouts of the project, run alternately in each
-(a code change's A/B; docs/performance.md, "the per-solve overhead, compiled").
+(a code change's A/B; docs/studies/levers.md, "the per-solve overhead, compiled").
 """
 
 from __future__ import annotations

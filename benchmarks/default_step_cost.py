@@ -1,9 +1,9 @@
 """Cost of one simulated second of the coupled wing: the default against the second-order shedding at c/(4U).
 
 Default: explicit shedding (wake.shed_weight 0), dt = c/(8U) (numerics.dt_factor 0.5), 10 free
-and 160 kept rows, lumped far field. The option of issue 16 §3: trapezoidal shedding
+and 160 kept rows, lumped far field. The option measured: trapezoidal shedding
 (wake.shed_weight 0.5) at c/(4U) with 5 and 80 rows, the same wake lengths in chords (not
-the default: docs/first-look.md says why). Both at
+the default: docs/studies/first-look.md says why). Both at
 24 m/s on the large LCO (from alpha0 = 0.3 rad, after the wake reached its kept length),
 one thread, alternated ``--repeats`` times in one process; CPU time (time.process_time).
 

@@ -1,4 +1,4 @@
-"""The lumped far field of the frozen wake rows (issue 16 §1): cost and accuracy.
+"""The lumped far field of the frozen wake rows: cost and accuracy.
 
 One process, one thread (what a sweep job uses):
 
@@ -11,7 +11,7 @@ One process, one thread (what a sweep job uses):
 2. Where the step's time goes, exact and chosen: the free nodes' induced velocity in
    ``UnsteadyVLM.advance``, the older rows' velocity at the control points (once per
    step, ``UVLMAero.solve``), the rest (corrector iterations, loads, Python).
-3. Accuracy on the wake convergence study's LCO-like pitch-plunge (docs/wake-convergence.md)
+3. Accuracy on the wake convergence study's LCO-like pitch-plunge (docs/studies/wake-convergence.md)
    at the final defaults (4 x 14, dt = c/(8U), 160 rows kept): max |C - C_exact| / max |C_exact|
    over the last two cycles of 2.5 s, against the exact far field, and against 640 rows
    kept (the study's stand-in for an untruncated wake).
@@ -39,7 +39,7 @@ from solver.uvlm import RectangularWing, UnsteadyVLM, prescribed
 
 OUT = Path(__file__).resolve().parent / "out"
 U = 24.0
-#: (name, free_rows, lump_ratio); "exact" is the far field before issue 16.
+#: (name, free_rows, lump_ratio); "exact" is the far field without lumping (lump_ratio 0).
 CANDIDATES = [("exact", 10, 0.0), ("lump 0.1", 10, 0.1), ("lump 0.2", 10, 0.2), ("lump 0.3", 10, 0.3),
               ("lump 0.5", 10, 0.5), ("5 free", 5, 0.0), ("2 free", 2, 0.0), ("0 free", 0, 0.0),
               ("5 free + lump 0.3", 5, 0.3)]

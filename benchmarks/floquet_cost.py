@@ -1,4 +1,4 @@
-"""Where the period-doubling job's period maps go, and what the repeat cuts buy (issue 16).
+"""Where the period-doubling job's period maps go, and what the repeat cuts buy.
 
 One period doubling of the wing's LCO branch (``locate_wing_period_doubling``: an orbit at
 ``--U``, continued to the bracket's ends and refined by Brent to ``--tol`` m/s) is located

@@ -1,11 +1,11 @@
-"""Two jobs on two cores: one numba thread each against two each (issue 16).
+"""Two jobs on two cores: one numba thread each against two each.
 
 The workflow runs one job per core (``snakemake --cores 2``, every rule ``threads: 1``). A
 job whose kernels run on two numba threads then shares its cores with the other job's two:
 four busy threads on two cores. This script starts two identical UVLM runs side by side
 (``python -m solver simulate --threads T``), for T = 1 and T = 2 alternately, and prints the
 wall time of each pair and the median per setting. The ratio is what a sweep's jobs gain or
-lose by ``--threads`` (`python -m analysis --threads`, default 1 since issue 16).
+lose by ``--threads`` (`python -m analysis --threads`, default 1).
 
 Usage::
 

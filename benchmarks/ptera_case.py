@@ -8,7 +8,7 @@ project's, because the project never imports ``pterasoftware``::
     benchmarks/.venv-ptera/bin/python benchmarks/ptera_case.py --steps 400 \
         --out benchmarks/out/ptera_400.json
 
-The case (issue 2 §5): a rectangular flat-plate wing, chord 0.27 m, span 1.3 m (full
+The case: a rectangular flat-plate wing, chord 0.27 m, span 1.3 m (full
 span, no symmetry plane), 4 chordwise x 13 spanwise uniform panels, U = 20 m/s,
 rho = 1.225 kg/m^3, pitching alpha(t) = 5 deg + 2 deg sin(2 pi 5 t) about the quarter
 chord, dt = c / (4 U) = 0.003375 s.

@@ -1,4 +1,4 @@
-"""The early stop in the sweeps (issue 16): where a sweep run stops, and whether its numbers change.
+"""The early stop in the sweeps: where a sweep run stops, and whether its numbers change.
 
 For each speed, the workflow's run (``workflow.sweeps.Sweeps.run_config``: the default
 config, one branch, the sweep's t_end) is made once to ``t_end`` without the early stop. The

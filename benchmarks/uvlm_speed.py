@@ -1,11 +1,11 @@
-"""UVLM speed benchmark (issue 2 §5), our code and PteraSoftware 5.1 in one run.
+"""UVLM speed benchmark, our code and PteraSoftware 5.1 in one run.
 
 The case: chord 0.27 m, span 1.3 m, 4 x 13 panels over the full span (odd, so no
 mirror image), flat plate, U = 20 m/s, pitch 5 deg +- 2 deg at 5 Hz about the quarter
 chord, dt = c / (4 U).
 
 1. Ours with an untruncated free wake, 200 and 400 steps: wall time per step; on one
-   thread also with the default lumped far field (``wake.lump_ratio``, issue 16).
+   thread also with the default lumped far field (``wake.lump_ratio``).
 2. Ours with the default far-wake policy at 400 and 4000 steps, on one thread (as a
    sweep job runs).
 3. Interaction throughput of our lattice kernel (and of our generic segment kernel) on
@@ -43,7 +43,7 @@ DT = C / (4 * U)
 OMEGA = 2 * math.pi * 5.0
 #: The untruncated free wake with the exact far field (every row induces on every node).
 EXACT_FREE = WakeSettings(free_rows=None, max_rows=None, lump_ratio=0.0)
-#: The same wake with the schema's default lumped far field (issue 16; solver.wake.far_field).
+#: The same wake with the schema's default lumped far field (solver.wake.far_field).
 LUMPED_FREE = WakeSettings(free_rows=None, max_rows=None)
 
 

@@ -1,4 +1,4 @@
-"""What a workflow config will cost before it runs (issue 16): planned steps x measured cost.
+"""What a workflow config will cost before it runs: planned steps x measured cost.
 
 Plans the DAG of a config as Snakemake would (``workflow.sweeps.Sweeps``, the same code the
 rules use), counts every coupled run's time steps, measures the cost of one time step of

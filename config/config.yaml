@@ -59,7 +59,7 @@ initial_state:
   # Initial pitch rate. Valid: [-100, 100] rad s-1.
   alpha_dot: 0.0
 
-# gust: One-minus-cosine streamwise gust convected with the flow (MODEL.md §5). Its front is at x_f(t) = U (t - front_time); a point at x sees U_G = amplitude U / 2 (1 - cos(2 pi (x_f - x) / wavelength)) while 0 <= x_f - x <= wavelength, else 0.
+# gust: One-minus-cosine streamwise gust convected with the flow (docs/model.md, the gust). Its front is at x_f(t) = U (t - front_time); a point at x sees U_G = amplitude U / 2 (1 - cos(2 pi (x_f - x) / wavelength)) while 0 <= x_f - x <= wavelength, else 0.
 gust:
   # Peak gust speed as a fraction of U (U_gust / U); 0 switches the gust off. Valid: [0, 1).
   amplitude: 0.0
@@ -68,9 +68,9 @@ gust:
   # Time at which the gust front reaches the leading edge (x = 0). Valid: [0, 100000] s.
   front_time: 5.0
 
-# numerics: Time stepping and the strong-coupling corrector (MODEL.md §4).
+# numerics: Time stepping and the strong-coupling corrector (docs/model.md, the coupling).
 numerics:
-  # Time step dt = dt_factor c / (lattice.n_chord U), i.e. dt_factor chordwise panels of wake per step. Default 0.5 from the coupled convergence study (docs/first-look.md), where 0.5 and 0.25 reach the same attractor and 1 does not. Valid: (0, 100].
+  # Time step dt = dt_factor c / (lattice.n_chord U), i.e. dt_factor chordwise panels of wake per step. Default 0.5 from the coupled convergence study (docs/studies/first-look.md), where 0.5 and 0.25 reach the same attractor and 1 does not. Valid: (0, 100].
   dt_factor: 0.5
   # Absolute corrector tolerance |y^k - y^(k-1)| on every state component (in its own SI unit), Eq. 11. Valid: (0, 0.01].
   corrector_tol: 1.0e-09
@@ -111,7 +111,7 @@ lattice:
 
 # wake: Wake model and far-wake policy (UVLM settings).
 wake:
-  # UVLM setting. Newest wake rows that move with the local velocity (free wake); default from the wake convergence study (docs/wake-convergence.md). Valid: an integer in [0, 1e+06].
+  # UVLM setting. Newest wake rows that move with the local velocity (free wake); default from the wake convergence study (docs/studies/wake-convergence.md). Valid: an integer in [0, 1e+06].
   free_rows: 10
   # UVLM setting. Wake rows kept in total; rows older than free_rows are convected with the free stream (and the gust), rows beyond max_rows are dropped. Default from the wake convergence study. Valid: an integer in [1, 1e+06].
   max_rows: 160
@@ -119,5 +119,5 @@ wake:
   core_radius_fraction: 0.05
   # UVLM setting. For their induced velocity at the free rows' nodes and the control points, the frozen rows are merged into groups of at most lump_ratio times the group's distance (in rows) behind the last free row, each one vortex line at the mean position of its lines with their summed circulation (0: every row exactly). Default 0.3 (docs/performance.md): it cuts a coupled step's cost with LCO amplitudes and frequencies within 0.02 % of the exact far field. Valid: [0, 1).
   lump_ratio: 0.3
-  # UVLM setting. Weight w of the current step's trailing-edge circulation in the newest wake row's, (1 - w) G_TE(t_n) + w G_TE(t_n+1): 0 is Katz & Plotkin's explicit shedding, 0.5 trapezoidal, 1 fully implicit (w > 0 solves the newest row with the wing, a rank n_span update of the factored matrix). Default 0 because in the 2-D verification against Theodorsen the explicit shedding with wake rows as long as the panels lies closer than the dt -> 0 limit that w > 0 converges to (docs/first-look.md). Valid: [0, 1].
+  # UVLM setting. Weight w of the current step's trailing-edge circulation in the newest wake row's, (1 - w) G_TE(t_n) + w G_TE(t_n+1): 0 is Katz & Plotkin's explicit shedding, 0.5 trapezoidal, 1 fully implicit (w > 0 solves the newest row with the wing, a rank n_span update of the factored matrix). Default 0 because in the 2-D verification against Theodorsen the explicit shedding with wake rows as long as the panels lies closer than the dt -> 0 limit that w > 0 converges to (docs/studies/first-look.md). Valid: [0, 1].
   shed_weight: 0.0

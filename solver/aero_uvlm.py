@@ -6,7 +6,7 @@ trial state of the corrector, then ``accept`` with the final state (``docs/coupl
 What is held within a step, and why it may be:
 
 - the wake (geometry and circulations): it is shed and convected once per accepted
-  step, in ``accept``, with the converged state (MODEL.md §4);
+  step, in ``accept``, with the converged state (docs/model.md, the coupling);
 - the velocity that the wake's *older* rows (all but the newest) induce at the control
   points: computed at the first trial state of the step and reused by every
   corrector iteration. Those rows do not move within a step; only the control points
@@ -130,7 +130,7 @@ class UVLMAero(AerodynamicModel):
         # dG/dt over the time since the last accepted state: dt at the step's own time
         # (exactly: t == _step_time), less at a Runge-Kutta start-up midpoint stage. The
         # wake seen there is the step's (convected to its end), an O(dt) inconsistency of
-        # the size of the wake's own first-order time discretisation (docs/first-look.md).
+        # the size of the wake's own first-order time discretisation (docs/studies/first-look.md).
         interval = None
         if self._step_time is not None and t != self._step_time:
             interval = self.dt - (self._step_time - t)

@@ -221,7 +221,7 @@ properties:
     type: object
     additionalProperties: false
     description: >-
-      One-minus-cosine streamwise gust convected with the flow (MODEL.md §5). Its front
+      One-minus-cosine streamwise gust convected with the flow (docs/model.md, the gust). Its front
       is at x_f(t) = U (t - front_time); a point at x sees
       U_G = amplitude U / 2 (1 - cos(2 pi (x_f - x) / wavelength)) while
       0 <= x_f - x <= wavelength, else 0.
@@ -251,7 +251,7 @@ properties:
   numerics:
     type: object
     additionalProperties: false
-    description: Time stepping and the strong-coupling corrector (MODEL.md §4).
+    description: Time stepping and the strong-coupling corrector (docs/model.md, the coupling).
     properties:
       dt_factor:
         type: number
@@ -261,7 +261,7 @@ properties:
         units: "1"
         description: >-
           Time step dt = dt_factor c / (lattice.n_chord U), i.e. dt_factor chordwise panels of
-          wake per step. Default 0.5 from the coupled convergence study (docs/first-look.md),
+          wake per step. Default 0.5 from the coupled convergence study (docs/studies/first-look.md),
           where 0.5 and 0.25 reach the same attractor and 1 does not.
       corrector_tol:
         type: number
@@ -407,7 +407,7 @@ properties:
         maximum: 1000000
         default: 10
         units: "1"
-        description: UVLM setting. Newest wake rows that move with the local velocity (free wake); default from the wake convergence study (docs/wake-convergence.md).
+        description: UVLM setting. Newest wake rows that move with the local velocity (free wake); default from the wake convergence study (docs/studies/wake-convergence.md).
       max_rows:
         type: integer
         minimum: 1
@@ -448,4 +448,4 @@ properties:
           wing, a rank n_span update of the factored matrix). Default 0 because in the 2-D
           verification against Theodorsen the explicit shedding with wake rows as long as the
           panels lies closer than the dt -> 0 limit that w > 0 converges to
-          (docs/first-look.md).
+          (docs/studies/first-look.md).

@@ -1,4 +1,4 @@
-"""The one-minus-cosine gust of the paper's §4.1 (MODEL.md §5, Eq. 14).
+"""The one-minus-cosine gust of the paper's §4.1 (docs/model.md, the gust; Eq. 14).
 
 Reading of the garbled Eq. 14
 -----------------------------

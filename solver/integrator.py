@@ -1,4 +1,4 @@
-"""Hamming's fourth-order predictor--corrector, exactly as MODEL.md §4 (paper Eq. 5--13).
+"""Hamming's fourth-order predictor--corrector, exactly as docs/model.md states it (paper Eq. 5--13).
 
 A reusable integrator for ``y' = f(t, y)`` with a fixed step ``dt``. It knows nothing
 about wings: the coupled run (:mod:`solver.coupled`) passes a right-hand side that asks

@@ -51,7 +51,7 @@ def panel_pressure(gamma: np.ndarray, gamma_previous: np.ndarray, dt: float, q_v
 
 # Compiled: a coupled step solves twice, and on the 4 x 14 default lattice the NumPy form of
 # these two functions (a dozen small array operations each) costs 0.2 ms a solve, about a
-# fifth of the step (docs/performance.md "per-solve overhead").
+# fifth of the step (docs/studies/levers.md, "the per-solve overhead").
 @numba.njit(cache=True, error_model="numpy")
 def _panel_pressure(gamma, gamma_previous, dt, q, chord_tangent, span_tangent, chord_length, span_length, rho,
                     symmetric):

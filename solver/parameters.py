@@ -357,7 +357,7 @@ class WakeSettings(_Section):
     UVLM (:class:`solver.uvlm.UnsteadyVLM`, :func:`solver.uvlm.prescribed`) from Python.
 
     ``free_rows`` newest rows roll up freely; older rows are convected with the free stream
-    and the external field; rows beyond ``max_rows`` are dropped (``docs/wake-convergence.md``).
+    and the external field; rows beyond ``max_rows`` are dropped (``docs/studies/wake-convergence.md``).
     ``None`` for either means unlimited (all rows free, never truncate); it is for the
     stand-alone UVLM only: a config file cannot give it, and :class:`Parameters` refuses
     it, since a run's state must have a bounded size. ``core_radius_fraction`` is the
@@ -391,7 +391,7 @@ class WakeSettings(_Section):
 class Parameters(_Section):
     """The physical model of the wing and the numerical settings (SI units).
 
-    Table 1 (MODEL.md §2) is the default. The stiffness polynomials are
+    Table 1 (docs/model.md, Table 1) is the default. The stiffness polynomials are
     ``kh(h) = k_h0 + k_h1 h + ... + k_h4 h^4`` and
     ``k_alpha(alpha) = k_alpha0 + ... + k_alpha4 alpha^4``; restoring force
     ``kh(h) h`` and moment ``k_alpha(alpha) alpha``.

@@ -1,4 +1,4 @@
-"""The two-degree-of-freedom wing structure: MODEL.md §1, paper Eq. 1--4.
+"""The two-degree-of-freedom wing structure: docs/model.md, equations of motion, paper Eq. 1--4.
 
 Plunge ``h`` (m, positive down) and pitch ``alpha`` (rad, positive nose up) about the
 elastic axis, with the state ``x = [h, h_dot, alpha, alpha_dot]`` (Eq. 3)::

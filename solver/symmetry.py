@@ -1,6 +1,6 @@
 """The wing's mirror symmetry ``(h, alpha) -> (-h, -alpha)`` and the mirror image of a run.
 
-The equations of motion (MODEL.md §1, :mod:`solver.structure`) are odd in the state when
+The equations of motion (docs/model.md, equations of motion, :mod:`solver.structure`) are odd in the state when
 
 - the stiffness polynomials have no odd-index coefficients (``k_h1 = k_h3 = 0``,
   ``k_alpha1 = k_alpha3 = 0``): the spring forces ``k(x) x`` are then odd in ``x`` (the

@@ -553,7 +553,7 @@ def prescribed(wing: RectangularWing, motion: Motion, U: float, dt: float, t_end
     impulsively at ``t = 0`` with no wake. ``pivot``: pitch axis, ``x_ref``: moment
     reference, both m from the leading edge (defaults: quarter chord). The wake
     settings (``free_rows``, ``max_rows``, ``lump_ratio``, ``shed_weight``, ``core_radius``) default to the values of the
-    convergence study (``docs/wake-convergence.md``) and of the cost measurements
+    convergence study (``docs/studies/wake-convergence.md``) and of the cost measurements
     (``docs/performance.md``); ``free_rows=None, max_rows=None`` is an untruncated free
     wake, and ``lump_ratio=0`` makes every row induce exactly (:func:`solver.wake.far_field`).
 

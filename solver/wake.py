@@ -20,7 +20,7 @@ beyond ``max_rows`` are truncated. Dropping the oldest ring keeps the ring
 lattice closed (the new last row's rear edge carries the lumped starting vortex), so
 the total circulation, bound plus wake, stays zero strip by strip. ``None`` means
 unlimited. The defaults, declared once in the config schema, come from the convergence
-study in ``docs/wake-convergence.md``.
+study in ``docs/studies/wake-convergence.md``.
 
 Lumped far field (``lump_ratio``, :func:`far_field`): for their *induced velocity*, the
 wake rows far from the points where it is wanted are merged into coarser rows; the

@@ -48,7 +48,7 @@ from ..wing.stability import locate_wing_bifurcations, wing_crossing, wing_equil
 
 #: Shooting tolerance (scaled max-norm residual) of the orbits continued by ``floquet --pd``
 #: for the wing. Measured on the strip wing at 19.66 m/s (benchmarks/floquet_cost.py
-#: --tol-scan, docs/performance.md "Floquet and Benettin"): the most negative
+#: --tol-scan, docs/studies/stability-cost.md, "Floquet and Benettin"): the most negative
 #: multiplier moves by about 0.4 x the residual, and d mu / dU ~ -1 per m/s there (UVLM
 #: -1.2), so a residual of 1e-5 moves the located speed by ~4e-6 m/s, far inside the 0.01 m/s
 #: tolerance (Brent stops at a quarter of it). Newton-Picard's residuals fall by ~1e-3 an

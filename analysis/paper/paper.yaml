@@ -1,4 +1,4 @@
-# The paper's numbers (Ghommem et al. 2012; MODEL.md section 6), as data for the comparisons.
+# The paper's numbers (Ghommem et al. 2012; docs/model.md, the paper's results), as data for the comparisons.
 # Speeds in m/s, frequencies in Hz, pitch in rad, plunge magnitudes in m.
 divergence_speed: 19.0          # R1, U_s
 hopf_speed: 21.4                # R2, U_H

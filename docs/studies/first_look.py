@@ -3,7 +3,7 @@
 For U = 15, 19.5, 21, 22, 24, 25, 26, 27 and 32 m/s and both signs of the initial
 pitch (alpha0 = +-0.01 rad), a 20 s UVLM run with the default config, analysed by
 ``analysis.analyse_run``. Writes the runs to results/runs/first-look/ (resumable: a
-finished run is not redone) and the table to docs/first-look.md.
+finished run is not redone) and the table to docs/studies/first-look.md.
 
 Run: python docs/studies/first_look.py [--t-end 20] [--jobs 2]
 """

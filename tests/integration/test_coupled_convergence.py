@@ -1,7 +1,7 @@
 """Coupled time-step convergence of the LCO at 24 m/s (lattice fixed).
 
 The large symmetric LCO (reached from alpha0 = 0.3 rad) is periodic, so its amplitude
-is a well-defined number to converge. docs/first-look.md gives the longer study
+is a well-defined number to converge. docs/studies/first-look.md gives the longer study
 (dt_factor 1, 1/2, 1/4 over 10 s: alpha amplitude 0.29435, 0.29220, 0.29158).
 """
 

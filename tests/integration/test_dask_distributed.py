@@ -3,7 +3,7 @@
 On a cluster the aggregation runs as ``summarise_runs(paths, parallel=True)`` inside a
 ``dask.distributed.Client``: ``parallel=True`` turns each file's read and reduction into
 a dask task, and an active client is dask's default scheduler, so the tasks
-run on the client's workers (README, "Running on a cluster"). ``LocalCluster`` stands in for
+run on the client's workers (docs/workflow.md, "Running on a cluster"). ``LocalCluster`` stands in for
 ``dask_jobqueue.SLURMCluster``: both are ``distributed`` clusters of separate worker
 processes, so the reduction has to survive pickling to another process either way.
 """

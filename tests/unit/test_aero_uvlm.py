@@ -30,7 +30,7 @@ def test_divergence_speed_moves_the_right_way_with_the_elastic_axis():
 
 
 def test_linear_static_branch_matches_the_papers_consistency_check():
-    # MODEL.md §6: with U_s = 19 m/s, linear aerodynamics give alpha_s(32) ~ 0.157 rad
+    # docs/model.md, the paper's results: with U_s = 19 m/s, linear aerodynamics give alpha_s(32) ~ 0.157 rad
     # (q/q_s - 1 = (32/19)^2 - 1, alpha_s^2 = k_alpha0 (q/q_s - 1)/k_alpha2).
     alpha, h = static_branch(Parameters(), 32.0)
     expected = np.sqrt(6.833 * ((32 / 19) ** 2 - 1) / 500)
@@ -84,7 +84,7 @@ def test_non_finite_gust_marks_the_run_failed_with_its_time():
 
 def test_divergence_speed_converges_under_lattice_refinement():
     # One refinement level (twice the panels each way) moves U_s by < 2 %.
-    # Measured (docs/first-look.md): 19.000, 19.048, 19.106, 19.145 m/s for 4x14 ... 32x112.
+    # Measured (docs/studies/first-look.md): 19.000, 19.048, 19.106, 19.145 m/s for 4x14 ... 32x112.
     params = Parameters()
     coarse = divergence_speed(params)
     fine = divergence_speed(params.updated({"lattice.n_chord": 8, "lattice.n_span": 28}))

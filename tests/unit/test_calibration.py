@@ -90,6 +90,6 @@ def test_the_calibrate_command_prints_the_stored_values():
     stored = RunConfig.load(CALIBRATED).parameters
     assert result["rho"] == stored.rho and result["x_ea"] == stored.x_ea  # the same rounding
     assert result["divergence_speed_check"] == pytest.approx(PAPER["divergence_speed"], rel=1e-9)
-    # the paper's own S C_L,alpha from R8 (MODEL.md: about 0.93 m2/rad), with q at Table 1's density
+    # the paper's own S C_L,alpha from R8 (docs/model.md: about 0.93 m2/rad), with q at Table 1's density
     assert result["lift_per_radian_at_configured_density"] == pytest.approx(
         Structure(Parameters()).k_h[0] * R8["h"] / (0.5 * Parameters().rho * R8["U"] ** 2 * R8["alpha"]), rel=1e-9)

@@ -1,4 +1,4 @@
-"""The convected one-minus-cosine gust (solver.gust), MODEL.md §5 read as documented there."""
+"""The convected one-minus-cosine gust (solver.gust), docs/model.md, the gust read as documented there."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Hamming's predictor-corrector (solver.integrator) against MODEL.md §4 and known solutions."""
+"""Hamming's predictor-corrector (solver.integrator) against docs/model.md, the coupling and known solutions."""
 
 from __future__ import annotations
 
@@ -31,7 +31,7 @@ def observed_orders(errors: np.ndarray) -> np.ndarray:
 # ------------------------------------------------------------------ the formulas, one step at a time
 def test_each_step_is_the_fixed_point_of_its_corrector_with_the_paper_coefficients():
     """For y' = lam y the converged corrector has a closed form; compute every step of
-    MODEL.md §4 by hand (start-up pairs, then Hamming with modifier, Eq. 12-13) and
+    docs/model.md, the coupling by hand (start-up pairs, then Hamming with modifier, Eq. 12-13) and
     compare. Tolerance: the corrector stops at |dy| < 1e-15 with contraction
     3 dt |lam| / 8 ~ 0.04, so the result is the fixed point to ~1e-16."""
     lam, dt = -0.7, 0.1

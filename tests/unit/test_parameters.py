@@ -58,7 +58,7 @@ def test_dataclass_defaults_are_the_schema_defaults():
 
 
 def test_table1_values():
-    """MODEL.md §2, Table 1, and the paper's stiffness pair."""
+    """docs/model.md, Table 1, Table 1, and the paper's stiffness pair."""
     p = Parameters()
     table1 = dict(span=1.3, chord=0.27, x_alpha=0.331, rho=1.225, m_wing=2.049, m_total=12.387, I_alpha=0.0558,
                   c_alpha=0.036, c_h=27.43, k_alpha0=6.833, k_h0=2844.4, k_alpha2=500.0)

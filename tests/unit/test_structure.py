@@ -23,7 +23,7 @@ finite = dict(allow_nan=False, allow_infinity=False)
     k_h2=st.floats(0, 1e5, **finite),
 )
 def test_first_order_form_is_the_inverse_mass_matrix_applied_to_eq1(x, lift, moment, x_alpha, k_alpha2, k_h2):
-    """Eq. 4 as written in the paper equals mass^-1 (F - C q' - K(q) q) (MODEL.md §1).
+    """Eq. 4 as written in the paper equals mass^-1 (F - C q' - K(q) q) (docs/model.md, equations of motion).
     Both are a handful of flops on O(1..1e4) numbers: agreement to 1e-12 relative to the
     largest term."""
     params = Parameters(x_alpha=x_alpha, k_alpha2=k_alpha2, k_h2=k_h2)

@@ -22,7 +22,7 @@ OMEGA = 2 * math.pi * F
 
 
 def lco_like(t):
-    """The wake convergence study's LCO-like pitch-plunge (docs/wake-convergence.md)."""
+    """The wake convergence study's LCO-like pitch-plunge (docs/studies/wake-convergence.md)."""
     return (0.01 + 0.01 * math.sin(OMEGA * t - 1.0), 0.01 * OMEGA * math.cos(OMEGA * t - 1.0),
             0.05 + 0.10 * math.sin(OMEGA * t), 0.10 * OMEGA * math.cos(OMEGA * t))
 

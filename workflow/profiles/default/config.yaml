@@ -11,7 +11,7 @@ show-failed-logs: true
 # every selection, and every finished job starts another such chain of timers: after n
 # jobs, about n/timespan selections a second, each stat-ing every ready job's inputs. With
 # the default the Snakemake process itself used 42 % of a core after 90 jobs of the full
-# default, and more as jobs finish (docs/performance.md "Snakemake's own CPU"). A
+# default, and more as jobs finish (docs/studies/levers.md, "Snakemake's own CPU"). A
 # job still starts the moment another ends. The last timer also holds Snakemake's exit back
 # by up to one timespan (its threads are not daemons): 10 s is the compromise.
 max-jobs-per-timespan: "1000/10s"
@@ -19,6 +19,6 @@ max-jobs-per-timespan: "1000/10s"
 # config, the docs copy) runs as a thread of Snakemake, not as a new Snakemake process: by
 # default each such job starts a whole Snakemake and parses the workflow again, 6 s of a job
 # slot to write a few-kB YAML, 123 jobs and 673 s of the full default's job time
-# (docs/performance.md "run: blocks as threads"). Every `run:` block only writes small files,
+# (docs/studies/levers.md, "`run:` blocks as threads"). Every `run:` block only writes small files,
 # atomically; what computes is a shell command in its own process.
 force-use-threads: true

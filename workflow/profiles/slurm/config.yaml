@@ -5,7 +5,7 @@
 #       snakemake --workflow-profile workflow/profiles/slurm
 #
 # It replaces profiles/default, so the default profile's settings are repeated here.
-# README "Running on a cluster" explains each choice; tests/integration/test_slurm.py runs this
+# docs/workflow.md, "Running on a cluster", explains each choice; tests/integration/test_slurm.py runs this
 # file against a real one-node cluster (workflow/scripts/local-slurm.sh).
 executor: slurm
 jobs: 200                     # jobs queued or running at once: every run of the default config in one go
