@@ -1,4 +1,6 @@
-"""Chaos diagnostics: Benettin's largest Lyapunov exponent, twin-trajectory separation, 0-1 test.
+"""Chaos diagnostics: Benettin's largest Lyapunov exponent, the Lyapunov spectrum (QR of
+finite-difference tangent vectors) with its Kaplan-Yorke dimension, twin-trajectory
+separation, 0-1 test.
 
 The Lyapunov and twin-trajectory functions talk to a system only through two small
 protocols, :class:`Dynamics` and :class:`State`. The reference systems of
@@ -27,6 +29,10 @@ __all__ = [
     "weighted_norm",
     "LyapunovEstimate",
     "benettin_lyapunov",
+    "TANGENT_TOLERANCE",
+    "LyapunovSpectrum",
+    "kaplan_yorke_dimension",
+    "lyapunov_spectrum",
     "lyapunov_dataset",
     "twin_separation",
     "run_separation",
@@ -105,6 +111,32 @@ def _initial_offset(
 
 
 # --------------------------------------------------------------------------- Benettin
+
+def _check_renormalisation_settings(renormalisation_interval: float, n_renormalisations: int, alignment: int,
+                                    transient: float, n_segments: int) -> float:
+    """The settings Benettin's method and the spectrum share, checked before any work; returns
+    the interval as a float."""
+    interval = float(renormalisation_interval)
+    if not (math.isfinite(interval) and interval > 0):
+        raise ValueError(f"renormalisation_interval must be > 0, got {renormalisation_interval!r}")
+    if int(n_segments) != n_segments or n_segments < 2:
+        raise ValueError(f"n_segments must be an integer >= 2, got {n_segments!r}")
+    if int(n_renormalisations) != n_renormalisations or n_renormalisations < n_segments:
+        raise ValueError(
+            f"n_renormalisations must be an integer >= n_segments ({n_segments}), got {n_renormalisations!r}"
+        )
+    if int(alignment) != alignment or alignment < 0:
+        raise ValueError(f"alignment must be an integer >= 0, got {alignment!r}")
+    if not (math.isfinite(transient) and transient >= 0):
+        raise ValueError(f"transient must be >= 0, got {transient!r}")
+    return interval
+
+
+def _segment_exponents(log_growth: np.ndarray, n_segments: int, interval: float) -> np.ndarray:
+    """Exponents of consecutive segments of the per-interval log growths (along the first axis):
+    shape ``(n_segments,)`` for one exponent, ``(n_segments, n)`` for ``n`` columns."""
+    segments = np.array_split(log_growth, int(n_segments))
+    return np.array([s.sum(axis=0) / (s.shape[0] * interval) for s in segments])
 
 @dataclass(frozen=True)
 class LyapunovEstimate:
@@ -197,20 +229,8 @@ def benettin_lyapunov(
         If the separation becomes zero or non-finite (perturbation below round-off, or a
         diverging system).
     """
-    interval = float(renormalisation_interval)
-    if not (math.isfinite(interval) and interval > 0):
-        raise ValueError(f"renormalisation_interval must be > 0, got {renormalisation_interval!r}")
-    if int(n_segments) != n_segments or n_segments < 2:
-        raise ValueError(f"n_segments must be an integer >= 2, got {n_segments!r}")
-    if int(n_renormalisations) != n_renormalisations or n_renormalisations < n_segments:
-        raise ValueError(
-            f"n_renormalisations must be an integer >= n_segments ({n_segments}), got {n_renormalisations!r}"
-        )
-    if int(alignment) != alignment or alignment < 0:
-        raise ValueError(f"alignment must be an integer >= 0, got {alignment!r}")
-    if not (math.isfinite(transient) and transient >= 0):
-        raise ValueError(f"transient must be >= 0, got {transient!r}")
-
+    interval = _check_renormalisation_settings(renormalisation_interval, n_renormalisations, alignment,
+                                               transient, n_segments)
     # Fixed weights and an offset vector are checked against the state before any work.
     size = state.vector().size
     if not callable(weights):
@@ -243,13 +263,263 @@ def benettin_lyapunov(
         # Pull the twin back along the separation: the direction is kept, the size reset.
         twin = reference.with_vector(reference.vector() + difference * (d0 / distance))
 
-    segments = np.array_split(log_growth, int(n_segments))
-    segment_exponents = np.array([s.sum() / (s.size * interval) for s in segments])
+    segment_exponents = _segment_exponents(log_growth, n_segments, interval)
     std = float(np.std(segment_exponents, ddof=1))
     return LyapunovEstimate(
         exponent=float(log_growth.sum() / (log_growth.size * interval)),
         std=std,
         standard_error=std / math.sqrt(n_segments),
+        segment_exponents=segment_exponents,
+        n_renormalisations=int(n_renormalisations),
+        renormalisation_interval=interval,
+        perturbation_size=d0,
+    )
+
+
+# --------------------------------------------------------------------------- spectrum
+
+#: Relative error allowed in one interval's finite-difference tangent column: round-off
+#: (``eps * scale / (d0 * stretch)``) plus nonlinearity (``(d0 / scale) * stretch_max^2 / stretch_min``).
+TANGENT_TOLERANCE = 1e-3
+
+
+@dataclass(frozen=True)
+class LyapunovSpectrum:
+    """The leading Lyapunov exponents by QR re-orthonormalisation of tangent vectors.
+
+    ``exponents`` (largest first; 1/s for flows whose time unit is s, 1/iteration for maps)
+    are the overall estimates (total log stretch / total time), ``std`` their standard
+    deviations over segments and ``standard_errors`` = ``std / sqrt(n_segments)``.
+    ``kaplan_yorke_dimension`` is :func:`kaplan_yorke_dimension` of ``exponents``, with the
+    standard error of its segment values. ``tangent`` names how tangent vectors were
+    advanced.
+    """
+
+    exponents: np.ndarray
+    std: np.ndarray
+    standard_errors: np.ndarray
+    kaplan_yorke_dimension: float
+    kaplan_yorke_standard_error: float
+    segment_exponents: np.ndarray = field(repr=False)
+    n_renormalisations: int
+    renormalisation_interval: float
+    perturbation_size: float
+    tangent: str = "finite differences through State.vector()/with_vector()"
+
+    @property
+    def total(self) -> float:
+        """The sum of the exponents: the mean rate of contraction of n-volumes (of phase space
+        when n is the state's dimension)."""
+        return float(self.exponents.sum())
+
+    def as_dict(self) -> dict:
+        """Plain-number summary (JSON-serialisable)."""
+        return {
+            "exponents": self.exponents.tolist(),
+            "std": self.std.tolist(),
+            "standard_errors": self.standard_errors.tolist(),
+            "sum": self.total,
+            "kaplan_yorke_dimension": self.kaplan_yorke_dimension,
+            "kaplan_yorke_standard_error": self.kaplan_yorke_standard_error,
+            "segment_exponents": self.segment_exponents.tolist(),
+            "n_renormalisations": self.n_renormalisations,
+            "renormalisation_interval": self.renormalisation_interval,
+            "perturbation_size": self.perturbation_size,
+            "tangent": self.tangent,
+        }
+
+
+def kaplan_yorke_dimension(exponents: np.ndarray | Sequence[float]) -> float:
+    """Kaplan-Yorke (Lyapunov) dimension ``k + (l_1 + ... + l_k) / |l_(k+1)|`` of exponents.
+
+    ``k`` is the largest number of leading exponents (sorted, largest first) whose sum is
+    >= 0. It is 0 when the largest exponent is negative, and NaN when the given exponents
+    all sum to >= 0 (the dimension is then at least their number: more are needed).
+    """
+    ordered = np.sort(np.asarray(exponents, dtype=np.float64).ravel())[::-1]
+    if ordered.size == 0 or not np.all(np.isfinite(ordered)):
+        return math.nan
+    partial = np.cumsum(ordered)
+    k = int(np.count_nonzero(partial >= 0))  # the partial sums of sorted exponents are concave: a prefix
+    if k == 0:
+        return 0.0
+    if k == ordered.size:
+        return math.nan
+    return float(k + partial[k - 1] / abs(ordered[k]))
+
+
+def _weighted_orthonormal(columns: np.ndarray, weights: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    """Gram-Schmidt of the state-coordinate ``columns`` in the weighted inner product.
+
+    Returns ``(basis, stretch)``: ``basis = columns R^-1`` with ``R`` the upper-triangular
+    factor (positive diagonal ``stretch``) of the QR of ``diag(w) columns``, so the weighted
+    Gram matrix of ``basis`` is the identity. Components of zero weight are carried along
+    linearly (as Benettin's twin carries them) without entering the inner product.
+    """
+    scaled = columns if weights is None else weights[:, None] * columns
+    r = np.linalg.qr(scaled, mode="r")
+    signs = np.where(np.diag(r) < 0, -1.0, 1.0)
+    r = signs[:, None] * r
+    stretch = np.diag(r).copy()
+    if not (np.all(np.isfinite(stretch)) and np.all(stretch > 0)):
+        raise FloatingPointError(
+            f"tangent vectors became degenerate (stretches {stretch.tolist()}): the perturbation is below "
+            "round-off, n_exponents exceeds the dimensions the system explores, or the system diverged")
+    basis = np.linalg.solve(r.T, columns.T).T  # n x n: numpy's LU is cheaper here than a triangular call
+    return basis, stretch
+
+
+def _spectrum_start(dynamics: Dynamics, state: State, n_exponents: int, interval: float, transient: float,
+                    weights: Weights, perturbation: float | None, seed: int):
+    """The checks that need the state, the transient, and the starting tangent basis.
+
+    Returns ``(reference, w, d0, scale, basis)``: ``scale`` is the weighted norm of the
+    reference (1 where it is zero), against which round-off and nonlinearity are judged.
+    """
+    size = state.vector().size
+    if not callable(weights):
+        _check_weights(weights, size)
+    # The dimensions the norm sees: n orthonormal vectors need n of them.
+    seen = size if weights is None or callable(weights) else int(np.count_nonzero(np.asarray(weights) > 0))
+    if int(n_exponents) != n_exponents or not (1 <= n_exponents <= seen):
+        raise ValueError(f"n_exponents must be an integer in [1, {seen}] (the dimensions of the state the norm "
+                         f"sees), got {n_exponents!r}")
+    try:  # one interval of a copy: the dynamics refuses an interval it cannot step (not whole steps)
+        dynamics.advance(state.copy(), interval)
+    except ValueError as err:
+        raise ValueError(f"renormalisation_interval {interval!r} is not accepted by the dynamics: {err}") from err
+    reference = dynamics.advance(state.copy(), transient) if transient > 0 else state.copy()
+    x = reference.vector()
+    w = _check_weights(weights, x.size, reference)
+    if w is not None and np.count_nonzero(w) < n_exponents:
+        raise ValueError(f"n_exponents must be in [1, {np.count_nonzero(w)}] (the weighted dimensions of the "
+                         f"state), got {n_exponents!r}")
+    scale = weighted_norm(x, w) or 1.0
+    # Forward differences: round-off ~ eps scale / d0, nonlinearity ~ d0 / scale; their sum
+    # is smallest at d0 = sqrt(eps) scale.
+    d0 = math.sqrt(np.finfo(float).eps) * scale if perturbation is None else float(perturbation)
+    low, high = np.finfo(float).eps / TANGENT_TOLERANCE * scale, TANGENT_TOLERANCE * scale
+    if not (math.isfinite(d0) and low <= d0 <= high):
+        raise ValueError(f"perturbation must lie in [{low:.3g}, {high:.3g}] (round-off and nonlinearity below "
+                         f"{TANGENT_TOLERANCE:g} of the state's weighted size {scale:.3g}), got {perturbation!r}")
+    directions = np.random.default_rng(seed).standard_normal((x.size, int(n_exponents)))
+    if w is not None:
+        directions[w == 0] = 0.0
+    basis, _ = _weighted_orthonormal(directions, w)
+    return reference, w, d0, scale, basis
+
+
+def _check_interval_length(mean_log_stretch: np.ndarray, interval: float, d0: float, scale: float) -> None:
+    """Refuse an interval over which the finite-difference columns lose their accuracy.
+
+    Over one interval the weakest column shrinks by ``e^min`` and the strongest grows by
+    ``e^max`` (``mean_log_stretch``: the mean log stretches so far). Round-off in a
+    difference is ``eps * scale``, so the weakest column's relative error is
+    ``eps scale / (d0 e^min)``; the second-order (nonlinear) part of the strongest
+    displacement, ``(d0 e^max)^2 / scale``, read against the weakest column gives
+    ``(d0 / scale) e^(2 max - min)``. Either above :data:`TANGENT_TOLERANCE` refuses the
+    interval, naming the longest one both conditions allow at the measured rates.
+    """
+    lo, hi = float(mean_log_stretch.min()), float(mean_log_stretch.max())
+    roundoff = math.log(np.finfo(float).eps * scale / d0)
+    nonlinear = math.log(d0 / scale)
+    error = math.exp(roundoff - lo) + math.exp(nonlinear + 2 * hi - lo)
+    if error <= TANGENT_TOLERANCE:
+        return
+    limit = math.log(TANGENT_TOLERANCE)
+    bounds = [(limit - c) / (rate / interval) for c, rate in ((roundoff, -lo), (nonlinear, 2 * hi - lo)) if rate > 0]
+    raise ValueError(
+        f"renormalisation_interval {interval!r} is too long for this system: over it the tangent columns stretch "
+        f"between e^{lo:.3g} and e^{hi:.3g}, a finite-difference error of {error:.2g} > {TANGENT_TOLERANCE:g}; "
+        f"use a renormalisation_interval <= {min(bounds):.3g} (at the rates measured so far)")
+
+
+def lyapunov_spectrum(
+    dynamics: Dynamics,
+    state: State,
+    n_exponents: int,
+    *,
+    renormalisation_interval: float,
+    n_renormalisations: int,
+    perturbation: float | None = None,
+    weights: Weights = None,
+    transient: float = 0.0,
+    alignment: int = 10,
+    n_segments: int = 10,
+    seed: int = 0,
+) -> LyapunovSpectrum:
+    """The ``n_exponents`` leading Lyapunov exponents by QR re-orthonormalisation.
+
+    ``n`` tangent vectors, orthonormal in the weighted norm of :func:`weighted_norm`, are
+    advanced as finite differences: a twin ``reference + d0 q_j`` per vector, advanced
+    with the reference through the :class:`Dynamics` (so any system of the protocols works,
+    the wing included; none of the reference systems supplies a tangent map), the columns
+    ``(twin_j - reference) / d0`` re-orthonormalised every ``renormalisation_interval`` by
+    a QR factorisation in the weighted inner product (:func:`_weighted_orthonormal`); the
+    logs of the diagonal of ``R`` accumulate into the exponents. With ``n_exponents=1``
+    this is Benettin's method step for step (:func:`benettin_lyapunov`).
+
+    Parameters
+    ----------
+    n_exponents
+        How many exponents, in [1, dimensions the norm sees] (the state's size, or the
+        number of non-zero weights).
+    renormalisation_interval, n_renormalisations, transient, alignment, n_segments, seed
+        As in :func:`benettin_lyapunov`. The interval must be one the dynamics can advance
+        (a whole number of steps or iterations: tried on a copy of the start first) and
+        short enough that the weakest and strongest tangent columns stay accurate
+        (:func:`_check_interval_length`: checked on the alignment renormalisations, and
+        on all of them at the end).
+    perturbation
+        The finite-difference size ``d0`` in the weighted norm. Default
+        ``sqrt(eps) * ||reference||_w`` (about 1.5e-8 of the state's size), where the
+        round-off error ``eps ||x|| / d0`` of a forward difference equals its
+        nonlinearity error ``d0 / ||x||``; it must lie in ``[eps/tol, tol]`` times
+        ``||reference||_w`` (tol = :data:`TANGENT_TOLERANCE`).
+    weights
+        Per-component weights of the norm, as in :func:`benettin_lyapunov` (an array, or a
+        function of the reference state).
+
+    Raises
+    ------
+    ValueError
+        For invalid settings, before the tangent integration (an interval too long for
+        the system: after the alignment renormalisations).
+    FloatingPointError
+        If the tangent vectors degenerate (zero or non-finite stretches).
+    """
+    interval = _check_renormalisation_settings(renormalisation_interval, n_renormalisations, alignment,
+                                               transient, n_segments)
+    if perturbation is not None and not (np.ndim(perturbation) == 0 and math.isfinite(perturbation)
+                                         and perturbation > 0):
+        raise ValueError(f"perturbation must be a positive finite size or None, got {perturbation!r}")
+    reference, w, d0, scale, basis = _spectrum_start(dynamics, state, n_exponents, interval, transient,
+                                                     weights, perturbation, seed)
+    total_steps = int(alignment) + int(n_renormalisations)
+    log_stretch = np.empty((total_steps, int(n_exponents)))
+    for step in range(total_steps):
+        x = reference.vector()
+        twins = [dynamics.advance(reference.with_vector(x + d0 * basis[:, j]), interval)
+                 for j in range(basis.shape[1])]
+        reference = dynamics.advance(reference, interval)
+        x = reference.vector()
+        w = _current_weights(weights, w, x.size, reference)
+        columns = np.column_stack([twin.vector() - x for twin in twins]) / d0
+        basis, stretch = _weighted_orthonormal(columns, w)
+        log_stretch[step] = np.log(stretch)
+        if step + 1 == alignment or step + 1 == total_steps:
+            _check_interval_length(log_stretch[: step + 1].mean(axis=0), interval, d0, scale)
+    averaged = log_stretch[int(alignment):]
+    segment_exponents = _segment_exponents(averaged, n_segments, interval)
+    std = np.std(segment_exponents, axis=0, ddof=1)
+    exponents = averaged.sum(axis=0) / (averaged.shape[0] * interval)
+    segment_dimensions = np.array([kaplan_yorke_dimension(e) for e in segment_exponents])
+    return LyapunovSpectrum(
+        exponents=exponents,
+        std=std,
+        standard_errors=std / math.sqrt(n_segments),
+        kaplan_yorke_dimension=kaplan_yorke_dimension(exponents),
+        kaplan_yorke_standard_error=float(np.std(segment_dimensions, ddof=1) / math.sqrt(n_segments)),
         segment_exponents=segment_exponents,
         n_renormalisations=int(n_renormalisations),
         renormalisation_interval=interval,

@@ -1,0 +1,106 @@
+"""The Lyapunov spectrum by QR of finite-difference tangent vectors
+(analysis.response.chaos.lyapunov_spectrum), against published spectra and exact sums.
+
+References: Sprott, "Chaos and Time-Series Analysis" (Oxford 2003), Table of Lyapunov
+exponents: Lorenz (10, 28, 8/3) 0.9056, 0, -14.5723; Henon (1.4, 0.3) 0.4192, -1.6232.
+The sums are exact: the Lorenz flow contracts volumes at the constant rate
+-(sigma + 1 + beta), the Henon map's Jacobian determinant is -b everywhere.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from analysis.dynamics.models import HenonMap, LorenzFlow, VectorState
+from analysis.response.chaos import benettin_lyapunov, kaplan_yorke_dimension, lyapunov_spectrum
+
+LORENZ_SPECTRUM = (0.9056, 0.0, -14.5723)
+HENON_SPECTRUM = (0.4192, -1.6232)
+
+
+@pytest.fixture(scope="module")
+def lorenz_spectrum():
+    # 500 time units renormalised every 0.1 (stretches between e^-1.5 and e^0.1, far inside
+    # the interval limit of about 0.65): the segment standard errors are about 0.01.
+    return lyapunov_spectrum(LorenzFlow(), VectorState(0.0, (1.0, 1.0, 1.0)), 3, renormalisation_interval=0.1,
+                             n_renormalisations=5000, transient=20.0, n_segments=10)
+
+
+def test_lorenz_spectrum_matches_the_published_one(lorenz_spectrum):
+    s = lorenz_spectrum
+    assert np.all(s.standard_errors < 0.02)  # else the 3-SE tolerance below would say nothing
+    for value, error, reference in zip(s.exponents, s.standard_errors, LORENZ_SPECTRUM):
+        assert abs(value - reference) <= 3 * error, (value, error, reference)
+    # The sum is the phase-space contraction -(sigma + 1 + beta) = -13.667 up to the RK4
+    # step's volume error, ~(h |lambda_3|)^5 / 5! per step = 5.5e-5 per time unit at h = 0.01.
+    assert s.total == pytest.approx(-(10.0 + 1.0 + 8.0 / 3.0), abs=1e-3)
+    # Kaplan-Yorke: 2 + (l1 + l2) / |l3| = 2.062 from the published values.
+    assert s.kaplan_yorke_dimension == pytest.approx(2.0 + 0.9056 / 14.5723, abs=3 * s.kaplan_yorke_standard_error
+                                                     + 1e-3)
+
+
+def test_the_leading_exponent_is_benettins(lorenz_spectrum):
+    benettin = benettin_lyapunov(LorenzFlow(), VectorState(0.0, (1.0, 1.0, 1.0)), renormalisation_interval=1.0,
+                                 n_renormalisations=2000, transient=50.0, n_segments=10)
+    spread = math.hypot(benettin.standard_error, lorenz_spectrum.standard_errors[0])
+    assert abs(lorenz_spectrum.exponents[0] - benettin.exponent) <= 3 * spread
+    # One tangent vector is Benettin's twin itself: the same offset, pull-back and logs.
+    one = lyapunov_spectrum(HenonMap(), VectorState(0.0, (0.1, 0.1)), 1, renormalisation_interval=10,
+                            n_renormalisations=500, transient=100, perturbation=1e-8)
+    twin = benettin_lyapunov(HenonMap(), VectorState(0.0, (0.1, 0.1)), renormalisation_interval=10,
+                             n_renormalisations=500, transient=100, perturbation=1e-8)
+    assert one.exponents[0] == pytest.approx(twin.exponent, rel=1e-12)
+    np.testing.assert_allclose(one.segment_exponents[:, 0], twin.segment_exponents, rtol=1e-12)
+
+
+def test_henon_spectrum_and_its_exact_sum():
+    # 20000 iterations renormalised every one: standard errors ~1.4e-3.
+    s = lyapunov_spectrum(HenonMap(), VectorState(0.0, (0.1, 0.1)), 2, renormalisation_interval=1,
+                          n_renormalisations=20_000, transient=100, n_segments=10)
+    assert np.all(s.standard_errors < 0.005)
+    for value, error, reference in zip(s.exponents, s.standard_errors, HENON_SPECTRUM):
+        assert abs(value - reference) <= 3 * error + 1e-4, (value, error, reference)  # 1e-4: the reference's rounding
+    # ln|det J| = ln b at every point: the sum is exact up to the finite differences'
+    # relative error (~sqrt(eps) per column), far below the 1e-6 tolerance.
+    assert s.total == pytest.approx(math.log(0.3), abs=1e-6)
+    assert s.kaplan_yorke_dimension == pytest.approx(1.0 + 0.4192 / 1.6232, abs=3 * s.kaplan_yorke_standard_error
+                                                     + 1e-3)
+
+
+def test_kaplan_yorke_dimension():
+    assert kaplan_yorke_dimension([0.9056, 0.0, -14.5723]) == pytest.approx(2.0 + 0.9056 / 14.5723)
+    assert kaplan_yorke_dimension([-0.1, -1.0]) == 0.0  # a stable fixed point
+    assert math.isnan(kaplan_yorke_dimension([0.5, 0.1]))  # more exponents are needed
+
+
+def test_spectrum_refuses_bad_settings_before_the_tangent_integration():
+    lorenz, start = LorenzFlow(), VectorState(0.0, (1.0, 1.0, 1.0))
+    cases = [
+        ({"n_exponents": 4}, r"n_exponents must be an integer in \[1, 3\]"),
+        ({"n_exponents": 0}, r"n_exponents must be an integer in \[1, 3\]"),
+        ({"n_exponents": 2, "weights": [1.0, 0.0, 0.0]}, r"n_exponents must be an integer in \[1, 1\]"),
+        ({"renormalisation_interval": 0.0}, "renormalisation_interval must be > 0"),
+        ({"renormalisation_interval": 0.015}, "renormalisation_interval 0.015 is not accepted.*whole multiple of 0.01"),
+        ({"perturbation": 1.0}, r"perturbation must lie in \["),
+        ({"perturbation": -1e-8}, "perturbation must be a positive finite size"),
+        ({"n_renormalisations": 5}, "n_renormalisations"),
+    ]
+    for change, message in cases:
+        settings = {"n_exponents": 3, "renormalisation_interval": 0.1, "n_renormalisations": 20, **change}
+        with pytest.raises(ValueError, match=message):
+            lyapunov_spectrum(lorenz, start, **settings)
+
+
+def test_an_interval_too_long_for_the_spectrum_is_refused_with_the_limit():
+    # Over 1 time unit the Lorenz tangent columns shrink by e^-14.6: the weakest one is
+    # lost in the differences' round-off, so the interval is refused after the alignment
+    # renormalisations, naming a limit below it; two exponents (no -14.6) allow it.
+    with pytest.raises(ValueError, match=r"renormalisation_interval 1.0 is too long.*<= 0\.[0-9]+"):
+        lyapunov_spectrum(LorenzFlow(), VectorState(0.0, (1.0, 1.0, 1.0)), 3, renormalisation_interval=1.0,
+                          n_renormalisations=20, transient=20.0)
+    two = lyapunov_spectrum(LorenzFlow(), VectorState(0.0, (1.0, 1.0, 1.0)), 2, renormalisation_interval=1.0,
+                            n_renormalisations=20, transient=20.0)
+    assert two.exponents.shape == (2,)
