@@ -41,7 +41,13 @@ from ..figures.style import check_output, house_style, save_figure
 from ..paper import sensitivity
 from ..paper.basins import basin_rows
 from ..paper.table import write_table
-from ..response.chaos import benettin_lyapunov, lyapunov_dataset, run_separation, separation_exponent
+from ..response.chaos import (
+    benettin_lyapunov,
+    lyapunov_dataset,
+    lyapunov_spectrum,
+    run_separation,
+    separation_exponent,
+)
 from ..response.poincare import poincare_section
 from ..response.response import analyse_run
 from ..response.summary import SWEEP_DIMS, summarise_runs
@@ -150,10 +156,13 @@ def cmd_separation(args: argparse.Namespace) -> int:
     return 0
 
 
+#: Reference systems: constructor, start, Benettin's interval, transient, and the spectrum's
+#: interval (shorter: the weakest tangent column must stay above round-off, which
+#: lyapunov_spectrum checks; Lorenz allows at most ~0.65, Henon ~4).
 _MODELS = {
-    "lorenz": (lambda: LorenzFlow(), (1.0, 1.0, 1.0), 1.0, 20.0),
-    "henon": (lambda: HenonMap(), (0.1, 0.1), 10, 100),
-    "logistic": (lambda: LogisticMap(), (0.3,), 1, 100),
+    "lorenz": (lambda: LorenzFlow(), (1.0, 1.0, 1.0), 1.0, 20.0, 0.1),
+    "henon": (lambda: HenonMap(), (0.1, 0.1), 10, 100, 1),
+    "logistic": (lambda: LogisticMap(), (0.3,), 1, 100, 1),
 }
 
 
@@ -166,6 +175,15 @@ def _check_lyapunov_counts(args: argparse.Namespace) -> None:
     for option, value in (("--interval", args.interval), ("--perturbation", args.perturbation)):
         if value is not None and not (math.isfinite(value) and value > 0):
             raise ValueError(f"{option} must be a finite number > 0, got {value}")
+    if args.spectrum is None:
+        return
+    if args.model == "wing":
+        raise ValueError("--spectrum is for --model lorenz, henon or logistic: the wing's path "
+                         "(analysis.wing.chaos) sets up one Benettin twin, not the tangent vectors of a spectrum")
+    dimensions = len(_MODELS[args.model][1])
+    if not 1 <= args.spectrum <= dimensions:
+        raise ValueError(f"--spectrum must be an integer in [1, {dimensions}] (the dimensions of the "
+                         f"{args.model} state), got {args.spectrum}")
 
 
 def cmd_lyapunov(args: argparse.Namespace) -> int:
@@ -174,7 +192,19 @@ def cmd_lyapunov(args: argparse.Namespace) -> int:
         return _lyapunov_wing(args)
     if args.U is not None or args.out or args.param or args.transient is not None or args.initial_state:
         raise ValueError("--U, --out, --param, --transient and --initial-state are for --model wing only")
-    make, initial, interval, transient = _MODELS[args.model]
+    make, initial, interval, transient, spectrum_interval = _MODELS[args.model]
+    if args.spectrum is not None:
+        try:
+            spectrum = lyapunov_spectrum(
+                make(), VectorState(0.0, initial), args.spectrum,
+                renormalisation_interval=spectrum_interval if args.interval is None else args.interval,
+                n_renormalisations=2000 if args.n is None else args.n, perturbation=args.perturbation,
+                transient=transient, n_segments=args.segments)
+        except ValueError as err:  # the message names the function's arguments: name the options instead
+            message = str(err).replace("renormalisation_interval", "--interval")
+            raise ValueError(message.replace("perturbation", "--perturbation")) from err
+        print(json.dumps(json_safe({"model": args.model, **spectrum.as_dict()}), indent=2))
+        return 0
     estimate = benettin_lyapunov(
         make(), VectorState(0.0, initial), renormalisation_interval=interval if args.interval is None else args.interval,
         n_renormalisations=2000 if args.n is None else args.n,
@@ -341,6 +371,11 @@ def _register_chaos_commands(sub: argparse._SubParsersAction, set_help: str) -> 
     p.add_argument("--perturbation", type=float, default=None,
                    help="initial separation (default 1e-8; the wing: plunge offset in m, default 1e-6)")
     p.add_argument("--segments", type=int, default=10, help="segments for the s.d. (default 10)")
+    p.add_argument("--spectrum", type=int, default=None, metavar="N",
+                   help="the N leading exponents by QR of finite-difference tangent vectors, their sum and the "
+                        "Kaplan-Yorke dimension, instead of Benettin's one (reference systems only; default "
+                        "interval 0.1 Lorenz, 1 Henon and logistic; --perturbation default sqrt(eps) x the state's "
+                        "size)")
     p.add_argument("--U", type=float, default=None, help="the wing: speed (m/s)")
     p.add_argument("--aero", choices=["uvlm", "strip"], default="uvlm", help="the wing: aerodynamic model")
     p.add_argument("--transient", type=float, default=None, help="the wing: time marched first (s, default 5)")

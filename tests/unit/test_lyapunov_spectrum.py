@@ -9,11 +9,13 @@ The sums are exact: the Lorenz flow contracts volumes at the constant rate
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
 import pytest
 
+from analysis.cli.main import main
 from analysis.dynamics.models import HenonMap, LorenzFlow, VectorState
 from analysis.response.chaos import benettin_lyapunov, kaplan_yorke_dimension, lyapunov_spectrum
 
@@ -104,3 +106,21 @@ def test_an_interval_too_long_for_the_spectrum_is_refused_with_the_limit():
     two = lyapunov_spectrum(LorenzFlow(), VectorState(0.0, (1.0, 1.0, 1.0)), 2, renormalisation_interval=1.0,
                             n_renormalisations=20, transient=20.0)
     assert two.exponents.shape == (2,)
+
+
+def test_the_lyapunov_command_prints_the_spectrum_and_refuses_bad_options(capsys):
+    # 1000 Henon iterations: the JSON's numbers are the function's, so only the layout and
+    # the exact sum ln b (to the finite differences' ~1e-6) are checked here.
+    assert main(["lyapunov", "--model", "henon", "--spectrum", "2", "--n", "1000"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed["model"] == "henon" and len(printed["exponents"]) == 2
+    assert printed["sum"] == pytest.approx(math.log(0.3), abs=1e-6)
+    assert printed["renormalisation_interval"] == 1.0
+    for argv, message in [
+        (["--model", "lorenz", "--spectrum", "4"], r"--spectrum must be an integer in [1, 3]"),
+        (["--model", "wing", "--U", "27", "--spectrum", "2"], "--spectrum is for --model lorenz, henon or logistic"),
+        (["--model", "lorenz", "--spectrum", "3", "--interval", "0.015"], "--interval 0.015 is not accepted"),
+        (["--model", "henon", "--spectrum", "2", "--interval", "10"], "--interval 10.0 is too long"),
+    ]:
+        assert main(["lyapunov", *argv]) == 2
+        assert message in capsys.readouterr().err
