@@ -2,7 +2,8 @@
 (analysis.response.chaos.lyapunov_spectrum), against published spectra and exact sums.
 
 References: Sprott, "Chaos and Time-Series Analysis" (Oxford 2003), Table of Lyapunov
-exponents: Lorenz (10, 28, 8/3) 0.9056, 0, -14.5723; Henon (1.4, 0.3) 0.4192, -1.6232.
+exponents: Lorenz (10, 28, 8/3) 0.9056, 0, -14.5723; Henon (1.4, 0.3) 0.4192, -1.6232;
+Rossler (0.2, 0.2, 5.7) 0.0714, 0, -5.3943.
 The sums are exact: the Lorenz flow contracts volumes at the constant rate
 -(sigma + 1 + beta), the Henon map's Jacobian determinant is -b everywhere.
 """
@@ -21,6 +22,32 @@ from analysis.response.chaos import benettin_lyapunov, kaplan_yorke_dimension, l
 
 LORENZ_SPECTRUM = (0.9056, 0.0, -14.5723)
 HENON_SPECTRUM = (0.4192, -1.6232)
+ROSSLER_SPECTRUM = (0.0714, 0.0, -5.3943)
+
+
+class _RosslerFlow:
+    """The Rossler flow ``(-y - z, x + a y, b + z (x - c))``, a = b = 0.2, c = 5.7, by classical
+    RK4 at a fixed step of 0.02 (the models' Rossler is a scipy run, not a Dynamics); plain
+    floats, as LorenzFlow, because the spectrum advances four trajectories."""
+
+    step = 0.02
+
+    def advance(self, state: VectorState, duration: float) -> VectorState:
+        n = int(round(duration / self.step))
+        a, b, c, h = 0.2, 0.2, 5.7, self.step
+        x, y, z = (float(v) for v in state.values)
+        for _ in range(n):
+            k1 = (-y - z, x + a * y, b + z * (x - c))
+            x2, y2, z2 = x + 0.5 * h * k1[0], y + 0.5 * h * k1[1], z + 0.5 * h * k1[2]
+            k2 = (-y2 - z2, x2 + a * y2, b + z2 * (x2 - c))
+            x3, y3, z3 = x + 0.5 * h * k2[0], y + 0.5 * h * k2[1], z + 0.5 * h * k2[2]
+            k3 = (-y3 - z3, x3 + a * y3, b + z3 * (x3 - c))
+            x4, y4, z4 = x + h * k3[0], y + h * k3[1], z + h * k3[2]
+            k4 = (-y4 - z4, x4 + a * y4, b + z4 * (x4 - c))
+            x += h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0])
+            y += h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1])
+            z += h / 6.0 * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2])
+        return VectorState(state.time + n * h, (x, y, z))
 
 
 @pytest.fixture(scope="module")
@@ -70,6 +97,27 @@ def test_henon_spectrum_and_its_exact_sum():
     assert s.total == pytest.approx(math.log(0.3), abs=1e-6)
     assert s.kaplan_yorke_dimension == pytest.approx(1.0 + 0.4192 / 1.6232, abs=3 * s.kaplan_yorke_standard_error
                                                      + 1e-3)
+
+
+def test_rossler_spectrum_matches_the_published_one():
+    # 2000 time units renormalised every 0.5 (the weakest column shrinks by e^-2.7 per
+    # interval): standard errors ~0.004 on the leading exponent, ~0.008 on the last.
+    s = lyapunov_spectrum(_RosslerFlow(), VectorState(0.0, (1.0, 1.0, 0.0)), 3, renormalisation_interval=0.5,
+                          n_renormalisations=4000, transient=100.0, n_segments=10)
+    assert s.standard_errors[0] < 0.01 and s.exponents[0] > 3 * s.standard_errors[0]  # chaotic, resolved
+    for value, error, reference in zip(s.exponents, s.standard_errors, ROSSLER_SPECTRUM):
+        assert abs(value - reference) <= 3 * error + 1e-4, (value, error, reference)  # 1e-4: the reference's rounding
+
+
+def test_exponents_do_not_depend_on_the_norms_weights():
+    # A constant change of norm changes each interval's logs by a bounded amount, the
+    # exponents by O(ln(weight ratio) / time) = ln 4 / 5000 ~ 3e-4 at most.
+    start = VectorState(0.0, (0.1, 0.1))
+    plain = lyapunov_spectrum(HenonMap(), start, 2, renormalisation_interval=1, n_renormalisations=5000,
+                              transient=100)
+    weighted = lyapunov_spectrum(HenonMap(), start, 2, renormalisation_interval=1, n_renormalisations=5000,
+                                 transient=100, weights=[2.0, 0.5])
+    np.testing.assert_allclose(weighted.exponents, plain.exponents, atol=math.log(4.0) / 5000)
 
 
 def test_kaplan_yorke_dimension():
