@@ -9,7 +9,7 @@ Commands (``--help`` on each lists its options with units):
 - ``poincare RUN.nc --out P.nc``                  Poincare section points of one run
 - ``spectrum RUN.nc --out F.nc``                  power spectrum of one run, lines in the attributes
 - ``separation REF.nc TWIN.nc --out D.nc``        twin-run separation d(t) and its fitted exponent
-- ``lyapunov --model lorenz``                     Benettin's exponent of a reference system, as JSON
+- ``lyapunov --model lorenz [--spectrum 3]``     Benettin's exponent (or the leading N) of a reference system, as JSON
 - ``lifetimes --U 22 --aero strip --out L.nc``    lifetimes of the wing's chaotic transients (analysis.wing.lifetimes)
 - ``figure KIND --out FIG.png ...``               one workflow figure, PNG and PDF (analysis.cli.figures)
 - ``figures --jobs JOBS.json``                    several figures in one process (the workflow's figure groups)
@@ -179,7 +179,9 @@ def _check_lyapunov_counts(args: argparse.Namespace) -> None:
         return
     if args.model == "wing":
         raise ValueError("--spectrum is for --model lorenz, henon or logistic: the wing's path "
-                         "(analysis.wing.chaos) sets up one Benettin twin, not the tangent vectors of a spectrum")
+                         "(analysis.wing.chaos) sets up one Benettin twin, not the tangent vectors of a spectrum, "
+                         "whose differences would have to stand above the corrector tolerance "
+                         "(numerics.corrector_tol), not above round-off")
     dimensions = len(_MODELS[args.model][1])
     if not 1 <= args.spectrum <= dimensions:
         raise ValueError(f"--spectrum must be an integer in [1, {dimensions}] (the dimensions of the "
