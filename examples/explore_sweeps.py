@@ -8,10 +8,11 @@
 #     snakemake --cores 2 --configfile config/quick.yaml     # the results this reads
 #     python examples/explore_sweeps.py
 #
-# or open this file as a notebook (Jupyter with jupytext, VS Code: it is in the percent format).
-# `WINGFLUTTER_RESULTS` names another clone's `results` folder; the figures go to its
-# `examples/` folder. The quick config runs the cheap Wagner strip model, whose bifurcations
-# come at lower speeds than the UVLM's: the numbers are not the paper's.
+# or open this file as a notebook (it is in the percent format: VS Code, or Jupyter with jupytext).
+# It reads the repository's `results/` (or the folder `WINGFLUTTER_RESULTS` names: another clone's
+# `results/`) and saves its figures in that folder's `examples/`. The quick config runs the
+# cheap Wagner strip model, whose bifurcations come at lower speeds than the UVLM's: the
+# numbers are not the paper's.
 
 # %%
 import os
@@ -28,7 +29,9 @@ from analysis.response.poincare import poincare_section
 from analysis.response.spectra import power_spectrum, spectral_lines
 from solver.io import read_run
 
-RESULTS = Path(os.environ.get("WINGFLUTTER_RESULTS", "results")).resolve()
+# `results` of the repository root; a notebook's kernel starts in the notebook's folder, examples/
+DEFAULT_RESULTS = "../results" if Path.cwd().name == "examples" else "results"
+RESULTS = Path(os.environ.get("WINGFLUTTER_RESULTS", DEFAULT_RESULTS)).resolve()
 QUICK_COMMAND = "snakemake --cores 2 --configfile config/quick.yaml"
 ANALYSIS = RESULTS / "analysis"
 FIGURES = RESULTS / "examples"
@@ -117,7 +120,7 @@ fig.savefig(FIGURES / "run_U21_spectrum_poincare.png", dpi=100)
 # A config file of your own, given after the quick one, overrides what it names: here the
 # dynamics sweep's speeds, the quick ones and one more. A dry run (`snakemake -n`) lists the
 # jobs it plans, counted per rule below. The quick config runs its strip runs six to a job, so
-# the new run goes with its batch (the other dynamics runs, a second each); then the dynamics
+# the new run goes with its batch (the other dynamics runs, about a second each); then the dynamics
 # aggregate, and the gust aggregate, whose gust-free run at 18 m/s is the same file as the dynamics
 # run there; then the figures and the table drawn from those two. No other sweep is run again.
 
