@@ -84,6 +84,7 @@ for branch, color in ((1.0, "tab:blue"), (-1.0, "tab:red")):
 ax.set(xlabel=f"U ({bifurcation['U'].attrs['units']})", ylabel=f"pitch ({bifurcation['mean_alpha'].attrs['units']})",
        title="bifurcation diagram (quick config)")
 ax.legend(fontsize=7)
+fig.tight_layout()
 fig.savefig(FIGURES / "bifurcation.png", dpi=100)
 
 # %% [markdown]
@@ -157,6 +158,7 @@ for rule, count in plan.items():
 # The same command without `-n`, for one target: the dynamics aggregate, which needs only the
 # batch and the aggregate itself (seconds). It then has the new speed as one more row. The
 # figures and the table follow at your next `snakemake` without a target (a minute or two).
+# A run still unsettled at its end (the quick grid's 18 m/s in 20 s) has NaN extremes: no point.
 
 # %%
 snakemake("results/analysis/dynamics.nc")
@@ -170,4 +172,5 @@ ax.plot(dynamics["U"], dynamics["alpha_max"], "o-", label="dynamics sweep")
 ax.plot(NEW_SPEED, new["alpha_max"], "s", ms=12, mfc="none", color="tab:red", label=f"your speed, {NEW_SPEED} m/s")
 ax.set(xlabel="U (m/s)", ylabel=f"largest pitch ({dynamics['alpha_max'].attrs['units']})", title="dynamics sweep")
 ax.legend()
+fig.tight_layout()
 fig.savefig(FIGURES / "dynamics_with_new_speed.png", dpi=100)
