@@ -13,7 +13,11 @@ schema ``analysis/paper/readings.schema.yaml``). For each reading and aerodynami
 4. the static equilibria and their stability are computed on the speed grid and the
    bifurcation speeds it brackets are located (:mod:`analysis.stability.equilibria`): the
    pitchfork U_s, the Hopf speed U_H and its frequency f_H, the restabilisation speed U_R
-   and the static points at 22 and 32 m/s (R3, R8).
+   and the static points at 22 and 32 m/s (R3, R8);
+5. where the upper branch has a Hopf, the first period doubling U_PD of the LCO born there
+   (a Floquet multiplier through -1, :func:`first_period_doubling`) and the orbit's
+   depression there, D = 1 - mean(alpha) / alpha_s (R3 has the mean pitch below the
+   unstable static one: D > 0).
 
 One reading of one model is one netCDF (:func:`reading_dataset`, ``python -m analysis
 sensitivity-reading``), so the study fans out as independent jobs and resumes where it
@@ -44,7 +48,11 @@ from solver.coupled import aero_model_type
 from solver.io import existing_file, provenance, read_dataset, write_dataset, write_text
 from solver.parameters import load_yaml
 
+from ..cli.stability import WING_PD_ORBIT_TOL
 from ..figures.style import save_figure, subplots
+from ..stability.periodic import PeriodicOrbit, most_negative_multiplier
+from ..wing.equilibria import WingBranches
+from ..wing.orbits import continue_wing_orbit_to, locate_wing_period_doubling, orbit_extent, wing_orbit
 from ..wing.stability import locate_wing_bifurcations, wing_equilibria
 from .reproduction import paper_values
 
@@ -178,6 +186,211 @@ def reading_parameters(reading: Reading, aero: str, study: ReadingsFile) -> Para
     return params.updated(changes)
 
 
+# ----------------------------------------------------------------------------- first period doubling
+#: Speeds past U_H (m/s) where the LCO born at the Hopf is sought by a march, in order: the
+#: first is where docs/fidelity.md's doublings were started (U_H + 0.6), less a margin for a
+#: reading that doubles sooner; the second serves a reading whose orbit has doubled already
+#: at the first (the LCO grows from zero, so nearer U_H the march settles more slowly).
+DOUBLING_START_OFFSETS = (0.5, 0.25)
+#: Pitch (rad) added to the upper static equilibrium to start the march onto the LCO: the
+#: order of the small LCO's pitch amplitude at U_H + 0.5 m/s (0.02-0.03 rad on the strip wing),
+#: so that the march neither waits long for growth nor starts outside the small LCO's basin.
+START_PITCH_DISPLACEMENT = 0.01
+#: How far past U_H (m/s) the period-1 orbit is followed: the question of the study is whether
+#: any reading keeps period 1 to U_H + 3 m/s (the paper: period 1 to 24 m/s, U_H = 21.4 m/s).
+DOUBLING_REACH = 3.0
+#: Continuation step (m/s) of the scan for the doubling: the UVLM's LCO branch continues in
+#: steps of 0.5 m/s (analysis.wing.orbits.CONTINUATION_STEP); half that keeps the secant start
+#: close, so that a step rarely needs halving.
+DOUBLING_SCAN_STEP = 0.25
+#: Bracket width (m/s) of the located doubling. The question is U_PD - U_H against 3 m/s and
+#: D against 0.35; D changes by about 0.1-0.3 per m/s along the small LCO (0.16 at U_H + 0.6 in
+#: the paper), so 0.05 m/s moves D by at most about 0.015, far inside either margin.
+DOUBLING_TOL = 0.05
+
+#: Outcomes of :func:`first_period_doubling` (flag values of ``period_doubling_outcome``).
+DOUBLING_OUTCOMES = {
+    "not_computed": -1,          # the pair (reading, model) is not in the study
+    "measured": 0,               # U_PD located; D at U_PD
+    "beyond_reach": 1,           # no doubling up to U_H + DOUBLING_REACH: period 1 kept that far
+    "no_hopf": 2,                # the upper branch has no Hopf in the grid: no LCO to follow
+    "not_small_lco": 3,          # the march did not settle onto the small LCO about the upper branch
+    "continuation_lost": 4,      # the shooting lost the orbit on the way
+    "doubled_before_start": 5,   # the orbit has doubled already at the nearest start
+}
+
+
+def _torus_note(known: Mapping[float, tuple], below: float) -> str:
+    """A note where an orbit followed below the speed ``below`` has a complex multiplier pair
+    outside the unit circle (a Neimark-Sacker bifurcation before the doubling), else ''."""
+    for U in sorted(known):
+        if U >= below:
+            break
+        rest = known[U][0].nontrivial()
+        pair = rest[(np.abs(rest.imag) > 1e-9 * np.maximum(1.0, np.abs(rest))) & (np.abs(rest) > 1.0)]
+        if pair.size:
+            return (f"; the period-1 orbit is already unstable at {U:.4g} m/s through a complex pair "
+                    f"(|mu| = {float(np.abs(pair[0])):.4f}, a Neimark-Sacker bifurcation before the doubling)")
+    return ""
+
+
+def first_period_doubling(params: Parameters, aero: str, hopf_speed: float, branches: WingBranches, *,
+                          tol: float = DOUBLING_TOL, reach: float = DOUBLING_REACH,
+                          log: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """The first period doubling of the LCO born at the Hopf speed ``hopf_speed`` (m/s) of
+    the upper static branch, and the orbit's depression there.
+
+    The LCO is found by a march from the upper static equilibrium, its pitch displaced by
+    :data:`START_PITCH_DISPLACEMENT`, and shooting at ``U_H + offset`` (the first of
+    :data:`DOUBLING_START_OFFSETS` where it has not doubled yet; :func:`wing_orbit`), followed
+    in speed in steps of :data:`DOUBLING_SCAN_STEP` to ``U_H + reach`` and the multiplier's
+    crossing of -1 located to ``tol`` m/s (:func:`locate_wing_period_doubling`); the orbit at
+    that speed is continued to (:func:`continue_wing_orbit_to`), and its mean pitch is
+    compared with the upper branch's static pitch there (``branches``, the reading's
+    equilibria): ``D = 1 - mean(alpha) / alpha_s``.
+
+    Returns a dict: ``outcome`` (a key of :data:`DOUBLING_OUTCOMES`), ``note`` (what was
+    found, and for every outcome but ``measured`` why there is no number), ``speed`` (U_PD,
+    m/s), ``multiplier`` (the most negative one of the orbit at U_PD), ``mean_pitch`` and
+    ``static_pitch`` (rad), ``depression`` (1), ``start_speed`` (m/s), and how far the period-1
+    orbit was followed before it doubled or was lost: ``reach_speed`` (m/s; U_PD when
+    measured, ``U_H + reach`` beyond it) and ``reach_depression`` (D there); NaN where not
+    measured. Never raises for a failed orbit: the failure is the outcome."""
+    result: dict[str, Any] = {"outcome": "no_hopf", "note": "", "speed": math.nan, "multiplier": math.nan,
+                              "mean_pitch": math.nan, "static_pitch": math.nan, "depression": math.nan,
+                              "start_speed": math.nan, "reach_speed": math.nan, "reach_depression": math.nan}
+    if not math.isfinite(hopf_speed):
+        result["note"] = "the upper static branch has no Hopf in the speed grid: no LCO to follow"
+        return result
+    start = None
+    for offset in DOUBLING_START_OFFSETS:
+        U0 = round(hopf_speed + offset, 6)
+        upper = branches.equilibrium("upper", U0)
+        if upper is None:
+            result.update(outcome="not_small_lco", start_speed=U0,
+                          note=f"the upper static branch does not reach {U0:g} m/s: no focus to march from")
+            return result
+        # Marched from the unstable focus: near it a supercritical Hopf's small LCO is the
+        # attractor, where a march from the trivial equilibrium can reach a larger LCO that
+        # circles both static branches.
+        initial = (float(upper[0]), 0.0, float(upper[1]) + START_PITCH_DISPLACEMENT, 0.0)
+        try:
+            orbit, period_map = wing_orbit(params, U0, aero=aero, initial_state=initial, transient=8.0, returns=1,
+                                           multipliers="ritz", log=log)
+        except (RuntimeError, ValueError) as exc:  # the march did not settle, or the shooting diverged
+            result.update(outcome="not_small_lco", start_speed=U0,
+                          note=f"no period-1 orbit at U_H + {offset:g} = {U0:g} m/s: {type(exc).__name__}: {exc}")
+            return result
+        extent = orbit_extent(orbit, period_map)
+        if not extent["alpha_min"] > 0.0:
+            # The LCO born at the upper branch's Hopf circles that branch; an orbit whose pitch
+            # reaches zero circles the trivial equilibrium too: the large LCO (a subcritical Hopf,
+            # or the march left the small LCO's basin).
+            result.update(outcome="not_small_lco", start_speed=U0,
+                          note=f"the orbit marched to at {U0:g} m/s is not the small LCO about the upper branch "
+                               f"(pitch {extent['alpha_min']:.4f} to {extent['alpha_max']:.4f} rad, through zero): "
+                               f"a subcritical Hopf, or the march left the small LCO's basin")
+            return result
+        mu = most_negative_multiplier(orbit)
+        if mu > -1.0:
+            start = (U0, orbit, period_map)
+            break
+        result.update(outcome="doubled_before_start", start_speed=U0,
+                      note=f"the period-1 orbit at {U0:g} m/s has doubled already (multiplier {mu:.4f})")
+    if start is None:
+        return result
+    U0, orbit, period_map = start
+    high = round(hopf_speed + reach, 6)
+    grid = list(np.arange(U0 + DOUBLING_SCAN_STEP, high - 1e-9, DOUBLING_SCAN_STEP))
+    known: dict[float, tuple] = {}
+    result["start_speed"] = U0
+    try:
+        crossing, _ = locate_wing_period_doubling(orbit, period_map, params, U0, high, aero=aero, tol=tol, grid=grid,
+                                                  secant=True, orbit_tol=WING_PD_ORBIT_TOL, multipliers="ritz",
+                                                  known=known, log=log)
+    except RuntimeError as exc:  # ShootingFailure after the step halvings, or the solver failed
+        reached = max(known)
+        result.update(outcome="continuation_lost", reach_speed=reached,
+                      reach_depression=_depression(branches, *known[reached])[0],
+                      note=f"the continuation lost the period-1 orbit past {reached:.4g} m/s "
+                           f"(U_H + {reached - hopf_speed:.2f}): {exc}" + _torus_note(known, math.inf))
+        return result
+    except ValueError:  # no sign change in the bracket: the multiplier stays above -1 to U_H + reach
+        if high not in known:
+            raise
+        far, far_map = known[high]
+        depression, _, extent = _depression(branches, far, far_map)
+        result.update(outcome="beyond_reach", reach_speed=high, reach_depression=depression,
+                      note=f"no doubling up to U_H + {reach:g} = {high:g} m/s (most negative multiplier "
+                           f"{most_negative_multiplier(far):.4f} there, D = {depression:.3f}, "
+                           f"pitch {extent['alpha_min']:.4f} to {extent['alpha_max']:.4f} rad)"
+                           + _torus_note(known, math.inf))
+        return result
+    U_PD = float(crossing.speed)
+    try:
+        at, at_map = continue_wing_orbit_to(known, params, U_PD, aero=aero, multipliers="ritz", log=log)
+    except RuntimeError as exc:
+        result.update(outcome="continuation_lost", speed=U_PD,
+                      note=f"doubling at {U_PD:.4g} m/s, but the orbit there is lost: {exc}")
+        return result
+    depression, alpha_s, extent = _depression(branches, at, at_map)
+    result.update(outcome="measured", speed=U_PD, multiplier=most_negative_multiplier(at),
+                  mean_pitch=extent["alpha_mean"], static_pitch=alpha_s, depression=depression,
+                  reach_speed=U_PD, reach_depression=depression,
+                  note=f"doubling in [{crossing.low:.4g}, {crossing.high:.4g}] m/s from the orbit at {U0:g} m/s"
+                       + _torus_note(known, U_PD))
+    return result
+
+
+def _depression(branches: WingBranches, orbit: PeriodicOrbit, period_map) -> tuple[float, float, dict]:
+    """``(D, alpha_s, extent)`` of a converged orbit: its depression below the upper static
+    branch at its speed, that branch's pitch (rad) and :func:`orbit_extent`."""
+    extent = orbit_extent(orbit, period_map)
+    alpha_s = _static_pitch(branches, float(orbit.parameter))
+    return 1.0 - extent["alpha_mean"] / alpha_s, alpha_s, extent
+
+
+def _static_pitch(branches: WingBranches, U: float) -> float:
+    """Pitch (rad) of the upper static branch at ``U`` (m/s); NaN where it does not exist."""
+    point = branches.equilibrium("upper", U)
+    return math.nan if point is None else float(point[1])
+
+
+#: Variables of the doubling in the one-reading dataset: (key of first_period_doubling, name, units, long name).
+DOUBLING_VARIABLES = (
+    ("speed", "period_doubling_speed", "m s-1",
+     "first period doubling U_PD of the LCO born at U_H (Floquet multiplier through -1)"),
+    ("multiplier", "period_doubling_multiplier", "1", "most negative Floquet multiplier of the orbit at U_PD"),
+    ("mean_pitch", "period_doubling_mean_pitch", "rad", "mean pitch of the period-1 orbit at U_PD"),
+    ("static_pitch", "period_doubling_static_pitch", "rad", "pitch of the unstable upper static branch at U_PD"),
+    ("depression", "period_doubling_depression", "1",
+     "depression of the orbit at U_PD, D = 1 - mean(alpha) / alpha_s"),
+    ("start_speed", "period_doubling_start_speed", "m s-1", "speed where the LCO was found by a march"),
+    ("reach_speed", "period_one_reach_speed", "m s-1",
+     "highest speed to which the period-1 orbit was followed before it doubled (U_PD), was lost, or the "
+     "followed range ended (U_H + 3 m/s)"),
+    ("reach_depression", "period_one_reach_depression", "1", "depression D of the period-1 orbit at period_one_reach_speed"),
+)
+
+
+def doubling_variables(found: Mapping[str, Any], hopf_speed: float, tol: float) -> dict[str, tuple]:
+    """The result of :func:`first_period_doubling` as dataset variables (name -> (dims, value,
+    attrs)), with U_PD - U_H, the outcome flag and its note."""
+    data: dict[str, tuple] = {}
+    for key, name, units, long_name in DOUBLING_VARIABLES:
+        data[name] = ((), float(found[key]), {"units": units, "long_name": long_name})
+    data["period_doubling_speed"][2]["comment"] = f"located to {tol:g} m/s"
+    data["period_doubling_past_hopf"] = ((), float(found["speed"]) - hopf_speed,
+                                         {"units": "m s-1", "long_name": "U_PD - U_H"})
+    data["period_doubling_outcome"] = ((), np.int8(DOUBLING_OUTCOMES[found["outcome"]]),
+                                       {"units": "1", "long_name": "outcome of the period-doubling measurement",
+                                        "flag_values": np.array(list(DOUBLING_OUTCOMES.values()), dtype=np.int8),
+                                        "flag_meanings": " ".join(DOUBLING_OUTCOMES)})
+    data["period_doubling_note"] = ((), str(found["note"]),
+                                    {"long_name": "what the period-doubling measurement found, or why it has no number"})
+    return data
+
+
 # ----------------------------------------------------------------------------- one reading
 #: Located quantities of one reading: (dataset variable, equilibria attribute, units, long name).
 LOCATED = (
@@ -197,10 +410,13 @@ LOCATED = (
 
 
 def reading_dataset(reading: Reading, aero: str, study: ReadingsFile, *, tol: float = 0.01,
+                    doubling_tol: float | None = DOUBLING_TOL,
                     log: Callable[[str], None] | None = None, command: str | None = None) -> xr.Dataset:
     """The reading's numbers for the model ``aero`` (module docstring) as a dataset with the
     scalar coordinates ``reading`` and ``model``; the calibrated parameters are in its
-    provenance. ``tol`` (m/s) is the width of every located speed's bracket."""
+    provenance. ``tol`` (m/s) is the width of every located bifurcation speed's bracket of
+    the equilibria, ``doubling_tol`` (m/s) that of the first period doubling
+    (:func:`first_period_doubling`; ``None``: not measured, outcome ``not_computed``)."""
     if aero not in reading.models:
         raise ValueError(f"reading {reading.name!r} is for the models {list(reading.models)}, not {aero!r}")
     params = reading_parameters(reading, aero, study)
@@ -231,6 +447,16 @@ def reading_dataset(reading: Reading, aero: str, study: ReadingsFile, *, tol: fl
         data[name] = ((), value, {"units": units, "long_name": f"{name} of the calibrated reading"})
     data["grid_max_speed"] = ((), float(speeds[-1]), {"units": "m s-1", "long_name": "highest speed of the "
                                                       "equilibria grid (a crossing beyond it is NaN)"})
+    U_H = float(data["hopf_speed"][1])
+    if doubling_tol is None:
+        doubling = {key: math.nan for key, *_ in DOUBLING_VARIABLES}
+        doubling.update(outcome="not_computed", note="not asked for")
+    else:
+        doubling = first_period_doubling(params, aero, U_H, found, tol=doubling_tol, log=log)
+    if log:
+        log(f"{reading.name} ({aero}): period doubling {doubling['outcome']}: U_PD = {doubling['speed']:.4g} m/s, "
+            f"D = {doubling['depression']:.4g}; {doubling['note']}")
+    data.update(doubling_variables(doubling, U_H, math.nan if doubling_tol is None else doubling_tol))
     ds = xr.Dataset({k: xr.Variable(*v) for k, v in data.items()},
                     coords={"U_point": ("U_point", np.array(STATIC_POINT_SPEEDS), point),
                             "reading": ((), reading.name, {"long_name": "reading of the paper's unstated choices"}),
@@ -238,7 +464,8 @@ def reading_dataset(reading: Reading, aero: str, study: ReadingsFile, *, tol: fl
     ds.attrs.update(provenance(parameters={"aero": aero, "reading": reading.name, "question": reading.question,
                                            "changes": dict(reading.changes), "inertia": reading.inertia,
                                            "target_divergence_speed": study.target_divergence_speed,
-                                           "speeds": list(speeds), "tol": tol, **params.to_mapping()},
+                                           "speeds": list(speeds), "tol": tol, "doubling_tol": doubling_tol,
+                                           **params.to_mapping()},
                                 command=command))
     ds.attrs.update(title=f"Readings study: {reading.name} ({aero})", question=reading.question)
     return ds
@@ -303,6 +530,37 @@ def table_markdown(ds: xr.Dataset) -> str:
     return "\n".join(lines) + "\n"
 
 
+def doubling_table_markdown(ds: xr.Dataset) -> str:
+    """One row per (reading, model): U_H, the first period doubling U_PD, U_PD - U_H and the
+    orbit's depression D there; where there is no U_PD, the outcome, how far the period-1
+    orbit was followed (and D there) and why."""
+    paper = paper_values()
+    titles = ["reading", "model", "U_H (m/s)", "U_PD (m/s)", "U_PD - U_H (m/s)", "D at U_PD",
+              "period 1 followed to (m/s), D there", "note"]
+    lines = ["| " + " | ".join(titles) + " |", "|" + "---|" * len(titles),
+             f"| paper | | {paper['hopf_speed']:g} | 25 (period 1 to 24) | 3.6 | | | R6; R3: D = 0.16 at 22 m/s "
+             "(mean pitch 0.057 rad) |"]
+    meanings = {v: k for k, v in DOUBLING_OUTCOMES.items()}
+    for reading in ds.reading.values:
+        for model in ds.model.values:
+            row = ds.sel(reading=reading, model=model)
+            if not np.isfinite(float(row.x_ea)) or "period_doubling_outcome" not in row:
+                continue
+            outcome = meanings.get(int(row.period_doubling_outcome), "not_computed")
+            reach = float(row.period_one_reach_speed)
+            followed = "" if not math.isfinite(reach) else (
+                f"{reach:.2f} (U_H + {reach - float(row.hopf_speed):.2f}), "
+                f"D = {_cell(float(row.period_one_reach_depression), 3)}")
+            note = str(row.period_doubling_note.values).replace("|", "/") if outcome != "measured" else ""
+            label = "" if outcome == "measured" else f"{outcome.replace('_', ' ')}: "
+            lines.append("| " + " | ".join([str(reading), str(model), _cell(float(row.hopf_speed)),
+                                            _cell(float(row.period_doubling_speed)),
+                                            _cell(float(row.period_doubling_past_hopf)),
+                                            _cell(float(row.period_doubling_depression), 3), followed,
+                                            (label + note).strip().rstrip(":")]) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def draw(ds: xr.Dataset, out: str | Path, dpi: int = 150) -> list[Path]:
     """The flutter window of each reading: U_H to U_R as a bar per (reading, model), with
     the paper's U_H and the paper's static 32 m/s as lines."""
@@ -344,6 +602,12 @@ def draw(ds: xr.Dataset, out: str | Path, dpi: int = 150) -> list[Path]:
     return save_figure(fig, out, dpi)
 
 
+#: Heading of the second table of the study's Markdown (``sensitivity --table``).
+DOUBLING_TABLE_HEADING = (f"First period doubling of the LCO born at U_H (Floquet multiplier through -1, located to "
+                          f"{DOUBLING_TOL:g} m/s; followed to U_H + {DOUBLING_REACH:g} m/s) and the orbit's depression "
+                          "D = 1 - mean(alpha) / alpha_s there:\n\n")
+
+
 # ----------------------------------------------------------------------------- command line
 def _log(message: str) -> None:
     print(message, file=sys.stderr, flush=True)
@@ -355,10 +619,14 @@ def cmd_reading(args: argparse.Namespace) -> int:
     reading = study.reading(args.reading)
     if not (math.isfinite(args.tol) and args.tol > 0):
         raise ValueError(f"--tol must be a speed > 0 m/s, got {args.tol!r}")
-    ds = reading_dataset(reading, args.aero, study, tol=args.tol, log=_log)
+    if args.doubling_tol is not None and not (math.isfinite(args.doubling_tol) and args.doubling_tol > 0):
+        raise ValueError(f"--doubling-tol must be a speed > 0 m/s, got {args.doubling_tol!r}")
+    ds = reading_dataset(reading, args.aero, study, tol=args.tol,
+                         doubling_tol=None if args.no_doubling else args.doubling_tol, log=_log)
     write_dataset(ds, args.out)
     _log(f"wrote {args.out}: U_s = {float(ds.divergence_speed):.4g}, U_H = {float(ds.hopf_speed):.4g} m/s "
-         f"at {float(ds.hopf_frequency):.4g} Hz, U_R = {float(ds.restabilisation_speed):.4g} m/s")
+         f"at {float(ds.hopf_frequency):.4g} Hz, U_R = {float(ds.restabilisation_speed):.4g} m/s, "
+         f"U_PD = {float(ds.period_doubling_speed):.4g} m/s, D = {float(ds.period_doubling_depression):.4g}")
     return 0
 
 
@@ -367,7 +635,7 @@ def cmd_study(args: argparse.Namespace) -> int:
     ds = collect(args.datasets)
     write_dataset(ds, args.out)
     if args.table:
-        write_text(args.table, table_markdown(ds))
+        write_text(args.table, table_markdown(ds) + "\n" + DOUBLING_TABLE_HEADING + doubling_table_markdown(ds))
     if args.figure:
         draw(ds, args.figure)
     _log(f"wrote {args.out}: {dict(ds.sizes)}")
@@ -377,11 +645,16 @@ def cmd_study(args: argparse.Namespace) -> int:
 def register(sub: argparse._SubParsersAction) -> None:
     """Add ``sensitivity-reading`` and ``sensitivity`` to ``python -m analysis``."""
     p = sub.add_parser("sensitivity-reading", help="one reading of the paper's unstated choices: calibrated x_ea, "
-                                                   "U_s, U_H, f_H, U_R and the static points -> netCDF")
+                                                   "U_s, U_H, f_H, U_R, the static points, the first period "
+                                                   "doubling and the orbit's depression there -> netCDF")
     p.add_argument("--readings", default="config/readings.yaml", help="readings file (default config/readings.yaml)")
     p.add_argument("--reading", required=True, help="name of the reading in the file")
     p.add_argument("--aero", choices=("uvlm", "strip"), default="uvlm")
     p.add_argument("--tol", type=float, default=0.01, help="bracket width of every located speed (m/s, default 0.01)")
+    p.add_argument("--doubling-tol", dest="doubling_tol", type=float, default=DOUBLING_TOL,
+                   help=f"bracket width of the first period doubling (m/s, default {DOUBLING_TOL:g})")
+    p.add_argument("--no-doubling", dest="no_doubling", action="store_true",
+                   help="skip the first period doubling (its outcome is then not_computed)")
     p.add_argument("--out", type=output_path, required=True, metavar="READING.nc")
     p.set_defaults(func=cmd_reading)
 

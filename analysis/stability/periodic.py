@@ -68,6 +68,7 @@ __all__ = [
     "doubling_direction",
     "doubling_transient",
     "continue_with_halving",
+    "most_negative_multiplier",
 ]
 
 
@@ -572,15 +573,21 @@ def approach_orbit(dynamics: Dynamics, state: State, *, section: int, level: flo
     return nearest, times[-1] - times[-1 - returns], returns
 
 
+def most_negative_multiplier(orbit: PeriodicOrbit) -> float:
+    """The most negative real nontrivial Floquet multiplier of ``orbit`` (``inf`` when none is
+    real): the one whose passage through -1 is a period doubling."""
+    rest = orbit.nontrivial()
+    real = rest[np.abs(rest.imag) <= 1e-9 * np.maximum(1.0, np.abs(rest))].real
+    return float(np.min(real)) if real.size else math.inf
+
+
 def locate_period_doubling(orbit_at: Callable[[float], PeriodicOrbit], low: float, high: float, *,
                            tol: float = 1e-6, grid: Sequence[float] | None = None) -> Crossing:
     """Parameter where the most negative real nontrivial multiplier of ``orbit_at(p)``
     passes ``-1`` (going down) in ``[low, high]``, by :func:`analysis.stability.linear.locate_crossing`
     on the test function ``-1 - mu_min`` (< 0 before the doubling)."""
     def margin(p: float) -> tuple[float, complex]:
-        rest = orbit_at(p).nontrivial()
-        real = rest[np.abs(rest.imag) <= 1e-9 * np.maximum(1.0, np.abs(rest))].real
-        mu = float(np.min(real)) if real.size else math.inf
+        mu = most_negative_multiplier(orbit_at(p))
         return -1.0 - mu, complex(mu)
 
     crossing = locate_crossing(margin, low, high, tol=tol, grid=grid)

@@ -245,6 +245,7 @@ def _continuation_step(known: dict[float, tuple[PeriodicOrbit, SteppedPeriodMap]
 def locate_wing_period_doubling(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, low: float, high: float,
                                 *, aero: str = "uvlm", tol: float = 0.01, grid: Sequence[float] | None = None,
                                 max_halvings: int = 3, secant: bool = False, orbit_tol: float = 1e-9,
+                                known: dict[float, tuple[PeriodicOrbit, SteppedPeriodMap]] | None = None,
                                 log: Callable[[str], None] | None = None, **options) -> tuple[Crossing, dict]:
     """Speed (m/s) in ``[low, high]`` where the wing's orbit branch through ``orbit``
     (found at a speed in the bracket or near it) doubles its period, to ``tol`` m/s.
@@ -252,9 +253,12 @@ def locate_wing_period_doubling(orbit: PeriodicOrbit, period_map: SteppedPeriodM
     the secant through the two nearest, :func:`secant_start`); a failed step is retried
     through its midpoint, up to ``max_halvings`` times (then :class:`ShootingFailure`).
     ``orbit_tol``: the orbits' shooting tolerance (scaled residual); ``options`` go to
-    :func:`continue_wing_orbit`. Returns the crossing and the orbits
-    computed, by speed."""
-    orbits: dict[float, tuple[PeriodicOrbit, SteppedPeriodMap]] = {float(orbit.parameter): (orbit, period_map)}
+    :func:`continue_wing_orbit`. ``known``: a dict (speed -> (orbit, map)) that gains every
+    orbit computed with its map, also when the location raises, so that a caller can go on
+    from them (:func:`continue_wing_orbit_to`) or say how far the branch was followed.
+    Returns the crossing and the orbits computed, by speed."""
+    orbits = {} if known is None else known
+    orbits[float(orbit.parameter)] = (orbit, period_map)
     step = _continuation_step(orbits, params, secant=secant, aero=aero, tol=orbit_tol, log=log, **options)
 
     def orbit_at(U: float) -> PeriodicOrbit:
@@ -270,9 +274,10 @@ def locate_wing_period_doubling(orbit: PeriodicOrbit, period_map: SteppedPeriodM
 
 
 def orbit_extent(orbit: PeriodicOrbit, period_map: SteppedPeriodMap) -> dict[str, float]:
-    """Smallest and largest pitch (rad) and plunge (m) over one period of a converged orbit,
-    marched step by step from its section state (the extremes at the samples: the step is
-    the period over ``period_map.steps``)."""
+    """Smallest, largest and mean pitch (rad) and plunge (m) over one period of a converged
+    orbit, marched step by step from its section state (the extremes at the samples: the step
+    is the period over ``period_map.steps``; the means over the ``steps`` equally spaced
+    samples of one period, which is the time average to the trapezoid rule's error)."""
     dynamics = period_map.dynamics(orbit.period)
     state = period_map.state_at(orbit.x, orbit.period)
     samples = [state.structural]
@@ -280,8 +285,10 @@ def orbit_extent(orbit: PeriodicOrbit, period_map: SteppedPeriodMap) -> dict[str
         state, _ = dynamics.step(state)
         samples.append(state.structural)
     y = np.asarray(samples)
+    period = y[:-1]  # the last sample is the first one again, one period on
     return {"alpha_min": float(y[:, 2].min()), "alpha_max": float(y[:, 2].max()),
-            "h_min": float(y[:, 0].min()), "h_max": float(y[:, 0].max())}
+            "alpha_mean": float(period[:, 2].mean()),
+            "h_min": float(y[:, 0].min()), "h_max": float(y[:, 0].max()), "h_mean": float(period[:, 0].mean())}
 
 
 #: Largest natural-parameter step (m/s) of :func:`continue_wing_orbit_to`: the UVLM's LCO

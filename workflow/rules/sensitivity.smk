@@ -1,8 +1,9 @@
 # The readings study (issue 14): `snakemake --cores 2 sensitivity`. Not part of `all`.
 #
 # One job per (model, reading) of sweeps.sensitivity (`python -m analysis sensitivity-reading`:
-# x_ea recalibrated to U_s, then the equilibria, their stability and the located bifurcation
-# speeds), then the study's dataset, table and figure (`python -m analysis sensitivity`). The
+# x_ea recalibrated to U_s, then the equilibria, their stability, the located bifurcation
+# speeds, and the first period doubling of the LCO born at U_H with the orbit's depression
+# there), then the study's dataset, its two tables and the figure (`python -m analysis sensitivity`). The
 # readings file is validated whole by the job (analysis.paper.sensitivity.load_readings); the jobs'
 # names and models come from workflow/sweeps.py (Sweeps.sensitivity_parts).
 
@@ -18,7 +19,8 @@ rule sensitivity:
 
 
 rule sensitivity_reading:
-    """One reading of one model: calibrated x_ea, U_s, U_H, f_H, U_R and the static points."""
+    """One reading of one model: calibrated x_ea, U_s, U_H, f_H, U_R, the static points, the first
+    period doubling U_PD and the depression D there."""
     input:
         readings=SENSITIVITY["readings"],
         sources=SOLVER_SOURCES + ANALYSIS_SOURCES,
@@ -38,7 +40,8 @@ rule sensitivity_reading:
 
 
 rule sensitivity_study:
-    """Stack the readings over (reading, model); the table and the flutter-window figure."""
+    """Stack the readings over (reading, model); the tables (bifurcation speeds; U_PD and D) and
+    the flutter-window figure."""
     input:
         parts=SENSITIVITY_PARTS,
         sources=ANALYSIS_SOURCES,
