@@ -337,7 +337,7 @@ def first_period_doubling(params: Parameters, aero: str, hopf_speed: float, bran
     result.update(outcome="measured", speed=U_PD, multiplier=most_negative_multiplier(at),
                   mean_pitch=extent["alpha_mean"], static_pitch=alpha_s, depression=depression,
                   reach_speed=U_PD, reach_depression=depression,
-                  note=f"doubling in [{crossing.low:.4g}, {crossing.high:.4g}] m/s from the orbit at {U0:g} m/s"
+                  note=f"doubling in [{crossing.low:.3f}, {crossing.high:.3f}] m/s from the orbit at {U0:g} m/s"
                        + _torus_note(known, U_PD))
     return result
 

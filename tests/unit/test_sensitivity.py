@@ -1,5 +1,7 @@
 """The readings study (issue 14): the readings file, the calibration of every reading, the
-inertia rules, one strip reading end to end, and the study's dataset, table and figure."""
+inertia rules, one strip reading end to end (its first period doubling and the orbit's
+depression there against direct Floquet calls), the outcomes where the doubling is not
+measured, and the study's dataset, tables and figure."""
 
 from __future__ import annotations
 
@@ -9,17 +11,25 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from analysis.paper import sensitivity
 from analysis.paper.sensitivity import (
+    DOUBLING_OUTCOMES,
+    DOUBLING_TOL,
     Reading,
     ReadingsFile,
     calibrate_elastic_axis,
     collect,
+    doubling_table_markdown,
     draw,
+    first_period_doubling,
     load_readings,
     reading_dataset,
     reading_parameters,
     table_markdown,
 )
+from analysis.stability.periodic import ShootingFailure, most_negative_multiplier
+from analysis.wing.equilibria import wing_branches
+from analysis.wing.orbits import orbit_extent, wing_orbit
 from solver import Parameters
 from solver.calibration import calibrate_elastic_axis as calibrate_with_uvlm
 
@@ -166,3 +176,98 @@ def test_the_study_dataset_table_and_figure(strip_readings, tmp_path):
     assert "| as-read | strip |" in table and "| paper |" in table
     written = draw(ds, tmp_path / "sensitivity.png")
     assert all(p.stat().st_size > 0 for p in written)
+
+
+# ----------------------------------------------------------------------------- first period doubling
+def _static_pitch(U: float) -> float:
+    """Upper static pitch (rad) of the strip wing calibrated to U_s = 19 m/s: steady strip
+    theory's loads are linear, so k_alpha0 a + k_alpha2 a^3 = k_alpha0 (U / U_s)^2 a."""
+    return math.sqrt(6.833 * ((U / 19.0) ** 2 - 1.0) / 500.0)
+
+
+def _orbit_from_focus(params, U: float):
+    """The strip wing's period-1 orbit at ``U`` shot directly (a march from the upper static
+    focus, no continuation), as ``floquet --system wing`` shoots one."""
+    h, alpha = wing_branches(params, "strip", U_max=U + 1.0).equilibrium("upper", U)
+    return wing_orbit(params, U, aero="strip", initial_state=(h, 0.0, alpha + 0.01, 0.0), transient=8.0,
+                      returns=1, multipliers="ritz")
+
+
+def test_the_strip_doubling_and_depression_agree_with_direct_floquet_calls(strip_readings):
+    ds = collect(strip_readings).sel(reading="x_alpha-0.2", model="strip")
+    assert int(ds.period_doubling_outcome) == DOUBLING_OUTCOMES["measured"]
+    U_H, U_PD = float(ds.hopf_speed), float(ds.period_doubling_speed)
+    assert U_H < float(ds.period_doubling_start_speed) < U_PD
+    assert float(ds.period_doubling_past_hopf) == pytest.approx(U_PD - U_H, abs=1e-12)
+    params = reading_parameters(Reading("x_alpha-0.2", "less coupling", {"x_alpha": 0.2}), "strip", _study())
+    # The located speed is bracketed to DOUBLING_TOL: directly shot orbits a bracket's width
+    # either side have their multiplier on either side of -1 (d mu / dU is about -0.8 per m/s
+    # there, so they sit about 0.04 from -1, far outside the orbits' own error, ~1e-5).
+    below, _ = _orbit_from_focus(params, U_PD - DOUBLING_TOL)
+    above, _ = _orbit_from_focus(params, U_PD + DOUBLING_TOL)
+    assert most_negative_multiplier(below) > -1.0 > most_negative_multiplier(above)
+    # D from the orbit shot directly at U_PD and the closed-form static pitch: the study's
+    # orbit is the same orbit to its shooting residual (1e-5 scaled, 1e-7 rad of pitch), and
+    # its static pitch is the continuation's to its corrector (1e-12), so D agrees to 1e-4.
+    orbit, period_map = _orbit_from_focus(params, U_PD)
+    extent = orbit_extent(orbit, period_map)
+    alpha_s = _static_pitch(U_PD)
+    assert float(ds.period_doubling_static_pitch) == pytest.approx(alpha_s, rel=1e-8)
+    assert float(ds.period_doubling_depression) == pytest.approx(1.0 - extent["alpha_mean"] / alpha_s, abs=1e-4)
+    assert float(ds.period_doubling_multiplier) == pytest.approx(-1.0, abs=0.8 * DOUBLING_TOL)
+    # The orbit circles the unstable focus below it: the mean pitch is depressed (R3's kind).
+    assert 0.0 < float(ds.period_doubling_mean_pitch) < alpha_s
+    assert float(ds.period_one_reach_speed) == U_PD
+
+
+def test_without_a_hopf_there_is_no_orbit_to_follow():
+    found = first_period_doubling(Parameters(), "strip", math.nan, branches=None)
+    assert found["outcome"] == "no_hopf" and "no Hopf" in found["note"]
+    assert all(math.isnan(found[k]) for k in ("speed", "depression", "reach_speed"))
+
+
+def test_a_march_onto_the_large_lco_is_not_measured(monkeypatch):
+    """Displaced 0.15 rad from the focus (twice the static pitch) the march leaves the small
+    LCO's basin and settles onto the LCO that circles both static branches."""
+    params = reading_parameters(Reading("x_alpha-0.2", "less coupling", {"x_alpha": 0.2}), "strip", _study())
+    monkeypatch.setattr(sensitivity, "START_PITCH_DISPLACEMENT", 0.15)
+    found = first_period_doubling(params, "strip", 21.2158, wing_branches(params, "strip", U_max=23.0))
+    assert found["outcome"] == "not_small_lco" and "through zero" in found["note"]
+    assert math.isnan(found["speed"]) and math.isnan(found["depression"])
+
+
+def test_a_lost_continuation_is_not_measured_and_says_how_far_it_came(monkeypatch):
+    params = reading_parameters(Reading("x_alpha-0.2", "less coupling", {"x_alpha": 0.2}), "strip", _study())
+
+    def lose_it(orbit, period_map, *args, known, **kwargs):
+        known[float(orbit.parameter)] = (orbit, period_map)
+        raise ShootingFailure("shooting diverged at 22 m/s after 3 halvings")
+
+    monkeypatch.setattr(sensitivity, "locate_wing_period_doubling", lose_it)
+    found = first_period_doubling(params, "strip", 21.2158, wing_branches(params, "strip", U_max=23.0))
+    assert found["outcome"] == "continuation_lost" and "shooting diverged" in found["note"]
+    assert math.isnan(found["speed"])
+    assert found["reach_speed"] == found["start_speed"] == pytest.approx(21.7158)
+    assert 0.0 < found["reach_depression"] < 1.0
+
+
+def test_the_doubling_table_names_why_a_reading_is_not_measured(strip_readings):
+    ds = collect(strip_readings)
+    table = doubling_table_markdown(ds)
+    assert table.count("\n") == 3 + 2
+    rows = {line.split(" | ")[0].strip("| "): line for line in table.splitlines()[3:]}
+    measured = ds.sel(reading="x_alpha-0.2", model="strip")
+    assert f"| {float(measured.period_doubling_speed):.2f} |" in rows["x_alpha-0.2"]
+    default = ds.sel(reading="as-read", model="strip")
+    if int(default.period_doubling_outcome) != DOUBLING_OUTCOMES["measured"]:
+        assert str(default.period_doubling_note.values)[:40] in rows["as-read"]
+
+
+@pytest.mark.parametrize("value", ["0", "-0.1", "nan"])
+def test_a_bad_doubling_tolerance_is_refused_before_any_work(value, tmp_path):
+    import subprocess
+    import sys
+    done = subprocess.run([sys.executable, "-m", "analysis", "sensitivity-reading", "--reading", "as-read",
+                           "--aero", "strip", "--doubling-tol", value, "--out", str(tmp_path / "x.nc")],
+                          cwd=REPO, capture_output=True, text=True, timeout=120)
+    assert done.returncode != 0 and "--doubling-tol" in done.stderr and not (tmp_path / "x.nc").exists()
