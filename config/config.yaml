@@ -121,3 +121,10 @@ wake:
   lump_ratio: 0.3
   # UVLM setting. Weight of the current step's trailing-edge circulation in the newest wake row's circulation, (1 - w) G_TE(t_n) + w G_TE(t_n+1). 0 is Katz & Plotkin's explicit shedding (the previous step's value, a lag that makes the loads first order in dt at a fixed lattice); 0.5 lumps the vorticity shed during the step half onto each edge of the newest row (trapezoidal): second order on the 24 m/s LCO, first order with the opposite sign on a 3-D heave case (docs/first-look.md); 1 is fully implicit. w > 0 solves the wing's circulation with the newest row's part in the system (a rank n_span update of the factored matrix). Default 0: the second-order limit is the fixed lattice's, and in the 2-D verification it lies further from Theodorsen (heave at k = 0.3, 16 panels: |CL| ratio 1.074 as dt -> 0) than the explicit shedding with wake rows as long as the panels (1.019), whose time and lattice errors cancel in part (docs/first-look.md, issue 16). Valid: [0, 1].
   shed_weight: 0.0
+
+# load_method: Deliberate departures of the loads from their derivation, which the readings study (config/readings.yaml) sets to measure what a slip in the paper's code would change. A run configuration (config file, run manifest, --set) refuses any value but the default, naming the key; only the readings study's wings carry another.
+load_method:
+  # Sign of the aerodynamic pitching moment about the elastic axis that the structure sees, for both models: as derived, or reversed (the lift unchanged). Valid: one of as_derived, reversed.
+  pitching_moment: as_derived
+  # UVLM setting. The unsteady term rho dGamma/dt of Katz & Plotkin's pressure difference (and of their induced drag): as derived, left out, or with its sign reversed. It vanishes in steady flow. The strip model has no such term (its apparent-mass loads come from Theodorsen's potential) and refuses another value. Valid: one of as_derived, omitted, reversed.
+  circulation_rate_term: as_derived

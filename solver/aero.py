@@ -213,6 +213,10 @@ class WagnerStrip(AerodynamicModel):
     left, ``(M_s + M_a) q'' = F``, and returns ``L`` and ``M`` evaluated at those
     accelerations; Eq. 4 fed with them gives exactly the same ``q''``. This is why the
     model is built from the full :class:`~solver.parameters.Parameters`.
+
+    ``load_method.pitching_moment = reversed`` (the readings study) reverses the whole
+    moment the structure sees, its apparent-mass terms included; the model refuses a
+    ``load_method.circulation_rate_term`` other than ``as_derived``, a UVLM term it lacks.
     """
 
     n_states = 2
@@ -228,6 +232,10 @@ class WagnerStrip(AerodynamicModel):
             raise ValueError(f"gust must be a OneMinusCosineGust or None; got {type(gust).__name__}")
         self.gust = gust
         self._gust_args = gust.kernel_parameters() if gust is not None else None
+        if params.load_method.circulation_rate_term != "as_derived":
+            raise ValueError(f"config key 'load_method.circulation_rate_term': "
+                             f"{params.load_method.circulation_rate_term!r} is for the UVLM only; the strip "
+                             "model has no dGamma/dt pressure term (valid here: 'as_derived')")
         self.structure = Structure(params)
         b = params.semi_chord
         a = params.elastic_axis_a
@@ -238,11 +246,16 @@ class WagnerStrip(AerodynamicModel):
         self.ac_arm = params.x_ea - 0.25 * params.chord  # EA aft of the aerodynamic centre (m)
         self.gust_point = 0.25 * params.chord
         self.phi0 = 1.0 - JONES_A[0] - JONES_A[1]
+        #: +1, or -1 where load_method.pitching_moment reverses the moment the structure sees
+        self.moment_sign = params.load_method.moment_sign
         # apparent-mass matrix (whole span): [-L_acc, M_acc] = -M_a q''
         m = math.pi * self.rho * b * b * self.span
         self.apparent_mass = m * np.array([[1.0, -b * a], [-b * a, b * b * (0.125 + a * a)]])
         self._m_nc = m
-        self._augmented_inverse = np.linalg.inv(self.structure.mass_matrix + self.apparent_mass)
+        # A reversed moment reverses its acceleration terms too: the structure sees
+        # [-L, s M] = [-L_rest, s M_rest] - diag(1, s) M_a q'', so diag(1, s) M_a joins M_s.
+        self._augmented_inverse = np.linalg.inv(
+            self.structure.mass_matrix + np.diag([1.0, self.moment_sign]) @ self.apparent_mass)
 
     def _flow(self, t: float) -> tuple[float, float]:
         """``(V, dV/dt)`` at the gust point (m/s, m/s^2)."""
@@ -271,7 +284,7 @@ class WagnerStrip(AerodynamicModel):
         moment_c = self.ac_arm * lift_c
         m = self._m_nc
         lift_rest = lift_c + m * (V * alpha_dot + V_rate * alpha)
-        moment_rest = moment_c + m * (-V * b * (0.5 - a) * alpha_dot + b * a * V_rate * alpha)
+        moment_rest = self.moment_sign * (moment_c + m * (-V * b * (0.5 - a) * alpha_dot + b * a * V_rate * alpha))
         # accelerations from Eq. 1 with the apparent mass on the left
         spring_h, spring_alpha = self.structure.restoring_force(h, alpha)
         force_h = -lift_rest - self.structure.c_h * h_dot - spring_h
@@ -280,7 +293,7 @@ class WagnerStrip(AerodynamicModel):
         h_ddot = inv[0, 0] * force_h + inv[0, 1] * force_alpha
         alpha_ddot = inv[1, 0] * force_h + inv[1, 1] * force_alpha
         lift = lift_rest + m * (h_ddot - b * a * alpha_ddot)
-        moment = moment_rest + m * (b * a * h_ddot - b * b * (0.125 + a * a) * alpha_ddot)
+        moment = moment_rest + self.moment_sign * m * (b * a * h_ddot - b * b * (0.125 + a * a) * alpha_ddot)
         return lift, moment, z_rate
 
     def accept(self, t: float, x: np.ndarray, z: np.ndarray) -> None:
@@ -290,7 +303,8 @@ class WagnerStrip(AerodynamicModel):
     def steady_loads(cls, params: Parameters) -> SteadyLoads:
         """Circulatory lift of the wing at rest, at the quarter chord: the downwash is
         ``Q = U alpha`` and the lag states sit at ``z_j = Q / beta_j``, so ``Q_eff = Q`` and
-        ``L = rho U^2 b a0 e alpha span``, ``M = (x_ea - c/4) L``; independent of ``h``."""
+        ``L = rho U^2 b a0 e alpha span``, ``M = (x_ea - c/4) L`` (times -1 where
+        ``load_method.pitching_moment`` reverses it); independent of ``h``."""
         models: dict[float, WagnerStrip] = {}
 
         def loads(h: float, alpha: float, U: float) -> tuple[float, float]:
@@ -302,7 +316,7 @@ class WagnerStrip(AerodynamicModel):
             downwash = U * alpha
             z = np.array([downwash / JONES_B[0], downwash / JONES_B[1]])
             lift = model.circulatory_lift(0.0, np.array([0.0, 0.0, alpha, 0.0]), z)
-            return lift, model.ac_arm * lift
+            return lift, model.moment_sign * model.ac_arm * lift
 
         return loads
 
@@ -320,7 +334,7 @@ class WagnerStrip(AerodynamicModel):
         lift_c = self.rho * U * b * self.lift_slope * self.span * (
             self.phi0 * w + np.array([0, 0, 0, 0, A1 * B1, A2 * B2]))
         lift_rest = lift_c + m * np.array([0, 0, 0, U, 0, 0])
-        moment_rest = self.ac_arm * lift_c + m * np.array([0, 0, 0, -U * b * (0.5 - a), 0, 0])
+        moment_rest = self.moment_sign * (self.ac_arm * lift_c + m * np.array([0, 0, 0, -U * b * (0.5 - a), 0, 0]))
         s = self.structure
         spring = s.linear_stiffness_matrix
         force_h = -lift_rest - np.array([spring[0, 0], s.c_h, 0, 0, 0, 0])

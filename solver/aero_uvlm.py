@@ -51,7 +51,9 @@ class UVLMAero(AerodynamicModel):
     ----------
     params : Parameters
         Wing, lattice, wake and time-step settings; the pivot and moment reference is
-        the elastic axis ``params.x_ea`` (m from the leading edge).
+        the elastic axis ``params.x_ea`` (m from the leading edge). ``params.load_method``
+        (the readings study) may reverse the moment the structure sees and scale the
+        pressure's dG/dt term (:class:`~solver.uvlm.UnsteadyVLM`'s ``circulation_rate_factor``).
     U : float
         Free-stream speed (m/s).
     gust : object with ``velocity(points, t)``, optional
@@ -72,7 +74,9 @@ class UVLMAero(AerodynamicModel):
         self.wing = wing_from(params)
         self.vlm = UnsteadyVLM(self.wing, U=U, dt=params.time_step(U), rho=params.rho, pivot=params.x_ea,
                                moment_point=params.x_ea, wake=params.wake,
-                               external_velocity=None if gust is None else gust.velocity)
+                               external_velocity=None if gust is None else gust.velocity,
+                               circulation_rate_factor=params.load_method.circulation_rate_factor)
+        self.moment_sign = params.load_method.moment_sign
         self.reuse_wake_velocity = reuse_wake_velocity
         self._older_rows_velocity: np.ndarray | None = None
         self._last: Solution | None = None
@@ -95,8 +99,11 @@ class UVLMAero(AerodynamicModel):
         """The steady UVLM (:func:`solver.uvlm.steady`: a straight wake to 10^3 spans) on the
         configured lattice; independent of ``h`` (a rigid translation). The steady solve
         keeps :func:`~solver.uvlm.steady`'s own vortex core (the schema's default fraction),
-        not ``params.wake.core_radius_fraction``, as the equilibria always have."""
+        not ``params.wake.core_radius_fraction``, as the equilibria always have. The moment
+        is reversed where ``load_method.pitching_moment`` says so; the dG/dt term is zero
+        in steady flow, whatever ``load_method.circulation_rate_term`` says."""
         wing = wing_from(params)
+        moment_sign = params.load_method.moment_sign
         cache: dict[float, tuple[float, float]] = {}
 
         def coefficients(alpha: float) -> tuple[float, float]:
@@ -112,7 +119,7 @@ class UVLMAero(AerodynamicModel):
         def loads(h: float, alpha: float, U: float) -> tuple[float, float]:
             CL, CM = coefficients(float(alpha))
             q_area = 0.5 * params.rho * U * U * wing.area
-            return CL * q_area, CM * q_area * wing.chord
+            return CL * q_area, moment_sign * CM * q_area * wing.chord
 
         return loads
 
@@ -143,7 +150,7 @@ class UVLMAero(AerodynamicModel):
             # A non-finite trial state (ValueError from Kinematics) or non-finite loads:
             # the coupled run stops and marks its output failed at this time.
             raise NonFiniteState(t, str(err)) from err
-        return self._last.lift, self._last.moment, np.zeros(0)
+        return self._last.lift, self.moment_sign * self._last.moment, np.zeros(0)
 
     def accept(self, t: float, x: np.ndarray, z: np.ndarray) -> None:
         last = self._last

@@ -459,3 +459,31 @@ properties:
           further from Theodorsen (heave at k = 0.3, 16 panels: |CL| ratio 1.074 as dt -> 0)
           than the explicit shedding with wake rows as long as the panels (1.019), whose
           time and lattice errors cancel in part (docs/first-look.md, issue 16).
+  # ---------------------------------------------------------------- deliberate load slips
+  load_method:
+    type: object
+    additionalProperties: false
+    description: >-
+      Deliberate departures of the loads from their derivation, which the readings study
+      (config/readings.yaml) sets to measure what a slip in the paper's code would change.
+      A run configuration (config file, run manifest, --set) refuses any value but the
+      default, naming the key; only the readings study's wings carry another.
+    properties:
+      pitching_moment:
+        type: string
+        enum: [as_derived, reversed]
+        default: as_derived
+        units: "1"
+        description: >-
+          Sign of the aerodynamic pitching moment about the elastic axis that the
+          structure sees, for both models: as derived, or reversed (the lift unchanged).
+      circulation_rate_term:
+        type: string
+        enum: [as_derived, omitted, reversed]
+        default: as_derived
+        units: "1"
+        description: >-
+          UVLM setting. The unsteady term rho dGamma/dt of Katz & Plotkin's pressure
+          difference (and of their induced drag): as derived, left out, or with its sign
+          reversed. It vanishes in steady flow. The strip model has no such term (its
+          apparent-mass loads come from Theodorsen's potential) and refuses another value.

@@ -2,7 +2,7 @@
 
 Per panel ``(i, j)`` the pressure jump (lower minus upper surface, Pa) is
 
-    dp = rho * [ (Q . t_c) (G_ij - G_{i-1,j}) / dc  +  (Q . t_s) dG/dy  +  dG_ij/dt ]
+    dp = rho * [ (Q . t_c) (G_ij - G_{i-1,j}) / dc  +  (Q . t_s) dG/dy  +  f dG_ij/dt ]
 
 with ``Q`` the kinematic plus wake-induced velocity at the control point (the wing's
 own induced velocity is excluded, as in K&P), ``t_c`` and ``t_s`` the panel's chordwise
@@ -11,13 +11,16 @@ difference over the time step. The spanwise derivative is the mean of the backwa
 and forward differences (zero circulation past the tip, the mirror image past the
 root). K&P print the backward difference alone; the mean is its mirror-invariant
 form, so that a half span with its image gives the same loads as the full span.
+The factor ``f`` on the unsteady term is 1 as derived; the readings study sets 0 or -1
+(``load_method.circulation_rate_term``) to measure what leaving it out or a sign slip
+in it would change. It multiplies the same term in the induced drag below.
 
 From ``dp``:
 
 - normal force ``N = sum dp dS (n . z_body)``,
 - lift ``L = sum dp dS (n . z)`` (perpendicular to the free stream, K&P's ``cos a``),
 - induced drag with leading-edge suction, K&P Eq. 13.155:
-  ``D = rho sum [ -w (G_ij - G_{i-1,j}) db + dG_ij/dt dS (n . x) ]``,
+  ``D = rho sum [ -w (G_ij - G_{i-1,j}) db + f dG_ij/dt dS (n . x) ]``,
   where ``w`` is the normal velocity induced by the wing's chordwise legs, its
   trailing-edge line and the whole wake. Because it uses Kutta--Joukowski on the bound
   vortices rather than the tilt of the normal force, the leading-edge suction is in it:
@@ -39,14 +42,16 @@ __all__ = ["panel_pressure", "integrate_loads"]
 
 def panel_pressure(gamma: np.ndarray, gamma_previous: np.ndarray, dt: float, q_velocity: np.ndarray,
                    chord_tangent: np.ndarray, span_tangent: np.ndarray, chord_length: np.ndarray,
-                   span_length: np.ndarray, rho: float, symmetric: bool) -> np.ndarray:
+                   span_length: np.ndarray, rho: float, symmetric: bool,
+                   circulation_rate_factor: float = 1.0) -> np.ndarray:
     """Pressure jump ``dp`` (Pa) on each panel, shape ``gamma.shape`` = (n_chord, n_half).
 
     ``q_velocity`` (n_chord, n_half, 3): kinematic + wake-induced velocity at the control
     points (m/s). ``gamma_previous`` is the circulation one step ``dt`` (s) earlier.
+    ``circulation_rate_factor`` (1): the factor ``f`` on the dG/dt term (module docstring).
     """
     return _panel_pressure(gamma, gamma_previous, float(dt), q_velocity, chord_tangent, span_tangent, chord_length,
-                           span_length, float(rho), bool(symmetric))
+                           span_length, float(rho), bool(symmetric), float(circulation_rate_factor))
 
 
 # Compiled: a coupled step solves twice, and on the 4 x 14 default lattice the NumPy form of
@@ -54,7 +59,7 @@ def panel_pressure(gamma: np.ndarray, gamma_previous: np.ndarray, dt: float, q_v
 # fifth of the step (issue 16, docs/performance.md "per-solve overhead").
 @numba.njit(cache=True, error_model="numpy")
 def _panel_pressure(gamma, gamma_previous, dt, q, chord_tangent, span_tangent, chord_length, span_length, rho,
-                    symmetric):
+                    symmetric, rate_factor):
     n_chord, n_half = gamma.shape
     dp = np.empty((n_chord, n_half))
     for i in range(n_chord):
@@ -72,14 +77,14 @@ def _panel_pressure(gamma, gamma_previous, dt, q, chord_tangent, span_tangent, c
             q_s = q[i, j, 0] * span_tangent[i, j, 0] + q[i, j, 1] * span_tangent[i, j, 1] \
                 + q[i, j, 2] * span_tangent[i, j, 2]
             dp[i, j] = rho * (q_c * d_chord / chord_length[i, j] + q_s * d_span / span_length[i, j]
-                              + (gamma[i, j] - gamma_previous[i, j]) / dt)
+                              + rate_factor * (gamma[i, j] - gamma_previous[i, j]) / dt)
     return dp
 
 
 def integrate_loads(dp: np.ndarray, gamma: np.ndarray, gamma_previous: np.ndarray, dt: float,
                     normal_wash: np.ndarray, normals: np.ndarray, body_z: np.ndarray, areas: np.ndarray,
                     span_length: np.ndarray, force_points: np.ndarray, moment_point: np.ndarray,
-                    rho: float, symmetric: bool) -> dict[str, float]:
+                    rho: float, symmetric: bool, circulation_rate_factor: float = 1.0) -> dict[str, float]:
     """Whole-wing loads (N and N m) from the panel pressures.
 
     ``normal_wash`` (n_chord, n_half): K&P's ``w``, normal velocity (m/s) induced at the
@@ -89,10 +94,12 @@ def integrate_loads(dp: np.ndarray, gamma: np.ndarray, gamma_previous: np.ndarra
     Returns ``lift``, ``drag``, ``normal_force`` and ``moment`` (about +y through
     ``moment_point``, positive nose up). The x-force of a panel is its drag (normal
     force tilt plus suction), the z-force its normal force's z-component.
+    ``circulation_rate_factor`` (1): the factor ``f`` on the drag's dG/dt term, the same as
+    :func:`panel_pressure`'s.
     """
     lift, drag, normal_force, moment = _integrate_loads(dp, gamma, gamma_previous, float(dt), normal_wash, normals,
                                                         body_z, areas, span_length, force_points, moment_point,
-                                                        float(rho))
+                                                        float(rho), float(circulation_rate_factor))
     factor = 2.0 if symmetric else 1.0
     return {"lift": factor * lift, "drag": factor * drag, "normal_force": factor * normal_force,
             "moment": factor * moment}
@@ -100,7 +107,7 @@ def integrate_loads(dp: np.ndarray, gamma: np.ndarray, gamma_previous: np.ndarra
 
 @numba.njit(cache=True, error_model="numpy")
 def _integrate_loads(dp, gamma, gamma_previous, dt, normal_wash, normals, body_z, areas, span_length, force_points,
-                     moment_point, rho):
+                     moment_point, rho, rate_factor):
     """The half's (or whole wing's) lift, drag, normal force and y-moment, summed panel by
     panel in row-major order."""
     lift = drag = normal_force = moment = 0.0
@@ -113,7 +120,7 @@ def _integrate_loads(dp, gamma, gamma_previous, dt, normal_wash, normals, body_z
             fz = f * normals[i, j, 2]
             d_chord = gamma[i, j] - (gamma[i - 1, j] if i > 0 else 0.0)
             drag_panel = rho * (-normal_wash[i, j] * d_chord * span_length[i, j]
-                                + (gamma[i, j] - gamma_previous[i, j]) / dt * areas[i, j] * normals[i, j, 0])
+                                + rate_factor * (gamma[i, j] - gamma_previous[i, j]) / dt * areas[i, j] * normals[i, j, 0])
             # y-moment (r x F)_y = r_z F_x - r_x F_z of the panel forces.
             moment += (force_points[i, j, 2] - moment_point[2]) * drag_panel \
                 - (force_points[i, j, 0] - moment_point[0]) * fz

@@ -388,6 +388,39 @@ class WakeSettings(_Section):
 
 
 @dataclass(frozen=True, kw_only=True)
+class LoadMethod(_Section):
+    """Deliberate departures of the loads from their derivation (schema section
+    ``load_method``), for the readings study alone: :meth:`RunConfig.from_mapping` refuses
+    any value but the default, so only a :class:`Parameters` built in Python carries one."""
+
+    _path = "load_method"
+    #: "as_derived" or "reversed": the sign of the aerodynamic pitching moment the structure sees
+    pitching_moment: str = _default("load_method.pitching_moment")
+    #: "as_derived", "omitted" or "reversed": the UVLM's rho dGamma/dt pressure term
+    circulation_rate_term: str = _default("load_method.circulation_rate_term")
+
+    @property
+    def moment_sign(self) -> float:
+        """+1 or -1: the factor on the aerodynamic pitching moment (1)."""
+        return -1.0 if self.pitching_moment == "reversed" else 1.0
+
+    @property
+    def circulation_rate_factor(self) -> float:
+        """1, 0 or -1: the factor on the rho dGamma/dt pressure term (1)."""
+        return {"as_derived": 1.0, "omitted": 0.0, "reversed": -1.0}[self.circulation_rate_term]
+
+    def refuse_departures(self) -> None:
+        """Raise ``ValueError`` naming the first key set away from its default: a run
+        configuration may not carry a deliberate slip (the readings study sets them in Python)."""
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            default = _default(f"load_method.{f.name}")
+            if value != default:
+                raise ValueError(f"config key 'load_method.{f.name}': {value!r} is for the readings study only "
+                                 f"(config/readings.yaml); a run configuration must keep {default!r}")
+
+
+@dataclass(frozen=True, kw_only=True)
 class Parameters(_Section):
     """The physical model of the wing and the numerical settings (SI units).
 
@@ -422,11 +455,11 @@ class Parameters(_Section):
     strip: StripSettings = field(default_factory=StripSettings)
     lattice: LatticeSettings = field(default_factory=LatticeSettings)
     wake: WakeSettings = field(default_factory=WakeSettings)
+    load_method: LoadMethod = field(default_factory=LoadMethod)
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        for name, cls in (("numerics", NumericalSettings), ("strip", StripSettings),
-                          ("lattice", LatticeSettings), ("wake", WakeSettings)):
+        for name, cls in _SECTIONS.items():
             if not isinstance(getattr(self, name), cls):
                 raise ValueError(f"config key '{name}': expected a {cls.__name__}, got {getattr(self, name)!r}")
         for name in ("free_rows", "max_rows"):  # unlimited rows are for the stand-alone UVLM only
@@ -490,14 +523,17 @@ class Parameters(_Section):
 
     @classmethod
     def _build(cls, full: Mapping[str, Any]) -> "Parameters":
-        sections = {"numerics": NumericalSettings, "strip": StripSettings,
-                    "lattice": LatticeSettings, "wake": WakeSettings}
-        kwargs = {k: (sections[k](**v) if k in sections else v) for k, v in full.items() if k not in RUN_KEYS}
+        kwargs = {k: (_SECTIONS[k](**v) if k in _SECTIONS else v) for k, v in full.items() if k not in RUN_KEYS}
         return cls(**kwargs)
 
     def updated(self, changes: Mapping[str, Any] | Iterable[str]) -> "Parameters":
         """A copy with dotted-key changes, e.g. ``{"k_alpha2": 300, "numerics.dt_factor": 0.5}``."""
         return Parameters.from_mapping(merge(self.to_mapping(), parse_overrides(changes)))
+
+
+#: The parameter sections and their types (schema sections of :class:`Parameters`).
+_SECTIONS = {"numerics": NumericalSettings, "strip": StripSettings, "lattice": LatticeSettings,
+             "wake": WakeSettings, "load_method": LoadMethod}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -564,13 +600,17 @@ class RunConfig(_Section):
 
     @classmethod
     def from_mapping(cls, mapping: Mapping[str, Any]) -> "RunConfig":
-        """From a (possibly partial) config mapping; missing keys take their defaults."""
+        """From a (possibly partial) config mapping; missing keys take their defaults.
+        Refuses a ``load_method`` away from its defaults (:meth:`LoadMethod.refuse_departures`):
+        config files, run manifests and ``--set`` all come through here."""
         full = merge(default_mapping(), validate_mapping(mapping))
+        parameters = Parameters._build(full)
+        parameters.load_method.refuse_departures()
         return cls(
             U=full["U"], t_end=full["t_end"], aero=full["aero"],
             initial_state=InitialCondition(**full["initial_state"]),
             gust=GustSettings(**full["gust"]),
-            parameters=Parameters._build(full),
+            parameters=parameters,
         )
 
     @classmethod

@@ -184,12 +184,15 @@ class UnsteadyVLM:
     external_velocity : callable, optional
         ``(points, t) -> velocity`` added to the free stream at control points and wake
         nodes (a gust).
+    circulation_rate_factor : float
+        Factor on the ``rho dG/dt`` term of the pressure difference and the induced drag
+        (:mod:`solver.loads`): 1 as derived (default), 0 left out, -1 reversed.
     """
 
     def __init__(self, wing: RectangularWing, *, U: float, dt: float, rho: float = 1.225,
                  pivot: float | None = None, moment_point: float | None = None,
                  wake: WakeSettings | None = None, core_radius: float | None = None,
-                 external_velocity: ExternalVelocity | None = None):
+                 external_velocity: ExternalVelocity | None = None, circulation_rate_factor: float = 1.0):
         if not isinstance(wing, RectangularWing):
             raise ValueError(f"wing must be a RectangularWing, got {type(wing).__name__}")
         self.wing = wing
@@ -209,6 +212,10 @@ class UnsteadyVLM:
         self.core_radius = (self.settings.core_radius(wing.smallest_panel_side) if core_radius is None
                             else float(core_radius))
         self.external_velocity = external_velocity
+        if circulation_rate_factor not in (1.0, 0.0, -1.0):
+            raise ValueError(f"circulation_rate_factor must be 1 (as derived), 0 (left out) or -1 (reversed), "
+                             f"got {circulation_rate_factor!r}")
+        self.circulation_rate_factor = float(circulation_rate_factor)
         self.symmetric = wing.symmetric
 
         # Body-frame geometry that the rigid motion only rotates and translates.
@@ -347,12 +354,13 @@ class UnsteadyVLM:
             raise ValueError(f"rate_interval must be a finite time > 0 s (since the last accepted state); "
                              f"got {rate_interval!r}")
         dp = panel_pressure(gamma, gamma_previous, interval, q, pl.chord_tangent, pl.span_tangent,
-                            self._chord_length, self._span_length, self.rho, self.symmetric)
+                            self._chord_length, self._span_length, self.rho, self.symmetric,
+                            self.circulation_rate_factor)
         wash = (self._trailing_wash @ gamma.ravel()).reshape(gamma.shape) \
             + np.einsum("ijk,ijk->ij", wake_velocity, pl.normals)
         totals = integrate_loads(dp, gamma, gamma_previous, interval, wash, pl.normals, pl.body_z,
                                  self.wing.areas, self._span_length, pl.force_points, pl.moment_point,
-                                 self.rho, self.symmetric)
+                                 self.rho, self.symmetric, self.circulation_rate_factor)
         if not (np.all(np.isfinite(gamma)) and all(math.isfinite(v) for v in totals.values())):
             raise SolutionDiverged(self.step, t, "non-finite circulation or loads "
                                    f"(max |velocity| at the control points = {np.max(np.abs(q)):.3g} m/s)")
