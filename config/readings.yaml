@@ -1,10 +1,11 @@
-# Readings of the paper's unstated or ambiguous choices (issue 14), for the sensitivity study:
+# Readings of the paper's unstated or ambiguous choices, for the sensitivity study:
 #   python -m analysis sensitivity-reading --readings config/readings.yaml --reading NAME --aero uvlm --out F.nc
 #   snakemake --cores 2 sensitivity            (every reading x model, then results/analysis/sensitivity.nc)
 # Schema: analysis/paper/readings.schema.yaml (every key, its unit and meaning). Each reading is a named set
 # of changes to the run configuration (dotted keys of solver/config.schema.yaml). Before anything is
 # computed, x_ea is recalibrated so that the reading's static divergence speed is
-# target_divergence_speed (R1), so every reading honours R1 and differs in what comes after it.
+# target_divergence_speed (R1), so every reading honours R1 and differs in what comes after it;
+# a reading with elastic_axis: held keeps the axis its changes give, and its U_s is measured.
 target_divergence_speed: 19.0      # m/s, R1
 # Speeds of the equilibria grid (m/s): they must bracket every reading's Hopf and restabilisation
 # speeds (and a flutter of the trivial branch below U_s, which no damping brings at ~13 m/s), and hold the two speeds whose static points the paper gives (22 m/s, R3; 32 m/s, R8).
@@ -54,6 +55,35 @@ readings:
   - name: plunge-mass-wing
     question: "m_W as the plunging mass (m_T = m_W: the supports do not plunge)"
     changes: {m_total: 2.049}
+  # -- the plunge spring: Table 1 gives k_h0 alone; a cubic term k_h2 h^3 (N) stiffens the
+  # spring by k_h2 h^2 against k_h0 = 2844.4 N/m. At the LCO's plunge amplitudes
+  # (0.005-0.02 m) that is 0.01-0.14 % of k_h0 at 1e4 N/m3, 0.9-14 % at 1e6, 9-140 % at 1e7
+  # and 0.9-14 times k_h0 at 1e8. The trivial branch, and so the calibrated x_ea, is the same.
+  - name: k_h2-1e4
+    question: "a cubic plunge spring k_h2 = 1e4 N/m3 (negligible: k_h2 h^2 <= 0.14 % of k_h0 up to |h| = 0.02 m)"
+    changes: {k_h2: 1.0e+4}
+  - name: k_h2-1e6
+    question: "a cubic plunge spring k_h2 = 1e6 N/m3 (k_h2 h^2 = 0.9-14 % of k_h0 for |h| = 0.005-0.02 m)"
+    changes: {k_h2: 1.0e+6}
+  - name: k_h2-1e7
+    question: "a cubic plunge spring k_h2 = 1e7 N/m3 (k_h2 h^2 = 9-141 % of k_h0 for |h| = 0.005-0.02 m)"
+    changes: {k_h2: 1.0e+7}
+  - name: k_h2-1e8
+    question: "a cubic plunge spring k_h2 = 1e8 N/m3 (strong: k_h2 h^2 = 0.9-14 times k_h0 for |h| = 0.005-0.02 m)"
+    changes: {k_h2: 1.0e+8}
+  # -- a slip in the loads (solver key load_method, which only this study may set)
+  - name: rig-axis-moment-reversed
+    question: "the NATA rig's own axis (0.1577 c, reference_axis) with the aerodynamic moment's sign reversed, as a sign slip in the paper's code would give: the axis not recalibrated, since 0.1577 c mirrors the calibrated 0.3175 c about this lattice's aerodynamic centre 0.2375 c"
+    changes: {x_ea: 0.042566, load_method.pitching_moment: reversed}
+    elastic_axis: held
+  - name: dgamma-dt-omitted
+    question: "the unsteady term rho dGamma/dt of the UVLM's pressure difference left out"
+    changes: {load_method.circulation_rate_term: omitted}
+    models: [uvlm]
+  - name: dgamma-dt-reversed
+    question: "the unsteady term rho dGamma/dt of the UVLM's pressure difference with its sign reversed (a slip PteraSoftware once carried)"
+    changes: {load_method.circulation_rate_term: reversed}
+    models: [uvlm]
   # -- damping
   - name: no-damping
     question: "no structural damping (c_h = c_alpha = 0)"

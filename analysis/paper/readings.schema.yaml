@@ -1,5 +1,5 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
-title: Readings of the paper's unstated choices (the sensitivity study, issue 14)
+title: Readings of the paper's unstated choices (the sensitivity study)
 description: >
   A readings file (config/readings.yaml): the speeds and the target of the elastic-axis
   calibration, and a list of named readings, each a set of changes to the run configuration.
@@ -46,7 +46,14 @@ properties:
           description: >
             Dotted config keys of solver/config.schema.yaml and their values (e.g. {rho: 0.8,
             lattice.n_span: 28}), applied to the default configuration before x_ea is recalibrated.
+            Only here may load_method keys (the loads' deliberate slips) leave their defaults.
           type: object
+        elastic_axis:
+          description: >
+            calibrated (default): x_ea is recalibrated so that the reading diverges at
+            target_divergence_speed. held: x_ea stays as the changes (or the default) give it,
+            and the divergence speed is measured.
+          enum: [calibrated, held]
         inertia:
           description: >
             How x_alpha and I_alpha follow the recalibrated axis. as_given (default): Table 1's values

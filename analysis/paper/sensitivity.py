@@ -7,6 +7,8 @@ schema ``analysis/paper/readings.schema.yaml``). For each reading and aerodynami
 1. the changes are applied to the default configuration;
 2. the elastic axis ``x_ea`` is recalibrated so that the static divergence speed is the
    target (R1, 19 m/s), so every reading honours R1 (:func:`calibrate_elastic_axis`);
+   a reading with ``elastic_axis: held`` keeps the axis its changes give instead, and
+   its divergence speed is a measurement;
 3. with ``inertia: cg_held`` the CG stays where Table 1 puts it relative to the rig's
    axis while the axis moves, so ``x_alpha`` follows (and ``cg_held_parallel_axis`` moves
    ``I_alpha`` too, by the parallel-axis theorem with the wing mass);
@@ -67,6 +69,8 @@ class Reading:
     changes: Mapping[str, Any] = field(default_factory=dict)
     inertia: str = "as_given"
     models: tuple[str, ...] = ("strip", "uvlm")
+    #: "calibrated" (x_ea recalibrated to the study's divergence speed) or "held" (as ``changes`` give it)
+    elastic_axis: str = "calibrated"
 
 
 @dataclass(frozen=True)
@@ -111,7 +115,8 @@ def load_readings(path: str | Path) -> ReadingsFile:
     readings = []
     for i, item in enumerate(mapping["readings"]):
         reading = Reading(name=item["name"], question=item["question"], changes=dict(item["changes"]),
-                          inertia=item.get("inertia", "as_given"), models=tuple(item.get("models", ("strip", "uvlm"))))
+                          inertia=item.get("inertia", "as_given"), models=tuple(item.get("models", ("strip", "uvlm"))),
+                          elastic_axis=item.get("elastic_axis", "calibrated"))
         try:
             Parameters().updated(reading.changes)
         except ValueError as err:
@@ -160,11 +165,15 @@ def calibrate_elastic_axis(params: Parameters, aero: str, divergence_speed: floa
 
 def reading_parameters(reading: Reading, aero: str, study: ReadingsFile) -> Parameters:
     """The reading's wing: the default configuration with its changes, ``x_ea`` recalibrated to
-    the study's divergence speed and the inertia rule applied (module docstring)."""
+    the study's divergence speed (unless the reading holds it) and the inertia rule applied
+    (module docstring)."""
     params = Parameters().updated(reading.changes)
-    # Rounded to 1e-12 m (far below the calibration's own 1e-9 m) so that the stored value
-    # rebuilds the same wing; x_alpha below is computed from the rounded axis.
-    x_ea = round(calibrate_elastic_axis(params, aero, study.target_divergence_speed), 12)
+    if reading.elastic_axis == "held":
+        x_ea = params.x_ea
+    else:
+        # Rounded to 1e-12 m (far below the calibration's own 1e-9 m) so that the stored value
+        # rebuilds the same wing; x_alpha below is computed from the rounded axis.
+        x_ea = round(calibrate_elastic_axis(params, aero, study.target_divergence_speed), 12)
     changes: dict[str, float] = {"x_ea": x_ea}
     if reading.inertia != "as_given":
         b, reference = params.semi_chord, float(study.reference_axis)
@@ -237,6 +246,7 @@ def reading_dataset(reading: Reading, aero: str, study: ReadingsFile, *, tol: fl
                             "model": ((), aero, {"long_name": "aerodynamic model"})})
     ds.attrs.update(provenance(parameters={"aero": aero, "reading": reading.name, "question": reading.question,
                                            "changes": dict(reading.changes), "inertia": reading.inertia,
+                                           "elastic_axis": reading.elastic_axis,
                                            "target_divergence_speed": study.target_divergence_speed,
                                            "speeds": list(speeds), "tol": tol, **params.to_mapping()},
                                 command=command))

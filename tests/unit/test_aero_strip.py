@@ -128,10 +128,12 @@ def test_gust_terms_in_the_loads():
     np.testing.assert_allclose([lift, moment], theodorsen_loads(p, V, V_rate, x, z, q_ddot), rtol=1e-12)
 
 
-def test_state_matrix_is_the_jacobian_of_the_coupled_right_hand_side():
+@pytest.mark.parametrize("pitching_moment", ["as_derived", "reversed"])
+def test_state_matrix_is_the_jacobian_of_the_coupled_right_hand_side(pitching_moment):
     """Central differences with eps = 1e-6 are exact for the linear part; the cubic spring
-    contributes k_alpha2 eps^2 ~ 5e-10, far below the 1e-7 tolerance."""
-    p = Parameters()
+    contributes k_alpha2 eps^2 ~ 5e-10, far below the 1e-7 tolerance. With the moment
+    reversed too: the two share the reversal of the apparent-mass moment."""
+    p = Parameters().updated({"load_method.pitching_moment": pitching_moment})
     model = WagnerStrip(p, U=U)
     structure = Structure(p)
 
@@ -181,3 +183,31 @@ def test_steady_loads_and_states_at_rest_are_the_closed_form():
         z = WagnerStrip(p, U=speed).states_at_rest(0.0, x)
         # Newton from z = 0 on a linear rate: exact to its stopping test (1e-14 relative)
         assert z == pytest.approx(speed * alpha / np.array(JONES_B), rel=1e-12)
+
+
+@pytest.mark.parametrize("x_ea_chords", [0.158, 0.3175])
+def test_a_reversed_moment_is_theodorsen_s_moment_reversed_and_leaves_the_lift(x_ea_chords):
+    """load_method.pitching_moment = reversed: the structure sees minus Theodorsen's moment
+    (apparent mass included) at the accelerations that Eq. 4 gives with the returned loads,
+    and Theodorsen's lift there; the steady loads are (L, -M) exactly. Round-off: 1e-12."""
+    p = Parameters(x_ea=x_ea_chords * 0.27)
+    reversed_p = p.updated({"load_method.pitching_moment": "reversed"})
+    model = WagnerStrip(reversed_p, U=U)
+    structure = Structure(reversed_p)
+    for _ in range(5):
+        x = RNG.normal(size=4) * [0.01, 0.1, 0.05, 0.5]
+        z = RNG.normal(size=2) * 0.5
+        lift, moment, dz = model.loads(0.3, x, z)
+        q_ddot = structure.rhs(x, lift, moment)[[1, 3]]
+        lift_expected, moment_expected = theodorsen_loads(p, U, 0.0, x, z, q_ddot)
+        np.testing.assert_allclose([lift, -moment], [lift_expected, moment_expected], rtol=1e-12,
+                                   atol=1e-12 * abs(lift))
+        np.testing.assert_array_equal(dz, WagnerStrip(p, U=U).loads(0.3, x, z)[2])  # the lag states see no moment
+    derived, slipped = WagnerStrip.steady_loads(p)(0.0, 0.05, U), WagnerStrip.steady_loads(reversed_p)(0.0, 0.05, U)
+    assert slipped == (derived[0], -derived[1]) and derived[1] != 0
+
+
+def test_the_strip_model_refuses_a_dgamma_dt_slip_it_has_no_term_for():
+    p = Parameters().updated({"load_method.circulation_rate_term": "reversed"})
+    with pytest.raises(ValueError, match="'load_method.circulation_rate_term'.*UVLM only"):
+        WagnerStrip(p, U=U)

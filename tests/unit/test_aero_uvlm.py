@@ -107,3 +107,31 @@ def test_uvlm_at_rest_has_no_continuous_states_and_settles_in_its_full_wake():
         model.accept(t, x, z)
     assert model.get_state()["wake_gamma"].shape[0] == 12
     assert UVLMAero.mirror_lower_spectra and UVLMAero.config_sections == ("lattice", "wake")
+
+
+def test_a_reversed_moment_is_the_uvlm_s_moment_with_its_sign_reversed_and_the_same_lift():
+    """load_method.pitching_moment = reversed: at the same trial states the coupled model
+    returns the same lift and exactly minus the moment (the UVLM's loads do not depend on
+    the accelerations, so the reversal is exact); the steady loads likewise."""
+    params = Parameters()
+    reversed_params = params.updated({"load_method.pitching_moment": "reversed"})
+    models = [UVLMAero(p, U=20.0) for p in (params, reversed_params)]
+    for step in range(5):
+        t = step * models[0].dt
+        x = np.array([0.001 * step, 0.01, 0.02 + 0.005 * step, 0.1])
+        (lift, moment, _), (lift_r, moment_r, _) = (model.loads(t, x, np.zeros(0)) for model in models)
+        assert lift_r == lift and moment_r == -moment and moment != 0
+        for model in models:
+            model.accept(t, x, np.zeros(0))
+    derived = UVLMAero.steady_loads(params)(0.0, 0.05, 20.0)
+    assert UVLMAero.steady_loads(reversed_params)(0.0, 0.05, 20.0) == (derived[0], -derived[1])
+
+
+@pytest.mark.parametrize("term", ["omitted", "reversed"])
+def test_the_dgamma_dt_slip_leaves_the_steady_loads(term):
+    """The dG/dt term vanishes in steady flow: the steady loads (and so the calibrated
+    axis and the static branches) are the same whatever load_method.circulation_rate_term says."""
+    params = Parameters()
+    slipped = params.updated({"load_method.circulation_rate_term": term})
+    assert UVLMAero.steady_loads(slipped)(0.0, 0.05, 20.0) == UVLMAero.steady_loads(params)(0.0, 0.05, 20.0)
+    assert UVLMAero(slipped, U=20.0).vlm.circulation_rate_factor == {"omitted": 0.0, "reversed": -1.0}[term]

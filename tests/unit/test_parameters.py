@@ -16,6 +16,7 @@ from solver.parameters import (
     config_schema,
     default_config_yaml,
     default_mapping,
+    load_manifest,
     load_yaml,
     parse_overrides,
     parse_scalar,
@@ -174,3 +175,39 @@ def test_one_wake_settings_type_with_the_schema_defaults():
     vlm = UnsteadyVLM(wing, U=20.0, dt=0.001, wake=settings)
     assert vlm.core_radius == 0.1 * wing.smallest_panel_side
     assert UnsteadyVLM(wing, U=20.0, dt=0.001, wake=settings, core_radius=0.002).core_radius == 0.002
+
+
+@pytest.mark.parametrize("key, value", [("load_method.pitching_moment", "reversed"),
+                                        ("load_method.circulation_rate_term", "omitted"),
+                                        ("load_method.circulation_rate_term", "reversed")])
+def test_a_run_configuration_refuses_a_load_slip_naming_the_key(tmp_path, capsys, key, value):
+    """The load slips are the readings study's alone: a config file, --set, a run manifest
+    and `python -m solver simulate` refuse them, naming the key, before any run starts;
+    Parameters built in Python (the study's way) carry them."""
+    section, name = key.split(".")
+    with pytest.raises(ValueError, match=f"'{key}'.*readings study"):
+        RunConfig.load(None, [f"{key}={value}"])
+    config = tmp_path / "slip.yaml"
+    config.write_text(f"{section}:\n  {name}: {value}\n", encoding="utf-8")
+    with pytest.raises(ValueError, match=f"'{key}'"):
+        RunConfig.load(config)
+    manifest = tmp_path / "manifest.yaml"
+    manifest.write_text(f"runs:\n  a:\n    {section}:\n      {name}: {value}\n", encoding="utf-8")
+    with pytest.raises(ValueError, match=f"run 'a'.*'{key}'"):
+        load_manifest(manifest)
+    from solver.__main__ import main
+    out = tmp_path / "run.nc"
+    assert main(["simulate", "--config", str(config), "--aero", "strip", "--t-end", "0.01", "--out", str(out)]) != 0
+    assert key in capsys.readouterr().err and not out.exists()
+    assert getattr(Parameters().updated({key: value}).load_method, name) == value
+
+
+def test_the_load_slips_default_to_the_derived_loads_and_their_factors():
+    method = Parameters().load_method
+    assert (method.pitching_moment, method.circulation_rate_term) == ("as_derived", "as_derived")
+    assert (method.moment_sign, method.circulation_rate_factor) == (1.0, 1.0)
+    slipped = Parameters().updated({"load_method.pitching_moment": "reversed",
+                                    "load_method.circulation_rate_term": "omitted"}).load_method
+    assert (slipped.moment_sign, slipped.circulation_rate_factor) == (-1.0, 0.0)
+    with pytest.raises(ValueError, match="'load_method.circulation_rate_term'.*as_derived, omitted, reversed"):
+        Parameters().updated({"load_method.circulation_rate_term": "halved"})

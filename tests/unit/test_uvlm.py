@@ -161,3 +161,49 @@ def test_newest_row_in_the_system_solves_the_dense_system(shed_weight):
     # the newest row's circulation moves towards the new trailing-edge value by w
     newest = vlm.newest_row_circulation(sol)
     np.testing.assert_allclose(newest, gamma_w[0] + shed_weight * (sol.gamma[-1] - gamma_w[0]), rtol=0, atol=0)
+
+
+def test_the_dgamma_dt_factor_changes_that_term_alone():
+    """circulation_rate_factor 1, 0, -1 on the same prescribed pitching: the circulations
+    (bound and shed) are the same bit for bit, since the factor enters the loads only; the
+    pressures differ by exactly the factor times rho dG/dt (round-off, 1e-12 of the largest
+    pressure), and the lift is linear in the factor. The term itself is a million times
+    that tolerance here (a 5 Hz pitching), so the check could fail."""
+    wing = RectangularWing(0.27, 1.3, 4, 12)
+    dt, rho = 0.27 / 80, 1.225
+    steppers = {f: UnsteadyVLM(wing, U=20.0, dt=dt, rho=rho, circulation_rate_factor=f) for f in (1.0, 0.0, -1.0)}
+    for step in range(20):
+        t = step * dt
+        kin = Kinematics(*pitching(t))
+        rate = rho * (steppers[0.0].solve(t, kin).gamma - steppers[0.0].gamma_previous) / dt
+        sols = {f: vlm.solve(t, kin) for f, vlm in steppers.items()}
+        for f, sol in sols.items():
+            assert np.array_equal(sol.gamma, sols[0.0].gamma)
+            scale = np.max(np.abs(sols[1.0].pressure))
+            np.testing.assert_allclose(sol.pressure - sols[0.0].pressure, f * rate, rtol=0, atol=1e-12 * scale)
+        assert abs(sols[1.0].lift + sols[-1.0].lift - 2 * sols[0.0].lift) <= 1e-12 * abs(sols[1.0].lift)
+        if step > 0:
+            assert np.max(np.abs(rate)) > 1e-6 * scale  # far above the round-off tolerance
+        for vlm, sol in zip(steppers.values(), sols.values()):
+            vlm.advance(sol)
+    with pytest.raises(ValueError, match="circulation_rate_factor"):
+        UnsteadyVLM(wing, U=20.0, dt=dt, circulation_rate_factor=0.5)
+
+
+def test_the_dgamma_dt_term_vanishes_for_a_wing_held_still():
+    """A wing held at a fixed pitch sheds less and less as its wake grows: dG/dt decays,
+    and with it the difference the factor makes (the steady loads do not see the term).
+    After 200 steps (50 chords of wake) the lifts with the term reversed and as derived
+    agree to 1 % of the difference they had at the first step after the start."""
+    wing = RectangularWing(0.27, 1.3, 4, 12)
+    dt = 0.27 / 80
+    steppers = [UnsteadyVLM(wing, U=20.0, dt=dt, circulation_rate_factor=f, wake=WakeSettings(max_rows=400))
+                for f in (1.0, -1.0)]
+    kin = Kinematics(alpha=0.05)
+    differences = []
+    for step in range(200):
+        sols = [vlm.solve(step * dt, kin) for vlm in steppers]
+        differences.append(abs(sols[0].lift - sols[1].lift))
+        for vlm, sol in zip(steppers, sols):
+            vlm.advance(sol)
+    assert differences[1] > 0 and differences[-1] < 0.01 * differences[1]
