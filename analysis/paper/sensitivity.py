@@ -138,7 +138,8 @@ def pitch_stiffness_line(params: Parameters, aero: str, U: float) -> tuple[float
     """``(dM/dalpha about the configured axis, dL/dalpha)`` of the steady wing at ``U`` (N m/rad, N/rad).
 
     The aerodynamic pitch stiffness about any other axis ``x`` follows exactly, since a
-    moment moves with its force: ``dM_x/dalpha = dM/dalpha + dL/dalpha (x - x_ea)``."""
+    moment moves with its force: ``dM_x/dalpha = dM/dalpha + s dL/dalpha (x - x_ea)``, with
+    ``s = -1`` where ``load_method.pitching_moment`` reverses the moment, else 1."""
     lift, moment = aero_model_type(aero).steady_loads(params)(0.0, _PROBE_ALPHA, U)
     return moment / _PROBE_ALPHA, lift / _PROBE_ALPHA
 
@@ -156,7 +157,7 @@ def calibrate_elastic_axis(params: Parameters, aero: str, divergence_speed: floa
     slope_moment, slope_lift = pitch_stiffness_line(params, aero, divergence_speed)
     if not slope_lift > 0:
         raise ValueError(f"the {aero} wing has no positive lift slope ({slope_lift:.4g} N/rad); cannot calibrate x_ea")
-    x_ea = params.x_ea + (params.k_alpha0 - slope_moment) / slope_lift
+    x_ea = params.x_ea + params.load_method.moment_sign * (params.k_alpha0 - slope_moment) / slope_lift
     if not 0.0 <= x_ea <= params.chord:
         raise ValueError(f"divergence speed {divergence_speed} m/s needs x_ea = {x_ea:.4g} m with the {aero} model, "
                          f"outside the chord [0, {params.chord}] m")

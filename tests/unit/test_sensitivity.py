@@ -16,6 +16,7 @@ from analysis.paper.sensitivity import (
     collect,
     draw,
     load_readings,
+    pitch_stiffness_line,
     reading_dataset,
     reading_parameters,
     table_markdown,
@@ -41,6 +42,23 @@ def test_the_shipped_readings_file_is_valid_and_covers_the_issue_s_choices():
     # load magnitude, inertial coupling, damping and numerics each have at least one reading
     assert {"half-loads", "half-span-1.3", "load-factor-0.675", "cg-held", "cg-held-parallel-axis",
             "plunge-mass-wing", "no-damping", "lattice-8x28", "wake-frozen", "dt-1"} <= names
+    # the cubic plunge spring, the rig's axis with the moment reversed, the dGamma/dt slips
+    assert {"k_h2-1e4", "k_h2-1e8", "rig-axis-moment-reversed", "dgamma-dt-omitted", "dgamma-dt-reversed"} <= names
+
+
+def test_every_shipped_reading_builds_each_of_its_models():
+    """A reading lists only models that take its changes (the strip model refuses a dGamma/dt
+    slip), so no job of the study fails on its configuration; the rig's axis is held."""
+    from solver.coupled import aero_model_type
+
+    study = load_readings(READINGS)
+    for reading in study.readings:
+        params = Parameters().updated(reading.changes)
+        for model in reading.models:
+            aero_model_type(model)(params, U=study.target_divergence_speed)
+    rig = study.reading("rig-axis-moment-reversed")
+    assert rig.elastic_axis == "held" and rig.changes["x_ea"] == study.reference_axis
+    assert [r.name for r in study.readings if r.elastic_axis == "held"] == ["rig-axis-moment-reversed"]
 
 
 @pytest.mark.parametrize("text, words", [
@@ -58,6 +76,10 @@ def test_the_shipped_readings_file_is_valid_and_covers_the_issue_s_choices():
      ["readings.0", "extra"]),
     ("target_divergence_speed: 19\nspeeds: [20, 22]\nreadings: [{name: a, question: q, changes: {}},"
      " {name: a, question: r, changes: {}}]", ["unique"]),
+    ("target_divergence_speed: 19\nspeeds: [20, 22]\nreadings: [{name: a, question: q, changes: {}, elastic_axis: fixed}]",
+     ["readings.0.elastic_axis", "fixed"]),
+    ("target_divergence_speed: 19\nspeeds: [20, 22]\nreadings: [{name: a, question: q,"
+     " changes: {load_method.pitching_moment: backwards}}]", ["readings[0] (a)", "load_method.pitching_moment"]),
 ])
 def test_a_bad_readings_file_is_refused_naming_the_key(tmp_path, text, words):
     with pytest.raises(ValueError) as err:
@@ -114,6 +136,22 @@ def test_cg_held_keeps_the_centre_of_gravity_and_the_parallel_axis_keeps_the_ine
     assert held.I_alpha == table1.I_alpha
     assert moved.x_alpha == held.x_alpha
     assert moved.I_alpha - moved.m_wing * (moved.x_alpha * b) ** 2 == pytest.approx(I_cg, abs=1e-15)
+
+
+def test_a_held_axis_is_kept_and_a_reversed_moment_calibrates_to_the_mirror_axis():
+    """elastic_axis: held keeps the x_ea the changes give. With the moment reversed the
+    aerodynamic pitch stiffness about x is -(x - x_ac) dL/dalpha, so the axis that diverges
+    at U_s is the calibrated one mirrored about the aerodynamic centre x_ac (where
+    dM/dalpha = 0), exactly (the stiffness is linear in the axis; round-off 1e-12 m)."""
+    study, table1 = _study(), Parameters()
+    held = Reading("held", "q", {"x_ea": 0.042566, "load_method.pitching_moment": "reversed"}, elastic_axis="held")
+    assert reading_parameters(held, "strip", study).x_ea == 0.042566
+    reversed_moment = table1.updated({"load_method.pitching_moment": "reversed"})
+    for aero in ("strip", "uvlm"):
+        slope_moment, slope_lift = pitch_stiffness_line(table1, aero, 19.0)
+        centre = table1.x_ea - slope_moment / slope_lift
+        mirrored = 2 * centre - calibrate_elastic_axis(table1, aero, 19.0)
+        assert calibrate_elastic_axis(reversed_moment, aero, 19.0) == pytest.approx(mirrored, abs=1e-12)
 
 
 @pytest.fixture(scope="module")
