@@ -8,8 +8,10 @@
 # a reading with elastic_axis: held keeps the axis its changes give, and its U_s is measured.
 target_divergence_speed: 19.0      # m/s, R1
 # Speeds of the equilibria grid (m/s): they must bracket every reading's Hopf and restabilisation
-# speeds (and a flutter of the trivial branch below U_s, which no damping brings at ~13 m/s), and hold the two speeds whose static points the paper gives (22 m/s, R3; 32 m/s, R8).
-speeds: [8.0, 12.0, 16.0, 18.0, 20.0, 21.0, 22.0, 23.0, 24.0, 26.0, 28.0, 30.0, 32.0, 34.0, 36.0, 38.0, 40.0, 44.0, 50.0]
+# speeds (and a flutter of the trivial branch below U_s, which no damping brings at ~13 m/s and
+# the rig's axis with the moment reversed at a few m/s), and hold the two speeds whose static
+# points the paper gives (22 m/s, R3; 32 m/s, R8).
+speeds: [2.0, 4.0, 8.0, 12.0, 16.0, 18.0, 20.0, 21.0, 22.0, 23.0, 24.0, 26.0, 28.0, 30.0, 32.0, 34.0, 36.0, 38.0, 40.0, 44.0, 50.0]
 # Where Table 1's x_alpha and I_alpha were measured: the NATA rig's elastic axis (Ko, Kurdila &
 # Strganac's a = -0.6847, i.e. 0.15765 c from the leading edge). With it, x_alpha = 0.331 puts the
 # CG at 0.08727 m from the leading edge, the rig's 0.0873 m: Table 1 is that rig's data.
