@@ -492,6 +492,18 @@ def collect(paths: Sequence[str | Path]) -> xr.Dataset:
         raise ValueError("no readings-study datasets given")
     expanded = [p.expand_dims(["reading", "model"]) for p in parts]
     ds = xr.combine_by_coords([p.drop_attrs() for p in expanded], combine_attrs="drop")
+    for name in ds.variables:  # the stacking drops every attribute: the units and long names back
+        for part in parts:
+            if name in part.variables:
+                ds[name].attrs.update(part[name].attrs)
+                break
+    if "period_doubling_outcome" in ds:
+        # A pair not in the study (a UVLM-only reading's strip model) is not_computed, not the
+        # fill value the stacking gives it.
+        absent = ~np.isfinite(ds["x_ea"])
+        ds["period_doubling_outcome"] = ds["period_doubling_outcome"].where(
+            ~absent, DOUBLING_OUTCOMES["not_computed"]).astype(np.int8)
+        ds["period_doubling_note"] = ds["period_doubling_note"].where(~absent, "not in the study")
     questions = {str(p.reading.values): p.attrs.get("question", "") for p in parts}
     ds["question"] = ("reading", [questions[str(r)] for r in ds.reading.values],
                       {"long_name": "the choice each reading answers"})
