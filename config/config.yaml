@@ -121,3 +121,10 @@ wake:
   lump_ratio: 0.3
   # UVLM setting. Weight w of the current step's trailing-edge circulation in the newest wake row's, (1 - w) G_TE(t_n) + w G_TE(t_n+1): 0 is Katz & Plotkin's explicit shedding, 0.5 trapezoidal, 1 fully implicit (w > 0 solves the newest row with the wing, a rank n_span update of the factored matrix). Default 0 because in the 2-D verification against Theodorsen the explicit shedding with wake rows as long as the panels lies closer than the dt -> 0 limit that w > 0 converges to (docs/studies/first-look.md). Valid: [0, 1].
   shed_weight: 0.0
+
+# load_method: Deliberate departures of the loads from their derivation, which the readings study (config/readings.yaml) sets to measure what a slip in the paper's code would change. A run configuration (config file, run manifest, --set) refuses any value but the default, naming the key; only the readings study's wings carry another.
+load_method:
+  # Sign of the aerodynamic pitching moment about the elastic axis that the structure sees, for both models: as derived, or reversed (the lift unchanged). Valid: one of as_derived, reversed.
+  pitching_moment: as_derived
+  # UVLM setting. The unsteady term rho dGamma/dt of Katz & Plotkin's pressure difference (and of their induced drag): as derived, left out, or with its sign reversed. It vanishes in steady flow. The strip model has no such term (its apparent-mass loads come from Theodorsen's potential) and refuses another value. Valid: one of as_derived, omitted, reversed.
+  circulation_rate_term: as_derived

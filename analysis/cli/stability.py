@@ -37,6 +37,7 @@ from ..dynamics.models import VectorState
 from ..stability.periodic import FlowPeriodMap, approach_orbit, continue_with_halving, locate_period_doubling, shoot
 from ..wing.equilibria import wing_branches
 from ..wing.orbits import (
+    WING_PD_ORBIT_TOL,
     continue_wing_orbit,
     continue_wing_orbit_to,
     locate_wing_period_doubling,
@@ -45,15 +46,6 @@ from ..wing.orbits import (
     wing_period_two,
 )
 from ..wing.stability import locate_wing_bifurcations, wing_crossing, wing_equilibria, wing_spectrum
-
-#: Shooting tolerance (scaled max-norm residual) of the orbits continued by ``floquet --pd``
-#: for the wing. Measured on the strip wing at 19.66 m/s (benchmarks/floquet_cost.py
-#: --tol-scan, docs/studies/stability-cost.md, "Floquet and Benettin"): the most negative
-#: multiplier moves by about 0.4 x the residual, and d mu / dU ~ -1 per m/s there (UVLM
-#: -1.2), so a residual of 1e-5 moves the located speed by ~4e-6 m/s, far inside the 0.01 m/s
-#: tolerance (Brent stops at a quarter of it). Newton-Picard's residuals fall by ~1e-3 an
-#: iteration, so 1e-5 instead of 1e-9 saves about one iteration in three.
-WING_PD_ORBIT_TOL = 1e-5
 
 #: (branch, eigenvalue kind, direction) of each ``stability --locate`` target.
 LOCATE = {
