@@ -58,7 +58,7 @@ sweeps:
     t_end: 20.0
     long_runs:                # next to U_s and U_H the response settles slowly: outcome runs to 600 s, stopped once settled (R9, R10)
       U: [19.0, 21.0]
-      t_end: 600.0            # s; measured: settled at 489 s (19 m/s) and 81 s (21 m/s)
+      t_end: 600.0            # s; measured (no gust): stopped at 86 s on its exponential approach (19 m/s; 489 s without it) and 81 s (21 m/s)
     settle_stop: true         # stop settled runs early (not the gust cases: Figs. 13-16)
   stiffness:                  # Figs. 17-19; k_alpha2 in N m/rad^3
     U: [22.0, 24.0]

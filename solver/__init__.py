@@ -21,7 +21,9 @@ Modules, one concern each (lowest layer first):
 - :mod:`solver.aero_uvlm`   the UVLM behind that interface
 - :mod:`solver.coupled`     structure + model as one system: the model registry, runs, states,
   checkpoints
-- :mod:`solver.settling`    the early stop of a settled run
+- :mod:`solver.damping`     the slowest modes of a record: rates, frequencies, the limit it
+  tends to (matrix pencil + variable projection; shared with :mod:`analysis`)
+- :mod:`solver.settling`    the early stop of a settled run (or of a measured exponential approach)
 - :mod:`solver.calibration` static divergence and the calibrations of x_ea and the density
 - :mod:`solver.theory`, :mod:`solver.verification`  classical results and verification cases of the UVLM
 - :mod:`solver.cli` and ``cli_*``  ``python -m solver`` (``__main__``): polar, prescribed,
@@ -42,6 +44,7 @@ from .aero import (  # noqa: E402
     strip_stability_boundary,
 )
 from .coupled import CoupledDynamics, State, simulate  # noqa: E402
+from .damping import Mode, ModeFit, fit_modes  # noqa: E402
 from .gust import OneMinusCosineGust  # noqa: E402
 from .integrator import (  # noqa: E402
     CorrectorDidNotConverge,

@@ -302,12 +302,22 @@ properties:
         units: "1"
         description: >-
           Stop the run before t_end once it has settled onto a fixed point or a periodic
-          orbit (solver/settling.py states the rule); the run's status stays ok and its
+          orbit, or once its exponential approach to a fixed point is measured
+          (settle_approach; solver/settling.py states the rules); the run's status stays ok and its
           settle_stop attribute says when and why it stopped. Meant for basin maps: many
           runs whose end state is all that matters. Off for time histories. The workflow
           sets it per run, whatever this file says: on for the basins sweep, and for the
           bifurcation, refinement, gust and stiffness runs that no figure draws as a time
           history (sweeps.SWEEP.settle_stop, workflow/schemas/config.schema.yaml).
+      settle_approach:
+        type: boolean
+        default: true
+        units: "1"
+        description: >-
+          Early stop (with settle_stop): also stop a run whose slow exponential approach to a
+          fixed point is measured well enough to predict that point within settle_tolerance,
+          recording the rate and the predicted limit (solver/settling.py). Off: only the
+          fixed-point and periodic-orbit tests stop a run.
       settle_tolerance:
         type: number
         exclusiveMinimum: 0

@@ -633,7 +633,8 @@ def simulate(
     wall_last_checkpoint = _time.monotonic()
     numerics = params.numerics
     settle = (SettleDetector(numerics.settle_tolerance, numerics.settle_cycles, numerics.settle_window,
-                             numerics.settle_min_time, dynamics.dt) if numerics.settle_stop else None)
+                             numerics.settle_min_time, dynamics.dt, approach=numerics.settle_approach)
+              if numerics.settle_stop else None)
 
     if start_state is None:
         state = dynamics.initial_state(x0, t0=0.0)
@@ -682,6 +683,7 @@ def simulate(
     )
     if settle is not None:
         attrs["settle_stop"] = settle.reason or f"not settled by t_end={t_end:g} s"
+        attrs.update(settle.attributes())
     return _dataset(records, params, U, gust.amplitude if gust is not None else 0.0, status, attrs)
 
 

@@ -309,6 +309,8 @@ class NumericalSettings(_Section):
     startup: str = _default("numerics.startup")
     #: stop once settled onto a fixed point or periodic orbit (solver.settling)
     settle_stop: bool = _default("numerics.settle_stop")
+    #: early stop: also stop a measured exponential approach to a fixed point (solver.settling)
+    settle_approach: bool = _default("numerics.settle_approach")
     #: early-stop tolerance on alpha (rad) and h (m)
     settle_tolerance: float = _default("numerics.settle_tolerance")
     #: early stop: orbits that must repeat (1)

@@ -7,6 +7,7 @@ the :mod:`analysis.dynamics` protocols.
 - :mod:`analysis.response.poincare`    Hermite-located Poincare sections and peaks
 - :mod:`analysis.response.classify`    fixed point / period-k / period>=k / aperiodic
 - :mod:`analysis.response.spectra`     Hann periodogram / Welch, dominant frequency, line levels in dB
+- :mod:`analysis.response.damping`     a run's growth/decay rate (:mod:`solver.damping`), the flutter onset from its trend
 - :mod:`analysis.response.chaos`       Benettin's Lyapunov exponent, twin-trajectory separation, the 0-1 test
 - :mod:`analysis.response.lifetimes`   escape times, survival, escape rate of chaotic transients
 - :mod:`analysis.response.response`    one run -> its numbers (:func:`~analysis.response.response.analyse_run`)

@@ -4,6 +4,12 @@ The order of the tests is part of the method:
 
 1. ``check_run``: a failed run is "failed"; NaNs in a run marked ok raise ``ValueError``.
 2. The transient cut; too few samples left is "too short".
+   A run the solver stopped on its exponential-approach test (``numerics.settle_approach``,
+   :mod:`solver.settling`: the reason starts with :data:`solver.settling.APPROACH` and the
+   run records ``settle_rate`` and ``settle_limit_<name>`` for the state variables) is
+   the fixed point at its recorded predicted limit (:func:`approach_classification`): its
+   settling time is when the record's modes take the motion into step 3's band about that
+   limit, which is where the full record of the approach settles.
 3. Fixed point: the state stays in a narrow band about its final value
    (:func:`analysis.response.transients.fixed_point_settling`); a run that decays to zero lands
    here, never in period-1 (its section points would converge too).
@@ -38,6 +44,9 @@ import numpy as np
 import xarray as xr
 from scipy.cluster.hierarchy import fcluster, linkage
 
+from solver.damping import fit_modes
+from solver.settling import APPROACH, limit_attribute
+
 from ..settings import AnalysisSettings
 from .chaos import zero_one_test
 from .poincare import poincare_section
@@ -45,7 +54,7 @@ from .runs import check_run
 from .transients import NOT_SETTLED, Settling, cut_transient, fixed_point_settling, running_mean_settling
 
 __all__ = ["Classification", "PeriodSearch", "find_period", "count_clusters", "section_tolerance",
-           "classify_response", "classify_points", "MIN_SAMPLES", "REGIMES"]
+           "classify_response", "classify_points", "approach_limits", "approach_classification", "MIN_SAMPLES", "REGIMES"]
 
 #: Fewest samples left after the transient cut for any classification.
 MIN_SAMPLES = 16
@@ -225,6 +234,75 @@ def find_period(
     return PeriodSearch(None, -1, -1, tested)
 
 
+#: The settling criterion of a run read through its recorded exponential approach.
+APPROACH_CRITERION = "exponential approach"
+
+
+def approach_limits(ds: xr.Dataset, names) -> dict[str, float] | None:
+    """The predicted limits ``{name: value}`` (units of each variable) a run stopped on the
+    solver's exponential-approach test recorded for ``names``, or None when it was not so
+    stopped (or lacks one of them)."""
+    if not str(ds.attrs.get("settle_stop", "")).startswith(APPROACH):
+        return None
+    try:
+        limits = {name: float(ds.attrs[limit_attribute(name)]) for name in names}
+        rate = float(ds.attrs["settle_rate"])
+    except (KeyError, TypeError, ValueError):
+        return None
+    if not (rate < 0 and all(math.isfinite(v) for v in limits.values())):
+        return None
+    return limits
+
+
+def approach_classification(record: xr.Dataset, limits: dict[str, float], rate: float, rel_tol: float) -> Classification:
+    """The fixed point at ``limits`` of a record stopped on its exponential approach (the
+    recorded slowest rate ``rate`` < 0, 1/s).
+
+    Its settling time is where step 3's band test would find the full record settled: the
+    first time after which every variable stays within ``rel_tol`` of its largest excursion
+    from its limit. Within the record when the record gets there; else predicted, as the
+    time the modes of the record's last quarter (:func:`solver.damping.fit_modes`), each
+    decaying at its own rate from its amplitude there, take the sum of their amplitudes
+    into the band (with the recorded rate alone, from the largest deviation over the last
+    quarter, if that fit fails or finds a mode that does not decay). Measured against the full records: within 1.5 % (the UVLM
+    at 19 m/s, 260.6 s against 261.0 s; the strip wing at 15, 16.3 and 17.9 m/s).
+    """
+    time = np.asarray(record["time"].values, dtype=np.float64)
+    end = float(time[-1])
+    last = time >= end - 0.25 * (end - float(time[0]))
+    names = list(limits)
+    values = np.column_stack([np.asarray(record[name].values, dtype=np.float64) for name in names])
+    fit = fit_modes(time[last], values[last])
+    settle, index, predicted = float(time[0]), 0, False
+    for j, name in enumerate(names):
+        deviation = np.abs(values[:, j] - limits[name])
+        band = rel_tol * float(deviation.max())
+        if fit.measured and all(mode.rate < 0 for mode in fit.modes):
+            amplitudes = np.array([mode.amplitude[j] for mode in fit.modes])
+            rates = np.array([mode.rate for mode in fit.modes])
+        else:
+            amplitudes, rates = np.array([float(deviation[last].max())]), np.array([rate])
+        if float(amplitudes.sum()) > band and float(deviation[last].max()) > band:
+            # the envelope sum_k a_k exp(rate_k (t - end)) reaches the band after the end
+            predicted = True
+            low, high = 0.0, max(math.log(float(amplitudes.sum()) / band) / -float(rates.max()), 1e-9)
+            for _ in range(100):
+                middle = 0.5 * (low + high)
+                low, high = (middle, high) if np.sum(amplitudes * np.exp(rates * middle)) > band else (low, middle)
+            settle, index = max(settle, end + high), time.size
+        elif not predicted:
+            outside = np.nonzero(deviation > band)[0]
+            if outside.size and int(outside[-1]) + 1 > index:
+                index = min(int(outside[-1]) + 1, time.size - 1)
+                settle = max(settle, float(time[index]))
+    where = "predicted beyond the record's end" if predicted else "within the record"
+    detail = (f"stopped on its exponential approach (rate {rate:.4g} 1/s): the fixed point at the recorded "
+              f"predicted limit ({', '.join(f'{k}={v:.4g}' for k, v in limits.items())}); "
+              f"within {rel_tol:g} of each excursion from {settle:.4g} s ({where})")
+    settling = Settling(True, settle, index, APPROACH_CRITERION, detail)
+    return Classification("fixed point", period_number=0, settling=settling, reason=detail)
+
+
 def classify_response(ds: xr.Dataset, settings: AnalysisSettings | None = None) -> Classification:
     """Classify the long-time response of a run (or of any dataset over ``time``).
 
@@ -247,6 +325,9 @@ def classify_response(ds: xr.Dataset, settings: AnalysisSettings | None = None) 
     if n_samples < MIN_SAMPLES:
         return Classification("too short", reason=(
             f"{n_samples} samples remain after the {s.transient:g} s transient cut; need at least {MIN_SAMPLES}"))
+    limits = approach_limits(ds, state)
+    if limits is not None:
+        return approach_classification(record, limits, float(ds.attrs["settle_rate"]), s.fixed_point_rel_tol)
     time = np.asarray(record["time"].values, dtype=np.float64)
     fixed = fixed_point_settling(time, {v: record[v].values for v in state},
                                  rel_tol=s.fixed_point_rel_tol, window=s.fixed_point_window,

@@ -8,6 +8,10 @@
 - :func:`analysis.response.poincare.lco_amplitudes` - largest maximum and smallest minimum of alpha
   and h after settling (the paper's Fig. 8);
 - :func:`response_spectrum` - the spectrum of alpha, by the method suited to the regime.
+
+A run the solver stopped on its exponential approach to a fixed point (the classification's
+settling criterion "exponential approach") takes its means and peaks from the predicted
+limits it recorded, the values its full record would settle at.
 """
 
 from __future__ import annotations
@@ -19,7 +23,7 @@ import numpy as np
 import xarray as xr
 
 from ..settings import AnalysisSettings
-from .classify import Classification, classify_response
+from .classify import APPROACH_CRITERION, Classification, approach_limits, classify_response
 from .poincare import lco_amplitudes
 from .runs import run_status
 from .spectra import SpectralLines, power_spectrum, spectral_lines
@@ -143,6 +147,25 @@ def response_spectrum(
     return spectrum, spectral_lines(spectrum, resolution_cycles=settings.resolution_cycles)
 
 
+def _approach_analysis(ds: xr.Dataset, classification: Classification, status: str,
+                       s: AnalysisSettings) -> RunAnalysis:
+    """The numbers of a run read through its recorded exponential approach: the fixed point
+    at the predicted limits, which are its means and its peaks (NaN for a variable without
+    a recorded limit); the branch sign from the limit of alpha, with the usual zero
+    tolerance (``fixed_point_rel_tol`` of the record's largest pitch)."""
+    record = cut_transient(ds, s.transient)
+    zero_tol = s.fixed_point_rel_tol * float(np.max(np.abs(record["alpha"].values)))
+
+    def limit(name: str) -> float:
+        known = approach_limits(ds, (name,))
+        return known[name] if known else math.nan
+
+    mean_alpha, mean_h = limit("alpha"), limit("h")
+    sign = 0 if not abs(mean_alpha) > zero_tol else int(np.sign(mean_alpha))
+    amplitudes = {f"{name}_{e}": limit(name) for name in s.amplitude_variables for e in ("max", "min")}
+    return RunAnalysis(classification, status, mean_alpha, mean_h, sign, amplitudes)
+
+
 def analyse_run(ds: xr.Dataset, settings: AnalysisSettings | None = None) -> RunAnalysis:
     """Classify a run and measure its static response, peaks and dominant frequency.
 
@@ -157,6 +180,8 @@ def analyse_run(ds: xr.Dataset, settings: AnalysisSettings | None = None) -> Run
             raise ValueError(f"dataset lacks variable {name!r}; it has {sorted(ds.data_vars)}")
     classification = classify_response(ds, s)
     status = run_status(ds)
+    if classification.settling.criterion == APPROACH_CRITERION:
+        return _approach_analysis(ds, classification, status, s)
     window = None
     if classification.regime not in ("failed", "too short", "unsettled"):
         window = _averaging_window(cut_transient(ds, s.transient), classification)

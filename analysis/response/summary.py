@@ -13,7 +13,13 @@ unstacks ``run`` into the sweep dimensions ``U``, ``branch``, ``gust_amplitude``
 Variables (units in their attributes): ``regime``, ``period_number``, ``period``,
 ``settling_time``, ``mean_alpha``, ``mean_h``, ``branch_sign``, ``alpha_max``,
 ``alpha_min``, ``h_max``, ``h_min``, ``frequency``, levels of ``2f``, ``3f``, ``f/2``,
-``f/4``, ``zero_one_K``, ``aperiodic_until`` and ``verdict`` (how long any aperiodic
+``f/4``, the damping of the slowest mode (``growth_rate``, 1/s, growth > 0, with
+``growth_rate_standard_error``, ``growth_frequency`` in Hz, 0 for a real mode, and
+``growth_rate_note``, "" or why not measured) and of the slowest oscillatory mode
+(``oscillation_rate``, ``oscillation_rate_standard_error``, ``oscillation_frequency``),
+both fitted on the post-transient record's fixed-point window
+(:func:`analysis.response.damping.growth_rate`),
+``zero_one_K``, ``aperiodic_until`` and ``verdict`` (how long any aperiodic
 motion held: :attr:`analysis.response.classify.Classification.verdict`), ``lyapunov_exponent``, the Poincare points
 ``poincare_<state variable>`` and ``poincare_time`` over ``crossing`` (NaN-padded) with
 ``poincare_count``, and the provenance of each run (``source_file``, ``status``,
@@ -34,6 +40,7 @@ import xarray as xr
 from solver.io import provenance, read_dataset, read_run
 
 from ..settings import AnalysisSettings
+from .damping import growth_rate, oscillatory_mode
 from .response import analyse_run
 from .runs import run_branch, run_status
 
@@ -55,7 +62,8 @@ _SWEEP_ATTRS = {
 _LEVELS = {"2f": "level_2f", "3f": "level_3f", "f/2": "level_f2", "f/4": "level_f4"}
 
 # Fill values where a sweep combination has no run (float variables get NaN).
-_FILL = {"regime": "no run", "settling_criterion": "", "reason": "", "verdict": "", "period_number": -1, "branch_sign": 0,
+_FILL = {"regime": "no run", "settling_criterion": "", "reason": "", "verdict": "", "growth_rate_note": "",
+         "period_number": -1, "branch_sign": 0,
          "poincare_count": 0, "n_clusters": -1, "spectrum_resolved": -1,
          **{name: "" for name in ("source_file",) + PROVENANCE_ATTRIBUTES}}
 
@@ -131,6 +139,31 @@ def run_summary(ds: xr.Dataset, settings: AnalysisSettings | None = None, *, sou
                                    "units": f"{time_units}-1"}),
         "source_file": ((), source, {"long_name": "run file", "units": "1"}),
     }
+    fit = growth_rate(ds, s)
+    slowest, oscillation = fit.dominant, oscillatory_mode(fit)
+    window = "fitted on the post-transient record's final fixed_point_window fraction"
+
+    def mode_value(mode, field: str) -> float:
+        return math.nan if mode is None else float(getattr(mode, field))
+
+    data.update({
+        "growth_rate": ((), mode_value(slowest, "rate"), {
+            "long_name": f"growth rate of the slowest mode (> 0 growth, < 0 decay), {window}",
+            "units": f"{time_units}-1"}),
+        "growth_rate_standard_error": ((), mode_value(slowest, "rate_error"), {
+            "long_name": "standard error of growth_rate", "units": f"{time_units}-1"}),
+        "growth_frequency": ((), mode_value(slowest, "frequency"), {
+            "long_name": "frequency of the slowest mode (0 for a real, non-oscillatory mode)", "units": "Hz"}),
+        "growth_rate_note": ((), "" if fit.measured else fit.note, {
+            "long_name": "why growth_rate is not measured (empty when it is)", "units": "1"}),
+        "oscillation_rate": ((), mode_value(oscillation, "rate"), {
+            "long_name": f"growth rate of the slowest oscillatory mode, {window} (NaN: none)",
+            "units": f"{time_units}-1"}),
+        "oscillation_rate_standard_error": ((), mode_value(oscillation, "rate_error"), {
+            "long_name": "standard error of oscillation_rate", "units": f"{time_units}-1"}),
+        "oscillation_frequency": ((), mode_value(oscillation, "frequency"), {
+            "long_name": "frequency of the slowest oscillatory mode", "units": "Hz"}),
+    })
     for name in s.amplitude_variables:
         for extreme, word in (("max", "largest maximum"), ("min", "smallest minimum")):
             key = f"{name}_{extreme}"

@@ -31,9 +31,11 @@ ALLOWED_FUNCTION_IMPORTS = {
 #: ``analysis.dynamics`` protocols only.
 GENERIC = ("analysis.dynamics", "analysis.response", "analysis.stability")
 #: What a generic module may import of the project: the protocols' package and its peers,
-#: the settings, ``solver.io`` (reading and writing run files) and ``solver.hermite`` (the
-#: one Hermite section crossing, pure numerics shared with the solver's early stop).
-GENERIC_MAY_IMPORT = GENERIC + ("analysis.settings", "solver.io", "solver.hermite")
+#: the settings, ``solver.io`` (reading and writing run files), ``solver.hermite`` (the
+#: one Hermite section crossing) and ``solver.damping`` (the one fit of a record's slowest
+#: modes), pure numerics shared with the solver's early stop, and ``solver.settling`` (what
+#: a run stopped early records, which the classification reads).
+GENERIC_MAY_IMPORT = GENERIC + ("analysis.settings", "solver.io", "solver.hermite", "solver.damping", "solver.settling")
 
 
 def _modules() -> dict[str, Path]:
