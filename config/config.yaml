@@ -78,8 +78,10 @@ numerics:
   corrector_max_iter: 50
   # How the first three steps, before Hamming's formulas have their four past values, are taken: rk4 (classical Runge-Kutta 4, local error O(dt^5)) or paper (the paper's Euler / modified-Euler step, then the Adams-Bashforth / Adams-Moulton pairs of orders 3 and 4). Default rk4: it keeps the Hamming phase's order 5, where the paper's first step's one-time O(dt^3) error limits the whole scheme to order 3 (docs/coupling.md). Valid: one of rk4, paper.
   startup: rk4
-  # Stop the run before t_end once it has settled onto a fixed point or a periodic orbit (the rule: solver/settling.py), with status ok and a settle_stop attribute saying when and why. Off by default because a time history needs its whole record; the workflow sets it per run (sweeps.SWEEP.settle_stop, workflow/schemas/config.schema.yaml). Valid: true or false.
+  # Stop the run before t_end once it has settled onto a fixed point or a periodic orbit, or once its exponential approach to a fixed point is measured (settle_approach; the rules: solver/settling.py), with status ok and a settle_stop attribute saying when and why. Off by default because a time history needs its whole record; the workflow sets it per run (sweeps.SWEEP.settle_stop, workflow/schemas/config.schema.yaml). Valid: true or false.
   settle_stop: false
+  # Early stop (with settle_stop): also stop a run whose slow exponential approach to a fixed point is measured well enough to predict that point within settle_tolerance, recording the rate and the predicted limit (solver/settling.py). Off: only the fixed-point and periodic-orbit tests stop a run. Valid: true or false.
+  settle_approach: true
   # Early stop's relative tolerance: a fixed point moves by less than this fraction of its excursion over the last quarter of the run, and a periodic orbit's section points repeat within this fraction of the ranges of alpha and h. Ten times tighter than the response analysis' 1e-3, so that the shortened record classifies as the full one would. Valid: (0, 0.1].
   settle_tolerance: 0.0001
   # Early stop: orbits (repetitions of a period-k cycle) whose section points must repeat. At least the response analysis' min_cycles (4), so its period test can confirm the orbit on the shortened record. Valid: an integer in [2, 1000].

@@ -293,10 +293,20 @@ properties:
         default: false
         units: "1"
         description: >-
-          Stop the run before t_end once it has settled onto a fixed point or a periodic orbit
-          (the rule: solver/settling.py), with status ok and a settle_stop attribute saying when
+          Stop the run before t_end once it has settled onto a fixed point or a periodic orbit,
+          or once its exponential approach to a fixed point is measured (settle_approach; the rules:
+          solver/settling.py), with status ok and a settle_stop attribute saying when
           and why. Off by default because a time history needs its whole record; the workflow
           sets it per run (sweeps.SWEEP.settle_stop, workflow/schemas/config.schema.yaml).
+      settle_approach:
+        type: boolean
+        default: true
+        units: "1"
+        description: >-
+          Early stop (with settle_stop): also stop a run whose slow exponential approach to a
+          fixed point is measured well enough to predict that point within settle_tolerance,
+          recording the rate and the predicted limit (solver/settling.py). Off: only the
+          fixed-point and periodic-orbit tests stop a run.
       settle_tolerance:
         type: number
         exclusiveMinimum: 0
