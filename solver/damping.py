@@ -375,7 +375,52 @@ def fit_modes(
         return _not_measured(f"the fit failed numerically ({type(err).__name__}: {err})", channels)
 
 
-def _fit(time, values, *, max_modes, max_samples, rank_tol, max_residual, min_cycles) -> ModeFit:
+def _refined(s, tau, yb, span, m, dt, max_modes):
+    """Steps 3-5: the poles ``s`` refined by variable projection over the block means ``yb``
+    (times ``tau`` before the record's end), the modes that fit noise dropped and the rest
+    refitted; ``(theta, state, kinds, rates, omegas, amplitude)``, or None when a fit diverges."""
+    result = None
+    for _ in range(max_modes + 1):
+        kinds = np.abs(s.imag) > 1e-9 * np.maximum(np.abs(s.real), 1.0 / span)
+        theta = np.concatenate([s.real, s.imag[kinds]])
+        fitted = _varpro(tau, yb, theta, kinds)
+        if fitted is None:
+            return None
+        theta, state = fitted
+        rates, omegas = _unpack(theta, kinds)
+        coef = state[2]
+        amplitude = []
+        j = 1
+        for rate, omega in zip(rates, omegas):
+            gain = abs(_block_gain(complex(rate, omega), m, dt))
+            if omega == 0.0:
+                amplitude.append(np.abs(coef[j]) / gain)
+                j += 1
+            else:
+                amplitude.append(np.hypot(coef[j], coef[j + 1]) / gain)
+                j += 2
+        amplitude = np.array(amplitude)  # (modes, channels), relative to range
+        # a mode counts when it carries more than the residual does (rms over the window, in
+        # every channel's range); fewer modes are then refitted
+        phi = state[0]
+        contribution = []
+        j = 1
+        for omega in omegas:
+            width = 1 if omega == 0.0 else 2
+            contribution.append(np.max(np.sqrt(np.mean((phi[:, j:j + width] @ coef[j:j + width]) ** 2, axis=0))))
+            j += width
+        noise = float(np.max(np.sqrt(np.mean(state[3] ** 2, axis=0))))
+        weak = np.array(contribution) <= SIGNIFICANCE * noise
+        result = (theta, state, kinds, rates, omegas, amplitude)
+        if not weak.any() or weak.all():
+            break
+        s = (rates + 1j * omegas)[~weak]
+    return result
+
+
+def _checked(time, values) -> ModeFit | tuple[np.ndarray, np.ndarray, int, float]:
+    """The record as float arrays ``(t, x[time, channel], channels, dt)``, or the
+    not-measured :class:`ModeFit` that says what is wrong with it."""
     try:
         t = np.asarray(time, dtype=np.float64)
         x = np.asarray(values, dtype=np.float64)
@@ -396,6 +441,15 @@ def _fit(time, values, *, max_modes, max_samples, rank_tol, max_residual, min_cy
     dt = float(np.mean(steps))
     if not dt > 0 or np.max(np.abs(steps - dt)) > 1e-6 * dt:
         return _not_measured("times are not uniformly spaced and increasing", channels)
+    return t, x, channels, dt
+
+
+def _fit(time, values, *, max_modes, max_samples, rank_tol, max_residual, min_cycles) -> ModeFit:
+    checked = _checked(time, values)
+    if isinstance(checked, ModeFit):
+        return checked
+    t, x, channels, dt = checked
+    n = t.size
     span = float(t[-1] - t[0])
     magnitude = np.max(np.abs(x), axis=0)
     ranges = np.ptp(x, axis=0)
@@ -427,42 +481,9 @@ def _fit(time, values, *, max_modes, max_samples, rank_tol, max_residual, min_cy
         return _not_measured("no mode found: the record's differences are below the noise", channels)
 
     # 3.-5. refine, drop insignificant modes, refine again
-    result = None
-    for _ in range(max_modes + 1):
-        kinds = np.abs(s.imag) > 1e-9 * np.maximum(np.abs(s.real), 1.0 / span)
-        theta = np.concatenate([s.real, s.imag[kinds]])
-        fitted = _varpro(tau, yb, theta, kinds)
-        if fitted is None:
-            return _not_measured("the fit diverged (modes not separable in this record)", channels)
-        theta, state = fitted
-        rates, omegas = _unpack(theta, kinds)
-        coef = state[2]
-        amplitude = []
-        j = 1
-        for rate, omega in zip(rates, omegas):
-            gain = abs(_block_gain(complex(rate, omega), m, dt))
-            if omega == 0.0:
-                amplitude.append(np.abs(coef[j]) / gain)
-                j += 1
-            else:
-                amplitude.append(np.hypot(coef[j], coef[j + 1]) / gain)
-                j += 2
-        amplitude = np.array(amplitude)  # (modes, channels), relative to range
-        # a mode counts when it carries more than the residual does (rms over the window, in
-        # every channel's range); fewer modes are then refitted
-        phi = state[0]
-        contribution = []
-        j = 1
-        for omega in omegas:
-            width = 1 if omega == 0.0 else 2
-            contribution.append(np.max(np.sqrt(np.mean((phi[:, j:j + width] @ coef[j:j + width]) ** 2, axis=0))))
-            j += width
-        noise = float(np.max(np.sqrt(np.mean(state[3] ** 2, axis=0))))
-        weak = np.array(contribution) <= SIGNIFICANCE * noise
-        result = (theta, state, kinds, rates, omegas, amplitude)
-        if not weak.any() or weak.all():
-            break
-        s = (rates + 1j * omegas)[~weak]
+    result = _refined(s, tau, yb, span, m, dt, max_modes)
+    if result is None:
+        return _not_measured("the fit diverged (modes not separable in this record)", channels)
     theta, state, kinds, rates, omegas, amplitude = result
 
     residual = state[3]

@@ -76,6 +76,35 @@ def _scalar(ds: xr.Dataset, name: str, default: float = math.nan) -> float:
     return default
 
 
+def _growth_variables(ds: xr.Dataset, s: AnalysisSettings, time_units: str) -> dict[str, tuple]:
+    """The run's growth/decay rates (:func:`analysis.response.damping.growth_rate`) as summary variables."""
+    fit = growth_rate(ds, s)
+    slowest, oscillation = fit.dominant, oscillatory_mode(fit)
+    window = "fitted on the post-transient record's final fixed_point_window fraction"
+
+    def mode_value(mode, field: str) -> float:
+        return math.nan if mode is None else float(getattr(mode, field))
+
+    return {
+        "growth_rate": ((), mode_value(slowest, "rate"), {
+            "long_name": f"growth rate of the slowest mode (> 0 growth, < 0 decay), {window}",
+            "units": f"{time_units}-1"}),
+        "growth_rate_standard_error": ((), mode_value(slowest, "rate_error"), {
+            "long_name": "standard error of growth_rate", "units": f"{time_units}-1"}),
+        "growth_frequency": ((), mode_value(slowest, "frequency"), {
+            "long_name": "frequency of the slowest mode (0 for a real, non-oscillatory mode)", "units": "Hz"}),
+        "growth_rate_note": ((), "" if fit.measured else fit.note, {
+            "long_name": "why growth_rate is not measured (empty when it is)", "units": "1"}),
+        "oscillation_rate": ((), mode_value(oscillation, "rate"), {
+            "long_name": f"growth rate of the slowest oscillatory mode, {window} (NaN: none)",
+            "units": f"{time_units}-1"}),
+        "oscillation_rate_standard_error": ((), mode_value(oscillation, "rate_error"), {
+            "long_name": "standard error of oscillation_rate", "units": f"{time_units}-1"}),
+        "oscillation_frequency": ((), mode_value(oscillation, "frequency"), {
+            "long_name": "frequency of the slowest oscillatory mode", "units": "Hz"}),
+    }
+
+
 def run_summary(ds: xr.Dataset, settings: AnalysisSettings | None = None, *, source: str = "") -> xr.Dataset:
     """Reduce one run dataset to its numbers: scalars plus Poincare points padded to ``max_points``.
 
@@ -139,31 +168,7 @@ def run_summary(ds: xr.Dataset, settings: AnalysisSettings | None = None, *, sou
                                    "units": f"{time_units}-1"}),
         "source_file": ((), source, {"long_name": "run file", "units": "1"}),
     }
-    fit = growth_rate(ds, s)
-    slowest, oscillation = fit.dominant, oscillatory_mode(fit)
-    window = "fitted on the post-transient record's final fixed_point_window fraction"
-
-    def mode_value(mode, field: str) -> float:
-        return math.nan if mode is None else float(getattr(mode, field))
-
-    data.update({
-        "growth_rate": ((), mode_value(slowest, "rate"), {
-            "long_name": f"growth rate of the slowest mode (> 0 growth, < 0 decay), {window}",
-            "units": f"{time_units}-1"}),
-        "growth_rate_standard_error": ((), mode_value(slowest, "rate_error"), {
-            "long_name": "standard error of growth_rate", "units": f"{time_units}-1"}),
-        "growth_frequency": ((), mode_value(slowest, "frequency"), {
-            "long_name": "frequency of the slowest mode (0 for a real, non-oscillatory mode)", "units": "Hz"}),
-        "growth_rate_note": ((), "" if fit.measured else fit.note, {
-            "long_name": "why growth_rate is not measured (empty when it is)", "units": "1"}),
-        "oscillation_rate": ((), mode_value(oscillation, "rate"), {
-            "long_name": f"growth rate of the slowest oscillatory mode, {window} (NaN: none)",
-            "units": f"{time_units}-1"}),
-        "oscillation_rate_standard_error": ((), mode_value(oscillation, "rate_error"), {
-            "long_name": "standard error of oscillation_rate", "units": f"{time_units}-1"}),
-        "oscillation_frequency": ((), mode_value(oscillation, "frequency"), {
-            "long_name": "frequency of the slowest oscillatory mode", "units": "Hz"}),
-    })
+    data.update(_growth_variables(ds, s, time_units))
     for name in s.amplitude_variables:
         for extreme, word in (("max", "largest maximum"), ("min", "smallest minimum")):
             key = f"{name}_{extreme}"
