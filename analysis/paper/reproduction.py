@@ -27,6 +27,7 @@ import xarray as xr
 from solver.io import canonical
 from solver.parameters import load_yaml
 
+from ..response.damping import OnsetEstimate, flutter_onset
 from .evidence import gust_outcomes, stability_speeds
 from .speeds import UNKNOWN_REGIMES, SpeedEstimate, bifurcation_speeds, branch_rows
 from .table import Row
@@ -115,6 +116,11 @@ class Evidence:
     def speeds(self) -> dict[str, SpeedEstimate]:
         """Bifurcation speeds of the upper branch by time marching."""
         return bifurcation_speeds(self.bifurcation, 1.0)
+
+    @cached_property
+    def onset(self) -> OnsetEstimate:
+        """The flutter onset of the upper branch from the damping trend of its runs."""
+        return flutter_onset(self.bifurcation, 1.0)
 
     @cached_property
     def stability(self) -> dict[str, float]:
@@ -369,20 +375,38 @@ def _hopf_text(stability: dict[str, float]) -> str:
     return text
 
 
+#: Largest relative gap between the time-marched flutter onset and the eigenvalues' Hopf speed
+#: that counts as the two methods agreeing: the onset's own 95 % interval on the default sweep is
+#: about 0.01 % wide, so 0.5 % leaves room for the grid of speeds it is fitted on.
+ONSET_AGREEMENT = 0.005
+
+
+def _onset_text(onset: OnsetEstimate, labels: SpeedEstimate) -> str:
+    """R2's time-marching cell: the damping trend's zero, then the bracket of the regime labels."""
+    bracket = f"regimes change between {labels.low:g} and {labels.high:g} m/s" if math.isfinite(labels.low) else ""
+    if not onset.found:
+        return "; ".join(filter(None, [f"damping trend {onset.method}", bracket]))
+    return "; ".join(filter(None, [f"{onset.value:.4g} m/s (zero of the damping trend, 95 % {onset.low:.5g}-"
+                                   f"{onset.high:.5g}; {onset.method})", bracket]))
+
+
 def row_hopf(ev: Evidence) -> list[Row]:
     """R2: the Hopf speed of the static branches."""
     U_H, tolerance = paper_values()["hopf_speed"], row_rule("R2")["tolerance"]
-    marched = ev.speeds["hopf"]
+    onset = ev.onset
+    marched = onset.value if onset.found else ev.speeds["hopf"].value
     stable = ev.stability.get("hopf", math.nan)
-    judged = stable if math.isfinite(stable) else marched.value
-    difference = _difference(marched.value, U_H, "m/s")
+    judged = stable if math.isfinite(stable) else marched
+    difference = _difference(marched, U_H, "m/s")
     note = "both branches are in bifurcation.nc (branch = +1, -1)"
     if math.isfinite(stable):
         difference += f"; stability {_difference(stable, U_H, 'm/s')}"
-        if marched.found:
-            note += (f"; time marching against the eigenvalues: {100 * (marched.value - stable) / stable:+.2f} %")
+        if onset.found:
+            gap = (onset.value - stable) / stable
+            note += (f"; the damping trend's zero against the eigenvalues: {100 * gap:+.2f} % "
+                     f"({'within' if abs(gap) <= ONSET_AGREEMENT else 'beyond'} {100 * ONSET_AGREEMENT:g} %)")
     verdict = _agrees(abs(judged - U_H) <= tolerance) if math.isfinite(judged) else _not_judged("no Hopf found")
-    return [Row("R2", "Hopf speed U_H of the static branches", f"{U_H:g} m/s", _speed_text(marched),
+    return [Row("R2", "Hopf speed U_H of the static branches", f"{U_H:g} m/s", _onset_text(onset, ev.speeds["hopf"]),
                 _hopf_text(ev.stability) if math.isfinite(stable) else "not available", difference, verdict, note)]
 
 

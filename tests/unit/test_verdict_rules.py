@@ -250,3 +250,19 @@ def test_the_departure_from_the_initial_state_is_half_the_largest_excursion():
                       for name in ("h", "h_dot", "alpha", "alpha_dot")}, coords={"time": t})
     assert departure_time(run) == pytest.approx(math.log((0.5 * 0.99 + 0.01) / 0.01) / 2.0, abs=t[1] - t[0])
     assert departure_time(run * 0.0) == 0.0
+
+
+def test_r2_reads_the_time_marched_onset_from_the_damping_trend():
+    """Rates linear in U through zero at 21.42 m/s on the decaying runs: the onset is read there, and
+    against eigenvalues at 21.43 m/s the row says the two agree within 0.5 %."""
+    U = np.array([20.0, 20.5, 21.0, 21.2, 21.3])
+    ds = sweep({u: ("fixed point", 0, 1, 0.05, -0.005, math.nan) for u in U})
+    rate = xr.where(ds["U"].isin(U), 0.3 * (ds["U"] - 21.42), np.nan).expand_dims(branch=[1.0], axis=1)
+    ds["oscillation_rate"] = rate
+    ds["oscillation_rate_standard_error"] = rate * 0 + 1e-4
+    ds["oscillation_frequency"] = rate * 0 + 2.2
+    r = row("R2", bifurcation=ds)
+    assert r.ours.startswith("21.42 m/s (zero of the damping trend") and r.verdict == "agrees"
+    r = row("R2", bifurcation=ds, equilibria=equilibria(hopf_speed=21.43, hopf_frequency=2.2))
+    assert "against the eigenvalues: -0.05 % (within 0.5 %)" in r.note
+    assert row("R2", bifurcation=ds, equilibria=equilibria(hopf_speed=20.9)).verdict == "differs"
