@@ -4,7 +4,7 @@
 # table adds the sentence to the row's note whenever its verdict is not "agrees". Evidence of
 # that study, not of the run that makes the table: rerun the study when the model changes.
 R2: >-
-  Of the study's 21 UVLM readings, 15 have a Hopf of the static branches, at 20.89 to 28.86 m/s;
+  Of the study's 28 UVLM readings, 18 have a Hopf of the static branches, at 20.89 to 28.86 m/s;
   R8's effective density puts it at 21.92 m/s (+2.4 %), and the 7 numerical readings (lattice,
   wake, vortex core, time step) move it by at most 0.1 m/s (docs/fidelity.md).
 R3: >-
@@ -16,17 +16,19 @@ R4: >-
   were not run by time marching.
 R5: >-
   In both readings run in full the period-1 LCO about the branch near 2.2 Hz exists at 24 m/s
-  (stability column) but is unstable from the first period doubling on, and the upper-branch
-  start reaches the large symmetric LCO after a chaotic transient (R7's lifetimes at 24 m/s).
+  (stability column) but is unstable from the first period doubling on; in all 16 UVLM readings
+  of the study with a Hopf (26 of 28 measured) that doubling comes within 2.34 m/s of U_H, so
+  none keeps the LCO stable 2.6 m/s past U_H as the paper's 24 m/s orbit is (docs/fidelity.md).
 R6: >-
-  The first period doubling was located by Floquet in 4 of the study's 21 UVLM readings,
-  0.75 to 1.17 m/s past that reading's Hopf speed, where the paper's is 3.6 m/s past
+  In all 16 UVLM readings of the study with a Hopf (26 of 28 measured) the first period
+  doubling comes 0.67 to 2.34 m/s past that reading's Hopf speed, where the paper's is 3.6 m/s
+  past; in the strip model 4 of 10 keep period 1 to U_H + 3 m/s or to a depression of 0.35
   (docs/fidelity.md).
 R7: >-
   The lifetimes were measured in the two readings run in full; in both, every run at 27 m/s
   settles within 8 s (docs/fidelity.md).
 R8: >-
-  None of the study's 21 UVLM readings restabilises the static branches below 32 m/s (the
+  None of the study's 28 UVLM readings restabilises the static branches below 32 m/s (the
   lowest, 32.68 m/s, is R8's density with x_alpha = 0.2), and at 38 m/s, where the default's
   branches are stable, 34 of 35 initial states of its basin map reach the large LCO
   (docs/fidelity.md).

@@ -24,6 +24,7 @@ import xarray as xr
 import yaml
 
 from analysis.paper.speeds import refinement_plan
+from analysis.paper.table import VERDICTS
 from analysis.response.summary import read_summary
 from workflow.sweeps import Sweeps, load_config_files
 
@@ -93,7 +94,8 @@ def test_quick_dag_makes_every_figure_and_table(quick):
     with open(quick / "results" / "reproduction.csv", encoding="utf-8") as handle:
         rows = list(__import__("csv").DictReader(handle))
     assert {f"R{i}" for i in range(1, 15)} <= {row["result"] for row in rows}
-    assert set(rows[0]) == {"result", "quantity", "paper", "ours", "stability", "difference", "note"}
+    assert set(rows[0]) == {"result", "quantity", "paper", "ours", "stability", "difference", "verdict", "note"}
+    assert all(row["verdict"].startswith(VERDICTS) and row["note"].startswith("Rule (") for row in rows)
     assert "| R7 |" in (quick / "results" / "reproduction.md").read_text(encoding="utf-8")
     # the stability machinery's speeds in the table: located Hopf, Floquet period doubling
     r2 = next(row for row in rows if row["result"] == "R2")
