@@ -128,5 +128,5 @@ wake:
 load_method:
   # Sign of the aerodynamic pitching moment about the elastic axis that the structure sees, for both models: as derived, or reversed (the lift unchanged). Valid: one of as_derived, reversed.
   pitching_moment: as_derived
-  # UVLM setting. The unsteady term rho dGamma/dt of Katz & Plotkin's pressure difference (and of their induced drag): as derived, left out, or with its sign reversed. It vanishes in steady flow. The strip model has no such term (its apparent-mass loads come from Theodorsen's potential) and refuses another value. Valid: one of as_derived, omitted, reversed.
+  # UVLM setting. The unsteady term rho dGamma/dt of Katz & Plotkin's pressure difference (and of their induced drag): as derived, left out, or with its sign reversed. The strip model has no such term (its apparent-mass loads come from Theodorsen's potential) and refuses another value. Valid: one of as_derived, omitted, reversed.
   circulation_rate_term: as_derived

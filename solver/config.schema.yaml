@@ -485,5 +485,5 @@ properties:
         description: >-
           UVLM setting. The unsteady term rho dGamma/dt of Katz & Plotkin's pressure
           difference (and of their induced drag): as derived, left out, or with its sign
-          reversed. It vanishes in steady flow. The strip model has no such term (its
+          reversed. The strip model has no such term (its
           apparent-mass loads come from Theodorsen's potential) and refuses another value.
