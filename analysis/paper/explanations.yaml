@@ -16,11 +16,11 @@ R4: >-
   were not run by time marching.
 R5: >-
   In both readings run in full the period-1 LCO about the branch near 2.2 Hz exists at 24 m/s
-  (stability column) but is unstable from the first period doubling on; in all 17 UVLM readings
-  of the study with a Hopf (27 of 28 measured) that doubling comes within 2.34 m/s of U_H, so
+  (stability column) but is unstable from the first period doubling on; in all 18 UVLM readings
+  of the study with a Hopf that doubling comes within 2.34 m/s of U_H, so
   none keeps the LCO stable 2.6 m/s past U_H as the paper's 24 m/s orbit is (docs/fidelity.md).
 R6: >-
-  In all 17 UVLM readings of the study with a Hopf (27 of 28 measured) the first period
+  In all 18 UVLM readings of the study with a Hopf the first period
   doubling comes 0.67 to 2.34 m/s past that reading's Hopf speed, where the paper's is 3.6 m/s
   past; in the strip model 4 of 10 keep period 1 to U_H + 3 m/s or to a depression of 0.35
   (docs/fidelity.md).
