@@ -27,9 +27,9 @@ import xarray as xr
 from solver.io import canonical
 from solver.parameters import load_yaml
 
-from ..response.damping import OnsetEstimate, flutter_onset
+from ..response.damping import SpeedEstimate, flutter_onset
 from .evidence import gust_outcomes, stability_speeds
-from .speeds import UNKNOWN_REGIMES, SpeedEstimate, bifurcation_speeds, branch_rows
+from .speeds import UNKNOWN_REGIMES, bifurcation_speeds, branch_rows
 from .table import Row
 
 __all__ = [
@@ -118,7 +118,7 @@ class Evidence:
         return bifurcation_speeds(self.bifurcation, 1.0)
 
     @cached_property
-    def onset(self) -> OnsetEstimate:
+    def onset(self) -> SpeedEstimate:
         """The flutter onset of the upper branch from the damping trend of its runs."""
         return flutter_onset(self.bifurcation, 1.0)
 
@@ -381,7 +381,7 @@ def _hopf_text(stability: dict[str, float]) -> str:
 ONSET_AGREEMENT = 0.005
 
 
-def _onset_text(onset: OnsetEstimate, labels: SpeedEstimate) -> str:
+def _onset_text(onset: SpeedEstimate, labels: SpeedEstimate) -> str:
     """R2's time-marching cell: the damping trend's zero, then the bracket of the regime labels."""
     bracket = f"regimes change between {labels.low:g} and {labels.high:g} m/s" if math.isfinite(labels.low) else ""
     if not onset.found:

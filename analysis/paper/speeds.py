@@ -17,13 +17,14 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass
 from typing import Iterable
 
 import numpy as np
 import xarray as xr
 
 from solver.io import canonical
+
+from ..response.damping import SpeedEstimate
 
 __all__ = [
     "NOT_FOUND",
@@ -159,24 +160,6 @@ def lifetimes_plan(summary: xr.Dataset, also: Iterable[float] = (), branch: floa
                    if _irregular(regime, float(t)))
     extra = sorted({canonical(U) for U in also})
     return {"U": sorted(set(found) | set(extra)), "from_sweep": found, "also": extra, "branch": branch}
-
-
-@dataclass(frozen=True)
-class SpeedEstimate:
-    """A speed (m/s) read from a sweep: ``value`` with the bracket ``[low, high]`` of the
-    neighbouring grid points that enclose it, and how it was obtained."""
-
-    value: float
-    low: float
-    high: float
-    method: str
-
-    @property
-    def found(self) -> bool:
-        return math.isfinite(self.value)
-
-    def as_dict(self) -> dict:
-        return {"value": self.value, "low": self.low, "high": self.high, "method": self.method}
 
 
 NOT_FOUND = SpeedEstimate(math.nan, math.nan, math.nan, "not found in the sweep")

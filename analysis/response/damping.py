@@ -33,7 +33,7 @@ from ..settings import AnalysisSettings
 from .runs import check_run
 from .transients import cut_transient
 
-__all__ = ["OnsetEstimate", "growth_rate", "growth_window", "oscillatory_mode", "flutter_onset"]
+__all__ = ["SpeedEstimate", "growth_rate", "growth_window", "oscillatory_mode", "flutter_onset"]
 
 
 def growth_window(ds: xr.Dataset, settings: AnalysisSettings | None = None) -> xr.Dataset:
@@ -68,16 +68,17 @@ def growth_rate(ds: xr.Dataset, settings: AnalysisSettings | None = None) -> Mod
 
 
 @dataclass(frozen=True)
-class OnsetEstimate:
-    """The flutter onset speed (m/s) from the damping trend: ``value`` with ``low``, ``high``
-    (a 95 % interval), ``method`` in words (or why not measured), and the
-    number of runs used, ``n_points`` (0 when not measured)."""
+class SpeedEstimate:
+    """A speed (m/s) measured on a sweep: ``value`` with the interval ``[low, high]`` that
+    encloses it (the neighbouring grid points of a bracket, or a 95 % interval of a fit),
+    ``method`` in words (or why it was not found), and ``n_points``, the number of runs a
+    fit rests on (0 for a bracket read from the grid, or when not measured)."""
 
     value: float
     low: float
     high: float
     method: str
-    n_points: int
+    n_points: int = 0
 
     @property
     def found(self) -> bool:
@@ -88,8 +89,8 @@ class OnsetEstimate:
                 "n_points": self.n_points}
 
 
-def _not_measured(reason: str) -> OnsetEstimate:
-    return OnsetEstimate(math.nan, math.nan, math.nan, f"not measured: {reason}", 0)
+def _not_measured(reason: str) -> SpeedEstimate:
+    return SpeedEstimate(math.nan, math.nan, math.nan, f"not measured: {reason}", 0)
 
 
 def oscillatory_mode(fit: ModeFit):
@@ -98,7 +99,7 @@ def oscillatory_mode(fit: ModeFit):
 
 
 def flutter_onset(summary: xr.Dataset, branch: float = 1.0, *, points: int = 4, degree: int | None = None,
-                  U_range: tuple[float, float] | None = None) -> OnsetEstimate:
+                  U_range: tuple[float, float] | None = None) -> SpeedEstimate:
     """Where the flutter mode's rate crosses zero on one branch of a speed sweep.
 
     ``summary`` has dims ``U`` (m/s) and, optionally, ``branch`` (``branch`` selects one;
@@ -193,5 +194,5 @@ def flutter_onset(summary: xr.Dataset, branch: float = 1.0, *, points: int = 4, 
     method = (f"zero of a {words} through the flutter mode's rate against U, {how} "
               f"({u.size} runs, {u.min():g}-{u.max():g} m/s; slope {slope:.4g} 1/s per m/s at the zero; "
               f"low/high: a 95 % interval, -/+ {quantile:.3g} standard errors)")
-    return OnsetEstimate(value, value - quantile * standard_error, value + quantile * standard_error, method,
+    return SpeedEstimate(value, value - quantile * standard_error, value + quantile * standard_error, method,
                          int(u.size))

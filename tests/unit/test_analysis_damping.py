@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from analysis.response.damping import OnsetEstimate, flutter_onset, growth_rate, growth_window
+from analysis.response.damping import SpeedEstimate, flutter_onset, growth_rate, growth_window
 from analysis.response.summary import run_summary
 from analysis.settings import AnalysisSettings
 
@@ -91,7 +91,7 @@ def test_a_linear_trend_crossing_zero_between_runs_is_interpolated():
     U = np.array([20.0, 20.5, 21.0, 21.5])
     summary = _summary(U, 0.6 * (U - 20.9))  # decaying below 20.9 m/s, growing above
     onset = flutter_onset(summary, degree=1)
-    assert isinstance(onset, OnsetEstimate) and onset.found
+    assert isinstance(onset, SpeedEstimate) and onset.found
     assert onset.value == pytest.approx(20.9, abs=1e-9)
     assert onset.low <= 20.9 <= onset.high and onset.n_points == 4
     assert "interpolated" in onset.method and "straight line" in onset.method
