@@ -191,7 +191,7 @@ class State:
         h = self.history
         arrays = {
             "state/t0": np.float64(h.t0), "state/dt": np.float64(h.dt), "state/step": np.int64(h.step),
-            "state/y": h.y, "state/f": h.f, "state/te": h.te,
+            "state/y": h.y, "state/f": h.f, "state/te": h.te, "state/te_past": h.te_past,
         }
         kinds = {}
         for key, value in self.aero.items():
@@ -208,8 +208,11 @@ class State:
     @classmethod
     def _from_arrays(cls, data: Mapping[str, np.ndarray]) -> "State":
         meta = json.loads(str(data["state/meta"]))
+        # te_past guides the corrector's first guess only: a file without it starts from zeros
+        te_past = np.array(data["state/te_past"]) if "state/te_past" in data else None
         history = HammingHistory(float(data["state/t0"]), float(data["state/dt"]), int(data["state/step"]),
-                                 np.array(data["state/y"]), np.array(data["state/f"]), np.array(data["state/te"]))
+                                 np.array(data["state/y"]), np.array(data["state/f"]), np.array(data["state/te"]),
+                                 te_past)
         aero: dict[str, Any] = {}
         for key, kind in meta["aero_kinds"].items():
             value = np.array(data[f"aero/{key}"])

@@ -34,7 +34,20 @@ k past values available at that point (orders 3 and 4); the Euler/modified-Euler
 the one-step member of the same family. The corrector is iterated from ``y^0 = p`` (``m``
 in the Hamming phase, Eq. 9) until ``|y^k - y^{k-1}| < tol`` in every component (Eq. 11,
 an absolute test, as in the paper); past ``max_iter`` iterations the step fails with
-:class:`CorrectorDidNotConverge`. In the Hamming phase the truncation error
+:class:`CorrectorDidNotConverge`.
+
+First guess (``first_guess``). The iteration converges to the corrector's fixed point
+``c = p + 121/9 te(i+1)`` from any nearby start, and where it starts changes the
+converged value only below ``tol`` (by the contraction factor per iteration), so the
+start decides the iteration count, not the answer. ``"modifier"`` is the paper's Eq. 9,
+``m = p + 112/9 te(i)``, which estimates the true value (the corrector's own error,
+``te``, removed). ``"extrapolated"`` (the default) starts at the estimate of ``c`` itself,
+``p + 121/9 te*``, with ``te*`` the cubic extrapolation of the last four truncation
+errors, ``4 te(i) - 6 te(i-1) + 4 te(i-2) - te(i-3)``: ``te`` varies smoothly from step to
+step, so this guess is far closer to ``c`` than ``m`` (at the large LCO at 27 m/s the
+wing's corrector takes 1.46 iterations a step on average against 2.50, measured in
+``docs/studies/step-split.md``). Until four Hamming steps have made their ``te``, the
+modifier is used. In the Hamming phase the truncation error
 ``te(i+1) = 9/121 (y^k - p)`` (Eq. 12) is removed from the converged value (Eq. 13); in
 the start-up steps there is no such estimate and ``te`` stays zero, so the first
 Hamming step uses ``te = 0`` as the paper says.
@@ -69,6 +82,11 @@ MODIFIER_COEFFICIENT = 112.0 / 9.0
 TRUNCATION_COEFFICIENT = 9.0 / 121.0
 #: Number of start-up steps before Hamming's formulas take over.
 STARTUP_STEPS = 3
+#: The corrector's first guess (``first_guess``): the extrapolated fixed point (the
+#: default) or the paper's modifier (Eq. 9); module docstring.
+FIRST_GUESSES = ("extrapolated", "modifier")
+#: Coefficients of te(i), te(i-1), te(i-2), te(i-3) in the cubic extrapolation of te(i+1).
+TE_EXTRAPOLATION = (4.0, -6.0, 4.0, -1.0)
 #: Start-up methods (``numerics.startup``): classical Runge--Kutta 4 (the default) or the
 #: paper's Euler / Adams pairs (the table above).
 STARTUP_METHODS = ("rk4", "paper")
@@ -115,8 +133,10 @@ class HammingHistory:
     Rows are newest first: ``y[0] = y(i)``, ``y[1] = y(i-1)``, ``y[2] = y(i-2)``,
     ``y[3] = y(i-3)``; ``f[0] = f(i)``, ``f[1] = f(i-1)``, ``f[2] = f(i-2)``. Rows older
     than the start are zero until filled. ``te`` is the newest truncation-error estimate
-    (zero during start-up). The time is ``t0 + step * dt``, recomputed from integers so
-    that it never accumulates round-off and a restored run sees the same floats.
+    (zero during start-up); ``te_past`` the three before it, newest first (zero where
+    there was none; only the corrector's first guess reads them, so they are not part of
+    the state that the dynamics evolve). The time is ``t0 + step * dt``, recomputed from
+    integers so that it never accumulates round-off and a restored run sees the same floats.
     """
 
     t0: float
@@ -125,6 +145,11 @@ class HammingHistory:
     y: np.ndarray
     f: np.ndarray
     te: np.ndarray
+    te_past: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.te_past is None:
+            self.te_past = np.zeros((3, np.size(self.te)))
 
     @property
     def time(self) -> float:
@@ -137,7 +162,8 @@ class HammingHistory:
         return self.y[0]
 
     def copy(self) -> "HammingHistory":
-        return HammingHistory(self.t0, self.dt, self.step, self.y.copy(), self.f.copy(), self.te.copy())
+        return HammingHistory(self.t0, self.dt, self.step, self.y.copy(), self.f.copy(), self.te.copy(),
+                              self.te_past.copy())
 
 
 def _no_begin(t_new: float) -> None:
@@ -173,6 +199,9 @@ class HammingIntegrator:
     startup:
         ``"rk4"`` (default: classical Runge--Kutta 4 for the first three steps) or
         ``"paper"`` (Euler / modified Euler, then the Adams pairs; global order 3).
+    first_guess:
+        ``"extrapolated"`` (default) or ``"modifier"`` (Eq. 9): where the corrector starts
+        in the Hamming phase (module docstring); the converged values differ below ``tol``.
     """
 
     def __init__(
@@ -185,6 +214,7 @@ class HammingIntegrator:
         begin_step: Callable[[float], None] | None = None,
         accept: Callable[[float, np.ndarray, np.ndarray], None] | None = None,
         startup: str = "rk4",
+        first_guess: str = "extrapolated",
     ):
         if not (np.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be a finite number > 0 (s); got {dt!r}")
@@ -194,7 +224,10 @@ class HammingIntegrator:
             raise ValueError(f"max_iter must be an integer >= 1; got {max_iter!r}")
         if startup not in STARTUP_METHODS:
             raise ValueError(f"startup must be one of {', '.join(STARTUP_METHODS)}; got {startup!r}")
+        if first_guess not in FIRST_GUESSES:
+            raise ValueError(f"first_guess must be one of {', '.join(FIRST_GUESSES)}; got {first_guess!r}")
         self.startup = startup
+        self.first_guess = first_guess
         self.rhs = rhs
         self.dt = float(dt)
         self.tol = float(tol)
@@ -263,8 +296,17 @@ class HammingIntegrator:
                 return (9.0 * y_i - y_im2 + 3.0 * dt * (f_new + 2.0 * f_i - f_im1)) / 8.0
 
         hamming = i >= STARTUP_STEPS
-        # Eq. 8-9: the modifier only changes the first guess of the corrector.
-        trial = predicted + MODIFIER_COEFFICIENT * history.te if hamming else predicted
+        if hamming and self.first_guess == "extrapolated" and i >= STARTUP_STEPS + 4:
+            # the fixed point c = p + 121/9 te(i+1), te(i+1) extrapolated from the last four
+            te_past = history.te_past
+            te_next = (TE_EXTRAPOLATION[0] * history.te + TE_EXTRAPOLATION[1] * te_past[0]
+                       + TE_EXTRAPOLATION[2] * te_past[1] + TE_EXTRAPOLATION[3] * te_past[2])
+            trial = predicted + te_next / TRUNCATION_COEFFICIENT
+        elif hamming:
+            # Eq. 8-9: the modifier only changes the first guess of the corrector.
+            trial = predicted + MODIFIER_COEFFICIENT * history.te
+        else:
+            trial = predicted
 
         self.begin_step(t_new)
         residual = np.inf
@@ -314,7 +356,10 @@ class HammingIntegrator:
         f = np.empty_like(history.f)
         f[0] = f_new
         f[1:] = history.f[:-1]
-        return HammingHistory(history.t0, self.dt, history.step + 1, y, f, te_new)
+        te_past = np.empty_like(history.te_past)
+        te_past[0] = history.te
+        te_past[1:] = history.te_past[:-1]
+        return HammingHistory(history.t0, self.dt, history.step + 1, y, f, te_new, te_past)
 
     def integrate(self, t0: float, y0: np.ndarray, n_steps: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Convenience driver: ``n_steps`` steps from ``(t0, y0)``.

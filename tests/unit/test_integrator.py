@@ -59,8 +59,8 @@ def test_each_step_is_the_fixed_point_of_its_corrector_with_the_paper_coefficien
 
 
 def test_modifier_sets_the_first_corrector_guess():
-    """Eq. 8-9: the first evaluation of a Hamming step is at p + 112/9 te(i), and te = 0
-    on the first Hamming step (i = 3)."""
+    """Eq. 8-9 (``first_guess="modifier"``): the first evaluation of a Hamming step is at
+    p + 112/9 te(i), and te = 0 on the first Hamming step (i = 3)."""
     dt = 0.05
     trials: list[tuple[float, np.ndarray]] = []
 
@@ -68,7 +68,7 @@ def test_modifier_sets_the_first_corrector_guess():
         trials.append((t, y.copy()))
         return oscillator(t, y)
 
-    integ = HammingIntegrator(rhs, dt, tol=1e-13, max_iter=100)
+    integ = HammingIntegrator(rhs, dt, tol=1e-13, max_iter=100, first_guess="modifier")
     history = integ.start(0.0, [1.0, 0.0])
     for _ in range(5):
         previous = history
@@ -82,6 +82,43 @@ def test_modifier_sets_the_first_corrector_guess():
                 assert np.all(previous.te == 0.0)
             np.testing.assert_allclose(trials[0][1], expected, rtol=0, atol=1e-15)
     assert np.any(history.te != 0.0)
+
+
+def test_extrapolated_first_guess_starts_at_the_extrapolated_fixed_point_and_saves_iterations():
+    """The default first guess: from the fifth Hamming step (i >= 7) on, the first
+    evaluation is at p + 121/9 (4 te(i) - 6 te(i-1) + 4 te(i-2) - te(i-3)), before it
+    the modifier's p + 112/9 te(i). On the Duffing oscillator at tol 1e-12 it takes
+    fewer corrector iterations than the modifier, and the two runs agree to the
+    corrector's own error: each step's converged value is within about tol of the
+    fixed point whatever the start, and 2000 such differences, carried by a flow that
+    does not amplify them much over 20 s, stay below 1e-10 (1e-12 measured)."""
+    dt = 0.01
+    trials: list[np.ndarray] = []
+
+    def rhs(t, y):
+        trials.append(y.copy())
+        return duffing(t, y)
+
+    integ = HammingIntegrator(rhs, dt, tol=1e-12, max_iter=100)
+    history = integ.start(0.0, [1.0, 0.0])
+    for _ in range(12):
+        previous = history
+        trials.clear()
+        history, _ = integ.step(previous)
+        i = previous.step
+        if i < 3:
+            continue
+        y, f = previous.y, previous.f
+        p = y[3] + 4 * dt / 3 * (2 * f[0] - f[1] + 2 * f[2])
+        te, past = previous.te, previous.te_past
+        expected = (p + 121 / 9 * (4 * te - 6 * past[0] + 4 * past[1] - past[2]) if i >= 7
+                    else p + 112 / 9 * te)
+        np.testing.assert_allclose(trials[0], expected, rtol=0, atol=1e-14)
+        np.testing.assert_array_equal(history.te_past, np.stack((te, past[0], past[1])))
+    runs = {guess: HammingIntegrator(duffing, dt, tol=1e-12, max_iter=100, first_guess=guess).integrate(
+        0.0, [1.0, 0.0], 2000) for guess in ("modifier", "extrapolated")}
+    assert runs["extrapolated"][2].sum() < runs["modifier"][2].sum()
+    np.testing.assert_allclose(runs["extrapolated"][1], runs["modifier"][1], rtol=0, atol=1e-10)
 
 
 # ------------------------------------------------------------------ observed order
@@ -252,7 +289,7 @@ def test_hooks_are_called_once_per_time_level_and_accept_sees_the_final_value(st
 
 
 @pytest.mark.parametrize("kwargs", [dict(dt=0.0), dict(dt=np.nan), dict(tol=0.0), dict(max_iter=0), dict(max_iter=2.5),
-                                    dict(startup="euler")])
+                                    dict(startup="euler"), dict(first_guess="newton")])
 def test_bad_settings_are_refused(kwargs):
     settings = dict(dt=0.1, tol=1e-9, max_iter=10) | kwargs
     with pytest.raises(ValueError, match=next(iter(kwargs))):
