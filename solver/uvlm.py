@@ -244,6 +244,7 @@ class UnsteadyVLM:
                                              legs="trailing")
 
         self.wake = Wake(ring.shape[1])
+        self._lumped_rows: tuple | None = None  # _inducing_rows's, for the wake's arrays it names
         self.gamma_previous = np.zeros((wing.n_chord, wing.n_half))
         self.time = 0.0
         self.step = 0
@@ -280,11 +281,23 @@ class UnsteadyVLM:
             return [(0, n_free - 1)] if n_free else []
         return [(i, min(i + TARGET_LINES, n_free) - 1) for i in range(0, n_free, TARGET_LINES)]
 
-    def _inducing_lattice(self, nodes: np.ndarray, gamma: np.ndarray, block: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
-        """The wake lattice as it induces velocity at the node lines ``block`` = ``(first,
-        last)`` and near them: the other rows lumped by the settings' ``lump_ratio``
-        (:func:`solver.wake.far_field`; unchanged at 0)."""
-        return far_field(nodes, gamma, block[0], block[1], self.settings.lump_ratio)
+    def _inducing_rows(self, nodes: np.ndarray, gamma: np.ndarray, block: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+        """The wake lattice ``(nodes, gamma)`` (this wake's, :meth:`_wake_lattice`) as it
+        induces velocity at the node lines ``block`` = ``(first, last)`` and near them, the
+        other rows lumped by the settings' ``lump_ratio`` (:func:`solver.wake.far_field`;
+        unchanged at 0), without its line 0: the node lines behind the trailing edge and
+        every row's circulation.
+
+        Line 0 is the trailing edge, which far_field never groups, so the rest depends on
+        the wake alone: it is kept for the wake's arrays (replaced, never changed in place,
+        when the wake changes) and this block, and a step's first solve and its advance
+        lump the same rows once. The same arrays, bit for bit, as lumping twice."""
+        cached = self._lumped_rows
+        if cached is None or cached[0] is not self.wake.nodes or cached[1] is not self.wake.gamma \
+                or cached[2] != block:
+            coarse_nodes, coarse_gamma = far_field(nodes, gamma, block[0], block[1], self.settings.lump_ratio)
+            cached = self._lumped_rows = (self.wake.nodes, self.wake.gamma, block, coarse_nodes[1:], coarse_gamma)
+        return cached[3], cached[4]
 
     def wake_velocity(self, placement: Placement, rows: str = "all") -> np.ndarray:
         """Velocity (m/s) the wake induces at the control points of ``placement``.
@@ -300,14 +313,14 @@ class UnsteadyVLM:
             # and the copy of the whole wake, which this per-solve call would pay for.
             nodes, gamma = self.wake.lattice(placement.trailing_edge, rows=1)
             return self._lattice_velocity(placement.control_points, nodes, gamma)
+        if rows not in ("all", "older"):
+            raise ValueError(f"rows must be 'all', 'newest' or 'older', got {rows!r}")
         nodes, gamma = self._wake_lattice(placement)
         blocks = self._target_blocks(nodes.shape[0])
-        nodes, gamma = self._inducing_lattice(nodes, gamma, blocks[0] if blocks else (0, 0))
+        behind, gamma = self._inducing_rows(nodes, gamma, blocks[0] if blocks else (0, 0))
         if rows == "older":
-            nodes, gamma = nodes[1:], gamma[1:]
-        elif rows != "all":
-            raise ValueError(f"rows must be 'all', 'newest' or 'older', got {rows!r}")
-        return self._lattice_velocity(placement.control_points, nodes, gamma)
+            return self._lattice_velocity(placement.control_points, behind, gamma[1:])
+        return self._lattice_velocity(placement.control_points, np.concatenate((nodes[:1], behind), axis=0), gamma)
 
     def _lattice_velocity(self, points: np.ndarray, nodes: np.ndarray, gamma: np.ndarray) -> np.ndarray:
         if gamma.size == 0 or points.size == 0:
@@ -428,8 +441,8 @@ class UnsteadyVLM:
         for first, last in self._target_blocks(n_nodes):
             # Everything induces: the wing rings and the wake rows (lumped far from this
             # block of free node lines as the settings say), merged into one lattice.
-            inducing_nodes, inducing_gamma = self._inducing_lattice(wake_nodes, wake_gamma, (first, last))
-            all_nodes = np.concatenate((pl.ring_nodes, inducing_nodes[1:]), axis=0)
+            behind, inducing_gamma = self._inducing_rows(wake_nodes, wake_gamma, (first, last))
+            all_nodes = np.concatenate((pl.ring_nodes, behind), axis=0)
             all_gamma = np.concatenate((solution.gamma, inducing_gamma), axis=0)
             velocity[first:last + 1] += self._lattice_velocity(wake_nodes[first:last + 1], all_nodes, all_gamma)
         moved = wake_nodes + self.dt * velocity

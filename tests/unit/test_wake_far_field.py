@@ -81,7 +81,7 @@ def test_exact_far_field_equals_the_ungrouped_wake_bit_for_bit(monkeypatch):
     wing = RectangularWing(0.27, 1.3, 4, 12)
     kwargs = dict(free_rows=3, max_rows=20, lump_ratio=0.0)  # frozen rows from step 5 on
     new = prescribed(wing, pitching, 20.0, 0.27 / 80, 60 * 0.27 / 80, **kwargs)
-    monkeypatch.setattr(UnsteadyVLM, "_inducing_lattice", lambda self, nodes, gamma, block: (nodes, gamma))
+    monkeypatch.setattr(UnsteadyVLM, "_inducing_rows", lambda self, nodes, gamma, block: (nodes[1:], gamma))
     old = prescribed(wing, pitching, 20.0, 0.27 / 80, 60 * 0.27 / 80, **kwargs)
     for name in ("CL", "CDi", "CM", "CN"):
         assert np.array_equal(new[name].values, old[name].values), name
