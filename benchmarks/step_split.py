@@ -23,13 +23,14 @@ the step it measures). The figures are medians over the steps (s). Parts:
 Also the corrector iterations per step of the timed window and the step's median cost by
 iteration count. Writes ``benchmarks/out/step_split.json``.
 
-Run: ``python benchmarks/step_split.py [--steps N] [--speeds 24 21]``
+Run: ``python benchmarks/step_split.py [--steps N] [--speeds 24 21] [--alpha0 RAD] [--first-guess modifier]``
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -42,6 +43,7 @@ import numpy as np  # noqa: E402
 
 import solver.uvlm as uvlm_module  # noqa: E402
 from solver import CoupledDynamics, Parameters, simulate  # noqa: E402
+from solver.integrator import FIRST_GUESSES  # noqa: E402
 from solver.io import write_text  # noqa: E402
 from solver.uvlm import Kinematics  # noqa: E402
 
@@ -145,9 +147,10 @@ def _instrument(dyn: CoupledDynamics, timers: _Timers) -> None:
     dyn.structure.rhs = timers.wrap("structure_rhs", dyn.structure.rhs)
 
 
-def split(params: Parameters, U: float, steps: int) -> dict:
+def split(params: Parameters, U: float, steps: int, alpha0: float | None, first_guess: str) -> dict:
     dyn = CoupledDynamics(params, U=U)
-    history = dyn.initial_state().history
+    dyn.integrator.first_guess = first_guess
+    history = dyn.initial_state(None if alpha0 is None else [0.0, 0.0, alpha0, 0.0]).history
     for _ in range(params.wake.max_rows + 40):  # the wake at its cap, and settled
         history, _ = dyn.integrator.step(history)
     timers = _Timers()
@@ -164,7 +167,7 @@ def split(params: Parameters, U: float, steps: int) -> dict:
         t = timers.totals
         t["solve_rest"] = t["solve_whole"] - t["lattice_solve"] - t["loads"]
         t["older_rows_rest"] = t["older_rows_whole"] - t.get("older_rows_lumping", 0.0) - t.get("older_rows_kernel", 0.0)
-        t["advance_rest"] = (t["advance_whole"] - t["free_nodes_lumping"] - t["free_nodes_kernel_wing_and_exact_rows"]
+        t["advance_rest"] = (t["advance_whole"] - t.get("free_nodes_lumping", 0.0) - t["free_nodes_kernel_wing_and_exact_rows"]
                              - t["free_nodes_kernel_lumped_rows"])
         t["python_between_parts"] = step - sum(t.get(name, 0.0) for name in PARTS if name != "python_between_parts")
         samples["step"].append(step)
@@ -175,7 +178,8 @@ def split(params: Parameters, U: float, steps: int) -> dict:
     its = np.array(iterations)
     step = np.array(samples["step"])
     return {
-        "U": U, "dt": dyn.dt, "timed_steps": steps, "mean_corrector_iterations": float(its.mean()),
+        "U": U, "dt": dyn.dt, "initial_alpha": alpha0, "first_guess": first_guess,
+        "timed_steps": steps, "mean_corrector_iterations": float(its.mean()),
         "iterations_histogram": {int(k): int(n) for k, n in zip(*np.unique(its, return_counts=True))},
         "step_s_by_iterations": {int(k): float(np.median(step[its == k])) for k in np.unique(its)},
         "median_thread_cpu_s": med,
@@ -186,13 +190,19 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=400, help="timed steps per speed (default 400)")
     parser.add_argument("--speeds", type=float, nargs="+", default=[24.0, 21.0], help="m/s (default 24 21)")
+    parser.add_argument("--alpha0", type=float, help="initial pitch (rad; default: the config's initial state)")
+    parser.add_argument("--first-guess", choices=FIRST_GUESSES, default="extrapolated",
+                        help="the corrector's first guess (solver.integrator; default extrapolated)")
     args = parser.parse_args()
     if args.steps < 1:
         parser.error(f"--steps must be an integer >= 1, got {args.steps}")
     numba.set_num_threads(1)
     params = Parameters()
     simulate(params, U=args.speeds[0], t_end=0.02)  # load the numba cache
-    result = {"threads": 1, "speeds": [split(params, U, args.steps) for U in args.speeds]}
+    if args.alpha0 is not None and not (math.isfinite(args.alpha0) and abs(args.alpha0) < 0.5):
+        parser.error(f"--alpha0 must be a finite pitch in (-0.5, 0.5) rad, got {args.alpha0}")
+    result = {"threads": 1, "speeds": [split(params, U, args.steps, args.alpha0, args.first_guess)
+                                       for U in args.speeds]}
     OUT.mkdir(exist_ok=True)
     write_text(OUT / "step_split.json", json.dumps(result, indent=1))
     print(json.dumps(result, indent=1))

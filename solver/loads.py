@@ -34,10 +34,12 @@ All loads are for the whole wing (a symmetric half is doubled).
 
 from __future__ import annotations
 
+import math
+
 import numba
 import numpy as np
 
-__all__ = ["panel_pressure", "integrate_loads"]
+__all__ = ["panel_pressure", "integrate_loads", "wing_loads"]
 
 
 def panel_pressure(gamma: np.ndarray, gamma_previous: np.ndarray, dt: float, q_velocity: np.ndarray,
@@ -128,3 +130,47 @@ def _integrate_loads(dp, gamma, gamma_previous, dt, normal_wash, normals, body_z
             drag += drag_panel
             normal_force += fx * body_z[0] + fy * body_z[1] + fz * body_z[2]
     return lift, drag, normal_force, moment
+
+
+def wing_loads(gamma: np.ndarray, gamma_previous: np.ndarray, dt: float, q_velocity: np.ndarray,
+               trailing_wash: np.ndarray, wake_velocity: np.ndarray, normals: np.ndarray, chord_tangent: np.ndarray,
+               span_tangent: np.ndarray, chord_length: np.ndarray, span_length: np.ndarray, areas: np.ndarray,
+               body_z: np.ndarray, force_points: np.ndarray, moment_point: np.ndarray, rho: float, symmetric: bool,
+               circulation_rate_factor: float = 1.0) -> tuple[np.ndarray, dict[str, float], bool]:
+    """:func:`panel_pressure` and :func:`integrate_loads` in one compiled call, with K&P's
+    ``w`` formed inside: ``trailing_wash`` (n_chord, n_half), the normal velocity (m/s) that
+    the wing's trailing legs induce at the control points, plus ``wake_velocity`` (n_chord,
+    n_half, 3, m/s) along the ``normals``. The same arithmetic in the same order as the
+    two functions and the NumPy sum, so the same bits; one call instead of a dozen on the
+    path that every corrector iteration takes.
+
+    Returns the pressure jump ``dp`` (Pa), the totals of :func:`integrate_loads` and whether
+    ``gamma`` and the totals are all finite."""
+    dp, lift, drag, normal_force, moment, finite = _wing_loads(
+        gamma, gamma_previous, float(dt), q_velocity, trailing_wash, wake_velocity, normals, chord_tangent,
+        span_tangent, chord_length, span_length, areas, body_z, force_points, moment_point, float(rho),
+        bool(symmetric), float(circulation_rate_factor))
+    return dp, {"lift": lift, "drag": drag, "normal_force": normal_force, "moment": moment}, finite
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _wing_loads(gamma, gamma_previous, dt, q, trailing_wash, wake_velocity, normals, chord_tangent, span_tangent,
+                chord_length, span_length, areas, body_z, force_points, moment_point, rho, symmetric, rate_factor):
+    dp = _panel_pressure(gamma, gamma_previous, dt, q, chord_tangent, span_tangent, chord_length, span_length, rho,
+                         symmetric, rate_factor)
+    n_chord, n_half = gamma.shape
+    wash = np.empty((n_chord, n_half))
+    finite = True
+    for i in range(n_chord):
+        for j in range(n_half):
+            wash[i, j] = trailing_wash[i, j] + (wake_velocity[i, j, 0] * normals[i, j, 0]
+                                                + wake_velocity[i, j, 1] * normals[i, j, 1]
+                                                + wake_velocity[i, j, 2] * normals[i, j, 2])
+            finite = finite and math.isfinite(gamma[i, j])
+    lift, drag, normal_force, moment = _integrate_loads(dp, gamma, gamma_previous, dt, wash, normals, body_z, areas,
+                                                        span_length, force_points, moment_point, rho, rate_factor)
+    factor = 2.0 if symmetric else 1.0
+    lift, drag, normal_force, moment = factor * lift, factor * drag, factor * normal_force, factor * moment
+    finite = finite and math.isfinite(lift) and math.isfinite(drag) and math.isfinite(normal_force) \
+        and math.isfinite(moment)
+    return dp, lift, drag, normal_force, moment, finite

@@ -27,7 +27,7 @@ import xarray as xr
 
 from .kernels import lattice_segments, lattice_velocity, ring_influence, ring_normal_influence
 from .lattice import RectangularWing
-from .loads import integrate_loads, panel_pressure
+from .loads import wing_loads
 from .parameters import WakeSettings
 from .wake import TARGET_LINES, Wake, far_field
 
@@ -157,6 +157,34 @@ def _rigid_placement(ring_nodes, control_points, normals, chord_tangent, span_ta
     moment_point = _moved(np.array([moment_x, 0.0, 0.0]), ca, sa, pivot, h)
     return (_moved(ring_nodes, ca, sa, pivot, h), cps, _turned(normals, ca, sa), _turned(chord_tangent, ca, sa),
             _turned(span_tangent, ca, sa), _moved(force_points, ca, sa, pivot, h), velocity, body_z, moment_point)
+
+
+#: ``_control_point_flow``'s external velocity where there is none (an empty array: one type)
+_NO_EXTERNAL_VELOCITY = np.zeros((0, 0, 3))
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _control_point_flow(external, U, body_velocity, wake_velocity, normals):
+    """At the control points (nc, nh): the kinematic velocity (free stream ``U`` along +x
+    plus ``external``, less the body's velocity; ``external`` of size 0 is none), the total
+    velocity ``q`` (kinematic plus ``wake_velocity``) and the no-penetration right-hand side
+    ``-(q . n)`` (nc * nh,), row-major: the NumPy form's operations in its order, in one
+    compiled call (the same bits)."""
+    n_chord, n_half = body_velocity.shape[0], body_velocity.shape[1]
+    kinematic = np.empty((n_chord, n_half, 3))
+    q = np.empty((n_chord, n_half, 3))
+    rhs = np.empty(n_chord * n_half)
+    for i in range(n_chord):
+        for j in range(n_half):
+            for c in range(3):
+                stream = external[i, j, c] if external.size else 0.0
+                if c == 0:
+                    stream += U
+                kinematic[i, j, c] = stream - body_velocity[i, j, c]
+                q[i, j, c] = kinematic[i, j, c] + wake_velocity[i, j, c]
+            rhs[i * n_half + j] = -(q[i, j, 0] * normals[i, j, 0] + q[i, j, 1] * normals[i, j, 1]
+                                    + q[i, j, 2] * normals[i, j, 2])
+    return kinematic, q, rhs
 
 
 class UnsteadyVLM:
@@ -347,9 +375,9 @@ class UnsteadyVLM:
             wake_velocity = np.zeros_like(pl.control_points)
         elif wake_velocity is None:
             wake_velocity = self.wake_velocity(pl)
-        kinematic = self._free_stream(pl.control_points, t) - pl.body_velocity
-        q = kinematic + wake_velocity
-        rhs = -np.einsum("ijk,ijk->ij", q, pl.normals).ravel()
+        external = (self._external(pl.control_points, t) if self.external_velocity is not None
+                    else _NO_EXTERNAL_VELOCITY)
+        kinematic, q, rhs = _control_point_flow(external, self.U, pl.body_velocity, wake_velocity, pl.normals)
         shed = self.settings.shed_weight if (_steady_wake is None and self.wake.n_rows) else 0.0
         if shed:
             gamma, wake_velocity = self._solve_with_newest_row(pl, rhs, wake_velocity, shed)
@@ -366,15 +394,12 @@ class UnsteadyVLM:
         if not (math.isfinite(interval) and interval > 0):
             raise ValueError(f"rate_interval must be a finite time > 0 s (since the last accepted state); "
                              f"got {rate_interval!r}")
-        dp = panel_pressure(gamma, gamma_previous, interval, q, pl.chord_tangent, pl.span_tangent,
-                            self._chord_length, self._span_length, self.rho, self.symmetric,
-                            self.circulation_rate_factor)
-        wash = (self._trailing_wash @ gamma.ravel()).reshape(gamma.shape) \
-            + np.einsum("ijk,ijk->ij", wake_velocity, pl.normals)
-        totals = integrate_loads(dp, gamma, gamma_previous, interval, wash, pl.normals, pl.body_z,
-                                 self.wing.areas, self._span_length, pl.force_points, pl.moment_point,
-                                 self.rho, self.symmetric, self.circulation_rate_factor)
-        if not (np.all(np.isfinite(gamma)) and all(math.isfinite(v) for v in totals.values())):
+        trailing_wash = (self._trailing_wash @ gamma.ravel()).reshape(gamma.shape)  # BLAS, as it always was
+        dp, totals, finite = wing_loads(gamma, gamma_previous, interval, q, trailing_wash, wake_velocity, pl.normals,
+                                        pl.chord_tangent, pl.span_tangent, self._chord_length, self._span_length,
+                                        self.wing.areas, pl.body_z, pl.force_points, pl.moment_point, self.rho,
+                                        self.symmetric, self.circulation_rate_factor)
+        if not finite:
             raise SolutionDiverged(self.step, t, "non-finite circulation or loads "
                                    f"(max |velocity| at the control points = {np.max(np.abs(q)):.3g} m/s)")
         return Solution(time=t, kinematics=kin, placement=pl, gamma=gamma, wake_velocity=wake_velocity,
