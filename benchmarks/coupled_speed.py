@@ -20,16 +20,20 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
 import time
 from pathlib import Path
 
-import numba
-import numpy as np
+# The tree this file is in, not an installed copy: an A/B of two checkouts times each one's code.
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from solver import CoupledDynamics, Parameters, simulate
-from solver.aero_uvlm import UVLMAero, wing_from
-from solver.io import write_text
-from solver.uvlm import Kinematics, UnsteadyVLM
+import numba  # noqa: E402
+import numpy as np  # noqa: E402
+
+from solver import CoupledDynamics, Parameters, simulate  # noqa: E402
+from solver.aero_uvlm import UVLMAero, wing_from  # noqa: E402
+from solver.io import write_text  # noqa: E402
+from solver.uvlm import Kinematics, UnsteadyVLM  # noqa: E402
 
 OUT = Path(__file__).resolve().parent / "out"
 U = 24.0

@@ -45,9 +45,11 @@ start decides the iteration count, not the answer. ``"modifier"`` is the paper's
 ``p + 121/9 te*``, with ``te*`` the cubic extrapolation of the last four truncation
 errors, ``4 te(i) - 6 te(i-1) + 4 te(i-2) - te(i-3)``: ``te`` varies smoothly from step to
 step, so this guess is far closer to ``c`` than ``m`` (at the large LCO at 27 m/s the
-wing's corrector takes 1.46 iterations a step on average against 2.50, measured in
-``docs/studies/step-split.md``). Until four Hamming steps have made their ``te``, the
-modifier is used. In the Hamming phase the truncation error
+wing's corrector takes about 1.5 iterations a step on average against 2.5, measured in
+``docs/studies/step-split.md``). In a component whose ``te`` is not smooth, its third
+difference at least as large as its first (the wake's impulsive start and its
+truncation at ``max_rows``, where the extrapolation took more iterations than the
+modifier), and until four Hamming steps have made their ``te``, the modifier is used. In the Hamming phase the truncation error
 ``te(i+1) = 9/121 (y^k - p)`` (Eq. 12) is removed from the converged value (Eq. 13); in
 the start-up steps there is no such estimate and ``te`` stays zero, so the first
 Hamming step uses ``te = 0`` as the paper says.
@@ -302,6 +304,12 @@ class HammingIntegrator:
             te_next = (TE_EXTRAPOLATION[0] * history.te + TE_EXTRAPOLATION[1] * te_past[0]
                        + TE_EXTRAPOLATION[2] * te_past[1] + TE_EXTRAPOLATION[3] * te_past[2])
             trial = predicted + te_next / TRUNCATION_COEFFICIENT
+            # where te is not smooth (its third difference as large as its first: the impulsive
+            # start, the wake's truncation), the extrapolation is worse than the modifier
+            third = history.te - 3.0 * te_past[0] + 3.0 * te_past[1] - te_past[2]
+            rough = np.abs(third) >= np.abs(history.te - te_past[0])
+            if rough.any():
+                trial = np.where(rough, predicted + MODIFIER_COEFFICIENT * history.te, trial)
         elif hamming:
             # Eq. 8-9: the modifier only changes the first guess of the corrector.
             trial = predicted + MODIFIER_COEFFICIENT * history.te

@@ -86,8 +86,9 @@ def test_modifier_sets_the_first_corrector_guess():
 
 def test_extrapolated_first_guess_starts_at_the_extrapolated_fixed_point_and_saves_iterations():
     """The default first guess: from the fifth Hamming step (i >= 7) on, the first
-    evaluation is at p + 121/9 (4 te(i) - 6 te(i-1) + 4 te(i-2) - te(i-3)), before it
-    the modifier's p + 112/9 te(i). On the Duffing oscillator at tol 1e-12 it takes
+    evaluation is at p + 121/9 (4 te(i) - 6 te(i-1) + 4 te(i-2) - te(i-3)) in every
+    component whose te has a third difference smaller than its first, elsewhere and
+    before it at the modifier's p + 112/9 te(i). On the Duffing oscillator at tol 1e-12 it takes
     fewer corrector iterations than the modifier, and the two runs agree to the
     corrector's own error: each step's converged value is within about tol of the
     fixed point whatever the start, and 2000 such differences, carried by a flow that
@@ -101,6 +102,7 @@ def test_extrapolated_first_guess_starts_at_the_extrapolated_fixed_point_and_sav
 
     integ = HammingIntegrator(rhs, dt, tol=1e-12, max_iter=100)
     history = integ.start(0.0, [1.0, 0.0])
+    used: list[np.ndarray] = []
     for _ in range(12):
         previous = history
         trials.clear()
@@ -111,10 +113,14 @@ def test_extrapolated_first_guess_starts_at_the_extrapolated_fixed_point_and_sav
         y, f = previous.y, previous.f
         p = y[3] + 4 * dt / 3 * (2 * f[0] - f[1] + 2 * f[2])
         te, past = previous.te, previous.te_past
-        expected = (p + 121 / 9 * (4 * te - 6 * past[0] + 4 * past[1] - past[2]) if i >= 7
-                    else p + 112 / 9 * te)
+        smooth = np.abs(te - 3 * past[0] + 3 * past[1] - past[2]) < np.abs(te - past[0])
+        extrapolated = smooth & (i >= 7)
+        expected = np.where(extrapolated, p + 121 / 9 * (4 * te - 6 * past[0] + 4 * past[1] - past[2]),
+                            p + 112 / 9 * te)
         np.testing.assert_allclose(trials[0], expected, rtol=0, atol=1e-14)
+        used.append(extrapolated)
         np.testing.assert_array_equal(history.te_past, np.stack((te, past[0], past[1])))
+    assert np.any(used)  # the extrapolation was taken, not only the modifier
     runs = {guess: HammingIntegrator(duffing, dt, tol=1e-12, max_iter=100, first_guess=guess).integrate(
         0.0, [1.0, 0.0], 2000) for guess in ("modifier", "extrapolated")}
     assert runs["extrapolated"][2].sum() < runs["modifier"][2].sum()
