@@ -7,10 +7,11 @@ it runs (thread CPU time of each call, summed per step; each timer adds about 1 
 the step it measures). The figures are medians over the steps (s). Parts:
 
 - per evaluation (a step makes ``corrector iterations + 1``): the placement of the
-  lattice, the newest wake row's velocity at the control points, the lattice solve (LAPACK
-  getrs on the wing's factors), the loads (``panel_pressure``, ``integrate_loads``), the
-  rest of ``UnsteadyVLM.solve`` (free stream, right-hand side, downwash, checks: NumPy
-  between the kernels) and the structure's right-hand side;
+  lattice, the newest wake row's velocity at the control points, the flow and the
+  no-penetration right-hand side there (``uvlm._control_point_flow``), the lattice solve
+  (LAPACK getrs on the wing's factors), the loads (``loads.wing_loads``: pressures,
+  downwash, totals), the rest of ``UnsteadyVLM.solve`` (the trailing legs' downwash
+  product, the gust, the result) and the structure's right-hand side;
 - once per step: the older rows' velocity at the control points (the lumping of the far
   field, ``solver.wake.far_field``, the kernel, and the rest of the call), and in ``UnsteadyVLM.advance`` the free
   nodes' induced velocity (the lumping and one kernel call on the wing, the exact rows and
@@ -49,7 +50,7 @@ from solver.uvlm import Kinematics  # noqa: E402
 
 OUT = Path(__file__).resolve().parent / "out"
 #: the parts, in the order of the module docstring
-PARTS = ("placement", "newest_row_velocity", "lattice_solve", "loads", "solve_rest", "structure_rhs",
+PARTS = ("placement", "newest_row_velocity", "control_point_flow", "lattice_solve", "loads", "solve_rest", "structure_rhs",
          "older_rows_lumping", "older_rows_kernel", "older_rows_rest", "free_nodes_lumping",
          "free_nodes_kernel_wing_and_exact_rows",
          "free_nodes_kernel_lumped_rows", "advance_rest", "python_between_parts")
@@ -142,8 +143,8 @@ def _instrument(dyn: CoupledDynamics, timers: _Timers) -> None:
     vlm.solve = timers.wrap("solve_whole", vlm.solve, "solve")
     vlm.advance = timers.wrap("advance_whole", vlm.advance, "advance")
     uvlm_module.far_field = lumping
-    uvlm_module.panel_pressure = timers.wrap("loads", uvlm_module.panel_pressure)
-    uvlm_module.integrate_loads = timers.wrap("loads", uvlm_module.integrate_loads)
+    uvlm_module._control_point_flow = timers.wrap("control_point_flow", uvlm_module._control_point_flow)
+    uvlm_module.wing_loads = timers.wrap("loads", uvlm_module.wing_loads)
     dyn.structure.rhs = timers.wrap("structure_rhs", dyn.structure.rhs)
 
 
@@ -165,7 +166,7 @@ def split(params: Parameters, U: float, steps: int, alpha0: float | None, first_
         history, its = dyn.integrator.step(history)
         step = time.thread_time() - start
         t = timers.totals
-        t["solve_rest"] = t["solve_whole"] - t["lattice_solve"] - t["loads"]
+        t["solve_rest"] = t["solve_whole"] - t["control_point_flow"] - t["lattice_solve"] - t["loads"]
         t["older_rows_rest"] = t["older_rows_whole"] - t.get("older_rows_lumping", 0.0) - t.get("older_rows_kernel", 0.0)
         t["advance_rest"] = (t["advance_whole"] - t.get("free_nodes_lumping", 0.0) - t["free_nodes_kernel_wing_and_exact_rows"]
                              - t["free_nodes_kernel_lumped_rows"])

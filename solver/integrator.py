@@ -48,8 +48,10 @@ step, so this guess is far closer to ``c`` than ``m`` (at the large LCO at 27 m/
 wing's corrector takes about 1.5 iterations a step on average against 2.5, measured in
 ``docs/studies/step-split.md``). In a component whose ``te`` is not smooth, its third
 difference at least as large as its first (the wake's impulsive start and its
-truncation at ``max_rows``, where the extrapolation took more iterations than the
-modifier), and until four Hamming steps have made their ``te``, the modifier is used. In the Hamming phase the truncation error
+truncation at ``max_rows``, where the extrapolation would take more iterations than the
+modifier), and until four Hamming steps have made their ``te``, the modifier is used.
+
+In the Hamming phase the truncation error
 ``te(i+1) = 9/121 (y^k - p)`` (Eq. 12) is removed from the converged value (Eq. 13); in
 the start-up steps there is no such estimate and ``te`` stays zero, so the first
 Hamming step uses ``te = 0`` as the paper says.
@@ -75,6 +77,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
+import numba
 import numpy as np
 
 RHS = Callable[[float, np.ndarray], np.ndarray]
@@ -92,6 +95,26 @@ TE_EXTRAPOLATION = (4.0, -6.0, 4.0, -1.0)
 #: Start-up methods (``numerics.startup``): classical Runge--Kutta 4 (the default) or the
 #: paper's Euler / Adams pairs (the table above).
 STARTUP_METHODS = ("rk4", "paper")
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _extrapolated_guess(predicted, te, te_past):
+    """The corrector's extrapolated first guess (module docstring), component by component:
+    the fixed point ``p + 121/9 te(i+1)`` with ``te(i+1)`` extrapolated from ``te`` and
+    ``te_past``, or the modifier's ``p + 112/9 te(i)`` where ``te`` is not smooth (its
+    third difference as large as its first: the impulsive start, the wake's truncation,
+    where the extrapolation is worse). One compiled call: as a dozen NumPy operations on
+    these short vectors it cost about 2 % of a coupled step."""
+    trial = np.empty_like(predicted)
+    c0, c1, c2, c3 = TE_EXTRAPOLATION
+    for k in range(predicted.size):
+        third = te[k] - 3.0 * te_past[0, k] + 3.0 * te_past[1, k] - te_past[2, k]
+        if abs(third) < abs(te[k] - te_past[0, k]):
+            te_next = c0 * te[k] + c1 * te_past[0, k] + c2 * te_past[1, k] + c3 * te_past[2, k]
+            trial[k] = predicted[k] + te_next / TRUNCATION_COEFFICIENT
+        else:
+            trial[k] = predicted[k] + MODIFIER_COEFFICIENT * te[k]
+    return trial
 
 
 class IntegrationFailure(RuntimeError):
@@ -299,17 +322,7 @@ class HammingIntegrator:
 
         hamming = i >= STARTUP_STEPS
         if hamming and self.first_guess == "extrapolated" and i >= STARTUP_STEPS + 4:
-            # the fixed point c = p + 121/9 te(i+1), te(i+1) extrapolated from the last four
-            te_past = history.te_past
-            te_next = (TE_EXTRAPOLATION[0] * history.te + TE_EXTRAPOLATION[1] * te_past[0]
-                       + TE_EXTRAPOLATION[2] * te_past[1] + TE_EXTRAPOLATION[3] * te_past[2])
-            trial = predicted + te_next / TRUNCATION_COEFFICIENT
-            # where te is not smooth (its third difference as large as its first: the impulsive
-            # start, the wake's truncation), the extrapolation is worse than the modifier
-            third = history.te - 3.0 * te_past[0] + 3.0 * te_past[1] - te_past[2]
-            rough = np.abs(third) >= np.abs(history.te - te_past[0])
-            if rough.any():
-                trial = np.where(rough, predicted + MODIFIER_COEFFICIENT * history.te, trial)
+            trial = _extrapolated_guess(predicted, history.te, history.te_past)
         elif hamming:
             # Eq. 8-9: the modifier only changes the first guess of the corrector.
             trial = predicted + MODIFIER_COEFFICIENT * history.te
