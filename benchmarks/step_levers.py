@@ -14,9 +14,11 @@ count is judged by the mean (what a run costs), the others by the median. The le
   the step's first solve's lumped rows (``UnsteadyVLM._inducing_rows``);
 - ``solve in NumPy``: the control points' flow and the loads as the NumPy operations
   they are compiled from (``uvlm._control_point_flow``, ``loads.wing_loads``);
-- ``all three back``: every lever in its earlier form.
+- ``Hamming in NumPy``: the Hamming phase's predictor, guess, corrector and Eq. 12-13 as
+  NumPy operations instead of their compiled loops (``solver.integrator``);
+- ``all four back``: every lever in its earlier form.
 
-The second and third give the same bits as every lever on (checked here: the variants'
+The second to fourth give the same bits as every lever on (checked here: the variants'
 states are compared after every round); the first changes the converged values below
 the corrector tolerance. Writes ``benchmarks/out/step_levers.json``.
 
@@ -38,6 +40,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import numba  # noqa: E402
 import numpy as np  # noqa: E402
 
+import solver.integrator as integrator_module  # noqa: E402
 from solver import CoupledDynamics, Parameters, simulate  # noqa: E402
 from solver.io import write_text  # noqa: E402
 from solver.loads import integrate_loads, panel_pressure  # noqa: E402
@@ -45,7 +48,8 @@ from solver.uvlm import Solution, SolutionDiverged, UnsteadyVLM  # noqa: E402
 from solver.wake import far_field  # noqa: E402
 
 OUT = Path(__file__).resolve().parent / "out"
-VARIANTS = ("every lever on", "first guess: modifier", "lumping twice", "solve in NumPy", "all three back")
+VARIANTS = ("every lever on", "first guess: modifier", "lumping twice", "solve in NumPy", "Hamming in NumPy",
+            "all four back")
 
 
 def _lumping_twice(self, nodes, gamma, block):
@@ -76,15 +80,54 @@ def _solve_in_numpy(self, t, kin, *, wake_velocity, placement, rate_interval=Non
                     **totals)
 
 
+def _numpy_first_guess(y, f, te, te_past, dt, extrapolate):
+    predicted = y[3] + (4.0 * dt / 3.0) * (2.0 * f[0] - f[1] + 2.0 * f[2])
+    if extrapolate:
+        return predicted, integrator_module._extrapolated_guess(predicted, te, te_past)
+    return predicted, predicted + integrator_module.MODIFIER_COEFFICIENT * te
+
+
+def _numpy_corrector(y, f, f_new, trial, dt, tol):
+    corrected = (9.0 * y[0] - y[2] + 3.0 * dt * (f_new + 2.0 * f[0] - f[1])) / 8.0
+    change = np.abs(corrected - trial)
+    return corrected, float(change.max()), bool(np.all(change < tol))
+
+
+def _numpy_truncation_corrected(corrected, predicted):
+    te_new = integrator_module.TRUNCATION_COEFFICIENT * (corrected - predicted)
+    return te_new, corrected - te_new
+
+
+_NUMPY_HAMMING = {"_hamming_first_guess": _numpy_first_guess, "_hamming_corrector": _numpy_corrector,
+                  "_truncation_corrected": _numpy_truncation_corrected}
+
+
+def _hamming_in_numpy(step):
+    """``step`` with the integrator module's compiled Hamming functions swapped for their
+    NumPy forms for the duration of the call (this variant's steps only)."""
+    def numpy_step(history):
+        compiled = {name: getattr(integrator_module, name) for name in _NUMPY_HAMMING}
+        for name, function in _NUMPY_HAMMING.items():
+            setattr(integrator_module, name, function)
+        try:
+            return step(history)
+        finally:
+            for name, function in compiled.items():
+                setattr(integrator_module, name, function)
+    return numpy_step
+
+
 def variant(params: Parameters, U: float, name: str) -> CoupledDynamics:
     dyn = CoupledDynamics(params, U=U)
     vlm = dyn.aero.vlm
-    if name in ("first guess: modifier", "all three back"):
+    if name in ("first guess: modifier", "all four back"):
         dyn.integrator.first_guess = "modifier"
-    if name in ("lumping twice", "all three back"):
+    if name in ("lumping twice", "all four back"):
         vlm._inducing_rows = _lumping_twice.__get__(vlm, UnsteadyVLM)
-    if name in ("solve in NumPy", "all three back"):
+    if name in ("solve in NumPy", "all four back"):
         vlm.solve = _solve_in_numpy.__get__(vlm, UnsteadyVLM)
+    if name in ("Hamming in NumPy", "all four back"):
+        dyn.integrator.step = _hamming_in_numpy(dyn.integrator.step)
     return dyn
 
 
@@ -95,7 +138,7 @@ def compare(params: Parameters, U: float, alpha0: float | None, steps: int, warm
     warm = max(warm, params.wake.max_rows + 40)
     cpu = {name: [] for name in VARIANTS}
     iterations = {name: [] for name in VARIANTS}
-    identical = {"lumping twice": True, "solve in NumPy": True}
+    identical = {"lumping twice": True, "solve in NumPy": True, "Hamming in NumPy": True}
     for n in range(warm + steps):
         for name, dyn in runs.items():
             start = time.thread_time()

@@ -97,6 +97,69 @@ TE_EXTRAPOLATION = (4.0, -6.0, 4.0, -1.0)
 STARTUP_METHODS = ("rk4", "paper")
 
 
+def _startup_pair(i: int, dt: float, y_i, f_i, f_im1, f_im2):
+    """The paper's start-up predictor and corrector of step ``i`` (0, 1, 2; the module's
+    table): ``(predicted, correct)`` with ``correct(f_new)`` the corrected value."""
+    if i == 0:  # Euler / modified Euler
+        return y_i + dt * f_i, lambda f_new: y_i + dt / 2.0 * (f_new + f_i)
+    if i == 1:  # Adams-Bashforth 2 / Adams-Moulton 2
+        return (y_i + dt / 2.0 * (3.0 * f_i - f_im1),
+                lambda f_new: y_i + dt / 12.0 * (5.0 * f_new + 8.0 * f_i - f_im1))
+    # Adams-Bashforth 3 / Adams-Moulton 3
+    return (y_i + dt / 12.0 * (23.0 * f_i - 16.0 * f_im1 + 5.0 * f_im2),
+            lambda f_new: y_i + dt / 24.0 * (9.0 * f_new + 19.0 * f_i - 5.0 * f_im1 + f_im2))
+
+
+# The Hamming phase's arithmetic on the short state vector, compiled: as NumPy operations
+# (a few dozen a step, each about a microsecond on four components) it cost more than the
+# formulas. Each loop does the NumPy form's operations in its order, component by
+# component, so the results are the same bits.
+@numba.njit(cache=True, error_model="numpy")
+def _hamming_first_guess(y, f, te, te_past, dt, extrapolate):
+    """Hamming's predictor (Eq. 7) ``p`` from the history ``y`` (4, n) and ``f`` (3, n), and
+    the corrector's first guess: the modifier (Eq. 8-9) or, with ``extrapolate``,
+    :func:`_extrapolated_guess`. Returns ``(p, guess)``."""
+    n = te.size
+    predicted = np.empty(n)
+    scale = 4.0 * dt / 3.0
+    for k in range(n):
+        predicted[k] = y[3, k] + scale * (2.0 * f[0, k] - f[1, k] + 2.0 * f[2, k])
+    if extrapolate:
+        return predicted, _extrapolated_guess(predicted, te, te_past)
+    trial = np.empty(n)
+    for k in range(n):
+        trial[k] = predicted[k] + MODIFIER_COEFFICIENT * te[k]
+    return predicted, trial
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _hamming_corrector(y, f, f_new, trial, dt, tol):
+    """Hamming's corrector (Eq. 10) with ``f_new = f(t(i+1), trial)`` and the test of Eq. 11
+    against ``trial``: ``(corrected, max |corrected - trial|, converged)``."""
+    n = f_new.size
+    corrected = np.empty(n)
+    residual = 0.0
+    converged = True
+    scale = 3.0 * dt
+    for k in range(n):
+        corrected[k] = (9.0 * y[0, k] - y[2, k] + scale * (f_new[k] + 2.0 * f[0, k] - f[1, k])) / 8.0
+        change = abs(corrected[k] - trial[k])
+        residual = max(residual, change)
+        converged = converged and change < tol
+    return corrected, residual, converged
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _truncation_corrected(corrected, predicted):
+    """Eq. 12-13: ``te(i+1) = 9/121 (c - p)`` and the value ``c - te(i+1)``."""
+    te_new = np.empty(corrected.size)
+    y_new = np.empty(corrected.size)
+    for k in range(corrected.size):
+        te_new[k] = TRUNCATION_COEFFICIENT * (corrected[k] - predicted[k])
+        y_new[k] = corrected[k] - te_new[k]
+    return te_new, y_new
+
+
 @numba.njit(cache=True, error_model="numpy")
 def _extrapolated_guess(predicted, te, te_past):
     """The corrector's extrapolated first guess (module docstring), component by component:
@@ -296,54 +359,34 @@ class HammingIntegrator:
         if i < STARTUP_STEPS and self.startup == "rk4":
             return self._runge_kutta_step(history), 0
 
-        if i == 0:  # Euler / modified Euler
-            predicted = y_i + dt * f_i
+        if i >= STARTUP_STEPS:  # Hamming: predictor (7), modifier (8) or extrapolated guess, corrector (10)
+            extrapolate = self.first_guess == "extrapolated" and i >= STARTUP_STEPS + 4
+            predicted, trial = _hamming_first_guess(history.y, history.f, history.te, history.te_past, dt,
+                                                    extrapolate)
 
-            def correct(f_new: np.ndarray) -> np.ndarray:
-                return y_i + dt / 2.0 * (f_new + f_i)
-
-        elif i == 1:  # Adams-Bashforth 2 / Adams-Moulton 2
-            predicted = y_i + dt / 2.0 * (3.0 * f_i - f_im1)
-
-            def correct(f_new: np.ndarray) -> np.ndarray:
-                return y_i + dt / 12.0 * (5.0 * f_new + 8.0 * f_i - f_im1)
-
-        elif i == 2:  # Adams-Bashforth 3 / Adams-Moulton 3
-            predicted = y_i + dt / 12.0 * (23.0 * f_i - 16.0 * f_im1 + 5.0 * f_im2)
-
-            def correct(f_new: np.ndarray) -> np.ndarray:
-                return y_i + dt / 24.0 * (9.0 * f_new + 19.0 * f_i - 5.0 * f_im1 + f_im2)
-
-        else:  # Hamming: predictor (7), corrector (10)
-            predicted = y_im3 + (4.0 * dt / 3.0) * (2.0 * f_i - f_im1 + 2.0 * f_im2)
-
-            def correct(f_new: np.ndarray) -> np.ndarray:
-                return (9.0 * y_i - y_im2 + 3.0 * dt * (f_new + 2.0 * f_i - f_im1)) / 8.0
-
-        hamming = i >= STARTUP_STEPS
-        if hamming and self.first_guess == "extrapolated" and i >= STARTUP_STEPS + 4:
-            trial = _extrapolated_guess(predicted, history.te, history.te_past)
-        elif hamming:
-            # Eq. 8-9: the modifier only changes the first guess of the corrector.
-            trial = predicted + MODIFIER_COEFFICIENT * history.te
+            def iterate(f_new: np.ndarray, trial: np.ndarray) -> tuple[np.ndarray, float, bool]:
+                return _hamming_corrector(history.y, history.f, f_new, trial, dt, self.tol)
         else:
+            predicted, correct = _startup_pair(i, dt, y_i, f_i, f_im1, f_im2)
             trial = predicted
+
+            def iterate(f_new: np.ndarray, trial: np.ndarray) -> tuple[np.ndarray, float, bool]:
+                corrected = correct(f_new)
+                change = np.abs(corrected - trial)
+                return corrected, float(change.max()), bool(np.all(change < self.tol))  # Eq. 11, every component
 
         self.begin_step(t_new)
         residual = np.inf
         for iteration in range(1, self.max_iter + 1):  # noqa: B007 (returned: the step's iteration count)
-            corrected = correct(self._evaluate(t_new, trial))
-            change = np.abs(corrected - trial)
-            residual = float(change.max())
-            if np.all(change < self.tol):  # Eq. 11, every component
+            corrected, residual, converged = iterate(self._evaluate(t_new, trial), trial)
+            if converged:
                 break
             trial = corrected
         else:
             raise CorrectorDidNotConverge(t_new, self.max_iter, residual)
 
-        if hamming:
-            te_new = TRUNCATION_COEFFICIENT * (corrected - predicted)  # Eq. 12
-            y_new = corrected - te_new  # Eq. 13
+        if i >= STARTUP_STEPS:
+            te_new, y_new = _truncation_corrected(corrected, predicted)  # Eq. 12-13
         else:
             te_new = np.zeros_like(corrected)
             y_new = corrected
