@@ -34,7 +34,24 @@ k past values available at that point (orders 3 and 4); the Euler/modified-Euler
 the one-step member of the same family. The corrector is iterated from ``y^0 = p`` (``m``
 in the Hamming phase, Eq. 9) until ``|y^k - y^{k-1}| < tol`` in every component (Eq. 11,
 an absolute test, as in the paper); past ``max_iter`` iterations the step fails with
-:class:`CorrectorDidNotConverge`. In the Hamming phase the truncation error
+:class:`CorrectorDidNotConverge`.
+
+First guess (``first_guess``). The iteration converges to the corrector's fixed point
+``c = p + 121/9 te(i+1)`` from any nearby start, and where it starts changes the
+converged value only below ``tol`` (by the contraction factor per iteration), so the
+start decides the iteration count, not the answer. ``"modifier"`` is the paper's Eq. 9,
+``m = p + 112/9 te(i)``, which estimates the true value (the corrector's own error,
+``te``, removed). ``"extrapolated"`` (the default) starts at the estimate of ``c`` itself,
+``p + 121/9 te*``, with ``te*`` the cubic extrapolation of the last four truncation
+errors, ``4 te(i) - 6 te(i-1) + 4 te(i-2) - te(i-3)``: ``te`` varies smoothly from step to
+step, so this guess is far closer to ``c`` than ``m`` (at the large LCO at 27 m/s the
+wing's corrector takes about 1.5 iterations a step on average against 2.5, measured in
+``docs/studies/step-split.md``). In a component whose ``te`` is not smooth, its third
+difference at least as large as its first (the wake's impulsive start and its
+truncation at ``max_rows``, where the extrapolation would take more iterations than the
+modifier), and until four Hamming steps have made their ``te``, the modifier is used.
+
+In the Hamming phase the truncation error
 ``te(i+1) = 9/121 (y^k - p)`` (Eq. 12) is removed from the converged value (Eq. 13); in
 the start-up steps there is no such estimate and ``te`` stays zero, so the first
 Hamming step uses ``te = 0`` as the paper says.
@@ -60,6 +77,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
+import numba
 import numpy as np
 
 RHS = Callable[[float, np.ndarray], np.ndarray]
@@ -69,9 +87,97 @@ MODIFIER_COEFFICIENT = 112.0 / 9.0
 TRUNCATION_COEFFICIENT = 9.0 / 121.0
 #: Number of start-up steps before Hamming's formulas take over.
 STARTUP_STEPS = 3
+#: The corrector's first guess (``first_guess``): the extrapolated fixed point (the
+#: default) or the paper's modifier (Eq. 9); module docstring.
+FIRST_GUESSES = ("extrapolated", "modifier")
+#: Coefficients of te(i), te(i-1), te(i-2), te(i-3) in the cubic extrapolation of te(i+1).
+TE_EXTRAPOLATION = (4.0, -6.0, 4.0, -1.0)
 #: Start-up methods (``numerics.startup``): classical Runge--Kutta 4 (the default) or the
 #: paper's Euler / Adams pairs (the table above).
 STARTUP_METHODS = ("rk4", "paper")
+
+
+def _startup_pair(i: int, dt: float, y_i, f_i, f_im1, f_im2):
+    """The paper's start-up predictor and corrector of step ``i`` (0, 1, 2; the module's
+    table): ``(predicted, correct)`` with ``correct(f_new)`` the corrected value."""
+    if i == 0:  # Euler / modified Euler
+        return y_i + dt * f_i, lambda f_new: y_i + dt / 2.0 * (f_new + f_i)
+    if i == 1:  # Adams-Bashforth 2 / Adams-Moulton 2
+        return (y_i + dt / 2.0 * (3.0 * f_i - f_im1),
+                lambda f_new: y_i + dt / 12.0 * (5.0 * f_new + 8.0 * f_i - f_im1))
+    # Adams-Bashforth 3 / Adams-Moulton 3
+    return (y_i + dt / 12.0 * (23.0 * f_i - 16.0 * f_im1 + 5.0 * f_im2),
+            lambda f_new: y_i + dt / 24.0 * (9.0 * f_new + 19.0 * f_i - 5.0 * f_im1 + f_im2))
+
+
+# The Hamming phase's arithmetic on the short state vector, compiled: as NumPy operations
+# (a few dozen a step, each about a microsecond on four components) it cost more than the
+# formulas. Each loop does the NumPy form's operations in its order, component by
+# component, so the results are the same bits.
+@numba.njit(cache=True, error_model="numpy")
+def _hamming_first_guess(y, f, te, te_past, dt, extrapolate):
+    """Hamming's predictor (Eq. 7) ``p`` from the history ``y`` (4, n) and ``f`` (3, n), and
+    the corrector's first guess: the modifier (Eq. 8-9) or, with ``extrapolate``,
+    :func:`_extrapolated_guess`. Returns ``(p, guess)``."""
+    n = te.size
+    predicted = np.empty(n)
+    scale = 4.0 * dt / 3.0
+    for k in range(n):
+        predicted[k] = y[3, k] + scale * (2.0 * f[0, k] - f[1, k] + 2.0 * f[2, k])
+    if extrapolate:
+        return predicted, _extrapolated_guess(predicted, te, te_past)
+    trial = np.empty(n)
+    for k in range(n):
+        trial[k] = predicted[k] + MODIFIER_COEFFICIENT * te[k]
+    return predicted, trial
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _hamming_corrector(y, f, f_new, trial, dt, tol):
+    """Hamming's corrector (Eq. 10) with ``f_new = f(t(i+1), trial)`` and the test of Eq. 11
+    against ``trial``: ``(corrected, max |corrected - trial|, converged)``."""
+    n = f_new.size
+    corrected = np.empty(n)
+    residual = 0.0
+    converged = True
+    scale = 3.0 * dt
+    for k in range(n):
+        corrected[k] = (9.0 * y[0, k] - y[2, k] + scale * (f_new[k] + 2.0 * f[0, k] - f[1, k])) / 8.0
+        change = abs(corrected[k] - trial[k])
+        residual = max(residual, change)
+        converged = converged and change < tol
+    return corrected, residual, converged
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _truncation_corrected(corrected, predicted):
+    """Eq. 12-13: ``te(i+1) = 9/121 (c - p)`` and the value ``c - te(i+1)``."""
+    te_new = np.empty(corrected.size)
+    y_new = np.empty(corrected.size)
+    for k in range(corrected.size):
+        te_new[k] = TRUNCATION_COEFFICIENT * (corrected[k] - predicted[k])
+        y_new[k] = corrected[k] - te_new[k]
+    return te_new, y_new
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _extrapolated_guess(predicted, te, te_past):
+    """The corrector's extrapolated first guess (module docstring), component by component:
+    the fixed point ``p + 121/9 te(i+1)`` with ``te(i+1)`` extrapolated from ``te`` and
+    ``te_past``, or the modifier's ``p + 112/9 te(i)`` where ``te`` is not smooth (its
+    third difference as large as its first: the impulsive start, the wake's truncation,
+    where the extrapolation is worse). One compiled call: as a dozen NumPy operations on
+    these short vectors it cost about 2 % of a coupled step."""
+    trial = np.empty_like(predicted)
+    c0, c1, c2, c3 = TE_EXTRAPOLATION
+    for k in range(predicted.size):
+        third = te[k] - 3.0 * te_past[0, k] + 3.0 * te_past[1, k] - te_past[2, k]
+        if abs(third) < abs(te[k] - te_past[0, k]):
+            te_next = c0 * te[k] + c1 * te_past[0, k] + c2 * te_past[1, k] + c3 * te_past[2, k]
+            trial[k] = predicted[k] + te_next / TRUNCATION_COEFFICIENT
+        else:
+            trial[k] = predicted[k] + MODIFIER_COEFFICIENT * te[k]
+    return trial
 
 
 class IntegrationFailure(RuntimeError):
@@ -115,8 +221,10 @@ class HammingHistory:
     Rows are newest first: ``y[0] = y(i)``, ``y[1] = y(i-1)``, ``y[2] = y(i-2)``,
     ``y[3] = y(i-3)``; ``f[0] = f(i)``, ``f[1] = f(i-1)``, ``f[2] = f(i-2)``. Rows older
     than the start are zero until filled. ``te`` is the newest truncation-error estimate
-    (zero during start-up). The time is ``t0 + step * dt``, recomputed from integers so
-    that it never accumulates round-off and a restored run sees the same floats.
+    (zero during start-up); ``te_past`` the three before it, newest first (zero where
+    there was none; only the corrector's first guess reads them, so they are not part of
+    the state that the dynamics evolve). The time is ``t0 + step * dt``, recomputed from
+    integers so that it never accumulates round-off and a restored run sees the same floats.
     """
 
     t0: float
@@ -125,6 +233,11 @@ class HammingHistory:
     y: np.ndarray
     f: np.ndarray
     te: np.ndarray
+    te_past: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.te_past is None:
+            self.te_past = np.zeros((3, np.size(self.te)))
 
     @property
     def time(self) -> float:
@@ -137,7 +250,8 @@ class HammingHistory:
         return self.y[0]
 
     def copy(self) -> "HammingHistory":
-        return HammingHistory(self.t0, self.dt, self.step, self.y.copy(), self.f.copy(), self.te.copy())
+        return HammingHistory(self.t0, self.dt, self.step, self.y.copy(), self.f.copy(), self.te.copy(),
+                              self.te_past.copy())
 
 
 def _no_begin(t_new: float) -> None:
@@ -173,6 +287,9 @@ class HammingIntegrator:
     startup:
         ``"rk4"`` (default: classical Runge--Kutta 4 for the first three steps) or
         ``"paper"`` (Euler / modified Euler, then the Adams pairs; global order 3).
+    first_guess:
+        ``"extrapolated"`` (default) or ``"modifier"`` (Eq. 9): where the corrector starts
+        in the Hamming phase (module docstring); the converged values differ below ``tol``.
     """
 
     def __init__(
@@ -185,6 +302,7 @@ class HammingIntegrator:
         begin_step: Callable[[float], None] | None = None,
         accept: Callable[[float, np.ndarray, np.ndarray], None] | None = None,
         startup: str = "rk4",
+        first_guess: str = "extrapolated",
     ):
         if not (np.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be a finite number > 0 (s); got {dt!r}")
@@ -194,7 +312,10 @@ class HammingIntegrator:
             raise ValueError(f"max_iter must be an integer >= 1; got {max_iter!r}")
         if startup not in STARTUP_METHODS:
             raise ValueError(f"startup must be one of {', '.join(STARTUP_METHODS)}; got {startup!r}")
+        if first_guess not in FIRST_GUESSES:
+            raise ValueError(f"first_guess must be one of {', '.join(FIRST_GUESSES)}; got {first_guess!r}")
         self.startup = startup
+        self.first_guess = first_guess
         self.rhs = rhs
         self.dt = float(dt)
         self.tol = float(tol)
@@ -238,49 +359,34 @@ class HammingIntegrator:
         if i < STARTUP_STEPS and self.startup == "rk4":
             return self._runge_kutta_step(history), 0
 
-        if i == 0:  # Euler / modified Euler
-            predicted = y_i + dt * f_i
+        if i >= STARTUP_STEPS:  # Hamming: predictor (7), modifier (8) or extrapolated guess, corrector (10)
+            extrapolate = self.first_guess == "extrapolated" and i >= STARTUP_STEPS + 4
+            predicted, trial = _hamming_first_guess(history.y, history.f, history.te, history.te_past, dt,
+                                                    extrapolate)
 
-            def correct(f_new: np.ndarray) -> np.ndarray:
-                return y_i + dt / 2.0 * (f_new + f_i)
+            def iterate(f_new: np.ndarray, trial: np.ndarray) -> tuple[np.ndarray, float, bool]:
+                return _hamming_corrector(history.y, history.f, f_new, trial, dt, self.tol)
+        else:
+            predicted, correct = _startup_pair(i, dt, y_i, f_i, f_im1, f_im2)
+            trial = predicted
 
-        elif i == 1:  # Adams-Bashforth 2 / Adams-Moulton 2
-            predicted = y_i + dt / 2.0 * (3.0 * f_i - f_im1)
-
-            def correct(f_new: np.ndarray) -> np.ndarray:
-                return y_i + dt / 12.0 * (5.0 * f_new + 8.0 * f_i - f_im1)
-
-        elif i == 2:  # Adams-Bashforth 3 / Adams-Moulton 3
-            predicted = y_i + dt / 12.0 * (23.0 * f_i - 16.0 * f_im1 + 5.0 * f_im2)
-
-            def correct(f_new: np.ndarray) -> np.ndarray:
-                return y_i + dt / 24.0 * (9.0 * f_new + 19.0 * f_i - 5.0 * f_im1 + f_im2)
-
-        else:  # Hamming: predictor (7), corrector (10)
-            predicted = y_im3 + (4.0 * dt / 3.0) * (2.0 * f_i - f_im1 + 2.0 * f_im2)
-
-            def correct(f_new: np.ndarray) -> np.ndarray:
-                return (9.0 * y_i - y_im2 + 3.0 * dt * (f_new + 2.0 * f_i - f_im1)) / 8.0
-
-        hamming = i >= STARTUP_STEPS
-        # Eq. 8-9: the modifier only changes the first guess of the corrector.
-        trial = predicted + MODIFIER_COEFFICIENT * history.te if hamming else predicted
+            def iterate(f_new: np.ndarray, trial: np.ndarray) -> tuple[np.ndarray, float, bool]:
+                corrected = correct(f_new)
+                change = np.abs(corrected - trial)
+                return corrected, float(change.max()), bool(np.all(change < self.tol))  # Eq. 11, every component
 
         self.begin_step(t_new)
         residual = np.inf
         for iteration in range(1, self.max_iter + 1):  # noqa: B007 (returned: the step's iteration count)
-            corrected = correct(self._evaluate(t_new, trial))
-            change = np.abs(corrected - trial)
-            residual = float(change.max())
-            if np.all(change < self.tol):  # Eq. 11, every component
+            corrected, residual, converged = iterate(self._evaluate(t_new, trial), trial)
+            if converged:
                 break
             trial = corrected
         else:
             raise CorrectorDidNotConverge(t_new, self.max_iter, residual)
 
-        if hamming:
-            te_new = TRUNCATION_COEFFICIENT * (corrected - predicted)  # Eq. 12
-            y_new = corrected - te_new  # Eq. 13
+        if i >= STARTUP_STEPS:
+            te_new, y_new = _truncation_corrected(corrected, predicted)  # Eq. 12-13
         else:
             te_new = np.zeros_like(corrected)
             y_new = corrected
@@ -314,7 +420,10 @@ class HammingIntegrator:
         f = np.empty_like(history.f)
         f[0] = f_new
         f[1:] = history.f[:-1]
-        return HammingHistory(history.t0, self.dt, history.step + 1, y, f, te_new)
+        te_past = np.empty_like(history.te_past)
+        te_past[0] = history.te
+        te_past[1:] = history.te_past[:-1]
+        return HammingHistory(history.t0, self.dt, history.step + 1, y, f, te_new, te_past)
 
     def integrate(self, t0: float, y0: np.ndarray, n_steps: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Convenience driver: ``n_steps`` steps from ``(t0, y0)``.

@@ -27,7 +27,7 @@ import xarray as xr
 
 from .kernels import lattice_segments, lattice_velocity, ring_influence, ring_normal_influence
 from .lattice import RectangularWing
-from .loads import integrate_loads, panel_pressure
+from .loads import wing_loads
 from .parameters import WakeSettings
 from .wake import TARGET_LINES, Wake, far_field
 
@@ -159,6 +159,34 @@ def _rigid_placement(ring_nodes, control_points, normals, chord_tangent, span_ta
             _turned(span_tangent, ca, sa), _moved(force_points, ca, sa, pivot, h), velocity, body_z, moment_point)
 
 
+#: ``_control_point_flow``'s external velocity where there is none (an empty array: one type)
+_NO_EXTERNAL_VELOCITY = np.zeros((0, 0, 3))
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _control_point_flow(external, U, body_velocity, wake_velocity, normals):
+    """At the control points (nc, nh): the kinematic velocity (free stream ``U`` along +x
+    plus ``external``, less the body's velocity; ``external`` of size 0 is none), the total
+    velocity ``q`` (kinematic plus ``wake_velocity``) and the no-penetration right-hand side
+    ``-(q . n)`` (nc * nh,), row-major: the NumPy form's operations in its order, in one
+    compiled call (the same bits)."""
+    n_chord, n_half = body_velocity.shape[0], body_velocity.shape[1]
+    kinematic = np.empty((n_chord, n_half, 3))
+    q = np.empty((n_chord, n_half, 3))
+    rhs = np.empty(n_chord * n_half)
+    for i in range(n_chord):
+        for j in range(n_half):
+            for c in range(3):
+                stream = external[i, j, c] if external.size else 0.0
+                if c == 0:
+                    stream += U
+                kinematic[i, j, c] = stream - body_velocity[i, j, c]
+                q[i, j, c] = kinematic[i, j, c] + wake_velocity[i, j, c]
+            rhs[i * n_half + j] = -(q[i, j, 0] * normals[i, j, 0] + q[i, j, 1] * normals[i, j, 1]
+                                    + q[i, j, 2] * normals[i, j, 2])
+    return kinematic, q, rhs
+
+
 class UnsteadyVLM:
     """Time-stepping UVLM on a rigid wing with a free wake.
 
@@ -244,6 +272,7 @@ class UnsteadyVLM:
                                              legs="trailing")
 
         self.wake = Wake(ring.shape[1])
+        self._lumped_rows: tuple | None = None  # _inducing_rows's, for the wake's arrays it names
         self.gamma_previous = np.zeros((wing.n_chord, wing.n_half))
         self.time = 0.0
         self.step = 0
@@ -280,11 +309,23 @@ class UnsteadyVLM:
             return [(0, n_free - 1)] if n_free else []
         return [(i, min(i + TARGET_LINES, n_free) - 1) for i in range(0, n_free, TARGET_LINES)]
 
-    def _inducing_lattice(self, nodes: np.ndarray, gamma: np.ndarray, block: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
-        """The wake lattice as it induces velocity at the node lines ``block`` = ``(first,
-        last)`` and near them: the other rows lumped by the settings' ``lump_ratio``
-        (:func:`solver.wake.far_field`; unchanged at 0)."""
-        return far_field(nodes, gamma, block[0], block[1], self.settings.lump_ratio)
+    def _inducing_rows(self, nodes: np.ndarray, gamma: np.ndarray, block: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+        """The wake lattice ``(nodes, gamma)`` (this wake's, :meth:`_wake_lattice`) as it
+        induces velocity at the node lines ``block`` = ``(first, last)`` and near them, the
+        other rows lumped by the settings' ``lump_ratio`` (:func:`solver.wake.far_field`;
+        unchanged at 0), without its line 0: the node lines behind the trailing edge and
+        every row's circulation.
+
+        Line 0 is the trailing edge, which far_field never groups, so the rest depends on
+        the wake alone: it is kept for the wake's arrays (replaced, never changed in place,
+        when the wake changes) and this block, and a step's first solve and its advance
+        lump the same rows once. The same arrays, bit for bit, as lumping twice."""
+        cached = self._lumped_rows
+        if cached is None or cached[0] is not self.wake.nodes or cached[1] is not self.wake.gamma \
+                or cached[2] != block:
+            coarse_nodes, coarse_gamma = far_field(nodes, gamma, block[0], block[1], self.settings.lump_ratio)
+            cached = self._lumped_rows = (self.wake.nodes, self.wake.gamma, block, coarse_nodes[1:], coarse_gamma)
+        return cached[3], cached[4]
 
     def wake_velocity(self, placement: Placement, rows: str = "all") -> np.ndarray:
         """Velocity (m/s) the wake induces at the control points of ``placement``.
@@ -300,14 +341,14 @@ class UnsteadyVLM:
             # and the copy of the whole wake, which this per-solve call would pay for.
             nodes, gamma = self.wake.lattice(placement.trailing_edge, rows=1)
             return self._lattice_velocity(placement.control_points, nodes, gamma)
+        if rows not in ("all", "older"):
+            raise ValueError(f"rows must be 'all', 'newest' or 'older', got {rows!r}")
         nodes, gamma = self._wake_lattice(placement)
         blocks = self._target_blocks(nodes.shape[0])
-        nodes, gamma = self._inducing_lattice(nodes, gamma, blocks[0] if blocks else (0, 0))
+        behind, gamma = self._inducing_rows(nodes, gamma, blocks[0] if blocks else (0, 0))
         if rows == "older":
-            nodes, gamma = nodes[1:], gamma[1:]
-        elif rows != "all":
-            raise ValueError(f"rows must be 'all', 'newest' or 'older', got {rows!r}")
-        return self._lattice_velocity(placement.control_points, nodes, gamma)
+            return self._lattice_velocity(placement.control_points, behind, gamma[1:])
+        return self._lattice_velocity(placement.control_points, np.concatenate((nodes[:1], behind), axis=0), gamma)
 
     def _lattice_velocity(self, points: np.ndarray, nodes: np.ndarray, gamma: np.ndarray) -> np.ndarray:
         if gamma.size == 0 or points.size == 0:
@@ -334,9 +375,9 @@ class UnsteadyVLM:
             wake_velocity = np.zeros_like(pl.control_points)
         elif wake_velocity is None:
             wake_velocity = self.wake_velocity(pl)
-        kinematic = self._free_stream(pl.control_points, t) - pl.body_velocity
-        q = kinematic + wake_velocity
-        rhs = -np.einsum("ijk,ijk->ij", q, pl.normals).ravel()
+        external = (self._external(pl.control_points, t) if self.external_velocity is not None
+                    else _NO_EXTERNAL_VELOCITY)
+        kinematic, q, rhs = _control_point_flow(external, self.U, pl.body_velocity, wake_velocity, pl.normals)
         shed = self.settings.shed_weight if (_steady_wake is None and self.wake.n_rows) else 0.0
         if shed:
             gamma, wake_velocity = self._solve_with_newest_row(pl, rhs, wake_velocity, shed)
@@ -353,15 +394,12 @@ class UnsteadyVLM:
         if not (math.isfinite(interval) and interval > 0):
             raise ValueError(f"rate_interval must be a finite time > 0 s (since the last accepted state); "
                              f"got {rate_interval!r}")
-        dp = panel_pressure(gamma, gamma_previous, interval, q, pl.chord_tangent, pl.span_tangent,
-                            self._chord_length, self._span_length, self.rho, self.symmetric,
-                            self.circulation_rate_factor)
-        wash = (self._trailing_wash @ gamma.ravel()).reshape(gamma.shape) \
-            + np.einsum("ijk,ijk->ij", wake_velocity, pl.normals)
-        totals = integrate_loads(dp, gamma, gamma_previous, interval, wash, pl.normals, pl.body_z,
-                                 self.wing.areas, self._span_length, pl.force_points, pl.moment_point,
-                                 self.rho, self.symmetric, self.circulation_rate_factor)
-        if not (np.all(np.isfinite(gamma)) and all(math.isfinite(v) for v in totals.values())):
+        trailing_wash = (self._trailing_wash @ gamma.ravel()).reshape(gamma.shape)  # BLAS, as it always was
+        dp, totals, finite = wing_loads(gamma, gamma_previous, interval, q, trailing_wash, wake_velocity, pl.normals,
+                                        pl.chord_tangent, pl.span_tangent, self._chord_length, self._span_length,
+                                        self.wing.areas, pl.body_z, pl.force_points, pl.moment_point, self.rho,
+                                        self.symmetric, self.circulation_rate_factor)
+        if not finite:
             raise SolutionDiverged(self.step, t, "non-finite circulation or loads "
                                    f"(max |velocity| at the control points = {np.max(np.abs(q)):.3g} m/s)")
         return Solution(time=t, kinematics=kin, placement=pl, gamma=gamma, wake_velocity=wake_velocity,
@@ -428,8 +466,8 @@ class UnsteadyVLM:
         for first, last in self._target_blocks(n_nodes):
             # Everything induces: the wing rings and the wake rows (lumped far from this
             # block of free node lines as the settings say), merged into one lattice.
-            inducing_nodes, inducing_gamma = self._inducing_lattice(wake_nodes, wake_gamma, (first, last))
-            all_nodes = np.concatenate((pl.ring_nodes, inducing_nodes[1:]), axis=0)
+            behind, inducing_gamma = self._inducing_rows(wake_nodes, wake_gamma, (first, last))
+            all_nodes = np.concatenate((pl.ring_nodes, behind), axis=0)
             all_gamma = np.concatenate((solution.gamma, inducing_gamma), axis=0)
             velocity[first:last + 1] += self._lattice_velocity(wake_nodes[first:last + 1], all_nodes, all_gamma)
         moved = wake_nodes + self.dt * velocity
