@@ -39,7 +39,7 @@ sweeps:
   lifetimes:                  # chaotic-transient lifetimes at the coarse sweep's irregular speeds
     from_sweep: true          # the upper-branch speeds where the coarse sweep is irregular (checkpoint)
     U: [27.0]                 # m/s, measured whatever the sweep found (the paper's chaos speed, R7)
-    n_runs: 8                 # a modest N: each speed costs at most seed_time + n_runs x horizon simulated s
+    n_runs: 4                 # the fewest whose 95 % bound on tau without escape (n_runs (horizon - t0) / 3 = 42.7 s) passes the sweep's 40 s runs (schema)
     horizon: 40.0             # s
     t0: 8.0                   # s, escapes before it are not fitted
     seed_time: 10.0           # s

@@ -51,7 +51,7 @@ from ..settings import AnalysisSettings
 from .basins import attractor_label
 from .chaos import ALIGNMENT, renormalisation_interval, wing_survivor_lyapunov
 
-__all__ = ["wing_lifetimes", "wing_escape", "Escape", "ESCAPED_REGIMES"]
+__all__ = ["wing_lifetimes", "wing_escape", "start_offsets", "Escape", "ESCAPED_REGIMES"]
 
 
 def _escaped(regime: str) -> bool:
@@ -61,6 +61,15 @@ def _escaped(regime: str) -> bool:
 
 #: The final regimes that count as an escape (:func:`_escaped`); the rest are censored.
 ESCAPED_REGIMES = ("fixed point", "period-k")
+
+
+def start_offsets(n_runs: int, spread: float, seed: int) -> np.ndarray:
+    """The plunge offsets (m) of the runs' starts from the seed state, uniform in
+    ``[-spread, spread]`` and seeded. They are drawn in sequence, so the first ``n`` of ``n_runs
+    > n`` are those of ``n_runs = n``: a plan with fewer runs repeats the first runs of a larger
+    one exactly (the runs are deterministic), which is how a smaller plan is checked against
+    runs already made (benchmarks/lifetimes_plan.py)."""
+    return np.random.default_rng(seed).uniform(-spread, spread, int(n_runs))
 
 
 @dataclass(frozen=True)
@@ -129,7 +138,7 @@ def wing_lifetimes(params: Parameters, U: float, *, aero: str = "strip", n_runs:
     dynamics = CoupledDynamics(params, U=U, aero=aero)
     from_state = dynamics.advance(dynamics.initial_state(None if initial_state is None else list(initial_state)),
                                   round(seed_time / dynamics.dt) * dynamics.dt)
-    offsets = np.random.default_rng(seed).uniform(-spread, spread, int(n_runs))
+    offsets = start_offsets(n_runs, spread, seed)
     times, escaped, labels = [], [], []
     start = from_state.time
     for i, offset in enumerate(offsets):

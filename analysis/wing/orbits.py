@@ -53,6 +53,14 @@ __all__ = [
 #: by ~1e-3 an iteration, so 1e-5 instead of 1e-9 saves about one iteration in three.
 WING_PD_ORBIT_TOL = 1e-5
 
+#: Newton--Picard subspace of the wing's orbits (:func:`analysis.stability.periodic.shoot`'s
+#: ``subspace``; the basis holds one column more). The UVLM's LCOs near their doublings have
+#: three nontrivial multipliers above 1e-3 (period 1 at 21.5 m/s: -0.82, 0.73, -0.034; period 2
+#: at 21.9 m/s: a pair of modulus 0.56 and 1.3e-3) and the rest below 1e-5, so four vectors hold
+#: every multiplier that slows Picard's iteration in the complement, and each Newton step costs
+#: two period maps fewer than with six.
+NEWTON_SUBSPACE = 4
+
 
 def _retime(state, dt: float):
     new = state.copy()
@@ -79,8 +87,8 @@ ALPHA_DOT_INDEX = 3
 
 
 def wing_orbit(params, U: float, *, aero: str = "uvlm", initial_state: Sequence[float] = (0.0, 0.0, 0.01, 0.0),
-               transient: float = 8.0, returns: int | None = None, start=None, tol: float = 1e-9,
-               method: str = "auto", subspace: int = 6, n_multipliers: int = 8, multipliers: str = "arnoldi",
+               transient: float = 8.0, returns: int | None = None, start=None, tol: float = WING_PD_ORBIT_TOL,
+               method: str = "auto", subspace: int = NEWTON_SUBSPACE, n_multipliers: int = 8, multipliers: str = "arnoldi",
                log: Callable[[str], None] | None = None) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
     """The wing's LCO at ``U`` on the section ``alpha_dot = 0`` (downward: pitch maxima).
 
@@ -115,7 +123,7 @@ def _shoot_wing(params, U: float, near, period: float, returns: int, dt: float, 
 
 def wing_period_two(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, *, aero: str = "uvlm",
                     displacement: float = 0.1, transient: float | None = None, tol: float = 1e-9,
-                    method: str = "auto", subspace: int = 6, n_multipliers: int = 8, multipliers: str = "arnoldi",
+                    method: str = "auto", subspace: int = NEWTON_SUBSPACE, n_multipliers: int = 8, multipliers: str = "arnoldi",
                     log: Callable[[str], None] | None = None) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
     """Branch switching at a period doubling: the period-2 orbit born from the wing's
     period-1 ``orbit`` (at its speed ``orbit.parameter``, past the doubling: a multiplier
@@ -188,7 +196,7 @@ def _accept_orbit(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, where: str
 
 
 def continue_wing_orbit(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, U: float, *,
-                        aero: str = "uvlm", tol: float = 1e-9, method: str = "auto", subspace: int = 6,
+                        aero: str = "uvlm", tol: float = 1e-9, method: str = "auto", subspace: int = NEWTON_SUBSPACE,
                         n_multipliers: int = 8, multipliers: str = "arnoldi",
                         previous: tuple[PeriodicOrbit, SteppedPeriodMap] | None = None,
                         log: Callable[[str], None] | None = None) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
@@ -319,7 +327,8 @@ def continue_wing_orbit_to(known: dict[float, tuple[PeriodicOrbit, SteppedPeriod
     count = int(np.ceil(abs(U - start) / CONTINUATION_STEP - 1e-9))
     if count == 0:
         return known[start]
-    step = _continuation_step(known, params, secant=True, aero=aero, multipliers=multipliers, log=log)
+    step = _continuation_step(known, params, secant=True, aero=aero, tol=WING_PD_ORBIT_TOL, multipliers=multipliers,
+                              log=log)
     for target in np.linspace(start, U, count + 1)[1:]:
         continue_with_halving(known, float(target), step, log=log)
     return known[float(U)]  # linspace ends exactly at U, and each step adds its target or raises

@@ -311,3 +311,32 @@ def test_rows_at_chaotic_speeds_say_their_cells_are_samples():
     note = _aperiodic_note(table, [22.0, 24.0, 27.0])
     assert note.startswith("at 24 m/s transient chaos (tau = ") and "27 m/s" not in note
     assert _aperiodic_note(table, [22.0, 27.0]) == "" and _aperiodic_note(None, [24.0]) == ""
+
+
+def test_a_plan_of_fewer_runs_repeats_the_first_starts_of_a_larger_one():
+    """benchmarks/lifetimes_plan.py reads a plan of n runs off the first n runs of a larger
+    plan; that holds because the starts are drawn in sequence (and each run is deterministic)."""
+    from analysis.wing.lifetimes import start_offsets
+
+    larger, smaller = start_offsets(8, 1e-3, 0), start_offsets(4, 1e-3, 0)
+    np.testing.assert_array_equal(smaller, larger[:4])
+    assert np.all(np.abs(larger) <= 1e-3) and np.unique(larger).size == 8
+    assert not np.array_equal(start_offsets(4, 1e-3, 1), smaller)  # the seed chooses them
+
+
+def test_the_default_lifetimes_bound_a_chaotic_attractor_past_the_sweeps_longest_run():
+    """Where no run escapes, the default plan's 95 % lower bound of the mean lifetime,
+    n_runs (horizon - t0) / 3 (escape_rate_fit's rule of three), is longer than the sweep's
+    longest run (sweeps.bifurcation.extended_t_end): the schema's reason for n_runs."""
+    from pathlib import Path
+
+    from workflow import sweeps
+
+    repo = Path(__file__).resolve().parents[2]
+    config = sweeps.load_config_files([repo / "config" / "config.yaml", repo / "config" / "workflow.yaml"])
+    life, sweep = config["sweeps"]["lifetimes"], config["sweeps"]["bifurcation"]
+    n = life["n_runs"]
+    fit = escape_rate_fit([life["horizon"]] * n, [False] * n, t0=life["t0"])
+    assert fit.lifetime_lower_bound > sweep["extended_t_end"]
+    fewer = escape_rate_fit([life["horizon"]] * (n - 1), [False] * (n - 1), t0=life["t0"])
+    assert fewer.lifetime_lower_bound <= sweep["extended_t_end"]  # the fewest runs that do

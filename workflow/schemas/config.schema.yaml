@@ -226,9 +226,15 @@ properties:
             type: integer
             minimum: 2
             maximum: 10000
-            default: 8
+            default: 4
             units: "1"
-            description: Runs per speed, started from the aperiodic set.
+            description: >-
+              Runs per speed, started from the aperiodic set. Where none escapes, the 95 % lower
+              bound of the mean lifetime is n_runs (horizon - t0) / 3; 4 runs of 40 s put it at
+              42.7 s, past the sweep's longest runs (sweeps.bifurcation.extended_t_end), the
+              fewest that do at that horizon. The first 4 of 8 runs are these very runs (the
+              offsets are drawn in sequence), and at the default's 6 speeds they give the same
+              verdicts as all 8 (docs/studies/analysis-cost.md).
           horizon:
             type: number
             exclusiveMinimum: 0
