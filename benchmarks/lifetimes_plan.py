@@ -19,7 +19,15 @@ lower bound, whether the survivors' exponent is measured on the same runs as in 
 plan (then it is the same number), and the simulated seconds of the runs (the seed, each run
 to ``min(t + lag, H)`` or ``H``) against the measured plan's.
 
+``--write DIR --runs N`` (one plan, at the measured horizon) also writes each speed's
+lifetimes dataset of that plan to ``DIR`` (the first ``N`` runs, their fit, and the survivors'
+exponent where the plan's survivors are the measured ones: the same runs give the same
+number), for ``python -m analysis lifetimes-table``; a speed whose plan would measure other
+survivors is refused (that needs the runs).
+
     python benchmarks/lifetimes_plan.py results/analysis/lifetimes/lifetimes_U~*.nc
+    python benchmarks/lifetimes_plan.py results/analysis/lifetimes/lifetimes_U~*.nc --runs 4 --horizons 40 \
+        --write /tmp/plan4
 
 Writes benchmarks/out/lifetimes_plan.json.
 """
@@ -33,7 +41,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from analysis.response.lifetimes import escape_rate_fit, lifetime_kind
+from analysis.response.lifetimes import escape_rate_fit, lifetime_dataset, lifetime_kind
+from analysis.wing.lifetimes import survivor_attributes
 from solver.io import json_safe, write_text
 
 OUT = Path(__file__).resolve().parent / "out"
@@ -67,13 +76,48 @@ def plan_row(times: np.ndarray, escaped: np.ndarray, *, n: int, horizon: float, 
             "simulated_s": simulated}
 
 
+def plan_dataset(ds: xr.Dataset, n: int) -> xr.Dataset:
+    """The lifetimes dataset ``ds`` of a measured speed as the plan of its first ``n`` runs would
+    have made it (the same horizon); ``ValueError`` where that plan's survivors are other runs."""
+    times, escaped = ds["escape_time"].values[:n], ds["escaped"].values[:n].astype(bool)
+    a = ds.attrs
+    horizon = float(a["horizon"])
+    fit = escape_rate_fit(times, escaped, t0=float(a["t0"]), horizon=max(horizon, float(times.max())))
+    out = lifetime_dataset(times, escaped, fit, regimes=ds["final_regime"].values[:n])
+    out["start_offset"] = ds["start_offset"].isel(run=slice(0, n)).assign_coords(run=out["run"])
+    keep = {k: v for k, v in a.items() if not (k.startswith("fit") or k.startswith("survivor_"))}
+    if "benettin_survivor" in ds:
+        window = float(a["survivor_window_end"])
+        candidates = [i for i in range(n) if times[i] >= window]
+        chosen = candidates[:int(a["survivors"])]
+        if chosen != np.flatnonzero(ds["benettin_survivor"].values).tolist() and chosen:
+            raise ValueError(f"U = {float(ds['U']):g} m/s: the plan of {n} runs measures the survivors {chosen}, "
+                             "not those measured: run it")
+        out["benettin_survivor"] = ds["benettin_survivor"].isel(run=slice(0, n)).assign_coords(run=out["run"])
+        keep.update(survivor_attributes(len(chosen), len(candidates), n, window, float(a["survivor_exponent"]),
+                                        float(a["survivor_exponent_se"])))
+    out.attrs.update({**keep, "n_runs": n, "history": f"{a.get('history', '')}; the first {n} runs, "
+                      "by benchmarks/lifetimes_plan.py --write (the same runs as a plan of that many)"})
+    return out.assign_coords(U=ds["U"])
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("files", nargs="+", help="lifetimes datasets (python -m analysis lifetimes --out)")
     parser.add_argument("--runs", nargs="+", type=int, default=[3, 4, 5, 6, 8], help="plans' runs per speed")
     parser.add_argument("--horizons", nargs="+", type=float, default=[24.0, 32.0, 40.0], help="plans' horizons (s)")
     parser.add_argument("--lag", type=float, default=13.2, help="s an escape needs before the horizon to be seen")
+    parser.add_argument("--write", metavar="DIR", help="write the plan's datasets here (one --runs, no --horizons "
+                                                          "below the measured horizon)")
     args = parser.parse_args()
+    if args.write:
+        if len(args.runs) != 1:
+            parser.error("--write takes one plan: give one --runs")
+        out = Path(args.write)
+        out.mkdir(parents=True, exist_ok=True)
+        for path in args.files:
+            plan_dataset(xr.open_dataset(path), args.runs[0]).to_netcdf(out / Path(path).name)
+            print(f"wrote {out / Path(path).name}")
     speeds = {}
     for path in args.files:
         ds = xr.open_dataset(path)

@@ -51,7 +51,7 @@ from ..settings import AnalysisSettings
 from .basins import attractor_label
 from .chaos import ALIGNMENT, renormalisation_interval, wing_survivor_lyapunov
 
-__all__ = ["wing_lifetimes", "wing_escape", "start_offsets", "Escape", "ESCAPED_REGIMES"]
+__all__ = ["wing_lifetimes", "wing_escape", "start_offsets", "survivor_attributes", "Escape", "ESCAPED_REGIMES"]
 
 
 def _escaped(regime: str) -> bool:
@@ -190,14 +190,27 @@ def _survivor_exponent(ds: xr.Dataset, dynamics: CoupledDynamics, from_state, of
                                         n_renormalisations=renormalisations, n_segments=segments,
                                         plunge_offset=plunge_offset)
         exponent, se = result.exponent, result.standard_error
-        note = (f"Benettin on {len(chosen)} of the {len(candidates)} runs (of {len(times)} started) still aperiodic "
-                f"through [0, {window_end:.4g}] s after their start, by their own records: "
-                + (f"{exponent:.3g} +- {se:.2g} 1/s" if math.isfinite(se) else f"{exponent:.3g} 1/s (one run, no SE)"))
     else:
         exponent = se = math.nan
-        note = (f"no run of {len(times)} stayed aperiodic through the Benettin window [0, {window_end:.4g}] s: "
-                "no exponent of the aperiodic set")
+    attrs = survivor_attributes(len(chosen), len(candidates), len(times), window_end, exponent, se)
     if log:
-        log(note)
-    ds.attrs.update(survivor_exponent=exponent, survivor_exponent_se=se, survivor_n=len(chosen),
-                    survivor_candidates=len(candidates), survivor_window_end=window_end, survivor_note=note)
+        log(attrs["survivor_note"])
+    ds.attrs.update(attrs)
+
+
+def survivor_attributes(measured: int, candidates: int, started: int, window_end: float, exponent: float,
+                        standard_error: float) -> dict:
+    """The lifetimes dataset's ``survivor_*`` attributes: the exponent (1/s) on ``measured`` of
+    the ``candidates`` runs (of ``started``) still aperiodic through the Benettin window
+    ``[0, window_end]`` s, with its standard error and a note in words."""
+    if measured:
+        value = (f"{exponent:.3g} +- {standard_error:.2g} 1/s" if math.isfinite(standard_error)
+                 else f"{exponent:.3g} 1/s (one run, no SE)")
+        note = (f"Benettin on {measured} of the {candidates} runs (of {started} started) still aperiodic "
+                f"through [0, {window_end:.4g}] s after their start, by their own records: {value}")
+    else:
+        exponent = standard_error = math.nan
+        note = (f"no run of {started} stayed aperiodic through the Benettin window [0, {window_end:.4g}] s: "
+                "no exponent of the aperiodic set")
+    return {"survivor_exponent": exponent, "survivor_exponent_se": standard_error, "survivor_n": measured,
+            "survivor_candidates": candidates, "survivor_window_end": window_end, "survivor_note": note}
