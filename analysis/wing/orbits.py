@@ -87,7 +87,7 @@ ALPHA_DOT_INDEX = 3
 
 
 def wing_orbit(params, U: float, *, aero: str = "uvlm", initial_state: Sequence[float] = (0.0, 0.0, 0.01, 0.0),
-               transient: float = 8.0, returns: int | None = None, start=None, tol: float = WING_PD_ORBIT_TOL,
+               transient: float = 8.0, returns: int | None = None, start=None, tol: float = 1e-9,
                method: str = "auto", subspace: int = NEWTON_SUBSPACE, n_multipliers: int = 8, multipliers: str = "arnoldi",
                log: Callable[[str], None] | None = None) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
     """The wing's LCO at ``U`` on the section ``alpha_dot = 0`` (downward: pitch maxima).

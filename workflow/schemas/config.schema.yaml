@@ -189,7 +189,9 @@ properties:
                   Renormalisations averaged (at least `segments`). Default 100 (10 s at the
                   default interval): the standard error it gives keeps the exponent well clear
                   of 0, which is what the table reads (benchmarks/benettin_error.py,
-                  docs/performance.md).
+                  docs/performance.md). The lifetimes' survivors read it too, and need it: at
+                  22.5 m/s their exponent is 0.411 +- 0.029 1/s with 100 and -0.046 +- 0.10
+                  with 40 (benchmarks/survivor_window.py, docs/studies/analysis-cost.md).
               segments:
                 type: integer
                 minimum: 2
