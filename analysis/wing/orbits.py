@@ -53,13 +53,19 @@ __all__ = [
 #: by ~1e-3 an iteration, so 1e-5 instead of 1e-9 saves about one iteration in three.
 WING_PD_ORBIT_TOL = 1e-5
 
-#: Newton--Picard subspace of the wing's orbits (:func:`analysis.stability.periodic.shoot`'s
-#: ``subspace``; the basis holds one column more). The UVLM's LCOs near their doublings have
-#: three nontrivial multipliers above 1e-3 (period 1 at 21.5 m/s: -0.82, 0.73, -0.034; period 2
-#: at 21.9 m/s: a pair of modulus 0.56 and 1.3e-3) and the rest below 1e-5, so four vectors hold
-#: every multiplier that slows Picard's iteration in the complement, and each Newton step costs
-#: two period maps fewer than with six.
-NEWTON_SUBSPACE = 4
+#: Newton--Picard subspace of the wing's orbits by aerodynamic model (:func:`analysis.stability.periodic.shoot`'s
+#: ``subspace``). The UVLM's LCOs near their doublings have three nontrivial multipliers above
+#: 1e-3 (period 1 at 21.5 m/s: -0.82, 0.73, -0.034; period 2 at 21.9 m/s: a pair of modulus
+#: 0.56 and 1.3e-3) and the rest below 1e-5, so four vectors hold every multiplier that slows
+#: Picard's iteration in the complement, and each Newton step costs two period maps fewer than
+#: with six. The strip wing keeps six: with four, its natural-parameter step from 19.5 to 19.85
+#: m/s diverges.
+NEWTON_SUBSPACE = {"uvlm": 4, "strip": 6}
+
+
+def _subspace(subspace: int | None, aero: str) -> int:
+    """The Newton--Picard subspace asked for, or the model's (:data:`NEWTON_SUBSPACE`)."""
+    return NEWTON_SUBSPACE[aero] if subspace is None else int(subspace)
 
 
 def _retime(state, dt: float):
@@ -88,7 +94,7 @@ ALPHA_DOT_INDEX = 3
 
 def wing_orbit(params, U: float, *, aero: str = "uvlm", initial_state: Sequence[float] = (0.0, 0.0, 0.01, 0.0),
                transient: float = 8.0, returns: int | None = None, start=None, tol: float = 1e-9,
-               method: str = "auto", subspace: int = NEWTON_SUBSPACE, n_multipliers: int = 8, multipliers: str = "arnoldi",
+               method: str = "auto", subspace: int | None = None, n_multipliers: int = 8, multipliers: str = "arnoldi",
                log: Callable[[str], None] | None = None) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
     """The wing's LCO at ``U`` on the section ``alpha_dot = 0`` (downward: pitch maxima).
 
@@ -97,7 +103,8 @@ def wing_orbit(params, U: float, *, aero: str = "uvlm", initial_state: Sequence[
     period of ``returns`` section crossings (default: found from the repeating section
     points, :func:`approach_orbit`), and shoots on the discrete map with
     ``N = round(T / dt)`` steps per period. ``multipliers``: how a Newton--Picard orbit's
-    multipliers are computed (:func:`analysis.stability.periodic.attach_multipliers`).
+    multipliers are computed (:func:`analysis.stability.periodic.attach_multipliers`);
+    ``subspace``: the Newton--Picard subspace (default the model's, :data:`NEWTON_SUBSPACE`).
     Returns the orbit and its period map."""
     dynamics = wing_dynamics(params, U, aero)
     state = dynamics.initial_state(list(initial_state)) if start is None else start
@@ -115,7 +122,7 @@ def _shoot_wing(params, U: float, near, period: float, returns: int, dt: float, 
     ``near`` (on the section) and its period estimate: ``N = round(T / dt)`` steps per period."""
     period_map = wing_period_map(params, U, near, int(round(period / dt)), aero)
     orbit = shoot(period_map, period_map.scaled(near), period, section=ALPHA_DOT_INDEX, tol=tol, method=method,
-                  subspace=subspace, floquet=False, parameter=U, log=log)
+                  subspace=_subspace(subspace, aero), floquet=False, parameter=U, log=log)
     orbit.returns = returns
     _accept_orbit(period_map, orbit, where, n_multipliers, multipliers)
     return orbit, period_map
@@ -123,7 +130,7 @@ def _shoot_wing(params, U: float, near, period: float, returns: int, dt: float, 
 
 def wing_period_two(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, *, aero: str = "uvlm",
                     displacement: float = 0.1, transient: float | None = None, tol: float = 1e-9,
-                    method: str = "auto", subspace: int = NEWTON_SUBSPACE, n_multipliers: int = 8, multipliers: str = "arnoldi",
+                    method: str = "auto", subspace: int | None = None, n_multipliers: int = 8, multipliers: str = "arnoldi",
                     log: Callable[[str], None] | None = None) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
     """Branch switching at a period doubling: the period-2 orbit born from the wing's
     period-1 ``orbit`` (at its speed ``orbit.parameter``, past the doubling: a multiplier
@@ -196,7 +203,7 @@ def _accept_orbit(period_map: SteppedPeriodMap, orbit: PeriodicOrbit, where: str
 
 
 def continue_wing_orbit(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, params, U: float, *,
-                        aero: str = "uvlm", tol: float = 1e-9, method: str = "auto", subspace: int = NEWTON_SUBSPACE,
+                        aero: str = "uvlm", tol: float = 1e-9, method: str = "auto", subspace: int | None = None,
                         n_multipliers: int = 8, multipliers: str = "arnoldi",
                         previous: tuple[PeriodicOrbit, SteppedPeriodMap] | None = None,
                         log: Callable[[str], None] | None = None) -> tuple[PeriodicOrbit, SteppedPeriodMap]:
@@ -213,7 +220,7 @@ def continue_wing_orbit(orbit: PeriodicOrbit, period_map: SteppedPeriodMap, para
         template, period = secant_start((orbit, period_map), previous, U)
     new_map = wing_period_map(params, U, template, period_map.steps, aero)
     new = shoot(new_map, new_map.scaled(template), period, section=ALPHA_DOT_INDEX, tol=tol, method=method,
-                subspace=subspace, basis=orbit.subspace if method != "dense" else None,
+                subspace=_subspace(subspace, aero), basis=orbit.subspace if method != "dense" else None,
                 floquet=False, parameter=U, log=log)
     new.returns = orbit.returns
     _accept_orbit(new_map, new, f"continued from {orbit.parameter:g} to {U:g} m/s", n_multipliers, multipliers)
