@@ -20,6 +20,14 @@ twin) and the exponent's change against the longest window.
     python benchmarks/benettin_error.py --aero strip --U 21 24
     python benchmarks/benettin_error.py --aero uvlm --U 24 --window 21
 
+``--files`` reads the workflow's Benettin jobs instead (``results/analysis/lyapunov/
+benettin_U~*.nc``, no run): a window of the first ``k`` of a job's segments, with ``k``
+segments, has exactly those segments (the same reference, twin and renormalisations), so each
+job's exponent and standard error with ``k / segments`` of its renormalisations are read off
+its ``segment_exponents``, with the change in units of the job's own standard error.
+
+    python benchmarks/benettin_error.py --files results/analysis/lyapunov/benettin_U~*.nc
+
 Writes benchmarks/out/benettin_error_<aero>.json.
 """
 
@@ -63,6 +71,30 @@ def estimate(growth: np.ndarray, base: float, *, skip: int, every: int, count: i
             "largest_interval_growth": float(np.max(per))}
 
 
+def read_off_jobs(paths: list[str]) -> dict:
+    """Each Benettin job's exponent over the first k of its segments (``--files``)."""
+    import xarray as xr
+
+    results = {}
+    for path in paths:
+        ds = xr.open_dataset(path)
+        benettin = json.loads(ds.attrs["parameters"])["benettin"]
+        segments = np.asarray(benettin["segment_exponents"])
+        per_segment = benettin["n_renormalisations"] // segments.size
+        rows = []
+        for k in range(3, segments.size + 1):
+            mean, se = float(segments[:k].mean()), float(segments[:k].std(ddof=1) / math.sqrt(k))
+            rows.append({"renormalisations": k * per_segment, "segments": k, "exponent": mean, "standard_error": se,
+                         "change_in_job_se": (mean - benettin["exponent"]) / benettin["standard_error"]})
+        U = float(ds["U"].values.ravel()[0])
+        results[f"{U:g}"] = {"exponent": benettin["exponent"], "standard_error": benettin["standard_error"],
+                             "rows": rows}
+        print(f"U = {U:g} m/s: {benettin['exponent']:+.3f} +- {benettin['standard_error']:.2f} 1/s; "
+              + "; ".join(f"{r['renormalisations']}: {r['exponent']:+.3f} +- {r['standard_error']:.2f} "
+                          f"({r['change_in_job_se']:+.2f} SE)" for r in rows if r["segments"] in (4, 5, 6)))
+    return results
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--aero", choices=("strip", "uvlm"), default="strip")
@@ -70,7 +102,15 @@ def main() -> int:
     parser.add_argument("--transient", type=float, default=1.0, help="s before the twin is made")
     parser.add_argument("--interval", type=float, default=0.1, help="s, the base interval")
     parser.add_argument("--window", type=float, default=40.0, help="s of renormalised record after alignment")
+    parser.add_argument("--files", nargs="+", metavar="BENETTIN_U.nc", help="read off these jobs instead of running")
     args = parser.parse_args()
+    if args.files:
+        OUT.mkdir(exist_ok=True)
+        path = OUT / "benettin_error_jobs.json"
+        write_text(str(path), json.dumps(json_safe({"args": vars(args), "results": read_off_jobs(args.files)}),
+                                         indent=2) + "\n")
+        print(f"wrote {path}")
+        return 0
     numba.set_num_threads(1)
     params = Parameters()
     results = {}
