@@ -51,7 +51,7 @@ from ..settings import AnalysisSettings
 from .basins import attractor_label
 from .chaos import ALIGNMENT, renormalisation_interval, wing_survivor_lyapunov
 
-__all__ = ["wing_lifetimes", "wing_escape", "Escape", "ESCAPED_REGIMES"]
+__all__ = ["wing_lifetimes", "wing_escape", "start_offsets", "survivor_attributes", "Escape", "ESCAPED_REGIMES"]
 
 
 def _escaped(regime: str) -> bool:
@@ -61,6 +61,15 @@ def _escaped(regime: str) -> bool:
 
 #: The final regimes that count as an escape (:func:`_escaped`); the rest are censored.
 ESCAPED_REGIMES = ("fixed point", "period-k")
+
+
+def start_offsets(n_runs: int, spread: float, seed: int) -> np.ndarray:
+    """The plunge offsets (m) of the runs' starts from the seed state, uniform in
+    ``[-spread, spread]`` and seeded. They are drawn in sequence, so the first ``n`` of ``n_runs
+    > n`` are those of ``n_runs = n``: a plan with fewer runs repeats the first runs of a larger
+    one exactly (the runs are deterministic), which is how a smaller plan is checked against
+    runs already made (benchmarks/lifetimes_plan.py)."""
+    return np.random.default_rng(seed).uniform(-spread, spread, int(n_runs))
 
 
 @dataclass(frozen=True)
@@ -129,7 +138,7 @@ def wing_lifetimes(params: Parameters, U: float, *, aero: str = "strip", n_runs:
     dynamics = CoupledDynamics(params, U=U, aero=aero)
     from_state = dynamics.advance(dynamics.initial_state(None if initial_state is None else list(initial_state)),
                                   round(seed_time / dynamics.dt) * dynamics.dt)
-    offsets = np.random.default_rng(seed).uniform(-spread, spread, int(n_runs))
+    offsets = start_offsets(n_runs, spread, seed)
     times, escaped, labels = [], [], []
     start = from_state.time
     for i, offset in enumerate(offsets):
@@ -181,14 +190,27 @@ def _survivor_exponent(ds: xr.Dataset, dynamics: CoupledDynamics, from_state, of
                                         n_renormalisations=renormalisations, n_segments=segments,
                                         plunge_offset=plunge_offset)
         exponent, se = result.exponent, result.standard_error
-        note = (f"Benettin on {len(chosen)} of the {len(candidates)} runs (of {len(times)} started) still aperiodic "
-                f"through [0, {window_end:.4g}] s after their start, by their own records: "
-                + (f"{exponent:.3g} +- {se:.2g} 1/s" if math.isfinite(se) else f"{exponent:.3g} 1/s (one run, no SE)"))
     else:
         exponent = se = math.nan
-        note = (f"no run of {len(times)} stayed aperiodic through the Benettin window [0, {window_end:.4g}] s: "
-                "no exponent of the aperiodic set")
+    attrs = survivor_attributes(len(chosen), len(candidates), len(times), window_end, exponent, se)
     if log:
-        log(note)
-    ds.attrs.update(survivor_exponent=exponent, survivor_exponent_se=se, survivor_n=len(chosen),
-                    survivor_candidates=len(candidates), survivor_window_end=window_end, survivor_note=note)
+        log(attrs["survivor_note"])
+    ds.attrs.update(attrs)
+
+
+def survivor_attributes(measured: int, candidates: int, started: int, window_end: float, exponent: float,
+                        standard_error: float) -> dict:
+    """The lifetimes dataset's ``survivor_*`` attributes: the exponent (1/s) on ``measured`` of
+    the ``candidates`` runs (of ``started``) still aperiodic through the Benettin window
+    ``[0, window_end]`` s, with its standard error and a note in words."""
+    if measured:
+        value = (f"{exponent:.3g} +- {standard_error:.2g} 1/s" if math.isfinite(standard_error)
+                 else f"{exponent:.3g} 1/s (one run, no SE)")
+        note = (f"Benettin on {measured} of the {candidates} runs (of {started} started) still aperiodic "
+                f"through [0, {window_end:.4g}] s after their start, by their own records: {value}")
+    else:
+        exponent = standard_error = math.nan
+        note = (f"no run of {started} stayed aperiodic through the Benettin window [0, {window_end:.4g}] s: "
+                "no exponent of the aperiodic set")
+    return {"survivor_exponent": exponent, "survivor_exponent_se": standard_error, "survivor_n": measured,
+            "survivor_candidates": candidates, "survivor_window_end": window_end, "survivor_note": note}

@@ -189,7 +189,9 @@ properties:
                   Renormalisations averaged (at least `segments`). Default 100 (10 s at the
                   default interval): the standard error it gives keeps the exponent well clear
                   of 0, which is what the table reads (benchmarks/benettin_error.py,
-                  docs/performance.md).
+                  docs/performance.md). The lifetimes' survivors read it too, and need it: at
+                  22.5 m/s their exponent is 0.411 +- 0.029 1/s with 100 and -0.046 +- 0.10
+                  with 40 (benchmarks/survivor_window.py, docs/studies/analysis-cost.md).
               segments:
                 type: integer
                 minimum: 2
@@ -226,9 +228,15 @@ properties:
             type: integer
             minimum: 2
             maximum: 10000
-            default: 8
+            default: 4
             units: "1"
-            description: Runs per speed, started from the aperiodic set.
+            description: >-
+              Runs per speed, started from the aperiodic set. Where none escapes, the 95 % lower
+              bound of the mean lifetime is n_runs (horizon - t0) / 3; 4 runs of 40 s put it at
+              42.7 s, past the sweep's longest runs (sweeps.bifurcation.extended_t_end), the
+              fewest that do at that horizon. The first 4 of 8 runs are these very runs (the
+              offsets are drawn in sequence), and at the default's 6 speeds they give the same
+              verdicts as all 8 (docs/studies/analysis-cost.md).
           horizon:
             type: number
             exclusiveMinimum: 0
