@@ -147,12 +147,13 @@ def cmd_floquet(args: argparse.Namespace) -> int:
             orbit, period_map = wing_period_two(*first[args.switch_at], params, aero=args.aero,
                                                 multipliers=args.multipliers, log=_log)
         result = {"system": "wing", "aero": args.aero, "U": orbit.parameter, **orbit.as_dict(), **switched}
+        # The doubling's orbits join `known`, so that --continue-to starts from the nearest of them.
         known = {float(orbit.parameter): (orbit, period_map)}
         if args.pd:
             crossing, orbits = locate_wing_period_doubling(
                 orbit, period_map, params, args.pd[0], args.pd[1], aero=args.aero,
                 tol=0.01 if args.tol is None else args.tol, grid=args.grid, secant=not args.no_secant,
-                orbit_tol=args.orbit_tol, multipliers=args.multipliers, log=_log)
+                orbit_tol=args.orbit_tol, multipliers=args.multipliers, known=known, log=_log)
             result["period_maps_by_phase"] = _phase_totals(orbits.values())
             result["period_doubling"] = crossing.as_dict()
             result["orbits"] = {f"{U:g}": o.as_dict() for U, o in sorted(orbits.items())}
