@@ -4,6 +4,7 @@ and calls the analysis (``python -m analysis --help`` lists the commands).
 - :mod:`analysis.cli.main`       the parser, the response, chaos, basin and lifetime commands;
   :func:`main` is the entry point
 - :mod:`analysis.cli.stability`  ``equilibria``, ``stability``, ``floquet``
+- :mod:`analysis.cli.continuation`  ``continue`` (periodic orbits by pseudo-arclength continuation)
 - :mod:`analysis.cli.figures`    ``figure KIND``, ``figures --jobs JOBS.json`` (the figures
   of :mod:`analysis.figures`)
 - :mod:`analysis.cli.paper`      ``plan-refinement``, ``plan-lifetimes``, ``lifetimes-table``,

@@ -12,8 +12,10 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from solver import CoupledDynamics
+from solver import CoupledDynamics, Parameters
 
+from ..dynamics.systems import check_parameters
+from ..stability.continuation import Observable, OrbitBranch, OrbitProblem, continue_orbits
 from ..stability.linear import Crossing
 from ..stability.periodic import (
     PeriodicOrbit,
@@ -42,6 +44,12 @@ __all__ = [
     "orbit_extent",
     "continue_wing_orbit_to",
     "WING_PD_ORBIT_TOL",
+    "WING_OBSERVABLES",
+    "WingSystem",
+    "wing_system",
+    "strip_wing_system",
+    "wing_orbit_problem",
+    "wing_orbit_branch",
 ]
 
 #: Shooting tolerance (scaled max-norm residual) of the orbits continued by ``floquet --pd``
@@ -323,3 +331,98 @@ def continue_wing_orbit_to(known: dict[float, tuple[PeriodicOrbit, SteppedPeriod
     for target in np.linspace(start, U, count + 1)[1:]:
         continue_with_halving(known, float(target), step, log=log)
     return known[float(U)]  # linspace ends exactly at U, and each step adds its target or raises
+
+
+# --------------------------------------------------------------------------- pseudo-arclength
+#: The wing's components recorded along a continued branch (index in the solver State's vector).
+WING_OBSERVABLES = {"h": Observable(0, "m", "plunge displacement (positive down)"),
+                    "alpha": Observable(2, "rad", "pitch angle (positive nose up)")}
+
+#: Speed scale (m/s) of the arclength, as the static continuation's (analysis.wing.equilibria).
+WING_SPEED_SCALE = 10.0
+
+
+class WingSystem:
+    """The coupled wing at one speed as a system of the continuation command: a fixed-step
+    flow (``advance``, ``dt``) whose period map keeps the steps per period
+    (:meth:`period_map`, :func:`wing_period_map`)."""
+
+    def __init__(self, params, U: float, aero: str):
+        self.params, self.U, self.aero = params, float(U), aero
+        self.dynamics = wing_dynamics(params, U, aero)
+        self.dt = self.dynamics.dt
+
+    def advance(self, state, duration: float):
+        """The state ``duration`` s later (the solver's fixed step)."""
+        return self.dynamics.advance(state, duration)
+
+    def period_map(self, template, steps: int, *, scales: np.ndarray | None = None) -> SteppedPeriodMap:
+        """:func:`wing_period_map` at this speed with ``steps`` steps per period."""
+        return wing_period_map(self.params, self.U, template, steps, self.aero, scales=scales)
+
+
+#: The wing factory's keys besides the dotted config keys: the speed and the initial state.
+_WING_RUN_KEYS = {"U": 20.0, "initial_state.h": 0.0, "initial_state.h_dot": 0.0, "initial_state.alpha": 0.01,
+                  "initial_state.alpha_dot": 0.0}
+
+
+def _wing_factory(params: dict, aero: str) -> tuple[WingSystem, object]:
+    run = check_parameters({k: v for k, v in params.items() if k in _WING_RUN_KEYS}, _WING_RUN_KEYS, "wing")
+    wing = Parameters().updated({k: v for k, v in params.items() if k not in _WING_RUN_KEYS})
+    system = WingSystem(wing, run["U"], aero)
+    start = [run[f"initial_state.{key}"] for key in ("h", "h_dot", "alpha", "alpha_dot")]
+    return system, system.dynamics.initial_state(start)
+
+
+def wing_system(params: dict) -> tuple[WingSystem, object]:
+    """Factory of the UVLM wing: ``U`` (m/s), ``initial_state.h`` (m), ``.h_dot`` (m/s),
+    ``.alpha`` (rad), ``.alpha_dot`` (rad/s), and any dotted config key (``k_alpha2``, ...)."""
+    return _wing_factory(params, "uvlm")
+
+
+def strip_wing_system(params: dict) -> tuple[WingSystem, object]:
+    """Factory of the Wagner strip wing (the keys of :func:`wing_system`)."""
+    return _wing_factory(params, "strip")
+
+
+#: The section, observables and defaults the continuation command uses for the wing.
+wing_system.continuation_hints = strip_wing_system.continuation_hints = {
+    "section": ALPHA_DOT_INDEX, "direction": -1, "transient": 8.0, "period_units": "s",
+    "parameter_units": {"U": "m s-1"}, "parameter_scale": {"U": WING_SPEED_SCALE}, "observables": WING_OBSERVABLES}
+
+
+def wing_orbit_problem(params, template, steps: int, aero: str = "strip", *,
+                       scales: np.ndarray | None = None) -> OrbitProblem:
+    """The wing's orbits continued in U (m/s) on its stepped period map with ``steps`` steps
+    per base period (``returns`` times that for a multiple-period orbit), all through
+    ``template``'s layout and ``scales``; pitch and plunge recorded (:data:`WING_OBSERVABLES`)."""
+
+    def period_map_at(U: float, returns: int) -> SteppedPeriodMap:
+        return wing_period_map(params, U, template, returns * steps, aero, scales=scales)
+
+    return OrbitProblem(period_map_at, ALPHA_DOT_INDEX, parameter="U", parameter_units="m s-1",
+                        parameter_long_name="free-stream speed", parameter_scale=WING_SPEED_SCALE,
+                        period_units="s", observables=WING_OBSERVABLES)
+
+
+def wing_orbit_branch(params, U: float, *, aero: str = "strip", U_min: float, U_max: float, direction: int = -1,
+                      initial_state: Sequence[float] = (0.0, 0.0, 0.3, 0.0), transient: float = 8.0,
+                      tol: float = 1e-8, step: float = 0.1, max_step: float = 0.5, min_step: float = 1e-3,
+                      max_points: int = 80, locate_tol: float = 1e-3, max_period: float | None = None,
+                      log: Callable[[str], None] | None = None, **options) -> OrbitBranch:
+    """The wing's LCO branch through the orbit reached at ``U`` (m/s) from ``initial_state``
+    (``[h, h_dot, alpha, alpha_dot]`` in m, m/s, rad, rad/s) after ``transient`` s, followed by
+    pseudo-arclength continuation in U (:func:`analysis.stability.continuation.continue_orbits`,
+    Newton--Picard on the stepped period map) towards ``direction``, through its folds, until
+    U leaves ``[U_min, U_max]`` or the branch ends (a Hopf point, a period past ``max_period``).
+    ``step``, ``max_step``, ``min_step``, ``locate_tol``: scaled arclength (the speed in units
+    of :data:`WING_SPEED_SCALE`, the state in those of
+    :func:`analysis.stability.linear.state_scales`). ``options`` go to ``continue_orbits``."""
+    orbit, period_map = wing_orbit(params, U, aero=aero, initial_state=initial_state, transient=transient,
+                                   returns=1, tol=tol, method="newton-picard", multipliers="ritz", log=log)
+    template = period_map.state_at(orbit.x, orbit.period)
+    problem = wing_orbit_problem(params, template, period_map.steps, aero, scales=period_map.scales)
+    return continue_orbits(problem, orbit.x, orbit.period, U, p_min=U_min, p_max=U_max, direction=direction,
+                           tol=tol, step=step, max_step=max_step, min_step=min_step, max_points=max_points,
+                           locate_tol=locate_tol, max_period=max_period, method="newton-picard",
+                           basis=orbit.subspace, log=log, **options)

@@ -1,0 +1,209 @@
+"""``python -m analysis continue``: pseudo-arclength continuation of a system's periodic orbits.
+
+``continue --system PKG.MODULE:FACTORY [--param NAME=VALUE ...] --continue NAME --from A --to B
+--out BRANCH.nc`` calls ``FACTORY(dict)`` with the named float parameters (``NAME`` set to
+``A``), which returns ``(dynamics, initial_state)`` (:mod:`analysis.dynamics.systems`), marches
+the state onto an orbit, shoots it and follows its branch in ``NAME`` from ``A`` towards ``B``
+through folds, with Floquet multipliers, stability, folds, period doublings and
+Neimark--Sacker points (:mod:`analysis.stability.continuation`). The built-in systems go
+through the same path: ``vdp``, ``rossler``, ``logistic``, ``bautin``, ``delayed-logistic``
+and ``wing`` (``--aero uvlm|strip``; parameters ``U``, ``initial_state.alpha``, ... and the
+dotted config keys). A flow needs ``--section`` (the index of the state component whose zero,
+crossed in ``--direction``, is the phase condition) unless its factory carries
+``continuation_hints``; a map takes ``--iterations K`` (orbits of period K). The branch goes to
+a netCDF (written atomically) and a JSON summary to stdout. Bad input: a message and exit
+code 2. A branch that cannot go on stops with its last point and the reason (attributes
+``status``, ``status_reason``), exit code 0.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from typing import Any
+
+from solver.cli import output_path
+from solver.io import json_safe, write_dataset, write_text
+
+from ..dynamics.systems import BUILT_IN, build_system, load_factory
+from ..stability.continuation import Observable, continue_orbits, factory_problem
+from ..stability.periodic import ShootingFailure, approach_orbit
+
+
+def _log(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)
+
+
+def parse_parameters(pairs: list[str] | None) -> dict[str, float]:
+    """``NAME=VALUE`` pairs as floats; a malformed pair is a ``ValueError`` naming it."""
+    values: dict[str, float] = {}
+    for pair in pairs or []:
+        name, sep, text = pair.partition("=")
+        try:
+            value = float(text)
+        except ValueError:
+            value = math.nan
+        if not sep or not name or not math.isfinite(value):
+            raise ValueError(f"--param must be NAME=VALUE with a finite number; got {pair!r}")
+        values[name] = value
+    return values
+
+
+def _observables(pairs: list[str] | None, hints: dict) -> dict[str, Observable]:
+    if not pairs:
+        return dict(hints.get("observables", {}))
+    found = {}
+    for pair in pairs:
+        name, sep, text = pair.partition("=")
+        if not sep or not name or not text.isdigit():
+            raise ValueError(f"--observe must be NAME=INDEX (an index >= 0 into the state vector); got {pair!r}")
+        found[name] = Observable(int(text))
+    return found
+
+
+def _check(args: argparse.Namespace) -> None:
+    """Every option's range, before any work."""
+    for option, value in (("--from", args.start), ("--to", args.end)):
+        if not math.isfinite(value):
+            raise ValueError(f"{option} must be a finite number; got {value}")
+    if args.start == args.end:
+        raise ValueError(f"--to must differ from --from; both are {args.start}")
+    for option, value in (("--step", args.step), ("--max-step", args.max_step), ("--min-step", args.min_step),
+                          ("--tol", args.tol), ("--locate-tol", args.locate_tol), ("--sample", args.sample),
+                          ("--transient", args.transient), ("--period", args.period), ("--max-period", args.max_period),
+                          ("--parameter-scale", args.parameter_scale)):
+        if value is not None and not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{option} must be a finite number > 0; got {value}")
+    if not args.min_step <= args.step <= args.max_step:
+        raise ValueError(f"need --min-step <= --step <= --max-step; got {args.min_step}, {args.step}, {args.max_step}")
+    if args.max_points < 2:
+        raise ValueError(f"--max-points must be an integer >= 2; got {args.max_points}")
+    if args.iterations is not None and args.iterations < 1:
+        raise ValueError(f"--iterations must be an integer >= 1; got {args.iterations}")
+    if args.returns < 1:
+        raise ValueError(f"--returns must be an integer >= 1; got {args.returns}")
+
+
+def _start(args: argparse.Namespace, dynamics: Any, state: Any, hints: dict, section: int | None
+           ) -> tuple[Any, float]:
+    """The state on (near) the orbit and its period: marched, or as given with ``--period``."""
+    vector = state.vector()
+    if section is not None and not 0 <= section < vector.size:
+        raise ValueError(f"--section must index the state vector (0 <= section < {vector.size}); got {section}")
+    if args.iterations is not None:  # a map: iterate onto the orbit
+        transient = 1000 if args.transient is None else int(round(args.transient))
+        return (state if transient == 0 else dynamics.advance(state, transient)), float(args.iterations)
+    if args.period is not None:
+        return state, args.period
+    sample = args.sample or getattr(dynamics, "dt", None) or 0.01
+    transient = args.transient if args.transient is not None else hints.get("transient", 100.0)
+    direction = args.direction if args.direction is not None else hints.get("direction", -1)
+    try:
+        near, period, _ = approach_orbit(dynamics, state, section=section, direction=direction, sample=sample,
+                                         transient=transient, returns=args.returns,
+                                         max_time=transient + 200.0 * max(transient, 1.0),
+                                         components=slice(0, min(4, vector.size)))
+    except ShootingFailure as exc:
+        raise ValueError(f"no periodic orbit reached from the initial state after {transient:g} of marching: {exc}; "
+                         "give another initial state, a longer --transient, or --period to shoot from the state "
+                         "itself") from None
+    return near, period
+
+
+def cmd_continue(args: argparse.Namespace) -> int:
+    _check(args)
+    spec = args.system
+    if spec == "wing":
+        spec = "analysis.wing.orbits:wing_system" if args.aero == "uvlm" else "analysis.wing.orbits:strip_wing_system"
+    elif args.aero is not None:
+        raise ValueError("--aero is for --system wing only")
+    factory = load_factory(spec)
+    hints = dict(getattr(factory, "continuation_hints", {}))
+    params = parse_parameters(args.param)
+    params[args.name] = args.start
+    dynamics, state = build_system(factory, params, spec)
+    section = None if args.iterations is not None else (args.section if args.section is not None
+                                                        else hints.get("section"))
+    if args.iterations is None and section is None:
+        raise ValueError("a flow needs --section INDEX (the state component whose zero is the Poincare section), "
+                         "or --iterations K for a map")
+    near, period = _start(args, dynamics, state, hints, section)
+    fields = {"parameter_units": hints.get("parameter_units", {}).get(args.name, "1"),
+              "parameter_long_name": args.name,
+              "parameter_scale": args.parameter_scale or hints.get("parameter_scale", {}).get(args.name, 1.0),
+              "period_units": "1" if args.iterations is not None else hints.get("period_units", "1"),
+              "discrete": args.iterations is not None, "observables": _observables(args.observe, hints)}
+    problem = factory_problem(factory, params, args.name, near, period, section=section, spec=spec, **fields)
+    x0 = problem.period_map_at(args.start, 1).scaled(near)
+    try:
+        branch = continue_orbits(problem, x0, period, args.start, p_min=min(args.start, args.end),
+                                 p_max=max(args.start, args.end), direction=1 if args.end > args.start else -1,
+                                 step=args.step, min_step=args.min_step, max_step=args.max_step,
+                                 max_points=args.max_points, tol=args.tol, locate_tol=args.locate_tol,
+                                 max_period=args.max_period, log=None if args.quiet else _log)
+    except ShootingFailure as exc:
+        raise ValueError(str(exc)) from None
+    ds = branch.dataset()
+    ds.attrs.update(system=args.system, parameters=json.dumps(params), command="python -m analysis continue")
+    write_dataset(ds, args.out)
+    summary = {"system": args.system, "parameter": args.name, "status": branch.status, "reason": branch.reason,
+               "points": len(branch.points), "out": args.out, "period_map_evaluations": branch.evaluations,
+               "last": {args.name: branch.points[-1].parameter, "period": branch.points[-1].period,
+                        "stable": branch.points[-1].unstable == 0},
+               "special_points": [{"kind": sp.kind, args.name: sp.parameter, "period": sp.period,
+                                   "multiplier": [sp.multiplier.real, sp.multiplier.imag], "located": sp.located}
+                                  for sp in branch.special_points]}
+    text = json.dumps(json_safe(summary), indent=2)
+    if args.json:
+        write_text(args.json, text + "\n")
+    print(text)
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``continue`` to ``python -m analysis``."""
+    p = sub.add_parser("continue", help="pseudo-arclength continuation of a system's periodic orbits through folds, "
+                                        "with Floquet multipliers and bifurcations -> netCDF and a JSON summary")
+    p.add_argument("--system", required=True, metavar="PKG.MODULE:FACTORY",
+                   help=f"a factory returning (dynamics, initial_state), or one of {', '.join(sorted(BUILT_IN))}")
+    p.add_argument("--aero", choices=("uvlm", "strip"), default=None, help="the wing: aerodynamic model (default uvlm)")
+    p.add_argument("--param", action="append", metavar="NAME=VALUE", help="a named float parameter, repeatable")
+    p.add_argument("--continue", dest="name", required=True, metavar="NAME", help="the parameter to continue in")
+    p.add_argument("--from", dest="start", type=float, required=True, metavar="A", help="its value at the start")
+    p.add_argument("--to", dest="end", type=float, required=True, metavar="B",
+                   help="the branch starts towards B and stops where the parameter leaves [A, B]")
+    p.add_argument("--section", type=int, default=None,
+                   help="a flow: index of the state component whose zero is the phase condition")
+    p.add_argument("--direction", type=int, choices=(-1, 1), default=None,
+                   help="a flow: crossing direction of the section while marching (default -1, or the factory's)")
+    p.add_argument("--iterations", type=int, default=None, metavar="K", help="a map: orbits of period K iterations")
+    p.add_argument("--returns", type=int, default=1, help="a flow: section returns per period (default 1)")
+    p.add_argument("--period", type=float, default=None,
+                   help="a flow: shoot from the initial state itself with this period guess (no marching)")
+    p.add_argument("--transient", type=float, default=None,
+                   help="time (a map: iterations) marched before shooting (default 100, the wing 8 s, a map 1000)")
+    p.add_argument("--sample", type=float, default=None,
+                   help="a flow: marching sample step (default the dynamics' dt, else 0.01)")
+    p.add_argument("--observe", action="append", metavar="NAME=INDEX",
+                   help="record the amplitude and mean of state component INDEX as NAME, repeatable")
+    p.add_argument("--parameter-scale", dest="parameter_scale", type=float, default=None,
+                   help="the parameter's unit in the arclength (default 1; the wing's U: 10 m/s)")
+    p.add_argument("--step", type=float, default=0.05, help="first arclength step, scaled (default 0.05)")
+    p.add_argument("--max-step", dest="max_step", type=float, default=0.5, help="largest step (default 0.5)")
+    p.add_argument("--min-step", dest="min_step", type=float, default=1e-4,
+                   help="smallest step: below it the branch stops (default 1e-4)")
+    p.add_argument("--max-points", dest="max_points", type=int, default=200, help="most points (default 200)")
+    p.add_argument("--max-period", dest="max_period", type=float, default=None,
+                   help="stop where the period passes this (a homoclinic approach)")
+    p.add_argument("--tol", type=float, default=1e-9, help="corrector tolerance, scaled residual (default 1e-9)")
+    p.add_argument("--locate-tol", dest="locate_tol", type=float, default=1e-6,
+                   help="arclength tolerance of the located bifurcations (default 1e-6)")
+    p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+    p.add_argument("--out", type=output_path, required=True, metavar="BRANCH.nc", help="the branch (atomic)")
+    p.add_argument("--json", type=output_path, metavar="OUT.json", help="also write the JSON summary here")
+    p.set_defaults(func=cmd_continue)
+
+
+__all__ = ["register", "cmd_continue", "parse_parameters"]

@@ -1,0 +1,879 @@
+"""Pseudo-arclength continuation of periodic orbits on the period map, through folds of cycles.
+
+An orbit of a flow is a zero of the shooting residual of :mod:`analysis.stability.periodic`
+with the parameter ``p`` as one more unknown::
+
+    G(x, T, p) = [Phi_T(x; p) - x ;  x_s - level] = 0        (n + 1 rows, n + 2 unknowns)
+
+For a system whose period is fixed (a map's ``k`` iterations, ``section=None``) the unknowns
+are ``(x, p)`` and the rows ``Phi(x; p) - x``. The unknowns are scaled: ``x`` as the period
+map scales it (:func:`analysis.stability.linear.state_scales`), ``T`` by the starting period,
+``p`` by ``parameter_scale``; the arclength is measured in these. Keller's method: from a
+point ``y_a`` with unit tangent ``t_a`` (the kernel of ``dG/dy``, oriented along the previous
+one), the predictor ``y_a + ds t_a`` is corrected by Newton on ``[G(y); t_a . (y - y_pred)] = 0``,
+so the corrector moves across the branch and passes a fold of cycles, where the branch turns
+back in ``p``, as any other point.
+
+Newton's linearisation (:class:`_Linearisation`) is dense for small states (``dG/dy`` by
+central differences, ``2 n + 4`` period maps) or Newton--Picard for large ones (Lust et al.,
+SIAM J. Sci. Comput. 19, 1998, as in :func:`~analysis.stability.periodic.shoot`): Newton in a
+dominant subspace ``V`` of the monodromy matrix kept by subspace iteration, Picard in its
+complement, with three right-hand sides there (the residual, ``dPhi/dT`` and ``dPhi/dp``).
+Steps: a failed correction (no convergence, a non-finite map, the tangent turning by more
+than ``max_turn``) halves ``ds``; an easy one (at most 3 Newton iterations) grows it by 1.3,
+up to ``max_step``; below ``min_step`` the branch stops with that reason.
+
+At each point the Floquet multipliers (dense LAPACK, or Rayleigh--Ritz on the Newton subspace,
+:func:`~analysis.stability.periodic.attach_multipliers`) give the stability. Three test
+functions are watched between consecutive points, and a sign change is located by Brent's
+method on the arclength inside the step (each trial a corrected point):
+
+- fold: ``dp/ds``, the tangent's parameter component (a multiplier passes +1 there);
+- period doubling: ``mu_min + 1``, ``mu_min`` the most negative real multiplier;
+- Neimark--Sacker: ``|mu| - 1`` of the largest complex pair (argument above 0.01 rad, so that
+  the trivial and the fold multipliers, which split into a pair near +1 under finite
+  differences, do not count).
+
+At a period doubling :func:`switch_at_doubling` starts the period-two branch along the
+eigenvector of the multiplier -1 (:func:`~analysis.stability.periodic.doubling_direction`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping
+
+import numpy as np
+import scipy.optimize
+import xarray as xr
+
+from ..dynamics.protocols import State
+from ..dynamics.systems import build_system
+from .equilibria import MAX_NEWTON_STEP, _tangent
+from .linear import active_mask, state_scales
+from .periodic import (
+    FlowPeriodMap,
+    PeriodicOrbit,
+    ShootingFailure,
+    attach_multipliers,
+    doubling_direction,
+    shoot,
+)
+
+__all__ = [
+    "Observable",
+    "OrbitProblem",
+    "OrbitPoint",
+    "SpecialPoint",
+    "OrbitBranch",
+    "continue_orbits",
+    "switch_at_doubling",
+    "factory_problem",
+    "SPECIAL_KINDS",
+]
+
+#: The bifurcations located along a branch, in the order their test functions are checked.
+SPECIAL_KINDS = ("fold", "period doubling", "Neimark-Sacker")
+
+#: Smallest argument (rad) of a complex multiplier pair that counts for Neimark--Sacker.
+_NS_MIN_ANGLE = 0.01
+
+
+@dataclass(frozen=True)
+class Observable:
+    """A component of ``State.vector()`` whose amplitude and mean are recorded along a branch."""
+
+    index: int
+    units: str = "1"
+    long_name: str = ""
+
+
+@dataclass(frozen=True)
+class OrbitProblem:
+    """A family of periodic orbits in one parameter.
+
+    ``period_map_at(p, returns)``: the period map (``FlowPeriodMap``, ``SteppedPeriodMap``)
+    of the system at parameter ``p`` for orbits of ``returns`` times the base period (a
+    stepped map takes ``returns`` times its base steps); every map it returns must share
+    one template, scales and mask, so that their scaled coordinates agree. ``section``: the
+    index (in those scaled active coordinates) of the phase condition ``x_s = level``, or
+    ``None`` for a fixed period (a map iterated ``period`` times, a forced flow).
+    ``discrete``: the system is a map (its orbits are sampled at every iteration).
+    ``observables``: name -> :class:`Observable`, the components whose amplitude (half the
+    range over one period) and mean are recorded. ``samples``: samples per period of a
+    flow's observables (a stepped map samples every step).
+    """
+
+    period_map_at: Callable[[float, int], Any]
+    section: int | None
+    level: float = 0.0
+    parameter: str = "p"
+    parameter_units: str = "1"
+    parameter_long_name: str = "continuation parameter"
+    parameter_scale: float = 1.0
+    period_units: str = "1"
+    discrete: bool = False
+    observables: Mapping[str, Observable] = field(default_factory=dict)
+    samples: int = 200
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.parameter_scale) and self.parameter_scale > 0):
+            raise ValueError(f"parameter_scale must be a finite scale > 0; got {self.parameter_scale!r}")
+        if self.section is not None and not (isinstance(self.section, (int, np.integer)) and self.section >= 0):
+            raise ValueError(f"section must be an index >= 0 or None; got {self.section!r}")
+        if not (isinstance(self.samples, (int, np.integer)) and self.samples >= 4):
+            raise ValueError(f"samples must be an integer >= 4; got {self.samples!r}")
+
+
+@dataclass
+class OrbitPoint:
+    """A converged orbit of a branch: ``orbit`` (scaled ``x``, ``period``, multipliers,
+    ``residual``, ``iterations``, ``evaluations``, ``parameter``), its unit ``tangent`` in the
+    scaled unknowns ``(x, T / period_scale, p / parameter_scale)`` (no period entry for a
+    fixed period), its ``arclength`` from the start (scaled), the ``step`` that reached it,
+    ``amplitude`` and ``mean`` of each observable, and the motion's ``size`` (largest range
+    of a scaled component over one period)."""
+
+    orbit: PeriodicOrbit
+    tangent: np.ndarray
+    arclength: float
+    step: float
+    amplitude: dict[str, float]
+    mean: dict[str, float]
+    size: float
+    nontrivial: np.ndarray
+
+    @property
+    def parameter(self) -> float:
+        return float(self.orbit.parameter)
+
+    @property
+    def period(self) -> float:
+        return float(self.orbit.period)
+
+    @property
+    def unstable(self) -> int:
+        """Nontrivial multipliers outside the unit circle."""
+        return int(np.sum(np.abs(self.nontrivial) > 1.0))
+
+
+@dataclass(frozen=True)
+class SpecialPoint:
+    """A located bifurcation of a branch: ``kind`` (:data:`SPECIAL_KINDS`), the ``parameter``,
+    ``period``, scaled ``x`` and ``returns`` of the orbit there, the ``multiplier`` that marks
+    it (nearest +1, the most negative, or the complex pair's), its ``arclength``, the index
+    of the branch point before it (``after_point``), the ``tangent`` there and whether Brent
+    converged (``located``; else the secant estimate between the two points)."""
+
+    kind: str
+    parameter: float
+    period: float
+    x: np.ndarray
+    returns: int
+    multiplier: complex
+    arclength: float
+    after_point: int
+    tangent: np.ndarray
+    located: bool = True
+    #: The Newton--Picard subspace there (``None`` for dense): the start of a switched branch.
+    subspace: np.ndarray | None = field(default=None, repr=False)
+
+
+@dataclass
+class OrbitBranch:
+    """The result of :func:`continue_orbits`: the ``problem``, its ``points`` in continuation
+    order, the ``special_points`` located between them, ``returns`` (base periods per orbit),
+    ``period_scale``, why it stopped (``status``: ``range``, ``max_points``, ``min_step``,
+    ``max_period``, ``collapsed``; ``reason``: a sentence), and the period-map ``evaluations``."""
+
+    problem: OrbitProblem
+    points: list[OrbitPoint]
+    special_points: list[SpecialPoint]
+    returns: int
+    period_scale: float
+    status: str
+    reason: str
+    evaluations: int
+    method: str
+    state_weight: float = 1.0
+
+    def dataset(self) -> xr.Dataset:
+        """The branch as a CF-1.10 dataset over ``point`` (:func:`_branch_dataset`)."""
+        return _branch_dataset(self)
+
+
+def factory_problem(factory: Callable, params: Mapping[str, float], name: str, template: State, period: float, *,
+                    section: int | None, spec: str = "the factory", **fields) -> OrbitProblem:
+    """The :class:`OrbitProblem` of a user's system, continued in its parameter ``name``.
+
+    ``factory(dict)`` returns ``(dynamics, state)`` (:func:`analysis.dynamics.systems.build_system`
+    checks it); it is called with ``params`` and ``name`` set to each parameter value the
+    continuation visits. The period maps share ``template`` (a state on or near the orbit)
+    and its scales. A flow or a map gets a :class:`~analysis.stability.periodic.FlowPeriodMap`.
+    A fixed-step system (``dynamics.period_map(template, steps, scales=...)`` and
+    ``dynamics.dt``, e.g. the coupled wing) gets its own stepped period map with the steps
+    per period fixed along the branch at ``round(period / dt)`` of the dynamics at the start
+    (``returns`` times that for a multiple-period orbit). ``fields``: the other
+    :class:`OrbitProblem` fields (units, observables, ...)."""
+    scales, mask = state_scales(template), active_mask(template)
+    first, _ = build_system(factory, params, spec)
+    steps = int(round(period / first.dt)) if hasattr(first, "period_map") else None
+
+    def period_map_at(p: float, returns: int):
+        dynamics, _ = build_system(factory, {**params, name: p}, spec)
+        if steps is not None:
+            return dynamics.period_map(template, returns * steps, scales=scales)
+        return FlowPeriodMap(dynamics, template, scales=scales, mask=mask)
+
+    return OrbitProblem(period_map_at, section, parameter=name, **fields)
+
+
+# --------------------------------------------------------------------------- the shooting system
+class _Shooting:
+    """``G(y)`` and its linearisation for one family, one ``returns``."""
+
+    def __init__(self, problem: OrbitProblem, returns: int, period_scale: float, *, epsilon: float,
+                 method: str, subspace: int, picard: int, fixed_period: float | None, state_weight: float = 1.0):
+        self.problem, self.returns, self.period_scale = problem, int(returns), float(period_scale)
+        #: ``y`` holds ``state_weight * x``: the state's share of the arclength.
+        self.weight = float(state_weight)
+        self.epsilon, self.method, self.subspace, self.picard = epsilon, method, subspace, picard
+        self.autonomous = problem.section is not None
+        self.fixed_period = fixed_period
+        self._maps: dict[float, Any] = {}
+        self.evaluations = 0
+
+    def period_map(self, p: float):
+        if p not in self._maps:
+            if len(self._maps) > 6:
+                self._maps.clear()
+            self._maps[p] = self.problem.period_map_at(float(p), self.returns)
+        return self._maps[p]
+
+    def unpack(self, y: np.ndarray) -> tuple[np.ndarray, float, float]:
+        s = float(y[-1]) * self.problem.parameter_scale
+        if self.autonomous:
+            return y[:-2] / self.weight, float(y[-2]) * self.period_scale, s
+        return y[:-1] / self.weight, float(self.fixed_period), s
+
+    def pack(self, x: np.ndarray, T: float, p: float) -> np.ndarray:
+        tail = [T / self.period_scale] if self.autonomous else []
+        return np.concatenate([self.weight * np.asarray(x, dtype=np.float64), tail, [p / self.problem.parameter_scale]])
+
+    def bounded(self, dy: np.ndarray) -> np.ndarray:
+        """A Newton step shortened to :data:`~analysis.stability.equilibria.MAX_NEWTON_STEP` in the
+        max-norm of the scaled unknowns (the state unweighted)."""
+        n = dy.size - (2 if self.autonomous else 1)
+        size = max(float(np.max(np.abs(dy[:n]))) / self.weight, float(np.max(np.abs(dy[n:]))))
+        return dy * (MAX_NEWTON_STEP / size) if size > MAX_NEWTON_STEP else dy
+
+    def phi(self, x: np.ndarray, T: float, p: float) -> np.ndarray:
+        self.evaluations += 1
+        return self.period_map(p)(x, T)
+
+    def residual(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        x, T, p = self.unpack(y)
+        image = self.phi(x, T, p)
+        rows = [image - x]
+        if self.autonomous:
+            rows.append([x[self.problem.section] - self.problem.level])
+        return np.concatenate(rows), image
+
+    def linearise(self, y: np.ndarray, image: np.ndarray, basis: np.ndarray | None) -> "_Linearisation":
+        if self.method == "dense":
+            return _DenseLinearisation(self, y, image)
+        return _PicardLinearisation(self, y, image, basis)
+
+
+class _Linearisation:
+    """``dG/dy`` at a point: Newton steps, the tangent, the monodromy's multipliers."""
+
+    basis: np.ndarray | None = None
+
+    def solve(self, G: np.ndarray, condition: float, normal: np.ndarray) -> np.ndarray:  # pragma: no cover
+        raise NotImplementedError
+
+    def tangent(self, previous: np.ndarray | None) -> np.ndarray:  # pragma: no cover
+        raise NotImplementedError
+
+
+class _DenseLinearisation(_Linearisation):
+    def __init__(self, shooting: _Shooting, y: np.ndarray, image: np.ndarray):
+        x, T, p = shooting.unpack(y)
+        n, eps = x.size, shooting.epsilon
+        columns = []
+        for j in range(n):
+            e = np.zeros(n)
+            e[j] = eps
+            columns.append((shooting.phi(x + e, T, p) - shooting.phi(x - e, T, p)) / (2 * eps))
+        self.M = np.column_stack(columns)
+        extra = []
+        if shooting.autonomous:
+            dT = eps * shooting.period_scale
+            extra.append((shooting.phi(x, T + dT, p) - shooting.phi(x, T - dT, p)) / (2 * eps))
+        dp = eps * shooting.problem.parameter_scale
+        extra.append((shooting.phi(x, T, p + dp) - shooting.phi(x, T, p - dp)) / (2 * eps))
+        J = np.column_stack([(self.M - np.eye(n)) / shooting.weight, *extra])
+        if shooting.autonomous:
+            phase = np.zeros(J.shape[1])
+            phase[shooting.problem.section] = 1.0 / shooting.weight
+            J = np.vstack([J, phase])
+        self.J = J
+
+    def solve(self, G: np.ndarray, condition: float, normal: np.ndarray) -> np.ndarray:
+        return np.linalg.solve(np.vstack([self.J, normal]), -np.concatenate([G, [condition]]))
+
+    def tangent(self, previous: np.ndarray | None) -> np.ndarray:
+        return _tangent(self.J, previous)
+
+
+class _PicardLinearisation(_Linearisation):
+    """Newton--Picard: ``V`` (n x k) spans the dominant multipliers; in its complement the
+    Picard iteration ``dq <- Q v + Q M dq`` converges with the small ones."""
+
+    def __init__(self, shooting: _Shooting, y: np.ndarray, image: np.ndarray, basis: np.ndarray):
+        if not shooting.autonomous:
+            raise ValueError("Newton-Picard needs a phase condition (section); a fixed period uses method='dense'")
+        self.shooting = shooting
+        x, T, p = shooting.unpack(y)
+        self.x, self.T, self.p, self.image = x, T, p, image
+        eps = shooting.epsilon
+        V = basis
+        self.V = V
+        self.W = np.column_stack([self._jvp(V[:, k]) for k in range(V.shape[1])])
+        dT = eps * shooting.period_scale
+        b = (shooting.phi(x, T + dT, p) - image) / eps
+        d = (shooting.phi(x, T, p + eps * shooting.problem.parameter_scale) - image) / eps
+        self.dq_b, M_dq_b = self._picard(b)
+        self.dq_d, M_dq_d = self._picard(d)
+        k, s = V.shape[1], shooting.problem.section
+        Jr = np.zeros((k + 1, k + 2))
+        Jr[:k, :k] = V.T @ self.W - np.eye(k)
+        Jr[:k, k] = V.T @ (b + M_dq_b)
+        Jr[:k, k + 1] = V.T @ (d + M_dq_d)
+        Jr[k, :k] = V[s, :]
+        Jr[k, k], Jr[k, k + 1] = self.dq_b[s], self.dq_d[s]
+        self.Jr = Jr
+        self.basis, _ = np.linalg.qr(self.W)  # one subspace-iteration step: V <- orth(M V)
+
+    def _jvp(self, d: np.ndarray) -> np.ndarray:
+        norm = float(np.linalg.norm(d))
+        if norm == 0.0:
+            return np.zeros_like(d)
+        e = self.shooting.epsilon / norm
+        return (self.shooting.phi(self.x + e * d, self.T, self.p) - self.image) / e
+
+    def _project(self, v: np.ndarray) -> np.ndarray:
+        return v - self.V @ (self.V.T @ v)
+
+    def _picard(self, rhs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        q = self._project(rhs)
+        dq = q.copy()
+        for _ in range(max(1, self.shooting.picard)):
+            dq = q + self._project(self._jvp(dq))
+        return dq, self._jvp(dq)
+
+    def _full(self, z: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        k = self.V.shape[1]
+        return np.concatenate([self.V @ z[:k] + dq + z[k] * self.dq_b + z[k + 1] * self.dq_d, z[k:]])
+
+    def solve(self, G: np.ndarray, condition: float, normal: np.ndarray) -> np.ndarray:
+        n, s = self.x.size, self.shooting.problem.section
+        r, g = G[:n], float(G[n])
+        dq_r, M_dq_r = self._picard(r)
+        w = self.shooting.weight
+        nx = w * normal[:n]  # the normal's state part acting on x (y holds w x)
+        row = np.concatenate([nx @ self.V, [nx @ self.dq_b + normal[n], nx @ self.dq_d + normal[n + 1]]])
+        rhs = np.concatenate([-(self.V.T @ r) - self.V.T @ M_dq_r, [-g - dq_r[s], -condition - nx @ dq_r]])
+        z = np.linalg.solve(np.vstack([self.Jr, row]), rhs)
+        dy = self._full(z, dq_r)
+        dy[:n] *= w
+        return dy
+
+    def tangent(self, previous: np.ndarray | None) -> np.ndarray:
+        _, _, vt = np.linalg.svd(self.Jr)
+        t = self._full(vt[-1], np.zeros_like(self.x))
+        t[:self.x.size] *= self.shooting.weight
+        t /= np.linalg.norm(t)
+        if previous is None:
+            return t if t[-1] >= 0 else -t
+        return t if float(t @ previous) >= 0 else -t
+
+
+# --------------------------------------------------------------------------- points
+def _nontrivial(shooting: _Shooting, multipliers: np.ndarray) -> np.ndarray:
+    """The multipliers without the trivial +1 of an autonomous flow (a map has none)."""
+    if not shooting.autonomous or multipliers.size == 0:
+        return multipliers
+    return np.delete(multipliers, int(np.argmin(np.abs(multipliers - 1.0))))
+
+
+def _real(mu: np.ndarray) -> np.ndarray:
+    """The real ones among the multipliers ``mu`` (imaginary part at round-off)."""
+    return mu[np.abs(mu.imag) <= 1e-9 * np.maximum(1.0, np.abs(mu))].real
+
+
+def _test_value(kind: str, point: OrbitPoint) -> float | None:
+    """The test function of ``kind`` at ``point`` (``None`` where it is not defined)."""
+    if kind == "fold":
+        return float(point.tangent[-1])
+    mu = point.nontrivial
+    if kind == "period doubling":
+        real = _real(mu)
+        real = real[real < 0]
+        return float(real.min() + 1.0) if real.size else None
+    pairs = mu[np.abs(np.angle(mu)) > _NS_MIN_ANGLE]
+    pairs = pairs[np.abs(pairs.imag) > 1e-9]
+    return float(np.max(np.abs(pairs)) - 1.0) if pairs.size else None
+
+
+def _marking_multiplier(kind: str, point: OrbitPoint) -> complex:
+    mu = point.nontrivial
+    if mu.size == 0:
+        return complex("nan")
+    if kind == "fold":
+        return complex(mu[int(np.argmin(np.abs(mu - 1.0)))])
+    if kind == "period doubling":
+        real = _real(mu)
+        return complex(real.min()) if real.size else complex("nan")
+    pairs = mu[np.abs(np.angle(mu)) > _NS_MIN_ANGLE]
+    return complex(pairs[int(np.argmax(np.abs(pairs)))]) if pairs.size else complex("nan")
+
+
+def _orbit_samples(shooting: _Shooting, x: np.ndarray, T: float, p: float) -> np.ndarray:
+    """``vector()`` of the orbit's state over one period (first sample = last)."""
+    period_map, problem = shooting.period_map(p), shooting.problem
+    if hasattr(period_map, "steps"):  # a stepped map: every step of the period
+        dynamics = period_map.dynamics(T)
+        state, count, h = period_map.state_at(x, T), period_map.steps, dynamics.dt
+    else:
+        dynamics, state = period_map.dynamics, period_map.full_state(x)
+        count = int(round(T)) if problem.discrete else problem.samples
+        h = 1.0 if problem.discrete else T / count
+    samples = [state.vector()]
+    for _ in range(count):
+        state = dynamics.advance(state, h)
+        samples.append(state.vector())
+    shooting.evaluations += 1
+    return np.asarray(samples)
+
+
+def _range(shooting: _Shooting, samples: np.ndarray, p: float) -> float:
+    """Largest range of a scaled active component over the ``samples`` of one period."""
+    period_map = shooting.period_map(p)
+    active = samples[:, period_map.mask] / period_map.active_scales
+    return float(np.max(active.max(axis=0) - active.min(axis=0)))
+
+
+def _size(shooting: _Shooting, x: np.ndarray, T: float, p: float) -> float:
+    """The motion's size (:func:`_range`) of the orbit through ``x`` with period ``T`` at ``p``."""
+    return _range(shooting, _orbit_samples(shooting, x, T, p), p)
+
+
+# --------------------------------------------------------------------------- continuation
+@dataclass
+class _Options:
+    tol: float
+    max_iter: int
+    n_multipliers: int
+    multipliers: str
+    max_turn: float
+
+
+class _Continuer:
+    """Correct points, make :class:`OrbitPoint` s, locate special points."""
+
+    def __init__(self, shooting: _Shooting, options: _Options, log: Callable[[str], None] | None):
+        self.shooting, self.options, self.log = shooting, options, log
+        self.basis: np.ndarray | None = None
+
+    def correct(self, y_pred: np.ndarray, normal: np.ndarray) -> tuple[np.ndarray, _Linearisation, np.ndarray,
+                                                                        int, float]:
+        """Newton on ``[G(y); normal . (y - y_pred)] = 0`` from ``y_pred``; the linearisation
+        is taken at the converged point too (its tangent and subspace belong to it)."""
+        sh, o = self.shooting, self.options
+        y = y_pred.copy()
+        basis = self.basis
+        for iteration in range(o.max_iter + 1):
+            G, image = sh.residual(y)
+            condition = float(normal @ (y - y_pred))
+            residual = float(max(np.max(np.abs(G)), abs(condition)))
+            if not math.isfinite(residual):
+                raise ShootingFailure(f"the period map gave a non-finite state at iteration {iteration}")
+            lin = sh.linearise(y, image, basis)
+            basis = lin.basis
+            if residual < o.tol:
+                return y, lin, image, iteration, residual
+            if iteration == o.max_iter:
+                raise ShootingFailure(f"the corrector did not converge in {o.max_iter} iterations "
+                                      f"(residual {residual:.3g})")
+            y = y + sh.bounded(lin.solve(G, condition, normal))
+            if sh.autonomous and not sh.unpack(y)[1] > 0:
+                raise ShootingFailure(f"the period left the physical range (T = {sh.unpack(y)[1]:.4g})")
+        raise AssertionError("unreachable")  # pragma: no cover
+
+    def point(self, y: np.ndarray, lin: _Linearisation, image: np.ndarray, iterations: int, residual: float,
+              previous_tangent: np.ndarray | None, arclength: float, step: float) -> OrbitPoint:
+        sh, o = self.shooting, self.options
+        x, T, p = sh.unpack(y)
+        before = sh.evaluations
+        orbit = PeriodicOrbit(x=x.copy(), period=T, multipliers=np.zeros(0, dtype=complex), residual=residual,
+                              iterations=iterations, method=sh.method, evaluations=0, parameter=p,
+                              subspace=lin.basis, image=image, returns=sh.returns)
+        if isinstance(lin, _DenseLinearisation):
+            mu = np.linalg.eigvals(lin.M)
+            orbit.multipliers = mu[np.argsort(-np.abs(mu))]
+        else:
+            period_map = sh.period_map(p)
+            start = period_map.evaluations
+            attach_multipliers(period_map, orbit, o.n_multipliers, method=o.multipliers)
+            sh.evaluations += period_map.evaluations - start
+        self.basis = orbit.subspace if orbit.subspace is not None else lin.basis
+        samples = _orbit_samples(sh, x, T, p)
+        orbit.evaluations = sh.evaluations - before
+        amplitude, mean = {}, {}
+        for name, observable in sh.problem.observables.items():
+            values = samples[:, observable.index]
+            amplitude[name] = float(0.5 * (values.max() - values.min()))
+            mean[name] = float(values[:-1].mean())
+        return OrbitPoint(orbit=orbit, tangent=lin.tangent(previous_tangent), arclength=arclength, step=step,
+                          amplitude=amplitude, mean=mean, size=_range(sh, samples, p),
+                          nontrivial=_nontrivial(sh, orbit.multipliers))
+
+    def corrected_point(self, y_pred: np.ndarray, normal: np.ndarray, previous_tangent: np.ndarray | None,
+                        arclength: float, step: float) -> OrbitPoint:
+        y, lin, image, iterations, residual = self.correct(y_pred, normal)
+        return self.point(y, lin, image, iterations, residual, previous_tangent, arclength, step)
+
+    def locate(self, kind: str, a: OrbitPoint, y_a: np.ndarray, b: OrbitPoint, y_b: np.ndarray, index: int,
+               locate_tol: float) -> SpecialPoint:
+        """Brent on the arclength ``sigma`` of the predictor from ``a`` along its tangent."""
+        t_a = a.tangent
+        sigma_b = float(t_a @ (y_b - y_a))
+        saved = self.basis
+        found: dict[float, OrbitPoint] = {0.0: a, sigma_b: b}
+
+        def test(sigma: float) -> float:
+            if sigma not in found:
+                found[sigma] = self.corrected_point(y_a + sigma * t_a, t_a, t_a, a.arclength + sigma, sigma)
+            value = _test_value(kind, found[sigma])
+            if value is None:
+                raise ShootingFailure(f"the {kind} test function is undefined inside the step")
+            return value
+
+        located = True
+        try:
+            sigma = scipy.optimize.brentq(test, 0.0, sigma_b, xtol=locate_tol, rtol=4 * np.finfo(float).eps)
+            at = found[sigma] if sigma in found else self.corrected_point(y_a + sigma * t_a, t_a, t_a,
+                                                                           a.arclength + sigma, sigma)
+        except (ShootingFailure, ValueError, np.linalg.LinAlgError):
+            fa, fb = _test_value(kind, a), _test_value(kind, b)
+            located = False
+            at = a if fa is None or fb is None else (a if abs(fa) <= abs(fb) else b)
+        self.basis = saved
+        if self.log:
+            self.log(f"{kind} at {self.shooting.problem.parameter} = {at.parameter:.10g} "
+                     f"(period {at.period:.8g}){'' if located else ' (not refined)'}")
+        return SpecialPoint(kind=kind, parameter=at.parameter, period=at.period, x=at.orbit.x.copy(),
+                            returns=self.shooting.returns, multiplier=_marking_multiplier(kind, at),
+                            arclength=at.arclength, after_point=index, tangent=at.tangent.copy(), located=located,
+                            subspace=at.orbit.subspace)
+
+
+def _sign_change(kind: str, a: OrbitPoint, b: OrbitPoint) -> bool:
+    fa, fb = _test_value(kind, a), _test_value(kind, b)
+    return fa is not None and fb is not None and fa * fb < 0
+
+
+def _collapse(points: list[OrbitPoint], fraction: float) -> SpecialPoint | None:
+    """The Hopf point where the branch's orbits shrink onto an equilibrium, or ``None``.
+
+    Near a Hopf point the orbit's size is ``k |sigma - sigma_H|`` in the arclength, and the
+    corrector goes through ``sigma_H`` onto the same small orbits crossing the section on
+    its other side, so the size has a minimum there. A minimum at the last-but-one point,
+    below ``fraction`` of the largest size of the branch, is read as that passage; the
+    parameter and the period there are extrapolated to zero size."""
+    if len(points) < 3:
+        return None
+    before, a, b = points[-3:]
+    if not (a.size < before.size and a.size <= b.size and a.size < fraction * max(pt.size for pt in points)):
+        return None
+    # p and T are even in the amplitude at a Hopf point: p = p_H + c size^2 through the two
+    # points on the near side (the error is of order size^4).
+    weight = a.size ** 2 / (before.size ** 2 - a.size ** 2)
+    parameter = a.parameter - weight * (before.parameter - a.parameter)
+    period = a.period - weight * (before.period - a.period)
+    sigma_h = a.arclength + (a.arclength - before.arclength) * a.size / (before.size - a.size)
+    return SpecialPoint(kind="Hopf", parameter=parameter, period=period, x=a.orbit.x.copy(),
+                        returns=a.orbit.returns or 1, multiplier=complex(1.0), arclength=float(sigma_h),
+                        after_point=len(points) - 3, tangent=a.tangent.copy(), located=False)
+
+
+def _check_range(p_min: float, p_max: float, step: float, min_step: float, max_step: float) -> None:
+    for name, value in (("p_min", p_min), ("p_max", p_max), ("step", step), ("min_step", min_step),
+                        ("max_step", max_step)):
+        if not math.isfinite(value):
+            raise ValueError(f"{name} must be finite; got {value!r}")
+    if not p_min < p_max:
+        raise ValueError(f"need p_min < p_max; got p_min={p_min}, p_max={p_max}")
+    if not 0 < min_step <= step <= max_step:
+        raise ValueError(f"need 0 < min_step <= step <= max_step; got {min_step}, {step}, {max_step}")
+
+
+def continue_orbits(problem: OrbitProblem, x0: np.ndarray, period0: float, p0: float, *, p_min: float,
+                    p_max: float, direction: int = 1, returns: int = 1, step: float = 0.05, min_step: float = 1e-4,
+                    max_step: float = 0.5, max_points: int = 200, tol: float = 1e-9, max_iter: int = 10,
+                    method: str = "auto", dense_limit: int = 24, subspace: int = 6, picard: int = 2,
+                    epsilon: float = 1e-6, n_multipliers: int = 8, multipliers: str = "ritz",
+                    max_period: float | None = None, min_size: float = 1e-6, collapse_fraction: float = 0.1,
+                    locate: bool = True,
+                    locate_tol: float = 1e-6, max_turn: float = 0.5, period_scale: float | None = None,
+                    state_weight: float | None = None,
+                    tangent: np.ndarray | None = None, basis: np.ndarray | None = None,
+                    log: Callable[[str], None] | None = None) -> OrbitBranch:
+    """Pseudo-arclength continuation of the orbit near ``(x0, period0)`` at ``p0`` (module docstring).
+
+    ``x0``: scaled active coordinates of the period map (``period_map.scaled(state)``);
+    ``period0``: the period (for a fixed period: its value, e.g. the map's iterations).
+    The branch starts towards ``direction`` (+1: increasing ``p``; ignored with ``tangent``,
+    a scaled start tangent) and stops when ``p`` leaves ``[p_min, p_max]``, after
+    ``max_points`` points, when the step falls below ``min_step``, when the period passes
+    ``max_period`` (a homoclinic approach), or when the orbit passes through an
+    equilibrium (a minimum of the motion's size, the largest range of a scaled component, below
+    ``collapse_fraction`` of the branch's largest: a Hopf point, recorded as a special point
+    of kind ``Hopf`` extrapolated from the last points, :func:`_collapse`); a corrected point
+    of size below ``min_size`` is an equilibrium (a solution for every period) and is
+    refused like a failed step. ``step``,
+    ``min_step``, ``max_step``, ``locate_tol``: scaled arclength. ``tol``: the corrector's
+    scaled max-norm residual. ``method``: ``dense``,
+    ``newton-picard`` or ``auto`` (dense up to ``dense_limit`` unknowns). ``max_turn``: the
+    largest angle (rad) between consecutive tangents. ``state_weight``: the factor of the
+    scaled state in the arclength (default ``1 / max(1, size)`` of the start's motion, so that
+    an orbit whose scaled components swing by thousands, the wing's lag states, does not
+    leave the parameter a negligible share of each step). Raises :class:`ShootingFailure`
+    (with the residual) when no orbit is found at the start."""
+    _check_range(p_min, p_max, step, min_step, max_step)
+    if direction not in (1, -1):
+        raise ValueError(f"direction must be +1 or -1; got {direction!r}")
+    if not (isinstance(returns, (int, np.integer)) and returns >= 1):
+        raise ValueError(f"returns must be an integer >= 1; got {returns!r}")
+    if not (math.isfinite(period0) and period0 > 0):
+        raise ValueError(f"period0 must be a finite period > 0; got {period0!r}")
+    if multipliers not in ("ritz", "arnoldi"):
+        raise ValueError(f"multipliers must be 'ritz' or 'arnoldi'; got {multipliers!r}")
+    x0 = np.asarray(x0, dtype=np.float64)
+    if method == "auto":
+        method = "dense" if x0.size <= dense_limit or problem.section is None else "newton-picard"
+    if method not in ("dense", "newton-picard"):
+        raise ValueError(f"method must be 'auto', 'dense' or 'newton-picard'; got {method!r}")
+    shooting = _Shooting(problem, returns, period_scale or period0, epsilon=epsilon, method=method,
+                         subspace=subspace, picard=picard,
+                         fixed_period=None if problem.section is not None else float(period0))
+    if state_weight is None:
+        state_weight = 1.0 / max(1.0, _size(shooting, x0, period0, p0))
+    if not (math.isfinite(state_weight) and state_weight > 0):
+        raise ValueError(f"state_weight must be a finite factor > 0; got {state_weight!r}")
+    shooting.weight = float(state_weight)
+    continuer = _Continuer(shooting, _Options(tol, max_iter, n_multipliers, multipliers, max_turn), log)
+    if method == "newton-picard" and basis is None:
+        # The starting basis from ARPACK, by the fixed-parameter shooting that also converges the start.
+        start = shoot(shooting.period_map(p0), x0, period0, section=problem.section, level=problem.level, tol=tol,
+                      method="newton-picard", subspace=subspace, picard=picard, floquet=False, parameter=p0, log=log)
+        shooting.evaluations += start.evaluations
+        x0, period0, basis = start.x, start.period, start.subspace
+    continuer.basis = basis
+    y0 = shooting.pack(x0, period0, p0)
+    fixed = np.zeros_like(y0)
+    fixed[-1] = 1.0  # the start at p0: the condition s = s0
+    if tangent is not None:
+        fixed = np.asarray(tangent, dtype=np.float64) / np.linalg.norm(tangent)
+    try:
+        first = continuer.corrected_point(y0, fixed, fixed if tangent is not None else None, 0.0, 0.0)
+    except (ShootingFailure, np.linalg.LinAlgError) as exc:
+        G, _ = shooting.residual(y0)
+        raise ShootingFailure(f"no periodic orbit found near the start at {problem.parameter} = {p0:g}: the "
+                              f"start's scaled residual is {float(np.max(np.abs(G))):.3g} ({exc})") from exc
+    if problem.section is not None and first.size < min_size:
+        raise ShootingFailure(f"the start at {problem.parameter} = {p0:g} converged onto an equilibrium (its motion's "
+                              f"size is {first.size:.3g} < min_size = {min_size:g}), not onto a periodic orbit")
+    if tangent is None:
+        first.tangent = first.tangent * float(direction)
+    return _march(continuer, first, p_min=p_min, p_max=p_max, step=step, min_step=min_step, max_step=max_step,
+                  max_points=max_points, max_period=max_period, min_size=min_size,
+                  collapse_fraction=collapse_fraction, locate=locate,
+                  locate_tol=locate_tol)
+
+
+def _march(continuer: _Continuer, first: OrbitPoint, *, p_min: float, p_max: float, step: float, min_step: float,
+           max_step: float, max_points: int, max_period: float | None, min_size: float,
+           collapse_fraction: float, locate: bool,
+           locate_tol: float) -> OrbitBranch:
+    """The continuation loop from the converged ``first`` point."""
+    sh = continuer.shooting
+    name = sh.problem.parameter
+    points, specials = [first], []
+    y = sh.pack(first.orbit.x, first.period, first.parameter)
+    ds = step
+    moving = first.size >= min_size  # a map's fixed point does not move: no collapse to watch for
+    status, reason = "max_points", f"made max_points = {max_points} points"
+    while len(points) < max_points:
+        a = points[-1]
+        try:
+            b = continuer.corrected_point(y + ds * a.tangent, a.tangent, a.tangent, a.arclength + ds, ds)
+            turn = math.acos(min(1.0, float(a.tangent @ b.tangent)))
+            if turn > continuer.options.max_turn:
+                raise ShootingFailure(f"the tangent turned by {turn:.3g} rad in one step")
+            if moving and b.size < min_size:
+                # An equilibrium solves the shooting equations for every period: a step that
+                # lands there has left the branch (its end, a Hopf point, shows as a minimum of the size).
+                raise ShootingFailure(f"the corrector landed on an equilibrium (size {b.size:.3g})")
+        except (ShootingFailure, np.linalg.LinAlgError, RuntimeError, ValueError) as exc:
+            ds *= 0.5
+            if continuer.log:
+                continuer.log(f"step failed at {name} = {a.parameter:.8g} ({exc}); ds -> {ds:.3g}")
+            if ds < min_step:
+                status = "min_step"
+                reason = (f"the step fell below min_step = {min_step:g} at {name} = {a.parameter:.8g}: "
+                          f"{type(exc).__name__}: {exc}")
+                break
+            continue
+        y_b = sh.pack(b.orbit.x, b.period, b.parameter)
+        if locate:
+            for kind in SPECIAL_KINDS:
+                if _sign_change(kind, a, b):
+                    specials.append(continuer.locate(kind, a, y, b, y_b, len(points) - 1, locate_tol))
+        points.append(b)
+        y = y_b
+        if continuer.log:
+            continuer.log(f"{name} = {b.parameter:.8g}: T = {b.period:.8g}, unstable {b.unstable}, "
+                          f"size {b.size:.3g}, ds {ds:.3g}, {b.orbit.iterations} iterations")
+        if not p_min <= b.parameter <= p_max:
+            status, reason = "range", f"{name} = {b.parameter:.8g} left [{p_min:g}, {p_max:g}]"
+            break
+        if max_period is not None and b.period > max_period:
+            status = "max_period"
+            reason = f"the period {b.period:.6g} passed max_period = {max_period:g} (a homoclinic approach?)"
+            break
+        hopf = _collapse(points, collapse_fraction) if moving else None
+        if hopf is not None:
+            # The corrector went through the equilibrium onto the same orbits seen from the
+            # section's other side: drop that point and the turn in p the passage made.
+            points.pop()
+            specials = [sp for sp in specials if not (sp.kind == "fold" and sp.after_point >= len(points) - 2)]
+            specials.append(hopf)
+            status = "collapsed"
+            reason = f"the orbit shrank onto an equilibrium (a Hopf point) near {name} = {hopf.parameter:.8g}"
+            break
+        if b.orbit.iterations <= 3:
+            ds = min(1.3 * ds, max_step)
+    return OrbitBranch(problem=sh.problem, points=points, special_points=specials, returns=sh.returns,
+                       period_scale=sh.period_scale, status=status, reason=reason, evaluations=sh.evaluations,
+                       method=sh.method, state_weight=sh.weight)
+
+
+def switch_at_doubling(branch: OrbitBranch, special: SpecialPoint, *, displacement: float = 0.05, p_min: float,
+                       p_max: float, **options) -> OrbitBranch:
+    """The period-two branch born at the period doubling ``special`` of ``branch``.
+
+    At the doubling the orbit of ``2 returns`` base periods has a branch point: the
+    period-two branch leaves it along ``v``, the eigenvector of the multiplier -1. The first
+    point is corrected on the hyperplane ``v . (y - y*) = displacement`` (scaled, ``v`` unit),
+    which the period-one branch crosses only far away, and the branch goes on away from the
+    period-one orbit. ``options`` go to :func:`continue_orbits`."""
+    if special.kind != "period doubling":
+        raise ValueError(f"special must be a period doubling; got a {special.kind!r}")
+    problem = branch.problem
+    shooting = _Shooting(problem, branch.returns, branch.period_scale, epsilon=options.get("epsilon", 1e-6),
+                         method=branch.method, subspace=options.get("subspace", 6), picard=options.get("picard", 2),
+                         fixed_period=None if problem.section is not None else special.period,
+                         state_weight=branch.state_weight)
+    y_star = shooting.pack(special.x, special.period, special.parameter)
+    if branch.method == "dense":
+        lin = _DenseLinearisation(shooting, y_star, shooting.residual(y_star)[1])
+        values, vectors = np.linalg.eig(lin.M)
+        k = int(np.argmin(np.abs(values + 1.0)))
+        v = vectors[:, k].real
+    else:
+        at = PeriodicOrbit(x=special.x, period=special.period, multipliers=np.zeros(0), residual=0.0, iterations=0,
+                           method="newton-picard", evaluations=0, parameter=special.parameter,
+                           subspace=special.subspace)
+        v, _, _ = doubling_direction(shooting.period_map(special.parameter), at)
+        options.setdefault("basis", special.subspace)
+    v = v / np.linalg.norm(v)
+    doubled = 2 * branch.returns
+    period = 2.0 * special.period
+    normal = np.concatenate([v, [0.0] * (y_star.size - v.size)])
+    return continue_orbits(problem, special.x + displacement * v, period, special.parameter, p_min=p_min,
+                           p_max=p_max, returns=doubled, tangent=normal, period_scale=2.0 * branch.period_scale,
+                           method=branch.method, state_weight=options.pop("state_weight", branch.state_weight),
+                           **options)
+
+
+# --------------------------------------------------------------------------- dataset
+def _branch_dataset(branch: OrbitBranch) -> xr.Dataset:
+    problem, points = branch.problem, branch.points
+    name, units = problem.parameter, problem.parameter_units
+    width = max((pt.nontrivial.size for pt in points), default=0)
+    mu = np.full((len(points), width), np.nan + 0j)
+    for i, pt in enumerate(points):
+        mu[i, :pt.nontrivial.size] = pt.nontrivial
+    one = {"units": "1"}
+    data: dict[str, tuple] = {
+        "period": ("point", [pt.period for pt in points], {"units": problem.period_units, "long_name": "period"}),
+        "multiplier_real": (("point", "multiplier"), mu.real,
+                            {**one, "long_name": "real part of a nontrivial Floquet multiplier (decreasing modulus)"}),
+        "multiplier_imag": (("point", "multiplier"), mu.imag,
+                            {**one, "long_name": "imaginary part of a nontrivial Floquet multiplier"}),
+        "multiplier_modulus": (("point", "multiplier"), np.abs(mu),
+                               {**one, "long_name": "modulus of a nontrivial Floquet multiplier"}),
+        "stable": ("point", np.array([pt.unstable == 0 for pt in points], dtype=np.int8),
+                   {**one, "long_name": "1: every nontrivial multiplier inside the unit circle"}),
+        "unstable_multipliers": ("point", np.array([pt.unstable for pt in points], dtype=np.int32),
+                                 {**one, "long_name": "nontrivial multipliers outside the unit circle"}),
+        "arclength": ("point", [pt.arclength for pt in points],
+                      {**one, "long_name": "pseudo-arclength from the start in the scaled unknowns"}),
+        "step": ("point", [pt.step for pt in points], {**one, "long_name": "arclength step that reached the point"}),
+        "dp_ds": ("point", [float(pt.tangent[-1]) for pt in points],
+                  {**one, "long_name": "parameter component of the unit tangent (scaled; changes sign at a fold)"}),
+        "residual": ("point", [pt.orbit.residual for pt in points],
+                     {**one, "long_name": "scaled max-norm shooting residual"}),
+        "newton_iterations": ("point", np.array([pt.orbit.iterations for pt in points], dtype=np.int32),
+                              {**one, "long_name": "corrector iterations"}),
+        "period_maps": ("point", np.array([pt.orbit.evaluations for pt in points], dtype=np.int64),
+                        {**one, "long_name": "period-map evaluations for the point's multipliers and samples"}),
+        "size": ("point", [pt.size for pt in points],
+                 {**one, "long_name": "largest range of a scaled state component over one period"}),
+    }
+    for key, observable in problem.observables.items():
+        label = observable.long_name or key
+        data[f"{key}_amplitude"] = ("point", [pt.amplitude[key] for pt in points],
+                                    {"units": observable.units, "long_name": f"amplitude (half the range) of {label}"})
+        data[f"{key}_mean"] = ("point", [pt.mean[key] for pt in points],
+                               {"units": observable.units, "long_name": f"mean over one period of {label}"})
+    specials = branch.special_points
+    data.update({
+        "special_kind": ("special", np.array([sp.kind for sp in specials], dtype=object),
+                         {"long_name": "bifurcation located on the branch (" + ", ".join(SPECIAL_KINDS)
+                          + "; Hopf: the orbits' end on an equilibrium, extrapolated)"}),
+        f"special_{name}": ("special", [sp.parameter for sp in specials],
+                            {"units": units, "long_name": f"{problem.parameter_long_name} at the bifurcation"}),
+        "special_period": ("special", [sp.period for sp in specials],
+                           {"units": problem.period_units, "long_name": "period at the bifurcation"}),
+        "special_multiplier_real": ("special", [sp.multiplier.real for sp in specials],
+                                    {**one, "long_name": "real part of the multiplier that marks the bifurcation"}),
+        "special_multiplier_imag": ("special", [sp.multiplier.imag for sp in specials],
+                                    {**one, "long_name": "imaginary part of the multiplier that marks it"}),
+        "special_after_point": ("special", np.array([sp.after_point for sp in specials], dtype=np.int32),
+                                {**one, "long_name": "index of the branch point before the bifurcation"}),
+        "special_located": ("special", np.array([sp.located for sp in specials], dtype=np.int8),
+                            {**one, "long_name": "1: refined by Brent on the arclength; 0: the nearer end point"}),
+    })
+    last = points[-1]
+    coords = {name: ("point", [pt.parameter for pt in points], {"units": units,
+                                                                "long_name": problem.parameter_long_name})}
+    attrs = {"Conventions": "CF-1.10", "status": branch.status, "status_reason": branch.reason,
+             "last_point": len(points) - 1, f"last_{name}": last.parameter, "last_period": last.period,
+             "parameter": name, "returns": branch.returns, "method": branch.method,
+             "period_map_evaluations": branch.evaluations}
+    return xr.Dataset(data, coords=coords, attrs=attrs)
