@@ -8,7 +8,7 @@ of iterations).
 :func:`check_parameters` is the check a factory makes of its parameter names. The reference
 systems are registered as factories under the same contract (:data:`BUILT_IN`): ``vdp``
 (:class:`~analysis.dynamics.bifurcation_models.VanDerPolType`, parameter ``p``), ``rossler``
-(``a``, ``b``, ``c``), ``logistic`` (``r``), ``bautin`` (``mu``, ``omega``), ``delayed-logistic``
+(``a``, ``b``, ``c``), ``logistic`` (``r``), ``bautin`` (``mu``, ``omega``, ``x0``), ``delayed-logistic``
 (``r``); the coupled wing's factory lives with the wing (``analysis.wing.orbits:wing_system``).
 """
 
@@ -55,9 +55,10 @@ def logistic(params: Mapping[str, float]) -> tuple[LogisticMap, VectorState]:
 
 
 def bautin(params: Mapping[str, float]) -> tuple[BautinFlow, VectorState]:
-    """The Bautin normal form (defaults ``mu = -0.5``, ``omega = 1``), from ``(1.3, 0)``."""
-    values = check_parameters(params, {"mu": -0.5, "omega": 1.0}, "bautin")
-    return BautinFlow(values["mu"], values["omega"]), VectorState(0.0, [1.3, 0.0])
+    """The Bautin normal form (defaults ``mu = -0.5``, ``omega = 1``), from ``(x0, 0)``
+    (default ``x0 = 1.3``, outside both cycles)."""
+    values = check_parameters(params, {"mu": -0.5, "omega": 1.0, "x0": 1.3}, "bautin")
+    return BautinFlow(values["mu"], values["omega"]), VectorState(0.0, [values["x0"], 0.0])
 
 
 def delayed_logistic(params: Mapping[str, float]) -> tuple[DelayedLogisticMap, VectorState]:

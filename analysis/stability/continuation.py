@@ -50,7 +50,7 @@ import xarray as xr
 
 from ..dynamics.protocols import State
 from ..dynamics.systems import build_system
-from .equilibria import MAX_NEWTON_STEP, _tangent
+from .equilibria import _bounded, _tangent
 from .linear import active_mask, state_scales
 from .periodic import (
     FlowPeriodMap,
@@ -260,13 +260,6 @@ class _Shooting:
     def pack(self, x: np.ndarray, T: float, p: float) -> np.ndarray:
         tail = [T / self.period_scale] if self.autonomous else []
         return np.concatenate([self.weight * np.asarray(x, dtype=np.float64), tail, [p / self.problem.parameter_scale]])
-
-    def bounded(self, dy: np.ndarray) -> np.ndarray:
-        """A Newton step shortened to :data:`~analysis.stability.equilibria.MAX_NEWTON_STEP` in the
-        max-norm of the scaled unknowns (the state unweighted)."""
-        n = dy.size - (2 if self.autonomous else 1)
-        size = max(float(np.max(np.abs(dy[:n]))) / self.weight, float(np.max(np.abs(dy[n:]))))
-        return dy * (MAX_NEWTON_STEP / size) if size > MAX_NEWTON_STEP else dy
 
     def phi(self, x: np.ndarray, T: float, p: float) -> np.ndarray:
         self.evaluations += 1
@@ -508,7 +501,9 @@ class _Continuer:
             if iteration == o.max_iter:
                 raise ShootingFailure(f"the corrector did not converge in {o.max_iter} iterations "
                                       f"(residual {residual:.3g})")
-            y = y + sh.bounded(lin.solve(G, condition, normal))
+            # bounded in the arclength's own unknowns (the weighted state): a (near-)singular
+            # step would throw the iterate off the branch
+            y = y + _bounded(lin.solve(G, condition, normal))
             if sh.autonomous and not sh.unpack(y)[1] > 0:
                 raise ShootingFailure(f"the period left the physical range (T = {sh.unpack(y)[1]:.4g})")
         raise AssertionError("unreachable")  # pragma: no cover
@@ -667,6 +662,8 @@ def continue_orbits(problem: OrbitProblem, x0: np.ndarray, period0: float, p0: f
         method = "dense" if x0.size <= dense_limit or problem.section is None else "newton-picard"
     if method not in ("dense", "newton-picard"):
         raise ValueError(f"method must be 'auto', 'dense' or 'newton-picard'; got {method!r}")
+    if method == "newton-picard" and problem.section is None:
+        raise ValueError("Newton-Picard needs a phase condition (section); a fixed period uses method='dense'")
     shooting = _Shooting(problem, returns, period_scale or period0, epsilon=epsilon, method=method,
                          subspace=subspace, picard=picard,
                          fixed_period=None if problem.section is not None else float(period0))
@@ -690,13 +687,14 @@ def continue_orbits(problem: OrbitProblem, x0: np.ndarray, period0: float, p0: f
         fixed = np.asarray(tangent, dtype=np.float64) / np.linalg.norm(tangent)
     try:
         first = continuer.corrected_point(y0, fixed, fixed if tangent is not None else None, 0.0, 0.0)
+        if problem.section is not None and first.size < min_size:
+            raise ShootingFailure(f"it converged onto an equilibrium (the motion's size {first.size:.3g} is below "
+                                  f"min_size = {min_size:g})")
     except (ShootingFailure, np.linalg.LinAlgError) as exc:
         G, _ = shooting.residual(y0)
         raise ShootingFailure(f"no periodic orbit found near the start at {problem.parameter} = {p0:g}: the "
-                              f"start's scaled residual is {float(np.max(np.abs(G))):.3g} ({exc})") from exc
-    if problem.section is not None and first.size < min_size:
-        raise ShootingFailure(f"the start at {problem.parameter} = {p0:g} converged onto an equilibrium (its motion's "
-                              f"size is {first.size:.3g} < min_size = {min_size:g}), not onto a periodic orbit")
+                              f"start's scaled shooting residual is {float(np.max(np.abs(G))):.3g}, and the "
+                              f"corrector failed: {exc}") from exc
     if tangent is None:
         first.tangent = first.tangent * float(direction)
     return _march(continuer, first, p_min=p_min, p_max=p_max, step=step, min_step=min_step, max_step=max_step,

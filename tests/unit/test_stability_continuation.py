@@ -1,0 +1,167 @@
+"""Pseudo-arclength continuation of periodic orbits (analysis.stability.continuation) on
+systems whose folds, Hopf points, period doublings and Neimark--Sacker points are known in
+closed form or published, through the same Dynamics/State calls the wing uses.
+
+Tolerances. The flows are integrated by RK4 with steps of at most 5e-3 (Bautin) and 2e-3
+(Rossler): the global error over one period T ~ 6 is ~T h^4 ~ 1e-8 or less, so a located
+parameter or a period is exact to ~1e-8 plus the location's own tolerance: Brent stops within
+``locate_tol`` in the scaled arclength, which moves a parameter by at most ``locate_tol``
+times its scale (|dp/ds| <= 1); at a fold dp/ds = 0 and the error is of second order. The
+maps are exact, so there only the location's tolerance and Newton's (1e-12) count.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from analysis.dynamics.bifurcation_models import RosslerFlow
+from analysis.dynamics.models import LogisticMap, VectorState
+from analysis.dynamics.normal_forms import BautinFlow, DelayedLogisticMap, bautin_cycle_radius
+from analysis.stability.continuation import Observable, OrbitProblem, continue_orbits, switch_at_doubling
+from analysis.stability.periodic import FlowPeriodMap, ShootingFailure, approach_orbit
+
+
+def _bautin_branch(**options):
+    template = VectorState(0.0, [1.3, 0.0])
+    problem = OrbitProblem(lambda mu, returns: FlowPeriodMap(BautinFlow(mu), template), section=1, parameter="mu",
+                           observables={"x": Observable(0, "1", "x")})
+    r = bautin_cycle_radius(-0.5, +1)
+    return continue_orbits(problem, np.array([r, 0.0]), 2 * math.pi, -0.5, p_min=-1.5, p_max=0.5, direction=-1,
+                           step=0.05, max_step=0.2, tol=1e-10, **options)
+
+
+@pytest.fixture(scope="module")
+def bautin_branch():
+    return _bautin_branch()
+
+
+def test_bautin_fold_of_cycles_is_located_at_mu_minus_one(bautin_branch):
+    """Bautin normal form r' = r (mu + 2 r^2 - r^4) (Kuznetsov, Elements of Applied Bifurcation
+    Theory, Sec. 8.3): the stable and the unstable cycle meet in a fold at mu = -1, r = 1,
+    period 2 pi. The branch from the stable cycle at mu = -0.5 goes through it."""
+    folds = [sp for sp in bautin_branch.special_points if sp.kind == "fold"]
+    assert len(folds) == 1 and folds[0].located
+    assert folds[0].parameter == pytest.approx(-1.0, abs=1e-7)
+    assert folds[0].period == pytest.approx(2 * math.pi, abs=1e-7)
+    # the marking multiplier is the one through +1 (the fold's double multiplier, split ~sqrt(eps))
+    assert abs(folds[0].multiplier - 1.0) < 1e-3
+
+
+def test_bautin_branch_follows_the_closed_form_cycles_and_their_stability(bautin_branch):
+    """Every point's amplitude is the closed-form radius r^2 = 1 +- sqrt(1 + mu) of its side of
+    the fold (the section point y = 0, x > 0 is the maximum of x, and the minimum falls on a
+    sample), its multiplier exp(2 pi 4 r^2 (1 - r^2)) (central differences: ~1e-8 relative,
+    times the multiplier's growth over a period), stable before the fold, unstable after."""
+    ds = bautin_branch.dataset()
+    fold = next(sp for sp in bautin_branch.special_points if sp.kind == "fold").after_point
+    for i, (mu, amplitude) in enumerate(zip(ds["mu"].values, ds["x_amplitude"].values)):
+        side = +1 if i <= fold else -1
+        r = bautin_cycle_radius(float(mu), side)
+        assert amplitude == pytest.approx(r, abs=1e-6)
+        expected = math.exp(2 * math.pi * 4 * r * r * (1 - r * r))
+        assert ds["multiplier_real"].values[i, 0] == pytest.approx(expected, rel=1e-5, abs=1e-9)
+        assert ds["stable"].values[i] == (1 if side > 0 else 0)
+    assert np.allclose(ds["period"].values, 2 * math.pi, atol=1e-7)
+
+
+def test_bautin_unstable_cycle_ends_at_the_subcritical_hopf_point(bautin_branch):
+    """The unstable cycle shrinks onto the origin at mu = 0 (the subcritical Hopf point). The
+    end is extrapolated in the squared size from the last two points (mu = -2 r^2 + r^4
+    exactly, so the fit leaves the r^4 term, < 1e-4 for the last points' r < 0.1)."""
+    assert bautin_branch.status == "collapsed"
+    hopf = bautin_branch.special_points[-1]
+    assert hopf.kind == "Hopf"
+    assert abs(hopf.parameter) < 1e-4
+    assert hopf.period == pytest.approx(2 * math.pi, abs=1e-6)
+    assert "Hopf" in bautin_branch.reason
+
+
+def _logistic_problem():
+    template = VectorState(0.0, [0.5])
+    return OrbitProblem(lambda r, returns: FlowPeriodMap(LogisticMap(r), template), section=None, discrete=True,
+                        parameter="r", observables={"x": Observable(0)})
+
+
+def test_logistic_map_doublings_at_three_and_one_plus_root_six():
+    """Logistic map x -> r x (1 - x): the fixed point 1 - 1/r has the multiplier 2 - r, so it
+    doubles at r = 3; the period-two orbit's multiplier 4 + 2 r - r^2 passes -1 at
+    r = 1 + sqrt 6. Switching at the first doubling follows the period-two orbit, whose
+    half-range is sqrt((r + 1)(r - 3)) / (2 r) (exact map: Newton's 1e-12 and the location's
+    1e-9 count)."""
+    problem = _logistic_problem()
+    branch = continue_orbits(problem, np.array([0.6]), 1.0, 2.5, p_min=2.5, p_max=3.3, tol=1e-12, locate_tol=1e-9)
+    ds = branch.dataset()
+    assert np.allclose(ds["x_mean"].values, 1 - 1 / ds["r"].values, atol=1e-12)
+    assert np.allclose(ds["multiplier_real"].values[:, 0], 2 - ds["r"].values, atol=1e-8)
+    first = [sp for sp in branch.special_points if sp.kind == "period doubling"]
+    assert len(first) == 1 and first[0].parameter == pytest.approx(3.0, abs=1e-8)
+    doubled = switch_at_doubling(branch, first[0], displacement=0.01, p_min=2.9, p_max=3.5, step=0.05, tol=1e-12,
+                                 locate_tol=1e-9)
+    assert doubled.returns == 2
+    r = doubled.dataset()["r"].values
+    half_range = np.sqrt((r + 1) * (r - 3)) / (2 * r)
+    assert np.allclose(doubled.dataset()["x_amplitude"].values, half_range, atol=1e-10)
+    second = [sp for sp in doubled.special_points if sp.kind == "period doubling"]
+    assert len(second) == 1 and second[0].parameter == pytest.approx(1 + math.sqrt(6), abs=1e-8)
+
+
+def test_delayed_logistic_map_neimark_sacker_at_two():
+    """Delayed logistic map (x, y) -> (r x (1 - y), x): the fixed point's complex pair has the
+    modulus sqrt(r - 1) and the argument pi / 3 at r = 2, its Neimark--Sacker point."""
+    template = VectorState(0.0, [0.3, 0.3])
+    problem = OrbitProblem(lambda r, returns: FlowPeriodMap(DelayedLogisticMap(r), template), section=None,
+                           discrete=True, parameter="r")
+    branch = continue_orbits(problem, np.full(2, 1 - 1 / 1.5), 1.0, 1.5, p_min=1.5, p_max=2.3, tol=1e-12,
+                             locate_tol=1e-9)
+    ns = [sp for sp in branch.special_points if sp.kind == "Neimark-Sacker"]
+    assert len(ns) == 1 and ns[0].parameter == pytest.approx(2.0, abs=1e-8)
+    assert np.angle(ns[0].multiplier) == pytest.approx(math.pi / 3, abs=1e-6)
+    assert not [sp for sp in branch.special_points if sp.kind != "Neimark-Sacker"]
+
+
+def test_rossler_first_period_doubling():
+    """Rossler flow, a = b = 0.2: the period-one orbit's first doubling at c = 2.832445
+    (the value the floquet tests require), to 1e-4, the tolerance they use."""
+    flow = RosslerFlow(2.5)
+    near, period, _ = approach_orbit(flow, VectorState(0.0, [1.0, 1.0, 0.0]), section=1, direction=1, sample=0.01,
+                                     transient=300.0, returns=1)
+    problem = OrbitProblem(lambda c, returns: FlowPeriodMap(RosslerFlow(c), near), section=1, parameter="c")
+    x0 = FlowPeriodMap(flow, near).scaled(near)
+    branch = continue_orbits(problem, x0, period, 2.5, p_min=2.5, p_max=3.0, step=0.1, tol=1e-10, locate_tol=1e-7)
+    doublings = [sp for sp in branch.special_points if sp.kind == "period doubling"]
+    assert len(doublings) == 1
+    assert doublings[0].parameter == pytest.approx(2.832445, abs=1e-4)
+    assert doublings[0].multiplier.real == pytest.approx(-1.0, abs=1e-3)
+
+
+def test_a_start_on_an_equilibrium_is_refused_with_the_residual():
+    """Inside the Bautin flow's unstable cycle every start decays to the origin, which solves
+    the shooting equations for any period: refused, naming the start's residual."""
+    template = VectorState(0.0, [0.05, 0.0])
+    problem = OrbitProblem(lambda mu, returns: FlowPeriodMap(BautinFlow(mu), template), section=1, parameter="mu")
+    with pytest.raises(ShootingFailure, match="scaled shooting residual"):
+        continue_orbits(problem, np.array([0.05, 0.0]), 2 * math.pi, -0.5, p_min=-1.0, p_max=0.0)
+
+
+def test_bad_arguments_are_refused_before_any_work():
+    problem = _logistic_problem()
+    with pytest.raises(ValueError, match="p_min < p_max"):
+        continue_orbits(problem, np.array([0.6]), 1.0, 2.5, p_min=3.0, p_max=2.0)
+    with pytest.raises(ValueError, match="min_step <= step <= max_step"):
+        continue_orbits(problem, np.array([0.6]), 1.0, 2.5, p_min=2.0, p_max=3.0, step=2.0)
+    with pytest.raises(ValueError, match="direction"):
+        continue_orbits(problem, np.array([0.6]), 1.0, 2.5, p_min=2.0, p_max=3.0, direction=0)
+    with pytest.raises(ValueError, match="Newton-Picard needs a phase condition"):
+        continue_orbits(problem, np.array([0.6]), 1.0, 2.5, p_min=2.0, p_max=3.0, method="newton-picard")
+
+
+def test_the_dataset_has_cf_attributes_and_the_stop():
+    branch = continue_orbits(_logistic_problem(), np.array([0.6]), 1.0, 2.5, p_min=2.5, p_max=3.3, max_points=3)
+    ds = branch.dataset()
+    assert ds.attrs["status"] == "max_points" and ds.attrs["last_point"] == 2
+    assert ds.sizes["point"] == 3
+    for name in ("r", "period", "multiplier_real", "stable", "x_amplitude", "x_mean", "special_r"):
+        assert "units" in ds[name].attrs and ds[name].attrs.get("long_name"), name
