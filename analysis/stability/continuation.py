@@ -587,12 +587,17 @@ def _collapse(points: list[OrbitPoint], fraction: float) -> SpecialPoint | None:
     Near a Hopf point the orbit's size is ``k |sigma - sigma_H|`` in the arclength, and the
     corrector goes through ``sigma_H`` onto the same small orbits crossing the section on
     its other side, so the size has a minimum there. A minimum at the last-but-one point,
-    below ``fraction`` of the largest size of the branch, is read as that passage; the
+    below ``fraction`` of the largest size of the branch, from which the size's decrease
+    over the step before, continued, reaches zero within the last step, is read as that passage; the
     parameter and the period there are extrapolated to zero size."""
     if len(points) < 3:
         return None
     before, a, b = points[-3:]
     if not (a.size < before.size and a.size <= b.size and a.size < fraction * max(pt.size for pt in points)):
+        return None
+    # the size's decrease from the point before, continued, must reach zero inside the last step
+    reach = (a.arclength - before.arclength) * a.size / (before.size - a.size)
+    if reach > b.arclength - a.arclength:
         return None
     # p and T are even in the amplitude at a Hopf point: p = p_H + c size^2 through the two
     # points on the near side (the error is of order size^4).

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import json
 import math
+import re
+from pathlib import Path
 
 import pytest
 import xarray as xr
@@ -124,3 +126,14 @@ def test_a_start_that_decays_is_refused(tmp_path, capsys):
                         "--to", "0", "--section", "1", "--transient", "50", "--quiet", "--out", str(tmp_path / "x.nc"))
     assert code == 2
     assert "converged onto an equilibrium" in err and "residual" in err
+
+
+def test_the_documented_users_system_runs_and_doubles_at_three(capsys):
+    """The block of docs/stability.md that shows a user's system, run as written: the logistic
+    map's doubling at r = 3 (closed form; the location's tolerance 1e-9 in the arclength)."""
+    page = (Path(__file__).resolve().parents[2] / "docs" / "stability.md").read_text()
+    start = page.index("A user's system (this block runs")
+    block = re.search(r"```python\n(.*?)```", page[start:], re.S).group(1)
+    exec(compile(block, "docs/stability.md", "exec"), {"__name__": "docs_snippet"})
+    kind, value = capsys.readouterr().out.split("\n")[0].rsplit(" ", 1)
+    assert kind == "period doubling" and float(value) == pytest.approx(3.0, abs=1e-8)
