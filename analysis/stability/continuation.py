@@ -509,10 +509,10 @@ class _Continuer:
         raise AssertionError("unreachable")  # pragma: no cover
 
     def point(self, y: np.ndarray, lin: _Linearisation, image: np.ndarray, iterations: int, residual: float,
-              previous_tangent: np.ndarray | None, arclength: float, step: float) -> OrbitPoint:
+              previous_tangent: np.ndarray | None, arclength: float, step: float, before: int) -> OrbitPoint:
+        """The point at the corrected ``y``; ``before``: the period maps counted when its correction began."""
         sh, o = self.shooting, self.options
         x, T, p = sh.unpack(y)
-        before = sh.evaluations
         orbit = PeriodicOrbit(x=x.copy(), period=T, multipliers=np.zeros(0, dtype=complex), residual=residual,
                               iterations=iterations, method=sh.method, evaluations=0, parameter=p,
                               subspace=lin.basis, image=image, returns=sh.returns)
@@ -538,8 +538,9 @@ class _Continuer:
 
     def corrected_point(self, y_pred: np.ndarray, normal: np.ndarray, previous_tangent: np.ndarray | None,
                         arclength: float, step: float) -> OrbitPoint:
+        before = self.shooting.evaluations
         y, lin, image, iterations, residual = self.correct(y_pred, normal)
-        return self.point(y, lin, image, iterations, residual, previous_tangent, arclength, step)
+        return self.point(y, lin, image, iterations, residual, previous_tangent, arclength, step, before)
 
     def locate(self, kind: str, a: OrbitPoint, y_a: np.ndarray, b: OrbitPoint, y_b: np.ndarray, index: int,
                locate_tol: float) -> SpecialPoint:
@@ -844,7 +845,7 @@ def _branch_dataset(branch: OrbitBranch) -> xr.Dataset:
         "newton_iterations": ("point", np.array([pt.orbit.iterations for pt in points], dtype=np.int32),
                               {**one, "long_name": "corrector iterations"}),
         "period_maps": ("point", np.array([pt.orbit.evaluations for pt in points], dtype=np.int64),
-                        {**one, "long_name": "period-map evaluations for the point's multipliers and samples"}),
+                        {**one, "long_name": "period-map evaluations of the point (corrector, multipliers, samples)"}),
         "size": ("point", [pt.size for pt in points],
                  {**one, "long_name": "largest range of a scaled state component over one period"}),
     }
