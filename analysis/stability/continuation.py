@@ -32,7 +32,10 @@ method on the arclength inside the step (each trial a corrected point):
 - period doubling: ``mu_min + 1``, ``mu_min`` the most negative real multiplier;
 - Neimark--Sacker: ``|mu| - 1`` of the largest complex pair (argument above 0.01 rad, so that
   the trivial and the fold multipliers, which split into a pair near +1 under finite
-  differences, do not count).
+  differences, do not count);
+- branch point: ``prod (mu - 1)`` over the nontrivial multipliers, whose sign changes where a
+  real one passes +1; off a fold that is a symmetry-breaking (pitchfork) or transcritical
+  bifurcation of cycles.
 
 At a period doubling :func:`switch_at_doubling` starts the period-two branch along the
 eigenvector of the multiplier -1 (:func:`~analysis.stability.periodic.doubling_direction`).
@@ -74,7 +77,7 @@ __all__ = [
 ]
 
 #: The bifurcations located along a branch, in the order their test functions are checked.
-SPECIAL_KINDS = ("fold", "period doubling", "Neimark-Sacker")
+SPECIAL_KINDS = ("fold", "period doubling", "Neimark-Sacker", "branch point")
 
 #: Smallest argument (rad) of a complex multiplier pair that counts for Neimark--Sacker.
 _NS_MIN_ANGLE = 0.01
@@ -160,7 +163,8 @@ class OrbitPoint:
 
 @dataclass(frozen=True)
 class SpecialPoint:
-    """A located bifurcation of a branch: ``kind`` (:data:`SPECIAL_KINDS`), the ``parameter``,
+    """A located bifurcation of a branch: ``kind`` (:data:`SPECIAL_KINDS`, or ``Hopf`` for the
+    branch's end on an equilibrium), the ``parameter``,
     ``period``, scaled ``x`` and ``returns`` of the orbit there, the ``multiplier`` that marks
     it (nearest +1, the most negative, or the complex pair's), its ``arclength``, the index
     of the branch point before it (``after_point``), the ``tangent`` there and whether Brent
@@ -416,6 +420,10 @@ def _test_value(kind: str, point: OrbitPoint) -> float | None:
         real = _real(mu)
         real = real[real < 0]
         return float(real.min() + 1.0) if real.size else None
+    if kind == "branch point":
+        # det(M - I) on the nontrivial multipliers: a pair contributes |mu - 1|^2 > 0, so the
+        # sign changes only where a real multiplier passes +1
+        return float(np.prod(mu - 1.0).real) if mu.size else None
     pairs = mu[np.abs(np.angle(mu)) > _NS_MIN_ANGLE]
     pairs = pairs[np.abs(pairs.imag) > 1e-9]
     return float(np.max(np.abs(pairs)) - 1.0) if pairs.size else None
@@ -425,7 +433,7 @@ def _marking_multiplier(kind: str, point: OrbitPoint) -> complex:
     mu = point.nontrivial
     if mu.size == 0:
         return complex("nan")
-    if kind == "fold":
+    if kind in ("fold", "branch point"):
         return complex(mu[int(np.argmin(np.abs(mu - 1.0)))])
     if kind == "period doubling":
         real = _real(mu)
@@ -745,6 +753,8 @@ def _march(continuer: _Continuer, first: OrbitPoint, *, p_min: float, p_max: flo
         y_b = sh.pack(b.orbit.x, b.period, b.parameter)
         if locate:
             for kind in SPECIAL_KINDS:
+                if kind == "branch point" and _sign_change("fold", a, b):
+                    continue  # at a fold a multiplier passes +1 as well
                 if _sign_change(kind, a, b):
                     specials.append(continuer.locate(kind, a, y, b, y_b, len(points) - 1, locate_tol))
         points.append(b)

@@ -165,3 +165,14 @@ def test_the_dataset_has_cf_attributes_and_the_stop():
     assert ds.sizes["point"] == 3
     for name in ("r", "period", "multiplier_real", "stable", "x_amplitude", "x_mean", "special_r"):
         assert "units" in ds[name].attrs and ds[name].attrs.get("long_name"), name
+
+
+def test_logistic_map_transcritical_at_one_is_a_branch_point_not_a_fold():
+    """The logistic map's fixed point x = 0 has the multiplier r: it passes +1 at r = 1, where
+    the branch x = 1 - 1/r crosses it (transcritical); no fold (dp/ds keeps its sign)."""
+    branch = continue_orbits(_logistic_problem(), np.array([0.0]), 1.0, 0.5, p_min=0.5, p_max=1.5, tol=1e-12,
+                             locate_tol=1e-9)
+    kinds = [sp.kind for sp in branch.special_points]
+    assert kinds == ["branch point"]
+    assert branch.special_points[0].parameter == pytest.approx(1.0, abs=1e-8)
+    assert branch.special_points[0].multiplier.real == pytest.approx(1.0, abs=1e-8)
