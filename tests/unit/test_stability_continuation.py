@@ -176,3 +176,18 @@ def test_logistic_map_transcritical_at_one_is_a_branch_point_not_a_fold():
     assert kinds == ["branch point"]
     assert branch.special_points[0].parameter == pytest.approx(1.0, abs=1e-8)
     assert branch.special_points[0].multiplier.real == pytest.approx(1.0, abs=1e-8)
+
+
+def test_newton_picard_goes_through_the_bautin_fold_as_dense_newton_does():
+    """The wing's solver path (Newton--Picard, Rayleigh--Ritz multipliers) on the Bautin form,
+    its subspace the whole plane (the Picard complement empty): the same fold at mu = -1 and
+    end at mu = 0 as dense Newton, to the tolerances of the dense tests."""
+    template = VectorState(0.0, [1.3, 0.0])
+    problem = OrbitProblem(lambda mu, returns: FlowPeriodMap(BautinFlow(mu), template), section=1, parameter="mu")
+    branch = continue_orbits(problem, np.array([bautin_cycle_radius(-0.5, +1), 0.0]), 2 * math.pi, -0.5,
+                             p_min=-1.5, p_max=0.5, direction=-1, step=0.05, max_step=0.2, tol=1e-10,
+                             method="newton-picard", basis=np.eye(2))
+    assert branch.method == "newton-picard" and branch.status == "collapsed"
+    fold, hopf = branch.special_points
+    assert fold.kind == "fold" and fold.parameter == pytest.approx(-1.0, abs=1e-7)
+    assert hopf.kind == "Hopf" and abs(hopf.parameter) < 1e-4
