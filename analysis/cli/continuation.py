@@ -14,6 +14,12 @@ crossed in ``--direction``, is the phase condition) unless its factory carries
 a netCDF (written atomically) and a JSON summary to stdout. Bad input: a message and exit
 code 2. A branch that cannot go on stops with its last point and the reason (attributes
 ``status``, ``status_reason``), exit code 0.
+
+The command is for orbits and their Floquet multipliers. Equilibria of a user's system are not
+continued here: a fixed point of ``advance(dt)`` is an equilibrium of the flow only to the
+integrator's error and is degenerate as an orbit (any period solves it; a start that lands on
+one is refused), while :mod:`analysis.stability.equilibria` continues them from the residual
+``F(x, p)`` itself.
 """
 
 from __future__ import annotations
