@@ -797,6 +797,7 @@ def switch_at_doubling(branch: OrbitBranch, special: SpecialPoint, *, displaceme
     period-one orbit. ``options`` go to :func:`continue_orbits`."""
     if special.kind != "period doubling":
         raise ValueError(f"special must be a period doubling; got a {special.kind!r}")
+    options.pop("method", None)  # the period-one branch's method, below
     problem = branch.problem
     shooting = _Shooting(problem, branch.returns, branch.period_scale, epsilon=options.get("epsilon", 1e-6),
                          method=branch.method, subspace=options.get("subspace", 6), picard=options.get("picard", 2),
