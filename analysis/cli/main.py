@@ -9,7 +9,7 @@ Commands (``--help`` on each lists its options with units):
 - ``poincare RUN.nc --out P.nc``                  Poincare section points of one run
 - ``spectrum RUN.nc --out F.nc``                  power spectrum of one run, lines in the attributes
 - ``separation REF.nc TWIN.nc --out D.nc``        twin-run separation d(t) and its fitted exponent
-- ``lyapunov --model lorenz [--spectrum 3]``     Benettin's exponent (or the leading N) of a reference system, as JSON
+- ``lyapunov --model lorenz|wing [--spectrum 3]`` Benettin's exponent (or the leading N) of a reference system or wing (JSON)
 - ``lifetimes --U 22 --aero strip --out L.nc``    lifetimes of the wing's chaotic transients (analysis.wing.lifetimes)
 - ``figure KIND --out FIG.png ...``               one workflow figure, PNG and PDF (analysis.cli.figures)
 - ``figures --jobs JOBS.json``                    several figures in one process (the workflow's figure groups)
@@ -55,7 +55,7 @@ from ..response.transients import cut_transient
 from ..settings import AnalysisSettings
 from ..wing.basins import IC_AXES, basin_map, read_basin_map
 from ..wing.chaos import ALIGNMENT as BENETTIN_ALIGNMENT
-from ..wing.chaos import wing_lyapunov
+from ..wing.chaos import SPECTRUM_PERTURBATION, STRUCTURAL_DIMENSIONS, wing_lyapunov, wing_lyapunov_spectrum
 from ..wing.lifetimes import wing_escape, wing_lifetimes
 from . import figures, paper, stability
 from .stability import wing_parameters
@@ -177,15 +177,13 @@ def _check_lyapunov_counts(args: argparse.Namespace) -> None:
             raise ValueError(f"{option} must be a finite number > 0, got {value}")
     if args.spectrum is None:
         return
-    if args.model == "wing":
-        raise ValueError("--spectrum is for --model lorenz, henon or logistic: the wing's path "
-                         "(analysis.wing.chaos) sets up one Benettin twin, not the tangent vectors of a spectrum, "
-                         "whose differences would have to stand above the corrector tolerance "
-                         "(numerics.corrector_tol), not above round-off")
-    dimensions = len(_MODELS[args.model][1])
+    if args.model == "wing" and args.out:
+        raise ValueError("--out is for the wing's Benettin exponent; --spectrum writes JSON only")
+    dimensions = STRUCTURAL_DIMENSIONS if args.model == "wing" else len(_MODELS[args.model][1])
     if not 1 <= args.spectrum <= dimensions:
         raise ValueError(f"--spectrum must be an integer in [1, {dimensions}] (the dimensions of the "
-                         f"{args.model} state), got {args.spectrum}")
+                         f"{args.model} state{' the structural norm sees' if args.model == 'wing' else ''}), "
+                         f"got {args.spectrum}")
 
 
 def cmd_lyapunov(args: argparse.Namespace) -> int:
@@ -225,6 +223,19 @@ def _lyapunov_wing(args: argparse.Namespace) -> int:
     params = wing_parameters(args.param)
     transient = 5.0 if args.transient is None else args.transient
     interval = 0.1 if args.interval is None else args.interval
+    if args.spectrum is not None:
+        try:
+            spectrum = wing_lyapunov_spectrum(
+                params, args.U, args.spectrum, aero=args.aero, initial_state=args.initial_state, transient=transient,
+                interval=interval, n_renormalisations=150 if args.n is None else args.n,
+                perturbation=SPECTRUM_PERTURBATION if args.perturbation is None else args.perturbation,
+                n_segments=args.segments)
+        except ValueError as err:  # the message names the function's arguments: name the options instead
+            message = str(err).replace("n_exponents", "--spectrum").replace("interval =", "--interval =")
+            raise ValueError(message.replace("perturbation", "--perturbation")) from err
+        print(json.dumps(json_safe({"model": "wing", "aero": args.aero, "U": args.U, **spectrum.as_dict()}),
+                         indent=2))
+        return 0
     offset = 1e-6 if args.perturbation is None else args.perturbation
     estimate = wing_lyapunov(params, args.U, aero=args.aero, initial_state=args.initial_state,
                              transient=transient, interval=interval,
@@ -375,9 +386,9 @@ def _register_chaos_commands(sub: argparse._SubParsersAction, set_help: str) -> 
     p.add_argument("--segments", type=int, default=10, help="segments for the s.d. (default 10)")
     p.add_argument("--spectrum", type=int, default=None, metavar="N",
                    help="the N leading exponents by QR of finite-difference tangent vectors, their sum and the "
-                        "Kaplan-Yorke dimension, instead of Benettin's one (reference systems only; default "
-                        "interval 0.1 Lorenz, 1 Henon and logistic; --perturbation default sqrt(eps) x the state's "
-                        "size)")
+                        "Kaplan-Yorke dimension, instead of Benettin's one (default interval 0.1 Lorenz, 1 Henon "
+                        "and logistic, 0.1 s the wing; --perturbation default sqrt(eps) x the state's size, the "
+                        "wing 1e-6 in the structural norm; the wing: N <= 4, the structural components)")
     p.add_argument("--U", type=float, default=None, help="the wing: speed (m/s)")
     p.add_argument("--aero", choices=["uvlm", "strip"], default="uvlm", help="the wing: aerodynamic model")
     p.add_argument("--transient", type=float, default=None, help="the wing: time marched first (s, default 5)")

@@ -29,6 +29,14 @@ zero). :func:`basin_map` reduces the run files to ``results/analysis/basins.nc``
    ``attractor`` index (-1 for not settled, failed or missing runs) numbers them per
    speed in order of first appearance on the grid.
 
+3. **Attractors followed over U** (:func:`follow_attractors`): an attractor at one speed is
+   the same as one at the neighbouring speed when their labels agree (so the period number
+   and the side of the branch) and their features (mean and half peak-to-peak of pitch and
+   plunge, dominant frequency: medians over the attractor's runs) differ by at most
+   :data:`FOLLOW_TOL` of the larger excursion of that variable (pitch, plunge) or of the
+   larger frequency. An attractor without a partner at the lower speed *appears*, one
+   without a partner at the higher speed *vanishes* there.
+
 Units: pitch rad, plunge m (positive down), time s, frequency Hz.
 """
 
@@ -49,7 +57,8 @@ from ..response.runs import run_status
 from ..response.summary import run_paths
 from ..settings import AnalysisSettings
 
-__all__ = ["IC_AXES", "UNLABELLED", "attractor_label", "basin_map", "attractor_fractions", "read_basin_map"]
+__all__ = ["IC_AXES", "UNLABELLED", "attractor_label", "basin_map", "attractor_fractions", "read_basin_map",
+           "follow_attractors", "attractor_events", "FOLLOW_TOL"]
 
 #: Initial-condition axes a basin map can use: run attribute -> dimension name and units.
 IC_AXES = {
@@ -332,3 +341,181 @@ def read_basin_map(path: str | os.PathLike) -> xr.Dataset:
     naming it (:func:`solver.io.read_dataset`)."""
     return read_dataset(path, "a basin map (python -m analysis basins)",
                         variables=("attractor_label", "attractor_fraction"), dims=("U",))
+
+
+#: Features of an attractor followed over U (:func:`follow_attractors`): dataset name,
+#: units, long name. Each is the median over the attractor's runs at that speed.
+_FOLLOWED = {
+    "mean_alpha": ("rad", "settled mean pitch (median over the attractor's runs)"),
+    "alpha_amplitude": ("rad", "half peak-to-peak pitch after settling (median over the attractor's runs)"),
+    "mean_h": ("m", "settled mean plunge, positive down (median over the attractor's runs)"),
+    "h_amplitude": ("m", "half peak-to-peak plunge after settling (median over the attractor's runs)"),
+    "frequency": ("Hz", "dominant frequency of the pitch (median over the attractor's runs)"),
+}
+
+#: Largest change of a feature between neighbouring speeds for one attractor, as a fraction of
+#: the larger excursion of that variable (|mean| + half peak-to-peak) or of the larger
+#: frequency at the two speeds: an LCO's amplitude grows with U, but not by half its size
+#: between the neighbouring speeds of a sweep that resolves it.
+FOLLOW_TOL = 0.5
+
+
+def _match_key(label: str) -> str:
+    """What two attractors must share to be one: their label (the period number and the side of
+    the branch), with the bound of an unresolved period (``period≥k``) dropped."""
+    return "period≥" if label.startswith("period≥") else label
+
+
+def _attractor_features(basins: xr.Dataset, j: int) -> list[dict]:
+    """The attractors at the ``j``-th speed of a basin map: label, fraction, count, features."""
+    row = basins.isel(U=j)
+    index = np.asarray(row["attractor"].values).ravel()
+    with_run = int((np.asarray(row["label"].values).astype(str).ravel() != "no run").sum())
+    out = []
+    for i, label in enumerate(np.asarray(row["attractor_label"].values).astype(str)):
+        members = index == i
+        if not label or not members.any():
+            continue
+        features = {name: float(np.nanmedian(np.asarray(row[name].values).ravel()[members]))
+                    if np.isfinite(np.asarray(row[name].values).ravel()[members]).any() else math.nan
+                    for name in _FOLLOWED}
+        out.append({"label": label, "count": int(members.sum()), "n": with_run, **features})
+    return out
+
+
+def _feature_distance(a: dict, b: dict) -> float:
+    """The largest change of a feature between two attractors, as a fraction of its scale
+    (:data:`FOLLOW_TOL`); NaN features (a fixed point's frequency) count when only one has them."""
+    ratios = []
+    for mean, amplitude in (("mean_alpha", "alpha_amplitude"), ("mean_h", "h_amplitude")):
+        scale = max(abs(a[mean]) + np.nan_to_num(a[amplitude]), abs(b[mean]) + np.nan_to_num(b[amplitude]))
+        for name in (mean, amplitude):
+            x, y = a[name], b[name]
+            if math.isnan(x) and math.isnan(y):
+                continue
+            if math.isnan(x) or math.isnan(y):
+                return math.inf
+            ratios.append(abs(x - y) / scale if scale > 0 else 0.0)
+    fa, fb = a["frequency"], b["frequency"]
+    if math.isnan(fa) != math.isnan(fb):
+        return math.inf
+    if not math.isnan(fa):
+        ratios.append(abs(fa - fb) / max(abs(fa), abs(fb)) if max(abs(fa), abs(fb)) > 0 else 0.0)
+    return max(ratios, default=0.0)
+
+
+def follow_attractors(basins: xr.Dataset, *, follow_tol: float = FOLLOW_TOL) -> xr.Dataset:
+    """The attractors of a basin map (:func:`basin_map`) followed from speed to speed.
+
+    Neighbouring speeds' attractors are matched as the module docstring says (item 3),
+    closest pair first; each chain of matches is one *branch*, numbered in order of first
+    appearance (lowest speed first, then the attractor index).
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims ``U`` (m s-1) and ``branch``: ``branch_label`` (the label at its first speed),
+        ``fraction`` of the speed's runs reaching it (NaN where absent), ``fraction_se``
+        (binomial, ``sqrt(p (1 - p) / n)`` with ``n`` the speed's runs: the error of
+        sampling the region of starts on ``n`` points), ``runs`` (of the branch), ``event``
+        (``appears``, ``vanishes``: the first speed at which it is absent again, ``present``,
+        or empty), the features (:data:`_FOLLOWED`); over ``U``: ``unsettled_fraction``
+        (not settled or failed), ``n_runs`` and ``leading_branch`` (the branch most runs
+        reach).
+
+    Raises
+    ------
+    ValueError
+        For a map of fewer than two speeds (no neighbours to match), a grid of one start per
+        speed, or ``follow_tol`` outside (0, 1].
+    """
+    if not (0 < follow_tol <= 1):
+        raise ValueError(f"follow_tol must lie in (0, 1], got {follow_tol!r}")
+    speeds = np.asarray(basins["U"].values, dtype=float)
+    if speeds.size < 2:
+        raise ValueError(f"follow_attractors needs a basin map of at least two speeds (neighbours to match), got "
+                         f"U = {speeds.tolist()} m/s")
+    starts = int(np.prod([basins.sizes[d] for d in basins["label"].dims if d != "U"]))
+    if starts < 2:
+        raise ValueError(f"follow_attractors needs a grid of at least two starts per speed, got {starts}: one start "
+                         "gives no fraction to follow")
+    found = [_attractor_features(basins, j) for j in range(speeds.size)]
+    branch_of: list[list[int]] = [[-1] * len(level) for level in found]
+    first_seen: list[dict] = []
+    for i, attractor in enumerate(found[0]):
+        branch_of[0][i] = i
+        first_seen.append(attractor)
+    for j in range(1, speeds.size):
+        pairs = sorted((_feature_distance(a, b), p, q) for p, a in enumerate(found[j - 1])
+                       for q, b in enumerate(found[j]) if _match_key(a["label"]) == _match_key(b["label"]))
+        taken_low, taken_high = set(), set()
+        for distance, p, q in pairs:
+            if distance <= follow_tol and p not in taken_low and q not in taken_high:
+                branch_of[j][q] = branch_of[j - 1][p]
+                taken_low.add(p)
+                taken_high.add(q)
+        for q, attractor in enumerate(found[j]):
+            if branch_of[j][q] < 0:
+                branch_of[j][q] = len(first_seen)
+                first_seen.append(attractor)
+
+    shape = (speeds.size, len(first_seen))
+    fraction, se = np.full(shape, math.nan), np.full(shape, math.nan)
+    runs = np.zeros(shape, dtype=np.int32)
+    features = {name: np.full(shape, math.nan) for name in _FOLLOWED}
+    n_runs = np.zeros(speeds.size, dtype=np.int32)
+    for j, level in enumerate(found):
+        labels = np.asarray(basins["label"].isel(U=j).values).astype(str).ravel()
+        n_runs[j] = int((labels != "no run").sum())
+        for attractor, b in zip(level, branch_of[j]):
+            p = attractor["count"] / max(attractor["n"], 1)
+            fraction[j, b], se[j, b] = p, math.sqrt(p * (1 - p) / max(attractor["n"], 1))
+            runs[j, b] = attractor["count"]
+            for name in _FOLLOWED:
+                features[name][j, b] = attractor[name]
+    present = np.isfinite(fraction)
+    event = np.full(shape, "", dtype=object)
+    event[present] = "present"
+    event[1:][present[1:] & ~present[:-1]] = "appears"
+    event[1:][~present[1:] & present[:-1]] = "vanishes"
+    unsettled = np.array([np.isin(np.asarray(basins["label"].isel(U=j).values).astype(str),
+                                  ("not settled", "failed")).sum() / max(n_runs[j], 1) for j in range(speeds.size)])
+    leading = np.where(present.any(axis=1), np.nanargmax(np.where(present, fraction, -1.0), axis=1), -1)
+    data = {
+        "branch_label": ("branch", np.array([a["label"] for a in first_seen], dtype=str),
+                         {"long_name": "attractor label at the branch's first speed", "units": "1"}),
+        "fraction": (("U", "branch"), fraction,
+                     {"long_name": "fraction of the speed's runs that reach the attractor", "units": "1"}),
+        "fraction_se": (("U", "branch"), se, {"long_name": "binomial standard error of the fraction, "
+                                                            "sqrt(p (1 - p) / n runs)", "units": "1"}),
+        "runs": (("U", "branch"), runs, {"long_name": "runs that reach the attractor", "units": "1"}),
+        "event": (("U", "branch"), event.astype(str), {
+            "long_name": "appears: absent at the lower speed; vanishes: present at the lower speed, absent here",
+            "units": "1"}),
+        **{name: (("U", "branch"), features[name], {"units": u, "long_name": ln}) for name, (u, ln) in _FOLLOWED.items()},
+        "unsettled_fraction": ("U", unsettled, {"long_name": "fraction of the speed's runs not settled or failed",
+                                                "units": "1"}),
+        "n_runs": ("U", n_runs, {"long_name": "runs at the speed", "units": "1"}),
+        "leading_branch": ("U", leading.astype(np.int32),
+                           {"long_name": "the branch most of the speed's runs reach (-1: none)", "units": "1"}),
+    }
+    coords = {"U": ("U", speeds, {"units": "m s-1", "long_name": "free-stream speed"}),
+              "branch": ("branch", np.arange(len(first_seen), dtype=np.int32),
+                         {"long_name": "attractor followed over U", "units": "1"})}
+    out = xr.Dataset(data, coords=coords)
+    out.attrs.update(title="Attractors of the basin map followed over the free-stream speed", follow_tol=follow_tol)
+    return out
+
+
+def attractor_events(followed: xr.Dataset) -> list[str]:
+    """The appearances and disappearances of :func:`follow_attractors`, as sentences."""
+    speeds = followed["U"].values
+    out = []
+    for b in followed["branch"].values:
+        label = str(followed["branch_label"].values[b])
+        for j, event in enumerate(followed["event"].isel(branch=b).values.astype(str)):
+            if event == "appears":
+                out.append(f"branch {b} ({label}) appears at {speeds[j]:g} m/s (absent at {speeds[j - 1]:g} m/s)")
+            elif event == "vanishes":
+                out.append(f"branch {b} ({label}) vanishes at {speeds[j]:g} m/s (present at {speeds[j - 1]:g} m/s)")
+    return out

@@ -16,11 +16,12 @@ import numpy as np
 
 from solver import CoupledDynamics
 
-from ..response.chaos import LyapunovEstimate, benettin_lyapunov
+from ..response.chaos import LyapunovEstimate, LyapunovSpectrum, benettin_lyapunov, lyapunov_spectrum
 from ..response.lifetimes import SurvivorLyapunov, survivor_lyapunov
 
 __all__ = ["structural_weights", "renormalisation_interval", "plunge_perturbation", "wing_lyapunov",
-           "wing_survivor_lyapunov", "ALIGNMENT"]
+           "wing_survivor_lyapunov", "wing_lyapunov_spectrum", "ALIGNMENT", "STRUCTURAL_DIMENSIONS",
+           "SPECTRUM_PERTURBATION", "CORRECTOR_MARGIN"]
 
 #: Renormalisations of a wing Benettin run before averaging starts (part of its window): the
 #: separation turns onto the most expanding direction within a few e-folding times.
@@ -110,3 +111,81 @@ def wing_survivor_lyapunov(dynamics: CoupledDynamics, starts: Sequence, *, inter
                              perturbation=plunge_perturbation(starts[0], plunge_offset), weights=structural_weights)
 
 
+
+
+#: Components of the wing's state the structural norm sees (h, h_dot, alpha, alpha_dot): the
+#: most exponents :func:`wing_lyapunov_spectrum` can separate.
+STRUCTURAL_DIMENSIONS = 4
+
+#: The spectrum's finite-difference size d0 in the structural norm (m, m/s, rad, rad/s with
+#: weight 1): three decades above the corrector tolerance (1e-9, absolute, every component),
+#: so a corrector that stops one iteration earlier or later on a twin than on the reference
+#: moves a tangent column by at most 1e-3 of its size; five decades below the attractor's
+#: size (~0.1-1), so the columns stay linear over an interval.
+SPECTRUM_PERTURBATION = 1e-6
+
+#: The smallest ratio of d0 to the corrector tolerance accepted: below it a tangent column is
+#: the corrector's stopping error as much as it is the twin's separation.
+CORRECTOR_MARGIN = 100.0
+
+
+def wing_lyapunov_spectrum(params, U: float, n_exponents: int, *, aero: str = "uvlm",
+                           initial_state: Sequence[float] | None = None, transient: float = 5.0,
+                           interval: float = 0.1, n_renormalisations: int = 150,
+                           perturbation: float = SPECTRUM_PERTURBATION, alignment: int = ALIGNMENT,
+                           n_segments: int = 10, seed: int = 0) -> LyapunovSpectrum:
+    """The ``n_exponents`` leading Lyapunov exponents (1/s) of the coupled wing at ``U`` (m/s).
+
+    :func:`analysis.response.chaos.lyapunov_spectrum` on ``solver.CoupledDynamics``: the
+    reference starts as in :func:`wing_lyapunov` (``initial_state`` [h, h_dot, alpha,
+    alpha_dot] in SI units, marched ``transient`` seconds onto its attractor); one twin per
+    exponent, ``perturbation`` (d0) apart along its tangent vector; every ``interval``
+    seconds the twins' differences (the whole state: wing, Hamming history and wake) are
+    re-orthonormalised by QR in the norm of :func:`structural_weights`. That norm sees the
+    four structural components only (the wake's length changes and its circulations carry
+    no unit common to the wing's), so at most :data:`STRUCTURAL_DIMENSIONS` exponents: the
+    wake is perturbed and carried with every twin and shapes the exponents, it just does
+    not enter the volumes measured. The starting tangent vectors are random (``seed``) in
+    the structural components; the run's own numerics (time step, corrector) are used.
+
+    ``transient`` and ``interval`` are rounded to whole time steps, as in
+    :func:`wing_lyapunov`; the result records the interval used. ``perturbation`` must stand
+    :data:`CORRECTOR_MARGIN` times above the corrector tolerance (``numerics.corrector_tol``)
+    and at most 1e-3 of the state's structural size (checked by ``lyapunov_spectrum``).
+
+    Raises
+    ------
+    ValueError
+        Before any integration: ``n_exponents`` outside [1, 4]; ``interval`` not finite,
+        <= 0 or shorter than half a time step; ``perturbation`` too close to the corrector
+        tolerance; and (from ``lyapunov_spectrum``, after the alignment renormalisations) an
+        interval too long for the finite differences to stay accurate.
+    """
+    if isinstance(n_exponents, bool) or int(n_exponents) != n_exponents or \
+            not 1 <= n_exponents <= STRUCTURAL_DIMENSIONS:
+        raise ValueError(f"n_exponents must be an integer in [1, {STRUCTURAL_DIMENSIONS}] (h, h_dot, alpha, "
+                         f"alpha_dot: the components the structural norm sees), got {n_exponents!r}")
+    if not (math.isfinite(transient) and transient >= 0):
+        raise ValueError(f"transient must be a finite number >= 0; got {transient!r}")
+    if not (math.isfinite(interval) and interval > 0):
+        raise ValueError(f"interval must be a finite number > 0 s; got {interval!r}")
+    if not (isinstance(perturbation, (int, float)) and math.isfinite(perturbation) and perturbation > 0):
+        raise ValueError(f"perturbation must be a finite number > 0; got {perturbation!r}")
+    dynamics = CoupledDynamics(params, U=U, aero=aero)
+    steps = round(interval / dynamics.dt)
+    if steps < 1:
+        raise ValueError(f"interval = {interval!r} s is too short: it must be at least one time step "
+                         f"dt = {dynamics.dt:.6g} s at U = {U:g} m/s")
+    tolerance = params.numerics.corrector_tol
+    if perturbation < CORRECTOR_MARGIN * tolerance * (1 - 1e-12):  # 1e-7 is 100 x 1e-9 up to round-off
+        raise ValueError(f"perturbation = {perturbation!r} must be >= {CORRECTOR_MARGIN:g} x the corrector tolerance "
+                         f"numerics.corrector_tol = {tolerance:g}, so the tangent columns are not its stopping error")
+    start = dynamics.initial_state(None if initial_state is None else list(initial_state))
+    try:
+        return lyapunov_spectrum(dynamics, start, int(n_exponents), renormalisation_interval=steps * dynamics.dt,
+                                 n_renormalisations=n_renormalisations, perturbation=float(perturbation),
+                                 weights=structural_weights, transient=round(transient / dynamics.dt) * dynamics.dt,
+                                 alignment=alignment, n_segments=n_segments, seed=seed)
+    except ValueError as err:  # name this function's arguments, not lyapunov_spectrum's
+        message = str(err).replace("a renormalisation_interval", "an interval")
+        raise ValueError(message.replace("renormalisation_interval", "interval")) from err

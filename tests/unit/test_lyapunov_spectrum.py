@@ -166,7 +166,7 @@ def test_the_lyapunov_command_prints_the_spectrum_and_refuses_bad_options(capsys
     assert printed["renormalisation_interval"] == 1.0
     for argv, message in [
         (["--model", "lorenz", "--spectrum", "4"], r"--spectrum must be an integer in [1, 3]"),
-        (["--model", "wing", "--U", "27", "--spectrum", "2"], "--spectrum is for --model lorenz, henon or logistic"),
+        (["--model", "wing", "--U", "27", "--spectrum", "5"], r"--spectrum must be an integer in [1, 4]"),
         (["--model", "lorenz", "--spectrum", "3", "--interval", "0.015"], "--interval 0.015 is not accepted"),
         (["--model", "henon", "--spectrum", "2", "--interval", "10"], "--interval 10.0 is too long"),
     ]:
