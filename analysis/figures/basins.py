@@ -1,6 +1,7 @@
 """Basins of attraction from a basin map (:func:`analysis.wing.basins.read_basin_map`):
-the attractor reached from each initial state at one speed, and per speed the share of the
-initial-state grid each attractor takes."""
+the attractor reached from each initial state at one speed, per speed the share of the
+initial-state grid each attractor takes, and those shares followed over U
+(:func:`analysis.wing.basins.follow_attractors`)."""
 
 from __future__ import annotations
 
@@ -10,7 +11,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import xarray as xr
 
-from ..wing.basins import attractor_fractions
+from ..paper.reproduction import paper_values
+from ..wing.basins import attractor_fractions, follow_attractors
 from .style import DEFAULT_OPTIONS, SPEED, FigureOptions, finite_speed, subplots
 
 if TYPE_CHECKING:
@@ -138,6 +140,59 @@ def basin_fractions(basin_map: xr.Dataset, options: FigureOptions = DEFAULT_OPTI
     ax.set_ylim(0, 100)
     ax.set_title(f"{options.title('Attractor shares')}: fraction of initial states reaching each attractor",
                  fontsize=10)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
+    fig.tight_layout()
+    return fig
+
+
+def _paper_speeds() -> list[tuple[float, str]]:
+    """The paper's speeds a basin sweep is read against (m/s): the Hopf, the first doubling,
+    the static state (analysis/paper/paper.yaml)."""
+    paper = paper_values()
+    return [(float(paper["hopf_speed"]), "$U_H$"), (float(paper["period_doubling_speed"]), "period 2"),
+            (float(paper["static_stable_at"]), "static")]
+
+
+def basin_branches(basin_map: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS) -> Figure:
+    """Beyond the paper: the fraction of starts reaching each attractor, followed over U
+    (:func:`analysis.wing.basins.follow_attractors`), with its binomial 2 s.e.; along the top
+    the attractor most starts reach; the paper's U_H, first doubling and static speed marked."""
+    followed = follow_attractors(basin_map)
+    U = followed["U"].values
+    fig, (top, ax) = subplots(2, 1, figsize=(8.0, 6.2), sharex=True, gridspec_kw={"height_ratios": [1, 6]})
+    seen: dict = {}
+    colors = {}
+    for b in followed["branch"].values:
+        label = str(followed["branch_label"].values[b])
+        colors[b] = _basin_color(label, seen) if label not in ("not settled", "failed") else "0.3"
+        p = followed["fraction"].isel(branch=b).values
+        se = followed["fraction_se"].isel(branch=b).values
+        present = np.isfinite(p)
+        ax.errorbar(U[present], 100 * p[present], yerr=200 * se[present], fmt="o-", ms=4, capsize=2, lw=1,
+                    color=colors[b], mec="0.2", label=f"{b}: {label}")
+        events = followed["event"].isel(branch=b).values.astype(str)
+        for j in np.nonzero(events == "appears")[0]:
+            ax.annotate("appears", (U[j], 100 * p[j]), fontsize=6, xytext=(2, 4), textcoords="offset points")
+    unsettled = followed["unsettled_fraction"].values
+    if np.any(unsettled > 0):
+        ax.plot(U, 100 * unsettled, "x:", color="0.4", label="not settled / failed")
+    for speed, name in _paper_speeds():
+        for axis in (top, ax):
+            axis.axvline(speed, color="k", ls="--", lw=0.8)
+        top.text(speed, 1.05, f"paper: {name}", fontsize=7, ha="center", va="bottom", transform=top.get_xaxis_transform())
+    leading = followed["leading_branch"].values
+    step = np.diff(U).min() if U.size > 1 else 1.0
+    for u, b in zip(U, leading):
+        if b >= 0:
+            top.bar(u, 1, width=0.9 * step, color=colors[int(b)], edgecolor="0.3", lw=0.4)
+    top.set_yticks([])
+    top.set_ylabel("most\nstarts", fontsize=7)
+    ax.set_xlabel(SPEED)
+    ax.set_ylabel(r"starts reaching the attractor (%), $\pm$ 2 s.e.")
+    ax.set_ylim(-5, 105)
+    ax.grid(alpha=0.3)
+    n = int(followed["n_runs"].max())
+    ax.set_title(f"{options.title('Attractors followed over U')}: {n} starts per speed", fontsize=10)
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
     fig.tight_layout()
     return fig
