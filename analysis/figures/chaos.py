@@ -1,6 +1,7 @@
 """The response's character: per speed, time history, phase portrait, spectrum and Poincare
 section (Fig. 9); the separation of twin runs (Fig. 10); the largest Lyapunov exponent
-against U (beyond the paper)."""
+against U and the wing's leading exponents with their Kaplan-Yorke dimension (beyond the
+paper)."""
 
 from __future__ import annotations
 
@@ -172,5 +173,51 @@ def lyapunov(table: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS, *,
     ax.grid(alpha=0.3)
     # below the axes: every speed from 22 m/s on carries a marker, so no corner is free
     ax.legend(fontsize=7.5, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=1, frameon=False)
+    fig.tight_layout()
+    return fig
+
+
+def lyapunov_spectra(spectra: Sequence[dict], options: FigureOptions = DEFAULT_OPTIONS) -> Figure:
+    """Beyond the paper: the wing's leading Lyapunov exponents against U, each with 2 s.e.,
+    and their Kaplan-Yorke dimension. ``spectra``: the JSON objects of ``python -m analysis
+    lyapunov --model wing --spectrum N`` (keys ``aero``, ``U``, ``exponents``,
+    ``standard_errors``, ``kaplan_yorke_dimension``, ``kaplan_yorke_standard_error``)."""
+    if not spectra:
+        raise ValueError("figure 'lyapunov_spectra' needs at least one spectrum (python -m analysis lyapunov "
+                         "--model wing --spectrum N)")
+    for i, item in enumerate(spectra):
+        missing = [k for k in ("aero", "U", "exponents", "standard_errors", "kaplan_yorke_dimension") if k not in item]
+        if missing:
+            raise ValueError(f"spectrum {i} lacks {missing}: pass the JSON of python -m analysis lyapunov --model wing "
+                             "--spectrum N")
+    fig, (ax, kd) = subplots(1, 2, figsize=(10.5, 4.4), gridspec_kw={"width_ratios": [3, 2]})
+    markers = {"uvlm": "s", "strip": "o"}
+    colours = ("tab:red", "tab:blue", "tab:green", "tab:purple", "tab:brown")
+    for aero in sorted({str(item["aero"]) for item in spectra}):
+        group = sorted((item for item in spectra if item["aero"] == aero), key=lambda item: item["U"])
+        U = np.array([float(item["U"]) for item in group])
+        n = max(len(item["exponents"]) for item in group)
+        for k in range(n):
+            lam = np.array([item["exponents"][k] if k < len(item["exponents"]) else math.nan for item in group])
+            err = np.array([item["standard_errors"][k] if k < len(item["exponents"]) else math.nan for item in group])
+            ax.errorbar(U, lam, yerr=2 * err, fmt=markers.get(aero, "^"), capsize=3, color=colours[k % len(colours)],
+                        mfc="none" if aero == "strip" else colours[k % len(colours)],
+                        label=rf"{aero}: $\lambda_{k + 1}$")
+        dimension = np.array([float(item["kaplan_yorke_dimension"]) for item in group])
+        dimension_err = np.array([float(item.get("kaplan_yorke_standard_error", math.nan)) for item in group])
+        kd.errorbar(U, dimension, yerr=2 * np.nan_to_num(dimension_err), fmt=markers.get(aero, "^"), capsize=3,
+                    color="k", mfc="none" if aero == "strip" else "k", label=aero)
+    ax.axhline(0, color="k", lw=0.8)
+    ax.set_xlabel(SPEED)
+    ax.set_ylabel(r"$\lambda_k$ (1/s), $\pm$ 2 s.e.")
+    ax.set_title(f"{options.title('Leading Lyapunov exponents')}: QR of tangent vectors, structural norm",
+                 fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    kd.set_xlabel(SPEED)
+    kd.set_ylabel(r"Kaplan-Yorke dimension $D_{KY}$, $\pm$ 2 s.e.")
+    kd.set_title("Kaplan-Yorke dimension of the attractor", fontsize=10)
+    kd.grid(alpha=0.3)
+    kd.legend(fontsize=7)
     fig.tight_layout()
     return fig

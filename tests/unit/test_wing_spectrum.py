@@ -13,6 +13,8 @@ import math
 import pytest
 
 from analysis.cli.main import main
+from analysis.figures.chaos import lyapunov_spectra
+from analysis.figures.style import save_figure
 from analysis.wing.chaos import STRUCTURAL_DIMENSIONS, wing_lyapunov, wing_lyapunov_spectrum
 from solver import Parameters
 
@@ -86,3 +88,12 @@ def test_the_lyapunov_command_prints_the_wings_spectrum(capsys):
                            (["--spectrum", "2", "--interval", "1e-5"], "--interval = 1e-05 s is too short")]:
         assert main(["lyapunov", "--model", "wing", "--aero", "strip", "--U", "21.25", *extra]) == 2
         assert message in capsys.readouterr().err
+
+
+def test_the_spectra_figure_is_drawn_and_refuses_other_json(strip_pair, tmp_path):
+    spectrum, _ = strip_pair
+    item = {"aero": "strip", "U": CHAOTIC_STRIP_U, **spectrum.as_dict()}
+    paths = save_figure(lyapunov_spectra([item, {**item, "U": CHAOTIC_STRIP_U + 0.5}]), tmp_path / "spectra.png")
+    assert all(p.stat().st_size > 0 for p in paths)
+    with pytest.raises(ValueError, match=r"lacks \['aero', 'U'\]"):
+        lyapunov_spectra([spectrum.as_dict()])
