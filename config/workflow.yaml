@@ -77,9 +77,9 @@ sweeps:
       - {U: 21.9, low: 22.0, high: 22.4, returns: 2, transient: 30.0, grid: [22.1, 22.2, 22.3]}   # the period-2 orbit: second doubling
     tol: 0.01                 # m/s
   basins:                     # basin maps: `snakemake --cores 2 basins` only, not part of `all`
-    U: [24.0, 27.0, 30.0, 32.0]
-    alpha0: {start: -0.3, stop: 0.3, step: 0.06}    # rad, 11 values
-    h0: {start: -0.04, stop: 0.04, step: 0.008}     # m, 11 values
+    U: [22.0, 24.0, 26.0, 28.0, 30.0, 32.0]      # m/s; also the sweep the attractors are followed over
+    alpha0: {start: -0.3, stop: 0.3, step: 0.15}    # rad, 5 values
+    h0: {start: -0.04, stop: 0.04, step: 0.02}      # m, 5 values
     t_end: 20.0               # s, longest run; runs stop early once settled
     match_tol: 0.02
   sensitivity:                # the readings study: `snakemake --cores 2 sensitivity` only

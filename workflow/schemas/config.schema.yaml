@@ -524,12 +524,15 @@ properties:
           Basin maps, the `basins` target only (`snakemake --cores 2 basins`), not
           part of `all`: at each speed, one run from every initial pitch x initial plunge of
           the grid, rates zero, each stopped early once settled (numerics.settle_stop; the
-          rule is in solver/settling.py, its tolerances in config/config.yaml). Cost: about
-          len(U) x len(alpha0) x len(h0) runs of at most t_end (docs/performance.md).
+          rule is in solver/settling.py, its tolerances in config/config.yaml). The speeds
+          are also a sweep: analysis.wing.basins.follow_attractors follows each attractor's
+          share of the starts from speed to speed, so neighbouring speeds must be close enough
+          for an attractor's features to change by less than half (docs/basins.md). Cost:
+          len(U) x len(alpha0) x len(h0) runs of at most t_end (docs/basins.md, Cost).
         properties:
           U:
             $ref: "#/$defs/speed_list"
-            default: [24.0, 27.0, 30.0, 32.0]
+            default: [22.0, 24.0, 26.0, 28.0, 30.0, 32.0]
           alpha0:
             description: Initial pitch values (rad), a list or an inclusive range {start, stop, step}.
             units: rad
@@ -544,7 +547,7 @@ properties:
                   start: {$ref: "../../solver/config.schema.yaml#/properties/initial_state/properties/alpha"}
                   stop: {$ref: "../../solver/config.schema.yaml#/properties/initial_state/properties/alpha"}
                   step: {type: number, exclusiveMinimum: 0, maximum: 3.2, units: rad}
-            default: {start: -0.3, stop: 0.3, step: 0.06}
+            default: {start: -0.3, stop: 0.3, step: 0.15}
           h0:
             description: Initial plunge values (m, positive down), a list or an inclusive range {start, stop, step}.
             units: m
@@ -559,7 +562,7 @@ properties:
                   start: {$ref: "../../solver/config.schema.yaml#/properties/initial_state/properties/h"}
                   stop: {$ref: "../../solver/config.schema.yaml#/properties/initial_state/properties/h"}
                   step: {type: number, exclusiveMinimum: 0, maximum: 20, units: m}
-            default: {start: -0.04, stop: 0.04, step: 0.008}
+            default: {start: -0.04, stop: 0.04, step: 0.02}
           t_end:
             $ref: "#/$defs/end_time"
             default: 20.0
