@@ -30,8 +30,8 @@ zero). :func:`basin_map` reduces the run files to ``results/analysis/basins.nc``
    speed in order of first appearance on the grid.
 
 3. **Attractors followed over U** (:func:`follow_attractors`): an attractor at one speed is
-   the same as one at the neighbouring speed when their labels agree (so the period number
-   and the side of the branch) and their features (mean and half peak-to-peak of pitch and
+   the same as one at the neighbouring speed when their labels agree (so the period number),
+   the sides of their branches (the sign of the mean pitch) agree, and their features (mean and half peak-to-peak of pitch and
    plunge, dominant frequency: medians over the attractor's runs) differ by at most
    :data:`FOLLOW_TOL` of the larger excursion of that variable (pitch, plunge) or of the
    larger frequency. An attractor without a partner at the lower speed *appears*, one
@@ -360,10 +360,20 @@ _FOLLOWED = {
 FOLLOW_TOL = 0.5
 
 
-def _match_key(label: str) -> str:
-    """What two attractors must share to be one: their label (the period number and the side of
-    the branch), with the bound of an unresolved period (``period≥k``) dropped."""
-    return "period≥" if label.startswith("period≥") else label
+def _match_key(attractor: dict) -> tuple[str, str]:
+    """What two attractors must share to be one: their label (the period number and, in most
+    labels, the side of the branch) with the bound of an unresolved period (``period≥k``)
+    dropped, and the side of the branch from the mean pitch (:func:`_side`), which the labels
+    ``period≥k`` and ``aperiodic`` do not carry."""
+    label = str(attractor["label"])
+    return ("period≥" if label.startswith("period≥") else label,
+            _side(attractor["mean_alpha"], np.nan_to_num(attractor["alpha_amplitude"])))
+
+
+def _branch_name(attractor: dict) -> str:
+    """The attractor's label, with the side of its branch (the key's) where the label has none."""
+    label, side = str(attractor["label"]), _match_key(attractor)[1]
+    return f"{label} {side}" if side and not label.endswith(("+", "-")) else label
 
 
 def _attractor_features(basins: xr.Dataset, j: int) -> list[dict]:
@@ -447,7 +457,7 @@ def follow_attractors(basins: xr.Dataset, *, follow_tol: float = FOLLOW_TOL) -> 
         first_seen.append(attractor)
     for j in range(1, speeds.size):
         pairs = sorted((_feature_distance(a, b), p, q) for p, a in enumerate(found[j - 1])
-                       for q, b in enumerate(found[j]) if _match_key(a["label"]) == _match_key(b["label"]))
+                       for q, b in enumerate(found[j]) if _match_key(a) == _match_key(b))
         taken_low, taken_high = set(), set()
         for distance, p, q in pairs:
             if distance <= follow_tol and p not in taken_low and q not in taken_high:
@@ -482,8 +492,9 @@ def follow_attractors(basins: xr.Dataset, *, follow_tol: float = FOLLOW_TOL) -> 
                                   ("not settled", "failed")).sum() / max(n_runs[j], 1) for j in range(speeds.size)])
     leading = np.where(present.any(axis=1), np.nanargmax(np.where(present, fraction, -1.0), axis=1), -1)
     data = {
-        "branch_label": ("branch", np.array([a["label"] for a in first_seen], dtype=str),
-                         {"long_name": "attractor label at the branch's first speed", "units": "1"}),
+        "branch_label": ("branch", np.array([_branch_name(a) for a in first_seen], dtype=str),
+                         {"long_name": "attractor label at the branch's first speed, with the side of its branch "
+                                       "where the label has none", "units": "1"}),
         "fraction": (("U", "branch"), fraction,
                      {"long_name": "fraction of the speed's runs that reach the attractor", "units": "1"}),
         "fraction_se": (("U", "branch"), se, {"long_name": "binomial standard error of the fraction, "

@@ -108,3 +108,13 @@ def test_the_branch_figure_is_drawn(followed_map, tmp_path):
     fig = basin_figures.basin_branches(followed_map)
     paths = save_figure(fig, tmp_path / "branches.png")
     assert all(p.stat().st_size > 0 for p in paths)
+
+
+def test_the_side_of_the_branch_is_matched_where_the_label_has_none():
+    # period≥k labels carry no side: the sign of the mean pitch keeps the mirror images apart,
+    # though the '+' orbit lists first at one speed and second at the other.
+    up, down = ("period≥9", 0.032, 0.098, 2.13), ("period≥9", -0.032, 0.098, 2.13)
+    up2, down2 = ("period≥12", 0.034, 0.10, 2.14), ("period≥12", -0.034, 0.10, 2.14)
+    followed = follow_attractors(_basin_map({21.0: [(up, 10), (down, 10)], 21.5: [(down2, 9), (up2, 11)]}))
+    assert list(followed["branch_label"].values.astype(str)) == ["period≥9 +", "period≥9 -"]
+    np.testing.assert_allclose(followed["fraction"].values, [[0.5, 0.5], [0.55, 0.45]])
