@@ -156,7 +156,9 @@ def _paper_speeds() -> list[tuple[float, str]]:
 def basin_branches(basin_map: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS) -> Figure:
     """Beyond the paper: the fraction of starts reaching each attractor, followed over U
     (:func:`analysis.wing.basins.follow_attractors`), with its binomial 2 s.e.; along the top
-    the attractor most starts reach; the paper's U_H, first doubling and static speed marked."""
+    the attractor most starts reach; the paper's U_H, first doubling and static speed marked.
+    A branch's first and last points are where it appears and vanishes (the dataset's
+    ``event``)."""
     followed = follow_attractors(basin_map)
     U = followed["U"].values
     fig, (top, ax) = subplots(2, 1, figsize=(8.0, 6.2), sharex=True, gridspec_kw={"height_ratios": [1, 6]})
@@ -170,9 +172,6 @@ def basin_branches(basin_map: xr.Dataset, options: FigureOptions = DEFAULT_OPTIO
         present = np.isfinite(p)
         ax.errorbar(U[present], 100 * p[present], yerr=200 * se[present], fmt="o-", ms=4, capsize=2, lw=1,
                     color=colors[b], mec="0.2", label=f"{b}: {label}")
-        events = followed["event"].isel(branch=b).values.astype(str)
-        for j in np.nonzero(events == "appears")[0]:
-            ax.annotate("appears", (U[j], 100 * p[j]), fontsize=6, xytext=(2, 4), textcoords="offset points")
     unsettled = followed["unsettled_fraction"].values
     if np.any(unsettled > 0):
         ax.plot(U, 100 * unsettled, "x:", color="0.4", label="not settled / failed")
