@@ -121,12 +121,19 @@ def basins(basin_map: xr.Dataset, options: BasinOptions) -> Figure:
 
 
 def basin_fractions(basin_map: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS) -> Figure:
-    """Beyond the paper: per speed, the share of the initial-state grid each attractor takes."""
+    """Beyond the paper: per speed, the share of the initial-state grid each attractor takes;
+    with two speeds or more, below it the attractors followed over U (:func:`basin_branches`'
+    panels)."""
     shares = attractor_fractions(basin_map)
     speeds = list(shares)
     labels = sorted({lab for s in shares.values() for lab in s}, key=lambda lab: list(BASIN_COLORS).index(lab)
                     if lab in BASIN_COLORS else len(BASIN_COLORS))
-    fig, ax = subplots(figsize=(7.5, 4.2))
+    if len(speeds) >= 2:
+        fig, (ax, top, branches) = subplots(3, 1, figsize=(8.0, 9.6), gridspec_kw={"height_ratios": [4, 1, 6]})
+        _draw_branches(follow_attractors(basin_map), top, branches, options)
+        top.sharex(branches)
+    else:
+        fig, ax = subplots(figsize=(7.5, 4.2))
     bottom = np.zeros(len(speeds))
     seen: dict = {}
     for lab in labels:
@@ -159,14 +166,20 @@ def basin_branches(basin_map: xr.Dataset, options: FigureOptions = DEFAULT_OPTIO
     the attractor most starts reach; the paper's U_H, first doubling and static speed marked.
     A branch's first and last points are where it appears and vanishes (the dataset's
     ``event``)."""
-    followed = follow_attractors(basin_map)
-    U = followed["U"].values
     fig, (top, ax) = subplots(2, 1, figsize=(8.0, 6.2), sharex=True, gridspec_kw={"height_ratios": [1, 6]})
+    _draw_branches(follow_attractors(basin_map), top, ax, options)
+    fig.tight_layout()
+    return fig
+
+
+def _draw_branches(followed: xr.Dataset, top, ax, options: FigureOptions) -> None:
+    """The followed fractions on ``ax`` and the most-reached attractor on ``top``."""
+    U = followed["U"].values
     seen: dict = {}
     colors = {}
     for b in followed["branch"].values:
         label = str(followed["branch_label"].values[b])
-        colors[b] = _basin_color(label, seen) if label not in ("not settled", "failed") else "0.3"
+        colors[b] = _basin_color(label, seen)
         p = followed["fraction"].isel(branch=b).values
         se = followed["fraction_se"].isel(branch=b).values
         present = np.isfinite(p)
@@ -179,9 +192,8 @@ def basin_branches(basin_map: xr.Dataset, options: FigureOptions = DEFAULT_OPTIO
         for axis in (top, ax):
             axis.axvline(speed, color="k", ls="--", lw=0.8)
         top.text(speed, 1.05, f"paper: {name}", fontsize=7, ha="center", va="bottom", transform=top.get_xaxis_transform())
-    leading = followed["leading_branch"].values
-    step = np.diff(U).min() if U.size > 1 else 1.0
-    for u, b in zip(U, leading):
+    step = np.diff(U).min()
+    for u, b in zip(U, followed["leading_branch"].values):
         if b >= 0:
             top.bar(u, 1, width=0.9 * step, color=colors[int(b)], edgecolor="0.3", lw=0.4)
     top.set_yticks([])
@@ -193,5 +205,3 @@ def basin_branches(basin_map: xr.Dataset, options: FigureOptions = DEFAULT_OPTIO
     n = int(followed["n_runs"].max())
     ax.set_title(f"{options.title('Attractors followed over U')}: {n} starts per speed", fontsize=10)
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
-    fig.tight_layout()
-    return fig

@@ -35,6 +35,7 @@ def _basin_map(levels: dict[float, list[tuple[tuple, int]]], shape=(4, 5)) -> xr
                                                            "frequency")}
     width = max(len(v) for v in levels.values())
     table = np.full((len(speeds), width), "", dtype=object)
+    fraction = np.zeros((len(speeds), width))
     for j, U in enumerate(speeds):
         flat = [(i, a) for i, (a, count) in enumerate(levels[U]) for _ in range(count)]
         assert len(flat) <= shape[0] * shape[1]
@@ -44,12 +45,13 @@ def _basin_map(levels: dict[float, list[tuple[tuple, int]]], shape=(4, 5)) -> xr
             numbers["mean_alpha"][where], numbers["alpha_amplitude"][where] = mean, amplitude
             numbers["mean_h"][where], numbers["h_amplitude"][where] = 0.1 * mean, 0.1 * amplitude
             numbers["frequency"][where] = frequency
-        for i, (a, _) in enumerate(levels[U]):
-            table[j, i] = a[0]
+        for i, (a, count) in enumerate(levels[U]):
+            table[j, i], fraction[j, i] = a[0], count / (shape[0] * shape[1])
     return xr.Dataset(
         {"label": (dims, label.astype(str)), "attractor": (dims, attractor),
          **{name: (dims, values) for name, values in numbers.items()},
-         "attractor_label": (("U", "attractor_index"), table.astype(str))},
+         "attractor_label": (("U", "attractor_index"), table.astype(str)),
+         "attractor_fraction": (("U", "attractor_index"), fraction)},
         coords={"U": speeds, "alpha0": np.linspace(-0.3, 0.3, shape[0]), "h0": np.linspace(-0.04, 0.04, shape[1])})
 
 
@@ -118,3 +120,10 @@ def test_the_side_of_the_branch_is_matched_where_the_label_has_none():
     followed = follow_attractors(_basin_map({21.0: [(up, 10), (down, 10)], 21.5: [(down2, 9), (up2, 11)]}))
     assert list(followed["branch_label"].values.astype(str)) == ["period≥9 +", "period≥9 -"]
     np.testing.assert_allclose(followed["fraction"].values, [[0.5, 0.5], [0.55, 0.45]])
+
+
+def test_the_shares_figure_carries_the_branches_with_two_speeds(followed_map, tmp_path):
+    fig = basin_figures.basin_fractions(followed_map)
+    assert len(fig.axes) == 3  # shares, most-reached attractor, followed fractions
+    assert save_figure(fig, tmp_path / "shares.png")[0].stat().st_size > 0
+    assert len(basin_figures.basin_fractions(followed_map.isel(U=[1])).axes) == 1
