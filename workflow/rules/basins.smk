@@ -4,7 +4,9 @@
 # Runs (rule simulate / simulate_batch of simulate.smk) stop early once settled (names end
 # in _settle; numerics.settle_stop, solver/settling.py), the map is reduced by
 # `python -m analysis basins`, drawn by `python -m analysis figures --jobs` (figures.smk), and R2 and R8 are
-# restated in its light by `python -m analysis basins-table`.
+# restated in its light by `python -m analysis basins-table`. The speeds are a sweep: the
+# basin_fractions figure follows each attractor's share of the starts from speed to speed
+# (analysis.wing.basins.follow_attractors), with the speeds where one appears or vanishes.
 
 BASIN_FIGURES = [f"results/figures/basins_U{number_text(U)}" for U in BASIN_U] + ["results/figures/basin_fractions"]
 
