@@ -1,6 +1,7 @@
 """Basins of attraction from a basin map (:func:`analysis.wing.basins.read_basin_map`):
-the attractor reached from each initial state at one speed, and per speed the share of the
-initial-state grid each attractor takes."""
+the attractor reached from each initial state at one speed, per speed the share of the
+initial-state grid each attractor takes, and those shares followed over U
+(:func:`analysis.wing.basins.follow_attractors`)."""
 
 from __future__ import annotations
 
@@ -10,7 +11,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import xarray as xr
 
-from ..wing.basins import attractor_fractions
+from ..paper.reproduction import paper_values
+from ..wing.basins import attractor_fractions, follow_attractors
 from .style import DEFAULT_OPTIONS, SPEED, FigureOptions, finite_speed, subplots
 
 if TYPE_CHECKING:
@@ -119,12 +121,19 @@ def basins(basin_map: xr.Dataset, options: BasinOptions) -> Figure:
 
 
 def basin_fractions(basin_map: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS) -> Figure:
-    """Beyond the paper: per speed, the share of the initial-state grid each attractor takes."""
+    """Beyond the paper: per speed, the share of the initial-state grid each attractor takes;
+    with two speeds or more, below it the attractors followed over U (:func:`basin_branches`'
+    panels)."""
     shares = attractor_fractions(basin_map)
     speeds = list(shares)
     labels = sorted({lab for s in shares.values() for lab in s}, key=lambda lab: list(BASIN_COLORS).index(lab)
                     if lab in BASIN_COLORS else len(BASIN_COLORS))
-    fig, ax = subplots(figsize=(7.5, 4.2))
+    if len(speeds) >= 2:
+        fig, (ax, top, branches) = subplots(3, 1, figsize=(8.0, 9.6), gridspec_kw={"height_ratios": [4, 1, 6]})
+        _draw_branches(follow_attractors(basin_map), top, branches, options)
+        top.sharex(branches)
+    else:
+        fig, ax = subplots(figsize=(7.5, 4.2))
     bottom = np.zeros(len(speeds))
     seen: dict = {}
     for lab in labels:
@@ -141,3 +150,58 @@ def basin_fractions(basin_map: xr.Dataset, options: FigureOptions = DEFAULT_OPTI
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
     fig.tight_layout()
     return fig
+
+
+def _paper_speeds() -> list[tuple[float, str]]:
+    """The paper's speeds a basin sweep is read against (m/s): the Hopf, the first doubling,
+    the static state (analysis/paper/paper.yaml)."""
+    paper = paper_values()
+    return [(float(paper["hopf_speed"]), "$U_H$"), (float(paper["period_doubling_speed"]), "period 2"),
+            (float(paper["static_stable_at"]), "static")]
+
+
+def basin_branches(basin_map: xr.Dataset, options: FigureOptions = DEFAULT_OPTIONS) -> Figure:
+    """Beyond the paper: the fraction of starts reaching each attractor, followed over U
+    (:func:`analysis.wing.basins.follow_attractors`), with its binomial 2 s.e.; along the top
+    the attractor most starts reach; the paper's U_H, first doubling and static speed marked.
+    A branch's first and last points are where it appears and vanishes (the dataset's
+    ``event``)."""
+    fig, (top, ax) = subplots(2, 1, figsize=(8.0, 6.2), sharex=True, gridspec_kw={"height_ratios": [1, 6]})
+    _draw_branches(follow_attractors(basin_map), top, ax, options)
+    fig.tight_layout()
+    return fig
+
+
+def _draw_branches(followed: xr.Dataset, top, ax, options: FigureOptions) -> None:
+    """The followed fractions on ``ax`` and the most-reached attractor on ``top``."""
+    U = followed["U"].values
+    seen: dict = {}
+    colors = {}
+    for b in followed["branch"].values:
+        label = str(followed["branch_label"].values[b])
+        colors[b] = _basin_color(label, seen)
+        p = followed["fraction"].isel(branch=b).values
+        se = followed["fraction_se"].isel(branch=b).values
+        present = np.isfinite(p)
+        ax.errorbar(U[present], 100 * p[present], yerr=200 * se[present], fmt="o-", ms=4, capsize=2, lw=1,
+                    color=colors[b], mec="0.2", label=f"{b}: {label}")
+    unsettled = followed["unsettled_fraction"].values
+    if np.any(unsettled > 0):
+        ax.plot(U, 100 * unsettled, "x:", color="0.4", label="not settled / failed")
+    for speed, name in _paper_speeds():
+        for axis in (top, ax):
+            axis.axvline(speed, color="k", ls="--", lw=0.8)
+        top.text(speed, 1.05, f"paper: {name}", fontsize=7, ha="center", va="bottom", transform=top.get_xaxis_transform())
+    step = np.diff(U).min()
+    for u, b in zip(U, followed["leading_branch"].values):
+        if b >= 0:
+            top.bar(u, 1, width=0.9 * step, color=colors[int(b)], edgecolor="0.3", lw=0.4)
+    top.set_yticks([])
+    top.set_ylabel("most\nstarts", fontsize=7)
+    ax.set_xlabel(SPEED)
+    ax.set_ylabel(r"starts reaching the attractor (%), $\pm$ 2 s.e.")
+    ax.set_ylim(-5, 105)
+    ax.grid(alpha=0.3)
+    n = int(followed["n_runs"].max())
+    ax.set_title(f"{options.title('Attractors followed over U')}: {n} starts per speed", fontsize=10)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
