@@ -10,6 +10,7 @@ Commands (``--help`` on each lists its options with units):
 - ``spectrum RUN.nc --out F.nc``                  power spectrum of one run, lines in the attributes
 - ``separation REF.nc TWIN.nc --out D.nc``        twin-run separation d(t) and its fitted exponent
 - ``lyapunov --model lorenz|wing [--spectrum 3]`` Benettin's exponent (or the leading N) of a reference system or wing (JSON)
+- ``lyapunov --system PKG.MODULE:FACTORY --interval T [--param NAME=VALUE] [--spectrum N]``: the same for a user's system
 - ``lifetimes --U 22 --aero strip --out L.nc``    lifetimes of the wing's chaotic transients (analysis.wing.lifetimes)
 - ``figure KIND --out FIG.png ...``               one workflow figure, PNG and PDF (analysis.cli.figures)
 - ``figures --jobs JOBS.json``                    several figures in one process (the workflow's figure groups)
@@ -36,6 +37,7 @@ from solver.cli import output_path, run
 from solver.io import json_safe, provenance, read_run, write_dataset, write_text
 
 from ..dynamics.models import HenonMap, LogisticMap, LorenzFlow, VectorState
+from ..dynamics.systems import build_system, load_factory
 from ..figures.lifetimes import read_survival, survival
 from ..figures.style import check_output, house_style, save_figure
 from ..paper import sensitivity
@@ -58,6 +60,7 @@ from ..wing.chaos import ALIGNMENT as BENETTIN_ALIGNMENT
 from ..wing.chaos import SPECTRUM_PERTURBATION, STRUCTURAL_DIMENSIONS, wing_lyapunov, wing_lyapunov_spectrum
 from ..wing.lifetimes import wing_escape, wing_lifetimes
 from . import continuation, figures, paper, stability
+from .continuation import parse_parameters
 from .stability import wing_parameters
 
 
@@ -175,7 +178,7 @@ def _check_lyapunov_counts(args: argparse.Namespace) -> None:
     for option, value in (("--interval", args.interval), ("--perturbation", args.perturbation)):
         if value is not None and not (math.isfinite(value) and value > 0):
             raise ValueError(f"{option} must be a finite number > 0, got {value}")
-    if args.spectrum is None:
+    if args.spectrum is None or args.system is not None:
         return
     if args.model == "wing" and args.out:
         raise ValueError("--out is for the wing's Benettin exponent; --spectrum writes JSON only")
@@ -187,7 +190,11 @@ def _check_lyapunov_counts(args: argparse.Namespace) -> None:
 
 
 def cmd_lyapunov(args: argparse.Namespace) -> int:
+    if (args.model is None) == (args.system is None):
+        raise ValueError("give one of --model (a built-in system) and --system PKG.MODULE:FACTORY")
     _check_lyapunov_counts(args)
+    if args.system is not None:
+        return _lyapunov_system(args)
     if args.model == "wing":
         return _lyapunov_wing(args)
     if args.U is not None or args.out or args.param or args.transient is not None or args.initial_state:
@@ -212,6 +219,41 @@ def cmd_lyapunov(args: argparse.Namespace) -> int:
         transient=transient,
         n_segments=args.segments)
     print(json.dumps(json_safe({"model": args.model, **estimate.as_dict()}), indent=2))
+    return 0
+
+
+def _lyapunov_system(args: argparse.Namespace) -> int:
+    """Benettin's exponent (or the --spectrum N leading ones) of a user's system: the factory
+    of --system called with the --param NAME=VALUE floats, as the continue command calls it.
+    A user's system has no known time scale, so --interval is required."""
+    if args.U is not None or args.out or args.initial_state:
+        raise ValueError("--U, --out and --initial-state are for --model wing; give a user's system its "
+                         "parameters with --param NAME=VALUE")
+    if args.interval is None:
+        raise ValueError("--system needs --interval: the time (or iterations) between renormalisations, "
+                         "a fraction of the system's shortest oscillation period")
+    transient = 0.0 if args.transient is None else args.transient
+    if not (math.isfinite(transient) and transient >= 0):
+        raise ValueError(f"--transient must be a finite time >= 0, got {transient}")
+    dynamics, state = build_system(load_factory(args.system), parse_parameters(args.param), args.system)
+    n = 2000 if args.n is None else args.n
+    if args.spectrum is not None:
+        dimensions = state.vector().size
+        if not 1 <= args.spectrum <= dimensions:
+            raise ValueError(f"--spectrum must be an integer in [1, {dimensions}] (the dimensions of "
+                             f"{args.system}'s state), got {args.spectrum}")
+        try:
+            result = lyapunov_spectrum(dynamics, state, args.spectrum, renormalisation_interval=args.interval,
+                                       n_renormalisations=n, perturbation=args.perturbation,
+                                       transient=transient, n_segments=args.segments)
+        except ValueError as err:  # the message names the function's arguments: name the options instead
+            message = str(err).replace("renormalisation_interval", "--interval")
+            raise ValueError(message.replace("perturbation", "--perturbation")) from err
+    else:
+        result = benettin_lyapunov(dynamics, state, renormalisation_interval=args.interval, n_renormalisations=n,
+                                   perturbation=1e-8 if args.perturbation is None else args.perturbation,
+                                   transient=transient, n_segments=args.segments)
+    print(json.dumps(json_safe({"system": args.system, **result.as_dict()}), indent=2))
     return 0
 
 
@@ -377,7 +419,10 @@ def _register_chaos_commands(sub: argparse._SubParsersAction, set_help: str) -> 
     p.set_defaults(func=cmd_separation)
 
     p = sub.add_parser("lyapunov", help="Benettin's largest Lyapunov exponent of a reference system or of the wing (JSON)")
-    p.add_argument("--model", choices=sorted(_MODELS) + ["wing"], required=True)
+    p.add_argument("--model", choices=sorted(_MODELS) + ["wing"], default=None, help="a built-in system")
+    p.add_argument("--system", default=None, metavar="PKG.MODULE:FACTORY",
+                   help="a user's system, as for the continue command: FACTORY(dict of --param NAME=VALUE floats) "
+                        "returns (dynamics, initial_state); needs --interval")
     p.add_argument("--n", type=int, default=None, help="renormalisations averaged (default 2000; the wing 150)")
     p.add_argument("--interval", type=float, default=None,
                    help="time (or iterations) between renormalisations (default: 1 Lorenz, 10 Henon, 1 logistic, "
@@ -396,7 +441,8 @@ def _register_chaos_commands(sub: argparse._SubParsersAction, set_help: str) -> 
     p.add_argument("--initial-state", type=float, nargs=4, default=None, metavar=("H", "H_DOT", "ALPHA", "ALPHA_DOT"),
                    help="the wing: initial state in m, m/s, rad, rad/s (default: the config's default)")
     p.add_argument("--param", action="append", metavar="KEY=VALUE",
-                   help="the wing: parameter change (dotted config keys), repeatable")
+                   help="the wing: parameter change (dotted config keys); --system: a named float parameter; "
+                        "repeatable")
     p.add_argument("--out", type=output_path, metavar="LYAPUNOV_U.nc", help="the wing: also write a one-speed netCDF (atomic)")
     p.set_defaults(func=cmd_lyapunov)
 

@@ -137,3 +137,27 @@ def test_the_documented_users_system_runs_and_doubles_at_three(capsys):
     exec(compile(block, "docs/stability.md", "exec"), {"__name__": "docs_snippet"})
     kind, value = capsys.readouterr().out.split("\n")[0].rsplit(" ", 1)
     assert kind == "period doubling" and float(value) == pytest.approx(3.0, abs=1e-8)
+
+
+def test_lyapunov_of_a_users_map_is_ln_two_at_r_four(capsys):
+    """`lyapunov --system`: the logistic map at r = 4 is conjugate to the tent map, whose exponent
+    is ln 2 exactly (Ott, Chaos in Dynamical Systems, 2nd ed., sec. 2.3); Benettin's estimate and
+    the one-exponent spectrum each lie within 4 of their standard errors of it."""
+    for extra in ([], ["--spectrum", "1"]):
+        assert main(["lyapunov", "--system", f"{HERE}:logistic_factory", "--param", "r=4", "--interval", "1",
+                     "--n", "4000", *extra]) == 0
+        result = json.loads(capsys.readouterr().out)
+        value = result["exponent"] if not extra else result["exponents"][0]
+        error = result["standard_error"] if not extra else result["standard_errors"][0]
+        assert 0 < error < 0.1 and abs(value - math.log(2.0)) < 4 * error
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--system", f"{HERE}:logistic_factory", "--param", "r=4"], "--system needs --interval"),
+    (["--system", f"{HERE}:logistic_factory", "--model", "lorenz", "--interval", "1"], "give one of --model"),
+    (["--system", f"{HERE}:logistic_factory", "--interval", "1", "--spectrum", "2"], "--spectrum must be an integer in [1, 1]"),
+    (["--system", f"{HERE}:logistic_factory", "--interval", "1", "--U", "20"], "are for --model wing"),
+])
+def test_lyapunov_of_a_users_system_refuses_bad_input(capsys, argv, message):
+    assert main(["lyapunov", *argv]) == 2
+    assert message in capsys.readouterr().err
