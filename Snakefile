@@ -7,6 +7,7 @@
 #   snakemake --report results/report.html                self-contained report
 #   snakemake --cores 2 basins                            basin maps (not part of all)
 #   snakemake --cores 2 sensitivity                       the readings study (not part of all)
+#   snakemake --cores 2 continuation                      two-parameter bifurcation curves (not part of all)
 #
 # The default profile (profiles/default -> workflow/profiles/default) sets rerun-incomplete,
 # keep-going and quiet shell commands. Stages: workflow/rules/{simulate,analyse,figures,report}.smk;
@@ -42,7 +43,7 @@ rule all:
         "results/config.yaml",
 
 
-localrules: all, basins, sensitivity, effective_config, docs_figures, equilibria, run_config, batch_manifest
+localrules: all, basins, sensitivity, continuation, effective_config, docs_figures, equilibria, run_config, batch_manifest
 
 
 include: "workflow/rules/simulate.smk"
@@ -51,3 +52,4 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/basins.smk"
 include: "workflow/rules/sensitivity.smk"
+include: "workflow/rules/continuation.smk"

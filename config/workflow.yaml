@@ -110,3 +110,22 @@ figures:
   decay_U: 32.0                               # Fig. 11 (a bifurcation point)
   stiffness_history_U: 22.0                   # Fig. 17 (a stiffness speed)
   dpi: 150
+
+# Two-parameter bifurcation curves in (U, p), the `continuation` target only (`snakemake --cores 2
+# continuation`), not part of `all`. Each curve follows a located speed through the parameter's
+# values in order (python -m analysis curve); the strip model's curves cost about a second a point
+# (the doubling about 10 s), the UVLM's minutes. Study and costs: docs/studies/curves.md.
+continuation:
+  models: [strip]
+  kinds: [pitchfork, hopf, restabilisation, doubling]
+  hold_divergence_speed: 19.0     # R1 kept at every point (x_ea recalibrated); null keeps the configured x_ea
+  width: 0.5                      # m/s, half-width of the bracket about the predicted speed
+  tol: 0.01                       # m/s, bracket width of each located speed
+  start:                          # m/s, the first value's speed guess per model and curve (U_s held at 19)
+    strip: {pitchfork: 19.0, hopf: 20.12, restabilisation: 40.54}
+    uvlm: {pitchfork: 19.0, hopf: 20.9, restabilisation: 37.58}
+  parameters:                     # the curves' second parameter -> its values, in order, the first near the default
+    k_alpha2: [250.0, 500.0, 1000.0, 2000.0, 4000.0]
+    rho: [1.225, 1.1, 1.0, 0.9, 0.8, 0.7, 0.6125]
+    x_alpha: [0.331, 0.3, 0.25, 0.2, 0.15, 0.1]
+    m_total: [12.387, 10.0, 8.0, 6.0, 4.0, 2.049]

@@ -33,7 +33,7 @@ from typing import TYPE_CHECKING, Any
 from solver.cli import output_path
 from solver.io import existing_file, read_run
 
-from ..figures import basins, bifurcation, chaos, histories, lifetimes, stiffness, uvlm
+from ..figures import basins, bifurcation, chaos, curves, histories, lifetimes, stiffness, uvlm
 from ..figures.style import FigureOptions, check_output, house_style, save_figure
 from ..paper.evidence import (
     read_equilibria,
@@ -85,6 +85,7 @@ OPTIONS = (
            "python -m analysis lifetimes-table output: each speed's kind (orbit diagram, lyapunov)"),
     Option("period_doubling", "paths", "PD.json",
            "period-doubling speeds (python -m analysis floquet --system wing --pd) to mark"),
+    Option("curves", "paths", "CURVE.nc", "python -m analysis curve outputs of one parameter (curves)"),
     Option("U", "speed", "U", "the speed in m/s (basins)"),
     Option("U_range", "speed_range", ("LOW", "HIGH"), "speed range in m/s (Fig. 8)"),
     Option("label", "text", "LABEL", "title prefix (default the paper's figure number)"),
@@ -181,6 +182,8 @@ FIGURE_KINDS: dict[str, Callable[[argparse.Namespace, AnalysisSettings], Figure]
         read_basin_map(_need(a.basins, "--basins BASINS.nc", "basin_fractions")), _label(a)),
     "lifetimes": lambda a, s: lifetimes.survival(
         lifetimes.read_survival(_need(a.lifetimes, "--lifetimes LIFETIMES.nc", "lifetimes")), _label(a)),
+    "curves": lambda a, s: curves.curves(curves.read_curves(_need(a.curves, "--curves CURVE.nc ...", "curves")),
+                                         _label(a)),
 }
 
 

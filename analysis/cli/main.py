@@ -57,7 +57,7 @@ from ..wing.basins import IC_AXES, basin_map, read_basin_map
 from ..wing.chaos import ALIGNMENT as BENETTIN_ALIGNMENT
 from ..wing.chaos import wing_lyapunov
 from ..wing.lifetimes import wing_escape, wing_lifetimes
-from . import figures, paper, stability
+from . import curves, figures, paper, stability
 from .stability import wing_parameters
 
 
@@ -299,6 +299,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     # Equilibria, stability and periodic orbits: equilibria, stability, floquet.
     stability.register(sub)
+    curves.register(sub)  # two-parameter curves: curve, curve-points
 
     # The readings study: sensitivity-reading, sensitivity.
     sensitivity.register(sub)

@@ -678,6 +678,93 @@ properties:
           reading's own full run (e.g. {calibrated: ../calibrated/results/reproduction.csv}),
           each adding its time-marching and stability columns to results/reproduction.md while
           this run's CSV stays its own. Empty: this run only.
+  # -------------------------------------------------------------- continuation
+  continuation:
+    type: object
+    additionalProperties: false
+    description: >-
+      Two-parameter bifurcation curves in the plane (U, p), the `continuation` target only
+      (`snakemake --cores 2 continuation`), not part of `all`: for every parameter, model and
+      kind, one job (`python -m analysis curve`) writes
+      results/analysis/curves/PARAMETER/KIND-MODEL.nc; then one figure per parameter
+      (results/figures/curves-PARAMETER.png) and the codim-2 points with the paper's speeds'
+      crossings (results/analysis/curves/points.json). Study and costs: docs/studies/curves.md.
+    properties:
+      models:
+        type: array
+        minItems: 1
+        items: {enum: [strip, uvlm]}
+        default: [strip]
+        units: "1"
+        description: Aerodynamic models the curves are computed for.
+      kinds:
+        type: array
+        minItems: 1
+        items: {enum: [pitchfork, hopf, restabilisation, doubling]}
+        default: [pitchfork, hopf, restabilisation, doubling]
+        units: "1"
+        description: >-
+          Curves computed: the pitchfork (a real eigenvalue of the trivial branch through 0),
+          the Hopf of the static branches, their restabilisation, and the small LCO's first
+          period doubling (which needs the Hopf curve and is computed with it).
+      hold_divergence_speed:
+        oneOf:
+          - {$ref: "#/$defs/speed"}
+          - {type: "null"}
+        default: 19.0
+        units: m s-1
+        description: >-
+          Static divergence speed kept at every point by recalibrating x_ea (the readings
+          study's rule: R1 holds and the curve shows what comes after it); null keeps the
+          configured x_ea.
+      width:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10
+        default: 0.5
+        units: m s-1
+        description: Half-width of the bracket about each point's predicted speed.
+      tol:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.01
+        units: m s-1
+        description: Bracket width to which each point's speed is located.
+      start:
+        type: object
+        additionalProperties: false
+        default:
+          strip: {pitchfork: 19.0, hopf: 20.12, restabilisation: 40.54}
+          uvlm: {pitchfork: 19.0, hopf: 20.9, restabilisation: 37.58}
+        units: m s-1
+        description: >-
+          Speed guess of each curve's first point, per model: the located speed lies within
+          9 x width of it (the widest bracket tried).
+        properties:
+          strip: {$ref: "#/$defs/curve_start"}
+          uvlm: {$ref: "#/$defs/curve_start"}
+      parameters:
+        type: object
+        minProperties: 1
+        propertyNames:
+          enum: [rho, chord, span, x_alpha, m_wing, m_total, I_alpha, c_h, c_alpha, k_h0, k_h1, k_h2, k_h3, k_h4,
+                 k_alpha0, k_alpha1, k_alpha2, k_alpha3, k_alpha4]
+        additionalProperties:
+          type: array
+          minItems: 2
+          items: {type: number}
+        default:
+          k_alpha2: [250.0, 500.0, 1000.0, 2000.0, 4000.0]
+          rho: [1.225, 1.1, 1.0, 0.9, 0.8, 0.7, 0.6125]
+          x_alpha: [0.331, 0.3, 0.25, 0.2, 0.15, 0.1]
+          m_total: [12.387, 10.0, 8.0, 6.0, 4.0, 2.049]
+        units: "1"
+        description: >-
+          The curves' second parameter (a numeric top-level key of the run configuration, in
+          its own unit) -> its values, in increasing or decreasing order, the first near where
+          `start` holds; each value must lie in the key's valid range (checked by the job before
+          any work).
   # -------------------------------------------------------------- figures
   figures:
     type: object
@@ -745,6 +832,15 @@ $defs:
           start: {$ref: "#/$defs/speed"}
           stop: {$ref: "#/$defs/speed"}
           step: {type: number, exclusiveMinimum: 0, maximum: 100, units: m s-1}
+  curve_start:
+    type: object
+    additionalProperties: false
+    required: [pitchfork, hopf, restabilisation]
+    units: m s-1
+    properties:
+      pitchfork: {$ref: "#/$defs/speed"}
+      hopf: {$ref: "#/$defs/speed"}
+      restabilisation: {$ref: "#/$defs/speed"}
   amplitude_list:
     type: array
     minItems: 1

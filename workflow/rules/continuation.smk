@@ -1,0 +1,108 @@
+# Two-parameter bifurcation curves: `snakemake --cores 2 continuation`. Not part of `all`.
+#
+# For every parameter, model and kind of the config's `continuation` section, one job
+# (`python -m analysis curve`) follows the located speed through the parameter's values
+# (analysis.wing.curves); the period doubling starts from the Hopf curve of the same wing.
+# Then one figure per parameter with the paper's speeds marked, and the codim-2 points with
+# where each curve passes the paper's speed (`python -m analysis curve-points`).
+
+CONTINUATION = WF["continuation"]
+CURVE_FILES = [f"results/analysis/curves/{parameter}/{kind}-{aero}.nc" for parameter in CONTINUATION["parameters"]
+               for aero in CONTINUATION["models"] for kind in CONTINUATION["kinds"]]
+CURVE_FIGURES = [f"results/figures/curves-{parameter}.png" for parameter in CONTINUATION["parameters"]]
+CURVE_POINTS = "results/analysis/curves/points.json"
+
+
+def curve_options(wildcards, kind: str) -> str:
+    """The `curve` command's options for one (parameter, model, kind) job, from the config."""
+    values = CONTINUATION["parameters"][wildcards.parameter]
+    options = ["--values", *(repr(float(v)) for v in values), "--width", repr(float(CONTINUATION["width"])),
+               "--tol", repr(float(CONTINUATION["tol"]))]
+    if CONTINUATION["hold_divergence_speed"] is not None:
+        options += ["--hold-divergence-speed", repr(float(CONTINUATION["hold_divergence_speed"]))]
+    if kind != "doubling":
+        options += ["--start", repr(float(CONTINUATION["start"][wildcards.aero][kind]))]
+    return shlex.join(options)
+
+
+rule continuation:
+    """Every curve, its figure per parameter, and the codim-2 points."""
+    input:
+        CURVE_FILES,
+        CURVE_FIGURES,
+        CURVE_POINTS,
+
+
+rule curve:
+    """One curve in (U, parameter): the pitchfork, Hopf or restabilisation speed located at each value."""
+    input:
+        sources=SOLVER_SOURCES + ANALYSIS_SOURCES,
+    output:
+        "results/analysis/curves/{parameter}/{kind}-{aero}.nc",
+    wildcard_constraints:
+        aero="uvlm|strip",
+        kind="pitchfork|hopf|restabilisation",
+    params:
+        options=lambda wc: curve_options(wc, wc.kind),
+    log:
+        "results/logs/curves/{parameter}/{kind}-{aero}.log",
+    benchmark:
+        "results/benchmarks/curves/{parameter}/{kind}-{aero}.tsv"
+    conda:
+        ENVIRONMENT
+    shell:
+        "python -m analysis curve --kind {wildcards.kind} --parameter {wildcards.parameter} --aero {wildcards.aero}"
+        " {params.options} --out {output} > {log} 2>&1"
+
+
+rule curve_doubling:
+    """The small LCO's first period doubling in (U, parameter), each value's orbit continued from the last."""
+    input:
+        hopf="results/analysis/curves/{parameter}/hopf-{aero}.nc",
+        sources=SOLVER_SOURCES + ANALYSIS_SOURCES,
+    output:
+        "results/analysis/curves/{parameter}/doubling-{aero}.nc",
+    wildcard_constraints:
+        aero="uvlm|strip",
+    params:
+        options=lambda wc: curve_options(wc, "doubling"),
+    log:
+        "results/logs/curves/{parameter}/doubling-{aero}.log",
+    benchmark:
+        "results/benchmarks/curves/{parameter}/doubling-{aero}.tsv"
+    conda:
+        ENVIRONMENT
+    shell:
+        "python -m analysis curve --kind doubling --parameter {wildcards.parameter} --aero {wildcards.aero}"
+        " --hopf {input.hopf} {params.options} --out {output} > {log} 2>&1"
+
+
+rule curve_figure:
+    """The curves of one parameter in (U, parameter), both models, the paper's speeds marked."""
+    input:
+        curves=lambda wc: [f for f in CURVE_FILES if f.startswith(f"results/analysis/curves/{wc.parameter}/")],
+        sources=ANALYSIS_SOURCES,
+    output:
+        png="results/figures/curves-{parameter}.png",
+        pdf="results/figures/curves-{parameter}.pdf",
+    log:
+        "results/logs/curves/{parameter}/figure.log",
+    conda:
+        ENVIRONMENT
+    shell:
+        "python -m analysis figure curves --curves {input.curves} --out {output.png} > {log} 2>&1"
+
+
+rule curve_points:
+    """Codim-2 points bracketed on the curves, and where each curve passes the paper's speed."""
+    input:
+        curves=CURVE_FILES,
+        sources=ANALYSIS_SOURCES,
+    output:
+        CURVE_POINTS,
+    log:
+        "results/logs/curves/points.log",
+    conda:
+        ENVIRONMENT
+    shell:
+        "python -m analysis curve-points --curves {input.curves} --json {output} > {log} 2>&1"
