@@ -423,7 +423,7 @@ def codim_two_points(curves: dict[str, xr.Dataset], *, tol: float = 0.01) -> lis
     if hopf is not None and hopf.sizes.get("point", 0):
         name = hopf.attrs["parameter"]
         gap = hopf["U"].values - hopf["pitchfork_speed"].values
-        for i in np.flatnonzero(gap < tol):
+        for i in np.flatnonzero(np.abs(gap) < tol):
             found.append({"kind": "fold_hopf", "curve": "hopf", "parameter": name, "p_low": float(hopf[name][i]),
                           "p_high": float(hopf[name][i]), "U": float(hopf["U"][i])})
         restab = curves.get("restabilisation")

@@ -13,16 +13,19 @@ CURVE_FIGURES = [f"results/figures/curves-{parameter}.png" for parameter in CONT
 CURVE_POINTS = "results/analysis/curves/points.json"
 
 
-def curve_options(wildcards, kind: str) -> str:
-    """The `curve` command's options for one (parameter, model, kind) job, from the config."""
-    values = CONTINUATION["parameters"][wildcards.parameter]
-    options = ["--values", *(repr(float(v)) for v in values), "--width", repr(float(CONTINUATION["width"])),
-               "--tol", repr(float(CONTINUATION["tol"]))]
-    if CONTINUATION["hold_divergence_speed"] is not None:
-        options += ["--hold-divergence-speed", repr(float(CONTINUATION["hold_divergence_speed"]))]
-    if kind != "doubling":
-        options += ["--start", repr(float(CONTINUATION["start"][wildcards.aero][kind]))]
-    return shlex.join(options)
+HOLD_DIVERGENCE = CONTINUATION["hold_divergence_speed"]
+#: The `curve` command's options of each (parameter, model, kind) job, from the config; every
+#: kind has them, since a doubling needs the Hopf curve whether `kinds` lists it or not.
+CURVE_OPTIONS = {
+    (parameter, aero, kind): shlex.join([
+        "--values", *(repr(float(v)) for v in values),
+        "--width", repr(float(CONTINUATION["width"])), "--tol", repr(float(CONTINUATION["tol"])),
+        *([] if HOLD_DIVERGENCE is None else ["--hold-divergence-speed", repr(float(HOLD_DIVERGENCE))]),
+        *([] if kind == "doubling" else ["--start", repr(float(CONTINUATION["start"][aero][kind]))])])
+    for parameter, values in CONTINUATION["parameters"].items()
+    for aero in CONTINUATION["models"]
+    for kind in ("pitchfork", "hopf", "restabilisation", "doubling")
+}
 
 
 rule continuation:
@@ -43,7 +46,7 @@ rule curve:
         aero="uvlm|strip",
         kind="pitchfork|hopf|restabilisation",
     params:
-        options=lambda wc: curve_options(wc, wc.kind),
+        options=lambda wc: CURVE_OPTIONS[(wc.parameter, wc.aero, wc.kind)],
     log:
         "results/logs/curves/{parameter}/{kind}-{aero}.log",
     benchmark:
@@ -65,7 +68,7 @@ rule curve_doubling:
     wildcard_constraints:
         aero="uvlm|strip",
     params:
-        options=lambda wc: curve_options(wc, "doubling"),
+        options=lambda wc: CURVE_OPTIONS[(wc.parameter, wc.aero, "doubling")],
     log:
         "results/logs/curves/{parameter}/doubling-{aero}.log",
     benchmark:
