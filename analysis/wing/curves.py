@@ -140,23 +140,40 @@ def _predicted(points: list[_Point], p: float, fallback: float, guide: Callable[
     return guide(p) + db + (db - da) / (b.p - a.p) * (p - b.p)
 
 
+@dataclass
+class _Followed:
+    """What :func:`_follow` returns: the points, the status (:data:`CURVE_STATUS`) and its
+    reason, the leading values where the bifurcation was not found (``skipped``: value ->
+    why), and the CPU time of every location tried (s), failed ones included."""
+
+    points: list[_Point]
+    status: str
+    reason: str
+    skipped: dict[float, str]
+    cpu: float
+
+
 def _follow(values: list[float], locate: Callable[[float, float, float], _Point], *, start: float, width: float,
-            max_halvings: int, log, guide: Callable[[float], float] = lambda p: 0.0) -> tuple[list[_Point], str, str]:
+            max_halvings: int, log, guide: Callable[[float], float] = lambda p: 0.0,
+            first_widenings: Sequence[float] = WIDENINGS) -> _Followed:
     """Natural-parameter continuation of a located speed through ``values``: at each ``p``,
     ``locate(p, low, high)`` in the bracket of half-width ``width`` (then the
     :data:`WIDENINGS`) about the secant predictor (:func:`_predicted`, beside ``guide``);
     where all fail, the step in ``p`` is halved (up to ``max_halvings`` times) before the
-    curve is declared lost. Returns the points, the status and its reason."""
+    curve is declared lost. Until a first point is found, a value where the location fails
+    (with ``first_widenings``) is skipped: the curve starts where the bifurcation exists."""
     points: list[_Point] = []
+    skipped: dict[float, str] = {}
     pending = list(values)
     depth = 0
+    clock = time.process_time()
     while pending:
         p = pending[0]
         U_guess = _predicted(points, p, start, guide)
         # the last correction of the predictor says how good it is: the bracket follows it
         half = width if len(points) < 3 else max(width / 4, min(width, 4 * abs(points[-1].extra["correction"])))
         errors = []
-        for factor in WIDENINGS:
+        for factor in (WIDENINGS if points else first_widenings):
             w = half * factor
             try:
                 point = locate(p, U_guess - w, U_guess + w)
@@ -164,14 +181,20 @@ def _follow(values: list[float], locate: Callable[[float, float, float], _Point]
             except (ValueError, RuntimeError) as exc:  # no crossing in the bracket, or no equilibrium/orbit
                 errors.append(f"[{U_guess - w:.4g}, {U_guess + w:.4g}] m/s: {exc}")
         else:
-            if points and depth < max_halvings:
+            if not points:
+                skipped[p] = errors[-1]
+                pending.pop(0)
+                if log:
+                    log(f"curve: none at p = {p:g} ({errors[-1][:200]}); trying the next value")
+                continue
+            if depth < max_halvings:
                 depth += 1
                 pending.insert(0, 0.5 * (points[-1].p + p))
                 if log:
                     log(f"curve: no point at p = {p:g}; halving the step to p = {pending[0]:g}")
                 continue
             reason = f"no crossing located at p = {p:g} (predicted U = {U_guess:.4g} m/s): " + "; ".join(errors)
-            return points, "lost", reason
+            return _Followed(points, "lost", reason, skipped, time.process_time() - clock)
         point.extra["correction"] = point.U - U_guess
         points.append(point)
         pending.pop(0)
@@ -179,7 +202,12 @@ def _follow(values: list[float], locate: Callable[[float, float, float], _Point]
         if log:
             log(f"curve: p = {p:g}, U = {point.U:.5g} m/s (predicted {U_guess:.5g}), {point.evaluations} "
                 f"evaluations, {point.cpu:.1f} CPU s")
-    return points, "complete", f"every requested value reached ({len(values)} of {len(values)})"
+    cpu = time.process_time() - clock
+    if not points:
+        return _Followed(points, "lost", f"no value of {len(values)} has the bifurcation", skipped, cpu)
+    reached = len(values) - len(skipped)
+    return _Followed(points, "complete", f"every value from the first with the bifurcation reached ({reached} of "
+                                         f"{len(values)})", skipped, cpu)
 
 
 def _strip_lyapunov(params: Parameters, U: float, x: np.ndarray) -> float:
@@ -244,8 +272,8 @@ def equilibrium_curve(wing_at: Callable[[float], Parameters], name: str, values:
         point.cpu = time.process_time() - clock
         return point
 
-    points, status, reason = _follow(values, locate, start=start, width=width, max_halvings=max_halvings, log=log)
-    return _curve_dataset(points, name, kind, aero, status, reason, wing_at(values[0]), tol=tol,
+    followed = _follow(values, locate, start=start, width=width, max_halvings=max_halvings, log=log)
+    return _curve_dataset(followed, name, kind, aero, wing_at(values[0]), tol=tol,
                           method=(f"{eigen_kind} eigenvalue of the {branch} branch's one-step map through the unit "
                                   f"circle (direction {direction:+d}), located at each {name} by Brent's method "
                                   f"(analysis.wing.stability.wing_crossing)"))
@@ -331,9 +359,10 @@ def doubling_curve(wing_at: Callable[[float], Parameters], name: str, values: Se
         return float(np.interp(p, hopf_p[order], hopf_U[order]))
 
     # the doubling follows the Hopf at a distance that changes slowly: the predictor extrapolates it
-    points, status, reason = _follow(values, locate, start=hopf_speed(values[0]) + offset + width, width=width,
-                                     max_halvings=max_halvings, log=log, guide=hopf_speed)
-    return _curve_dataset(points, name, "doubling", aero, status, reason, wing_at(values[0]), tol=tol,
+    # the first point's location scans to U_H + reach whatever its bracket: one try is enough
+    followed = _follow(values, locate, start=hopf_speed(values[0]) + offset + width, width=width,
+                       max_halvings=max_halvings, log=log, guide=hopf_speed, first_widenings=(1.0,))
+    return _curve_dataset(followed, name, "doubling", aero, wing_at(values[0]), tol=tol,
                           method=(f"Floquet multiplier of the small LCO through -1, located at each {name} by "
                                   f"natural-parameter continuation in U from the previous {name}'s orbit "
                                   f"(analysis.wing.orbits.locate_wing_period_doubling)"))
@@ -345,15 +374,18 @@ def _parameter_attrs(name: str) -> dict[str, str]:
     return {"units": str(node.get("units", "1")), "long_name": description}
 
 
-def _curve_dataset(points: list[_Point], name: str, kind: str, aero: str, status: str, reason: str,
-                   params: Parameters, *, tol: float, method: str) -> xr.Dataset:
+def _curve_dataset(followed: _Followed, name: str, kind: str, aero: str, params: Parameters, *, tol: float,
+                   method: str) -> xr.Dataset:
     """The curve as a dataset: dimension ``point``; coordinates ``U`` (m s-1) and ``name``
     (the parameter, its unit from the config schema); variables ``U_low``/``U_high`` (the
     located bracket), ``frequency`` (Hz; the pair's for a Hopf, the orbit's 1/T for a
     doubling), ``multiplier`` (the doubling's most negative Floquet multiplier),
     ``lyapunov_coefficient`` (strip Hopf points), ``pitchfork_speed`` (the steady
     pitchfork U_D at that p, equilibrium curves), ``cpu_time`` (s per point); attributes
-    ``status`` (:data:`CURVE_STATUS`), ``status_reason``, ``last_point``."""
+    ``status`` (:data:`CURVE_STATUS`), ``status_reason``, ``last_point``, ``skipped_values``
+    (the leading values without the bifurcation, and why), ``total_cpu_time`` (every
+    location tried)."""
+    points = followed.points
     p = np.array([q.p for q in points])
     variables = {
         "U_low": (("point",), np.array([q.low for q in points]),
@@ -386,9 +418,10 @@ def _curve_dataset(points: list[_Point], name: str, kind: str, aero: str, status
     attrs = provenance(parameters={"aero": aero, **params.to_mapping()})
     attrs.update(title=f"Two-parameter curve of the wing's {kind} in (U, {name})", curve=kind, parameter=name,
                  aero_model=aero, method=method, speed_tolerance=tol, speed_tolerance_units="m s-1",
-                 status=status, status_reason=reason,
+                 status=followed.status, status_reason=followed.reason,
                  last_point=(f"{name} = {last.p:.6g}, U = {last.U:.6g} m/s" if last else "none"),
-                 total_cpu_time=float(sum(q.cpu for q in points)), total_cpu_time_units="s")
+                 skipped_values="; ".join(f"{name} = {p:g}: {why}" for p, why in followed.skipped.items()) or "none",
+                 total_cpu_time=followed.cpu, total_cpu_time_units="s")
     ds.attrs.update(attrs)
     return ds
 
