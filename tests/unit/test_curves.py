@@ -33,7 +33,11 @@ def test_the_strip_hopf_does_not_move_with_the_cubic_pitch_stiffness():
                            start=18.15, tol=TOL)
     assert ds.attrs["status"] == "complete"
     assert float(np.ptp(ds["U"].values)) <= TOL
-    assert np.all(ds["lyapunov_coefficient"].values < 0)  # supercritical, as docs/stability.md finds at 500
+    # l1 in fixed scaled coordinates grows as k_alpha2 (the orbit's amplitude as k_alpha2^-1/2):
+    # 4x per step of 4x, to the finite differences' O(step^2) and the located speed's TOL
+    l1 = ds["lyapunov_coefficient"].values
+    assert np.all(l1 < 0)  # supercritical, as docs/stability.md finds at 500
+    np.testing.assert_allclose(l1[1:] / l1[:-1], 4.0, rtol=0.02)
 
 
 def test_the_strip_pitchfork_follows_the_dynamic_pressure():
