@@ -2,7 +2,8 @@
 
 - ``curve --kind hopf --parameter rho --values 1.225 1.1 1.0 --start 18.15 --aero strip
   --out results/analysis/curves/rho/hopf-strip.nc``: the curve of ``--kind`` (``pitchfork``,
-  ``hopf``, ``restabilisation``, ``doubling``) in the plane (U, ``--parameter``) through
+  ``hopf``, ``restabilisation``, ``doubling``, ``fold``: the large LCO's) in the plane (U,
+  ``--parameter``) through
   ``--values`` (:mod:`analysis.wing.curves`); ``doubling`` needs the Hopf curve
   (``--hopf HOPF.nc``) of the same wing and model. ``--hold-divergence-speed 19`` recalibrates
   the elastic axis at each value so that the static divergence stays there (the readings
@@ -26,11 +27,19 @@ from solver.io import write_dataset
 
 from ..paper.reproduction import paper_values
 from ..paper.sensitivity import calibrate_elastic_axis
-from ..wing.curves import CURVE_KINDS, codim_two_points, doubling_curve, equilibrium_curve, speed_crossings
+from ..wing.curves import (
+    CURVE_KINDS,
+    codim_two_points,
+    doubling_curve,
+    equilibrium_curve,
+    fold_curve,
+    speed_crossings,
+)
 from .stability import _emit, _log, wing_parameters
 
-#: The paper's speed (a key of ``paper.yaml``) that each curve is compared with, and what it
-#: means there: where the curve passes it, the wing shows that number of the paper.
+#: The paper's speed (a key of ``paper.yaml``) that each curve is compared with: where the curve
+#: passes it, the wing shows that number of the paper (the paper gives no speed for the large
+#: LCO's fold).
 PAPER_SPEEDS = {"hopf": "hopf_speed", "doubling": "period_doubling_speed", "restabilisation": "static_stable_at",
                 "pitchfork": "divergence_speed"}
 
@@ -68,6 +77,9 @@ def cmd_curve(args: argparse.Namespace) -> int:
                              f"{hopf.attrs.get('curve')!r}, parameter {hopf.attrs.get('parameter')!r})")
         ds = doubling_curve(wing_at, args.parameter, args.values, aero=args.aero, hopf=hopf, width=args.width,
                             tol=args.tol, log=_log)
+    elif args.kind == "fold":
+        ds = fold_curve(wing_at, args.parameter, args.values, aero=args.aero, start=args.start, width=args.width,
+                        log=_log)
     else:
         ds = equilibrium_curve(wing_at, args.parameter, args.values, args.kind, aero=args.aero, start=args.start,
                                width=args.width, tol=args.tol, log=_log)
@@ -90,6 +102,8 @@ def curve_points(curves: list[xr.Dataset], tol: float = 0.01) -> dict:
     for ds in curves:
         key = (ds.attrs["parameter"], ds.attrs["aero_model"])
         groups.setdefault(key, {})[ds.attrs["curve"]] = ds
+        if ds.attrs["curve"] not in PAPER_SPEEDS:
+            continue
         speed = float(paper[PAPER_SPEEDS[ds.attrs["curve"]]])
         crossings.append({"parameter": key[0], "aero": key[1], "curve": ds.attrs["curve"], "paper_speed": speed,
                           "values": speed_crossings(ds, speed), "status": ds.attrs["status"],

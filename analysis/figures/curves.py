@@ -22,6 +22,7 @@ CURVE_STYLE = {
     "hopf": ("tab:red", "Hopf U_H of the static branches"),
     "restabilisation": ("tab:green", "static branches stable again"),
     "doubling": ("tab:purple", "first period doubling of the small LCO"),
+    "fold": ("tab:orange", "fold of the large LCO (its lowest speed)"),
 }
 #: Line and marker of each model: the strip model's curves are dense, the UVLM's a few points.
 MODEL_STYLE = {"strip": {"linestyle": "-", "marker": ".", "ms": 3}, "uvlm": {"linestyle": "--", "marker": "o", "ms": 5}}

@@ -16,7 +16,10 @@ Curves (:data:`CURVE_KINDS`):
 - ``pitchfork``: a real eigenvalue of the trivial branch through 0 (static divergence);
 - ``hopf``: the static branches lose stability through a complex pair;
 - ``restabilisation``: they regain it (a second Hopf, the pair back inside);
-- ``doubling``: the small LCO born at the Hopf has a Floquet multiplier through -1.
+- ``doubling``: the small LCO born at the Hopf has a Floquet multiplier through -1;
+- ``fold``: the large symmetric LCO's fold of cycles (its lowest speed), located on the
+  branch that pseudo-arclength continuation follows down in U
+  (:func:`analysis.wing.orbits.wing_orbit_branch`).
 
 Codimension-2 points are read off the curves (:func:`codim_two_points`): a Bautin point
 where the first Lyapunov coefficient of a Hopf point changes sign (strip model only: the
@@ -42,7 +45,7 @@ from solver.parameters import config_schema
 from ..stability.linear import first_lyapunov_coefficient
 from ..stability.periodic import most_negative_multiplier
 from .equilibria import wing_branches
-from .orbits import WING_PD_ORBIT_TOL, continue_wing_orbit, locate_wing_period_doubling, wing_orbit
+from .orbits import WING_PD_ORBIT_TOL, continue_wing_orbit, locate_wing_period_doubling, wing_orbit, wing_orbit_branch
 from .stability import wing_crossing
 
 __all__ = [
@@ -52,6 +55,7 @@ __all__ = [
     "curve_parameter",
     "equilibrium_curve",
     "doubling_curve",
+    "fold_curve",
     "codim_two_points",
     "speed_crossings",
 ]
@@ -63,7 +67,7 @@ EQUILIBRIUM_CURVES = {
     "hopf": ("upper", "complex", 1),
     "restabilisation": ("upper", "complex", -1),
 }
-CURVE_KINDS = (*EQUILIBRIUM_CURVES, "doubling")
+CURVE_KINDS = (*EQUILIBRIUM_CURVES, "doubling", "fold")
 
 #: Why a curve ended (attribute ``status``): every requested ``p`` reached, or the
 #: location failed at a ``p`` after the bracket widenings and step halvings.
@@ -368,6 +372,49 @@ def doubling_curve(wing_at: Callable[[float], Parameters], name: str, values: Se
                                   f"(analysis.wing.orbits.locate_wing_period_doubling)"))
 
 
+#: Initial pitch (rad) of the march onto the large symmetric LCO: its own amplitude at 10-30 m/s
+#: (0.17-0.34 rad in the default UVLM wing, docs/fidelity.md), so that the march lands on it
+#: and not on the small LCO or a static branch.
+LARGE_LCO_PITCH = 0.3
+
+
+def fold_curve(wing_at: Callable[[float], Parameters], name: str, values: Sequence[float], *, aero: str = "strip",
+               start: float, width: float = 0.5, above: float = 2.0, max_halvings: int = 2,
+               log: Callable[[str], None] | None = None) -> xr.Dataset:
+    """The large symmetric LCO's fold of cycles in the plane (U, ``name``) through ``values``.
+
+    At each ``p`` the large LCO is marched to at ``above`` m/s over the bracket's top (from
+    a pitch of :data:`LARGE_LCO_PITCH` rad, at rest) and its branch followed down in U by
+    pseudo-arclength continuation (:func:`wing_orbit_branch`) to the bracket's bottom; the
+    first fold located on it is the point (its speed, period and the multiplier that marks
+    it, near +1). ``start`` (m/s) is the first value's fold guess."""
+    name, values = curve_parameter(name, values)
+    for label, value in (("start", start), ("width", width), ("above", above)):
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{label} must be a finite speed > 0 m/s; got {value!r}")
+
+    def locate(p: float, low: float, high: float) -> _Point:
+        clock = time.process_time()
+        params = wing_at(p)
+        U0 = high + above
+        branch = wing_orbit_branch(params, U0, aero=aero, U_min=max(0.5, low), U_max=U0 + 0.5, direction=-1,
+                                   initial_state=(0.0, 0.0, LARGE_LCO_PITCH, 0.0), log=log)
+        folds = [q for q in branch.special_points if q.kind == "fold"]
+        if not folds:
+            raise ValueError(f"no fold on the large LCO's branch from {U0:.4g} m/s down to {max(0.5, low):.4g} m/s "
+                             f"({branch.status}: {branch.reason})")
+        fold = folds[0]
+        return _Point(p=p, U=float(fold.parameter), low=float(fold.parameter), high=float(fold.parameter),
+                      frequency=1.0 / float(fold.period), multiplier=float(np.real(fold.multiplier)),
+                      evaluations=int(branch.evaluations), cpu=time.process_time() - clock)
+
+    followed = _follow(values, locate, start=start, width=width, max_halvings=max_halvings, log=log)
+    return _curve_dataset(followed, name, "fold", aero, wing_at(values[0]), tol=math.nan,
+                          method=(f"first fold of cycles on the large LCO's branch, followed down in U by "
+                                  f"pseudo-arclength continuation at each {name} "
+                                  f"(analysis.wing.orbits.wing_orbit_branch); located by its test function"))
+
+
 def _parameter_attrs(name: str) -> dict[str, str]:
     node = config_schema()["properties"][name]
     description = str(node.get("description", name)).split(". ")[0].rstrip(".")
@@ -396,8 +443,8 @@ def _curve_dataset(followed: _Followed, name: str, kind: str, aero: str, params:
                       {"units": "Hz", "long_name": "frequency of the critical pair (Hopf) or of the orbit, 1/T "
                                                    "(period doubling)"}),
         "multiplier": (("point",), np.array([q.multiplier for q in points]),
-                       {"units": "1", "long_name": "most negative Floquet multiplier of the orbit nearest the "
-                                                   "located doubling"}),
+                       {"units": "1", "long_name": "Floquet multiplier that marks the bifurcation (doubling: the "
+                                                   "most negative, of the orbit nearest it; fold: the one near +1)"}),
         "lyapunov_coefficient": (("point",), np.array([q.lyapunov for q in points]),
                                  {"units": "1", "long_name": "first Lyapunov coefficient of the Hopf in scaled "
                                                              "coordinates (sign: < 0 supercritical, > 0 "
