@@ -379,7 +379,7 @@ LARGE_LCO_PITCH = 0.3
 
 
 def fold_curve(wing_at: Callable[[float], Parameters], name: str, values: Sequence[float], *, aero: str = "strip",
-               start: float, width: float = 0.5, above: float = 2.0, max_halvings: int = 2,
+               start: float, width: float = 0.5, above: float = 0.75, max_halvings: int = 2,
                log: Callable[[str], None] | None = None) -> xr.Dataset:
     """The large symmetric LCO's fold of cycles in the plane (U, ``name``) through ``values``.
 
@@ -387,7 +387,10 @@ def fold_curve(wing_at: Callable[[float], Parameters], name: str, values: Sequen
     a pitch of :data:`LARGE_LCO_PITCH` rad, at rest) and its branch followed down in U by
     pseudo-arclength continuation (:func:`wing_orbit_branch`) to the bracket's bottom; the
     first fold located on it is the point (its speed, period and the multiplier that marks
-    it, near +1). ``start`` (m/s) is the first value's fold guess."""
+    it, near +1). Past the fold the branch comes back up as the unstable cycle and stops a
+    quarter m/s above the start: the continuation has no stop at its first fold, so a start
+    close above the bracket keeps that return short. ``start`` (m/s) is the first value's
+    fold guess."""
     name, values = curve_parameter(name, values)
     for label, value in (("start", start), ("width", width), ("above", above)):
         if not (math.isfinite(value) and value > 0):
@@ -397,7 +400,7 @@ def fold_curve(wing_at: Callable[[float], Parameters], name: str, values: Sequen
         clock = time.process_time()
         params = wing_at(p)
         U0 = high + above
-        branch = wing_orbit_branch(params, U0, aero=aero, U_min=max(0.5, low), U_max=U0 + 0.5, direction=-1,
+        branch = wing_orbit_branch(params, U0, aero=aero, U_min=max(0.5, low), U_max=U0 + 0.25, direction=-1,
                                    initial_state=(0.0, 0.0, LARGE_LCO_PITCH, 0.0), log=log)
         folds = [q for q in branch.special_points if q.kind == "fold"]
         if not folds:
