@@ -129,3 +129,4 @@ continuation:
     rho: [1.225, 1.1, 1.0, 0.9, 0.8, 0.7, 0.6125]
     x_alpha: [0.331, 0.3, 0.25, 0.2, 0.15, 0.1]
     m_total: [12.387, 10.0, 8.0, 6.0, 4.0, 2.049]
+  large_lco: [14.0, 5.0]          # m/s: the large LCO's branch from the first speed towards the second, through its fold

@@ -1,6 +1,7 @@
 """The `continuation` target (workflow/rules/continuation.smk): a dry run plans one job per
-(parameter, model, kind) of the config's `continuation` section, a figure per parameter and
-the points file, none of the default DAG's jobs; `snakemake --lint` passes."""
+(parameter, model, kind) of the config's `continuation` section, a figure per parameter, the
+points file and the large LCO's branch per model, none of the default DAG's jobs; a bad
+parameter is refused before any job; `snakemake --lint` passes."""
 
 from __future__ import annotations
 
@@ -28,7 +29,7 @@ def test_the_continuation_target_plans_a_job_per_curve_and_nothing_else(bare, tm
     parameters, models = len(section["parameters"]), 2
     curves_per_model = len([k for k in section["kinds"] if k != "doubling"])
     assert jobs == {"curve": parameters * models * curves_per_model, "curve_doubling": parameters * models,
-                    "curve_figure": parameters, "curve_points": 1, "continuation": 1}
+                    "curve_figure": parameters, "curve_points": 1, "large_lco_branch": models, "continuation": 1}
 
 
 def test_a_bad_continuation_parameter_is_refused_before_any_job(bare, tmp_path):

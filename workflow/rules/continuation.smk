@@ -4,13 +4,15 @@
 # (`python -m analysis curve`) follows the located speed through the parameter's values
 # (analysis.wing.curves); the period doubling starts from the Hopf curve of the same wing.
 # Then one figure per parameter with the paper's speeds marked, and the codim-2 points with
-# where each curve passes the paper's speed (`python -m analysis curve-points`).
+# where each curve passes the paper's speed (`python -m analysis curve-points`). Per model, the
+# large LCO's branch through its fold (`python -m analysis continue`, the default wing).
 
 CONTINUATION = WF["continuation"]
 CURVE_FILES = [f"results/analysis/curves/{parameter}/{kind}-{aero}.nc" for parameter in CONTINUATION["parameters"]
                for aero in CONTINUATION["models"] for kind in CONTINUATION["kinds"]]
 CURVE_FIGURES = [f"results/figures/curves-{parameter}.png" for parameter in CONTINUATION["parameters"]]
 CURVE_POINTS = "results/analysis/curves/points.json"
+LARGE_LCO = [f"results/analysis/curves/large-lco-{aero}.nc" for aero in CONTINUATION["models"]]
 
 
 HOLD_DIVERGENCE = CONTINUATION["hold_divergence_speed"]
@@ -29,11 +31,33 @@ CURVE_OPTIONS = {
 
 
 rule continuation:
-    """Every curve, its figure per parameter, and the codim-2 points."""
+    """Every curve, its figure per parameter, the codim-2 points and the large LCO's branch."""
     input:
         CURVE_FILES,
         CURVE_FIGURES,
         CURVE_POINTS,
+        LARGE_LCO,
+
+
+rule large_lco_branch:
+    """The default wing's large symmetric LCO followed in U through its fold, stable and unstable."""
+    input:
+        sources=SOLVER_SOURCES + ANALYSIS_SOURCES,
+    output:
+        "results/analysis/curves/large-lco-{aero}.nc",
+    wildcard_constraints:
+        aero="uvlm|strip",
+    params:
+        speeds=lambda wc: f"--from {float(CONTINUATION['large_lco'][0])!r} --to {float(CONTINUATION['large_lco'][1])!r}",
+    log:
+        "results/logs/curves/large-lco-{aero}.log",
+    benchmark:
+        "results/benchmarks/curves/large-lco-{aero}.tsv"
+    conda:
+        ENVIRONMENT
+    shell:
+        "python -m analysis continue --system wing --aero {wildcards.aero} --param initial_state.alpha=0.3"
+        " --continue U {params.speeds} --out {output} > {log} 2>&1"
 
 
 rule curve:

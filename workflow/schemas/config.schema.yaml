@@ -686,7 +686,8 @@ properties:
       Two-parameter bifurcation curves in the plane (U, p), the `continuation` target only
       (`snakemake --cores 2 continuation`), not part of `all`: for every parameter, model and
       kind, one job (`python -m analysis curve`) writes
-      results/analysis/curves/PARAMETER/KIND-MODEL.nc; then one figure per parameter
+      results/analysis/curves/PARAMETER/KIND-MODEL.nc, and per model the large LCO's branch;
+      then one figure per parameter
       (results/figures/curves-PARAMETER.png) and the codim-2 points with the paper's speeds'
       crossings (results/analysis/curves/points.json). Study and costs: docs/studies/curves.md.
     properties:
@@ -765,6 +766,18 @@ properties:
           its own unit) -> its values, in increasing or decreasing order, the first near where
           `start` holds; each value must lie in the key's valid range (checked by the job before
           any work).
+      large_lco:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {$ref: "#/$defs/speed"}
+        default: [14.0, 5.0]
+        units: m s-1
+        description: >-
+          The large symmetric LCO's bifurcation diagram of the default wing, per model: marched
+          to at the first speed (from a pitch of 0.3 rad) and followed by pseudo-arclength
+          continuation (`python -m analysis continue`) towards the second, through its fold and
+          back, until U leaves the interval: results/analysis/curves/large-lco-MODEL.nc.
   # -------------------------------------------------------------- figures
   figures:
     type: object
