@@ -163,12 +163,14 @@ def _follow(values: list[float], locate: Callable[[float, float, float], _Point]
     """Natural-parameter continuation of a located speed through ``values``: at each ``p``,
     ``locate(p, low, high)`` in the bracket of half-width ``width`` (then the
     :data:`WIDENINGS`) about the secant predictor (:func:`_predicted`, beside ``guide``);
-    where all fail, the step in ``p`` is halved (up to ``max_halvings`` times) before the
-    curve is declared lost. Until a first point is found, a value where the location fails
-    (with ``first_widenings``) is skipped: the curve starts where the bifurcation exists."""
+    where all fail, the step in ``p`` towards the next requested value is halved (up to
+    ``max_halvings`` times on the way to it) before the curve is declared lost. Until a
+    first point is found, a value where the location fails (with ``first_widenings``) is
+    skipped: the curve starts where the bifurcation exists."""
     points: list[_Point] = []
     skipped: dict[float, str] = {}
     pending = list(values)
+    requested = set(values)
     depth = 0
     clock = time.process_time()
     while pending:
@@ -202,7 +204,8 @@ def _follow(values: list[float], locate: Callable[[float, float, float], _Point]
         point.extra["correction"] = point.U - U_guess
         points.append(point)
         pending.pop(0)
-        depth = max(0, depth - 1)
+        if p in requested:
+            depth = 0  # the halvings count towards one requested value: a curve that fails there ends
         if log:
             log(f"curve: p = {p:g}, U = {point.U:.5g} m/s (predicted {U_guess:.5g}), {point.evaluations} "
                 f"evaluations, {point.cpu:.1f} CPU s")

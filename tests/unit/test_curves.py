@@ -12,7 +12,7 @@ import pytest
 import xarray as xr
 
 from analysis.cli import main as analysis_main
-from analysis.wing.curves import codim_two_points, curve_parameter, equilibrium_curve, speed_crossings
+from analysis.wing.curves import _follow, _Point, codim_two_points, curve_parameter, equilibrium_curve, speed_crossings
 from solver import Parameters
 
 #: Bracket width of every located speed (m/s): two located speeds of one quantity differ by
@@ -143,3 +143,19 @@ def test_curves_of_one_parameter_are_drawn_and_their_points_written(tmp_path, ca
     result = json.loads(points.read_text())
     hopf_row = next(r for r in result["paper_speed_crossings"] if r["curve"] == "hopf")
     assert hopf_row["paper_speed"] == 21.4 and hopf_row["values"] == []  # 21.22 m/s at 0.2: not reached
+
+
+def test_a_curve_that_keeps_failing_at_a_value_ends_after_its_halvings():
+    """The step towards a value where every location fails is halved max_halvings times, then
+    the curve is lost: it does not creep towards the value forever."""
+    calls = []
+
+    def locate(p: float, low: float, high: float) -> _Point:
+        calls.append(p)
+        if p >= 2.0:
+            raise ValueError("no crossing")
+        return _Point(p=p, U=20.0, low=20.0, high=20.0)
+
+    followed = _follow([0.0, 1.0, 2.0], locate, start=20.0, width=0.5, max_halvings=3, log=None)
+    assert followed.status == "lost" and [q.p for q in followed.points] == [0.0, 1.0, 1.5, 1.75, 1.875]
+    assert len(calls) < 30
