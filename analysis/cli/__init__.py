@@ -5,6 +5,7 @@ and calls the analysis (``python -m analysis --help`` lists the commands).
   :func:`main` is the entry point
 - :mod:`analysis.cli.stability`  ``equilibria``, ``stability``, ``floquet``
 - :mod:`analysis.cli.continuation`  ``continue`` (periodic orbits by pseudo-arclength continuation)
+- :mod:`analysis.cli.curves`     ``curve``, ``curve-points`` (two-parameter bifurcation curves)
 - :mod:`analysis.cli.figures`    ``figure KIND``, ``figures --jobs JOBS.json`` (the figures
   of :mod:`analysis.figures`)
 - :mod:`analysis.cli.paper`      ``plan-refinement``, ``plan-lifetimes``, ``lifetimes-table``,
