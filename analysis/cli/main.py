@@ -59,7 +59,7 @@ from ..wing.basins import IC_AXES, basin_map, read_basin_map
 from ..wing.chaos import ALIGNMENT as BENETTIN_ALIGNMENT
 from ..wing.chaos import SPECTRUM_PERTURBATION, STRUCTURAL_DIMENSIONS, wing_lyapunov, wing_lyapunov_spectrum
 from ..wing.lifetimes import wing_escape, wing_lifetimes
-from . import continuation, figures, paper, stability
+from . import continuation, curves, figures, paper, stability
 from .continuation import parse_parameters
 from .stability import wing_parameters
 
@@ -353,6 +353,7 @@ def build_parser() -> argparse.ArgumentParser:
     # Equilibria, stability and periodic orbits: equilibria, stability, floquet.
     stability.register(sub)
     continuation.register(sub)
+    curves.register(sub)  # two-parameter curves: curve, curve-points
 
     # The readings study: sensitivity-reading, sensitivity.
     sensitivity.register(sub)
