@@ -35,6 +35,7 @@ from solver.io import json_safe, write_dataset, write_text
 from ..dynamics.bifurcation_models import RosslerFlow, VanDerPolType
 from ..dynamics.models import VectorState
 from ..stability.periodic import FlowPeriodMap, approach_orbit, continue_with_halving, locate_period_doubling, shoot
+from ..wing.curves import EQUILIBRIUM_CURVES
 from ..wing.equilibria import wing_branches
 from ..wing.orbits import (
     WING_PD_ORBIT_TOL,
@@ -48,12 +49,7 @@ from ..wing.orbits import (
 from ..wing.stability import locate_wing_bifurcations, wing_crossing, wing_equilibria, wing_spectrum
 
 #: (branch, eigenvalue kind, direction) of each ``stability --locate`` target.
-LOCATE = {
-    "pitchfork": ("trivial", "real", 1),
-    "flutter": ("trivial", "complex", 1),
-    "hopf": ("upper", "complex", 1),
-    "restabilisation": ("upper", "complex", -1),
-}
+LOCATE = {**EQUILIBRIUM_CURVES, "flutter": ("trivial", "complex", 1)}
 
 
 def _log(message: str) -> None:
