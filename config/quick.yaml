@@ -30,7 +30,7 @@ sweeps:
     U: [18.0, 24.0]
     benettin: {transient: 1.0, interval: 0.1, renormalisations: 20, segments: 4}
   lifetimes:          # strip runs of at most 12 s: a few seconds per speed
-    U: [22.0]         # the strip model's transient (tau ~ 4 s, docs/analysis.md)
+    U: [22.0]         # the strip model's transient (tau ~ 4 s, docs/chaos.md)
     n_runs: 3
     horizon: 12.0
     t0: 2.0

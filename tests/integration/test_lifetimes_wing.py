@@ -1,7 +1,7 @@
 """``python -m analysis lifetimes`` on the strip wing: runs, escape times, dataset, figure.
 
 At 22 m/s the strip wing's aperiodic motion from the default start escapes to the large
-symmetric LCO within about 20 s (docs/analysis.md), so two 25 s runs are cheap (a few
+symmetric LCO within about 20 s (docs/chaos.md), so two 25 s runs are cheap (a few
 seconds) and exercise escape and the early stop; a 1 s horizon censors both.
 """
 
@@ -53,7 +53,7 @@ def test_exponent_on_survivors_is_measured_on_runs_aperiodic_through_the_window(
     averaged renormalisations of 0.1 s) the survivors are exactly the runs whose escape or
     censoring time is at least 2 s, the first ``--survivors`` of them are measured, and
     their exponent is that of the aperiodic motion: positive (the strip wing's saddle
-    has lambda ~ 2 1/s, docs/analysis.md; a regular orbit gives <= 0 within the
+    has lambda ~ 2 1/s, docs/chaos.md; a regular orbit gives <= 0 within the
     window's noise)."""
     out = tmp_path / "l.nc"
     assert main(["lifetimes", "--U", "22", "--n", "3", "--horizon", "25", "--t0", "0", "--seed-time", "10",

@@ -203,7 +203,7 @@ properties:
         type: object
         additionalProperties: false
         description: >-
-          Lifetimes of chaotic transients (`python -m analysis lifetimes`, docs/analysis.md): at
+          Lifetimes of chaotic transients (`python -m analysis lifetimes`, docs/chaos.md): at
           each speed where the coarse sweep's upper-branch run is irregular, and at the speeds
           U, n_runs runs start from the aperiodic set and stop once settled or at horizon, and
           their escape times give the mean lifetime tau +- SE (chaotic attractor, transient
@@ -253,7 +253,7 @@ properties:
             description: >-
               Start-up time: escapes before it are not fitted (the starts are still close
               together; 8 s is past the shortest transit measured on the strip model at 22
-              m/s, docs/analysis.md); below horizon.
+              m/s, docs/chaos.md); below horizon.
           seed_time:
             type: number
             exclusiveMinimum: 0
