@@ -5,8 +5,11 @@
 # (config/quick.yaml is such a file). A test keeps these values equal to the schema defaults.
 
 batching:
-  # Runs per job (1 = one job and one file results/runs/AERO/NAME.nc per run).
+  # Runs per job by count (1 = off; above 1 it replaces min_job_seconds).
   runs_per_job: 1
+  # Short runs share jobs priced at 30 s or more (steps x seconds per step); longer runs are
+  # jobs of their own, results/runs/AERO/NAME.nc; 0 = one job per run.
+  min_job_seconds: 30.0
 
 # Response-analysis settings (analysis/settings.schema.yaml declares each with its unit,
 # default and reason), passed to every `python -m analysis` command as --set NAME=VALUE.

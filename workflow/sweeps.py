@@ -294,9 +294,15 @@ RUN_NAME_PATTERN = "_".join(f"{key}~{FLOAT_PATTERN}" for key in ("U", "a0", "h0"
 PER_RUN_KEYS = ("U", "t_end", "aero", "initial_state.alpha", "initial_state.h", "gust.amplitude", "k_alpha2",
                 "numerics.settle_stop")
 
-#: Wall seconds per time step, measured on the 2-core machine (docs/performance.md):
-#: UVLM on the default 4 x 14 lattice, strip model; with a factor 3 of margin below.
-SECONDS_PER_STEP = {"uvlm": 7.0e-3, "strip": 1.0e-4, "none": 5.0e-5}
+#: CPU seconds per time step of a run job on the 2-core machine with both cores busy, the
+#: price of a run (:meth:`Sweeps.run_seconds`): UVLM on the default 4 x 14 lattice 1 ms (the
+#: median of the 50 full-length UVLM runs of a full default is 0.79 ms, from 0.53 to 1.08,
+#: their benchmark files' CPU time less 1.5 s of start-up over their steps), the strip model
+#: and no aerodynamics (docs/performance.md).
+SECONDS_PER_STEP = {"uvlm": 1.0e-3, "strip": 1.0e-4, "none": 5.0e-5}
+#: A job's scheduler runtime is this many times its price, plus 5 min: a margin over the slowest
+#: machine measured (1.45 ms per UVLM step) sharing its cores with other work.
+RUNTIME_MARGIN = 20
 
 #: The folder of the refinement plans, one per bisection round (:meth:`Sweeps.plan_file`).
 PLAN_DIR = "results/analysis/bifurcation_plan"
@@ -337,7 +343,7 @@ class Sweeps:
 
     Attributes hold the runs of each sweep (lists of :class:`Run`, sorted as the sweeps
     define them), their grids and settings; :attr:`batches` maps ``(aero, id)`` to the runs
-    of a batch when ``batching.runs_per_job > 1``.
+    of a batch when runs share jobs (``batching``: runs_per_job > 1 or min_job_seconds > 0).
     """
 
     def __init__(self, config: Mapping, *, plan_dir: str | Path | None = None):
@@ -356,6 +362,9 @@ class Sweeps:
         self._sweep_runs()
         self._checks()
         self.runs_per_job = int(self.wf["batching"]["runs_per_job"])
+        self.min_job_seconds = float(self.wf["batching"]["min_job_seconds"])
+        #: Whether runs share jobs (by count or by price, :meth:`_make_batches`).
+        self.batching = self.runs_per_job > 1 or self.min_job_seconds > 0
         self.batch_of: dict[Run, str] = {}
         self.batches: dict[tuple[str, str], list[Run]] = {}
         self._named: dict[tuple[str, str], Run] = {}
@@ -371,7 +380,7 @@ class Sweeps:
             self._register(run)
         for run in self.wake_runs:
             self._named[("wake", run.name)] = run
-        if self.runs_per_job > 1:
+        if self.batching:
             self._make_batches(self.simulated(dict.fromkeys(self.static_runs + list(self.mirrored.values()))))
         #: Every analysis setting the commands use: the schema's defaults, then the config's.
         self.analysis_effective = {**{key: node["default"] for key, node in
@@ -696,10 +705,15 @@ class Sweeps:
         """Time steps of a run: t_end / dt, dt = dt_factor c / (n_chord U)."""
         return int(run.t_end / self.base.parameters.time_step(run.U))
 
+    def run_seconds(self, run: Run) -> float:
+        """The price of a run (CPU s): its steps x :data:`SECONDS_PER_STEP` of its model. A run
+        that stops once settled is priced at its full length, an upper bound."""
+        return self.run_steps(run) * SECONDS_PER_STEP[run.aero]
+
     def runtime_minutes(self, runs: Iterable[Run]) -> int:
-        """Scheduler runtime (min) for a job simulating ``runs``: 3 x the measured cost + 5 min."""
-        seconds = sum(self.run_steps(r) * SECONDS_PER_STEP[r.aero] for r in runs)
-        return int(math.ceil(3 * seconds / 60.0)) + 5
+        """Scheduler runtime (min) for a job simulating ``runs``: :data:`RUNTIME_MARGIN` x their
+        price + 5 min."""
+        return int(math.ceil(RUNTIME_MARGIN * sum(self.run_seconds(r) for r in runs) / 60.0)) + 5
 
     def lifetimes_cost_run(self, U: float) -> Run:
         """A run as long as one speed's lifetimes at most (seed + n_runs x horizon + the survivors'
@@ -730,27 +744,69 @@ class Sweeps:
             raise ValueError(f"{aero}/batch~{ident} is not a batch of this workflow config") from None
 
     def _make_batches(self, runs: Iterable[Run]) -> None:
-        """Group runs of the same sweep, model and end time into batches of about runs_per_job.
-
-        The cuts are content-defined: in sorted order, a batch ends after a run whose name's
-        hash is 0 modulo runs_per_job (or at twice that size). Adding or removing a grid point
-        therefore changes only the batch it falls in, not every batch after it, so a config
-        change reruns only the batches it touches. A batch's id is a hash of its members' names.
-        """
+        """Group runs of the same sweep, model and end time into batches, by count
+        (``batching.runs_per_job`` > 1, :meth:`_cut_by_count`) or by price
+        (``batching.min_job_seconds``, :meth:`_cut_by_price`). A batch's id is a hash of its
+        members' names; a run in no batch is a job of its own."""
         groups: dict = {}
         for run in sorted(runs):
             groups.setdefault((self.sweep_of.get(run, "refinement"), run.aero, run.t_end), []).append(run)
+        cut = self._cut_by_count if self.runs_per_job > 1 else self._cut_by_price
         for (_, aero, _), members in sorted(groups.items()):
-            batch: list = []
-            for i, run in enumerate(members):
-                batch.append(run)
-                last = i == len(members) - 1
-                if last or int(_digest(run.name), 16) % self.runs_per_job == 0 or len(batch) >= 2 * self.runs_per_job:
-                    ident = _digest("\n".join(r.name for r in batch))[:10]
-                    self.batches[(aero, ident)] = batch
-                    for r in batch:
-                        self.batch_of[r] = ident
+            for batch in cut(members):
+                ident = _digest("\n".join(r.name for r in batch))[:10]
+                self.batches[(aero, ident)] = batch
+                for r in batch:
+                    self.batch_of[r] = ident
+
+    def _cut_by_count(self, members: list[Run]) -> list[list[Run]]:
+        """Batches of about runs_per_job runs: in sorted order, a batch ends after a run whose
+        name's hash is 0 modulo runs_per_job (or at twice that size), so that adding or removing
+        a grid point changes only the batch it falls in, not every batch after it."""
+        batches, batch = [], []
+        for i, run in enumerate(members):
+            batch.append(run)
+            if (i == len(members) - 1 or int(_digest(run.name), 16) % self.runs_per_job == 0
+                    or len(batch) >= 2 * self.runs_per_job):
+                batches.append(batch)
+                batch = []
+        return batches
+
+    def _cut_by_price(self, members: list[Run]) -> list[list[Run]]:
+        """Batches priced (:meth:`run_seconds`) at min_job_seconds or more; a run priced at that
+        or more is no batch's (a job of its own).
+
+        The cuts are content-defined and local. A run is a cut candidate when its name's hash,
+        read as a fraction in [0, 1), is below its price over min_job_seconds, so candidates
+        come about once per min_job_seconds of price whatever the runs' lengths. A chunk is the
+        runs after one candidate up to the next; a batch ends after a chunk priced at
+        min_job_seconds or more, so every batch is, and whether a batch ends there depends on
+        that chunk alone. Runs after the last cut join the batch before them. A grid point added
+        or removed therefore changes its own batch (its chunk's price, or two chunks made one
+        or one made two): the batch keeps its cuts, splits in two, or, where a cut goes, merges
+        with the next; the other batches keep their runs and ids.
+        """
+        floor = self.min_job_seconds
+        batches: list[list[Run]] = []
+        batch: list[Run] = []
+        chunk_price = 0.0
+        for run in members:
+            price = self.run_seconds(run)
+            if price >= floor:
+                continue  # long enough to pay its own start-up
+            batch.append(run)
+            chunk_price += price
+            if int(_digest(run.name), 16) / 16 ** 40 < price / floor:  # a candidate
+                if chunk_price >= floor:
+                    batches.append(batch)
                     batch = []
+                chunk_price = 0.0
+        if batch:
+            if batches:
+                batches[-1].extend(batch)
+            else:
+                batches.append(batch)  # the group's short runs together price below the floor
+        return batches
 
     def run_file(self, run: Run) -> str:
         """The netCDF file of a run (a mirror image's in the model's ``mirror/`` folder)."""
@@ -795,7 +851,7 @@ class Sweeps:
             self._mirror(runs.values())
             for run in list(runs.values()) + list(self.mirrored.values()):
                 self._register(run)
-            if self.runs_per_job > 1:
+            if self.batching:
                 # Each round's new runs are batched among themselves, whatever rounds this call
                 # reads: the batches (and their ids) do not depend on the order of the calls.
                 self._make_batches([r for r in self.simulated(dict.fromkeys([*runs.values(), *self.mirrored.values()]))

@@ -17,26 +17,33 @@ from typing import Sequence
 
 import numba
 
-# Modules that contribute sub-commands, in the order they appear in --help.
-COMMAND_MODULES = ("solver.cli.uvlm", "solver.cli.simulate", "solver.cli.batch", "solver.cli.mirror",
-                   "solver.cli.calibrate")
+#: Each sub-command and the module that registers it, in the order they appear in --help.
+COMMANDS = {"polar": "solver.cli.uvlm", "prescribed": "solver.cli.uvlm", "simulate": "solver.cli.simulate",
+            "simulate-batch": "solver.cli.batch", "mirror": "solver.cli.mirror", "calibrate": "solver.cli.calibrate"}
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The parser of ``python -m solver``. With ``argv`` whose first word is a command, only
+    that command's module is imported and registered: ``calibrate``'s module brings in
+    scipy.optimize and the calibration (about 0.13 CPU s), which no ``simulate`` job uses.
+    Otherwise (``--help``, no or an unknown command) every command is, so that the help and
+    the error list them all."""
     parser = argparse.ArgumentParser(
         prog="python -m solver",
         description="UVLM aerodynamics and the aeroelastic wing of Ghommem et al. (2012). "
         "SI units throughout: m, s, kg, rad unless an option says degrees.",
     )
     subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for name in COMMAND_MODULES:
+    chosen = COMMANDS.get(argv[0]) if argv else None
+    for name in dict.fromkeys(COMMANDS.values()) if chosen is None else (chosen,):
         importlib.import_module(name).register(subparsers)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     """The entry point of ``python -m solver``; returns the exit code."""
-    return run(build_parser(), argv)
+    argv = sys.argv[1:] if argv is None else argv
+    return run(build_parser(argv), argv)
 
 
 def run(parser: argparse.ArgumentParser, argv: Sequence[str] | None = None) -> int:

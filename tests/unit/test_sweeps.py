@@ -168,6 +168,65 @@ def test_one_more_grid_point_regroups_only_its_own_batch():
     assert all(after.batch_of[r] == before.batch_of[r] for r in before.simulated(before.bifurcation_coarse))
 
 
+@pytest.fixture(scope="module")
+def priced(default_config) -> Sweeps:
+    """The default config's plan before its checkpoints, batched by price (its
+    batching.min_job_seconds)."""
+    return Sweeps(default_config)
+
+
+def _groups(plan: Sweeps) -> dict:
+    """The batchable runs by (sweep, model, end time), as the planner groups them."""
+    groups: dict = {}
+    for run in plan.simulated(plan.static_runs):
+        groups.setdefault((plan.sweep_of[run], run.aero, run.t_end), []).append(run)
+    return {key: sorted(runs) for key, runs in groups.items()}
+
+
+def test_priced_batches_cover_every_short_run_once_at_the_floor_or_above(priced):
+    floor = priced.min_job_seconds
+    assert priced.runs_per_job == 1 and floor > 0 and priced.batches
+    members = [r for runs in priced.batches.values() for r in runs]
+    assert len(members) == len(set(members))
+    for key, runs in _groups(priced).items():
+        short = [r for r in runs if priced.run_seconds(r) < floor]
+        # a run priced at the floor or more is a job of its own (its own file); every short one is batched
+        assert all(r not in priced.batch_of for r in runs if r not in short), key
+        assert all(r in priced.batch_of for r in short), key
+        batches = {priced.batch_of[r] for r in short}
+        prices = [sum(priced.run_seconds(r) for r in priced.batch(key[1], ident)) for ident in batches]
+        # every batch at the floor, but the one of a group whose short runs together price below it
+        assert all(p >= floor for p in prices) or (len(prices) == 1 and prices[0] == sum(map(priced.run_seconds, short)))
+    for (aero, ident), runs in priced.batches.items():
+        assert {r.aero for r in runs} == {aero} and len({r.t_end for r in runs}) == 1
+        assert {priced.run_target(r) for r in runs} == {f"results/runs/{aero}/batch~{ident}"}
+    # deterministic: the same config plans the same batches
+    assert Sweeps(sweeps.load_config_files(CONFIG_FILES)).batches == priced.batches
+
+
+def test_one_more_grid_point_regroups_its_priced_batch_and_at_most_the_next(default_config, priced):
+    """The priced cuts are local (a batch ends after a chunk that alone reaches the floor): a new
+    grid point changes its own batch, and the next too only where the point removes a cut. Every
+    mid-point between neighbouring runs of every group of the default, added one at a time."""
+    for key, runs in _groups(priced).items():
+        before = {tuple(b) for b in priced._cut_by_price(runs)}
+        for a, b in zip(runs, runs[1:]):
+            new = a.with_(U=canonical((a.U + b.U) / 2)) if a.U != b.U else a.with_(k_alpha2=(a.k_alpha2 + b.k_alpha2) / 2)
+            after = {tuple(batch) for batch in priced._cut_by_price(sorted({*runs, new}))}
+            rerun = before - after  # old batches whose members changed
+            assert len(rerun) <= 2, (key, new.name, rerun)
+            if len(rerun) == 2:  # then they are neighbours: one batch and the next
+                first, second = sorted(rerun)
+                assert runs.index(first[-1]) + 1 == runs.index(second[0]), (key, new.name)
+    # the same through a config change: one more stiffness value
+    grid = priced.stiffness_k
+    after = Sweeps(with_changes(default_config, {"sweeps": {"stiffness": {"k_alpha2": [*grid, (grid[0] + grid[1]) / 2]}}}))
+    gone = set(priced.batches) - set(after.batches)
+    assert 1 <= len(gone) <= 2 and {priced.sweep_of[priced.batches[k][0]] for k in gone} == {"stiffness"}, gone
+    assert all(after.batch_of.get(r) == priced.batch_of.get(r) for r in priced.static_runs
+               if priced.sweep_of[r] != "stiffness")
+
+
 def test_the_refinement_plans_add_and_extend_runs_and_batch_them(quick, tmp_path):
     """Each round's plan adds its points on the branch it names, and on the other branch too
     where that one is the mirror image (the same simulated run serves both); the rounds' plans
@@ -289,6 +348,8 @@ BAD = {
     "a gust amplitude >= 1 (the solver's range, by $ref)": (
         {"sweeps": {"gust": {"cases": [{"U": 19.0, "amplitudes": [0.05, 1.0]}]}}},
         "config key 'sweeps.gust.cases[0].amplitudes[1]': 1.0 is out of range; valid: [0, 1)"),
+    "a negative job price floor": ({"batching": {"min_job_seconds": -1.0}},
+                                   "config key 'batching.min_job_seconds': -1.0 is out of range; valid: [0, 3600] s"),
     "a non-number": ({"sweeps": {"dynamics": {"t_end": "long"}}},
                      "config key 'sweeps.dynamics.t_end': 'long' is not a number; valid: (0, 100000] s"),
     "a run key out of range": ({"U": -3.0}, "config key 'U': -3.0 is out of range; valid: (0, 100] m s-1"),

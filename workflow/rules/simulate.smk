@@ -5,8 +5,10 @@
 #
 # run_config        one single run's full configuration: results/configs/FOLDER/NAME.yaml
 # batch_manifest    one batch's configurations: results/configs/AERO/batch~ID.yaml
-# simulate          one coupled-wing run per job: results/runs/AERO/NAME.nc
-# simulate_batch    batching.runs_per_job > 1: that many runs in one process and one job,
+# simulate          one coupled-wing run per job: results/runs/AERO/NAME.nc (a run priced at
+#                   batching.min_job_seconds or more, or every run when batching is off)
+# simulate_batch    short runs of one sweep in one process and one job, priced together at
+#                   batching.min_job_seconds or more (or batching.runs_per_job of them):
 #                   results/runs/AERO/batch~ID/NAME.nc
 # mirror_run        a lower-branch bifurcation run as the mirror image of its upper twin
 #                   (sweeps.bifurcation.mirror_lower_branch): results/runs/AERO/mirror/NAME.nc
@@ -102,7 +104,8 @@ rule simulate:
 
 
 rule simulate_batch:
-    """batching.runs_per_job runs of one sweep, one after the other in one process
+    """Short runs of one sweep (workflow/sweeps.py Sweeps._make_batches), one after the other
+    in one process, which pays Python's and the solver's start-up once for them all
     (`python -m solver simulate-batch` runs every row of the batch's manifest)."""
     input:
         manifest=f"{CONFIG_DIR}/{{aero}}/batch~{{batch}}.yaml",

@@ -28,7 +28,23 @@ properties:
           results/runs/AERO/batch~ID/NAME.nc, cut where a run's name hashes to 0 modulo
           runs_per_job so that a grid point added or removed regroups only its own batch. Above
           1 pays for short runs, whose process start-up or scheduler latency would otherwise
-          dominate.
+          dominate. Above 1 it replaces min_job_seconds (batches by count, not by price).
+      min_job_seconds:
+        type: number
+        minimum: 0
+        maximum: 3600
+        default: 30.0
+        units: s
+        description: >-
+          Batches by price (with runs_per_job 1): runs of a sweep with the same model and end
+          time share jobs, results/runs/AERO/batch~ID/NAME.nc, so that no job is priced below
+          this; a run is priced at its steps x seconds per step (workflow/sweeps.py
+          SECONDS_PER_STEP; a run that stops once settled at its full length), and a run priced
+          at this or more is a job of its own, results/runs/AERO/NAME.nc. The cuts are
+          content-defined: a grid point added or removed regroups its own batch and at most the
+          next. 0 = off (one job per run). 30 s puts at least two of the default's 20 s UVLM
+          runs (priced 14 to 20 s) in a job; on the default plan the batched runs share about
+          2.9 CPU s of process start-up among 6.3 runs a job on average (docs/studies/startup.md).
   # -------------------------------------------------------------- analysis
   analysis:
     $ref: "../../analysis/settings.schema.yaml"
