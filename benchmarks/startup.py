@@ -9,8 +9,12 @@ influence matrix and its LU factors, the numba kernels' cache loads), and writin
 file. The model set-up and the write are then repeated in the same process: the difference is
 what only the first run of a process pays. Numba cache loads are timed by wrapping
 ``numba.core.caching.Cache.load_overload`` (index read and code loading), one entry per
-compiled entry point loaded. The parent also times the whole command and a bare
-``python -c pass``, and prints medians over the repetitions (wall seconds).
+compiled entry point loaded. The parent also times the whole command, a bare
+``python -c pass`` and the interpreter's exit (a process importing what ``simulate`` imports,
+ending normally against ending with ``os._exit``), and prints medians over the repetitions
+(wall and CPU seconds; CPU is the steadier on a shared machine). Each child runs twice, once
+registering every command's parser and once only the command it runs, which is what
+``python -m solver`` does: the before and after of that cut.
 
 Usage::
 
@@ -56,13 +60,14 @@ def child(config_file: Path, t_end: float, folder: Path, every_command: bool) ->
     from numba.core import caching
 
     mark("import numba")
-    loads: list[tuple[str, float, bool]] = []
+    loads: list[tuple[str, float, float, bool]] = []
     original_load = caching.Cache.load_overload
 
     def timed_load(self, sig, target_context):
-        start = time.perf_counter()
+        start = time.perf_counter(), time.process_time()
         result = original_load(self, sig, target_context)
-        loads.append((self._py_func.__name__, time.perf_counter() - start, result is not None))
+        loads.append((self._py_func.__name__, time.perf_counter() - start[0], time.process_time() - start[1],
+                      result is not None))
         return result
 
     caching.Cache.load_overload = timed_load
@@ -145,7 +150,7 @@ def main() -> None:
 
     stages: dict[bool, dict[str, list[tuple[float, float]]]] = {True: {}, False: {}}
     loads: list[tuple[float, int]] = []
-    bare, whole = [], []
+    bare, whole, exits = [], [], []
     result: dict = {}
     with tempfile.TemporaryDirectory() as folder:
         config_file = Path(folder) / "run.yaml"
@@ -157,9 +162,14 @@ def main() -> None:
             cwd=ROOT, check=True, capture_output=True, text=True).stdout.strip()
         command = [sys.executable, "-m", "solver", "simulate", "--quiet", "--config", str(config_file), "--t-end",
                    t_end, "--out", str(Path(folder) / "whole.nc")]
+        # the interpreter's exit: a process that imports what `simulate` does, ending normally
+        # against one that ends with os._exit (no module teardown)
+        imports = "import sys; sys.path.insert(0, '.'); import os, solver, dask.array, distributed, netCDF4"
         for _ in range(args.repeats):  # alternated, so that the machine's load drifts into all alike
             bare.append(timed([sys.executable, "-c", "pass"]))
             whole.append(timed(command))
+            exits.append(tuple(a - b for a, b in zip(timed([sys.executable, "-c", imports]),
+                                                     timed([sys.executable, "-c", imports + "; os._exit(0)"]))))
             for every_command in (True, False):
                 out = subprocess.run([sys.executable, __file__, "--child", str(config_file), t_end]
                                      + ["--every-command"] * every_command,
@@ -167,8 +177,8 @@ def main() -> None:
                 result = json.loads(out)
                 for label, seconds, cpu in result["marks"]:
                     stages[every_command].setdefault(label, []).append((seconds, cpu))
-            hits = [seconds for _, seconds, hit in result["loads"] if hit]
-            loads.append((sum(hits), len(hits)))
+            hits = [(seconds, cpu) for _, seconds, cpu, hit in result["loads"] if hit]
+            loads.append((sum(s for s, _ in hits), sum(c for _, c in hits), len(hits)))
 
     def medians(samples: list[tuple[float, float]]) -> tuple[float, float]:
         return tuple(statistics.median(column) for column in zip(*samples))
@@ -189,10 +199,11 @@ def main() -> None:
     for label in after:
         if label.startswith("again"):
             row(label, after[label])
+    row("interpreter exit (normal exit less os._exit)", exits)
     row("whole command (python -m solver simulate, one step)", whole)
-    print(f"  numba cache loads: {statistics.median(s for s, _ in loads):.3f} s wall for "
-          f"{statistics.median(n for _, n in loads):.0f} entry points ({result['first_run_loads']} during the "
-          "first step)")
+    print(f"  numba cache loads: {statistics.median(s for s, _, _ in loads):.3f} s wall, "
+          f"{statistics.median(c for _, c, _ in loads):.3f} s CPU for {statistics.median(n for _, _, n in loads):.0f} "
+          f"entry points ({result['first_run_loads']} during the first step)")
     label = "command modules (build the parser)"
     print("every command's parser registered (before) against the run's command only (after), CPU s: "
           f"parser {medians(stages[True][label])[1]:.3f} -> {medians(after[label])[1]:.3f}; "
@@ -200,10 +211,10 @@ def main() -> None:
     print(f"numba dispatchers with cache=True: {len(result['cached_dispatchers'])}; called by this run: "
           f"{len(result['called_dispatchers'])} ({', '.join(result['called_dispatchers'])})")
     per_kernel: dict[str, float] = {}
-    for name, seconds, hit in result["loads"]:
+    for name, _, cpu, hit in result["loads"]:
         if hit:
-            per_kernel[name] = per_kernel.get(name, 0.0) + seconds
-    print("cache loads of the last process (wall s): " + ", ".join(f"{name} {s:.3f}" for name, s in per_kernel.items()))
+            per_kernel[name] = per_kernel.get(name, 0.0) + cpu
+    print("cache loads of the last process (CPU s): " + ", ".join(f"{name} {s:.3f}" for name, s in per_kernel.items()))
 
 
 if __name__ == "__main__":

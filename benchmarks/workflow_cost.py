@@ -44,8 +44,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from workflow.sweeps import Run, Sweeps, load_config_files  # noqa: E402
 
 DEFAULT_CONFIGS = ("config/config.yaml", "config/workflow.yaml")
-#: Per-job start-up (CPU s): importing numpy, numba, xarray and the solver (docs/performance.md).
-JOB_START_CPU = 1.5
+#: Per-job start-up (CPU s) of a simulate process: the imports, the numba cache loads, the
+#: first model set-up and the interpreter's exit (docs/studies/startup.md,
+#: ``python benchmarks/startup.py``: the whole command of one step).
+JOB_START_CPU = 2.9
 #: Rules whose cost is not a number of coupled steps, with their benchmark files (globs).
 OTHER_JOBS = {
     "equilibria and located speeds": "equilibria.tsv",
@@ -165,6 +167,7 @@ def main() -> None:
     print(header)
     print("-" * len(header))
     total_cpu = 0.0
+    start_up = {"jobs": 0, "runs": 0, "batches": set(), "batched": 0}
     longest = max((r for runs in per_sweep.values() for r in runs), key=lambda r: sweeps.run_steps(r) * cost[r.aero])
     for (sweep, model), runs in sorted(per_sweep.items()):
         # A lower-branch bifurcation run made as its upper twin's mirror image costs one job's
@@ -174,14 +177,28 @@ def main() -> None:
         images = len(runs) - len(simulated)
         steps = sum(sweeps.run_steps(r) for r in simulated)
         settle = sum(sweeps.run_steps(r) for r in simulated if r.settle)
-        jobs = math.ceil(len(simulated) / sweeps.runs_per_job) + images  # batches share one start-up
+        # a batch's runs share one start-up (the planner's batches); a run in none is a job of its own
+        batches = {sweeps.batch_of[r] for r in simulated if r in sweeps.batch_of}
+        alone = sum(1 for r in simulated if r not in sweeps.batch_of)
+        jobs = len(batches) + alone + images
         cpu = steps * cost[model] + JOB_START_CPU * jobs
         if not sweep.startswith("("):  # a comparison row, not part of the plan
             total_cpu += cpu
+            start_up["jobs"] += len(batches) + alone
+            start_up["runs"] += len(simulated)
+            start_up["batches"] |= batches
+            start_up["batched"] += len(simulated) - alone
         print(f"{sweep:34s} {model:6s} {len(runs):5d} {images:8d} {steps:11,d} {settle:20,d} {cpu:9.0f}")
     if not refinement_known:
         print(f"{'refinement':34s} {'':6s} {'?':>5s} {'?':>8s} {'?':>11s} {'':>20s} {'?':>9s}   (planned after the coarse sweep; "
               "give --summary)")
+    print()
+    batching = (f"runs_per_job {sweeps.runs_per_job}" if sweeps.runs_per_job > 1
+                else f"min_job_seconds {sweeps.min_job_seconds:g} s")
+    print(f"Simulate jobs ({batching}): {start_up['jobs']} for {start_up['runs']} simulated runs, "
+          f"{len(start_up['batches'])} of them batches of {start_up['batched']} runs; start-up "
+          f"({JOB_START_CPU} CPU s a job) per simulated run {JOB_START_CPU * start_up['jobs'] / max(start_up['runs'], 1):.2f} s, "
+          f"per batched run {JOB_START_CPU * len(start_up['batches']) / max(start_up['batched'], 1):.2f} s.")
     print()
     print(f"Jobs not counted in steps, CPU of the last run ({args.results}/benchmarks):")
     for label, pattern in OTHER_JOBS.items():
