@@ -25,7 +25,7 @@ COMMANDS = {"polar": "solver.cli.uvlm", "prescribed": "solver.cli.uvlm", "simula
 def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     """The parser of ``python -m solver``. With ``argv`` whose first word is a command, only
     that command's module is imported and registered: ``calibrate``'s module brings in
-    scipy.optimize and the calibration (about 0.13 CPU s), which no ``simulate`` job uses.
+    scipy.optimize and the calibration (about 0.14 CPU s), which no ``simulate`` job uses.
     Otherwise (``--help``, no or an unknown command) every command is, so that the help and
     the error list them all."""
     parser = argparse.ArgumentParser(

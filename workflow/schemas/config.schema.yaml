@@ -43,7 +43,7 @@ properties:
           at this or more is a job of its own, results/runs/AERO/NAME.nc. The cuts are
           content-defined: a grid point added or removed regroups its own batch and at most the
           next. 0 = off (one job per run). 30 s puts at least two of the default's 20 s UVLM
-          runs (priced 14 to 20 s) in a job; on the default plan the batched runs share about
+          runs (priced 9 to 20 s) in a job; on the default plan the batched runs share about
           2.9 CPU s of process start-up among 6.3 runs a job on average (docs/studies/startup.md).
   # -------------------------------------------------------------- analysis
   analysis:
