@@ -200,26 +200,10 @@ def cmd_lyapunov(args: argparse.Namespace) -> int:
     if args.U is not None or args.out or args.param or args.transient is not None or args.initial_state:
         raise ValueError("--U, --out, --param, --transient and --initial-state are for --model wing only")
     make, initial, interval, transient, spectrum_interval = _MODELS[args.model]
-    if args.spectrum is not None:
-        try:
-            spectrum = lyapunov_spectrum(
-                make(), VectorState(0.0, initial), args.spectrum,
-                renormalisation_interval=spectrum_interval if args.interval is None else args.interval,
-                n_renormalisations=2000 if args.n is None else args.n, perturbation=args.perturbation,
-                transient=transient, n_segments=args.segments)
-        except ValueError as err:  # the message names the function's arguments: name the options instead
-            message = str(err).replace("renormalisation_interval", "--interval")
-            raise ValueError(message.replace("perturbation", "--perturbation")) from err
-        print(json.dumps(json_safe({"model": args.model, **spectrum.as_dict()}), indent=2))
-        return 0
-    estimate = benettin_lyapunov(
-        make(), VectorState(0.0, initial), renormalisation_interval=interval if args.interval is None else args.interval,
-        n_renormalisations=2000 if args.n is None else args.n,
-        perturbation=1e-8 if args.perturbation is None else args.perturbation,
-        transient=transient,
-        n_segments=args.segments)
-    print(json.dumps(json_safe({"model": args.model, **estimate.as_dict()}), indent=2))
-    return 0
+    if args.interval is not None:
+        interval = spectrum_interval = args.interval
+    return _print_lyapunov(make(), VectorState(0.0, initial), args, {"model": args.model},
+                           interval=spectrum_interval if args.spectrum is not None else interval, transient=transient)
 
 
 def _lyapunov_system(args: argparse.Namespace) -> int:
@@ -236,24 +220,33 @@ def _lyapunov_system(args: argparse.Namespace) -> int:
     if not (math.isfinite(transient) and transient >= 0):
         raise ValueError(f"--transient must be a finite time >= 0, got {transient}")
     dynamics, state = build_system(load_factory(args.system), parse_parameters(args.param), args.system)
-    n = 2000 if args.n is None else args.n
     if args.spectrum is not None:
         dimensions = state.vector().size
         if not 1 <= args.spectrum <= dimensions:
             raise ValueError(f"--spectrum must be an integer in [1, {dimensions}] (the dimensions of "
                              f"{args.system}'s state), got {args.spectrum}")
+    return _print_lyapunov(dynamics, state, args, {"system": args.system}, interval=args.interval,
+                           transient=transient)
+
+
+def _print_lyapunov(dynamics, state, args: argparse.Namespace, label: dict, *, interval: float,
+                    transient: float) -> int:
+    """Benettin's exponent, or with --spectrum N the N leading exponents, of a reference or a
+    user's system, printed as JSON under ``label``."""
+    n = 2000 if args.n is None else args.n
+    if args.spectrum is None:
+        result = benettin_lyapunov(dynamics, state, renormalisation_interval=interval, n_renormalisations=n,
+                                   perturbation=1e-8 if args.perturbation is None else args.perturbation,
+                                   transient=transient, n_segments=args.segments)
+    else:
         try:
-            result = lyapunov_spectrum(dynamics, state, args.spectrum, renormalisation_interval=args.interval,
+            result = lyapunov_spectrum(dynamics, state, args.spectrum, renormalisation_interval=interval,
                                        n_renormalisations=n, perturbation=args.perturbation,
                                        transient=transient, n_segments=args.segments)
         except ValueError as err:  # the message names the function's arguments: name the options instead
             message = str(err).replace("renormalisation_interval", "--interval")
             raise ValueError(message.replace("perturbation", "--perturbation")) from err
-    else:
-        result = benettin_lyapunov(dynamics, state, renormalisation_interval=args.interval, n_renormalisations=n,
-                                   perturbation=1e-8 if args.perturbation is None else args.perturbation,
-                                   transient=transient, n_segments=args.segments)
-    print(json.dumps(json_safe({"system": args.system, **result.as_dict()}), indent=2))
+    print(json.dumps(json_safe({**label, **result.as_dict()}), indent=2))
     return 0
 
 
