@@ -27,7 +27,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import sys
 from typing import Any
 
 from solver.cli import output_path
@@ -36,10 +35,7 @@ from solver.io import json_safe, write_dataset, write_text
 from ..dynamics.systems import BUILT_IN, build_system, load_factory
 from ..stability.continuation import Observable, continue_orbits, factory_problem
 from ..stability.periodic import ShootingFailure, approach_orbit
-
-
-def _log(message: str) -> None:
-    print(message, file=sys.stderr, flush=True)
+from .stability import log_progress
 
 
 def parse_parameters(pairs: list[str] | None) -> dict[str, float]:
@@ -148,7 +144,7 @@ def cmd_continue(args: argparse.Namespace) -> int:
                                  p_max=max(args.start, args.end), direction=1 if args.end > args.start else -1,
                                  step=args.step, min_step=args.min_step, max_step=args.max_step,
                                  max_points=args.max_points, tol=args.tol, locate_tol=args.locate_tol,
-                                 max_period=args.max_period, log=None if args.quiet else _log)
+                                 max_period=args.max_period, log=None if args.quiet else log_progress)
     except ShootingFailure as exc:
         raise ValueError(str(exc)) from None
     ds = branch.dataset()

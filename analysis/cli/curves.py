@@ -35,7 +35,7 @@ from ..wing.curves import (
     fold_curve,
     speed_crossings,
 )
-from .stability import _emit, _log, wing_parameters
+from .stability import emit_json, log_progress, wing_parameters
 
 #: The paper's speed (a key of ``paper.yaml``) that each curve is compared with: where the curve
 #: passes it, the wing shows that number of the paper (the paper gives no speed for the large
@@ -76,19 +76,19 @@ def cmd_curve(args: argparse.Namespace) -> int:
             raise ValueError(f"--hopf {args.hopf} is not a Hopf curve in {args.parameter} (curve "
                              f"{hopf.attrs.get('curve')!r}, parameter {hopf.attrs.get('parameter')!r})")
         ds = doubling_curve(wing_at, args.parameter, args.values, aero=args.aero, hopf=hopf, width=args.width,
-                            tol=args.tol, log=_log)
+                            tol=args.tol, log=log_progress)
     elif args.kind == "fold":
         ds = fold_curve(wing_at, args.parameter, args.values, aero=args.aero, start=args.start, width=args.width,
-                        log=_log)
+                        log=log_progress)
     else:
         ds = equilibrium_curve(wing_at, args.parameter, args.values, args.kind, aero=args.aero, start=args.start,
-                               width=args.width, tol=args.tol, log=_log)
+                               width=args.width, tol=args.tol, log=log_progress)
     if args.hold_divergence_speed is not None:
         ds.attrs["held_divergence_speed"] = args.hold_divergence_speed
         ds.attrs["held_divergence_speed_note"] = ("x_ea recalibrated at each value so that the static divergence "
                                                   "speed stays here (m s-1)")
     write_dataset(ds, args.out)
-    _log(f"wrote {args.out}: {ds.sizes['point']} points, {ds.attrs['status']} ({ds.attrs['status_reason'][:200]}), "
+    log_progress(f"wrote {args.out}: {ds.sizes['point']} points, {ds.attrs['status']} ({ds.attrs['status_reason'][:200]}), "
          f"{ds.attrs['total_cpu_time']:.1f} CPU s")
     return 0
 
@@ -114,7 +114,7 @@ def curve_points(curves: list[xr.Dataset], tol: float = 0.01) -> dict:
 
 
 def cmd_curve_points(args: argparse.Namespace) -> int:
-    _emit(curve_points([xr.load_dataset(p) for p in args.curves], tol=args.tol), args.json)
+    emit_json(curve_points([xr.load_dataset(p) for p in args.curves], tol=args.tol), args.json)
     return 0
 
 

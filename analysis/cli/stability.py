@@ -52,11 +52,12 @@ from ..wing.stability import locate_wing_bifurcations, wing_crossing, wing_equil
 LOCATE = {**EQUILIBRIUM_CURVES, "flutter": ("trivial", "complex", 1)}
 
 
-def _log(message: str) -> None:
+def log_progress(message: str) -> None:
+    """A progress line on stderr, so that stdout keeps only the JSON result."""
     print(message, file=sys.stderr, flush=True)
 
 
-def _emit(result: dict, path: str | None) -> None:
+def emit_json(result: dict, path: str | None) -> None:
     """Print ``result`` as JSON and, with ``path``, write it there atomically
     (:func:`solver.io.write_text`; the folder is made if missing), so that hours of
     continuation are not lost to a missing folder and no half file looks complete."""
@@ -75,15 +76,15 @@ def cmd_equilibria(args: argparse.Namespace) -> int:
     params = wing_parameters(args.param)
     speeds = args.speeds or list(np.arange(args.U_min, args.U_max + 1e-9, args.dU))
     ds, found = wing_equilibria(params, args.aero, speeds, stability=not args.no_stability,
-                                mirror_lower=False if args.all_branches else None, strict=args.strict, log=_log)
+                                mirror_lower=False if args.all_branches else None, strict=args.strict, log=log_progress)
     if args.locate:
         if args.no_stability:
             raise ValueError("--locate needs the stability (drop --no-stability)")
-        locate_wing_bifurcations(ds, params, args.aero, tol=args.tol, found=found, log=_log)
+        locate_wing_bifurcations(ds, params, args.aero, tol=args.tol, found=found, log=log_progress)
     write_dataset(ds, args.out)
-    _log(f"wrote {args.out}: {dict(ds.sizes)}; pitchfork at U_s = {ds.attrs['pitchfork_speed']:.6g} m/s")
+    log_progress(f"wrote {args.out}: {dict(ds.sizes)}; pitchfork at U_s = {ds.attrs['pitchfork_speed']:.6g} m/s")
     if "missing_equilibria" in ds.attrs:
-        _log(f"not computed: {ds.attrs['missing_equilibria']}")
+        log_progress(f"not computed: {ds.attrs['missing_equilibria']}")
     return 0
 
 
@@ -94,8 +95,8 @@ def cmd_stability(args: argparse.Namespace) -> int:
         if args.low is None or args.high is None:
             raise ValueError("--locate needs --low and --high (m/s)")
         crossing = wing_crossing(params, aero=args.aero, branch=branch, kind=kind, low=args.low, high=args.high,
-                                 grid=args.grid, tol=args.tol, direction=direction, log=_log)
-        _emit({"aero": args.aero, "target": args.locate, "branch": branch, "kind": kind, "tol": args.tol,
+                                 grid=args.grid, tol=args.tol, direction=direction, log=log_progress)
+        emit_json({"aero": args.aero, "target": args.locate, "branch": branch, "kind": kind, "tol": args.tol,
                **crossing.as_dict()}, args.json)
         return 0
     if args.U is None:
@@ -106,7 +107,7 @@ def cmd_stability(args: argparse.Namespace) -> int:
         if x is None:
             raise ValueError(f"branch {args.branch!r} does not exist at U = {args.U} m/s")
     spectrum, info = wing_spectrum(params, args.U, aero=args.aero, x_guess=x, n_eigs=args.n_eigs)
-    _emit({"aero": args.aero, "U": args.U, "branch": args.branch, "h_map": info.x[0], "alpha_map": info.x[2],
+    emit_json({"aero": args.aero, "U": args.U, "branch": args.branch, "h_map": info.x[0], "alpha_map": info.x[2],
            **spectrum.as_dict()}, args.json)
     return 0
 
@@ -131,17 +132,17 @@ def cmd_floquet(args: argparse.Namespace) -> int:
         orbit, period_map = wing_orbit(params, args.U, aero=args.aero,
                                        transient=8.0 if args.transient is None else args.transient,
                                        returns=1 if args.switch_at is not None else args.returns,
-                                       multipliers=args.multipliers, log=_log)
+                                       multipliers=args.multipliers, log=log_progress)
         switched = {}
         if args.switch_at is not None:
             first = {args.U: (orbit, period_map)}
             continue_with_halving(first, args.switch_at,
                                   lambda entry, U: continue_wing_orbit(*entry, params, U, aero=args.aero,
-                                                                       multipliers=args.multipliers, log=_log),
-                                  log=_log)
+                                                                       multipliers=args.multipliers, log=log_progress),
+                                  log=log_progress)
             switched = {"switched_from": {"U": args.U, "period_one": first[args.switch_at][0].as_dict()}}
             orbit, period_map = wing_period_two(*first[args.switch_at], params, aero=args.aero,
-                                                multipliers=args.multipliers, log=_log)
+                                                multipliers=args.multipliers, log=log_progress)
         result = {"system": "wing", "aero": args.aero, "U": orbit.parameter, **orbit.as_dict(), **switched}
         # The doubling's orbits join `known`, so that --continue-to starts from the nearest of them.
         known = {float(orbit.parameter): (orbit, period_map)}
@@ -149,7 +150,7 @@ def cmd_floquet(args: argparse.Namespace) -> int:
             crossing, orbits = locate_wing_period_doubling(
                 orbit, period_map, params, args.pd[0], args.pd[1], aero=args.aero,
                 tol=0.01 if args.tol is None else args.tol, grid=args.grid, secant=not args.no_secant,
-                orbit_tol=args.orbit_tol, multipliers=args.multipliers, known=known, log=_log)
+                orbit_tol=args.orbit_tol, multipliers=args.multipliers, known=known, log=log_progress)
             result["period_maps_by_phase"] = _phase_totals(orbits.values())
             result["period_doubling"] = crossing.as_dict()
             result["orbits"] = {f"{U:g}": o.as_dict() for U, o in sorted(orbits.items())}
@@ -157,12 +158,12 @@ def cmd_floquet(args: argparse.Namespace) -> int:
             # A continuation that fails is a result of its own: the doubling located above stands.
             try:
                 far, far_map = continue_wing_orbit_to(known, params, args.continue_to, aero=args.aero,
-                                                      multipliers=args.multipliers, log=_log)
+                                                      multipliers=args.multipliers, log=log_progress)
                 result["continued"] = {"U": far.parameter, **far.as_dict(), **orbit_extent(far, far_map)}
             except RuntimeError as exc:  # ShootingFailure after the step halvings, or the solver's
                 result["continued"] = {"U": args.continue_to, "error": f"{type(exc).__name__}: {exc}"}
-                _log(f"continuation to {args.continue_to:g} m/s failed: {exc}")
-        _emit(result, args.json)
+                log_progress(f"continuation to {args.continue_to:g} m/s failed: {exc}")
+        emit_json(result, args.json)
         return 0
     if args.system == "vdp":
         make, value, section, direction, start = (lambda p: VanDerPolType(p)), args.p, 1, -1, [0.5, 0.0]
@@ -187,7 +188,7 @@ def cmd_floquet(args: argparse.Namespace) -> int:
         crossing = locate_period_doubling(orbit_at, args.pd[0], args.pd[1], tol=1e-7 if args.tol is None else args.tol,
                                           grid=grid)
         result["period_doubling"] = crossing.as_dict()
-    _emit(result, args.json)
+    emit_json(result, args.json)
     return 0
 
 
