@@ -645,25 +645,35 @@ class RunConfig(_Section):
 # ----------------------------------------------------------------------------- run manifests
 MANIFEST_HEADER = (
     "# Run manifest: one full run configuration (solver/config.schema.yaml) per run, keyed by\n"
-    "# the run's name. Read by `python -m solver simulate-batch --manifest FILE --out-dir DIR`\n"
-    "# (every run, DIR/NAME.nc) and `python -m solver simulate --manifest FILE --run NAME`.\n"
+    "# the run's name, and the mirror images to make of them. Read by `python -m solver\n"
+    "# simulate-batch --manifest FILE --out-dir DIR` (every run, DIR/NAME.nc, then each mirror\n"
+    "# image, DIR/IMAGE.nc) and `python -m solver simulate --manifest FILE --run NAME`.\n"
 )
 
 
-def dump_manifest(path: str | Path, runs: Mapping[str, RunConfig]) -> Path:
+def dump_manifest(path: str | Path, runs: Mapping[str, RunConfig], mirrors: Mapping[str, str] | None = None) -> Path:
     """Write ``{name: config}`` as a run manifest (YAML, atomically); floats are written by
-    ``repr``, so :func:`load_manifest` gives back the same configs bit for bit."""
-    for name in runs:
-        _check_run_name(name)
-    body = yaml.safe_dump({"runs": {name: config.to_mapping() for name, config in runs.items()}},
-                          sort_keys=False, default_flow_style=False)
+    ``repr``, so :func:`load_manifest` gives back the same configs bit for bit. ``mirrors``
+    (``{image name: run name}``) names the runs whose mirror images (:mod:`solver.symmetry`)
+    a batch writes beside them."""
+    mapping = {"runs": {name: config.to_mapping() for name, config in runs.items()}}
+    if mirrors:
+        mapping["mirrors"] = dict(mirrors)
+    _check_manifest(str(path), runs, mapping.get("mirrors", {}))
+    body = yaml.safe_dump(mapping, sort_keys=False, default_flow_style=False)
     return write_text(path, MANIFEST_HEADER + body)
 
 
 def load_manifest(path: str | Path) -> dict[str, RunConfig]:
     """Read a run manifest (:func:`dump_manifest`): ``{name: RunConfig}`` in file order.
-    Every problem (unreadable file, no ``runs`` mapping, a bad name, a bad config) is a
-    ``ValueError`` naming the file and the run, raised before any run starts."""
+    Every problem (unreadable file, no ``runs`` mapping, a bad name, a bad config, a bad
+    mirror) is a ``ValueError`` naming the file and the run, raised before any run starts."""
+    return read_manifest(path)[0]
+
+
+def read_manifest(path: str | Path) -> tuple[dict[str, RunConfig], dict[str, str]]:
+    """A run manifest's runs (as :func:`load_manifest`) and the mirror images it asks for,
+    ``{image name: run name}`` (empty when none), checked alike before any run starts."""
     path = existing_file(path, "run manifest", "a run manifest (YAML, written by the workflow)")
     try:
         mapping = load_yaml(path.read_text(encoding="utf-8"))
@@ -671,13 +681,33 @@ def load_manifest(path: str | Path) -> dict[str, RunConfig]:
         raise ValueError(f"run manifest {str(path)!r} is not valid YAML: {err}".splitlines()[0]) from None
     if not isinstance(mapping, Mapping) or not isinstance(mapping.get("runs"), Mapping) or not mapping["runs"]:
         raise ValueError(f"run manifest {str(path)!r} must hold a non-empty mapping 'runs' of run name -> config")
-    out = {}
+    runs = {}
     for name, config in mapping["runs"].items():
         try:
-            out[_check_run_name(name)] = RunConfig.from_mapping(config)
+            runs[_check_run_name(name)] = RunConfig.from_mapping(config)
         except ValueError as err:
             raise ValueError(f"run manifest {str(path)!r}, run {name!r}: {err}") from None
-    return out
+    mirrors = mapping.get("mirrors") or {}
+    if not isinstance(mirrors, Mapping):
+        raise ValueError(f"run manifest {str(path)!r}: 'mirrors' must be a mapping of image name -> run name")
+    _check_manifest(str(path), runs, mirrors)
+    return runs, dict(mirrors)
+
+
+def _check_manifest(path: str, runs: Mapping[str, RunConfig], mirrors: Mapping[str, str]) -> None:
+    """Every run name valid; every mirror image a new valid name, of a run of the manifest.
+    Whether that run can be mirrored (:func:`solver.symmetry.asymmetry`) is
+    ``simulate-batch``'s check."""
+    for name in runs:
+        _check_run_name(name)
+    for image, source in mirrors.items():
+        _check_run_name(image)
+        if image in runs:
+            raise ValueError(f"run manifest {path!r}: mirror image {image!r} is also a run of the manifest; "
+                             "valid: a name of its own")
+        if source not in runs:
+            raise ValueError(f"run manifest {path!r}: mirror image {image!r} names {source!r}, which is not a run "
+                             f"of the manifest; valid: one of {sorted(runs)}")
 
 
 _RUN_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.~+-]*$")

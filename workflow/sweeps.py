@@ -308,6 +308,14 @@ RUNTIME_MARGIN = 20
 PLAN_DIR = "results/analysis/bifurcation_plan"
 
 
+#: Scheduling priorities (Snakemake's ``priority``; 0 for every other job). The coarse
+#: bifurcation sweep feeds the summary that starts both the refinement rounds (a chain of
+#: checkpoints, one round after the other) and the lifetimes (the longest analysis jobs); run
+#: before the other sweeps, that chain overlaps them instead of trailing them on one slot.
+BIFURCATION_PRIORITY = 2
+LIFETIMES_PRIORITY = 1
+
+
 def refinement_rounds(coarse_U: Iterable[float], step: float) -> int:
     """Checkpoint rounds of the bifurcation refinement for a coarse grid and ``step`` (m/s).
 
@@ -372,6 +380,8 @@ class Sweeps:
         #: (:meth:`mirror_source`; empty when sweeps.bifurcation.mirror_lower_branch is off or the
         #: runs are not symmetric, :attr:`mirror_off`).
         self.mirrored: dict[Run, Run] = {}
+        #: The runs the refinement rounds add (:meth:`bifurcation_runs`), as the plans are read.
+        self.refined: set[Run] = set()
         self.mirror_off = self._mirror_off()
         self._mirror(self.bifurcation_coarse)
         for run in self.static_runs:
@@ -715,6 +725,13 @@ class Sweeps:
         price + 5 min."""
         return int(math.ceil(RUNTIME_MARGIN * sum(self.run_seconds(r) for r in runs) / 60.0)) + 5
 
+    def job_priority(self, runs: Iterable[Run]) -> int:
+        """The scheduling priority of a job that simulates ``runs`` (or writes their
+        configuration): :data:`BIFURCATION_PRIORITY` for the bifurcation sweep's runs, coarse or
+        refined, else 0."""
+        chain = any(self.sweep_of.get(r) == "bifurcation" or r in self.refined for r in runs)
+        return BIFURCATION_PRIORITY if chain else 0
+
     def lifetimes_cost_run(self, U: float) -> Run:
         """A run as long as one speed's lifetimes at most (seed + n_runs x horizon + the survivors'
         Benettin), for the
@@ -808,18 +825,35 @@ class Sweeps:
                 batches.append(batch)  # the group's short runs together price below the floor
         return batches
 
+    def _made_in_batch(self, run: Run) -> str | None:
+        """The batch whose job writes ``run``'s file: its own, or for a mirror image its
+        source's (the batch writes the image just after the source); None for a job of its own."""
+        if run in self.mirrored:
+            return self.batch_of.get(self.mirrored[run])
+        return self.batch_of.get(run)
+
+    def batch_mirrors(self, aero: str, ident: str) -> dict[str, str]:
+        """``{image name: source name}``: the mirror images batch ``ident`` of model ``aero``
+        writes (its manifest's ``mirrors``, :func:`solver.parameters.dump_manifest`)."""
+        members = set(self.batch(aero, ident))
+        return {image.name: source.name for image, source in sorted(self.mirrored.items()) if source in members}
+
     def run_file(self, run: Run) -> str:
-        """The netCDF file of a run (a mirror image's in the model's ``mirror/`` folder)."""
+        """The netCDF file of a run: in its batch's folder (a mirror image in its source's),
+        else ``results/runs/AERO/`` (a mirror image of a run alone in ``AERO/mirror/``)."""
+        batch = self._made_in_batch(run)
+        if batch is not None:
+            return f"results/runs/{run.aero}/batch~{batch}/{run.name}.nc"
         if run in self.mirrored:
             return f"results/runs/{run.aero}/mirror/{run.name}.nc"
-        if run in self.batch_of:
-            return f"results/runs/{run.aero}/batch~{self.batch_of[run]}/{run.name}.nc"
         return f"results/runs/{run.aero}/{run.name}.nc"
 
     def run_target(self, run: Run) -> str:
-        """What a consumer of the run depends on: its file, or its batch's folder."""
-        if run in self.batch_of:
-            return f"results/runs/{run.aero}/batch~{self.batch_of[run]}"
+        """What a consumer of the run depends on: its file, or the folder of the batch that
+        writes it."""
+        batch = self._made_in_batch(run)
+        if batch is not None:
+            return f"results/runs/{run.aero}/batch~{batch}"
         return self.run_file(run)
 
     @staticmethod
@@ -851,6 +885,8 @@ class Sweeps:
             self._mirror(runs.values())
             for run in list(runs.values()) + list(self.mirrored.values()):
                 self._register(run)
+                if run not in self.sweep_of:
+                    self.refined.add(run)
             if self.batching:
                 # Each round's new runs are batched among themselves, whatever rounds this call
                 # reads: the batches (and their ids) do not depend on the order of the calls.

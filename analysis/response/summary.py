@@ -271,8 +271,13 @@ def summarise_runs(
             raise ValueError(f"dims must be distinct names from {SWEEP_DIMS}, got {list(dims)}")
 
     if parallel:
-        # dask is optional here: only --parallel summaries load it
-        import dask
+        # dask is an optional dependency (the `parallel` extra): installed, xarray imports
+        # dask.array in every process (0.5 s), so only the summaries that ask for it need it
+        try:
+            import dask
+        except ImportError:
+            raise ValueError("parallel=True (--parallel) needs dask; install it with "
+                             "`pip install -e \".[parallel]\"`, or summarise without --parallel") from None
 
         reduced = list(dask.compute(*(dask.delayed(_reduce_file)(f, s) for f in files)))
     else:

@@ -7,7 +7,9 @@ Usage (what the workflow's ``simulate_batch`` rule runs)::
         --out-dir results/runs/strip/batch~ID
 
 The manifest (:func:`solver.parameters.dump_manifest`) holds one full run configuration
-per run, keyed by the run's name; run NAME is written to ``DIR/NAME.nc``. Each run goes
+per run, keyed by the run's name; run NAME is written to ``DIR/NAME.nc``, and each mirror image
+the manifest asks for (its ``mirrors``, image name -> run name: the lower bifurcation branch) to
+``DIR/IMAGE.nc`` just after its run, as ``python -m solver mirror`` makes it. Each run goes
 through the same function as ``python -m solver simulate`` (:func:`~solver.cli.simulate.
 simulate_to_file`), so a batch computes exactly what the same runs would one per process,
 without paying Python's and the solver's import (about 1.5 s) per run. The whole manifest
@@ -24,7 +26,9 @@ import sys
 import time
 from pathlib import Path
 
-from ..parameters import load_manifest
+from ..parameters import read_manifest
+from ..symmetry import asymmetry
+from .mirror import write_mirror_image
 from .simulate import run_settings, simulate_to_file
 
 
@@ -42,8 +46,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    runs = load_manifest(args.manifest)  # every ValueError before the first run: exit 2, nothing written
+    runs, mirrors = read_manifest(args.manifest)  # every ValueError before the first run: exit 2, nothing written
     settings = {name: run_settings(config) for name, config in runs.items()}
+    for image, source in mirrors.items():
+        config = runs[source]
+        reason = asymmetry(config.parameters, config.aero, config.gust.amplitude)
+        if reason is not None:
+            raise ValueError(f"--manifest {str(args.manifest)!r}: mirror image {image!r} of run {source!r} cannot "
+                             f"be made: {reason}")
+    images_of = {name: [image for image, source in mirrors.items() if source == name] for name in runs}
     if args.out_dir.exists() and not args.out_dir.is_dir():
         raise ValueError(f"--out-dir {str(args.out_dir)!r} is a file; valid: a folder (made if missing)")
     args.out_dir.mkdir(parents=True, exist_ok=True)
@@ -56,6 +67,8 @@ def run(args: argparse.Namespace) -> int:
         command = "python -m solver " + shlex.join(["simulate", "--manifest", str(args.manifest), "--run", name,
                                                     "--out", str(out)])
         code = simulate_to_file(kwargs, out, command=command, quiet=args.quiet)
+        for image in images_of[name]:
+            write_mirror_image(out, args.out_dir / f"{image}.nc")
         print(f"simulate-batch: run {number}/{len(settings)} {name} exit {code} in "
               f"{time.monotonic() - start:.1f} s ({batch})", file=sys.stderr, flush=True)
     return 0

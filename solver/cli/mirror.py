@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import shlex
+from pathlib import Path
 
 from ..io import read_run, write_dataset
 from ..symmetry import mirrored_run
@@ -33,13 +34,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    write_mirror_image(args.run, args.out)
+    return 0
+
+
+def write_mirror_image(run_path: str | Path, out: str | Path) -> Path:
+    """Write the mirror image of run file ``run_path`` to ``out`` (atomically), with the
+    ``mirror`` command that makes it as its ``command`` attribute; what ``mirror`` and
+    ``simulate-batch`` (a manifest's ``mirrors``) run."""
     try:
-        ds = read_run(args.run)  # the one reader of run files: what it is, if not a run
+        ds = read_run(run_path)  # the one reader of run files: what it is, if not a run
     except ValueError as err:
         raise ValueError(f"--run: {err}") from None
     with ds:
-        image = mirrored_run(ds.load(), source=str(args.run),
-                             command="python -m solver " + shlex.join(["mirror", "--run", str(args.run),
-                                                                       "--out", str(args.out)]))
-    write_dataset(image, args.out)
-    return 0
+        image = mirrored_run(ds.load(), source=str(run_path),
+                             command="python -m solver " + shlex.join(["mirror", "--run", str(run_path),
+                                                                       "--out", str(out)]))
+    return write_dataset(image, out)

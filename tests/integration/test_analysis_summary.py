@@ -144,6 +144,7 @@ def test_duplicates_bad_dims_and_corrupt_runs(tmp_path, sweep):
 
 
 def test_parallel_reduction_gives_the_same_summary(sweep):
+    pytest.importorskip("dask", reason="dask (the parallel extra) runs the parallel reduction")
     serial, parallel = summarise_runs(sweep), summarise_runs(sweep, parallel=True)
     for name in ("history",):  # the summary's own creation time may differ by a second
         serial.attrs.pop(name), parallel.attrs.pop(name)
@@ -160,7 +161,14 @@ with dask.config.set(scheduler="threads", num_workers=8):
 """
 
 
+def test_parallel_without_dask_is_refused_with_what_to_install(sweep, monkeypatch):
+    monkeypatch.setitem(sys.modules, "dask", None)  # as if not installed: `import dask` raises ImportError
+    with pytest.raises(ValueError, match=r"needs dask; install it with `pip install -e \"\.\[parallel\]\"`"):
+        summarise_runs(sweep, parallel=True)
+
+
 def test_parallel_reads_survive_many_threads(sweep):
+    pytest.importorskip("dask", reason="dask (the parallel extra) runs the parallel reduction")
     # HDF5 is not thread-safe: dask threads opening netCDF files side by side segfaulted
     # (CI, and pydata/xarray#9779); without the read lock this loop crashed within a few
     # repetitions on the 2-core machine. In a subprocess, so a crash fails one test.

@@ -122,6 +122,31 @@ def test_a_batch_computes_what_the_single_runs_do(tmp_path):
             assert b.attrs["command"].endswith(f"--run {name} --out {batched}"), b.attrs["command"]
 
 
+def test_a_batch_writes_the_mirror_images_its_manifest_asks_for(tmp_path, capsys):
+    """A manifest's ``mirrors`` (the lower bifurcation branch of a batch): each image is
+    written beside its run and equals what `mirror` makes of that run's file, values and
+    parameters; an image of a run that is not symmetric is refused before any run."""
+    configs = {"up": RunConfig.load(None, ["U=18", "aero=strip", "t_end=1", "initial_state.alpha=0.05"])}
+    manifest = dump_manifest(tmp_path / "batch.yaml", configs, {"down": "up"})
+    out = tmp_path / "batch"
+    assert main(["simulate-batch", "--quiet", "--manifest", str(manifest), "--out-dir", str(out)]) == 0
+    assert main(["mirror", "--run", str(out / "up.nc"), "--out", str(tmp_path / "alone.nc")]) == 0
+    with xr.open_dataset(out / "down.nc") as batched, xr.open_dataset(tmp_path / "alone.nc") as alone:
+        xr.testing.assert_identical(batched.drop_attrs(), alone.drop_attrs())
+        assert batched.attrs["parameters"] == alone.attrs["parameters"]
+        assert batched.attrs["mirrored_from"] == str(out / "up.nc")
+        assert float(batched.alpha[0]) == -0.05
+    gusty = {"up": RunConfig.load(None, ["U=18", "aero=strip", "t_end=1", "gust.amplitude=0.05"])}
+    manifest = dump_manifest(tmp_path / "gusty.yaml", gusty, {"down": "up"})
+    assert main(["simulate-batch", "--manifest", str(manifest), "--out-dir", str(tmp_path / "g")]) == 2
+    assert "mirror image 'down' of run 'up' cannot be made: a gust" in capsys.readouterr().err
+    assert not (tmp_path / "g").exists()
+    with pytest.raises(ValueError, match="names 'other', which is not a run of the manifest"):
+        dump_manifest(tmp_path / "bad.yaml", configs, {"down": "other"})
+    with pytest.raises(ValueError, match="mirror image 'up' is also a run"):
+        dump_manifest(tmp_path / "bad.yaml", configs, {"up": "up"})
+
+
 def test_a_batch_refuses_a_bad_manifest_before_any_run(tmp_path, capsys):
     manifest = tmp_path / "bad.yaml"
     manifest.write_text("runs:\n  fine: {U: 18.0, aero: strip, t_end: 1.0}\n  bad: {U: 0.0}\n", encoding="utf-8")

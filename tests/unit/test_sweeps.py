@@ -272,6 +272,11 @@ def test_the_refinement_plans_add_and_extend_runs_and_batch_them(quick, tmp_path
     fresh.bifurcation_runs(plans)
     simulated = quick.simulated(final) + [quick.mirror_source(r) for r in final if r in quick.mirrored]
     assert {r: quick.batch_of[r] for r in simulated} == {r: fresh.batch_of[r] for r in simulated}
+    # the bifurcation chain goes first: coarse and refined runs, and their batches, before the rest
+    assert {quick.job_priority([r]) for r in simulated} == {sweeps.BIFURCATION_PRIORITY}
+    assert {quick.job_priority(quick.batch(r.aero, quick.batch_of[r])) for r in simulated} == {sweeps.BIFURCATION_PRIORITY}
+    others = [r for r in quick.static_runs if quick.sweep_of[r] != "bifurcation"] + list(quick.wake_runs)
+    assert others and {quick.job_priority([r]) for r in others} == {0}
 
 
 def test_the_lower_branch_is_the_upper_branch_mirrored_where_the_model_is_symmetric(default_config):
@@ -286,8 +291,19 @@ def test_the_lower_branch_is_the_upper_branch_mirrored_where_the_model_is_symmet
     for run in lower:
         source = sw.mirror_source(run)
         assert source == upper[(run.U, run.t_end)] and source.alpha0 == -run.alpha0 and source.h0 == -run.h0
-        assert sw.run_file(run) == f"results/runs/{run.aero}/mirror/{run.name}.nc"
+        # the image is written by the job that makes its source: the source's batch, else a mirror job
+        if source in sw.batch_of:
+            folder = f"results/runs/{run.aero}/batch~{sw.batch_of[source]}"
+            assert sw.run_file(run) == f"{folder}/{run.name}.nc" and sw.run_target(run) == folder
+            assert sw.batch_mirrors(run.aero, sw.batch_of[source])[run.name] == source.name
+        else:
+            assert sw.run_file(run) == sw.run_target(run) == f"results/runs/{run.aero}/mirror/{run.name}.nc"
         assert sw.run_named(run.aero, run.name) == run
+    # every batch writes the images of its own runs and no others
+    for (aero, ident), members in sw.batches.items():
+        assert set(sw.batch_mirrors(aero, ident).values()) <= {r.name for r in members}
+    unbatched = Sweeps(with_changes(default_config, {"batching": {"min_job_seconds": 0, "runs_per_job": 1}}))
+    assert all(unbatched.run_file(r) == f"results/runs/{r.aero}/mirror/{r.name}.nc" for r in unbatched.mirrored)
     drawn = [r for r in lower if not sw.mirror_source(r).settle]
     assert drawn and all(r.settle for r in drawn)  # settle-stopped lower run, full-length twin (Fig. 6)
     with pytest.raises(ValueError, match="is simulated, not a mirror image"):

@@ -19,6 +19,7 @@ rule summarise_bifurcation_coarse:
     params:
         runs=files(BIF_COARSE),
         settings=ANALYSIS_SETTINGS,
+    priority: BIFURCATION_PRIORITY
     log:
         "results/logs/summarise/bifurcation_coarse.log",
     benchmark:
@@ -45,6 +46,7 @@ checkpoint plan_bifurcation:
         round="[0-9]+",
     params:
         step=BIF["refine_step"],
+    priority: BIFURCATION_PRIORITY
     log:
         "results/logs/plan_bifurcation/round~{round}.log",
     benchmark:
@@ -68,6 +70,7 @@ rule summarise_bifurcation_round:
     params:
         runs=lambda wc: files(bifurcation_runs_after(int(wc.round))),
         settings=ANALYSIS_SETTINGS,
+    priority: BIFURCATION_PRIORITY
     log:
         "results/logs/summarise/bifurcation_round~{round}.log",
     benchmark:
@@ -269,6 +272,7 @@ checkpoint plan_lifetimes:
     params:
         summary=" --summary results/analysis/bifurcation_coarse.nc" if LIFE["from_sweep"] else "",
         also=" ".join(number_text(u) for u in LIFETIMES_ALSO),
+    priority: BIFURCATION_PRIORITY
     log:
         "results/logs/plan_lifetimes.log",
     benchmark:
@@ -299,6 +303,7 @@ rule lifetimes:
                   f" --segments {BENETTIN['segments']} --plunge-offset {number_text(TWIN_OFFSET)}"),
         parameters=parameter_options(SW.aero("lifetimes")),
         analysis=ANALYSIS_SETTINGS,
+    priority: LIFETIMES_PRIORITY
     log:
         "results/logs/lifetimes/lifetimes_U~{U}.log",
     benchmark:

@@ -23,7 +23,8 @@ if workflow.basedir not in sys.path:
     sys.path.insert(0, workflow.basedir)
 
 from workflow import sweeps
-from workflow.sweeps import FLOAT_PATTERN, RUN_NAME_PATTERN, Run, canonical, number_text, value_text
+from workflow.sweeps import (BIFURCATION_PRIORITY, FLOAT_PATTERN, LIFETIMES_PRIORITY, RUN_NAME_PATTERN, Run, canonical,
+                             number_text, value_text)
 
 ROOT = Path(workflow.basedir)
 
@@ -142,11 +143,12 @@ def write_logged(output: str, log: str, text: str) -> None:
     write_text(log, f"wrote {output}\n")
 
 
-def write_configs(output: str, log: str, configs) -> None:
-    """Write a run configuration (RunConfig.dump) or a manifest ({name: RunConfig};
-    dump_manifest) atomically, and say so in the log."""
+def write_configs(output: str, log: str, configs, mirrors=None) -> None:
+    """Write a run configuration (RunConfig.dump) or a manifest ({name: RunConfig} and the
+    mirror images its batch writes, {image: source}; dump_manifest) atomically, and say so in
+    the log."""
     if isinstance(configs, dict):
-        dump_manifest(output, configs)
+        dump_manifest(output, configs, mirrors)
     else:
         configs.dump(output)
     write_text(log, f"wrote {output}\n")

@@ -4,14 +4,16 @@
 # `simulate-batch --manifest`.
 #
 # run_config        one single run's full configuration: results/configs/FOLDER/NAME.yaml
-# batch_manifest    one batch's configurations: results/configs/AERO/batch~ID.yaml
+# batch_manifest    one batch's configurations and the mirror images it writes:
+#                   results/configs/AERO/batch~ID.yaml
 # simulate          one coupled-wing run per job: results/runs/AERO/NAME.nc (a run priced at
 #                   batching.min_job_seconds or more, or every run when batching is off)
 # simulate_batch    short runs of one sweep in one process and one job, priced together at
-#                   batching.min_job_seconds or more (or batching.runs_per_job of them):
-#                   results/runs/AERO/batch~ID/NAME.nc
+#                   batching.min_job_seconds or more (or batching.runs_per_job of them), and
+#                   the mirror images of its runs: results/runs/AERO/batch~ID/NAME.nc
 # mirror_run        a lower-branch bifurcation run as the mirror image of its upper twin
-#                   (sweeps.bifurcation.mirror_lower_branch): results/runs/AERO/mirror/NAME.nc
+#                   (sweeps.bifurcation.mirror_lower_branch), where the twin is a job of its
+#                   own: results/runs/AERO/mirror/NAME.nc
 # simulate_wake     a UVLM run that also saves its final state (wake geometry) for Fig. 3
 # uvlm_polar, uvlm_heave   the UVLM alone (Figs. 4 and 5)
 # warm_numba_cache  compiles the numba kernels once, before the fan-out
@@ -55,6 +57,7 @@ rule run_config:
         name=RUN_NAME_PATTERN,
     params:
         config=single_run_config,
+    priority: lambda wc: SW.job_priority([SW.run_named(wc.folder, wc.name)])
     log:
         "results/logs/configs/{folder}/{name}.log",
     run:
@@ -70,10 +73,12 @@ rule batch_manifest:
         batch="[0-9a-f]{10}",
     params:
         configs=batch_configs,
+        mirrors=lambda wc: SW.batch_mirrors(wc.aero, wc.batch),
+    priority: lambda wc: SW.job_priority(SW.batch(wc.aero, wc.batch))
     log:
         "results/logs/configs/{aero}/batch~{batch}.log",
     run:
-        write_configs(output[0], log[0], params.configs)
+        write_configs(output[0], log[0], params.configs, params.mirrors)
 
 
 rule simulate:
@@ -94,6 +99,7 @@ rule simulate:
     benchmark:
         "results/benchmarks/simulate/{aero}/{name}.tsv"
     threads: 1
+    priority: lambda wc: SW.job_priority([SW.run_named(wc.aero, wc.name)])
     resources:
         runtime=lambda wc: runtime_minutes([SW.run_named(wc.aero, wc.name)]),
         mem_mb=1000,
@@ -106,7 +112,8 @@ rule simulate:
 rule simulate_batch:
     """Short runs of one sweep (workflow/sweeps.py Sweeps._make_batches), one after the other
     in one process, which pays Python's and the solver's start-up once for them all
-    (`python -m solver simulate-batch` runs every row of the batch's manifest)."""
+    (`python -m solver simulate-batch` runs every row of the batch's manifest), each followed
+    by its mirror image where the lower branch is mirrored (the manifest's mirrors)."""
     input:
         manifest=f"{CONFIG_DIR}/{{aero}}/batch~{{batch}}.yaml",
         warm=WARM_MARKER,
@@ -121,6 +128,7 @@ rule simulate_batch:
     benchmark:
         "results/benchmarks/simulate/{aero}/batch~{batch}.tsv"
     threads: 1
+    priority: lambda wc: SW.job_priority(SW.batch(wc.aero, wc.batch))
     resources:
         runtime=lambda wc: runtime_minutes(SW.batch(wc.aero, wc.batch)),
         mem_mb=1000,
@@ -149,6 +157,7 @@ rule mirror_run:
     benchmark:
         "results/benchmarks/simulate/{aero}/mirror/{name}.tsv"
     threads: 1
+    priority: lambda wc: SW.job_priority([SW.run_named(wc.aero, wc.name)])
     resources:
         mem_mb=500,
     conda:
