@@ -10,9 +10,8 @@ and calls the analysis (``python -m analysis --help`` lists the commands).
   of :mod:`analysis.figures`)
 - :mod:`analysis.cli.paper`      ``plan-refinement``, ``plan-lifetimes``, ``lifetimes-table``,
   ``lyapunov-table``, ``reproduce`` (the comparison with the paper, :mod:`analysis.paper`)
-
-``sensitivity-reading``, ``sensitivity`` (:mod:`analysis.paper.sensitivity`) register
-their own sub-commands, which :func:`analysis.cli.main.build_parser` gathers.
+- :mod:`analysis.cli.sensitivity`  ``sensitivity-reading``, ``sensitivity`` (the readings
+  study, :mod:`analysis.paper.sensitivity`)
 """
 
 from .main import build_parser, main

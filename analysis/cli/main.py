@@ -40,7 +40,6 @@ from ..dynamics.models import HenonMap, LogisticMap, LorenzFlow, VectorState
 from ..dynamics.systems import build_system, load_factory
 from ..figures.lifetimes import read_survival, survival
 from ..figures.style import check_output, house_style, save_figure
-from ..paper import sensitivity
 from ..paper.basins import basin_rows
 from ..paper.table import write_table
 from ..response.chaos import (
@@ -59,7 +58,7 @@ from ..wing.basins import IC_AXES, basin_map, read_basin_map
 from ..wing.chaos import ALIGNMENT as BENETTIN_ALIGNMENT
 from ..wing.chaos import SPECTRUM_PERTURBATION, STRUCTURAL_DIMENSIONS, wing_lyapunov, wing_lyapunov_spectrum
 from ..wing.lifetimes import wing_escape, wing_lifetimes
-from . import continuation, curves, figures, paper, stability
+from . import continuation, curves, figures, paper, sensitivity, stability
 from .continuation import parse_parameters
 from .stability import wing_parameters
 
