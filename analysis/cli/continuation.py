@@ -118,6 +118,7 @@ def cmd_continue(args: argparse.Namespace) -> int:
     _check(args)
     spec = args.system
     if spec == "wing":
+        args.aero = args.aero or "uvlm"
         spec = "analysis.wing.orbits:wing_system" if args.aero == "uvlm" else "analysis.wing.orbits:strip_wing_system"
     elif args.aero is not None:
         raise ValueError("--aero is for --system wing only")
@@ -149,6 +150,8 @@ def cmd_continue(args: argparse.Namespace) -> int:
         raise ValueError(str(exc)) from None
     ds = branch.dataset()
     ds.attrs.update(system=args.system, parameters=json.dumps(params), command="python -m analysis continue")
+    if args.system == "wing":
+        ds.attrs["aero_model"] = args.aero  # as the equilibria's and runs' files name their model
     write_dataset(ds, args.out)
     summary = {"system": args.system, "parameter": args.name, "status": branch.status, "reason": branch.reason,
                "points": len(branch.points), "out": args.out, "period_map_evaluations": branch.evaluations,

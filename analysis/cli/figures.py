@@ -7,8 +7,9 @@ Kinds (paper figure in brackets): ``wake`` [3], ``polar`` [4], ``heave`` [5],
 ``separation`` [10], ``decay`` [11], ``gust_response`` [13-16], ``stiffness_histories``
 [17], ``stiffness_means`` [18], ``stiffness_amplitudes`` [19], and beyond the paper
 ``orbit_diagram``, ``lyapunov``, ``gust_jump_map``, the basin maps ``basins`` (one
-speed) and ``basin_fractions``, and ``lifetimes``, the survival of chaotic
-transients.
+speed) and ``basin_fractions``, ``lifetimes``, the survival of chaotic
+transients, ``curves`` and ``bifurcation_diagram``, one model's static branches,
+continued orbits and sweep in one diagram.
 
 A jobs file (the workflow writes one per group of figures, so that a group pays for
 importing the stack once) is a JSON list with one object per figure. Its keys are the
@@ -33,7 +34,7 @@ from typing import TYPE_CHECKING, Any
 from solver.cli import output_path
 from solver.io import existing_file, read_run
 
-from ..figures import basins, bifurcation, chaos, curves, histories, lifetimes, stiffness, uvlm
+from ..figures import basins, bifurcation, chaos, curves, diagram, histories, lifetimes, stiffness, uvlm
 from ..figures.style import FigureOptions, check_output, house_style, save_figure
 from ..paper.evidence import (
     read_equilibria,
@@ -86,6 +87,9 @@ OPTIONS = (
     Option("period_doubling", "paths", "PD.json",
            "period-doubling speeds (python -m analysis floquet --system wing --pd) to mark"),
     Option("curves", "paths", "CURVE.nc", "python -m analysis curve outputs of one parameter (curves)"),
+    Option("continued", "paths", "BRANCH.nc",
+           "python -m analysis continue branches of the wing in U (bifurcation_diagram)"),
+    Option("model", "text", "MODEL", "the aerodynamic model, uvlm or strip (bifurcation_diagram)"),
     Option("U", "speed", "U", "the speed in m/s (basins)"),
     Option("U_range", "speed_range", ("LOW", "HIGH"), "speed range in m/s (Fig. 8)"),
     Option("label", "text", "LABEL", "title prefix (default the paper's figure number)"),
@@ -182,6 +186,11 @@ FIGURE_KINDS: dict[str, Callable[[argparse.Namespace, AnalysisSettings], Figure]
         read_basin_map(_need(a.basins, "--basins BASINS.nc", "basin_fractions")), _label(a)),
     "lifetimes": lambda a, s: lifetimes.survival(
         lifetimes.read_survival(_need(a.lifetimes, "--lifetimes LIFETIMES.nc", "lifetimes")), _label(a)),
+    "bifurcation_diagram": lambda a, s: diagram.bifurcation_diagram(
+        _need(a.model, "--model uvlm|strip", "bifurcation_diagram"), _label(a),
+        continued=[diagram.read_branch(p) for p in a.continued or ()],
+        equilibria=read_equilibria(a.equilibria) if a.equilibria else None,
+        summary=read_summary(a.bifurcation) if a.bifurcation else None, period_doublings=_period_doublings(a)),
     "curves": lambda a, s: curves.curves(curves.read_curves(_need(a.curves, "--curves CURVE.nc ...", "curves")),
                                          _label(a)),
 }
