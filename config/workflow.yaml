@@ -132,4 +132,8 @@ continuation:
     rho: [1.225, 1.1, 1.0, 0.9, 0.8, 0.7, 0.6125]
     x_alpha: [0.331, 0.3, 0.25, 0.2, 0.15, 0.1]
     m_total: [12.387, 10.0, 8.0, 6.0, 4.0, 2.049]
-  large_lco: [14.0, 5.0]          # m/s: the large LCO's branch from the first speed towards the second, through its fold
+  large_lco: [40.0, 5.0]          # m/s: the large LCO's branch from the first speed towards the second, through its fold and back
+  small_lco:                      # m/s: per model, the small LCO's branch (marched from 0.01 rad) from the first speed towards the second
+    strip: [18.6, 21.0]
+    uvlm: [21.0, 22.0]
+  diagram_sweep: true             # the sweeps' model's diagram also draws the default target's sweep, equilibria and doublings

@@ -5,7 +5,10 @@
 # (analysis.wing.curves); the period doubling starts from the Hopf curve of the same wing.
 # Then one figure per parameter with the paper's speeds marked, and the codim-2 points with
 # where each curve passes the paper's speed (`python -m analysis curve-points`). Per model, the
-# large LCO's branch through its fold (`python -m analysis continue`, the default wing).
+# large LCO's branch through its fold and the small LCO's branch with its doublings (`python -m
+# analysis continue`, the default wing), the model's static branches, and the full bifurcation
+# diagram of the three (`python -m analysis figure bifurcation_diagram`); with `diagram_sweep`,
+# the diagram of the sweeps' model also draws the default target's sweep, equilibria and doublings.
 
 CONTINUATION = WF["continuation"]
 CURVE_FILES = [f"results/analysis/curves/{parameter}/{kind}-{aero}.nc" for parameter in CONTINUATION["parameters"]
@@ -13,6 +16,18 @@ CURVE_FILES = [f"results/analysis/curves/{parameter}/{kind}-{aero}.nc" for param
 CURVE_FIGURES = [f"results/figures/curves-{parameter}.png" for parameter in CONTINUATION["parameters"]]
 CURVE_POINTS = "results/analysis/curves/points.json"
 LARGE_LCO = [f"results/analysis/curves/large-lco-{aero}.nc" for aero in CONTINUATION["models"]]
+DIAGRAMS = [f"results/figures/bifurcation-diagram-{aero}.png" for aero in CONTINUATION["models"]]
+
+
+def diagram_inputs(aero: str) -> dict[str, list[str]]:
+    """The pieces of one model's bifurcation diagram: its continued branches, its static
+    branches (the default target's equilibria.nc for the sweeps' model with `diagram_sweep`,
+    else its own file), and for that model the sweep's summary and the doublings' results."""
+    shared = CONTINUATION["diagram_sweep"] and aero == SW.aero("bifurcation")
+    return {"continued": [f"results/analysis/curves/large-lco-{aero}.nc", f"results/analysis/curves/small-lco-{aero}.nc"],
+            "equilibria": ["results/analysis/equilibria.nc" if shared else f"results/analysis/curves/equilibria-{aero}.nc"],
+            "sweep": ["results/analysis/bifurcation.nc"] if shared else [],
+            "doublings": list(PD_FILES) if shared and SW.aero("period_doubling") == aero else []}
 
 
 HOLD_DIVERGENCE = CONTINUATION["hold_divergence_speed"]
@@ -37,6 +52,7 @@ rule continuation:
         CURVE_FIGURES,
         CURVE_POINTS,
         LARGE_LCO,
+        DIAGRAMS,
 
 
 rule large_lco_branch:
@@ -58,6 +74,73 @@ rule large_lco_branch:
     shell:
         "python -m analysis continue --system wing --aero {wildcards.aero} --param initial_state.alpha=0.3"
         " --continue U {params.speeds} --out {output} > {log} 2>&1"
+
+
+rule small_lco_branch:
+    """The default wing's small LCO about the static branch, followed in U through its period doublings."""
+    input:
+        sources=SOLVER_SOURCES + ANALYSIS_SOURCES,
+    output:
+        "results/analysis/curves/small-lco-{aero}.nc",
+    wildcard_constraints:
+        aero="uvlm|strip",
+    params:
+        speeds=lambda wc: " ".join(f"{flag} {float(u)!r}" for flag, u in zip(("--from", "--to"),
+                                                                              CONTINUATION["small_lco"][wc.aero])),
+    log:
+        "results/logs/curves/small-lco-{aero}.log",
+    benchmark:
+        "results/benchmarks/curves/small-lco-{aero}.tsv"
+    conda:
+        ENVIRONMENT
+    shell:
+        "python -m analysis continue --system wing --aero {wildcards.aero} --param initial_state.alpha=0.01"
+        " --continue U {params.speeds} --out {output} > {log} 2>&1"
+
+
+rule diagram_equilibria:
+    """The default wing's static branches and their stability for one model's diagram, on the
+    speeds of sweeps.equilibria."""
+    input:
+        sources=SOLVER_SOURCES + ANALYSIS_SOURCES,
+    output:
+        "results/analysis/curves/equilibria-{aero}.nc",
+    wildcard_constraints:
+        aero="uvlm|strip",
+    params:
+        speeds=" ".join(number_text(u) for u in EQUILIBRIA_U),
+    log:
+        "results/logs/curves/equilibria-{aero}.log",
+    benchmark:
+        "results/benchmarks/curves/equilibria-{aero}.tsv"
+    conda:
+        ENVIRONMENT
+    shell:
+        "python -m analysis equilibria --aero {wildcards.aero} --speeds {params.speeds} --locate --tol 0.01"
+        " --out {output} > {log} 2>&1"
+
+
+rule bifurcation_diagram:
+    """One model's full bifurcation diagram: static branches, continued LCOs (stable and
+    unstable), and for the sweeps' model with `diagram_sweep` the sweep's attractors and doublings."""
+    input:
+        unpack(lambda wc: diagram_inputs(wc.aero)),
+        sources=ANALYSIS_SOURCES,
+    output:
+        png="results/figures/bifurcation-diagram-{aero}.png",
+        pdf="results/figures/bifurcation-diagram-{aero}.pdf",
+    wildcard_constraints:
+        aero="uvlm|strip",
+    params:
+        optional=lambda wc, input: shlex.join([*(["--bifurcation", *input.sweep] if input.sweep else []),
+                                               *(["--period-doubling", *input.doublings] if input.doublings else [])]),
+    log:
+        "results/logs/curves/bifurcation-diagram-{aero}.log",
+    conda:
+        ENVIRONMENT
+    shell:
+        "python -m analysis figure bifurcation_diagram --model {wildcards.aero} --continued {input.continued}"
+        " --equilibria {input.equilibria} {params.optional} --out {output.png} > {log} 2>&1"
 
 
 rule curve:

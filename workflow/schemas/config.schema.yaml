@@ -798,13 +798,38 @@ properties:
         minItems: 2
         maxItems: 2
         items: {$ref: "#/$defs/speed"}
-        default: [14.0, 5.0]
+        default: [40.0, 5.0]
         units: m s-1
         description: >-
           The large symmetric LCO's bifurcation diagram of the default wing, per model: marched
           to at the first speed (from a pitch of 0.3 rad) and followed by pseudo-arclength
           continuation (`python -m analysis continue`) towards the second, through its fold and
           back, until U leaves the interval: results/analysis/curves/large-lco-MODEL.nc.
+      small_lco:
+        type: object
+        additionalProperties: false
+        default:
+          strip: [18.6, 21.0]
+          uvlm: [21.0, 22.0]
+        units: m s-1
+        description: >-
+          Per model, the small LCO about the upper static branch: marched to at the first speed
+          (from a pitch of 0.01 rad) and followed towards the second through its period
+          doublings (`python -m analysis continue`): results/analysis/curves/small-lco-MODEL.nc.
+          The first speed must be one where the march settles on a period-1 orbit (below the
+          first doubling, above the Hopf).
+        properties:
+          strip: {$ref: "#/$defs/speed_pair"}
+          uvlm: {$ref: "#/$defs/speed_pair"}
+      diagram_sweep:
+        type: boolean
+        default: true
+        units: "1"
+        description: >-
+          The bifurcation diagram of the sweeps' model (results/figures/bifurcation-diagram-MODEL.png)
+          also draws the default target's sweep (bifurcation.nc) and doublings and takes its
+          equilibria.nc, which the continuation target then needs; false: every model's diagram
+          from its own static branches and continued orbits only.
   # -------------------------------------------------------------- figures
   figures:
     type: object
@@ -858,6 +883,13 @@ $defs:
   speed_list:
     type: array
     minItems: 1
+    items: {$ref: "#/$defs/speed"}
+    units: m s-1
+  speed_pair:
+    description: Two speeds, the first the start.
+    type: array
+    minItems: 2
+    maxItems: 2
     items: {$ref: "#/$defs/speed"}
     units: m s-1
   speed_grid:
