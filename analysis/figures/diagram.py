@@ -81,20 +81,27 @@ def _check_model(model: str, pieces: dict[str, xr.Dataset | None]) -> None:
 
 
 def _draw_equilibria(axes, equilibria: xr.Dataset) -> None:
-    """Static branches: amplitude 0 and their pitch as the mean, stable solid, unstable dashed."""
-    drawn: set[str] = set()
+    """Static branches: their pitch as the mean (bottom), stable solid, unstable dashed; and at
+    amplitude 0 (top) one line, solid where some static branch is stable (three dashed lines
+    over one another there would read as solid)."""
+    U = np.asarray(equilibria["U"].values, dtype=float)
+    any_stable = np.zeros(U.size, dtype=bool)
+    any_branch = np.zeros(U.size, dtype=bool)
     for branch in [str(b) for b in equilibria["branch"].values]:
         rows = equilibria.sel(branch=branch)
         stable = np.asarray(rows["stable"].values).astype(int)
-        U = np.asarray(rows["U"].values, dtype=float)
         alpha = np.asarray(rows["alpha"].values, dtype=float)
-        for flag, style, word in ((1, "-", "stable"), (0, "--", "unstable")):
+        any_stable |= (stable == 1) & np.isfinite(alpha)
+        any_branch |= (stable >= 0) & np.isfinite(alpha)
+        for flag, style in ((1, "-"), (0, "--")):
             for part in segments((stable == flag) & np.isfinite(alpha)):
                 piece = slice(part.start, min(part.stop + 1, U.size))  # joined to the next piece
-                label = f"static branches, {word}" if word not in drawn else None
-                drawn.add(word)
-                axes[0].plot(U[piece], np.zeros(U[piece].size), style, color="k", lw=1.1, label=label)
                 axes[1].plot(U[piece], alpha[piece], style, color="k", lw=1.1)
+    for flag, style, word in ((True, "-", "stable"), (False, "--", "unstable")):
+        for k, part in enumerate(segments((any_stable == flag) & any_branch)):
+            piece = slice(part.start, min(part.stop + 1, U.size))
+            axes[0].plot(U[piece], np.zeros(U[piece].size), style, color="k", lw=1.1,
+                         label=f"static branches, {word}" + (" (one at least)" if flag else " (all)") if k == 0 else None)
 
 
 def _draw_branch(axes, branch: xr.Dataset, colour: str, label: str, seen: set) -> None:

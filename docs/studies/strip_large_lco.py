@@ -8,10 +8,18 @@ Newton subspace, and the first chunk's template and scales, so that the scaled u
 the arclength are the same). Each chunk writes its branch dataset (CHUNK.nc) and its points'
 states (CHUNK.pkl).
 
-``boundary``: at each speed, the unstable orbit shot from the nearest point of a chunk, its
+``boundary``: at the point of a chunk nearest each speed, the unstable orbit shot again, its
 dense monodromy matrix, and for each multiplier outside the unit circle the state pushed by
 ``+-eps`` (scaled, the largest of h, h_dot, alpha, alpha_dot set to 1) along its eigenvector,
 marched ``--march`` s; the last fifth of the march tells where each side went.
+
+``symmetry``: at the point nearest each speed, the orbit shot on a map of an even number of steps per
+period, and the eigenvalues lambda of ``H(x) = -Phi_{T/2}(x)``, half a period followed by the
+wing's reflection (every state negated: the strip model's loads are linear, its springs
+odd). On an orbit with the symmetry ``x(t + T/2) = -x(t)``, ``H(x) = x`` and each Floquet
+multiplier is ``mu = lambda^2``; a multiplier through +1 with ``lambda`` through -1 is a
+symmetry-breaking pitchfork of cycles (two mirror-image asymmetric orbits leave it), with
+``lambda`` through +1 a symmetric one.
 
 Run (from the repository root):
   python docs/studies/strip_large_lco.py branch --start 9 --points 45 --out /tmp/sl/chunk1
@@ -19,6 +27,7 @@ Run (from the repository root):
   python docs/studies/strip_large_lco.py branch --resume /tmp/sl/chunk2.pkl --method dense --tol 1e-6 \
       --step 0.05 --min-step 1e-4 --points 150 --out /tmp/sl/chunk3
   python docs/studies/strip_large_lco.py boundary --chunk /tmp/sl/chunk2.pkl --speeds 24 28 32 --out /tmp/sl/boundary.json
+  python docs/studies/strip_large_lco.py symmetry --chunk /tmp/sl/chunk2.pkl --speeds 26 29
 """
 
 from __future__ import annotations
@@ -82,6 +91,7 @@ def boundary(a: argparse.Namespace) -> None:
     results = []
     for U in a.speeds:
         near = min(chunk["points"], key=lambda p: abs(p["U"] - U))
+        U = near["U"]  # the branch's own point: a start shot at another speed may lie outside Newton's reach
         pm = wing_period_map(params, U, setup["template"], setup["steps"], "strip", scales=setup["scales"])
         orbit = shoot(pm, near["x"], near["period"], section=ALPHA_DOT_INDEX, tol=1e-9, method="dense", floquet=False)
         M, _ = _dense_monodromy(pm, orbit.x, orbit.period, 1e-6)
@@ -117,6 +127,35 @@ def boundary(a: argparse.Namespace) -> None:
         json.dump(results, f, indent=1)
 
 
+def symmetry(a: argparse.Namespace) -> None:
+    params = Parameters()
+    chunk = pickle.load(open(a.chunk, "rb"))
+    setup = chunk["setup"]
+    half_steps = (setup["steps"] + 1) // 2
+    for U in a.speeds:
+        near = min(chunk["points"], key=lambda p: abs(p["U"] - U))
+        U = near["U"]  # the branch's own point: a start shot at another speed may lie outside Newton's reach
+        first = wing_period_map(params, U, setup["template"], setup["steps"], "strip", scales=setup["scales"])
+        start = first.state_at(near["x"], near["period"])
+        whole = wing_period_map(params, U, start, 2 * half_steps, "strip", scales=setup["scales"])
+        orbit = shoot(whole, whole.scaled(start), near["period"], section=ALPHA_DOT_INDEX, tol=1e-8, method="dense",
+                      floquet=False)
+        half = wing_period_map(params, U, start, half_steps, "strip", scales=setup["scales"])
+
+        def reflected_half(x, period):
+            return -half(x, 0.5 * period)
+
+        asymmetry = float(np.max(np.abs(reflected_half(orbit.x, orbit.period) - orbit.x)))
+        H, _ = _dense_monodromy(reflected_half, orbit.x, orbit.period, 1e-6)
+        M, _ = _dense_monodromy(whole, orbit.x, orbit.period, 1e-6)
+        lam = np.linalg.eigvals(H)
+        lam = lam[np.argsort(-np.abs(lam))]
+        mu = np.linalg.eigvals(M)
+        mu = mu[np.argsort(-np.abs(mu))]
+        log(f"U = {U} m/s: T = {orbit.period:.6f} s, |H(x) - x| = {asymmetry:.2g} (scaled), lambda "
+            f"{np.round(lam[:4], 4)}, lambda^2 {np.round(lam[:4] ** 2, 4)}, mu {np.round(mu[:4], 4)}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="command", required=True)
@@ -141,6 +180,10 @@ def main() -> None:
     c.add_argument("--march", type=float, default=30.0, help="s marched from each pushed state")
     c.add_argument("--out", required=True)
     c.set_defaults(func=boundary)
+    d = sub.add_parser("symmetry")
+    d.add_argument("--chunk", required=True, help="CHUNK.pkl whose points bracket the speeds")
+    d.add_argument("--speeds", type=float, nargs="+", default=[26.0, 29.0])
+    d.set_defaults(func=symmetry)
     a = ap.parse_args()
     a.func(a)
 

@@ -35,10 +35,11 @@ def _branch(aero: str = "strip") -> xr.Dataset:
 
 
 def _equilibria(aero: str = "strip") -> xr.Dataset:
-    """Three static branches over three speeds: the trivial one stable, then unstable past the pitchfork."""
-    U = np.array([10.0, 15.0, 20.0])
-    alpha = np.array([[0.0, 0.0, 0.0], [np.nan, 0.05, 0.1], [np.nan, -0.05, -0.1]]).T
-    stable = np.array([[1, 0, 0], [-1, 1, 0], [-1, 1, 0]]).T
+    """Three static branches over four speeds: the trivial one stable, then the two others (past
+    the pitchfork), then none (past their Hopf)."""
+    U = np.array([10.0, 15.0, 20.0, 25.0])
+    alpha = np.array([[0.0, 0.0, 0.0, 0.0], [np.nan, 0.05, 0.1, 0.12], [np.nan, -0.05, -0.1, -0.12]]).T
+    stable = np.array([[1, 0, 0, 0], [-1, 1, 0, 0], [-1, 1, 0, 0]]).T
     return xr.Dataset({"alpha": (("U", "branch"), alpha), "h": (("U", "branch"), -0.1 * alpha),
                        "stable": (("U", "branch"), stable)},
                       coords={"U": U, "branch": ["trivial", "upper", "lower"]}, attrs={"aero_model": aero})
@@ -76,8 +77,10 @@ def test_the_title_names_the_pieces_drawn_without():
     try:
         title = fig.axes[0].get_title()
         assert "continued orbits" not in title and "static branches" not in title and "sweep" in title
-        # the static branches at amplitude 0: stable and unstable both drawn
-        assert _lines(fig.axes[0], "k", "-") and _lines(fig.axes[0], "k", "--")
+        # at amplitude 0 one line: solid while some static branch is stable (10-15 m/s, joined
+        # to 20), dashed where none is (20-25)
+        assert [x.tolist() for x in _lines(fig.axes[0], "k", "-")] == [[10.0, 15.0, 20.0]]
+        assert [x.tolist() for x in _lines(fig.axes[0], "k", "--")] == [[20.0, 25.0]]
     finally:
         style.pyplot().close(fig)
 

@@ -798,7 +798,7 @@ properties:
         minItems: 2
         maxItems: 2
         items: {$ref: "#/$defs/speed"}
-        default: [40.0, 5.0]
+        default: [38.0, 5.0]
         units: m s-1
         description: >-
           The large symmetric LCO's bifurcation diagram of the default wing, per model: marched
