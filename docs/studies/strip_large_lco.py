@@ -11,7 +11,8 @@ states (CHUNK.pkl).
 ``boundary``: at the point of a chunk nearest each speed, the unstable orbit shot again, its
 dense monodromy matrix, and for each multiplier outside the unit circle the state pushed by
 ``+-eps`` (scaled, the largest of h, h_dot, alpha, alpha_dot set to 1) along its eigenvector,
-marched ``--march`` s; the last fifth of the march tells where each side went.
+marched ``--march`` s; the last fifth of the march tells where each side went. For comparison,
+marches as long from ``h = 0``, ``alpha = --alpha0`` at the same speeds (the solver's own step).
 
 ``symmetry``: at the point nearest each speed, the orbit shot on a map of an even number of steps per
 period, and the eigenvalues lambda of ``H(x) = -Phi_{T/2}(x)``, half a period followed by the
@@ -43,6 +44,7 @@ import numpy as np
 from analysis.stability.continuation import continue_orbits
 from analysis.stability.periodic import _dense_monodromy, shoot
 from analysis.wing.orbits import ALPHA_DOT_INDEX, wing_orbit, wing_orbit_problem, wing_period_map
+from analysis.wing.stability import wing_dynamics
 from solver import Parameters
 
 T0 = time.time()
@@ -84,6 +86,24 @@ def branch(a: argparse.Namespace) -> None:
         log(f"{sp.kind} at U = {sp.parameter:.6f} m/s, T = {sp.period:.6f} s, multiplier {sp.multiplier:.4f}")
 
 
+def settled(dynamics, state, duration: float) -> tuple[dict, object]:
+    """Mean and amplitude (half the range) of alpha and h over the last fifth of a march."""
+    steps = int(round(duration / dynamics.dt))
+    alpha, h = np.empty(steps), np.empty(steps)
+    for i in range(steps):
+        state = dynamics.advance(state, dynamics.dt)
+        vector = state.vector()
+        alpha[i], h[i] = vector[2], vector[0]
+    tail = slice(int(0.8 * steps), None)
+    return {"alpha_mean": float(alpha[tail].mean()), "alpha_amplitude": float(0.5 * np.ptp(alpha[tail])),
+            "h_mean": float(h[tail].mean()), "h_amplitude": float(0.5 * np.ptp(h[tail]))}, state
+
+
+def describe(row: dict) -> str:
+    return (f"alpha mean {row['alpha_mean']:+.4f} amplitude {row['alpha_amplitude']:.4f} rad, "
+            f"h mean {row['h_mean']:+.4f} amplitude {row['h_amplitude']:.4f} m")
+
+
 def boundary(a: argparse.Namespace) -> None:
     params = Parameters()
     chunk = pickle.load(open(a.chunk, "rb"))
@@ -100,29 +120,23 @@ def boundary(a: argparse.Namespace) -> None:
         mu, vectors = mu[order], vectors[:, order]
         log(f"U = {U} m/s: T = {orbit.period:.6f} s, residual {orbit.residual:.2g}, multipliers {np.round(mu[:4], 4)}")
         dynamics = pm.dynamics(orbit.period)
-        steps = int(round(a.march / dynamics.dt))
-        tail = slice(int(0.8 * steps), None)
         # the trivial multiplier (+1, along the flow) is not outside; a real pair above 1 + 1e-3 is
         for k in [k for k in range(mu.size) if abs(mu[k]) > 1.0 + 1e-3]:
             v = np.real(vectors[:, k])
             v = v / np.max(np.abs(v[:4]))
             for eps in a.eps:
                 for sign in (1, -1):
-                    state = pm.state_at(orbit.x + sign * eps * v, orbit.period)
-                    alpha, h = np.empty(steps), np.empty(steps)
-                    for i in range(steps):
-                        state = dynamics.advance(state, dynamics.dt)
-                        vector = state.vector()
-                        alpha[i], h[i] = vector[2], vector[0]
-                    row = {"U": U, "period": orbit.period, "multiplier": [mu[k].real, mu[k].imag], "eps": sign * eps,
-                           "alpha_mean": alpha[tail].mean(), "alpha_amplitude": 0.5 * np.ptp(alpha[tail]),
-                           "h_mean": h[tail].mean(), "h_amplitude": 0.5 * np.ptp(h[tail]),
-                           "orbit_alpha_amplitude": near["amplitude"]["alpha"]}
-                    results.append({key: (float(v) if isinstance(v, (float, np.floating)) else v)
-                                    for key, v in row.items()})
-                    log(f"  mu = {mu[k]:.4g}, eps = {sign * eps:+g}: last {0.2 * a.march:g} s alpha mean "
-                        f"{row['alpha_mean']:+.4f} amplitude {row['alpha_amplitude']:.4f} rad, h mean "
-                        f"{row['h_mean']:+.4f} amplitude {row['h_amplitude']:.4f} m")
+                    row, _ = settled(dynamics, pm.state_at(orbit.x + sign * eps * v, orbit.period), a.march)
+                    row.update(U=U, start="pushed", period=orbit.period, multiplier=[mu[k].real, mu[k].imag],
+                               eps=sign * eps, orbit_alpha_amplitude=near["amplitude"]["alpha"])
+                    results.append(row)
+                    log(f"  mu = {mu[k]:.4g}, eps = {sign * eps:+g}: last {0.2 * a.march:g} s {describe(row)}")
+        for alpha0 in a.alpha0:
+            marched = wing_dynamics(params, U, "strip")
+            row, _ = settled(marched, marched.initial_state([0.0, 0.0, alpha0, 0.0]), a.march)
+            row.update(U=U, start="alpha0", alpha0=alpha0)
+            results.append(row)
+            log(f"  from alpha0 = {alpha0:+g} rad: last {0.2 * a.march:g} s {describe(row)}")
     with open(a.out, "w") as f:
         json.dump(results, f, indent=1)
 
@@ -177,7 +191,9 @@ def main() -> None:
     c.add_argument("--chunk", required=True, help="CHUNK.pkl whose points bracket the speeds")
     c.add_argument("--speeds", type=float, nargs="+", default=[24.0, 28.0, 32.0])
     c.add_argument("--eps", type=float, nargs="+", default=[1e-3, 1e-2])
-    c.add_argument("--march", type=float, default=30.0, help="s marched from each pushed state")
+    c.add_argument("--march", type=float, default=60.0, help="s marched from each pushed state")
+    c.add_argument("--alpha0", type=float, nargs="*", default=[0.01, -0.01, 0.05, 0.1],
+                   help="rad: initial pitches of the comparison marches")
     c.add_argument("--out", required=True)
     c.set_defaults(func=boundary)
     d = sub.add_parser("symmetry")
