@@ -19,15 +19,17 @@ LARGE_LCO = [f"results/analysis/curves/large-lco-{aero}.nc" for aero in CONTINUA
 DIAGRAMS = [f"results/figures/bifurcation-diagram-{aero}.png" for aero in CONTINUATION["models"]]
 
 
-def diagram_inputs(aero: str) -> dict[str, list[str]]:
-    """The pieces of one model's bifurcation diagram: its continued branches, its static
-    branches (the default target's equilibria.nc for the sweeps' model with `diagram_sweep`,
-    else its own file), and for that model the sweep's summary and the doublings' results."""
-    shared = CONTINUATION["diagram_sweep"] and aero == SW.aero("bifurcation")
-    return {"continued": [f"results/analysis/curves/large-lco-{aero}.nc", f"results/analysis/curves/small-lco-{aero}.nc"],
-            "equilibria": ["results/analysis/equilibria.nc" if shared else f"results/analysis/curves/equilibria-{aero}.nc"],
-            "sweep": ["results/analysis/bifurcation.nc"] if shared else [],
-            "doublings": list(PD_FILES) if shared and SW.aero("period_doubling") == aero else []}
+#: The pieces of each model's bifurcation diagram: its continued branches, its static branches
+#: (the default target's equilibria.nc for the sweeps' model with `diagram_sweep`, else its own
+#: file), and for that model the sweep's summary and the doublings' results.
+DIAGRAM_SHARED = {aero: CONTINUATION["diagram_sweep"] and aero == SW.aero("bifurcation") for aero in ("strip", "uvlm")}
+DIAGRAM_INPUTS = {
+    aero: {"continued": [f"results/analysis/curves/large-lco-{aero}.nc", f"results/analysis/curves/small-lco-{aero}.nc"],
+           "equilibria": ["results/analysis/equilibria.nc" if shared else f"results/analysis/curves/equilibria-{aero}.nc"],
+           "sweep": ["results/analysis/bifurcation.nc"] if shared else [],
+           "doublings": list(PD_FILES) if shared and SW.aero("period_doubling") == aero else []}
+    for aero, shared in DIAGRAM_SHARED.items()
+}
 
 
 HOLD_DIVERGENCE = CONTINUATION["hold_divergence_speed"]
@@ -124,7 +126,7 @@ rule bifurcation_diagram:
     """One model's full bifurcation diagram: static branches, continued LCOs (stable and
     unstable), and for the sweeps' model with `diagram_sweep` the sweep's attractors and doublings."""
     input:
-        unpack(lambda wc: diagram_inputs(wc.aero)),
+        unpack(lambda wc: DIAGRAM_INPUTS[wc.aero]),
         sources=ANALYSIS_SOURCES,
     output:
         png="results/figures/bifurcation-diagram-{aero}.png",
