@@ -33,9 +33,10 @@ method on the arclength inside the step (each trial a corrected point):
 - Neimark--Sacker: ``|mu| - 1`` of the largest complex pair (argument above 0.01 rad, so that
   the trivial and the fold multipliers, which split into a pair near +1 under finite
   differences, do not count);
-- branch point: ``prod (mu - 1)`` over the nontrivial multipliers, whose sign changes where a
-  real one passes +1; off a fold that is a symmetry-breaking (pitchfork) or transcritical
-  bifurcation of cycles.
+- branch point: ``(-1)^(real multipliers above +1)`` times the nearest real multiplier's distance
+  from +1, whose sign changes where a real one passes +1 and not where the list of small
+  multipliers grows or shrinks; off a fold that is a symmetry-breaking (pitchfork) or
+  transcritical bifurcation of cycles.
 
 At a period doubling :func:`switch_at_doubling` starts the period-two branch along the
 eigenvector of the multiplier -1 (:func:`~analysis.stability.periodic.doubling_direction`).
@@ -421,9 +422,13 @@ def _test_value(kind: str, point: OrbitPoint) -> float | None:
         real = real[real < 0]
         return float(real.min() + 1.0) if real.size else None
     if kind == "branch point":
-        # det(M - I) on the nontrivial multipliers: a pair contributes |mu - 1|^2 > 0, so the
-        # sign changes only where a real multiplier passes +1
-        return float(np.prod(mu - 1.0).real) if mu.size else None
+        # (-1) to the number of real multipliers above +1, times the nearest real one's distance
+        # from +1: it changes sign only where a real multiplier passes +1. Complex pairs and the
+        # real multipliers below +1 do not enter the sign, so a list that holds more or fewer of
+        # the small ones (Ritz values against ARPACK's, or a list cut after one member of a
+        # complex pair) leaves it alone
+        real = _real(mu)
+        return float((-1.0) ** int(np.sum(real > 1.0)) * np.min(np.abs(real - 1.0))) if real.size else None
     pairs = mu[np.abs(np.angle(mu)) > _NS_MIN_ANGLE]
     pairs = pairs[np.abs(pairs.imag) > 1e-9]
     return float(np.max(np.abs(pairs)) - 1.0) if pairs.size else None

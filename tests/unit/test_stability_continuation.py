@@ -191,3 +191,23 @@ def test_newton_picard_goes_through_the_bautin_fold_as_dense_newton_does():
     fold, hopf = branch.special_points
     assert fold.kind == "fold" and fold.parameter == pytest.approx(-1.0, abs=1e-7)
     assert hopf.kind == "Hopf" and abs(hopf.parameter) < 1e-4
+
+
+def test_the_branch_point_test_changes_sign_only_where_a_real_multiplier_passes_one():
+    """A branch's multipliers come from Rayleigh--Ritz (6 here) or from ARPACK (8, the last cut
+    after one member of a complex pair): the lists of the UVLM wing's large LCO at 8.8554 m/s. The
+    extra small multipliers must not change the test's sign; a real multiplier from 0.98 to 1.02
+    must."""
+    from types import SimpleNamespace
+
+    from analysis.stability.continuation import _test_value
+
+    ritz = np.array([0.7775 + 0.1793j, 0.7775 - 0.1793j, 0.2338, 0.0090, -0.00104 + 0.0041j, -0.00104 - 0.0041j])
+    cut_pair = np.append(ritz, -0.00244 + 0.00187j)
+    extra_real = np.append(ritz, 0.0012)
+    signs = {np.sign(_test_value("branch point", SimpleNamespace(nontrivial=mu))) for mu in (ritz, cut_pair, extra_real)}
+    assert len(signs) == 1
+    below, above = (_test_value("branch point", SimpleNamespace(nontrivial=np.array([m, 0.66, 0.2])))
+                    for m in (0.98, 1.02))
+    assert below * above < 0
+    assert abs(below) == pytest.approx(0.02) and abs(above) == pytest.approx(0.02)
