@@ -1,0 +1,209 @@
+"""The UVLM's unstable orbit beside its large symmetric LCO, shot from the strip model's, and where its two sides go.
+
+``strip``: the strip wing's large-LCO branch, followed from 9 m/s down through its fold and up the unstable
+branch (:func:`analysis.wing.orbits.wing_orbit_branch`), its unstable orbit shot at each of ``--speeds``
+from the nearest branch point (:func:`analysis.wing.orbits.continue_wing_orbit`); one ``strip-unstable-U.nc``
+each, with the orbit's solver state on the section (pitch maximum).
+``uvlm``: at ``--U``, Newton--Picard on the UVLM's stepped period map from that strip orbit's structural
+state and period (no marching: the orbit is unstable). The UVLM state is the large LCO's own at its pitch
+maximum (reached from alpha0 = 0.3 rad), with the Hamming history's structural rows replaced by the strip
+orbit's; its wake and the rest are unknowns of the shooting like the structural state. Then the orbit is
+pushed by +-``--push`` (scaled units, 0.1 = 1e-3 rad of pitch) along the eigenvector of its largest real
+multiplier and both sides are marched ``--t-end`` s; the pitch over the last 5 s says where each went.
+Writes ``uvlm-unstable-U.nc`` (orbit, multipliers, both sides' pitch histories) and prints JSON.
+
+Run: python docs/studies/uvlm_large_lco.py strip --speeds 24 28 32 --out /tmp/uvlm-lco
+     python docs/studies/uvlm_large_lco.py uvlm --U 24 --out /tmp/uvlm-lco
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from analysis.stability.periodic import ShootingFailure, approach_orbit, attach_multipliers, shoot
+from analysis.wing.orbits import (
+    ALPHA_DOT_INDEX,
+    NEWTON_SUBSPACE,
+    continue_wing_orbit,
+    orbit_extent,
+    wing_orbit_branch,
+    wing_period_map,
+)
+from analysis.wing.stability import wing_dynamics
+from solver import Parameters
+from solver.io import json_safe, write_dataset
+
+
+def log(message: str) -> None:
+    print(f"[{time.process_time():7.1f} cpu s] {message}", file=sys.stderr, flush=True)
+
+
+def _orbit_dataset(orbit, period_map, U: float, aero: str, how: str) -> xr.Dataset:
+    """One orbit: period, multipliers, extent, residual, and its solver state on the section."""
+    state = period_map.state_at(orbit.x, orbit.period)
+    extent = orbit_extent(orbit, period_map)
+    mu = np.asarray(orbit.multipliers)
+    ds = xr.Dataset(
+        {"state_vector": ("entry", state.vector(), {"units": "1", "long_name": "solver State.vector() on the "
+                                                    "section alpha_dot = 0 (layout: State.vector_layout)"}),
+         "history_y": (("row", "component"), state.history.y[:, :4],
+                       {"units": "1", "long_name": "Hamming history rows y, newest first: h (m), h_dot (m/s), "
+                        "alpha (rad), alpha_dot (rad/s)"}),
+         "history_f": (("rate_row", "component"), state.history.f[:, :4],
+                       {"units": "1", "long_name": "Hamming history rows f = dy/dt of the same components (SI /s)"}),
+         "multiplier_real": ("multiplier", mu.real, {"units": "1", "long_name": "Floquet multiplier, real part"}),
+         "multiplier_imag": ("multiplier", mu.imag, {"units": "1", "long_name": "Floquet multiplier, imaginary part"})},
+        attrs={"Conventions": "CF-1.10", "aero": aero, "U": U, "U_units": "m s-1", "period": orbit.period,
+               "period_units": "s", "steps_per_period": period_map.steps, "residual": orbit.residual,
+               "newton_iterations": orbit.iterations, "period_map_evaluations": orbit.evaluations,
+               "structural_state": state.structural.tolist(),
+               "structural_state_units": "m, m s-1, rad, rad s-1 (h, h_dot, alpha, alpha_dot)",
+               "how": how, **{f"{k}{'_m' if k.startswith('h') else '_rad'}": v for k, v in extent.items()}})
+    return ds
+
+
+def cmd_strip(args: argparse.Namespace) -> int:
+    params = Parameters()
+    t0 = time.process_time()
+    branch = wing_orbit_branch(params, 9.0, aero="strip", U_min=5.0, U_max=max(args.speeds) + 1.5, direction=-1,
+                               tol=args.tol, max_step=args.max_step, max_points=args.max_points, log=log)
+    cost = time.process_time() - t0
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    write_dataset(branch.dataset(), out / "strip-large-lco-branch.nc")
+    folds = [sp.parameter for sp in branch.special_points if sp.kind == "fold"]
+    first_fold = next((i for i, sp in enumerate(branch.special_points) if sp.kind == "fold"), None)
+    after = branch.special_points[first_fold].after_point if first_fold is not None else 0
+    summary = {"branch_points": len(branch.points), "branch_cpu_s": cost, "folds": folds, "orbits": []}
+    for U in args.speeds:
+        unstable = [pt for pt in branch.points[after + 1:] if pt.unstable > 0]
+        # the start on the secant through the two branch points nearest U (second order in the gap)
+        nearest, other = sorted(unstable, key=lambda pt: abs(pt.parameter - U))[:2]
+        maps = [branch.problem.period_map_at(pt.parameter, 1) for pt in (nearest, other)]
+        orbit, new_map = continue_wing_orbit(nearest.orbit, maps[0], params, U, aero="strip", tol=1e-9,
+                                             method="newton-picard", multipliers="ritz",
+                                             previous=(other.orbit, maps[1]), log=log)
+        ds = _orbit_dataset(orbit, new_map, U, "strip", f"shot from the secant through the branch points at "
+                            f"{nearest.parameter:.4f} and {other.parameter:.4f} m/s")
+        write_dataset(ds, out / f"strip-unstable-{U:g}.nc")
+        summary["orbits"].append({"U": U, "period": orbit.period, "residual": orbit.residual,
+                                  "multipliers": np.round(np.asarray(orbit.multipliers)[:4], 4).tolist(),
+                                  **{k: ds.attrs[k] for k in ds.attrs if k.startswith(("alpha_", "h_"))}})
+    print(json.dumps(json_safe(summary), indent=1))
+    return 0
+
+
+def _largest_real_direction(period_map, orbit, epsilon: float = 1e-6) -> tuple[np.ndarray, float]:
+    """Eigenvector of the largest real multiplier by Rayleigh--Ritz on the orbit's Newton subspace, scaled so that
+    its largest structural entry (h, h_dot, alpha, alpha_dot of the current step) is 1."""
+    V, x, T = orbit.subspace, orbit.x, orbit.period
+    base = period_map(x, T)
+    W = np.column_stack([(period_map(x + epsilon * V[:, k], T) - base) / epsilon for k in range(V.shape[1])])
+    values, Y = np.linalg.eig(V.T @ W)
+    real = np.flatnonzero(np.abs(values.imag) <= 1e-9 * np.maximum(1.0, np.abs(values)))
+    k = int(real[np.argmax(values.real[real])])
+    v = (V @ Y[:, k]).real
+    return v / v[:4][int(np.argmax(np.abs(v[:4])))], float(values[k].real)
+
+
+def _march(period_map, x: np.ndarray, period: float, t_end: float) -> tuple[np.ndarray, np.ndarray]:
+    """Time (s) and [h, h_dot, alpha, alpha_dot] every step, from the scaled state ``x``, for ``t_end`` s."""
+    dynamics = period_map.dynamics(period)
+    state = period_map.state_at(x, period)
+    samples = [state.structural]
+    for _ in range(int(round(t_end / dynamics.dt))):
+        state, _ = dynamics.step(state)
+        samples.append(state.structural)
+    return np.arange(len(samples)) * dynamics.dt, np.asarray(samples)
+
+
+def cmd_uvlm(args: argparse.Namespace) -> int:
+    params, U, out = Parameters(), args.U, Path(args.out)
+    source = xr.open_dataset(args.seed or out / f"strip-unstable-{U:g}.nc")
+    t0 = time.process_time()
+    dynamics = wing_dynamics(params, U, "uvlm")
+    lco, lco_period, _ = approach_orbit(dynamics, dynamics.initial_state([0.0, 0.0, 0.3, 0.0]),
+                                        section=ALPHA_DOT_INDEX, direction=-1, sample=dynamics.dt,
+                                        transient=args.transient, returns=1, max_time=args.transient + 10.0)
+    if source.attrs["aero"] == "uvlm":  # a UVLM orbit at another speed: its whole state (same layout)
+        seed = lco.with_vector(source["state_vector"].values)
+    else:  # the strip orbit's structural Hamming rows in the large LCO's UVLM state
+        seed = lco.copy()
+        seed.history.y[:, :4] = source["history_y"].values
+        seed.history.f[:, :4] = source["history_f"].values
+        seed.history.te[:] = 0.0
+    T0 = float(source.attrs["period"])
+    period_map = wing_period_map(params, U, seed, int(round(T0 / dynamics.dt)), "uvlm")
+    summary = {"U": U, "seed": f"{source.attrs['aero']} orbit at {source.attrs['U']:g} m/s", "seed_period": T0,
+               "seed_structural": source.attrs["structural_state"],
+               "large_lco_period": lco_period}
+    try:
+        orbit = shoot(period_map, period_map.scaled(seed), T0, section=ALPHA_DOT_INDEX, tol=args.tol,
+                      method="newton-picard", subspace=args.subspace, floquet=False, parameter=U, log=log)
+    except ShootingFailure as exc:
+        summary.update(converged=False, reason=str(exc), cpu_s=time.process_time() - t0)
+        print(json.dumps(json_safe(summary), indent=1))
+        return 1
+    attach_multipliers(period_map, orbit, 8, method="ritz")
+    shot_cpu = time.process_time() - t0
+    ds = _orbit_dataset(orbit, period_map, U, "uvlm",
+                        f"Newton-Picard from the {source.attrs['aero']} wing's unstable orbit at {source.attrs['U']:g} m/s")
+    direction, mu = _largest_real_direction(period_map, orbit)
+    sides = {}
+    for sign, name in ((1.0, "plus"), (-1.0, "minus")):
+        t, y = _march(period_map, orbit.x + sign * args.push * direction, orbit.period, args.t_end)
+        last = t >= t[-1] - 5.0
+        alpha = y[last, 2]
+        sides[name] = {"alpha_amplitude": float(0.5 * (alpha.max() - alpha.min())), "alpha_mean": float(alpha.mean()),
+                       "h_mean": float(y[last, 0].mean())}
+        ds[f"alpha_{name}"] = ("time", y[:, 2], {"units": "rad", "long_name": f"pitch after a push of "
+                                                 f"{sign * args.push:+g} along the unstable eigenvector"})
+    ds = ds.assign_coords(time=("time", t, {"units": "s", "long_name": "time after the push"}))
+    ds.attrs.update(push=args.push, push_multiplier=mu, **{f"{k}_{q}": v for k, d in sides.items() for q, v in d.items()})
+    write_dataset(ds, out / f"uvlm-unstable-{U:g}.nc")
+    summary.update(converged=True, period=orbit.period, residual=orbit.residual, iterations=orbit.iterations,
+                   period_maps=orbit.evaluations, shot_cpu_s=shot_cpu, cpu_s=time.process_time() - t0,
+                   multipliers=[[round(m.real, 5), round(m.imag, 5)] for m in np.asarray(orbit.multipliers)[:6]],
+                   push_multiplier=mu, sides=sides,
+                   **{k: ds.attrs[k] for k in ds.attrs if k.startswith(("alpha_m", "h_m"))})
+    print(json.dumps(json_safe(summary), indent=1))
+    return 0
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("strip", help="the strip wing's branch and its unstable orbits at --speeds")
+    p.add_argument("--speeds", type=float, nargs="+", default=[24.0, 28.0, 32.0], help="m/s")
+    p.add_argument("--max-step", type=float, default=1.0, help="largest scaled arclength step (default 1)")
+    p.add_argument("--max-points", type=int, default=250, help="most branch points (default 250)")
+    p.add_argument("--tol", type=float, default=1e-6,
+                   help="the branch's corrector tolerance (scaled residual; default 1e-6: the branch only "
+                        "carries the orbit to the speeds, where it is shot to 1e-9)")
+    p.add_argument("--out", required=True)
+    p.set_defaults(func=cmd_strip)
+    p = sub.add_parser("uvlm", help="the UVLM's unstable orbit at --U from the strip one, pushed both ways")
+    p.add_argument("--U", type=float, required=True, help="m/s")
+    p.add_argument("--transient", type=float, default=6.0, help="s marched onto the large LCO for the seed's wake")
+    p.add_argument("--seed", default=None, help="the orbit dataset to start from (default OUT/strip-unstable-U.nc; "
+                   "a uvlm-unstable-U0.nc: the UVLM orbit at another speed, state and period)")
+    p.add_argument("--tol", type=float, default=1e-8, help="shooting tolerance, scaled residual")
+    p.add_argument("--subspace", type=int, default=NEWTON_SUBSPACE["uvlm"],
+                   help=f"Newton-Picard subspace (default the UVLM's, {NEWTON_SUBSPACE['uvlm']})")
+    p.add_argument("--push", type=float, default=0.5, help="scaled push along the unstable eigenvector")
+    p.add_argument("--t-end", type=float, default=25.0, help="s marched after each push")
+    p.add_argument("--out", required=True)
+    p.set_defaults(func=cmd_uvlm)
+    args = parser.parse_args()
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
