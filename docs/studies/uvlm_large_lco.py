@@ -11,9 +11,14 @@ orbit's; its wake and the rest are unknowns of the shooting like the structural 
 pushed by +-``--push`` (scaled units, 0.1 = 1e-3 rad of pitch) along the eigenvector of its largest real
 multiplier and both sides are marched ``--t-end`` s; the pitch over the last 5 s says where each went.
 Writes ``uvlm-unstable-U.nc`` (orbit, multipliers, both sides' pitch histories) and prints JSON.
+``--seed uvlm-unstable-U0.nc`` starts from the UVLM orbit at another speed instead (its whole state).
+``ramp``: the large LCO marched at ``--from`` m/s, then its state marched at each of ``--speeds`` with the
+same time step; the pitch half-range over 5 s windows says whether it stays (above the fold) or decays.
 
 Run: python docs/studies/uvlm_large_lco.py strip --speeds 24 28 32 --out /tmp/uvlm-lco
      python docs/studies/uvlm_large_lco.py uvlm --U 24 --out /tmp/uvlm-lco
+     python docs/studies/uvlm_large_lco.py ramp --speeds 8.9 8.82 8.79 8.75
+(from the repository root with PYTHONPATH=. so that this checkout's packages are imported)
 """
 
 from __future__ import annotations
@@ -177,6 +182,33 @@ def cmd_uvlm(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_ramp(args: argparse.Namespace) -> int:
+    """The large LCO marched at ``--from`` (from alpha0 = 0.3 rad), then its state marched at each of ``--speeds``
+    with the same time step (``numerics.dt_factor`` scaled by U / U0): above the fold it stays, below it decays."""
+    params = Parameters()
+    t0 = time.process_time()
+    start = wing_dynamics(params, args.start, "uvlm")
+    state = start.advance(start.initial_state([0.0, 0.0, 0.3, 0.0]), round(args.transient / start.dt) * start.dt)
+    result = {"from": args.start, "transient": args.transient, "runs": []}
+    for U in args.speeds:
+        factor = params.numerics.dt_factor * U / args.start
+        dynamics = wing_dynamics(params.updated({"numerics.dt_factor": factor}), U, "uvlm")
+        current = state.copy()
+        current.history.dt = dynamics.dt
+        alpha = [current.structural[2]]
+        for _ in range(int(round(args.t_end / dynamics.dt))):
+            current, _ = dynamics.step(current)
+            alpha.append(current.structural[2])
+        alpha = np.asarray(alpha)
+        per_window = int(round(5.0 / dynamics.dt))
+        windows = [float(0.5 * np.ptp(alpha[i:i + per_window])) for i in range(0, alpha.size - per_window + 1, per_window)]
+        result["runs"].append({"U": U, "dt_factor": factor, "alpha_amplitude_by_5s": np.round(windows, 4).tolist()})
+        log(f"U = {U:g} m/s: {np.round(windows, 4).tolist()}")
+    result["cpu_s"] = time.process_time() - t0
+    print(json.dumps(json_safe(result), indent=1))
+    return 0
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -201,6 +233,12 @@ def main() -> int:
     p.add_argument("--t-end", type=float, default=25.0, help="s marched after each push")
     p.add_argument("--out", required=True)
     p.set_defaults(func=cmd_uvlm)
+    p = sub.add_parser("ramp", help="the large LCO's state from --from marched at each of --speeds")
+    p.add_argument("--from", dest="start", type=float, default=9.3, help="m/s (default 9.3)")
+    p.add_argument("--transient", type=float, default=15.0, help="s marched at --from (default 15)")
+    p.add_argument("--speeds", type=float, nargs="+", required=True, help="m/s")
+    p.add_argument("--t-end", type=float, default=40.0, help="s marched at each speed (default 40)")
+    p.set_defaults(func=cmd_ramp)
     args = parser.parse_args()
     return args.func(args)
 
