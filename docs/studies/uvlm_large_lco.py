@@ -43,6 +43,7 @@ from analysis.wing.orbits import (
 )
 from analysis.wing.stability import wing_dynamics
 from solver import Parameters
+from solver.integrator import IntegrationFailure
 from solver.io import json_safe, write_dataset
 
 
@@ -152,7 +153,7 @@ def cmd_uvlm(args: argparse.Namespace) -> int:
     try:
         orbit = shoot(period_map, period_map.scaled(seed), T0, section=ALPHA_DOT_INDEX, tol=args.tol,
                       method="newton-picard", subspace=args.subspace, floquet=False, parameter=U, log=log)
-    except ShootingFailure as exc:
+    except (ShootingFailure, IntegrationFailure) as exc:  # a Newton step far off the orbit can blow the wake up
         summary.update(converged=False, reason=str(exc), cpu_s=time.process_time() - t0)
         print(json.dumps(json_safe(summary), indent=1))
         return 1
