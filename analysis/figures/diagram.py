@@ -57,6 +57,8 @@ def orbit_stability(branch: xr.Dataset) -> np.ndarray:
 
 def _branch_label(branch: xr.Dataset, index: int) -> str:
     """Where the branch started: its first speed and initial pitch (the continuation's parameters)."""
+    if branch.attrs.get("label"):  # a set of orbits shot one by one names itself
+        return f"{branch.attrs['label']} ({index + 1})"
     try:
         parameters = json.loads(branch.attrs.get("parameters", "{}"))
     except json.JSONDecodeError:

@@ -18,6 +18,7 @@ same time step; the pitch half-range over 5 s windows says whether it stays (abo
 Run: python docs/studies/uvlm_large_lco.py strip --speeds 24 28 32 --out /tmp/uvlm-lco
      python docs/studies/uvlm_large_lco.py uvlm --U 24 --out /tmp/uvlm-lco
      python docs/studies/uvlm_large_lco.py ramp --speeds 8.9 8.82 8.79 8.75
+     python docs/studies/uvlm_large_lco.py orbits --out /tmp/uvlm-lco   (the shot orbits for the diagram)
 (from the repository root with PYTHONPATH=. so that this checkout's packages are imported)
 """
 
@@ -210,6 +211,39 @@ def cmd_ramp(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_orbits(args: argparse.Namespace) -> int:
+    """The shot orbits ``uvlm-unstable-U.nc`` as one dataset in the layout of a ``continue``
+    branch (U, period, pitch amplitude and mean, multipliers), for ``figure bifurcation_diagram
+    --continued``: points, not a continued curve."""
+    files = sorted(Path(args.out).glob("uvlm-unstable-*.nc"), key=lambda f: float(f.stem.split("-")[-1]))
+    rows = []
+    for path in files:
+        with xr.open_dataset(path) as ds:
+            mu = ds["multiplier_real"].values + 1j * ds["multiplier_imag"].values
+            rows.append((float(ds.attrs["U"]), float(ds.attrs["period"]),
+                         0.5 * (float(ds.attrs["alpha_max_rad"]) - float(ds.attrs["alpha_min_rad"])),
+                         float(ds.attrs["alpha_mean_rad"]), np.abs(mu)))
+    if not rows:
+        raise SystemExit(f"no uvlm-unstable-U.nc in {args.out}")
+    width = max(r[4].size for r in rows)
+    modulus = np.full((len(rows), width), np.nan)
+    for i, r in enumerate(rows):
+        modulus[i, :r[4].size] = r[4]
+    out = xr.Dataset(
+        {"period": ("point", [r[1] for r in rows], {"units": "s", "long_name": "orbit period"}),
+         "alpha_amplitude": ("point", [r[2] for r in rows], {"units": "rad", "long_name": "half the pitch range"}),
+         "alpha_mean": ("point", [r[3] for r in rows], {"units": "rad", "long_name": "mean pitch"}),
+         "multiplier_modulus": (("point", "multiplier"), modulus, {"units": "1", "long_name": "|Floquet multiplier|"})},
+        coords={"U": ("point", [r[0] for r in rows], {"units": "m s-1", "long_name": "free-stream speed"})},
+        attrs={"Conventions": "CF-1.10", "parameter": "U", "aero_model": "uvlm",
+               "label": "unstable orbits shot from the strip model's",
+               "title": "The UVLM's unstable large-LCO partner, shot speed by speed (docs/studies/uvlm_large_lco.py)"})
+    target = Path(args.out) / "uvlm-unstable-orbits.nc"
+    write_dataset(out, target)
+    log(f"wrote {target}: {len(rows)} orbits at {[r[0] for r in rows]} m/s")
+    return 0
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -240,6 +274,9 @@ def main() -> int:
     p.add_argument("--speeds", type=float, nargs="+", required=True, help="m/s")
     p.add_argument("--t-end", type=float, default=40.0, help="s marched at each speed (default 40)")
     p.set_defaults(func=cmd_ramp)
+    p = sub.add_parser("orbits", help="the shot uvlm-unstable-U.nc of --out as one branch-layout dataset")
+    p.add_argument("--out", required=True)
+    p.set_defaults(func=cmd_orbits)
     args = parser.parse_args()
     return args.func(args)
 
