@@ -310,15 +310,10 @@ PLAN_DIR = "results/analysis/bifurcation_plan"
 
 #: Scheduling priorities (Snakemake's ``priority``; 0 for every other job). The coarse
 #: bifurcation sweep feeds the summary that starts both the refinement rounds (a chain of
-#: checkpoints, one round after the other) and the lifetimes; run before the other sweeps,
-#: that chain overlaps them instead of trailing them on one slot. Next come the long jobs
-#: (the lifetimes, the period doublings, simulate jobs priced at LONG_JOB_SECONDS or more):
-#: longest first, so that the last job to start is a short one and the run does not end on
-#: one busy slot.
+#: checkpoints, one round after the other) and the lifetimes (the longest analysis jobs); run
+#: before the other sweeps, that chain overlaps them instead of trailing them on one slot.
 BIFURCATION_PRIORITY = 2
-LONG_JOB_PRIORITY = 1
-#: The price (CPU s, :meth:`Sweeps.run_seconds`) from which a simulate job counts as long.
-LONG_JOB_SECONDS = 150.0
+LIFETIMES_PRIORITY = 1
 
 
 def refinement_rounds(coarse_U: Iterable[float], step: float) -> int:
@@ -733,12 +728,9 @@ class Sweeps:
     def job_priority(self, runs: Iterable[Run]) -> int:
         """The scheduling priority of a job that simulates ``runs`` (or writes their
         configuration): :data:`BIFURCATION_PRIORITY` for the bifurcation sweep's runs, coarse or
-        refined; :data:`LONG_JOB_PRIORITY` for runs priced together at :data:`LONG_JOB_SECONDS`
-        or more; else 0."""
-        runs = list(runs)
-        if any(self.sweep_of.get(r) == "bifurcation" or r in self.refined for r in runs):
-            return BIFURCATION_PRIORITY
-        return LONG_JOB_PRIORITY if sum(self.run_seconds(r) for r in runs) >= LONG_JOB_SECONDS else 0
+        refined, else 0."""
+        chain = any(self.sweep_of.get(r) == "bifurcation" or r in self.refined for r in runs)
+        return BIFURCATION_PRIORITY if chain else 0
 
     def lifetimes_cost_run(self, U: float) -> Run:
         """A run as long as one speed's lifetimes at most (seed + n_runs x horizon + the survivors'

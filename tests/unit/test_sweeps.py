@@ -276,21 +276,7 @@ def test_the_refinement_plans_add_and_extend_runs_and_batch_them(quick, tmp_path
     assert {quick.job_priority([r]) for r in simulated} == {sweeps.BIFURCATION_PRIORITY}
     assert {quick.job_priority(quick.batch(r.aero, quick.batch_of[r])) for r in simulated} == {sweeps.BIFURCATION_PRIORITY}
     others = [r for r in quick.static_runs if quick.sweep_of[r] != "bifurcation"] + list(quick.wake_runs)
-    assert others and all(quick.job_priority([r]) == (sweeps.LONG_JOB_PRIORITY if quick.run_seconds(r) >=
-                                                        sweeps.LONG_JOB_SECONDS else 0) for r in others)
-
-
-def test_long_jobs_go_before_the_short_ones(priced):
-    """Off the bifurcation chain, a job priced at LONG_JOB_SECONDS or more (its runs' prices
-    summed) goes first; on the default that is the long gust batch and the 600-s gust runs."""
-    jobs = [runs for (aero, ident), runs in priced.batches.items()]
-    jobs += [[r] for r in priced.static_runs if r not in priced.batch_of and r not in priced.mirrored]
-    off_chain = [runs for runs in jobs if priced.job_priority(runs) != sweeps.BIFURCATION_PRIORITY]
-    long = [runs for runs in off_chain if sum(priced.run_seconds(r) for r in runs) >= sweeps.LONG_JOB_SECONDS]
-    assert long and len(long) < len(off_chain)
-    for runs in off_chain:
-        assert priced.job_priority(runs) == (sweeps.LONG_JOB_PRIORITY if any(runs is job for job in long) else 0)
-    assert sweeps.BIFURCATION_PRIORITY > sweeps.LONG_JOB_PRIORITY > 0
+    assert others and {quick.job_priority([r]) for r in others} == {0}
 
 
 def test_the_lower_branch_is_the_upper_branch_mirrored_where_the_model_is_symmetric(default_config):

@@ -208,7 +208,6 @@ rule period_doubling:
         aero=SW.aero("period_doubling"),
         tol=number_text(PD["tol"]),
         parameters=parameter_options(SW.aero("period_doubling")),
-    priority: LONG_JOB_PRIORITY
     log:
         "results/logs/period_doubling/pd{i}.log",
     benchmark:
@@ -304,7 +303,7 @@ rule lifetimes:
                   f" --segments {BENETTIN['segments']} --plunge-offset {number_text(TWIN_OFFSET)}"),
         parameters=parameter_options(SW.aero("lifetimes")),
         analysis=ANALYSIS_SETTINGS,
-    priority: LONG_JOB_PRIORITY
+    priority: LIFETIMES_PRIORITY
     log:
         "results/logs/lifetimes/lifetimes_U~{U}.log",
     benchmark:

@@ -23,7 +23,7 @@ if workflow.basedir not in sys.path:
     sys.path.insert(0, workflow.basedir)
 
 from workflow import sweeps
-from workflow.sweeps import (BIFURCATION_PRIORITY, FLOAT_PATTERN, LONG_JOB_PRIORITY, RUN_NAME_PATTERN, Run, canonical,
+from workflow.sweeps import (BIFURCATION_PRIORITY, FLOAT_PATTERN, LIFETIMES_PRIORITY, RUN_NAME_PATTERN, Run, canonical,
                              number_text, value_text)
 
 ROOT = Path(workflow.basedir)
