@@ -65,6 +65,18 @@ def test_a_branch_is_split_into_stable_and_unstable_by_its_multipliers():
         style.pyplot().close(fig)
 
 
+def test_a_set_of_shot_orbits_is_labelled_by_its_own_label():
+    """Orbits shot one by one (a ``label`` attribute) are not called a continued branch."""
+    shot = _branch().assign_attrs(label="orbits shot one by one")
+    fig = diagram.bifurcation_diagram("strip", continued=[_branch(), shot])
+    try:
+        labels = fig.axes[0].get_legend_handles_labels()[1]
+        assert any(label.startswith("orbits shot one by one (2)") for label in labels), labels
+        assert any(label.startswith("continued LCO 1 (from 12 m/s") for label in labels), labels
+    finally:
+        style.pyplot().close(fig)
+
+
 def test_the_title_names_the_pieces_drawn_without():
     fig = diagram.bifurcation_diagram("strip")
     try:
