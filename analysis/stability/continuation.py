@@ -40,10 +40,20 @@ method on the arclength inside the step (each trial a corrected point):
 
 At a period doubling :func:`switch_at_doubling` starts the period-two branch along the
 eigenvector of the multiplier -1 (:func:`~analysis.stability.periodic.doubling_direction`).
+
+Symmetric orbits (:func:`symmetric_problem`). An orbit of a system equivariant under a
+reflection ``R`` (``R^2 = I``) with ``x(t + T/2) = R x(t)`` is a fixed point of the reflected
+half-period map ``H(x) = R Phi_{T/2}(x)``. Its multipliers ``lambda`` are square roots of the
+Floquet multipliers (``mu = lambda^2``), so a strongly unstable orbit conditions Newton by
+``sqrt(mu)`` and each map costs half a period. Along such a branch a ``fold`` is a fold of the
+symmetric cycles (``lambda`` through +1) and a ``period doubling`` (``lambda`` through -1) is a
+symmetry-breaking pitchfork of cycles; :func:`switch_at_doubling` then follows the asymmetric
+orbits it gives, fixed points of ``H^2 = Phi_T`` off the symmetric ones.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping
@@ -73,6 +83,7 @@ __all__ = [
     "OrbitBranch",
     "continue_orbits",
     "switch_at_doubling",
+    "symmetric_problem",
     "factory_problem",
     "SPECIAL_KINDS",
 ]
@@ -828,6 +839,41 @@ def switch_at_doubling(branch: OrbitBranch, special: SpecialPoint, *, displaceme
                            p_max=p_max, returns=doubled, tangent=normal, period_scale=2.0 * branch.period_scale,
                            method=branch.method, state_weight=options.pop("state_weight", branch.state_weight),
                            **options)
+
+
+class _ReflectedMap:
+    """``R Phi(x)``: a period map followed by the reflection ``R`` (signs on the scaled active
+    coordinates); every other attribute is the wrapped map's, its evaluation counts included."""
+
+    def __init__(self, period_map: Any, signs: np.ndarray | None):
+        self._map, self._signs = period_map, signs
+
+    def __call__(self, x: np.ndarray, period: float) -> np.ndarray:
+        image = self._map(x, period)
+        return -image if self._signs is None else self._signs * image
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._map, name)
+
+
+def symmetric_problem(problem: OrbitProblem, signs: np.ndarray | None = None) -> OrbitProblem:
+    """The orbits ``x(t + T/2) = R x(t)`` of ``problem`` as fixed points of ``H = R Phi_{T/2}``
+    (module docstring). ``problem``'s period maps must run the half period: a flow's map takes
+    the period it is given (the branch's ``period`` is then ``T / 2``), a stepped map must be
+    built with half the steps of the whole orbit. ``signs``: ``R`` as +-1 on the scaled active
+    coordinates (default ``-1`` on all: a system odd in its whole state). At an even number of
+    returns the map is ``problem``'s own (``R^2 = I``), so that a pitchfork's switched branch
+    is made of the asymmetric orbits of period ``T``."""
+    if signs is not None:
+        signs = np.asarray(signs, dtype=np.float64)
+        if not np.all(np.abs(signs) == 1.0):
+            raise ValueError("signs must be +1 or -1 on every scaled active coordinate")
+
+    def period_map_at(p: float, returns: int):
+        period_map = problem.period_map_at(p, returns)
+        return period_map if returns % 2 == 0 else _ReflectedMap(period_map, signs)
+
+    return dataclasses.replace(problem, period_map_at=period_map_at)
 
 
 # --------------------------------------------------------------------------- dataset

@@ -8,6 +8,19 @@ Newton subspace, and the first chunk's template and scales, so that the scaled u
 the arclength are the same). Each chunk writes its branch dataset (CHUNK.nc) and its points'
 states (CHUNK.pkl).
 
+``branch --symmetric``: the same continuation of the symmetric orbit (``x(t + T/2) = -x(t)``) as a fixed point
+of the reflected half-period map ``H(x) = -Phi_{T/2}(x)`` (``symmetry`` below). Its multipliers ``lambda`` are the
+square roots of the Floquet multipliers (``mu = lambda^2``), so a multiplier of 6,732 is a ``lambda`` of 82 and
+the Newton steps are conditioned by that; the map costs half a period. Along this branch ``period`` is the half
+period, a ``fold`` is a fold of the symmetric cycles (``lambda`` through +1) and a ``period-doubling`` is a
+symmetry-breaking pitchfork (``lambda`` through -1). The pitch amplitude is exact (the section is a pitch
+extremum and half a period later the pitch is its negative); the plunge's half range over half a period is not
+its amplitude, so CHUNK.pkl's rows carry ``h_amplitude``, the largest ``|h|`` over the half period.
+
+``whole``: a ``--symmetric`` chunk's branch as whole orbits, for the bifurcation diagram: the period doubled,
+the multipliers squared (``mu = lambda^2``), the means zero (exactly so by the symmetry), the plunge amplitude
+the largest ``|h|`` (CHUNK-whole.nc).
+
 ``boundary``: at the point of a chunk nearest each speed, the unstable orbit shot again, its
 dense monodromy matrix, and for each multiplier outside the unit circle the state pushed by
 ``+-eps`` (scaled, the largest of h, h_dot, alpha, alpha_dot set to 1) along its eigenvector,
@@ -27,6 +40,8 @@ Run (from the repository root):
   python docs/studies/strip_large_lco.py branch --resume /tmp/sl/chunk1.pkl --points 42 --tol 1e-6 --out /tmp/sl/chunk2
   python docs/studies/strip_large_lco.py branch --resume /tmp/sl/chunk2.pkl --method dense --tol 1e-6 \
       --step 0.05 --min-step 1e-4 --points 150 --out /tmp/sl/chunk3
+  python docs/studies/strip_large_lco.py branch --symmetric --start 9 --points 150 --tol 1e-7 --out /tmp/sl/sym
+  python docs/studies/strip_large_lco.py whole --chunk /tmp/sl/sym
   python docs/studies/strip_large_lco.py boundary --chunk /tmp/sl/chunk2.pkl --speeds 24 28 32 --out /tmp/sl/boundary.json
   python docs/studies/strip_large_lco.py symmetry --chunk /tmp/sl/chunk2.pkl --speeds 26 29
 """
@@ -40,8 +55,9 @@ import sys
 import time
 
 import numpy as np
+import xarray as xr
 
-from analysis.stability.continuation import continue_orbits
+from analysis.stability.continuation import continue_orbits, switch_at_doubling, symmetric_problem
 from analysis.stability.periodic import _dense_monodromy, shoot
 from analysis.wing.orbits import ALPHA_DOT_INDEX, wing_orbit, wing_orbit_problem, wing_period_map
 from analysis.wing.stability import wing_dynamics
@@ -54,6 +70,23 @@ def log(message: str) -> None:
     print(f"[{time.time() - T0:7.1f}s] {message}", file=sys.stderr, flush=True)
 
 
+def strip_symmetric_problem(params, template, half_steps: int, scales):
+    """The strip wing's symmetric orbits as fixed points of ``H = -Phi_{T/2}`` (``period``: T / 2;
+    :func:`analysis.stability.continuation.symmetric_problem`, every state odd under the reflection)."""
+    return symmetric_problem(wing_orbit_problem(params, template, half_steps, "strip", scales=scales))
+
+
+def largest_plunge(problem, pt) -> float:
+    """The largest ``|h|`` (m) over a point's half period: the symmetric orbit's plunge amplitude."""
+    pm = problem.period_map_at(pt.parameter, 1)
+    dynamics = pm.dynamics(pt.period)
+    state, largest = pm.state_at(pt.orbit.x, pt.period), 0.0
+    for _ in range(pm.steps):
+        state, _ = dynamics.step(state)
+        largest = max(largest, abs(float(state.structural[0])))
+    return largest
+
+
 def branch(a: argparse.Namespace) -> None:
     params = Parameters()
     options = dict(p_min=a.umin, p_max=a.umax, tol=a.tol, step=a.step, max_step=a.max_step, min_step=a.min_step,
@@ -61,21 +94,38 @@ def branch(a: argparse.Namespace) -> None:
     if a.resume is None:
         orbit, pm = wing_orbit(params, a.start, aero="strip", initial_state=(0.0, 0.0, 0.3, 0.0), transient=8.0,
                                returns=1, tol=a.tol, method="newton-picard", multipliers="ritz", log=log)
-        setup = {"template": pm.state_at(orbit.x, orbit.period), "steps": pm.steps, "scales": pm.scales}
-        problem = wing_orbit_problem(params, setup["template"], setup["steps"], "strip", scales=setup["scales"])
-        result = continue_orbits(problem, orbit.x, orbit.period, a.start, direction=-1,
-                                 basis=orbit.subspace if a.method == "newton-picard" else None, **options)
+        setup = {"template": pm.state_at(orbit.x, orbit.period), "steps": pm.steps, "scales": pm.scales,
+                 "symmetric": a.symmetric}
+        if a.symmetric:  # the orbit on a map of an even number of steps, then half of it reflected
+            half_steps = (pm.steps + 1) // 2
+            whole = wing_period_map(params, a.start, setup["template"], 2 * half_steps, "strip", scales=pm.scales)
+            orbit = shoot(whole, whole.scaled(setup["template"]), orbit.period, section=ALPHA_DOT_INDEX, tol=a.tol,
+                          method="newton-picard", floquet=False)
+            setup.update(template=whole.state_at(orbit.x, orbit.period), steps=half_steps)
+            problem = strip_symmetric_problem(params, setup["template"], half_steps, setup["scales"])
+            orbit = shoot(problem.period_map_at(a.start, 1), orbit.x, 0.5 * orbit.period, section=ALPHA_DOT_INDEX,
+                          tol=0.01 * a.tol, method="newton-picard", floquet=False)  # H's fixed point: a Newton step, a subspace
+            result = continue_orbits(problem, orbit.x, orbit.period, a.start, direction=-1, basis=orbit.subspace,
+                                     **options)
+        else:
+            problem = wing_orbit_problem(params, setup["template"], setup["steps"], "strip", scales=setup["scales"])
+            result = continue_orbits(problem, orbit.x, orbit.period, a.start, direction=-1,
+                                     basis=orbit.subspace if a.method == "newton-picard" else None, **options)
     else:
         previous = pickle.load(open(a.resume, "rb"))
         setup = previous["setup"]
         last = previous["points"][-1]
-        problem = wing_orbit_problem(params, setup["template"], setup["steps"], "strip", scales=setup["scales"])
+        problem = (strip_symmetric_problem(params, setup["template"], setup["steps"], setup["scales"])
+                   if setup.get("symmetric") else
+                   wing_orbit_problem(params, setup["template"], setup["steps"], "strip", scales=setup["scales"]))
         result = continue_orbits(problem, last["x"], last["period"], last["U"], tangent=last["tangent"],
                                  basis=last["subspace"] if a.method == "newton-picard" else None,
                                  period_scale=previous["period_scale"], state_weight=previous["state_weight"],
                                  **options)
     points = [{"U": pt.parameter, "period": pt.period, "x": pt.orbit.x, "tangent": pt.tangent,
-               "subspace": pt.orbit.subspace, "amplitude": pt.amplitude, "multipliers": pt.nontrivial}
+               "subspace": pt.orbit.subspace, "amplitude": pt.amplitude, "multipliers": pt.nontrivial,
+              "iterations": pt.orbit.iterations,
+              **({"h_amplitude": largest_plunge(problem, pt)} if setup.get("symmetric") else {})}
               for pt in result.points]
     with open(a.out + ".pkl", "wb") as f:
         pickle.dump({"setup": setup, "points": points, "period_scale": result.period_scale,
@@ -84,6 +134,38 @@ def branch(a: argparse.Namespace) -> None:
     log(f"status {result.status}: {result.reason}; {result.evaluations} period maps")
     for sp in result.special_points:
         log(f"{sp.kind} at U = {sp.parameter:.6f} m/s, T = {sp.period:.6f} s, multiplier {sp.multiplier:.4f}")
+    pitchforks = [sp for sp in result.special_points if sp.kind == "period doubling"]
+    if a.symmetric and a.switch_points and pitchforks:  # onto the asymmetric orbits of the first pitchfork
+        switched = switch_at_doubling(result, pitchforks[0], **{**options, "max_points": a.switch_points})
+        switched.dataset().to_netcdf(a.out + "-asymmetric.nc")
+        log(f"asymmetric branch from {pitchforks[0].parameter:.6f} m/s: status {switched.status}: {switched.reason}")
+        for pt in switched.points:
+            log(f"  U = {pt.parameter:.5f} m/s, T = {pt.period:.6f} s, alpha mean {pt.mean['alpha']:+.5f} amplitude "
+                f"{pt.amplitude['alpha']:.5f} rad, h mean {pt.mean['h']:+.5f} m, unstable {pt.unstable}, "
+                f"|mu| {np.round(np.abs(pt.nontrivial[:3]), 3).tolist()}")
+
+
+def whole(a: argparse.Namespace) -> None:
+    chunk = pickle.load(open(a.chunk + ".pkl", "rb"))
+    if not chunk["setup"].get("symmetric"):
+        raise SystemExit(f"{a.chunk} is not a --symmetric chunk")
+    ds = xr.load_dataset(a.chunk + ".nc")
+    mu = (ds["multiplier_real"].values + 1j * ds["multiplier_imag"].values) ** 2
+    ds["period"] = ds["period"] * 2.0
+    ds["multiplier_real"].values, ds["multiplier_imag"].values = mu.real, mu.imag
+    ds["multiplier_modulus"].values = np.abs(mu)
+    for name in ("alpha_mean", "h_mean"):  # x(t + T/2) = -x(t): every mean over the whole orbit is zero
+        ds[name].values = np.zeros(ds.sizes["point"])
+    ds["h_amplitude"].values = np.array([pt["h_amplitude"] for pt in chunk["points"]])
+    ds["h_amplitude"].attrs["long_name"] = "amplitude (the largest |h| over the orbit) of plunge"
+    ds["special_period"] = ds["special_period"] * 2.0
+    # lambda = -1 of H is mu = +1 of the whole orbit: the symmetry-breaking pitchfork, a branch point
+    ds["special_kind"].values = np.array([("branch point" if k == "period doubling" else k)
+                                          for k in ds["special_kind"].values], dtype=object)
+    ds.attrs.update(label="symmetric orbits (continued on H = -Phi_T/2)",
+                    title="The strip wing's symmetric large-LCO branch as whole orbits (strip_large_lco.py whole)")
+    ds.to_netcdf(a.chunk + "-whole.nc")
+    log(f"wrote {a.chunk}-whole.nc: {ds.sizes['point']} points, U {float(ds.U.min()):.3f}-{float(ds.U.max()):.3f} m/s")
 
 
 def settled(dynamics, state, duration: float) -> tuple[dict, object]:
@@ -185,8 +267,17 @@ def main() -> None:
     b.add_argument("--min-step", type=float, default=1e-3)
     b.add_argument("--max-period", type=float, default=5.0, help="s: stop there (a homoclinic approach)")
     b.add_argument("--method", choices=("newton-picard", "dense"), default="newton-picard")
+    b.add_argument("--symmetric", action="store_true",
+                   help="continue the symmetric orbit on the reflected half-period map (first chunk; resumed chunks "
+                        "keep their first chunk's choice)")
+    b.add_argument("--switch-points", type=int, default=0,
+                   help="with --symmetric: follow the asymmetric orbits of the first pitchfork (lambda = -1) "
+                        "for this many points (written to CHUNK-asymmetric.nc)")
     b.add_argument("--out", required=True, help="CHUNK (CHUNK.nc and CHUNK.pkl are written)")
     b.set_defaults(func=branch)
+    w = sub.add_parser("whole")
+    w.add_argument("--chunk", required=True, help="CHUNK of a --symmetric branch (CHUNK.nc and CHUNK.pkl)")
+    w.set_defaults(func=whole)
     c = sub.add_parser("boundary")
     c.add_argument("--chunk", required=True, help="CHUNK.pkl whose points bracket the speeds")
     c.add_argument("--speeds", type=float, nargs="+", default=[24.0, 28.0, 32.0])

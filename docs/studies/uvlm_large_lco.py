@@ -12,11 +12,16 @@ pushed by +-``--push`` (scaled units, 0.1 = 1e-3 rad of pitch) along the eigenve
 multiplier and both sides are marched ``--t-end`` s; the pitch over the last 5 s says where each went.
 Writes ``uvlm-unstable-U.nc`` (orbit, multipliers, both sides' pitch histories) and prints JSON.
 ``--seed uvlm-unstable-U0.nc`` starts from the UVLM orbit at another speed instead (its whole state).
+``branch``: pseudo-arclength continuation in U of a shot UVLM orbit (``--orbit uvlm-unstable-U.nc``, or the
+``--out`` of an earlier ``branch``, to resume) towards ``--to``, through folds, with its multipliers
+(:func:`analysis.stability.continuation.continue_orbits`, Newton--Picard); the branch goes to ``--out``.nc and its
+last orbit to ``--out``-last.nc (the orbit file's layout, to resume from).
 ``ramp``: the large LCO marched at ``--from`` m/s, then its state marched at each of ``--speeds`` with the
 same time step; the pitch half-range over 5 s windows says whether it stays (above the fold) or decays.
 
 Run: python docs/studies/uvlm_large_lco.py strip --speeds 24 28 32 --out /tmp/uvlm-lco
      python docs/studies/uvlm_large_lco.py uvlm --U 24 --out /tmp/uvlm-lco
+     python docs/studies/uvlm_large_lco.py branch --orbit /tmp/uvlm-lco/uvlm-unstable-30.nc --to 34 --out /tmp/uvlm-lco/up
      python docs/studies/uvlm_large_lco.py ramp --speeds 8.9 8.82 8.79 8.75
      python docs/studies/uvlm_large_lco.py orbits --out /tmp/uvlm-lco   (the shot orbits for the diagram)
 (from the repository root with PYTHONPATH=. so that this checkout's packages are imported)
@@ -33,6 +38,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from analysis.stability.continuation import continue_orbits
 from analysis.stability.periodic import ShootingFailure, approach_orbit, attach_multipliers, shoot
 from analysis.wing.orbits import (
     ALPHA_DOT_INDEX,
@@ -40,6 +46,7 @@ from analysis.wing.orbits import (
     continue_wing_orbit,
     orbit_extent,
     wing_orbit_branch,
+    wing_orbit_problem,
     wing_period_map,
 )
 from analysis.wing.stability import wing_dynamics
@@ -184,6 +191,49 @@ def cmd_uvlm(args: argparse.Namespace) -> int:
     return 0
 
 
+def _template(params, U: float, transient: float, vector: np.ndarray):
+    """A UVLM state in the layout of an orbit file's ``state_vector`` (the wake at its cap): the large LCO
+    marched ``transient`` s from alpha0 = 0.3 rad at ``U``, its vector replaced by ``vector``."""
+    dynamics = wing_dynamics(params, U, "uvlm")
+    state = dynamics.advance(dynamics.initial_state([0.0, 0.0, 0.3, 0.0]), round(transient / dynamics.dt) * dynamics.dt)
+    return state.with_vector(vector)
+
+
+def cmd_branch(args: argparse.Namespace) -> int:
+    params = Parameters()
+    with xr.open_dataset(args.orbit) as source:
+        U, T, steps = float(source.attrs["U"]), float(source.attrs["period"]), int(source.attrs["steps_per_period"])
+        vector = source["state_vector"].values.copy()
+    t0 = time.process_time()
+    state = _template(params, U, args.transient, vector)
+    first_map = wing_period_map(params, U, state, steps, "uvlm")
+    problem = wing_orbit_problem(params, state, steps, "uvlm", scales=first_map.scales)
+    branch = continue_orbits(problem, first_map.scaled(state), T, U, p_min=min(U, args.to), p_max=max(U, args.to),
+                             direction=1 if args.to > U else -1, tol=args.tol, step=args.step, max_step=args.max_step,
+                             min_step=args.min_step, max_points=args.max_points, locate_tol=1e-3,
+                             method="newton-picard", subspace=args.subspace, log=log)
+    cost = time.process_time() - t0
+    ds = branch.dataset()
+    ds.attrs.update(aero_model="uvlm", start=f"{args.orbit} ({U:g} m/s)", cpu_s=cost,
+                    command="python docs/studies/uvlm_large_lco.py branch")
+    write_dataset(ds, f"{args.out}.nc")
+    last = branch.points[-1]
+    last_map = problem.period_map_at(last.parameter, 1)
+    write_dataset(_orbit_dataset(last.orbit, last_map, last.parameter, "uvlm", f"last point of {args.out}.nc"),
+                  f"{args.out}-last.nc")
+    summary = {"start": U, "points": len(branch.points), "status": branch.status, "reason": branch.reason,
+               "period_maps": branch.evaluations, "cpu_s": cost,
+               "special_points": [{"kind": sp.kind, "U": sp.parameter, "period": sp.period, "located": sp.located}
+                                  for sp in branch.special_points],
+               "rows": [{"U": round(pt.parameter, 5), "T": round(pt.period, 6),
+                         "alpha": round(pt.amplitude.get("alpha", float("nan")), 4),
+                         "h": round(pt.amplitude.get("h", float("nan")), 4), "unstable": pt.unstable,
+                         "mu": np.round(np.abs(pt.nontrivial[:3]), 3).tolist(), "it": pt.orbit.iterations}
+                        for pt in branch.points]}
+    print(json.dumps(json_safe(summary), indent=1))
+    return 0
+
+
 def cmd_ramp(args: argparse.Namespace) -> int:
     """The large LCO marched at ``--from`` (from alpha0 = 0.3 rad), then its state marched at each of ``--speeds``
     with the same time step (``numerics.dt_factor`` scaled by U / U0): above the fold it stays, below it decays."""
@@ -268,6 +318,19 @@ def main() -> int:
     p.add_argument("--t-end", type=float, default=25.0, help="s marched after each push")
     p.add_argument("--out", required=True)
     p.set_defaults(func=cmd_uvlm)
+    p = sub.add_parser("branch", help="pseudo-arclength continuation in U of a shot UVLM orbit towards --to")
+    p.add_argument("--orbit", required=True, help="uvlm-unstable-U.nc, or an earlier branch's OUT-last.nc")
+    p.add_argument("--to", type=float, required=True, help="m/s: the branch stops where U leaves [U, --to]")
+    p.add_argument("--transient", type=float, default=6.0, help="s marched for the state's layout (default 6)")
+    p.add_argument("--tol", type=float, default=1e-8, help="corrector tolerance, scaled residual (default 1e-8)")
+    p.add_argument("--step", type=float, default=0.5, help="first scaled arclength step (default 0.5)")
+    p.add_argument("--max-step", type=float, default=3.0, help="largest step (default 3)")
+    p.add_argument("--min-step", type=float, default=0.005, help="smallest step (default 0.005)")
+    p.add_argument("--max-points", type=int, default=20, help="most points (default 20)")
+    p.add_argument("--subspace", type=int, default=NEWTON_SUBSPACE["uvlm"],
+                   help=f"Newton-Picard subspace (default {NEWTON_SUBSPACE['uvlm']})")
+    p.add_argument("--out", required=True, help="OUT: OUT.nc (the branch) and OUT-last.nc (its last orbit)")
+    p.set_defaults(func=cmd_branch)
     p = sub.add_parser("ramp", help="the large LCO's state from --from marched at each of --speeds")
     p.add_argument("--from", dest="start", type=float, default=9.3, help="m/s (default 9.3)")
     p.add_argument("--transient", type=float, default=15.0, help="s marched at --from (default 15)")

@@ -20,7 +20,13 @@ import pytest
 from analysis.dynamics.bifurcation_models import RosslerFlow
 from analysis.dynamics.models import LogisticMap, VectorState
 from analysis.dynamics.normal_forms import BautinFlow, DelayedLogisticMap, bautin_cycle_radius
-from analysis.stability.continuation import Observable, OrbitProblem, continue_orbits, switch_at_doubling
+from analysis.stability.continuation import (
+    Observable,
+    OrbitProblem,
+    continue_orbits,
+    switch_at_doubling,
+    symmetric_problem,
+)
 from analysis.stability.periodic import FlowPeriodMap, ShootingFailure, approach_orbit
 
 
@@ -191,6 +197,36 @@ def test_newton_picard_goes_through_the_bautin_fold_as_dense_newton_does():
     fold, hopf = branch.special_points
     assert fold.kind == "fold" and fold.parameter == pytest.approx(-1.0, abs=1e-7)
     assert hopf.kind == "Hopf" and abs(hopf.parameter) < 1e-4
+
+
+def test_the_symmetric_bautin_cycles_on_the_reflected_half_period_map():
+    """The Bautin form is odd ((x, y) -> (-x, -y)) and its cycles are circles, so x(t + pi) =
+    -x(t): each is a fixed point of H = -Phi_pi. On H the fold is at mu = -1 with half the period
+    (pi), and the nontrivial multiplier is the square root of the whole orbit's closed-form one,
+    exp(pi 4 r^2 (1 - r^2)), to the tolerances of the whole-period tests above. At two returns
+    the map is the plain one (H^2 = Phi_2pi), the map a pitchfork's switched branch uses."""
+    template = VectorState(0.0, [1.3, 0.0])
+    whole = OrbitProblem(lambda mu, returns: FlowPeriodMap(BautinFlow(mu), template), section=1, parameter="mu",
+                         observables={"x": Observable(0, "1", "x")})
+    problem = symmetric_problem(whole)
+    r = bautin_cycle_radius(-0.5, +1)
+    branch = continue_orbits(problem, np.array([r, 0.0]), math.pi, -0.5, p_min=-1.5, p_max=-0.2, direction=-1,
+                             step=0.05, max_step=0.2, tol=1e-10, max_points=40)
+    fold = next(sp for sp in branch.special_points if sp.kind == "fold")
+    assert fold.located and fold.parameter == pytest.approx(-1.0, abs=1e-7)
+    assert fold.period == pytest.approx(math.pi, abs=1e-7)
+    assert not [sp for sp in branch.special_points if sp.kind == "period doubling"]
+    for i, pt in enumerate(branch.points):
+        side = +1 if i <= fold.after_point else -1
+        radius = bautin_cycle_radius(pt.parameter, side)
+        assert pt.amplitude["x"] == pytest.approx(radius, abs=1e-6)
+        assert pt.nontrivial[0].real == pytest.approx(math.exp(math.pi * 4 * radius**2 * (1 - radius**2)),
+                                                      rel=1e-5, abs=1e-9)
+    x = np.array([0.9, 0.1])
+    assert np.array_equal(problem.period_map_at(-0.5, 1)(x, 1.0), -whole.period_map_at(-0.5, 1)(x, 1.0))
+    assert np.array_equal(problem.period_map_at(-0.5, 2)(x, 1.0), whole.period_map_at(-0.5, 2)(x, 1.0))
+    with pytest.raises(ValueError, match="signs"):
+        symmetric_problem(whole, np.array([1.0, 0.5]))
 
 
 def test_the_branch_point_test_changes_sign_only_where_a_real_multiplier_passes_one():
