@@ -377,12 +377,7 @@ def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: fl
             continue
         # ---- Newton--Picard
         if V is None:
-            op = scipy.sparse.linalg.LinearOperator((n, n), dtype=np.float64,
-                                                    matvec=lambda d: _jvp(period_map, x, T, d, image, epsilon))
-            with period_map.counting("subspace"):
-                _, vecs = scipy.sparse.linalg.eigs(op, k=subspace, which="LM", ncv=min(n - 1, 2 * subspace + 4),
-                                                   tol=1e-4, v0=np.random.default_rng(0).standard_normal(n))
-            V = _orthonormal_real(vecs, subspace + 1)
+            V = _dominant_subspace(period_map, x, T, image, subspace, epsilon)
         with period_map.counting("newton"):
             W = np.column_stack([_jvp(period_map, x, T, V[:, k], image, epsilon) for k in range(V.shape[1])])
             dT = epsilon * max(1.0, abs(T))
@@ -418,6 +413,8 @@ def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: fl
             raise ShootingFailure(f"the period left the physical range (T = {T:.4g}) at iteration {iteration}")
         # one subspace-iteration step: V <- orth(M V)
         V, _ = np.linalg.qr(W)
+    if method == "newton-picard" and V is None:  # a start already on the orbit: its subspace all the same
+        V = _dominant_subspace(period_map, x, T, image, subspace, epsilon)
     counts = {k: v - start_counts.get(k, 0) for k, v in period_map.counts.items() if v != start_counts.get(k, 0)}
     orbit = PeriodicOrbit(x=x, period=T, multipliers=np.zeros(0, dtype=complex), residual=residual,
                           iterations=iteration, method=method, evaluations=period_map.evaluations - start_evaluations,
@@ -425,6 +422,19 @@ def shoot(period_map, x0: np.ndarray, period0: float, *, section: int, level: fl
     if floquet:
         attach_multipliers(period_map, orbit, n_multipliers, epsilon=epsilon, method=multipliers, ritz_tol=ritz_tol)
     return orbit
+
+
+def _dominant_subspace(period_map, x: np.ndarray, T: float, image: np.ndarray, subspace: int,
+                       epsilon: float) -> np.ndarray:
+    """An orthonormal real basis of the monodromy matrix's ``subspace`` dominant eigenvectors at ``(x, T)``
+    (ARPACK on difference quotients about ``image = Phi_T(x)``): the Newton--Picard subspace's start."""
+    n = x.size
+    op = scipy.sparse.linalg.LinearOperator((n, n), dtype=np.float64,
+                                            matvec=lambda d: _jvp(period_map, x, T, d, image, epsilon))
+    with period_map.counting("subspace"):
+        _, vecs = scipy.sparse.linalg.eigs(op, k=subspace, which="LM", ncv=min(n - 1, 2 * subspace + 4),
+                                           tol=1e-4, v0=np.random.default_rng(0).standard_normal(n))
+    return _orthonormal_real(vecs, subspace + 1)
 
 
 def ritz_multipliers(period_map, orbit: PeriodicOrbit, *, epsilon: float = 1e-6, tol: float = 1e-4,

@@ -19,7 +19,8 @@ its amplitude, so CHUNK.pkl's rows carry ``h_amplitude``, the largest ``|h|`` ov
 
 ``whole``: a ``--symmetric`` chunk's branch as whole orbits, for the bifurcation diagram: the period doubled,
 the multipliers squared (``mu = lambda^2``), the means zero (exactly so by the symmetry), the plunge amplitude
-the largest ``|h|`` (CHUNK-whole.nc).
+the largest ``|h|`` (CHUNK-whole.nc); and with ``--switch-points``, the asymmetric branch's first pass down to
+the static Hopf (CHUNK-asymmetric-pass.nc, :func:`write_asymmetric_pass`).
 
 ``boundary``: at the point of a chunk nearest each speed, the unstable orbit shot again, its
 dense monodromy matrix, and for each multiplier outside the unit circle the state pushed by
@@ -53,6 +54,7 @@ import json
 import pickle
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import xarray as xr
@@ -166,6 +168,29 @@ def whole(a: argparse.Namespace) -> None:
                     title="The strip wing's symmetric large-LCO branch as whole orbits (strip_large_lco.py whole)")
     ds.to_netcdf(a.chunk + "-whole.nc")
     log(f"wrote {a.chunk}-whole.nc: {ds.sizes['point']} points, U {float(ds.U.min()):.3f}-{float(ds.U.max()):.3f} m/s")
+    if Path(a.chunk + "-asymmetric.nc").exists():
+        write_asymmetric_pass(a.chunk)
+
+
+def write_asymmetric_pass(chunk: str) -> None:
+    """The switched branch down to its lowest speed (CHUNK-asymmetric-pass.nc). There it passes through the Hopf
+    point's vertex (the orbit shrinks onto the static branch) and retraces itself, phase-shifted, so the rest adds
+    nothing; the 'fold' flagged next to that vertex is dropped. Its first 'fold' is the pitchfork it starts from
+    (dp/ds changes sign there) and is named so. The 'Neimark-Sacker' flag is dropped: it marks a complex pair
+    forming outside the unit circle, not a crossing (docs/studies/strip-large-lco.md, section 2)."""
+    ds = xr.load_dataset(chunk + "-asymmetric.nc")
+    lowest = int(np.argmin(ds["U"].values))
+    kinds, after = ds["special_kind"].values, ds["special_after_point"].values
+    keep = [k for k in range(kinds.size) if after[k] < lowest and kinds[k] != "Neimark-Sacker"
+            and not (kinds[k] == "fold" and after[k] > 0)]  # a fold after the start is the vertex's
+    out = ds.isel(point=slice(0, lowest + 1), special=keep)
+    out["special_kind"].values = np.array([("branch point" if kind == "fold" and at == 0 else kind)
+                                           for kind, at in zip(out["special_kind"].values,
+                                                               out["special_after_point"].values)], dtype=object)
+    out.attrs.update(label="asymmetric orbits of the pitchfork", last_point=lowest)
+    out.to_netcdf(chunk + "-asymmetric-pass.nc")
+    log(f"wrote {chunk}-asymmetric-pass.nc: {lowest + 1} points down to {float(out.U.min()):.4f} m/s, specials "
+        f"{list(zip(out['special_kind'].values, np.round(out['special_U'].values, 5)))}")
 
 
 def settled(dynamics, state, duration: float) -> tuple[dict, object]:

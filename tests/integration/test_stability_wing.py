@@ -19,11 +19,12 @@ import xarray as xr
 
 import solver
 from analysis.cli import main
+from analysis.stability.continuation import continue_orbits
 from analysis.stability.equilibria import continue_branch
 from analysis.stability.linear import linear_stability
-from analysis.stability.periodic import orbit_bifurcation
+from analysis.stability.periodic import attach_multipliers, orbit_bifurcation, shoot
 from analysis.wing.equilibria import wing_static_problem
-from analysis.wing.orbits import continue_wing_orbit, secant_start, wing_orbit
+from analysis.wing.orbits import ALPHA_DOT_INDEX, continue_wing_orbit, secant_start, wing_orbit, wing_orbit_problem
 from analysis.wing.stability import structural_steps, wing_dynamics, wing_equilibrium_state
 
 PARAMS = solver.Parameters()
@@ -81,6 +82,26 @@ def test_strip_wing_lco_by_newton_picard_on_the_stepped_map():
     state = period_map.state_at(orbit.x, orbit.period)
     alpha, alpha_dot = state.vector()[2], state.vector()[3]
     assert abs(alpha_dot) < 1e-9 * 1.0 / period_map.active_scales[3] and alpha > 0.25   # on the section, at a pitch maximum
+
+
+def test_a_start_already_on_the_orbit_gets_its_newton_picard_subspace_and_continues():
+    # A branch resumed from its last converged orbit starts below the tolerance: shooting makes no
+    # Newton step, so the subspace must come from ARPACK all the same, or the continuation's first
+    # Newton--Picard correction has no basis. The Ritz multipliers on that subspace are the orbit's
+    # own (the same ARPACK tolerance, 1e-4, as the multipliers of the first shot).
+    params = PARAMS.updated({"numerics.dt_factor": 1.0})
+    orbit, period_map = wing_orbit(params, 24.0, aero="strip", initial_state=(0.0, 0.0, 0.3, 0.0), transient=4.0,
+                                   method="newton-picard", n_multipliers=5)
+    again = shoot(period_map, orbit.x, orbit.period, section=ALPHA_DOT_INDEX, tol=1e-8, method="newton-picard",
+                  floquet=False)
+    assert again.iterations == 0 and again.subspace is not None and again.subspace.shape[0] == orbit.x.size
+    attach_multipliers(period_map, again, 5, method="ritz")
+    assert abs(abs(again.nontrivial()[0]) - abs(orbit.nontrivial()[0])) < 1e-4
+    template = period_map.state_at(orbit.x, orbit.period)
+    problem = wing_orbit_problem(params, template, period_map.steps, "strip", scales=period_map.scales)
+    branch = continue_orbits(problem, orbit.x, orbit.period, 24.0, p_min=23.0, p_max=25.0, direction=1,
+                             method="newton-picard", tol=1e-8, max_points=2)
+    assert len(branch.points) == 2 and branch.points[1].parameter > 24.0
 
 
 def test_secant_start_and_ritz_multipliers_give_the_same_orbit_in_fewer_maps():
