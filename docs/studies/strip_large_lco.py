@@ -22,6 +22,12 @@ the multipliers squared (``mu = lambda^2``), the means zero (exactly so by the s
 the largest ``|h|`` (CHUNK-whole.nc); and with ``--switch-points``, the asymmetric branch's first pass down to
 the static Hopf (CHUNK-asymmetric-pass.nc, :func:`write_asymmetric_pass`).
 
+``regrid``: the time step along a branch is its first point's (the steps per period are fixed, so ``dt_factor``
+drifts with U: 4.6 at 66.58 m/s on the symmetric branch from 9 m/s, against the default 0.5). At the point of a
+chunk nearest each speed, the orbit shot again with the default time step
+(``round(T / dt)`` steps; a symmetric chunk's on H with half of them), its period, pitch amplitude and leading
+multipliers against the branch's.
+
 ``boundary``: at the point of a chunk nearest each speed, the unstable orbit shot again, its
 dense monodromy matrix, and for each multiplier outside the unit circle the state pushed by
 ``+-eps`` (scaled, the largest of h, h_dot, alpha, alpha_dot set to 1) along its eigenvector,
@@ -43,6 +49,7 @@ Run (from the repository root):
       --step 0.05 --min-step 1e-4 --points 150 --out /tmp/sl/chunk3
   python docs/studies/strip_large_lco.py branch --symmetric --start 9 --points 150 --tol 1e-7 --out /tmp/sl/sym
   python docs/studies/strip_large_lco.py whole --chunk /tmp/sl/sym
+  python docs/studies/strip_large_lco.py regrid --chunk /tmp/sl/sym --speeds 20 30 45 53 60 66.5
   python docs/studies/strip_large_lco.py boundary --chunk /tmp/sl/chunk2.pkl --speeds 24 28 32 --out /tmp/sl/boundary.json
   python docs/studies/strip_large_lco.py symmetry --chunk /tmp/sl/chunk2.pkl --speeds 26 29
 """
@@ -50,6 +57,7 @@ Run (from the repository root):
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import pickle
 import sys
@@ -60,7 +68,7 @@ import numpy as np
 import xarray as xr
 
 from analysis.stability.continuation import continue_orbits, switch_at_doubling, symmetric_problem
-from analysis.stability.periodic import _dense_monodromy, shoot
+from analysis.stability.periodic import _dense_monodromy, attach_multipliers, shoot
 from analysis.wing.orbits import ALPHA_DOT_INDEX, wing_orbit, wing_orbit_problem, wing_period_map
 from analysis.wing.stability import wing_dynamics
 from solver import Parameters
@@ -193,6 +201,47 @@ def write_asymmetric_pass(chunk: str) -> None:
         f"{list(zip(out['special_kind'].values, np.round(out['special_U'].values, 5)))}")
 
 
+def regrid(a: argparse.Namespace) -> None:
+    params = Parameters()
+    chunk = pickle.load(open(a.chunk + ".pkl", "rb"))
+    setup, factor = chunk["setup"], 2 if chunk["setup"].get("symmetric") else 1
+    rows = []
+    for U in a.speeds:
+        near = min(chunk["points"], key=lambda p: abs(p["U"] - U))
+        U, T = near["U"], factor * near["period"]
+        first = wing_period_map(params, U, setup["template"], setup["steps"], "strip", scales=setup["scales"])
+        start = first.state_at(near["x"], near["period"])
+        steps = int(round(T / factor / params.time_step(U)))  # a symmetric chunk: the half period's steps
+
+        def period_map_at(speed: float, returns: int, start=start, steps=steps):
+            # the corrector to 1e-11: at 45 m/s and up the default 1e-12 is below the Hamming iteration's floor
+            return wing_period_map(params, speed, start, returns * steps, "strip", scales=setup["scales"],
+                                   corrector_tol=1e-11)
+
+        problem = dataclasses.replace(wing_orbit_problem(params, start, steps, "strip", scales=setup["scales"]),
+                                      period_map_at=period_map_at)
+        pm = (symmetric_problem(problem) if factor == 2 else problem).period_map_at(U, 1)
+        orbit = shoot(pm, pm.scaled(start), T / factor, section=ALPHA_DOT_INDEX, tol=1e-8, method="newton-picard",
+                      floquet=False)
+        attach_multipliers(pm, orbit, 6, method="ritz")
+        state, alpha = pm.state_at(orbit.x, orbit.period), [float(start.structural[2])]
+        dynamics = pm.dynamics(orbit.period)
+        for _ in range(steps):
+            state, _ = dynamics.step(state)
+            alpha.append(float(state.structural[2]))
+        mu = np.sort(np.abs(orbit.multipliers) ** factor)[::-1]
+        branch_mu = np.sort(np.abs(np.asarray(near["multipliers"])) ** factor)[::-1]
+        row = {"U": U, "branch_steps": factor * setup["steps"],
+               "branch_dt_factor": T / (factor * setup["steps"]) / params.time_step(U) * params.numerics.dt_factor,
+               "steps": factor * steps, "branch_period": T, "period": factor * orbit.period,
+               "branch_alpha_amplitude": near["amplitude"]["alpha"], "alpha_amplitude": 0.5 * (max(alpha) - min(alpha)),
+               "branch_mu": branch_mu[:3].tolist(), "mu": mu[:3].tolist(), "residual": orbit.residual,
+               "iterations": orbit.iterations}
+        rows.append(row)
+        log(json.dumps(row))
+    print(json.dumps(rows, indent=1))
+
+
 def settled(dynamics, state, duration: float) -> tuple[dict, object]:
     """Mean and amplitude (half the range) of alpha and h over the last fifth of a march."""
     steps = int(round(duration / dynamics.dt))
@@ -303,6 +352,10 @@ def main() -> None:
     w = sub.add_parser("whole")
     w.add_argument("--chunk", required=True, help="CHUNK of a --symmetric branch (CHUNK.nc and CHUNK.pkl)")
     w.set_defaults(func=whole)
+    r = sub.add_parser("regrid")
+    r.add_argument("--chunk", required=True, help="CHUNK (CHUNK.pkl) whose points bracket the speeds")
+    r.add_argument("--speeds", type=float, nargs="+", required=True)
+    r.set_defaults(func=regrid)
     c = sub.add_parser("boundary")
     c.add_argument("--chunk", required=True, help="CHUNK.pkl whose points bracket the speeds")
     c.add_argument("--speeds", type=float, nargs="+", default=[24.0, 28.0, 32.0])
