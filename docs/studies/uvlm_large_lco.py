@@ -16,12 +16,15 @@ Writes ``uvlm-unstable-U.nc`` (orbit, multipliers, both sides' pitch histories) 
 ``--out`` of an earlier ``branch``, to resume) towards ``--to``, through folds, with its multipliers
 (:func:`analysis.stability.continuation.continue_orbits`, Newton--Picard); the branch goes to ``--out``.nc and its
 last orbit to ``--out``-last.nc (the orbit file's layout, to resume from).
+``join``: chunks of ``branch``, each resumed from the last, as one branch dataset (a chunk's first point, the
+previous chunk's last, once; no special points were met on them).
 ``ramp``: the large LCO marched at ``--from`` m/s, then its state marched at each of ``--speeds`` with the
 same time step; the pitch half-range over 5 s windows says whether it stays (above the fold) or decays.
 
 Run: python docs/studies/uvlm_large_lco.py strip --speeds 24 28 32 --out /tmp/uvlm-lco
      python docs/studies/uvlm_large_lco.py uvlm --U 24 --out /tmp/uvlm-lco
      python docs/studies/uvlm_large_lco.py branch --orbit /tmp/uvlm-lco/uvlm-unstable-30.nc --to 34 --out /tmp/uvlm-lco/up
+     python docs/studies/uvlm_large_lco.py join --branches /tmp/uvlm-lco/down-{1..7}.nc --out /tmp/uvlm-lco/down.nc
      python docs/studies/uvlm_large_lco.py ramp --speeds 8.9 8.82 8.79 8.75
      python docs/studies/uvlm_large_lco.py orbits --out /tmp/uvlm-lco   (the shot orbits for the diagram)
 (from the repository root with PYTHONPATH=. so that this checkout's packages are imported)
@@ -234,6 +237,26 @@ def cmd_branch(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_join(args: argparse.Namespace) -> int:
+    chunks = [xr.load_dataset(path) for path in args.branches]
+    if any(chunk.sizes["special"] for chunk in chunks):
+        raise SystemExit("a chunk has special points; join is for chunks without them")
+    parts = [chunks[0]] + [chunk.isel(point=slice(1, None)) for chunk in chunks[1:]]
+    width = max(part.sizes["multiplier"] for part in parts)
+    parts = [part.drop_dims("special").pad(multiplier=(0, width - part.sizes["multiplier"])) for part in parts]
+    joined = xr.concat(parts, dim="point", data_vars="minimal", coords="minimal", compat="override")
+    joined = joined.merge(chunks[0][[name for name in chunks[0].data_vars if name.startswith("special_")]])
+    last = chunks[-1].attrs
+    joined.attrs.update(status=last["status"], status_reason=last["status_reason"], last_point=joined.sizes["point"] - 1,
+                        last_U=last["last_U"], last_period=last["last_period"],
+                        period_map_evaluations=sum(int(c.attrs["period_map_evaluations"]) for c in chunks),
+                        cpu_s=sum(float(c.attrs["cpu_s"]) for c in chunks), chunks=len(chunks),
+                        label="unstable partner, continued")
+    write_dataset(joined, args.out)
+    log(f"wrote {args.out}: {joined.sizes['point']} points, U {float(joined.U[0]):.4f} -> {float(joined.U[-1]):.4f} m/s")
+    return 0
+
+
 def cmd_ramp(args: argparse.Namespace) -> int:
     """The large LCO marched at ``--from`` (from alpha0 = 0.3 rad), then its state marched at each of ``--speeds``
     with the same time step (``numerics.dt_factor`` scaled by U / U0): above the fold it stays, below it decays."""
@@ -331,6 +354,10 @@ def main() -> int:
                    help=f"Newton-Picard subspace (default {NEWTON_SUBSPACE['uvlm']})")
     p.add_argument("--out", required=True, help="OUT: OUT.nc (the branch) and OUT-last.nc (its last orbit)")
     p.set_defaults(func=cmd_branch)
+    p = sub.add_parser("join", help="chunks of branch, each resumed from the last, as one branch dataset")
+    p.add_argument("--branches", nargs="+", required=True, help="the chunks' OUT.nc, in order")
+    p.add_argument("--out", required=True)
+    p.set_defaults(func=cmd_join)
     p = sub.add_parser("ramp", help="the large LCO's state from --from marched at each of --speeds")
     p.add_argument("--from", dest="start", type=float, default=9.3, help="m/s (default 9.3)")
     p.add_argument("--transient", type=float, default=15.0, help="s marched at --from (default 15)")
