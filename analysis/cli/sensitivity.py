@@ -35,8 +35,8 @@ def cmd_reading(args: argparse.Namespace) -> int:
                          doubling_tol=None if args.no_doubling else args.doubling_tol, log=log_progress)
     write_dataset(ds, args.out)
     log_progress(f"wrote {args.out}: U_s = {float(ds.divergence_speed):.4g}, U_H = {float(ds.hopf_speed):.4g} m/s "
-         f"at {float(ds.hopf_frequency):.4g} Hz, U_R = {float(ds.restabilisation_speed):.4g} m/s, "
-         f"U_PD = {float(ds.period_doubling_speed):.4g} m/s, D = {float(ds.period_doubling_depression):.4g}")
+                 f"at {float(ds.hopf_frequency):.4g} Hz, U_R = {float(ds.restabilisation_speed):.4g} m/s, "
+                 f"U_PD = {float(ds.period_doubling_speed):.4g} m/s, D = {float(ds.period_doubling_depression):.4g}")
     return 0
 
 

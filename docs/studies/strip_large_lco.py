@@ -69,7 +69,7 @@ import xarray as xr
 
 from analysis.stability.continuation import continue_orbits, switch_at_doubling, symmetric_problem
 from analysis.stability.periodic import _dense_monodromy, attach_multipliers, shoot
-from analysis.wing.orbits import ALPHA_DOT_INDEX, wing_orbit, wing_orbit_problem, wing_period_map
+from analysis.wing.orbits import ALPHA_DOT_INDEX, orbit_extent, wing_orbit, wing_orbit_problem, wing_period_map
 from analysis.wing.stability import wing_dynamics
 from solver import Parameters
 
@@ -88,13 +88,8 @@ def strip_symmetric_problem(params, template, half_steps: int, scales):
 
 def largest_plunge(problem, pt) -> float:
     """The largest ``|h|`` (m) over a point's half period: the symmetric orbit's plunge amplitude."""
-    pm = problem.period_map_at(pt.parameter, 1)
-    dynamics = pm.dynamics(pt.period)
-    state, largest = pm.state_at(pt.orbit.x, pt.period), 0.0
-    for _ in range(pm.steps):
-        state, _ = dynamics.step(state)
-        largest = max(largest, abs(float(state.structural[0])))
-    return largest
+    extent = orbit_extent(pt.orbit, problem.period_map_at(pt.parameter, 1))
+    return max(extent["h_max"], -extent["h_min"])
 
 
 def branch(a: argparse.Namespace) -> None:
@@ -114,7 +109,7 @@ def branch(a: argparse.Namespace) -> None:
             setup.update(template=whole.state_at(orbit.x, orbit.period), steps=half_steps)
             problem = strip_symmetric_problem(params, setup["template"], half_steps, setup["scales"])
             orbit = shoot(problem.period_map_at(a.start, 1), orbit.x, 0.5 * orbit.period, section=ALPHA_DOT_INDEX,
-                          tol=0.01 * a.tol, method="newton-picard", floquet=False)  # H's fixed point: a Newton step, a subspace
+                          tol=0.01 * a.tol, method="newton-picard", floquet=False)  # H's fixed point, tight: its subspace
             result = continue_orbits(problem, orbit.x, orbit.period, a.start, direction=-1, basis=orbit.subspace,
                                      **options)
         else:
@@ -310,10 +305,10 @@ def symmetry(a: argparse.Namespace) -> None:
         whole = wing_period_map(params, U, start, 2 * half_steps, "strip", scales=setup["scales"])
         orbit = shoot(whole, whole.scaled(start), near["period"], section=ALPHA_DOT_INDEX, tol=1e-8, method="dense",
                       floquet=False)
-        half = wing_period_map(params, U, start, half_steps, "strip", scales=setup["scales"])
+        half = strip_symmetric_problem(params, start, half_steps, setup["scales"]).period_map_at(U, 1)
 
         def reflected_half(x, period):
-            return -half(x, 0.5 * period)
+            return half(x, 0.5 * period)
 
         asymmetry = float(np.max(np.abs(reflected_half(orbit.x, orbit.period) - orbit.x)))
         H, _ = _dense_monodromy(reflected_half, orbit.x, orbit.period, 1e-6)
