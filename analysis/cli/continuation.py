@@ -33,7 +33,7 @@ from solver.cli import output_path
 from solver.io import json_safe, write_dataset, write_text
 
 from ..dynamics.systems import BUILT_IN, build_system, load_factory
-from ..stability.continuation import Observable, continue_orbits, factory_problem
+from ..stability.continuation import Observable, OrbitBranch, continue_orbits, factory_problem, switch_at_doubling
 from ..stability.periodic import ShootingFailure, approach_orbit
 from .stability import log_progress
 
@@ -86,6 +86,8 @@ def _check(args: argparse.Namespace) -> None:
         raise ValueError(f"--iterations must be an integer >= 1; got {args.iterations}")
     if args.returns < 1:
         raise ValueError(f"--returns must be an integer >= 1; got {args.returns}")
+    if args.switch_points < 2:
+        raise ValueError(f"--switch-points must be an integer >= 2; got {args.switch_points}")
 
 
 def _start(args: argparse.Namespace, dynamics: Any, state: Any, hints: dict, section: int | None
@@ -124,6 +126,12 @@ def cmd_continue(args: argparse.Namespace) -> int:
         raise ValueError("--aero is for --system wing only")
     factory = load_factory(spec)
     hints = dict(getattr(factory, "continuation_hints", {}))
+    if args.symmetric:
+        odd = hints.get("odd", True)  # a user's factory: its caller asserts it
+        if odd is not True:
+            raise ValueError(f"--symmetric: {odd}")
+        if args.iterations is not None:
+            raise ValueError("--symmetric is for a flow's orbits (a half period); a map takes --iterations alone")
     params = parse_parameters(args.param)
     params[args.name] = args.start
     dynamics, state = build_system(factory, params, spec)
@@ -138,33 +146,53 @@ def cmd_continue(args: argparse.Namespace) -> int:
               "parameter_scale": args.parameter_scale or hints.get("parameter_scale", {}).get(args.name, 1.0),
               "period_units": "1" if args.iterations is not None else hints.get("period_units", "1"),
               "discrete": args.iterations is not None, "observables": _observables(args.observe, hints)}
-    problem = factory_problem(factory, params, args.name, near, period, section=section, spec=spec, **fields)
+    problem = factory_problem(factory, params, args.name, near, period, section=section, spec=spec,
+                              symmetric=args.symmetric, **fields)
     x0 = problem.period_map_at(args.start, 1).scaled(near)
+    options = dict(p_min=min(args.start, args.end), p_max=max(args.start, args.end), step=args.step,
+                   min_step=args.min_step, max_step=args.max_step, tol=args.tol, locate_tol=args.locate_tol,
+                   max_period=None if args.max_period is None else (0.5 if args.symmetric else 1.0) * args.max_period,
+                   method=args.method, log=None if args.quiet else log_progress)
     try:
-        branch = continue_orbits(problem, x0, period, args.start, p_min=min(args.start, args.end),
-                                 p_max=max(args.start, args.end), direction=1 if args.end > args.start else -1,
-                                 step=args.step, min_step=args.min_step, max_step=args.max_step,
-                                 max_points=args.max_points, tol=args.tol, locate_tol=args.locate_tol,
-                                 max_period=args.max_period, log=None if args.quiet else log_progress)
+        # a symmetric orbit is a fixed point of the reflected map over half its period
+        branch = continue_orbits(problem, x0, 0.5 * period if args.symmetric else period, args.start,
+                                 direction=1 if args.end > args.start else -1, max_points=args.max_points, **options)
     except ShootingFailure as exc:
-        raise ValueError(str(exc)) from None
-    ds = branch.dataset()
-    ds.attrs.update(system=args.system, parameters=json.dumps(params), command="python -m analysis continue")
-    if args.system == "wing":
-        ds.attrs["aero_model"] = args.aero  # as the equilibria's and runs' files name their model
-    write_dataset(ds, args.out)
-    summary = {"system": args.system, "parameter": args.name, "status": branch.status, "reason": branch.reason,
-               "points": len(branch.points), "out": args.out, "period_map_evaluations": branch.evaluations,
-               "last": {args.name: branch.points[-1].parameter, "period": branch.points[-1].period,
-                        "stable": branch.points[-1].unstable == 0},
-               "special_points": [{"kind": sp.kind, args.name: sp.parameter, "period": sp.period,
-                                   "multiplier": [sp.multiplier.real, sp.multiplier.imag], "located": sp.located}
-                                  for sp in branch.special_points]}
+        hint = " (is the orbit symmetric, x(t + T/2) = -x(t)?)" if args.symmetric else ""
+        raise ValueError(f"{exc}{hint}") from None
+    summary = _write_branch(branch, args, params, args.out)
+    if args.switch_out:
+        doublings = [sp for sp in branch.special_points if sp.kind == "period doubling" and sp.located]
+        if doublings:
+            # the switched orbits are whole ones (H^2 = Phi_T): the period limit as given
+            switched = switch_at_doubling(branch, doublings[0], **{**options, "max_points": args.switch_points,
+                                                                   "max_period": args.max_period})
+            summary["switched"] = _write_branch(switched, args, params, args.switch_out)
+        else:
+            summary["switched"] = {"out": None, "reason": "no located period doubling on the branch"}
     text = json.dumps(json_safe(summary), indent=2)
     if args.json:
         write_text(args.json, text + "\n")
     print(text)
     return 0
+
+
+def _write_branch(branch: OrbitBranch, args: argparse.Namespace, params: dict, out: str) -> dict:
+    """Write ``branch``'s dataset to ``out`` (atomically) and return its JSON summary, both as
+    whole orbits (:meth:`~analysis.stability.continuation.OrbitBranch.reported`)."""
+    ds = branch.dataset()
+    ds.attrs.update(system=args.system, parameters=json.dumps(params), command="python -m analysis continue")
+    if args.system == "wing":
+        ds.attrs["aero_model"] = args.aero  # as the equilibria's and runs' files name their model
+    write_dataset(ds, out)
+    last = branch.points[-1]
+    specials = [branch.reported(sp) | {"located": sp.located, "crossing": sp.crossing} for sp in branch.special_points]
+    return {"system": args.system, "parameter": args.name, "status": branch.status, "reason": branch.reason,
+            "points": len(branch.points), "out": out, "period_map_evaluations": branch.evaluations,
+            "last": {args.name: last.parameter, "period": float(ds.attrs["last_period"]), "stable": last.unstable == 0},
+            "special_points": [{"kind": sp["kind"], args.name: sp["parameter"], "period": sp["period"],
+                                "multiplier": [sp["multiplier"].real, sp["multiplier"].imag],
+                                "located": sp["located"], "crossing": sp["crossing"]} for sp in specials]}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -205,6 +233,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--tol", type=float, default=1e-9, help="corrector tolerance, scaled residual (default 1e-9)")
     p.add_argument("--locate-tol", dest="locate_tol", type=float, default=1e-6,
                    help="arclength tolerance of the located bifurcations (default 1e-6)")
+    p.add_argument("--method", choices=("auto", "dense", "newton-picard"), default="auto",
+                   help="Newton's linearisation: dense, Newton-Picard, or auto (dense up to 24 unknowns)")
+    p.add_argument("--symmetric", action="store_true",
+                   help="a flow odd in its whole state: continue the orbit with x(t + T/2) = -x(t) on the "
+                        "reflected half-period map (its pitchfork shows as a period doubling there); the "
+                        "dataset holds whole orbits")
+    p.add_argument("--switch-out", dest="switch_out", type=output_path, default=None, metavar="SWITCHED.nc",
+                   help="also follow the branch born at the first located period doubling (with --symmetric: "
+                        "the pitchfork's asymmetric orbits) and write it here")
+    p.add_argument("--switch-points", dest="switch_points", type=int, default=30,
+                   help="most points of the switched branch (default 30)")
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     p.add_argument("--out", type=output_path, required=True, metavar="BRANCH.nc", help="the branch (atomic)")
     p.add_argument("--json", type=output_path, metavar="OUT.json", help="also write the JSON summary here")

@@ -120,8 +120,12 @@ def _draw_branch(axes, branch: xr.Dataset, colour: str, label: str, seen: set) -
             axes[1].plot(U[piece], mean[piece], style, color=colour, lw=1.6)
     if "special_kind" not in branch or branch.sizes.get("special", 0) == 0:
         return
-    for kind, speed, after in zip(branch["special_kind"].values, branch["special_U"].values,
-                                  branch["special_after_point"].values):
+    located = (branch["special_located"].values if "special_located" in branch
+               else np.ones(branch.sizes["special"], dtype=np.int8))
+    for kind, speed, after, how in zip(branch["special_kind"].values, branch["special_U"].values,
+                                       branch["special_after_point"].values, located):
+        if how < 0:  # the test function jumped there: no bifurcation to mark
+            continue
         marker, word = SPECIAL_MARKERS.get(str(kind), ("o", str(kind)))
         i = int(after)
         j = min(i + 1, U.size - 1)

@@ -102,6 +102,9 @@ class Observable:
     index: int
     units: str = "1"
     long_name: str = ""
+    #: Its sign under the reflection ``R`` of a symmetric problem (:func:`symmetric_problem`):
+    #: -1 for a component that ``R`` negates, +1 for one it keeps.
+    reflection: float = -1.0
 
 
 @dataclass(frozen=True)
@@ -117,7 +120,8 @@ class OrbitProblem:
     ``discrete``: the system is a map (its orbits are sampled at every iteration).
     ``observables``: name -> :class:`Observable`, the components whose amplitude (half the
     range over one period) and mean are recorded. ``samples``: samples per period of a
-    flow's observables (a stepped map samples every step).
+    flow's observables (a stepped map samples every step). ``symmetric``: set by
+    :func:`symmetric_problem`, the orbits are continued on the reflected half-period map.
     """
 
     period_map_at: Callable[[float, int], Any]
@@ -131,6 +135,7 @@ class OrbitProblem:
     discrete: bool = False
     observables: Mapping[str, Observable] = field(default_factory=dict)
     samples: int = 200
+    symmetric: bool = False
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.parameter_scale) and self.parameter_scale > 0):
@@ -192,6 +197,9 @@ class SpecialPoint:
     after_point: int
     tangent: np.ndarray
     located: bool = True
+    #: ``False`` where Brent converged onto a jump of the test function (:data:`_CROSSING_TOL`):
+    #: no multiplier crosses there, so the point is not a bifurcation.
+    crossing: bool = True
     #: The Newton--Picard subspace there (``None`` for dense): the start of a switched branch.
     subspace: np.ndarray | None = field(default=None, repr=False)
 
@@ -218,9 +226,27 @@ class OrbitBranch:
         """The branch as a CF-1.10 dataset over ``point`` (:func:`_branch_dataset`)."""
         return _branch_dataset(self)
 
+    @property
+    def half_period_map(self) -> bool:
+        """Symmetric orbits continued on ``H = R Phi_{T/2}`` (:func:`symmetric_problem`, odd
+        ``returns``): each point's period is half the orbit's and its multipliers are H's
+        ``lambda``. :meth:`reported` and the dataset give the whole orbit's instead."""
+        return self.problem.symmetric and self.returns % 2 == 1
+
+    def reported(self, special: SpecialPoint) -> dict:
+        """``special`` as the whole orbit has it: ``kind``, ``parameter``, ``period``, ``multiplier``.
+        On the half-period map a ``period doubling`` (``lambda`` = -1 of H) is the whole orbit's
+        symmetry-breaking pitchfork of cycles (``mu = lambda^2`` = +1): a ``branch point``."""
+        if not self.half_period_map:
+            return {"kind": special.kind, "parameter": special.parameter, "period": special.period,
+                    "multiplier": special.multiplier}
+        return {"kind": "branch point" if special.kind == "period doubling" else special.kind,
+                "parameter": special.parameter, "period": 2.0 * special.period, "multiplier": special.multiplier ** 2}
+
 
 def factory_problem(factory: Callable, params: Mapping[str, float], name: str, template: State, period: float, *,
-                    section: int | None, spec: str = "the factory", **fields) -> OrbitProblem:
+                    section: int | None, spec: str = "the factory", symmetric: bool = False,
+                    **fields) -> OrbitProblem:
     """The :class:`OrbitProblem` of a user's system, continued in its parameter ``name``.
 
     ``factory(dict)`` returns ``(dynamics, state)`` (:func:`analysis.dynamics.systems.build_system`
@@ -231,10 +257,14 @@ def factory_problem(factory: Callable, params: Mapping[str, float], name: str, t
     ``dynamics.dt``, e.g. the coupled wing) gets its own stepped period map with the steps
     per period fixed along the branch at ``round(period / dt)`` of the dynamics at the start
     (``returns`` times that for a multiple-period orbit). ``fields``: the other
-    :class:`OrbitProblem` fields (units, observables, ...)."""
+    :class:`OrbitProblem` fields (units, observables, ...). ``symmetric``: the orbits with
+    ``x(t + T/2) = -x(t)`` of a system odd in its whole state, on the reflected half-period map
+    (:func:`symmetric_problem`; a stepped map gets ``round(period / (2 dt))`` steps); the
+    branch then starts from ``period / 2``."""
     scales, mask = state_scales(template), active_mask(template)
     first, _ = build_system(factory, params, spec)
-    steps = int(round(period / first.dt)) if hasattr(first, "period_map") else None
+    share = 0.5 if symmetric else 1.0
+    steps = int(round(share * period / first.dt)) if hasattr(first, "period_map") else None
 
     def period_map_at(p: float, returns: int):
         dynamics, _ = build_system(factory, {**params, name: p}, spec)
@@ -242,7 +272,8 @@ def factory_problem(factory: Callable, params: Mapping[str, float], name: str, t
             return dynamics.period_map(template, returns * steps, scales=scales)
         return FlowPeriodMap(dynamics, template, scales=scales, mask=mask)
 
-    return OrbitProblem(period_map_at, section, parameter=name, **fields)
+    problem = OrbitProblem(period_map_at, section, parameter=name, **fields)
+    return symmetric_problem(problem) if symmetric else problem
 
 
 # --------------------------------------------------------------------------- the shooting system
@@ -554,6 +585,9 @@ class _Continuer:
         amplitude, mean = {}, {}
         for name, observable in sh.problem.observables.items():
             values = samples[:, observable.index]
+            if sh.problem.symmetric and sh.returns % 2 == 1:
+                # the half period's samples end at R x(0): with their reflection they are the whole orbit
+                values = np.concatenate([values[:-1], observable.reflection * values])
             amplitude[name] = float(0.5 * (values.max() - values.min()))
             mean[name] = float(values[:-1].mean())
         return OrbitPoint(orbit=orbit, tangent=lin.tangent(previous_tangent), arclength=arclength, step=step,
@@ -582,23 +616,46 @@ class _Continuer:
                 raise ShootingFailure(f"the {kind} test function is undefined inside the step")
             return value
 
-        located = True
+        located, crossing, note = True, True, ""
         try:
             sigma = scipy.optimize.brentq(test, 0.0, sigma_b, xtol=locate_tol, rtol=4 * np.finfo(float).eps)
             at = found[sigma] if sigma in found else self.corrected_point(y_a + sigma * t_a, t_a, t_a,
                                                                            a.arclength + sigma, sigma)
+            miss = _crossing_miss(kind, at)
+            if miss > _CROSSING_TOL:  # Brent found where the test function jumps, not a crossing
+                located, crossing = False, False
+                note = f" (not a crossing: the marking multiplier is {miss:.3g} off where it would cross)"
         except (ShootingFailure, ValueError, np.linalg.LinAlgError):
             fa, fb = _test_value(kind, a), _test_value(kind, b)
-            located = False
+            located, note = False, " (not refined)"
             at = a if fa is None or fb is None else (a if abs(fa) <= abs(fb) else b)
         self.basis = saved
         if self.log:
             self.log(f"{kind} at {self.shooting.problem.parameter} = {at.parameter:.10g} "
-                     f"(period {at.period:.8g}){'' if located else ' (not refined)'}")
+                     f"(period {at.period:.8g}){note}")
         return SpecialPoint(kind=kind, parameter=at.parameter, period=at.period, x=at.orbit.x.copy(),
                             returns=self.shooting.returns, multiplier=_marking_multiplier(kind, at),
                             arclength=at.arclength, after_point=index, tangent=at.tangent.copy(), located=located,
-                            subspace=at.orbit.subspace)
+                            crossing=crossing, subspace=at.orbit.subspace)
+
+
+#: Largest distance of a located crossing's marking multiplier from its value there (+1, -1, or
+#: the unit circle): Brent stops within ``locate_tol`` (1e-3 scaled arclength in the wing's
+#: runs) of the root, where a multiplier moving by less than 20 per unit of arclength is within
+#: 0.02. Further off, the test function jumped inside the step (a multiplier left the list, or
+#: two real ones merged into a pair off the unit circle) and no multiplier crossed there.
+_CROSSING_TOL = 0.02
+
+
+def _crossing_miss(kind: str, point: OrbitPoint) -> float:
+    """How far the multiplier that marks ``kind`` at ``point`` is from where it crosses
+    (0 for a fold, whose test function is the tangent's parameter component)."""
+    mu = _marking_multiplier(kind, point)
+    if kind == "fold" or not np.isfinite(mu):
+        return 0.0
+    if kind == "Neimark-Sacker":
+        return abs(abs(mu) - 1.0)
+    return abs(mu - (-1.0 if kind == "period doubling" else 1.0))
 
 
 def _sign_change(kind: str, a: OrbitPoint, b: OrbitPoint) -> bool:
@@ -612,9 +669,11 @@ def _collapse(points: list[OrbitPoint], fraction: float) -> SpecialPoint | None:
     Near a Hopf point the orbit's size is ``k |sigma - sigma_H|`` in the arclength, and the
     corrector goes through ``sigma_H`` onto the same small orbits crossing the section on
     its other side, so the size has a minimum there. A minimum at the last-but-one point,
-    below ``fraction`` of the largest size of the branch, from which the size's decrease
-    over the step before, continued, reaches zero within the last step, is read as that passage; the
-    parameter and the period there are extrapolated to zero size."""
+    below ``fraction`` of the largest size of the branch, is read as that passage when the
+    size's decrease over the step before, continued, reaches zero within the last step, or
+    when the branch turned back in the parameter across it (the passage seen from the
+    section's other side runs back along the same orbits; a fold of cycles has no minimum of
+    the size). The parameter and the period there are extrapolated to zero size."""
     if len(points) < 3:
         return None
     before, a, b = points[-3:]
@@ -622,7 +681,8 @@ def _collapse(points: list[OrbitPoint], fraction: float) -> SpecialPoint | None:
         return None
     # the size's decrease from the point before, continued, must reach zero inside the last step
     reach = (a.arclength - before.arclength) * a.size / (before.size - a.size)
-    if reach > b.arclength - a.arclength:
+    turned = float(before.tangent[-1]) * float(b.tangent[-1]) < 0
+    if reach > b.arclength - a.arclength and not turned:
         return None
     # p and T are even in the amplitude at a Hopf point: p = p_H + c size^2 through the two
     # points on the near side (the error is of order size^4).
@@ -873,20 +933,23 @@ def symmetric_problem(problem: OrbitProblem, signs: np.ndarray | None = None) ->
         period_map = problem.period_map_at(p, returns)
         return period_map if returns % 2 == 0 else _ReflectedMap(period_map, signs)
 
-    return dataclasses.replace(problem, period_map_at=period_map_at)
+    return dataclasses.replace(problem, period_map_at=period_map_at, symmetric=True)
 
 
 # --------------------------------------------------------------------------- dataset
 def _branch_dataset(branch: OrbitBranch) -> xr.Dataset:
     problem, points = branch.problem, branch.points
     name, units = problem.parameter, problem.parameter_units
+    # a branch on the half-period map is reported as whole orbits (OrbitBranch.reported)
+    factor, power = (2.0, 2) if branch.half_period_map else (1.0, 1)
     width = max((pt.nontrivial.size for pt in points), default=0)
     mu = np.full((len(points), width), np.nan + 0j)
     for i, pt in enumerate(points):
-        mu[i, :pt.nontrivial.size] = pt.nontrivial
+        mu[i, :pt.nontrivial.size] = pt.nontrivial ** power
     one = {"units": "1"}
     data: dict[str, tuple] = {
-        "period": ("point", [pt.period for pt in points], {"units": problem.period_units, "long_name": "period"}),
+        "period": ("point", [factor * pt.period for pt in points],
+                   {"units": problem.period_units, "long_name": "period"}),
         "multiplier_real": (("point", "multiplier"), mu.real,
                             {**one, "long_name": "real part of a nontrivial Floquet multiplier (decreasing modulus)"}),
         "multiplier_imag": (("point", "multiplier"), mu.imag,
@@ -917,7 +980,8 @@ def _branch_dataset(branch: OrbitBranch) -> xr.Dataset:
                                     {"units": observable.units, "long_name": f"amplitude (half the range) of {label}"})
         data[f"{key}_mean"] = ("point", [pt.mean[key] for pt in points],
                                {"units": observable.units, "long_name": f"mean over one period of {label}"})
-    specials = branch.special_points
+    specials = [dataclasses.replace(sp, **{key: value for key, value in branch.reported(sp).items()
+                                           if key != "parameter"}) for sp in branch.special_points]
     data.update({
         "special_kind": ("special", np.array([sp.kind for sp in specials], dtype=object),
                          {"long_name": "bifurcation located on the branch (" + ", ".join(SPECIAL_KINDS)
@@ -932,14 +996,21 @@ def _branch_dataset(branch: OrbitBranch) -> xr.Dataset:
                                     {**one, "long_name": "imaginary part of the multiplier that marks it"}),
         "special_after_point": ("special", np.array([sp.after_point for sp in specials], dtype=np.int32),
                                 {**one, "long_name": "index of the branch point before the bifurcation"}),
-        "special_located": ("special", np.array([sp.located for sp in specials], dtype=np.int8),
-                            {**one, "long_name": "1: refined by Brent on the arclength; 0: the nearer end point"}),
+        "special_located": ("special", np.array([1 if sp.located else (0 if sp.crossing else -1) for sp in specials],
+                                                dtype=np.int8),
+                            {**one, "long_name": "1: refined by Brent on the arclength; 0: the nearer end point; "
+                                                 "-1: the test function jumped there and no multiplier crossed"}),
     })
     last = points[-1]
     coords = {name: ("point", [pt.parameter for pt in points], {"units": units,
                                                                 "long_name": problem.parameter_long_name})}
     attrs = {"Conventions": "CF-1.10", "status": branch.status, "status_reason": branch.reason,
-             "last_point": len(points) - 1, f"last_{name}": last.parameter, "last_period": last.period,
+             "last_point": len(points) - 1, f"last_{name}": last.parameter, "last_period": factor * last.period,
              "parameter": name, "returns": branch.returns, "method": branch.method,
-             "period_map_evaluations": branch.evaluations}
+             "period_map_evaluations": branch.evaluations,
+             "symmetric_orbits": int(branch.half_period_map)}
+    if branch.half_period_map:
+        attrs["symmetry"] = ("x(t + T/2) = R x(t), continued on H = R Phi_{T/2}; reported as whole orbits: the "
+                             "period T, the multipliers mu = lambda^2 of H's lambda, H's period doubling as the "
+                             "symmetry-breaking pitchfork (branch point)")
     return xr.Dataset(data, coords=coords, attrs=attrs)

@@ -402,9 +402,15 @@ def strip_wing_system(params: dict) -> tuple[WingSystem, object]:
 
 
 #: The section, observables and defaults the continuation command uses for the wing.
-wing_system.continuation_hints = strip_wing_system.continuation_hints = {
-    "section": ALPHA_DOT_INDEX, "direction": -1, "transient": 8.0, "period_units": "s",
-    "parameter_units": {"U": "m s-1"}, "parameter_scale": {"U": WING_SPEED_SCALE}, "observables": WING_OBSERVABLES}
+#: ``odd``: whether the whole state is odd under the reflection (pitch and plunge negated), as
+#: ``--symmetric`` needs; the strip wing's is (linear loads, odd springs, lag states negated).
+_WING_HINTS = {"section": ALPHA_DOT_INDEX, "direction": -1, "transient": 8.0, "period_units": "s",
+               "parameter_units": {"U": "m s-1"}, "parameter_scale": {"U": WING_SPEED_SCALE},
+               "observables": WING_OBSERVABLES}
+strip_wing_system.continuation_hints = {**_WING_HINTS, "odd": True}
+wing_system.continuation_hints = {
+    **_WING_HINTS, "odd": "the UVLM wing's state is not odd under the reflection: it holds its wake's vortex "
+                          "positions, whose chordwise and spanwise coordinates the reflection keeps; use --aero strip"}
 
 
 def wing_orbit_problem(params, template, steps: int, aero: str = "strip", *,

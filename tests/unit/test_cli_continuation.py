@@ -161,3 +161,54 @@ def test_lyapunov_of_a_users_map_is_ln_two_at_r_four(capsys):
 def test_lyapunov_of_a_users_system_refuses_bad_input(capsys, argv, message):
     assert main(["lyapunov", *argv]) == 2
     assert message in capsys.readouterr().err
+
+
+def test_symmetric_bautin_cycles_are_reported_as_whole_orbits(tmp_path, capsys):
+    """--symmetric: the Bautin cycles (circles, x(t + pi) = -x(t)) on the reflected half-period
+    map, written as whole orbits: the fold at mu = -1 with the period 2 pi, every mean 0, the
+    amplitude the closed-form radius and the multiplier exp(2 pi 4 r^2 (1 - r^2)) of the whole
+    period (RK4 error ~1e-8; the multiplier's relative error 1e-5 as the whole-period test's)."""
+    out = tmp_path / "sym.nc"
+    code, text, _ = _run(capsys, "--system", "bautin", "--symmetric", "--continue", "mu", "--from", "-0.5",
+                         "--to", "-1.5", "--section", "1", "--observe", "x=0", "--tol", "1e-10", "--max-step", "0.2",
+                         "--max-points", "12", "--quiet", "--out", str(out))
+    assert code == 0
+    (fold,) = [sp for sp in json.loads(text)["special_points"] if sp["kind"] == "fold"]
+    assert fold["mu"] == pytest.approx(-1.0, abs=1e-7) and fold["period"] == pytest.approx(2 * math.pi, abs=1e-7)
+    from analysis.dynamics.normal_forms import bautin_cycle_radius
+
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["symmetric_orbits"] == 1
+        assert float(abs(ds["period"] - 2 * math.pi).max()) < 1e-6
+        assert float(abs(ds["x_mean"]).max()) < 1e-12
+        after = int(ds["special_after_point"][0])
+        for i, mu in enumerate(ds["mu"].values):
+            r = bautin_cycle_radius(float(mu), +1 if i <= after else -1)
+            assert float(ds["x_amplitude"][i]) == pytest.approx(r, abs=1e-6)
+            assert float(ds["multiplier_real"][i, 0]) == pytest.approx(math.exp(2 * math.pi * 4 * r**2 * (1 - r**2)),
+                                                                        rel=1e-5)
+
+
+def test_the_switch_follows_the_doubled_orbit_to_its_own_doubling(tmp_path, capsys):
+    """--switch-out at the logistic map's doubling at r = 3: the period-two branch, which doubles
+    at r = 1 + sqrt 6 (closed form; the map exact, Newton 1e-12, location 1e-9)."""
+    code, text, _ = _run(capsys, "--system", "logistic", "--continue", "r", "--from", "2.5", "--to", "3.5",
+                         "--iterations", "1", "--tol", "1e-12", "--locate-tol", "1e-9", "--quiet",
+                         "--out", str(tmp_path / "one.nc"), "--switch-out", str(tmp_path / "two.nc"))
+    assert code == 0
+    switched = json.loads(text)["switched"]
+    assert switched["out"] == str(tmp_path / "two.nc")
+    doublings = [sp for sp in switched["special_points"] if sp["kind"] == "period doubling"]
+    assert doublings and doublings[0]["r"] == pytest.approx(1 + math.sqrt(6), abs=1e-8)
+    with xr.open_dataset(tmp_path / "two.nc") as ds:
+        assert ds.attrs["returns"] == 2 and ds.attrs["symmetric_orbits"] == 0
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--system", "wing", "--aero", "uvlm", "--continue", "U", "--from", "20", "--to", "21"], "not odd"),
+    (["--system", "logistic", "--continue", "r", "--from", "2.5", "--to", "3", "--iterations", "1"],
+     "--symmetric is for a flow"),
+])
+def test_symmetric_is_refused_where_it_cannot_hold(tmp_path, capsys, argv, message):
+    code, _, err = _run(capsys, *argv, "--symmetric", "--out", str(tmp_path / "x.nc"))
+    assert code == 2 and message in err and "Traceback" not in err

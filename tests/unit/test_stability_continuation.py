@@ -247,3 +247,63 @@ def test_the_branch_point_test_changes_sign_only_where_a_real_multiplier_passes_
                     for m in (0.98, 1.02))
     assert below * above < 0
     assert abs(below) == pytest.approx(0.02) and abs(above) == pytest.approx(0.02)
+
+
+class _MergingPairMap:
+    """A linear map whose fixed point 0 has the multipliers -1.2 +- sqrt(q) and 0.1 +- 0.05i:
+    for q > 0 two real ones below -1, for q < 0 a pair of modulus sqrt(1.44 - q) > 1. At
+    q = 0 the two reals merge off the unit circle, so the largest pair's modulus jumps from
+    0.112 to 1.2 there and no multiplier crosses the unit circle."""
+
+    def __init__(self, q: float):
+        self.A = np.zeros((4, 4))
+        self.A[:2, :2] = [[-1.2, 1.0], [q, -1.2]]
+        self.A[2:, 2:] = [[0.1, 0.05], [-0.05, 0.1]]
+
+    def advance(self, state: VectorState, duration: float) -> VectorState:
+        x = np.asarray(state.values, dtype=np.float64)
+        for _ in range(int(round(duration))):
+            x = self.A @ x
+        return VectorState(state.time + round(duration), x)
+
+
+def test_a_test_function_that_jumps_is_not_a_located_crossing():
+    """Where two real multipliers merge into a pair off the unit circle, the Neimark--Sacker test
+    function (the largest pair's modulus - 1) changes sign by a jump. Brent converges onto the
+    jump, but the marking multiplier there is 0.2 off the unit circle, more than the 0.02 a
+    crossing located to 1e-9 in the arclength can be: the point is kept as not located."""
+    template = VectorState(0.0, [0.5, 0.5, 0.5, 0.5])
+    problem = OrbitProblem(lambda q, returns: FlowPeriodMap(_MergingPairMap(q), template), section=None,
+                           discrete=True, parameter="q")
+    branch = continue_orbits(problem, np.zeros(4), 1.0, 0.01, p_min=-0.02, p_max=0.011, direction=-1, step=0.005,
+                             max_step=0.005, tol=1e-12, locate_tol=1e-9)
+    (flag,) = [sp for sp in branch.special_points if sp.kind == "Neimark-Sacker"]
+    assert abs(flag.parameter) < 1e-6 and not flag.located and not flag.crossing
+    assert abs(abs(flag.multiplier) - 1.2) < 1e-3
+    assert int(branch.dataset()["special_located"][0]) == -1
+
+
+def test_a_passage_through_a_hopf_vertex_that_turns_back_in_the_parameter_is_a_collapse():
+    """The strip wing's asymmetric orbits near the static branches' Hopf point (U_H = 18.1496 m/s):
+    sizes 170.8, 62.1, then 52.8 past the vertex and 170.1 back up. The size's fall from 62.1 to
+    52.8, continued, reaches zero 3.6 arclength units on, beyond the last step of 0.63, so the
+    size alone does not read it as the passage; the parameter's turn across the minimum does.
+    The speed extrapolated from p = p_H + c size^2 through 62.1 and 52.8 is 18.154 m/s, within
+    5e-3 of U_H (the size^4 error at a size a sixteenth of the branch's largest)."""
+    from types import SimpleNamespace
+
+    from analysis.stability.continuation import _collapse
+
+    rows = [(20.785, 0.47535, 842.8, 0.0, -0.23), (19.4102, 0.47271, 170.8, 4.263, -0.2054),
+            (18.3527, 0.47047, 62.1, 4.890, -0.1109), (18.2977, 0.47035, 52.8, 5.518, 0.1012)]
+    points = [SimpleNamespace(parameter=U, period=T, size=size, arclength=s, tangent=np.array([0.0, dp]),
+                              orbit=SimpleNamespace(x=np.zeros(1), returns=2)) for U, T, size, s, dp in rows]
+    assert _collapse(points, 0.1) is None  # still falling: no minimum yet
+    back_up = SimpleNamespace(parameter=19.4016, period=0.47269, size=170.1, arclength=6.145,
+                              tangent=np.array([0.0, 0.2214]), orbit=SimpleNamespace(x=np.zeros(1), returns=2))
+    hopf = _collapse(points + [back_up], 0.1)
+    assert hopf is not None and hopf.kind == "Hopf"
+    assert hopf.parameter == pytest.approx(18.1496, abs=5e-3)
+    same_side = SimpleNamespace(**{**vars(back_up), "tangent": np.array([0.0, -0.2])})
+    assert _collapse(points[:3] + [SimpleNamespace(**{**vars(points[3]), "tangent": np.array([0.0, -0.1])}),
+                                   same_side], 0.1) is None

@@ -6,8 +6,9 @@
 # Then one figure per parameter with the paper's speeds marked, and the codim-2 points with
 # where each curve passes the paper's speed (`python -m analysis curve-points`). Per model, the
 # large LCO's branch through its fold and the small LCO's branch with its doublings (`python -m
-# analysis continue`, the default wing), the model's static branches, and the full bifurcation
-# diagram of the three (`python -m analysis figure bifurcation_diagram`); with `diagram_sweep`,
+# analysis continue`, the default wing; the strip wing's as a symmetric orbit, with its pitchfork's
+# asymmetric orbits), the model's static branches, and the full bifurcation diagram of them all
+# (`python -m analysis figure bifurcation_diagram`); with `diagram_sweep`,
 # the diagram of the sweeps' model also draws the default target's sweep, equilibria and doublings.
 
 CONTINUATION = WF["continuation"]
@@ -23,8 +24,12 @@ DIAGRAMS = [f"results/figures/bifurcation-diagram-{aero}.png" for aero in CONTIN
 #: (the default target's equilibria.nc for the sweeps' model with `diagram_sweep`, else its own
 #: file), and for that model the sweep's summary and the doublings' results.
 DIAGRAM_SHARED = {aero: CONTINUATION["diagram_sweep"] and aero == SW.aero("bifurcation") for aero in ("strip", "uvlm")}
+#: The strip wing is odd in its whole state, so its large LCO is continued as a symmetric orbit and
+#: its pitchfork's asymmetric orbits are followed too (large_lco_symmetric_branch).
+PITCHFORK_ORBITS = {"strip": ["results/analysis/curves/pitchfork-orbits-strip.nc"], "uvlm": []}
 DIAGRAM_INPUTS = {
-    aero: {"continued": [f"results/analysis/curves/large-lco-{aero}.nc", f"results/analysis/curves/small-lco-{aero}.nc"],
+    aero: {"continued": [f"results/analysis/curves/large-lco-{aero}.nc", f"results/analysis/curves/small-lco-{aero}.nc",
+                         *PITCHFORK_ORBITS[aero]],
            "equilibria": ["results/analysis/equilibria.nc" if shared else f"results/analysis/curves/equilibria-{aero}.nc"],
            "sweep": ["results/analysis/bifurcation.nc"] if shared else [],
            "doublings": list(PD_FILES) if shared and SW.aero("period_doubling") == aero else []}
@@ -58,13 +63,13 @@ rule continuation:
 
 
 rule large_lco_branch:
-    """The default wing's large symmetric LCO followed in U through its fold, stable and unstable."""
+    """The default UVLM wing's large symmetric LCO followed in U through its fold, stable and unstable."""
     input:
         sources=SOLVER_SOURCES + ANALYSIS_SOURCES,
     output:
         "results/analysis/curves/large-lco-{aero}.nc",
     wildcard_constraints:
-        aero="uvlm|strip",
+        aero="uvlm",
     params:
         speeds=lambda wc: f"--from {float(CONTINUATION['large_lco'][0])!r} --to {float(CONTINUATION['large_lco'][1])!r}",
     log:
@@ -76,6 +81,31 @@ rule large_lco_branch:
     shell:
         "python -m analysis continue --system wing --aero {wildcards.aero} --param initial_state.alpha=0.3"
         " --continue U {params.speeds} --out {output} > {log} 2>&1"
+
+
+rule large_lco_symmetric_branch:
+    """The strip wing's large LCO as a symmetric orbit, x(t + T/2) = -x(t), on the reflected
+    half-period map: through its fold and up its unstable partner, whose symmetry-breaking
+    pitchfork's asymmetric orbits are followed for `switch_points` points."""
+    input:
+        sources=SOLVER_SOURCES + ANALYSIS_SOURCES,
+    output:
+        branch="results/analysis/curves/large-lco-strip.nc",
+        pitchfork="results/analysis/curves/pitchfork-orbits-strip.nc",
+    params:
+        speeds=f"--from {float(CONTINUATION['large_lco'][0])!r} --to {float(CONTINUATION['large_lco'][1])!r}",
+        switch_points=int(CONTINUATION["switch_points"]),
+    log:
+        "results/logs/curves/large-lco-strip.log",
+    benchmark:
+        "results/benchmarks/curves/large-lco-strip.tsv"
+    conda:
+        ENVIRONMENT
+    shell:
+        "python -m analysis continue --system wing --aero strip --symmetric --param initial_state.alpha=0.3"
+        " --continue U {params.speeds} --tol 1e-8 --step 0.1 --max-step 1 --min-step 1e-3 --locate-tol 1e-4"
+        " --max-points 300 --out {output.branch} --switch-out {output.pitchfork}"
+        " --switch-points {params.switch_points} > {log} 2>&1"
 
 
 rule small_lco_branch:

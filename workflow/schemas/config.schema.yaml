@@ -805,6 +805,16 @@ properties:
           to at the first speed (from a pitch of 0.3 rad) and followed by pseudo-arclength
           continuation (`python -m analysis continue`) towards the second, through its fold and
           back, until U leaves the interval: results/analysis/curves/large-lco-MODEL.nc.
+      switch_points:
+        type: integer
+        minimum: 2
+        default: 30
+        units: "1"
+        description: >-
+          The strip wing (odd in its whole state) has its large LCO continued as a symmetric
+          orbit, x(t + T/2) = -x(t), on the reflected half-period map (`python -m analysis
+          continue --symmetric`); the asymmetric orbits of its first symmetry-breaking pitchfork
+          are then followed for this many points: results/analysis/curves/pitchfork-orbits-strip.nc.
       small_lco:
         type: object
         additionalProperties: false
