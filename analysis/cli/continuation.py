@@ -165,8 +165,12 @@ def cmd_continue(args: argparse.Namespace) -> int:
         doublings = [sp for sp in branch.special_points if sp.kind == "period doubling" and sp.located]
         if doublings:
             # the switched orbits are whole ones (H^2 = Phi_T): the period limit as given
-            switched = switch_at_doubling(branch, doublings[0], **{**options, "max_points": args.switch_points,
-                                                                   "max_period": args.max_period})
+            try:
+                switched = switch_at_doubling(branch, doublings[0], **{**options, "max_points": args.switch_points,
+                                                                       "max_period": args.max_period})
+            except ShootingFailure as exc:  # the branch itself is written: say so, and why the switch failed
+                raise ValueError(f"the branch is in {args.out}, but the switch at {args.name} = "
+                                 f"{doublings[0].parameter:.8g} found no orbit: {exc}") from None
             summary["switched"] = _write_branch(switched, args, params, args.switch_out)
         else:
             summary["switched"] = {"out": None, "reason": "no located period doubling on the branch"}

@@ -212,3 +212,21 @@ def test_the_switch_follows_the_doubled_orbit_to_its_own_doubling(tmp_path, caps
 def test_symmetric_is_refused_where_it_cannot_hold(tmp_path, capsys, argv, message):
     code, _, err = _run(capsys, *argv, "--symmetric", "--out", str(tmp_path / "x.nc"))
     assert code == 2 and message in err and "Traceback" not in err
+
+
+def test_a_switch_that_finds_no_orbit_keeps_the_branch_and_says_why(tmp_path, capsys, monkeypatch):
+    """The branch is written before the switch; a switch whose first point does not converge
+    is exit code 2 with the speed and the corrector's reason, not a traceback."""
+    from analysis.cli import continuation
+    from analysis.stability.periodic import ShootingFailure
+
+    def failing(*args, **kwargs):
+        raise ShootingFailure("the corrector did not converge in 10 iterations (residual 3.8e-08)")
+
+    monkeypatch.setattr(continuation, "switch_at_doubling", failing)
+    code, _, err = _run(capsys, "--system", "logistic", "--continue", "r", "--from", "2.5", "--to", "3.2",
+                        "--iterations", "1", "--quiet", "--out", str(tmp_path / "one.nc"),
+                        "--switch-out", str(tmp_path / "two.nc"))
+    assert code == 2 and "Traceback" not in err
+    assert "the switch at r = 3" in err and "residual 3.8e-08" in err
+    assert (tmp_path / "one.nc").exists() and not (tmp_path / "two.nc").exists()

@@ -65,6 +65,21 @@ def test_a_branch_is_split_into_stable_and_unstable_by_its_multipliers():
         style.pyplot().close(fig)
 
 
+def test_a_sign_change_that_was_not_a_crossing_is_not_marked():
+    """``special_located`` -1: the test function jumped there and no multiplier crossed, so the
+    figure marks the fold (1) and the unrefined doubling (0) but not that Neimark-Sacker flag."""
+    branch = _branch().drop_vars(["special_kind", "special_U", "special_after_point"]).assign(
+        special_kind=("special", np.array(["fold", "period doubling", "Neimark-Sacker"], dtype=object)),
+        special_U=("special", [8.9, 9.5, 11.0]), special_after_point=("special", np.array([2, 2, 3], dtype=np.int32)),
+        special_located=("special", np.array([1, 0, -1], dtype=np.int8)))
+    fig = diagram.bifurcation_diagram("strip", continued=[branch])
+    try:
+        labels = fig.axes[0].get_legend_handles_labels()[1]
+        assert "fold" in labels and "period doubling" in labels and "Neimark-Sacker" not in labels
+    finally:
+        style.pyplot().close(fig)
+
+
 def test_a_set_of_shot_orbits_is_labelled_by_its_own_label():
     """Orbits shot one by one (a ``label`` attribute) are not called a continued branch."""
     shot = _branch().assign_attrs(label="orbits shot one by one")

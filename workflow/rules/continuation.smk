@@ -103,7 +103,7 @@ rule large_lco_symmetric_branch:
         ENVIRONMENT
     shell:
         "python -m analysis continue --system wing --aero strip --symmetric --param initial_state.alpha=0.3"
-        " --continue U {params.speeds} --tol 1e-8 --step 0.1 --max-step 1 --min-step 1e-3 --locate-tol 1e-4"
+        " --continue U {params.speeds} --tol 1e-7 --step 0.1 --max-step 1 --min-step 1e-3 --locate-tol 1e-4"
         " --max-points 300 --out {output.branch} --switch-out {output.pitchfork}"
         " --switch-points {params.switch_points} > {log} 2>&1"
 
