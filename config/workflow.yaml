@@ -133,7 +133,11 @@ continuation:
     x_alpha: [0.331, 0.3, 0.25, 0.2, 0.15, 0.1]
     m_total: [12.387, 10.0, 8.0, 6.0, 4.0, 2.049]
   large_lco: [38.0, 5.0]          # m/s: the large LCO's branch from the first speed towards the second, through its fold and back (at 40 m/s the strip wing marched from 0.3 rad settles on a static branch)
-  switch_points: 30               # the strip wing's large LCO is continued as a symmetric orbit; its pitchfork's asymmetric orbits are followed for this many points
+  symmetric_lco:                  # m/s: the strip wing's large LCO as a symmetric orbit (continue --symmetric): marched to at `start` from 0.3 rad, down through its fold and up its unstable partner until U leaves [low, high]; its pitchfork's asymmetric orbits for switch_points points
+    start: 9.0
+    low: 5.0
+    high: 38.0
+    switch_points: 30
   small_lco:                      # m/s: per model, the small LCO's branch (marched from 0.01 rad) from the first speed towards the second
     strip: [18.6, 21.0]
     uvlm: [21.0, 22.0]

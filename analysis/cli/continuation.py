@@ -72,6 +72,12 @@ def _check(args: argparse.Namespace) -> None:
             raise ValueError(f"{option} must be a finite number; got {value}")
     if args.start == args.end:
         raise ValueError(f"--to must differ from --from; both are {args.start}")
+    if args.range is not None:
+        low, high = args.range
+        if not (math.isfinite(low) and math.isfinite(high) and low < high):
+            raise ValueError(f"--range must be two finite numbers LOW < HIGH; got {low}, {high}")
+        if not (low <= args.start <= high and low <= args.end <= high):
+            raise ValueError(f"--range {low:g} {high:g} must hold --from {args.start:g} and --to {args.end:g}")
     for option, value in (("--step", args.step), ("--max-step", args.max_step), ("--min-step", args.min_step),
                           ("--tol", args.tol), ("--locate-tol", args.locate_tol), ("--sample", args.sample),
                           ("--transient", args.transient), ("--period", args.period), ("--max-period", args.max_period),
@@ -149,7 +155,8 @@ def cmd_continue(args: argparse.Namespace) -> int:
     problem = factory_problem(factory, params, args.name, near, period, section=section, spec=spec,
                               symmetric=args.symmetric, **fields)
     x0 = problem.period_map_at(args.start, 1).scaled(near)
-    options = dict(p_min=min(args.start, args.end), p_max=max(args.start, args.end), step=args.step,
+    low, high = args.range if args.range is not None else (min(args.start, args.end), max(args.start, args.end))
+    options = dict(p_min=low, p_max=high, step=args.step,
                    min_step=args.min_step, max_step=args.max_step, tol=args.tol, locate_tol=args.locate_tol,
                    max_period=None if args.max_period is None else (0.5 if args.symmetric else 1.0) * args.max_period,
                    method=args.method, log=None if args.quiet else log_progress)
@@ -210,7 +217,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--continue", dest="name", required=True, metavar="NAME", help="the parameter to continue in")
     p.add_argument("--from", dest="start", type=float, required=True, metavar="A", help="its value at the start")
     p.add_argument("--to", dest="end", type=float, required=True, metavar="B",
-                   help="the branch starts towards B and stops where the parameter leaves [A, B]")
+                   help="the branch starts towards B and stops where the parameter leaves [A, B] (or --range)")
+    p.add_argument("--range", type=float, nargs=2, default=None, metavar=("LOW", "HIGH"),
+                   help="the branch stops where the parameter leaves [LOW, HIGH] instead (holding A and B): "
+                        "e.g. down from A through a fold and back up past A")
     p.add_argument("--section", type=int, default=None,
                    help="a flow: index of the state component whose zero is the phase condition")
     p.add_argument("--direction", type=int, choices=(-1, 1), default=None,

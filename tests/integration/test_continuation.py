@@ -31,8 +31,8 @@ def test_the_continuation_target_plans_a_job_per_curve_and_nothing_else(bare, tm
     parameters, models = len(section["parameters"]), 2
     curves_per_model = len([k for k in section["kinds"] if k != "doubling"])
     assert jobs == {"curve": parameters * models * curves_per_model, "curve_doubling": parameters * models,
-                    "curve_figure": parameters, "curve_points": 1, "large_lco_branch": 1, "large_lco_symmetric_branch": 1,
-                    "continuation": 1,
+                    "curve_figure": parameters, "curve_points": 1, "large_lco_branch": models,
+                    "large_lco_symmetric_branch": 1, "continuation": 1,
                     "small_lco_branch": models, "diagram_equilibria": models, "bifurcation_diagram": models}
 
 

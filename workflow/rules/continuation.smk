@@ -24,12 +24,13 @@ DIAGRAMS = [f"results/figures/bifurcation-diagram-{aero}.png" for aero in CONTIN
 #: (the default target's equilibria.nc for the sweeps' model with `diagram_sweep`, else its own
 #: file), and for that model the sweep's summary and the doublings' results.
 DIAGRAM_SHARED = {aero: CONTINUATION["diagram_sweep"] and aero == SW.aero("bifurcation") for aero in ("strip", "uvlm")}
-#: The strip wing is odd in its whole state, so its large LCO is continued as a symmetric orbit and
-#: its pitchfork's asymmetric orbits are followed too (large_lco_symmetric_branch).
-PITCHFORK_ORBITS = {"strip": ["results/analysis/curves/pitchfork-orbits-strip.nc"], "uvlm": []}
+#: The strip wing is odd in its whole state, so its large LCO's fold and unstable partner are also
+#: continued as symmetric orbits, with the pitchfork's asymmetric orbits (large_lco_symmetric_branch).
+SYMMETRIC_BRANCHES = {"strip": ["results/analysis/curves/symmetric-lco-strip.nc",
+                                "results/analysis/curves/pitchfork-orbits-strip.nc"], "uvlm": []}
 DIAGRAM_INPUTS = {
     aero: {"continued": [f"results/analysis/curves/large-lco-{aero}.nc", f"results/analysis/curves/small-lco-{aero}.nc",
-                         *PITCHFORK_ORBITS[aero]],
+                         *SYMMETRIC_BRANCHES[aero]],
            "equilibria": ["results/analysis/equilibria.nc" if shared else f"results/analysis/curves/equilibria-{aero}.nc"],
            "sweep": ["results/analysis/bifurcation.nc"] if shared else [],
            "doublings": list(PD_FILES) if shared and SW.aero("period_doubling") == aero else []}
@@ -38,6 +39,7 @@ DIAGRAM_INPUTS = {
 
 
 HOLD_DIVERGENCE = CONTINUATION["hold_divergence_speed"]
+SYMMETRIC = CONTINUATION["symmetric_lco"]
 #: The `curve` command's options of each (parameter, model, kind) job, from the config; every
 #: kind has them, since a doubling needs the Hopf curve whether `kinds` lists it or not.
 CURVE_OPTIONS = {
@@ -63,13 +65,13 @@ rule continuation:
 
 
 rule large_lco_branch:
-    """The default UVLM wing's large symmetric LCO followed in U through its fold, stable and unstable."""
+    """The default wing's large symmetric LCO followed in U through its fold, stable and unstable."""
     input:
         sources=SOLVER_SOURCES + ANALYSIS_SOURCES,
     output:
         "results/analysis/curves/large-lco-{aero}.nc",
     wildcard_constraints:
-        aero="uvlm",
+        aero="uvlm|strip",
     params:
         speeds=lambda wc: f"--from {float(CONTINUATION['large_lco'][0])!r} --to {float(CONTINUATION['large_lco'][1])!r}",
     log:
@@ -85,20 +87,22 @@ rule large_lco_branch:
 
 rule large_lco_symmetric_branch:
     """The strip wing's large LCO as a symmetric orbit, x(t + T/2) = -x(t), on the reflected
-    half-period map: through its fold and up its unstable partner, whose symmetry-breaking
-    pitchfork's asymmetric orbits are followed for `switch_points` points."""
+    half-period map: from `symmetric_lco`'s first speed down through its fold and up its unstable
+    partner, whose symmetry-breaking pitchfork's asymmetric orbits are followed for
+    `switch_points` points."""
     input:
         sources=SOLVER_SOURCES + ANALYSIS_SOURCES,
     output:
-        branch="results/analysis/curves/large-lco-strip.nc",
+        branch="results/analysis/curves/symmetric-lco-strip.nc",
         pitchfork="results/analysis/curves/pitchfork-orbits-strip.nc",
     params:
-        speeds=f"--from {float(CONTINUATION['large_lco'][0])!r} --to {float(CONTINUATION['large_lco'][1])!r}",
-        switch_points=int(CONTINUATION["switch_points"]),
+        speeds="--from {!r} --to {!r} --range {!r} {!r}".format(*(float(u) for u in (
+            SYMMETRIC["start"], SYMMETRIC["low"], SYMMETRIC["low"], SYMMETRIC["high"]))),
+        switch_points=int(SYMMETRIC["switch_points"]),
     log:
-        "results/logs/curves/large-lco-strip.log",
+        "results/logs/curves/symmetric-lco-strip.log",
     benchmark:
-        "results/benchmarks/curves/large-lco-strip.tsv"
+        "results/benchmarks/curves/symmetric-lco-strip.tsv"
     conda:
         ENVIRONMENT
     shell:

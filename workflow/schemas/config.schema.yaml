@@ -805,16 +805,24 @@ properties:
           to at the first speed (from a pitch of 0.3 rad) and followed by pseudo-arclength
           continuation (`python -m analysis continue`) towards the second, through its fold and
           back, until U leaves the interval: results/analysis/curves/large-lco-MODEL.nc.
-      switch_points:
-        type: integer
-        minimum: 2
-        default: 30
-        units: "1"
+      symmetric_lco:
+        type: object
+        additionalProperties: false
+        default: {start: 9.0, low: 5.0, high: 38.0, switch_points: 30}
+        units: m s-1
         description: >-
-          The strip wing (odd in its whole state) has its large LCO continued as a symmetric
+          The strip wing (odd in its whole state) has its large LCO also continued as a symmetric
           orbit, x(t + T/2) = -x(t), on the reflected half-period map (`python -m analysis
-          continue --symmetric`); the asymmetric orbits of its first symmetry-breaking pitchfork
-          are then followed for this many points: results/analysis/curves/pitchfork-orbits-strip.nc.
+          continue --symmetric`): marched to at `start` (from a pitch of 0.3 rad), followed down
+          through its fold and up its unstable partner until U leaves [low, high]
+          (results/analysis/curves/symmetric-lco-strip.nc); the asymmetric orbits of its first
+          symmetry-breaking pitchfork are followed for `switch_points` points
+          (results/analysis/curves/pitchfork-orbits-strip.nc).
+        properties:
+          start: {$ref: "#/$defs/speed"}
+          low: {$ref: "#/$defs/speed"}
+          high: {$ref: "#/$defs/speed"}
+          switch_points: {type: integer, minimum: 2, units: "1"}
       small_lco:
         type: object
         additionalProperties: false
