@@ -22,11 +22,12 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import xarray as xr
 
 from .parameters import RUN_KEYS, Parameters
 
-__all__ = ["asymmetry", "mirrored_run", "ODD_VARIABLES", "EVEN_VARIABLES"]
+__all__ = ["asymmetry", "mirrored_run", "mirror_signs", "ODD_VARIABLES", "EVEN_VARIABLES"]
 
 #: Run-file variables that change sign under the mirror.
 ODD_VARIABLES = ("h", "h_dot", "alpha", "alpha_dot", "lift", "moment", "CL", "CM")
@@ -89,3 +90,34 @@ def mirrored_run(ds: xr.Dataset, *, source: str = "", command: str | None = None
     if command is not None:
         image.attrs["command"] = command
     return image
+
+
+#: Entries of a solver state's ``aero`` dict the mirror keeps (the clock), and the ones it
+#: negates (circulations change sign with the motion).
+_AERO_EVEN = ("time",)
+_AERO_ODD = ("gamma_previous", "wake_gamma")
+
+
+def mirror_signs(state) -> np.ndarray:
+    """The mirror as signs over ``state.vector()`` of a :class:`solver.coupled.State`
+    (its ``vector_layout()``): -1 on the Hamming history (structural and lag states, their
+    rates and truncation estimates) and on every circulation, -1 on the wake nodes' ``z``
+    and +1 on their ``x`` and ``y`` (the plane ``z = 0`` is the mirror), +1 on the clock.
+    Then ``advance(mirror(x)) = mirror(advance(x))`` for a symmetric wing (:func:`asymmetry`).
+    A block this function does not know is a ``ValueError`` naming it, so that a new state
+    entry is never given a sign by default. The corrector's past truncation errors
+    (``history.te_past``) are not in ``vector()``: they only start its iteration, so an
+    exact image negates them too, and a state made by ``with_vector`` alone steps to the
+    image within the corrector's tolerance."""
+    signs = np.empty(state.vector().size)
+    for name, sl, shape in state.vector_layout():
+        key = name.split("/", 1)[1] if name.startswith("aero/") else None
+        if key is None or key in _AERO_ODD:
+            signs[sl] = -1.0
+        elif key in _AERO_EVEN:
+            signs[sl] = 1.0
+        elif key == "wake_nodes":
+            signs[sl] = np.broadcast_to([1.0, 1.0, -1.0], shape).ravel()
+        else:
+            raise ValueError(f"the mirror's sign of the state block {name!r} is not known")
+    return signs

@@ -132,12 +132,8 @@ def cmd_continue(args: argparse.Namespace) -> int:
         raise ValueError("--aero is for --system wing only")
     factory = load_factory(spec)
     hints = dict(getattr(factory, "continuation_hints", {}))
-    if args.symmetric:
-        odd = hints.get("odd", True)  # a user's factory: its caller asserts it
-        if odd is not True:
-            raise ValueError(f"--symmetric: {odd}")
-        if args.iterations is not None:
-            raise ValueError("--symmetric is for a flow's orbits (a half period); a map takes --iterations alone")
+    if args.symmetric and args.iterations is not None:
+        raise ValueError("--symmetric is for a flow's orbits (a half period); a map takes --iterations alone")
     params = parse_parameters(args.param)
     params[args.name] = args.start
     dynamics, state = build_system(factory, params, spec)
@@ -146,14 +142,19 @@ def cmd_continue(args: argparse.Namespace) -> int:
     if args.iterations is None and section is None:
         raise ValueError("a flow needs --section INDEX (the state component whose zero is the Poincare section), "
                          "or --iterations K for a map")
+    # the reflection's signs over the state vector: the factory's, else -1 on every entry
+    reflection = hints.get("reflection") if args.symmetric else None
+    signs = None if reflection is None else reflection(params, state)
     near, period = _start(args, dynamics, state, hints, section)
+    if signs is not None and signs.size != near.vector().size:
+        signs = reflection(params, near)  # the state grew while marching (a wake): its own layout
     fields = {"parameter_units": hints.get("parameter_units", {}).get(args.name, "1"),
               "parameter_long_name": args.name,
               "parameter_scale": args.parameter_scale or hints.get("parameter_scale", {}).get(args.name, 1.0),
               "period_units": "1" if args.iterations is not None else hints.get("period_units", "1"),
               "discrete": args.iterations is not None, "observables": _observables(args.observe, hints)}
     problem = factory_problem(factory, params, args.name, near, period, section=section, spec=spec,
-                              symmetric=args.symmetric, **fields)
+                              symmetric=args.symmetric, reflection=signs, **fields)
     x0 = problem.period_map_at(args.start, 1).scaled(near)
     low, high = args.range if args.range is not None else (min(args.start, args.end), max(args.start, args.end))
     options = dict(p_min=low, p_max=high, step=args.step,
@@ -165,7 +166,7 @@ def cmd_continue(args: argparse.Namespace) -> int:
         branch = continue_orbits(problem, x0, 0.5 * period if args.symmetric else period, args.start,
                                  direction=1 if args.end > args.start else -1, max_points=args.max_points, **options)
     except ShootingFailure as exc:
-        hint = " (is the orbit symmetric, x(t + T/2) = -x(t)?)" if args.symmetric else ""
+        hint = " (is the orbit symmetric, x(t + T/2) = R x(t)?)" if args.symmetric else ""
         raise ValueError(f"{exc}{hint}") from None
     summary = _write_branch(branch, args, params, args.out)
     if args.switch_out:

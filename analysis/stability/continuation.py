@@ -246,7 +246,7 @@ class OrbitBranch:
 
 def factory_problem(factory: Callable, params: Mapping[str, float], name: str, template: State, period: float, *,
                     section: int | None, spec: str = "the factory", symmetric: bool = False,
-                    **fields) -> OrbitProblem:
+                    reflection: np.ndarray | None = None, **fields) -> OrbitProblem:
     """The :class:`OrbitProblem` of a user's system, continued in its parameter ``name``.
 
     ``factory(dict)`` returns ``(dynamics, state)`` (:func:`analysis.dynamics.systems.build_system`
@@ -258,9 +258,10 @@ def factory_problem(factory: Callable, params: Mapping[str, float], name: str, t
     per period fixed along the branch at ``round(period / dt)`` of the dynamics at the start
     (``returns`` times that for a multiple-period orbit). ``fields``: the other
     :class:`OrbitProblem` fields (units, observables, ...). ``symmetric``: the orbits with
-    ``x(t + T/2) = -x(t)`` of a system odd in its whole state, on the reflected half-period map
-    (:func:`symmetric_problem`; a stepped map gets ``round(period / (2 dt))`` steps); the
-    branch then starts from ``period / 2``."""
+    ``x(t + T/2) = R x(t)``, on the reflected half-period map (:func:`symmetric_problem`; a
+    stepped map gets ``round(period / (2 dt))`` steps); the branch then starts from
+    ``period / 2``. ``reflection``: ``R`` as signs over ``template.vector()`` (default -1 on
+    every entry: a system odd in its whole state)."""
     scales, mask = state_scales(template), active_mask(template)
     first, _ = build_system(factory, params, spec)
     share = 0.5 if symmetric else 1.0
@@ -273,7 +274,9 @@ def factory_problem(factory: Callable, params: Mapping[str, float], name: str, t
         return FlowPeriodMap(dynamics, template, scales=scales, mask=mask)
 
     problem = OrbitProblem(period_map_at, section, parameter=name, **fields)
-    return symmetric_problem(problem) if symmetric else problem
+    if not symmetric:
+        return problem
+    return symmetric_problem(problem, None if reflection is None else np.asarray(reflection)[mask])
 
 
 # --------------------------------------------------------------------------- the shooting system

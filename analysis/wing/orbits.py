@@ -13,6 +13,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from solver import CoupledDynamics, Parameters
+from solver.symmetry import asymmetry, mirror_signs
 
 from ..dynamics.systems import check_parameters
 from ..stability.continuation import Observable, OrbitBranch, OrbitProblem, continue_orbits
@@ -402,15 +403,26 @@ def strip_wing_system(params: dict) -> tuple[WingSystem, object]:
 
 
 #: The section, observables and defaults the continuation command uses for the wing.
-#: ``odd``: whether the whole state is odd under the reflection (pitch and plunge negated), as
-#: ``--symmetric`` needs; the strip wing's is (linear loads, odd springs, lag states negated).
+def _wing_reflection(aero: str) -> Callable[[dict, object], np.ndarray]:
+    """The ``reflection`` hint of ``--symmetric``: the mirror's signs over a wing state's
+    ``vector()`` (:func:`solver.symmetry.mirror_signs`: the UVLM wake's ``x``, ``y`` keep their
+    sign), or a ``ValueError`` saying why the wing of ``params`` is not its own mirror image."""
+
+    def reflection(params: dict, state) -> np.ndarray:
+        wing = Parameters().updated({k: v for k, v in params.items() if k not in _WING_RUN_KEYS})
+        reason = asymmetry(wing, aero)
+        if reason is not None:
+            raise ValueError(f"--symmetric: the wing is not its own mirror image: {reason}")
+        return mirror_signs(state)
+
+    return reflection
+
+
 _WING_HINTS = {"section": ALPHA_DOT_INDEX, "direction": -1, "transient": 8.0, "period_units": "s",
                "parameter_units": {"U": "m s-1"}, "parameter_scale": {"U": WING_SPEED_SCALE},
                "observables": WING_OBSERVABLES}
-strip_wing_system.continuation_hints = {**_WING_HINTS, "odd": True}
-wing_system.continuation_hints = {
-    **_WING_HINTS, "odd": "the UVLM wing's state is not odd under the reflection: it holds its wake's vortex "
-                          "positions, whose chordwise and spanwise coordinates the reflection keeps; use --aero strip"}
+strip_wing_system.continuation_hints = {**_WING_HINTS, "reflection": _wing_reflection("strip")}
+wing_system.continuation_hints = {**_WING_HINTS, "reflection": _wing_reflection("uvlm")}
 
 
 def wing_orbit_problem(params, template, steps: int, aero: str = "strip", *,

@@ -205,7 +205,8 @@ def test_the_switch_follows_the_doubled_orbit_to_its_own_doubling(tmp_path, caps
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["--system", "wing", "--aero", "uvlm", "--continue", "U", "--from", "20", "--to", "21"], "not odd"),
+    (["--system", "wing", "--aero", "uvlm", "--param", "k_alpha3=1", "--continue", "U", "--from", "20", "--to", "21"],
+     "not its own mirror image: the stiffness has odd-index coefficients (k_alpha3 != 0)"),
     (["--system", "logistic", "--continue", "r", "--from", "2.5", "--to", "3", "--iterations", "1"],
      "--symmetric is for a flow"),
 ])

@@ -58,3 +58,37 @@ def test_a_variable_of_unknown_parity_is_refused():
     run["new_thing"] = run.h * 2
     with pytest.raises(ValueError, match=r"unknown mirror parity: \['new_thing'\]"):
         mirrored_run(run)
+
+
+@pytest.mark.parametrize("aero", ["uvlm", "strip"])
+def test_the_mirror_signs_commute_with_a_step_bit_for_bit(aero):
+    """mirror_signs is the mirror on the whole solver state (the Hamming history, the
+    circulations, the wake nodes' z; not their x, y or the clock): stepping the mirrored state
+    gives the mirrored step bit for bit, by the same exactness of IEEE arithmetic under a sign
+    change as the runs above. This is what continuing a symmetric orbit on R Phi_{T/2} needs."""
+    from analysis.wing.orbits import strip_wing_system, wing_system
+    from solver.symmetry import mirror_signs
+
+    dynamics, state = (wing_system if aero == "uvlm" else strip_wing_system)({"U": 22.0, "initial_state.alpha": 0.05})
+    state = dynamics.advance(state, 30 * dynamics.dt)
+    signs = mirror_signs(state)
+    if aero == "uvlm":  # the wake is there, and its x, y keep their sign
+        assert np.sum(signs > 0) > state.vector().size // 3
+    image = state.with_vector(signs * state.vector())
+    # the corrector's past truncation errors are not in vector() (they only start its iteration)
+    image.history.te_past = -state.history.te_past
+    mirrored = dynamics.advance(image, 10 * dynamics.dt)
+    direct = dynamics.advance(state, 10 * dynamics.dt)
+    assert float(np.max(np.abs(direct.structural))) > 1e-3  # a moving wing, not rest
+    np.testing.assert_array_equal(mirrored.vector(), mirror_signs(direct) * direct.vector())
+
+
+def test_a_state_block_of_unknown_sign_is_refused():
+    from types import SimpleNamespace
+
+    from solver.symmetry import mirror_signs
+
+    state = SimpleNamespace(vector=lambda: np.zeros(3),
+                            vector_layout=lambda: [("history.y", slice(0, 2), (2,)), ("aero/flap", slice(2, 3), ())])
+    with pytest.raises(ValueError, match="'aero/flap'"):
+        mirror_signs(state)
