@@ -168,7 +168,8 @@ def cmd_continue(args: argparse.Namespace) -> int:
     except ShootingFailure as exc:
         hint = " (is the orbit symmetric, x(t + T/2) = R x(t)?)" if args.symmetric else ""
         raise ValueError(f"{exc}{hint}") from None
-    summary = _write_branch(branch, args, params, args.out)
+    summary = _write_branch(branch, args, params, args.out,
+                            f"symmetric LCO from {args.start:.3g}" if args.symmetric else None)
     if args.switch_out:
         doublings = [sp for sp in branch.special_points if sp.kind == "period doubling" and sp.located]
         if doublings:
@@ -179,7 +180,9 @@ def cmd_continue(args: argparse.Namespace) -> int:
             except ShootingFailure as exc:  # the branch itself is written: say so, and why the switch failed
                 raise ValueError(f"the branch is in {args.out}, but the switch at {args.name} = "
                                  f"{doublings[0].parameter:.8g} found no orbit: {exc}") from None
-            summary["switched"] = _write_branch(switched, args, params, args.switch_out)
+            at = branch.reported(doublings[0])
+            summary["switched"] = _write_branch(switched, args, params, args.switch_out,
+                                                f"orbits of the {at['kind']} at {at['parameter']:.4g}")
         else:
             summary["switched"] = {"out": None, "reason": "no located period doubling on the branch"}
     text = json.dumps(json_safe(summary), indent=2)
@@ -189,11 +192,15 @@ def cmd_continue(args: argparse.Namespace) -> int:
     return 0
 
 
-def _write_branch(branch: OrbitBranch, args: argparse.Namespace, params: dict, out: str) -> dict:
+def _write_branch(branch: OrbitBranch, args: argparse.Namespace, params: dict, out: str,
+                  label: str | None = None) -> dict:
     """Write ``branch``'s dataset to ``out`` (atomically) and return its JSON summary, both as
-    whole orbits (:meth:`~analysis.stability.continuation.OrbitBranch.reported`)."""
+    whole orbits (:meth:`~analysis.stability.continuation.OrbitBranch.reported`); ``label``
+    names the branch in a figure's legend."""
     ds = branch.dataset()
     ds.attrs.update(system=args.system, parameters=json.dumps(params), command="python -m analysis continue")
+    if label:
+        ds.attrs["label"] = label
     if args.system == "wing":
         ds.attrs["aero_model"] = args.aero  # as the equilibria's and runs' files name their model
     write_dataset(ds, out)

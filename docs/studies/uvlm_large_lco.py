@@ -33,6 +33,7 @@ Run: python docs/studies/uvlm_large_lco.py strip --speeds 24 28 32 --out /tmp/uv
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 import time
@@ -41,7 +42,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from analysis.stability.continuation import continue_orbits
+from analysis.stability.continuation import continue_orbits, symmetric_problem
+from analysis.stability.linear import active_mask
 from analysis.stability.periodic import ShootingFailure, approach_orbit, attach_multipliers, shoot
 from analysis.wing.orbits import (
     ALPHA_DOT_INDEX,
@@ -56,6 +58,7 @@ from analysis.wing.stability import wing_dynamics
 from solver import Parameters
 from solver.integrator import IntegrationFailure
 from solver.io import json_safe, write_dataset
+from solver.symmetry import mirror_signs
 
 
 def log(message: str) -> None:
@@ -211,6 +214,10 @@ def cmd_branch(args: argparse.Namespace) -> int:
     state = _template(params, U, args.transient, vector)
     first_map = wing_period_map(params, U, state, steps, "uvlm")
     problem = wing_orbit_problem(params, state, steps, "uvlm", scales=first_map.scales)
+    if args.symmetric:  # the orbit as a fixed point of the mirror after half a period (steps // 2 of them)
+        problem = symmetric_problem(wing_orbit_problem(params, state, steps // 2, "uvlm", scales=first_map.scales),
+                                    mirror_signs(state)[active_mask(state)])
+        T = 0.5 * T
     branch = continue_orbits(problem, first_map.scaled(state), T, U, p_min=min(U, args.to), p_max=max(U, args.to),
                              direction=1 if args.to > U else -1, tol=args.tol, step=args.step, max_step=args.max_step,
                              min_step=args.min_step, max_points=args.max_points, locate_tol=1e-3,
@@ -221,17 +228,21 @@ def cmd_branch(args: argparse.Namespace) -> int:
                     command="python docs/studies/uvlm_large_lco.py branch")
     write_dataset(ds, f"{args.out}.nc")
     last = branch.points[-1]
-    last_map = problem.period_map_at(last.parameter, 1)
-    write_dataset(_orbit_dataset(last.orbit, last_map, last.parameter, "uvlm", f"last point of {args.out}.nc"),
+    orbit, last_map = last.orbit, problem.period_map_at(last.parameter, 1)
+    if args.symmetric:  # the last orbit as a whole one, so that a resumed branch halves it again
+        orbit = dataclasses.replace(orbit, period=2.0 * orbit.period, multipliers=orbit.multipliers ** 2)
+        last_map = wing_period_map(params, last.parameter, state, 2 * (steps // 2), "uvlm", scales=first_map.scales)
+    write_dataset(_orbit_dataset(orbit, last_map, last.parameter, "uvlm", f"last point of {args.out}.nc"),
                   f"{args.out}-last.nc")
+    whole = 2 if args.symmetric else 1  # a symmetric branch's points hold half periods and lambda = sqrt(mu)
     summary = {"start": U, "points": len(branch.points), "status": branch.status, "reason": branch.reason,
                "period_maps": branch.evaluations, "cpu_s": cost,
                "special_points": [{"kind": sp.kind, "U": sp.parameter, "period": sp.period, "located": sp.located}
                                   for sp in branch.special_points],
-               "rows": [{"U": round(pt.parameter, 5), "T": round(pt.period, 6),
+               "rows": [{"U": round(pt.parameter, 5), "T": round(whole * pt.period, 6),
                          "alpha": round(pt.amplitude.get("alpha", float("nan")), 4),
                          "h": round(pt.amplitude.get("h", float("nan")), 4), "unstable": pt.unstable,
-                         "mu": np.round(np.abs(pt.nontrivial[:3]), 3).tolist(), "it": pt.orbit.iterations}
+                         "mu": np.round(np.abs(pt.nontrivial[:3]) ** whole, 3).tolist(), "it": pt.orbit.iterations}
                         for pt in branch.points]}
     print(json.dumps(json_safe(summary), indent=1))
     return 0
@@ -352,6 +363,9 @@ def main() -> int:
     p.add_argument("--max-points", type=int, default=20, help="most points (default 20)")
     p.add_argument("--subspace", type=int, default=NEWTON_SUBSPACE["uvlm"],
                    help=f"Newton-Picard subspace (default {NEWTON_SUBSPACE['uvlm']})")
+    p.add_argument("--symmetric", action="store_true",
+                   help="continue on the mirror after half a period (solver.symmetry.mirror_signs); the datasets "
+                        "hold whole orbits")
     p.add_argument("--out", required=True, help="OUT: OUT.nc (the branch) and OUT-last.nc (its last orbit)")
     p.set_defaults(func=cmd_branch)
     p = sub.add_parser("join", help="chunks of branch, each resumed from the last, as one branch dataset")
