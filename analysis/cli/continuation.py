@@ -13,7 +13,11 @@ crossed in ``--direction``, is the phase condition) unless its factory carries
 ``continuation_hints``; a map takes ``--iterations K`` (orbits of period K). The branch goes to
 a netCDF (written atomically) and a JSON summary to stdout. Bad input: a message and exit
 code 2. A branch that cannot go on stops with its last point and the reason (attributes
-``status``, ``status_reason``), exit code 0.
+``status``, ``status_reason``), exit code 0. ``--range LOW HIGH`` widens where it may go (down
+through a fold and back up past ``A``). ``--symmetric`` continues an orbit with ``x(t + T/2) =
+R x(t)`` on the reflected half-period map (``R`` from the factory's ``reflection`` hint, else
+-1 on every entry) and writes whole orbits; ``--switch-out`` also follows the branch born at the
+first located period doubling (on a symmetric branch: the pitchfork's asymmetric orbits).
 
 The command is for orbits and their Floquet multipliers. Equilibria of a user's system are not
 continued here: a fixed point of ``advance(dt)`` is an equilibrium of the flow only to the
