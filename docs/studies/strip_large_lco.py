@@ -11,16 +11,12 @@ states (CHUNK.pkl).
 ``branch --symmetric``: the same continuation of the symmetric orbit (``x(t + T/2) = -x(t)``) as a fixed point
 of the reflected half-period map ``H(x) = -Phi_{T/2}(x)`` (``symmetry`` below). Its multipliers ``lambda`` are the
 square roots of the Floquet multipliers (``mu = lambda^2``), so a multiplier of 6,732 is a ``lambda`` of 82 and
-the Newton steps are conditioned by that; the map costs half a period. Along this branch ``period`` is the half
-period, a ``fold`` is a fold of the symmetric cycles (``lambda`` through +1) and a ``period-doubling`` is a
-symmetry-breaking pitchfork (``lambda`` through -1). The pitch amplitude is exact (the section is a pitch
-extremum and half a period later the pitch is its negative); the plunge's half range over half a period is not
-its amplitude, so CHUNK.pkl's rows carry ``h_amplitude``, the largest ``|h|`` over the half period.
-
-``whole``: a ``--symmetric`` chunk's branch as whole orbits, for the bifurcation diagram: the period doubled,
-the multipliers squared (``mu = lambda^2``), the means zero (exactly so by the symmetry), the plunge amplitude
-the largest ``|h|`` (CHUNK-whole.nc); and with ``--switch-points``, the asymmetric branch's first pass down to
-the static Hopf (CHUNK-asymmetric-pass.nc, :func:`write_asymmetric_pass`).
+the Newton steps are conditioned by that; the map costs half a period. Along this branch a ``fold`` is a fold of
+the symmetric cycles (``lambda`` through +1) and a ``period-doubling`` of H is a symmetry-breaking pitchfork
+(``lambda`` through -1). CHUNK.nc holds whole orbits (``OrbitBranch.dataset``: the period, ``mu``, the pitchfork as
+a branch point, amplitudes and means over the whole orbit); CHUNK.pkl holds H's points (half periods, ``lambda``)
+and each row's ``h_amplitude``, the largest ``|h|``. With ``--switch-points``, the pitchfork's asymmetric orbits go
+to CHUNK-asymmetric.nc.
 
 ``regrid``: the time step along a branch is its first point's (the steps per period are fixed, so ``dt_factor``
 drifts with U: 4.6 at 66.58 m/s on the symmetric branch from 9 m/s, against the default 0.5). At the point of a
@@ -48,7 +44,7 @@ Run (from the repository root):
   python docs/studies/strip_large_lco.py branch --resume /tmp/sl/chunk2.pkl --method dense --tol 1e-6 \
       --step 0.05 --min-step 1e-4 --points 150 --out /tmp/sl/chunk3
   python docs/studies/strip_large_lco.py branch --symmetric --start 9 --points 150 --tol 1e-7 --out /tmp/sl/sym
-  python docs/studies/strip_large_lco.py whole --chunk /tmp/sl/sym
+  python docs/studies/strip_large_lco.py branch --resume /tmp/sl/sym.pkl --method dense --tol 1e-7 --points 60 --out /tmp/sl/sym2
   python docs/studies/strip_large_lco.py regrid --chunk /tmp/sl/sym --speeds 20 30 45 53 60 66.5
   python docs/studies/strip_large_lco.py boundary --chunk /tmp/sl/chunk2.pkl --speeds 24 28 32 --out /tmp/sl/boundary.json
   python docs/studies/strip_large_lco.py symmetry --chunk /tmp/sl/chunk2.pkl --speeds 26 29
@@ -62,10 +58,8 @@ import json
 import pickle
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
-import xarray as xr
 
 from analysis.stability.continuation import continue_orbits, switch_at_doubling, symmetric_problem
 from analysis.stability.periodic import _dense_monodromy, attach_multipliers, shoot
@@ -148,52 +142,6 @@ def branch(a: argparse.Namespace) -> None:
             log(f"  U = {pt.parameter:.5f} m/s, T = {pt.period:.6f} s, alpha mean {pt.mean['alpha']:+.5f} amplitude "
                 f"{pt.amplitude['alpha']:.5f} rad, h mean {pt.mean['h']:+.5f} m, unstable {pt.unstable}, "
                 f"|mu| {np.round(np.abs(pt.nontrivial[:3]), 3).tolist()}")
-
-
-def whole(a: argparse.Namespace) -> None:
-    chunk = pickle.load(open(a.chunk + ".pkl", "rb"))
-    if not chunk["setup"].get("symmetric"):
-        raise SystemExit(f"{a.chunk} is not a --symmetric chunk")
-    ds = xr.load_dataset(a.chunk + ".nc")
-    mu = (ds["multiplier_real"].values + 1j * ds["multiplier_imag"].values) ** 2
-    ds["period"] = ds["period"] * 2.0
-    ds["multiplier_real"].values, ds["multiplier_imag"].values = mu.real, mu.imag
-    ds["multiplier_modulus"].values = np.abs(mu)
-    for name in ("alpha_mean", "h_mean"):  # x(t + T/2) = -x(t): every mean over the whole orbit is zero
-        ds[name].values = np.zeros(ds.sizes["point"])
-    ds["h_amplitude"].values = np.array([pt["h_amplitude"] for pt in chunk["points"]])
-    ds["h_amplitude"].attrs["long_name"] = "amplitude (the largest |h| over the orbit) of plunge"
-    ds["special_period"] = ds["special_period"] * 2.0
-    # lambda = -1 of H is mu = +1 of the whole orbit: the symmetry-breaking pitchfork, a branch point
-    ds["special_kind"].values = np.array([("branch point" if k == "period doubling" else k)
-                                          for k in ds["special_kind"].values], dtype=object)
-    ds.attrs.update(label="symmetric orbits (continued on H = -Phi_T/2)",
-                    title="The strip wing's symmetric large-LCO branch as whole orbits (strip_large_lco.py whole)")
-    ds.to_netcdf(a.chunk + "-whole.nc")
-    log(f"wrote {a.chunk}-whole.nc: {ds.sizes['point']} points, U {float(ds.U.min()):.3f}-{float(ds.U.max()):.3f} m/s")
-    if Path(a.chunk + "-asymmetric.nc").exists():
-        write_asymmetric_pass(a.chunk)
-
-
-def write_asymmetric_pass(chunk: str) -> None:
-    """The switched branch down to its lowest speed (CHUNK-asymmetric-pass.nc). There it passes through the Hopf
-    point's vertex (the orbit shrinks onto the static branch) and retraces itself, phase-shifted, so the rest adds
-    nothing; the 'fold' flagged next to that vertex is dropped. Its first 'fold' is the pitchfork it starts from
-    (dp/ds changes sign there) and is named so. The 'Neimark-Sacker' flag is dropped: it marks a complex pair
-    forming outside the unit circle, not a crossing (docs/studies/strip-large-lco.md, section 2)."""
-    ds = xr.load_dataset(chunk + "-asymmetric.nc")
-    lowest = int(np.argmin(ds["U"].values))
-    kinds, after = ds["special_kind"].values, ds["special_after_point"].values
-    keep = [k for k in range(kinds.size) if after[k] < lowest and kinds[k] != "Neimark-Sacker"
-            and not (kinds[k] == "fold" and after[k] > 0)]  # a fold after the start is the vertex's
-    out = ds.isel(point=slice(0, lowest + 1), special=keep)
-    out["special_kind"].values = np.array([("branch point" if kind == "fold" and at == 0 else kind)
-                                           for kind, at in zip(out["special_kind"].values,
-                                                               out["special_after_point"].values)], dtype=object)
-    out.attrs.update(label="asymmetric orbits of the pitchfork", last_point=lowest)
-    out.to_netcdf(chunk + "-asymmetric-pass.nc")
-    log(f"wrote {chunk}-asymmetric-pass.nc: {lowest + 1} points down to {float(out.U.min()):.4f} m/s, specials "
-        f"{list(zip(out['special_kind'].values, np.round(out['special_U'].values, 5)))}")
 
 
 def regrid(a: argparse.Namespace) -> None:
@@ -344,9 +292,6 @@ def main() -> None:
                         "for this many points (written to CHUNK-asymmetric.nc)")
     b.add_argument("--out", required=True, help="CHUNK (CHUNK.nc and CHUNK.pkl are written)")
     b.set_defaults(func=branch)
-    w = sub.add_parser("whole")
-    w.add_argument("--chunk", required=True, help="CHUNK of a --symmetric branch (CHUNK.nc and CHUNK.pkl)")
-    w.set_defaults(func=whole)
     r = sub.add_parser("regrid")
     r.add_argument("--chunk", required=True, help="CHUNK (CHUNK.pkl) whose points bracket the speeds")
     r.add_argument("--speeds", type=float, nargs="+", required=True)

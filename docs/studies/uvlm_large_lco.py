@@ -17,7 +17,7 @@ Writes ``uvlm-unstable-U.nc`` (orbit, multipliers, both sides' pitch histories) 
 (:func:`analysis.stability.continuation.continue_orbits`, Newton--Picard); the branch goes to ``--out``.nc and its
 last orbit to ``--out``-last.nc (the orbit file's layout, to resume from).
 ``join``: chunks of ``branch``, each resumed from the last, as one branch dataset (a chunk's first point, the
-previous chunk's last, once; no special points were met on them).
+previous chunk's last, once; each chunk's special points with their point index along the joined branch).
 ``ramp``: the large LCO marched at ``--from`` m/s, then its state marched at each of ``--speeds`` with the
 same time step; the pitch half-range over 5 s windows says whether it stays (above the fold) or decays.
 
@@ -250,13 +250,21 @@ def cmd_branch(args: argparse.Namespace) -> int:
 
 def cmd_join(args: argparse.Namespace) -> int:
     chunks = [xr.load_dataset(path) for path in args.branches]
-    if any(chunk.sizes["special"] for chunk in chunks):
-        raise SystemExit("a chunk has special points; join is for chunks without them")
     parts = [chunks[0]] + [chunk.isel(point=slice(1, None)) for chunk in chunks[1:]]
     width = max(part.sizes["multiplier"] for part in parts)
     parts = [part.drop_dims("special").pad(multiplier=(0, width - part.sizes["multiplier"])) for part in parts]
     joined = xr.concat(parts, dim="point", data_vars="minimal", coords="minimal", compat="override")
-    joined = joined.merge(chunks[0][[name for name in chunks[0].data_vars if name.startswith("special_")]])
+    # each chunk's special points, their point index counted along the joined branch
+    specials, offset = [], 0
+    for chunk in chunks:
+        names = [name for name in chunk.data_vars if name.startswith("special_")]
+        special = chunk[names].copy()
+        special["special_after_point"] = special["special_after_point"] + offset
+        if chunk.sizes["special"]:  # an empty one has no kinds to concatenate (its dtype is not a string's)
+            specials.append(special)
+        offset += chunk.sizes["point"] - 1
+    joined = joined.merge(xr.concat(specials, dim="special", data_vars="all") if specials
+                          else chunks[0][[name for name in chunks[0].data_vars if name.startswith("special_")]])
     last = chunks[-1].attrs
     joined.attrs.update(status=last["status"], status_reason=last["status_reason"], last_point=joined.sizes["point"] - 1,
                         last_U=last["last_U"], last_period=last["last_period"],
