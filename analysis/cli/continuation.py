@@ -262,9 +262,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--method", choices=("auto", "dense", "newton-picard"), default="auto",
                    help="Newton's linearisation: dense, Newton-Picard, or auto (dense up to 24 unknowns)")
     p.add_argument("--symmetric", action="store_true",
-                   help="a flow odd in its whole state: continue the orbit with x(t + T/2) = -x(t) on the "
-                        "reflected half-period map (its pitchfork shows as a period doubling there); the "
-                        "dataset holds whole orbits")
+                   help="a flow: continue the orbit with x(t + T/2) = R x(t) on the reflected half-period map "
+                        "(R: the factory's reflection hint, else -1 on every entry; its pitchfork shows as a period "
+                        "doubling there); the dataset holds whole orbits")
     p.add_argument("--switch-out", dest="switch_out", type=output_path, default=None, metavar="SWITCHED.nc",
                    help="also follow the branch born at the first located period doubling (with --symmetric: "
                         "the pitchfork's asymmetric orbits) and write it here")

@@ -137,6 +137,11 @@ class OrbitProblem:
     samples: int = 200
     symmetric: bool = False
 
+    def reflected_at(self, returns: int) -> bool:
+        """Whether orbits of ``returns`` base periods are fixed points of the reflected map
+        ``R Phi`` (a symmetric problem at odd ``returns``; at even ones ``R^2 = I``)."""
+        return self.symmetric and returns % 2 == 1
+
     def __post_init__(self) -> None:
         if not (math.isfinite(self.parameter_scale) and self.parameter_scale > 0):
             raise ValueError(f"parameter_scale must be a finite scale > 0; got {self.parameter_scale!r}")
@@ -231,7 +236,7 @@ class OrbitBranch:
         """Symmetric orbits continued on ``H = R Phi_{T/2}`` (:func:`symmetric_problem`, odd
         ``returns``): each point's period is half the orbit's and its multipliers are H's
         ``lambda``. :meth:`reported` and the dataset give the whole orbit's instead."""
-        return self.problem.symmetric and self.returns % 2 == 1
+        return self.problem.reflected_at(self.returns)
 
     def reported(self, special: SpecialPoint) -> dict:
         """``special`` as the whole orbit has it: ``kind``, ``parameter``, ``period``, ``multiplier``.
@@ -588,7 +593,7 @@ class _Continuer:
         amplitude, mean = {}, {}
         for name, observable in sh.problem.observables.items():
             values = samples[:, observable.index]
-            if sh.problem.symmetric and sh.returns % 2 == 1:
+            if sh.problem.reflected_at(sh.returns):
                 # the half period's samples end at R x(0): with their reflection they are the whole orbit
                 values = np.concatenate([values[:-1], observable.reflection * values])
             amplitude[name] = float(0.5 * (values.max() - values.min()))
@@ -934,9 +939,10 @@ def symmetric_problem(problem: OrbitProblem, signs: np.ndarray | None = None) ->
 
     def period_map_at(p: float, returns: int):
         period_map = problem.period_map_at(p, returns)
-        return period_map if returns % 2 == 0 else _ReflectedMap(period_map, signs)
+        return _ReflectedMap(period_map, signs) if symmetric.reflected_at(returns) else period_map
 
-    return dataclasses.replace(problem, period_map_at=period_map_at, symmetric=True)
+    symmetric = dataclasses.replace(problem, period_map_at=period_map_at, symmetric=True)
+    return symmetric
 
 
 # --------------------------------------------------------------------------- dataset
