@@ -98,6 +98,11 @@ def _check(args: argparse.Namespace) -> None:
         raise ValueError(f"--returns must be an integer >= 1; got {args.returns}")
     if args.switch_points < 2:
         raise ValueError(f"--switch-points must be an integer >= 2; got {args.switch_points}")
+    if args.segments < 1:
+        raise ValueError(f"--segments must be an integer >= 1; got {args.segments}")
+    if args.segments > 1 and (args.method == "newton-picard" or args.iterations is not None):
+        raise ValueError(f"--segments {args.segments} (multiple shooting) is for a flow's orbits with --method dense "
+                         "or auto; got " + ("--iterations" if args.iterations is not None else "--method newton-picard"))
 
 
 def _start(args: argparse.Namespace, dynamics: Any, state: Any, hints: dict, section: int | None
@@ -164,7 +169,7 @@ def cmd_continue(args: argparse.Namespace) -> int:
     options = dict(p_min=low, p_max=high, step=args.step,
                    min_step=args.min_step, max_step=args.max_step, tol=args.tol, locate_tol=args.locate_tol,
                    max_period=None if args.max_period is None else (0.5 if args.symmetric else 1.0) * args.max_period,
-                   method=args.method, log=None if args.quiet else log_progress)
+                   method=args.method, segments=args.segments, log=None if args.quiet else log_progress)
     try:
         # a symmetric orbit is a fixed point of the reflected map over half its period
         branch = continue_orbits(problem, x0, 0.5 * period if args.symmetric else period, args.start,
@@ -261,6 +266,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="arclength tolerance of the located bifurcations (default 1e-6)")
     p.add_argument("--method", choices=("auto", "dense", "newton-picard"), default="auto",
                    help="Newton's linearisation: dense, Newton-Picard, or auto (dense up to 24 unknowns)")
+    p.add_argument("--segments", type=int, default=1, metavar="M",
+                   help="multiple shooting over M segments of the period, dense (default 1): for an orbit so "
+                        "unstable that single shooting's residual stalls above --tol")
     p.add_argument("--symmetric", action="store_true",
                    help="a flow: continue the orbit with x(t + T/2) = R x(t) on the reflected half-period map "
                         "(R: the factory's reflection hint, else -1 on every entry; its pitchfork shows as a period "

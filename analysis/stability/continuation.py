@@ -19,6 +19,11 @@ central differences, ``2 n + 4`` period maps) or Newton--Picard for large ones (
 SIAM J. Sci. Comput. 19, 1998, as in :func:`~analysis.stability.periodic.shoot`): Newton in a
 dominant subspace ``V`` of the monodromy matrix kept by subspace iteration, Picard in its
 complement, with three right-hand sides there (the residual, ``dPhi/dT`` and ``dPhi/dp``).
+Multiple shooting (``segments = m``): for an orbit so unstable that the map's rounding, times
+its multiplier, leaves single shooting a residual floor above the tolerance, the period is cut
+into ``m`` segments whose starts are all unknowns (:class:`_Shooting`); each segment's rows are
+conditioned by about the ``m``-th root of the multiplier, at the same cost per Newton step (the
+dense linearisation differences each segment, ``2 n + 4`` period maps in all).
 Steps: a failed correction (no convergence, a non-finite map, the tangent turning by more
 than ``max_turn``) halves ``ds``; an easy one (at most 3 Newton iterations) grows it by 1.3,
 up to ``max_step``; below ``min_step`` the branch stops with that reason.
@@ -168,6 +173,8 @@ class OrbitPoint:
     mean: dict[str, float]
     size: float
     nontrivial: np.ndarray
+    #: The corrected unknowns ``y`` (with segments: every segment's start), where the next step begins.
+    unknowns: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def parameter(self) -> float:
@@ -207,6 +214,8 @@ class SpecialPoint:
     crossing: bool = True
     #: The Newton--Picard subspace there (``None`` for dense): the start of a switched branch.
     subspace: np.ndarray | None = field(default=None, repr=False)
+    #: The corrected unknowns there (:attr:`OrbitPoint.unknowns`).
+    unknowns: np.ndarray | None = field(default=None, repr=False)
 
 
 @dataclass
@@ -226,6 +235,8 @@ class OrbitBranch:
     evaluations: int
     method: str
     state_weight: float = 1.0
+    #: Shooting segments per orbit (1: single shooting).
+    segments: int = 1
 
     def dataset(self) -> xr.Dataset:
         """The branch as a CF-1.10 dataset over ``point`` (:func:`_branch_dataset`)."""
@@ -285,18 +296,67 @@ def factory_problem(factory: Callable, params: Mapping[str, float], name: str, t
 
 
 # --------------------------------------------------------------------------- the shooting system
+class _Segment:
+    """One of ``m`` consecutive pieces of a period map: ``map`` run over ``fraction`` of the period."""
+
+    def __init__(self, period_map: Any, fraction: float):
+        self.map, self.fraction = period_map, float(fraction)
+
+    def __call__(self, x: np.ndarray, period: float) -> np.ndarray:
+        return self.map(x, self.fraction * period)
+
+
+def _segments(period_map: Any, count: int) -> list[_Segment]:
+    """``count`` segments whose composition is ``period_map`` (multiple shooting): a stepped map
+    split into runs of whole steps (:meth:`~analysis.stability.periodic.SteppedPeriodMap.with_steps`),
+    a flow's map into equal durations; a reflected map (:func:`symmetric_problem`) reflects after
+    the last one only."""
+    if count == 1:
+        return [_Segment(period_map, 1.0)]
+    reflected = isinstance(period_map, _ReflectedMap)
+    inner = period_map.wrapped if reflected else period_map
+    if hasattr(inner, "steps"):
+        if not hasattr(inner, "with_steps"):
+            raise ValueError("segments > 1 needs a stepped period map with with_steps(steps) (SteppedPeriodMap)")
+        runs = [len(run) for run in np.array_split(np.arange(inner.steps), count)]
+        if min(runs) < 2:
+            raise ValueError(f"segments = {count} leaves fewer than 2 of the period's {inner.steps} steps a segment")
+        pieces = [_Segment(inner.with_steps(k), k / inner.steps) for k in runs]
+    else:
+        pieces = [_Segment(inner, 1.0 / count) for _ in range(count)]
+    if reflected:
+        pieces[-1] = _Segment(_ReflectedMap(pieces[-1].map, period_map.signs), pieces[-1].fraction)
+    return pieces
+
+
 class _Shooting:
-    """``G(y)`` and its linearisation for one family, one ``returns``."""
+    """``G(y)`` and its linearisation for one family, one ``returns``.
+
+    With ``segments = m > 1`` (multiple shooting) the period is cut into ``m`` segments
+    (:func:`_segments`) and the unknowns hold the state at the start of each,
+    ``y = (w x_0, ..., w x_{m-1}, T, p)``; the rows are ``Phi_i(x_i) - x_{i+1}`` (``x_m = x_0``)
+    and the phase condition on ``x_0``. An orbit whose multiplier is ``mu`` then conditions each
+    segment's rows by about ``mu^(1/m)`` instead of ``mu``."""
 
     def __init__(self, problem: OrbitProblem, returns: int, period_scale: float, *, epsilon: float,
-                 method: str, subspace: int, picard: int, fixed_period: float | None, state_weight: float = 1.0):
+                 method: str, subspace: int, picard: int, fixed_period: float | None, state_weight: float = 1.0,
+                 segments: int = 1):
         self.problem, self.returns, self.period_scale = problem, int(returns), float(period_scale)
         #: ``y`` holds ``state_weight * x``: the state's share of the arclength.
         self.weight = float(state_weight)
         self.epsilon, self.method, self.subspace, self.picard = epsilon, method, subspace, picard
         self.autonomous = problem.section is not None
         self.fixed_period = fixed_period
+        if not (isinstance(segments, (int, np.integer)) and segments >= 1):
+            raise ValueError(f"segments must be an integer >= 1; got {segments!r}")
+        if segments > 1 and (method != "dense" or problem.discrete):
+            raise ValueError(f"segments = {segments} (multiple shooting) needs method='dense' and a flow's orbits; "
+                             f"got method={method!r}{' and a map' if problem.discrete else ''}")
+        self.segments = int(segments)
         self._maps: dict[float, Any] = {}
+        self._pieces: dict[float, list[_Segment]] = {}
+        self._segment_calls = 0
+        #: Period maps evaluated (``segments`` segment maps count as one).
         self.evaluations = 0
 
     def period_map(self, p: float):
@@ -306,27 +366,52 @@ class _Shooting:
             self._maps[p] = self.problem.period_map_at(float(p), self.returns)
         return self._maps[p]
 
+    def segment_maps(self, p: float) -> list[_Segment]:
+        """The segments of the period map at ``p`` (one, the whole map, for single shooting)."""
+        if p not in self._pieces:
+            if len(self._pieces) > 6:
+                self._pieces.clear()
+            self._pieces[p] = _segments(self.period_map(p), self.segments)
+        return self._pieces[p]
+
+    def states(self, y: np.ndarray) -> np.ndarray:
+        """The scaled states at the segments' starts, one row each."""
+        return (y[:-2 if self.autonomous else -1] / self.weight).reshape(self.segments, -1)
+
     def unpack(self, y: np.ndarray) -> tuple[np.ndarray, float, float]:
+        """``(x_0, T, p)``: the orbit's state on the section, its period and the parameter."""
         s = float(y[-1]) * self.problem.parameter_scale
-        if self.autonomous:
-            return y[:-2] / self.weight, float(y[-2]) * self.period_scale, s
-        return y[:-1] / self.weight, float(self.fixed_period), s
+        T = float(y[-2]) * self.period_scale if self.autonomous else float(self.fixed_period)
+        return self.states(y)[0], T, s
 
     def pack(self, x: np.ndarray, T: float, p: float) -> np.ndarray:
+        """The unknowns of the orbit through ``x``; with segments the later starts are marched from it."""
+        states = [np.asarray(x, dtype=np.float64)]
+        for segment in self.segment_maps(p)[:-1]:
+            states.append(self.phi_segment(segment, states[-1], T))
         tail = [T / self.period_scale] if self.autonomous else []
-        return np.concatenate([self.weight * np.asarray(x, dtype=np.float64), tail, [p / self.problem.parameter_scale]])
+        return np.concatenate([self.weight * np.concatenate(states), tail, [p / self.problem.parameter_scale]])
+
+    def phi_segment(self, segment: _Segment, x: np.ndarray, T: float) -> np.ndarray:
+        self._segment_calls += 1
+        if self._segment_calls == self.segments:
+            self.evaluations += 1
+            self._segment_calls = 0
+        return segment(x, T)
 
     def phi(self, x: np.ndarray, T: float, p: float) -> np.ndarray:
+        """The whole period map (:func:`_orbit_samples`' and a switch's direction)."""
         self.evaluations += 1
         return self.period_map(p)(x, T)
 
     def residual(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        x, T, p = self.unpack(y)
-        image = self.phi(x, T, p)
-        rows = [image - x]
+        """``G(y)`` and the last segment's image (the period map's, for single shooting)."""
+        states, (_, T, p) = self.states(y), self.unpack(y)
+        images = [self.phi_segment(segment, states[i], T) for i, segment in enumerate(self.segment_maps(p))]
+        rows = [images[i] - states[(i + 1) % self.segments] for i in range(self.segments)]
         if self.autonomous:
-            rows.append([x[self.problem.section] - self.problem.level])
-        return np.concatenate(rows), image
+            rows.append([states[0][self.problem.section] - self.problem.level])
+        return np.concatenate(rows), images[-1]
 
     def linearise(self, y: np.ndarray, image: np.ndarray, basis: np.ndarray | None) -> "_Linearisation":
         if self.method == "dense":
@@ -347,22 +432,36 @@ class _Linearisation:
 
 
 class _DenseLinearisation(_Linearisation):
+    """``dG/dy`` by central differences, segment by segment: block row ``i`` holds ``M_i`` on
+    ``x_i`` and ``-I`` on ``x_{i+1}``; the monodromy matrix is ``M = M_{m-1} ... M_0``."""
+
     def __init__(self, shooting: _Shooting, y: np.ndarray, image: np.ndarray):
-        x, T, p = shooting.unpack(y)
-        n, eps = x.size, shooting.epsilon
-        columns = []
-        for j in range(n):
-            e = np.zeros(n)
-            e[j] = eps
-            columns.append((shooting.phi(x + e, T, p) - shooting.phi(x - e, T, p)) / (2 * eps))
-        self.M = np.column_stack(columns)
-        extra = []
-        if shooting.autonomous:
-            dT = eps * shooting.period_scale
-            extra.append((shooting.phi(x, T + dT, p) - shooting.phi(x, T - dT, p)) / (2 * eps))
-        dp = eps * shooting.problem.parameter_scale
-        extra.append((shooting.phi(x, T, p + dp) - shooting.phi(x, T, p - dp)) / (2 * eps))
-        J = np.column_stack([(self.M - np.eye(n)) / shooting.weight, *extra])
+        states, (_, T, p) = shooting.states(y), shooting.unpack(y)
+        (m, n), eps = states.shape, shooting.epsilon
+        dT, dp = eps * shooting.period_scale, eps * shooting.problem.parameter_scale
+        blocks, A = [], np.zeros((m * n, m * n))
+        d_period, d_parameter = np.zeros(m * n), np.zeros(m * n)
+        up, down = shooting.segment_maps(p + dp), shooting.segment_maps(p - dp)
+        for i, segment in enumerate(shooting.segment_maps(p)):
+            x, rows, after = states[i], slice(i * n, (i + 1) * n), (i + 1) % m
+            columns = []
+            for j in range(n):
+                e = np.zeros(n)
+                e[j] = eps
+                columns.append((shooting.phi_segment(segment, x + e, T)
+                                - shooting.phi_segment(segment, x - e, T)) / (2 * eps))
+            blocks.append(np.column_stack(columns))
+            A[rows, i * n:(i + 1) * n] = blocks[-1]
+            A[rows, after * n:(after + 1) * n] -= np.eye(n)
+            if shooting.autonomous:
+                d_period[rows] = (shooting.phi_segment(segment, x, T + dT)
+                                  - shooting.phi_segment(segment, x, T - dT)) / (2 * eps)
+            d_parameter[rows] = (shooting.phi_segment(up[i], x, T) - shooting.phi_segment(down[i], x, T)) / (2 * eps)
+        self.M = blocks[0]
+        for block in blocks[1:]:
+            self.M = block @ self.M
+        extra = ([d_period] if shooting.autonomous else []) + [d_parameter]
+        J = np.column_stack([A / shooting.weight, *extra])
         if shooting.autonomous:
             phase = np.zeros(J.shape[1])
             phase[shooting.problem.section] = 1.0 / shooting.weight
@@ -497,20 +596,29 @@ def _marking_multiplier(kind: str, point: OrbitPoint) -> complex:
     return complex(pairs[int(np.argmax(np.abs(pairs)))]) if pairs.size else complex("nan")
 
 
-def _orbit_samples(shooting: _Shooting, x: np.ndarray, T: float, p: float) -> np.ndarray:
-    """``vector()`` of the orbit's state over one period (first sample = last)."""
-    period_map, problem = shooting.period_map(p), shooting.problem
-    if hasattr(period_map, "steps"):  # a stepped map: every step of the period
-        dynamics = period_map.dynamics(T)
-        state, count, h = period_map.state_at(x, T), period_map.steps, dynamics.dt
-    else:
-        dynamics, state = period_map.dynamics, period_map.full_state(x)
-        count = int(round(T)) if problem.discrete else problem.samples
-        h = 1.0 if problem.discrete else T / count
-    samples = [state.vector()]
-    for _ in range(count):
-        state = dynamics.advance(state, h)
+def _orbit_samples(shooting: _Shooting, x: np.ndarray, T: float, p: float, starts: np.ndarray | None = None) -> np.ndarray:
+    """``vector()`` of the orbit's state over one period (first sample = last), marched from
+    ``x``, or with segments from each segment's start in ``starts`` (:meth:`_Shooting.states`),
+    so that a strongly unstable orbit is sampled where it was converged."""
+    problem = shooting.problem
+    pieces = shooting.segment_maps(p) if starts is not None else [_Segment(shooting.period_map(p), 1.0)]
+    starts = [x] if starts is None else starts
+    samples = []
+    for segment, start in zip(pieces, starts):
+        period_map, duration = segment.map, segment.fraction * T
+        if hasattr(period_map, "steps"):  # a stepped map: every step of the segment
+            dynamics = period_map.dynamics(duration)
+            state, count, h = period_map.state_at(start, duration), period_map.steps, dynamics.dt
+        else:
+            dynamics, state = period_map.dynamics, period_map.full_state(start)
+            count = int(round(T)) if problem.discrete else max(1, int(round(segment.fraction * problem.samples)))
+            h = 1.0 if problem.discrete else duration / count
+        if samples:
+            samples.pop()  # the segment before ended where this one starts
         samples.append(state.vector())
+        for _ in range(count):
+            state = dynamics.advance(state, h)
+            samples.append(state.vector())
     shooting.evaluations += 1
     return np.asarray(samples)
 
@@ -588,7 +696,7 @@ class _Continuer:
             attach_multipliers(period_map, orbit, o.n_multipliers, method=o.multipliers)
             sh.evaluations += period_map.evaluations - start
         self.basis = orbit.subspace if orbit.subspace is not None else lin.basis
-        samples = _orbit_samples(sh, x, T, p)
+        samples = _orbit_samples(sh, x, T, p, sh.states(y) if sh.segments > 1 else None)
         orbit.evaluations = sh.evaluations - before
         amplitude, mean = {}, {}
         for name, observable in sh.problem.observables.items():
@@ -600,7 +708,7 @@ class _Continuer:
             mean[name] = float(values[:-1].mean())
         return OrbitPoint(orbit=orbit, tangent=lin.tangent(previous_tangent), arclength=arclength, step=step,
                           amplitude=amplitude, mean=mean, size=_range(sh, samples, p),
-                          nontrivial=_nontrivial(sh, orbit.multipliers))
+                          nontrivial=_nontrivial(sh, orbit.multipliers), unknowns=y.copy())
 
     def corrected_point(self, y_pred: np.ndarray, normal: np.ndarray, previous_tangent: np.ndarray | None,
                         arclength: float, step: float) -> OrbitPoint:
@@ -644,7 +752,7 @@ class _Continuer:
         return SpecialPoint(kind=kind, parameter=at.parameter, period=at.period, x=at.orbit.x.copy(),
                             returns=self.shooting.returns, multiplier=_marking_multiplier(kind, at),
                             arclength=at.arclength, after_point=index, tangent=at.tangent.copy(), located=located,
-                            crossing=crossing, subspace=at.orbit.subspace)
+                            crossing=crossing, subspace=at.orbit.subspace, unknowns=at.unknowns)
 
 
 #: Largest distance of a located crossing's marking multiplier from its value there (+1, -1, or
@@ -722,7 +830,7 @@ def continue_orbits(problem: OrbitProblem, x0: np.ndarray, period0: float, p0: f
                     max_period: float | None = None, min_size: float = 1e-6, collapse_fraction: float = 0.1,
                     locate: bool = True,
                     locate_tol: float = 1e-6, max_turn: float = 0.5, period_scale: float | None = None,
-                    state_weight: float | None = None,
+                    state_weight: float | None = None, segments: int = 1,
                     tangent: np.ndarray | None = None, basis: np.ndarray | None = None,
                     log: Callable[[str], None] | None = None) -> OrbitBranch:
     """Pseudo-arclength continuation of the orbit near ``(x0, period0)`` at ``p0`` (module docstring).
@@ -744,8 +852,11 @@ def continue_orbits(problem: OrbitProblem, x0: np.ndarray, period0: float, p0: f
     largest angle (rad) between consecutive tangents. ``state_weight``: the factor of the
     scaled state in the arclength (default ``1 / max(1, size)`` of the start's motion, so that
     an orbit whose scaled components swing by thousands, the wing's lag states, does not
-    leave the parameter a negligible share of each step). Raises :class:`ShootingFailure`
-    (with the residual) when no orbit is found at the start."""
+    leave the parameter a negligible share of each step). ``segments``: multiple shooting over
+    that many segments of the period (:class:`_Shooting`; dense only, a flow's orbits), for an
+    orbit so unstable that single shooting's residual has a floor above ``tol`` (the map's
+    rounding times the multiplier); ``tangent`` then has every segment's entries. Raises
+    :class:`ShootingFailure` (with the residual) when no orbit is found at the start."""
     _check_range(p_min, p_max, step, min_step, max_step)
     if direction not in (1, -1):
         raise ValueError(f"direction must be +1 or -1; got {direction!r}")
@@ -757,14 +868,14 @@ def continue_orbits(problem: OrbitProblem, x0: np.ndarray, period0: float, p0: f
         raise ValueError(f"multipliers must be 'ritz' or 'arnoldi'; got {multipliers!r}")
     x0 = np.asarray(x0, dtype=np.float64)
     if method == "auto":
-        method = "dense" if x0.size <= dense_limit or problem.section is None else "newton-picard"
+        method = "dense" if x0.size <= dense_limit or problem.section is None or segments > 1 else "newton-picard"
     if method not in ("dense", "newton-picard"):
         raise ValueError(f"method must be 'auto', 'dense' or 'newton-picard'; got {method!r}")
     if method == "newton-picard" and problem.section is None:
         raise ValueError("Newton-Picard needs a phase condition (section); a fixed period uses method='dense'")
     shooting = _Shooting(problem, returns, period_scale or period0, epsilon=epsilon, method=method,
                          subspace=subspace, picard=picard,
-                         fixed_period=None if problem.section is not None else float(period0))
+                         fixed_period=None if problem.section is not None else float(period0), segments=segments)
     if state_weight is None:
         state_weight = 1.0 / max(1.0, _size(shooting, x0, period0, p0))
     if not (math.isfinite(state_weight) and state_weight > 0):
@@ -783,6 +894,9 @@ def continue_orbits(problem: OrbitProblem, x0: np.ndarray, period0: float, p0: f
     fixed[-1] = 1.0  # the start at p0: the condition s = s0
     if tangent is not None:
         fixed = np.asarray(tangent, dtype=np.float64) / np.linalg.norm(tangent)
+        if fixed.shape != y0.shape:
+            raise ValueError(f"tangent has {fixed.size} entries; the unknowns have {y0.size} "
+                             f"(segments = {shooting.segments}: every segment's state, the period, the parameter)")
     try:
         first = continuer.corrected_point(y0, fixed, fixed if tangent is not None else None, 0.0, 0.0)
         if problem.section is not None and first.size < min_size:
@@ -809,7 +923,7 @@ def _march(continuer: _Continuer, first: OrbitPoint, *, p_min: float, p_max: flo
     sh = continuer.shooting
     name = sh.problem.parameter
     points, specials = [first], []
-    y = sh.pack(first.orbit.x, first.period, first.parameter)
+    y = first.unknowns
     ds = step
     moving = first.size >= min_size  # a map's fixed point does not move: no collapse to watch for
     status, reason = "max_points", f"made max_points = {max_points} points"
@@ -834,7 +948,7 @@ def _march(continuer: _Continuer, first: OrbitPoint, *, p_min: float, p_max: flo
                           f"{type(exc).__name__}: {exc}")
                 break
             continue
-        y_b = sh.pack(b.orbit.x, b.period, b.parameter)
+        y_b = b.unknowns
         if locate:
             for kind in SPECIAL_KINDS:
                 if kind == "branch point" and _sign_change("fold", a, b):
@@ -867,7 +981,7 @@ def _march(continuer: _Continuer, first: OrbitPoint, *, p_min: float, p_max: flo
             ds = min(1.3 * ds, max_step)
     return OrbitBranch(problem=sh.problem, points=points, special_points=specials, returns=sh.returns,
                        period_scale=sh.period_scale, status=status, reason=reason, evaluations=sh.evaluations,
-                       method=sh.method, state_weight=sh.weight)
+                       method=sh.method, state_weight=sh.weight, segments=sh.segments)
 
 
 def switch_at_doubling(branch: OrbitBranch, special: SpecialPoint, *, displacement: float = 0.05, p_min: float,
@@ -886,8 +1000,9 @@ def switch_at_doubling(branch: OrbitBranch, special: SpecialPoint, *, displaceme
     shooting = _Shooting(problem, branch.returns, branch.period_scale, epsilon=options.get("epsilon", 1e-6),
                          method=branch.method, subspace=options.get("subspace", 6), picard=options.get("picard", 2),
                          fixed_period=None if problem.section is not None else special.period,
-                         state_weight=branch.state_weight)
-    y_star = shooting.pack(special.x, special.period, special.parameter)
+                         state_weight=branch.state_weight, segments=branch.segments)
+    y_star = (special.unknowns if special.unknowns is not None
+              else shooting.pack(special.x, special.period, special.parameter))
     if branch.method == "dense":
         lin = _DenseLinearisation(shooting, y_star, shooting.residual(y_star)[1])
         values, vectors = np.linalg.eig(lin.M)
@@ -906,7 +1021,7 @@ def switch_at_doubling(branch: OrbitBranch, special: SpecialPoint, *, displaceme
     return continue_orbits(problem, special.x + displacement * v, period, special.parameter, p_min=p_min,
                            p_max=p_max, returns=doubled, tangent=normal, period_scale=2.0 * branch.period_scale,
                            method=branch.method, state_weight=options.pop("state_weight", branch.state_weight),
-                           **options)
+                           segments=options.pop("segments", branch.segments), **options)
 
 
 class _ReflectedMap:
@@ -914,14 +1029,14 @@ class _ReflectedMap:
     coordinates); every other attribute is the wrapped map's, its evaluation counts included."""
 
     def __init__(self, period_map: Any, signs: np.ndarray | None):
-        self._map, self._signs = period_map, signs
+        self.wrapped, self.signs = period_map, signs
 
     def __call__(self, x: np.ndarray, period: float) -> np.ndarray:
-        image = self._map(x, period)
-        return -image if self._signs is None else self._signs * image
+        image = self.wrapped(x, period)
+        return -image if self.signs is None else self.signs * image
 
     def __getattr__(self, name: str) -> Any:
-        return getattr(self._map, name)
+        return getattr(self.wrapped, name)
 
 
 def symmetric_problem(problem: OrbitProblem, signs: np.ndarray | None = None) -> OrbitProblem:
@@ -1016,7 +1131,7 @@ def _branch_dataset(branch: OrbitBranch) -> xr.Dataset:
     attrs = {"Conventions": "CF-1.10", "status": branch.status, "status_reason": branch.reason,
              "last_point": len(points) - 1, f"last_{name}": last.parameter, "last_period": factor * last.period,
              "parameter": name, "returns": branch.returns, "method": branch.method,
-             "period_map_evaluations": branch.evaluations,
+             "period_map_evaluations": branch.evaluations, "shooting_segments": branch.segments,
              "symmetric_orbits": int(branch.half_period_map)}
     if branch.half_period_map:
         attrs["symmetry"] = ("x(t + T/2) = R x(t), continued on H = R Phi_{T/2}; reported as whole orbits: the "

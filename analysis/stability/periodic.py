@@ -160,6 +160,12 @@ class SteppedPeriodMap(_PeriodMapBase):
             self._cache[dt] = self.dynamics_for(dt)
         return self._cache[dt]
 
+    def with_steps(self, steps: int) -> "SteppedPeriodMap":
+        """The same map over ``steps`` steps of the same length: called with ``period * steps /
+        self.steps`` it is a segment of this one (multiple shooting)."""
+        return SteppedPeriodMap(self.dynamics_for, self.template, steps, self.retime, scales=self.scales,
+                                mask=self.mask)
+
     def state_at(self, x: np.ndarray, period: float) -> State:
         dynamics = self.dynamics(period)
         return self.retime(self.full_state(x), dynamics.dt)

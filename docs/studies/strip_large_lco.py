@@ -18,6 +18,10 @@ a branch point, amplitudes and means over the whole orbit); CHUNK.pkl holds H's 
 and each row's ``h_amplitude``, the largest ``|h|``. With ``--switch-points``, the pitchfork's asymmetric orbits go
 to CHUNK-asymmetric.nc.
 
+``branch --segments M`` (with ``--method dense``): multiple shooting over M segments of the (half) period, for
+the branch past the point where single shooting's residual stalls above the tolerance (lambda ~ 2e4 at 89 m/s). A
+chunk resumed on another segment count starts by a correction at its last point's speed.
+
 ``regrid``: the time step along a branch is its first point's (the steps per period are fixed, so ``dt_factor``
 drifts with U: 4.6 at 66.58 m/s on the symmetric branch from 9 m/s, against the default 0.5). At the point of a
 chunk nearest each speed, the orbit shot again with the default time step
@@ -45,6 +49,8 @@ Run (from the repository root):
       --step 0.05 --min-step 1e-4 --points 150 --out /tmp/sl/chunk3
   python docs/studies/strip_large_lco.py branch --symmetric --start 9 --points 150 --tol 1e-7 --out /tmp/sl/sym
   python docs/studies/strip_large_lco.py branch --resume /tmp/sl/sym.pkl --method dense --tol 1e-7 --points 60 --out /tmp/sl/sym2
+  python docs/studies/strip_large_lco.py branch --resume /tmp/sl/sym3.pkl --method dense --segments 8 --tol 1e-8 \
+      --step 0.1 --max-step 2.0 --min-step 1e-4 --umax 250 --points 200 --out /tmp/sl/ms1
   python docs/studies/strip_large_lco.py regrid --chunk /tmp/sl/sym --speeds 20 30 45 53 60 66.5
   python docs/studies/strip_large_lco.py boundary --chunk /tmp/sl/chunk2.pkl --speeds 24 28 32 --out /tmp/sl/boundary.json
   python docs/studies/strip_large_lco.py symmetry --chunk /tmp/sl/chunk2.pkl --speeds 26 29
@@ -63,7 +69,7 @@ import numpy as np
 
 from analysis.stability.continuation import continue_orbits, switch_at_doubling, symmetric_problem
 from analysis.stability.periodic import _dense_monodromy, attach_multipliers, shoot
-from analysis.wing.orbits import ALPHA_DOT_INDEX, orbit_extent, wing_orbit, wing_orbit_problem, wing_period_map
+from analysis.wing.orbits import ALPHA_DOT_INDEX, wing_orbit, wing_orbit_problem, wing_period_map
 from analysis.wing.stability import wing_dynamics
 from solver import Parameters
 
@@ -80,16 +86,11 @@ def strip_symmetric_problem(params, template, half_steps: int, scales):
     return symmetric_problem(wing_orbit_problem(params, template, half_steps, "strip", scales=scales))
 
 
-def largest_plunge(problem, pt) -> float:
-    """The largest ``|h|`` (m) over a point's half period: the symmetric orbit's plunge amplitude."""
-    extent = orbit_extent(pt.orbit, problem.period_map_at(pt.parameter, 1))
-    return max(extent["h_max"], -extent["h_min"])
-
-
 def branch(a: argparse.Namespace) -> None:
     params = Parameters()
     options = dict(p_min=a.umin, p_max=a.umax, tol=a.tol, step=a.step, max_step=a.max_step, min_step=a.min_step,
-                   max_points=a.points, locate_tol=1e-3, max_period=a.max_period, method=a.method, log=log)
+                   max_points=a.points, locate_tol=1e-3, max_period=a.max_period, method=a.method,
+                   segments=a.segments, log=log)
     if a.resume is None:
         orbit, pm = wing_orbit(params, a.start, aero="strip", initial_state=(0.0, 0.0, 0.3, 0.0), transient=8.0,
                                returns=1, tol=a.tol, method="newton-picard", multipliers="ritz", log=log)
@@ -117,18 +118,24 @@ def branch(a: argparse.Namespace) -> None:
         problem = (strip_symmetric_problem(params, setup["template"], setup["steps"], setup["scales"])
                    if setup.get("symmetric") else
                    wing_orbit_problem(params, setup["template"], setup["steps"], "strip", scales=setup["scales"]))
-        result = continue_orbits(problem, last["x"], last["period"], last["U"], tangent=last["tangent"],
+        # a chunk on as many segments goes on along its tangent; from another count the first point is
+        # corrected at the last one's speed and the branch goes on the way it went
+        same = previous.get("segments", 1) == a.segments
+        result = continue_orbits(problem, last["x"], last["period"], last["U"],
+                                 tangent=last["tangent"] if same else None,
+                                 direction=1 if last["tangent"][-1] >= 0 else -1,
                                  basis=last["subspace"] if a.method == "newton-picard" else None,
                                  period_scale=previous["period_scale"], state_weight=previous["state_weight"],
                                  **options)
-    points = [{"U": pt.parameter, "period": pt.period, "x": pt.orbit.x, "tangent": pt.tangent,
+    points = [{"U": pt.parameter, "period": pt.period, "x": pt.orbit.x, "tangent": pt.tangent, "unknowns": pt.unknowns,
                "subspace": pt.orbit.subspace, "amplitude": pt.amplitude, "multipliers": pt.nontrivial,
               "iterations": pt.orbit.iterations,
-              **({"h_amplitude": largest_plunge(problem, pt)} if setup.get("symmetric") else {})}
+              # a symmetric orbit's plunge amplitude (half its range, the whole orbit's) is its largest |h|
+              **({"h_amplitude": pt.amplitude["h"]} if setup.get("symmetric") else {})}
               for pt in result.points]
     with open(a.out + ".pkl", "wb") as f:
         pickle.dump({"setup": setup, "points": points, "period_scale": result.period_scale,
-                     "state_weight": result.state_weight}, f)
+                     "state_weight": result.state_weight, "segments": result.segments}, f)
     result.dataset().to_netcdf(a.out + ".nc")
     log(f"status {result.status}: {result.reason}; {result.evaluations} period maps")
     for sp in result.special_points:
@@ -284,6 +291,8 @@ def main() -> None:
     b.add_argument("--min-step", type=float, default=1e-3)
     b.add_argument("--max-period", type=float, default=5.0, help="s: stop there (a homoclinic approach)")
     b.add_argument("--method", choices=("newton-picard", "dense"), default="newton-picard")
+    b.add_argument("--segments", type=int, default=1,
+                   help="multiple shooting over this many segments of the (half) period (with --method dense)")
     b.add_argument("--symmetric", action="store_true",
                    help="continue the symmetric orbit on the reflected half-period map (first chunk; resumed chunks "
                         "keep their first chunk's choice)")

@@ -104,6 +104,28 @@ def test_a_start_already_on_the_orbit_gets_its_newton_picard_subspace_and_contin
     assert len(branch.points) == 2 and branch.points[1].parameter > 24.0
 
 
+def test_multiple_shooting_on_the_stepped_map_gives_the_single_shooting_orbit():
+    # The strip wing's large LCO at 24 m/s continued two points by dense Newton on the whole
+    # stepped map and on 3 segments of it (runs of whole steps of the same dt): the same fixed
+    # point of the same discrete map, so the first point's period and pitch amplitude agree to
+    # the corrector's tolerance (1e-9 scaled) and the monodromy matrix, the segments' product,
+    # has the same leading multiplier to the central differences' error: the map's own noise
+    # (the Hamming corrector's 1e-12) over the difference step 1e-6 is 1e-6 an entry.
+    params = PARAMS.updated({"numerics.dt_factor": 1.0})
+    orbit, period_map = wing_orbit(params, 24.0, aero="strip", initial_state=(0.0, 0.0, 0.3, 0.0), transient=4.0,
+                                   method="newton-picard", n_multipliers=5)
+    template = period_map.state_at(orbit.x, orbit.period)
+    problem = wing_orbit_problem(params, template, period_map.steps, "strip", scales=period_map.scales)
+    single, multiple = (continue_orbits(problem, orbit.x, orbit.period, 24.0, p_min=23.0, p_max=25.0, direction=1,
+                                        method="dense", tol=1e-9, max_points=2, segments=m) for m in (1, 3))
+    a, b = single.points[0], multiple.points[0]
+    assert multiple.segments == 3 and b.unknowns.size == 3 * a.unknowns.size - 4
+    assert b.period == pytest.approx(a.period, abs=1e-8 * a.period)
+    assert b.amplitude["alpha"] == pytest.approx(a.amplitude["alpha"], abs=1e-8)
+    assert abs(b.nontrivial[0] - a.nontrivial[0]) < 1e-5
+    assert multiple.points[1].parameter > 24.0
+
+
 def test_secant_start_and_ritz_multipliers_give_the_same_orbit_in_fewer_maps():
     # The strip wing's small LCO near its first doubling (19.661 m/s), shot on the stepped map
     # by Newton--Picard: the orbits at 19.6 and 19.7 m/s, then the one at 19.65 m/s twice from

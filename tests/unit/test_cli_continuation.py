@@ -189,6 +189,39 @@ def test_symmetric_bautin_cycles_are_reported_as_whole_orbits(tmp_path, capsys):
                                                                         rel=1e-5)
 
 
+def test_segments_follow_a_strongly_unstable_cycle_through_the_cli(tmp_path, capsys):
+    """--segments 8: the slow Bautin flow's unstable cycle (omega = 1/4), shot from its
+    closed-form radius at mu = -0.2 (--period 8 pi), to mu = -0.75, where its multiplier is
+    exp(8 pi) = 8.2e10; the radius to the corrector's 1e-9 and the multiplier as the library
+    test's (1e-6)."""
+    from analysis.dynamics.normal_forms import bautin_cycle_radius
+
+    out = tmp_path / "ms.nc"
+    r = bautin_cycle_radius(-0.2, -1)
+    code, text, _ = _run(capsys, "--system", "bautin", "--param", "omega=0.25", "--param", f"x0={r!r}",
+                         "--continue", "mu", "--from", "-0.2", "--to", "-0.75", "--section", "1", "--observe", "x=0",
+                         "--period", repr(8 * math.pi), "--segments", "8", "--max-step", "0.1", "--quiet",
+                         "--out", str(out))
+    assert code == 0 and json.loads(text)["status"] == "range"
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["shooting_segments"] == 8 and ds.attrs["method"] == "dense"
+        for mu, amplitude, multiplier in zip(ds["mu"].values, ds["x_amplitude"].values, ds["multiplier_real"][:, 0].values):
+            radius = bautin_cycle_radius(float(mu), -1)
+            assert amplitude == pytest.approx(radius, abs=1e-9)
+            assert multiplier == pytest.approx(math.exp(8 * math.pi * 4 * radius**2 * (1 - radius**2)), rel=1e-6)
+        assert float(ds["multiplier_real"][:, 0].max()) > 5e10
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--segments", "0"], "--segments must be an integer >= 1; got 0"),
+    (["--segments", "4", "--method", "newton-picard"], "--segments 4 (multiple shooting) is for a flow's orbits"),
+])
+def test_segments_are_refused_where_they_cannot_work(tmp_path, capsys, argv, message):
+    code, _, err = _run(capsys, "--system", "bautin", "--continue", "mu", "--from", "-0.5", "--to", "-1",
+                        "--section", "1", *argv, "--out", str(tmp_path / "x.nc"))
+    assert code == 2 and message in err and "Traceback" not in err
+
+
 def test_the_switch_follows_the_doubled_orbit_to_its_own_doubling(tmp_path, capsys):
     """--switch-out at the logistic map's doubling at r = 3: the period-two branch, which doubles
     at r = 1 + sqrt 6 (closed form; the map exact, Newton 1e-12, location 1e-9)."""

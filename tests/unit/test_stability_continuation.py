@@ -229,6 +229,71 @@ def test_the_symmetric_bautin_cycles_on_the_reflected_half_period_map():
         symmetric_problem(whole, np.array([1.0, 0.5]))
 
 
+#: A slow Bautin rotation (omega = 1/4, T = 8 pi): the small cycle's multiplier
+#: exp(T 4 r^2 (1 - r^2)) is 1.3e4 at mu = -0.2 and 8.2e10 at mu = -0.75 (r^2 = 1/2).
+_SLOW = 0.25
+
+
+def _slow_bautin_unstable_branch(problem, period, **options):
+    r = bautin_cycle_radius(-0.2, -1)
+    return continue_orbits(problem, np.array([r, 0.0]), period, -0.2, p_min=-0.8, p_max=-0.1, direction=-1,
+                           step=0.05, max_step=0.1, tol=1e-9, max_points=60, method="dense", **options)
+
+
+def _slow_bautin(symmetric: bool = False) -> OrbitProblem:
+    template = VectorState(0.0, [0.3, 0.0])
+    problem = OrbitProblem(lambda mu, returns: FlowPeriodMap(BautinFlow(mu, _SLOW), template), section=1,
+                           parameter="mu", observables={"x": Observable(0, "1", "x")})
+    return symmetric_problem(problem) if symmetric else problem
+
+
+def test_multiple_shooting_follows_a_cycle_too_unstable_for_single_shooting():
+    """The slow Bautin flow's unstable cycle from mu = -0.2 to -0.8, through multipliers up to
+    8e10. Single shooting's residual there is the map's rounding times the multiplier, and its
+    finite-difference Jacobian is off by the perturbation's growth: in 60 points it does not get
+    past mu = -0.3. On 8 segments each one's growth is the 8th root (<= 23): the branch reaches
+    -0.8 with the closed-form radius (to the corrector's 1e-9), period 8 pi and multiplier
+    (RK4's error over 8 pi with h = 5e-3, and the central differences', are below 1e-8; 1e-6)."""
+    single = _slow_bautin_unstable_branch(_slow_bautin(), 2 * math.pi / _SLOW)
+    assert single.status != "range" and min(pt.parameter for pt in single.points) > -0.3
+    multiple = _slow_bautin_unstable_branch(_slow_bautin(), 2 * math.pi / _SLOW, segments=8)
+    assert multiple.status == "range" and multiple.segments == 8 and len(multiple.points) < 30
+    assert multiple.dataset().attrs["shooting_segments"] == 8
+    for pt in multiple.points:
+        r = bautin_cycle_radius(pt.parameter, -1)
+        assert pt.amplitude["x"] == pytest.approx(r, abs=1e-9)
+        assert pt.period == pytest.approx(2 * math.pi / _SLOW, abs=1e-9)
+        exact = math.exp(2 * math.pi / _SLOW * 4 * r**2 * (1 - r**2))
+        assert pt.nontrivial[0].real == pytest.approx(exact, rel=1e-6)
+    assert max(pt.nontrivial[0].real for pt in multiple.points) > 1e10
+
+
+def test_multiple_shooting_on_the_reflected_half_period_map():
+    """The same cycles as fixed points of H = -Phi_{T/2} on 4 segments of the half period (only
+    the last one reflected): lambda = sqrt(mu), the half period 4 pi; reported as whole orbits."""
+    branch = _slow_bautin_unstable_branch(_slow_bautin(symmetric=True), math.pi / _SLOW, segments=4)
+    assert branch.status == "range" and branch.half_period_map
+    for pt in branch.points:
+        r = bautin_cycle_radius(pt.parameter, -1)
+        assert pt.amplitude["x"] == pytest.approx(r, abs=1e-9)
+        assert pt.period == pytest.approx(math.pi / _SLOW, abs=1e-9)
+        assert pt.nontrivial[0].real == pytest.approx(math.exp(math.pi / _SLOW * 4 * r**2 * (1 - r**2)), rel=1e-6)
+    ds = branch.dataset()
+    assert float(abs(ds["period"] - 2 * math.pi / _SLOW).max()) < 1e-8
+
+
+def test_multiple_shooting_refuses_what_it_cannot_do():
+    problem = _slow_bautin()
+    with pytest.raises(ValueError, match="segments must be an integer >= 1"):
+        continue_orbits(problem, np.array([0.3, 0.0]), 8 * math.pi, -0.2, p_min=-1, p_max=0, segments=0)
+    with pytest.raises(ValueError, match="needs method='dense'"):
+        continue_orbits(problem, np.array([0.3, 0.0]), 8 * math.pi, -0.2, p_min=-1, p_max=0, segments=4,
+                        method="newton-picard")
+    with pytest.raises(ValueError, match="tangent has 4 entries; the unknowns have 10"):
+        continue_orbits(problem, np.array([0.3, 0.0]), 8 * math.pi, -0.2, p_min=-1, p_max=0, segments=4,
+                        tangent=np.ones(4))
+
+
 def test_the_branch_point_test_changes_sign_only_where_a_real_multiplier_passes_one():
     """A branch's multipliers come from Rayleigh--Ritz (6 here) or from ARPACK (8, the last cut
     after one member of a complex pair): the lists of the UVLM wing's large LCO at 8.8554 m/s. The
