@@ -18,6 +18,8 @@ Writes ``uvlm-unstable-U.nc`` (orbit, multipliers, both sides' pitch histories) 
 last orbit to ``--out``-last.nc (the orbit file's layout, to resume from).
 ``join``: chunks of ``branch``, each resumed from the last, as one branch dataset (a chunk's first point, the
 previous chunk's last, once; each chunk's special points with their point index along the joined branch).
+``lco``: the LCO marched onto from ``--alpha0`` at ``--U`` and shot (Newton--Picard), written as an orbit file
+``uvlm-lco-U.nc`` for ``branch``: the small LCO about the static branch from the default 0.01 rad.
 ``ramp``: the large LCO marched at ``--from`` m/s, then its state marched at each of ``--speeds`` with the
 same time step; the pitch half-range over 5 s windows says whether it stays (above the fold) or decays.
 
@@ -50,6 +52,7 @@ from analysis.wing.orbits import (
     NEWTON_SUBSPACE,
     continue_wing_orbit,
     orbit_extent,
+    wing_orbit,
     wing_orbit_branch,
     wing_orbit_problem,
     wing_period_map,
@@ -248,6 +251,21 @@ def cmd_branch(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_lco(args: argparse.Namespace) -> int:
+    """The LCO marched onto from ``alpha0`` at ``U``, shot on its own stepped period map: an orbit
+    file ``OUT/uvlm-lco-U.nc`` that ``branch`` starts from (the small LCO about the static branch)."""
+    t0 = time.process_time()
+    orbit, period_map = wing_orbit(Parameters(), args.U, aero="uvlm", initial_state=(0.0, 0.0, args.alpha0, 0.0),
+                                   transient=args.transient, returns=1, tol=args.tol, method="newton-picard",
+                                   multipliers="ritz", log=log)
+    target = Path(args.out) / f"uvlm-lco-{args.U:g}.nc"
+    how = f"marched {args.transient:g} s from alpha0 = {args.alpha0:g} rad, then shot"
+    write_dataset(_orbit_dataset(orbit, period_map, args.U, "uvlm", how), target)
+    log(f"wrote {target}: T = {orbit.period:.8g} s, |mu| {np.round(np.abs(orbit.nontrivial()[:3]), 4).tolist()}, "
+        f"{time.process_time() - t0:.0f} CPU s")
+    return 0
+
+
 def cmd_join(args: argparse.Namespace) -> int:
     chunks = [xr.load_dataset(path) for path in args.branches]
     parts = [chunks[0]] + [chunk.isel(point=slice(1, None)) for chunk in chunks[1:]]
@@ -376,6 +394,13 @@ def main() -> int:
                         "hold whole orbits")
     p.add_argument("--out", required=True, help="OUT: OUT.nc (the branch) and OUT-last.nc (its last orbit)")
     p.set_defaults(func=cmd_branch)
+    p = sub.add_parser("lco", help="the LCO marched onto from --alpha0 at --U, shot: an orbit file for branch")
+    p.add_argument("--U", type=float, required=True, help="m/s")
+    p.add_argument("--alpha0", type=float, default=0.01, help="rad, the initial pitch (default 0.01)")
+    p.add_argument("--transient", type=float, default=15.0, help="s marched before shooting (default 15)")
+    p.add_argument("--tol", type=float, default=1e-8, help="shooting tolerance, scaled residual")
+    p.add_argument("--out", required=True)
+    p.set_defaults(func=cmd_lco)
     p = sub.add_parser("join", help="chunks of branch, each resumed from the last, as one branch dataset")
     p.add_argument("--branches", nargs="+", required=True, help="the chunks' OUT.nc, in order")
     p.add_argument("--out", required=True)
