@@ -34,7 +34,9 @@ functions are watched between consecutive points, and a sign change is located b
 method on the arclength inside the step (each trial a corrected point):
 
 - fold: ``dp/ds``, the tangent's parameter component (a multiplier passes +1 there);
-- period doubling: ``mu_min + 1``, ``mu_min`` the most negative real multiplier;
+- period doubling: ``(-1)^(real multipliers below -1)`` times the nearest negative real
+  multiplier's distance from -1, so that a second multiplier passing -1 on a branch already
+  past a doubling changes its sign too;
 - Neimark--Sacker: ``|mu| - 1`` of the largest complex pair (argument above 0.01 rad, so that
   the trivial and the fold multipliers, which split into a pair near +1 under finite
   differences, do not count);
@@ -567,9 +569,13 @@ def _test_value(kind: str, point: OrbitPoint) -> float | None:
         return float(point.tangent[-1])
     mu = point.nontrivial
     if kind == "period doubling":
+        # (-1) to the number of real multipliers below -1, times the nearest negative one's
+        # distance from -1: on a branch already past one doubling (a multiplier of -9, say) it
+        # still changes sign where a second real multiplier passes -1, which the most negative
+        # one's distance does not; two reals below -1 merging into a complex pair leave it alone
         real = _real(mu)
         real = real[real < 0]
-        return float(real.min() + 1.0) if real.size else None
+        return float((-1.0) ** int(np.sum(real < -1.0)) * np.min(np.abs(real + 1.0))) if real.size else None
     if kind == "branch point":
         # (-1) to the number of real multipliers above +1, times the nearest real one's distance
         # from +1: it changes sign only where a real multiplier passes +1. Complex pairs and the
@@ -591,7 +597,8 @@ def _marking_multiplier(kind: str, point: OrbitPoint) -> complex:
         return complex(mu[int(np.argmin(np.abs(mu - 1.0)))])
     if kind == "period doubling":
         real = _real(mu)
-        return complex(real.min()) if real.size else complex("nan")
+        real = real[real < 0]
+        return complex(real[int(np.argmin(np.abs(real + 1.0)))]) if real.size else complex("nan")
     pairs = mu[np.abs(np.angle(mu)) > _NS_MIN_ANGLE]
     return complex(pairs[int(np.argmax(np.abs(pairs)))]) if pairs.size else complex("nan")
 
@@ -1012,7 +1019,7 @@ def switch_at_doubling(branch: OrbitBranch, special: SpecialPoint, *, displaceme
         at = PeriodicOrbit(x=special.x, period=special.period, multipliers=np.zeros(0), residual=0.0, iterations=0,
                            method="newton-picard", evaluations=0, parameter=special.parameter,
                            subspace=special.subspace)
-        v, _, _ = doubling_direction(shooting.period_map(special.parameter), at)
+        v, _, _ = doubling_direction(shooting.period_map(special.parameter), at, near=-1.0)
         options.setdefault("basis", special.subspace)
     v = v / np.linalg.norm(v)
     doubled = 2 * branch.returns

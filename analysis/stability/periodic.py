@@ -611,9 +611,11 @@ def locate_period_doubling(orbit_at: Callable[[float], PeriodicOrbit], low: floa
 
 
 def doubling_direction(period_map, orbit: PeriodicOrbit, *, epsilon: float = 1e-6,
-                       structural: slice = slice(0, 4)) -> tuple[np.ndarray, float, float]:
-    """Eigenvector of the most negative real Floquet multiplier of a converged ``orbit``:
-    the direction in which a period doubling sends the motion.
+                       structural: slice = slice(0, 4), near: float | None = None) -> tuple[np.ndarray, float, float]:
+    """Eigenvector of the most negative real Floquet multiplier of a converged ``orbit``
+    (with ``near``, of the real negative one nearest ``near``: -1 at a located doubling on a
+    branch that already has a multiplier below -1): the direction in which a period doubling
+    sends the motion.
 
     In the period map's scaled active coordinates, normalised so that its largest entry
     among ``structural`` (for the wing's state: ``h, h_dot, alpha, alpha_dot`` of the
@@ -639,7 +641,8 @@ def doubling_direction(period_map, orbit: PeriodicOrbit, *, epsilon: float = 1e-
     candidates = np.flatnonzero(real & (values.real < 0))
     if candidates.size == 0:
         raise ValueError(f"the orbit has no real negative multiplier (found {np.round(values, 4)})")
-    k = int(candidates[np.argmin(values.real[candidates])])
+    distance = values.real[candidates] if near is None else np.abs(values.real[candidates] - near)
+    k = int(candidates[np.argmin(distance)])
     mu = float(values[k].real)
     v = vectors[:, k].real
     scale = v[structural][int(np.argmax(np.abs(v[structural])))]

@@ -314,7 +314,59 @@ def test_the_branch_point_test_changes_sign_only_where_a_real_multiplier_passes_
     assert abs(below) == pytest.approx(0.02) and abs(above) == pytest.approx(0.02)
 
 
-class _MergingPairMap:
+def test_the_doubling_test_sees_a_second_multiplier_pass_minus_one():
+    """The UVLM wing's small LCO past its first doubling: its two leading multipliers at 39.443
+    and 39.781 m/s (Ritz values). The first is far below -1 at both, the second passes -1
+    between them; the most negative one's distance from -1 does not change sign, the test
+    must. Two reals below -1 merging into a pair must leave the sign alone."""
+    from types import SimpleNamespace
+
+    from analysis.stability.continuation import _marking_multiplier, _test_value
+
+    def test(mu):
+        return _test_value("period doubling", SimpleNamespace(nontrivial=np.asarray(mu, dtype=complex)))
+
+    before, after = test([-14.85, -0.688, 2.7e-4]), test([-9.05, -1.493, 1.8e-4])
+    assert before * after < 0
+    assert abs(before) == pytest.approx(0.312) and abs(after) == pytest.approx(0.493)
+    assert test([-0.98, 0.5, -0.01]) * test([-1.02, 0.5, -0.01]) < 0
+    assert test([-1.3, -1.2, -0.05]) * test([-1.25 + 0.1j, -1.25 - 0.1j, -0.05]) > 0
+    mark = _marking_multiplier("period doubling", SimpleNamespace(nontrivial=np.array([-9.05, -1.02, 0.3])))
+    assert mark == pytest.approx(-1.02)
+
+
+class _LinearMap:
+    """A linear map ``x -> A x`` (``self.A``) as a discrete ``Dynamics``: ``advance`` by a
+    number of iterations."""
+
+    def advance(self, state: VectorState, duration: float) -> VectorState:
+        x = np.asarray(state.values, dtype=np.float64)
+        for _ in range(int(round(duration))):
+            x = self.A @ x
+        return VectorState(state.time + round(duration), x)
+
+
+class _SecondDoublingMap(_LinearMap):
+    """A linear map with the multipliers -2 (fixed) and q: at q = -1 its second multiplier
+    passes -1 while the first stays below it, a second period doubling in closed form."""
+
+    def __init__(self, q: float):
+        self.A = np.diag([-2.0, q, 0.1, 0.2])
+
+
+def test_a_second_doubling_is_located_at_q_minus_one():
+    template = VectorState(0.0, [0.5, 0.5, 0.5, 0.5])
+    problem = OrbitProblem(lambda q, returns: FlowPeriodMap(_SecondDoublingMap(q), template), section=None,
+                           discrete=True, parameter="q")
+    branch = continue_orbits(problem, np.zeros(4), 1.0, -0.9, p_min=-1.1, p_max=-0.9, direction=-1, step=0.03,
+                             max_step=0.03, tol=1e-12, locate_tol=1e-9)
+    (doubling,) = [sp for sp in branch.special_points if sp.kind == "period doubling"]
+    # a linear map: the multipliers are exact up to the finite differences' round-off
+    assert doubling.located and doubling.parameter == pytest.approx(-1.0, abs=1e-6)
+    assert doubling.multiplier.real == pytest.approx(-1.0, abs=1e-6)
+
+
+class _MergingPairMap(_LinearMap):
     """A linear map whose fixed point 0 has the multipliers -1.2 +- sqrt(q) and 0.1 +- 0.05i:
     for q > 0 two real ones below -1, for q < 0 a pair of modulus sqrt(1.44 - q) > 1. At
     q = 0 the two reals merge off the unit circle, so the largest pair's modulus jumps from
@@ -324,12 +376,6 @@ class _MergingPairMap:
         self.A = np.zeros((4, 4))
         self.A[:2, :2] = [[-1.2, 1.0], [q, -1.2]]
         self.A[2:, 2:] = [[0.1, 0.05], [-0.05, 0.1]]
-
-    def advance(self, state: VectorState, duration: float) -> VectorState:
-        x = np.asarray(state.values, dtype=np.float64)
-        for _ in range(int(round(duration))):
-            x = self.A @ x
-        return VectorState(state.time + round(duration), x)
 
 
 def test_a_test_function_that_jumps_is_not_a_located_crossing():
