@@ -288,7 +288,7 @@ def cmd_join(args: argparse.Namespace) -> int:
                         last_U=last["last_U"], last_period=last["last_period"],
                         period_map_evaluations=sum(int(c.attrs["period_map_evaluations"]) for c in chunks),
                         cpu_s=sum(float(c.attrs["cpu_s"]) for c in chunks), chunks=len(chunks),
-                        label="unstable partner, continued")
+                        label=args.label)
     write_dataset(joined, args.out)
     log(f"wrote {args.out}: {joined.sizes['point']} points, U {float(joined.U[0]):.4f} -> {float(joined.U[-1]):.4f} m/s")
     return 0
@@ -403,6 +403,8 @@ def main() -> int:
     p.set_defaults(func=cmd_lco)
     p = sub.add_parser("join", help="chunks of branch, each resumed from the last, as one branch dataset")
     p.add_argument("--branches", nargs="+", required=True, help="the chunks' OUT.nc, in order")
+    p.add_argument("--label", default="unstable partner, continued",
+                   help="the branch's name in the diagram's legend (default 'unstable partner, continued')")
     p.add_argument("--out", required=True)
     p.set_defaults(func=cmd_join)
     p = sub.add_parser("ramp", help="the large LCO's state from --from marched at each of --speeds")
