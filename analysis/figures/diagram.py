@@ -29,7 +29,7 @@ __all__ = ["AERO_MODELS", "bifurcation_diagram", "orbit_stability", "read_branch
 #: The aerodynamic models a diagram is drawn for.
 AERO_MODELS = ("uvlm", "strip")
 #: Colours of the continued branches, in the order given.
-BRANCH_COLOURS = ("tab:orange", "tab:purple", "tab:cyan", "tab:brown")
+BRANCH_COLOURS = ("tab:orange", "tab:purple", "tab:cyan", "tab:brown", "tab:olive", "tab:pink", "goldenrod")
 #: Markers of the special points located along a continued branch.
 SPECIAL_MARKERS = {"fold": ("D", "fold"), "period doubling": ("s", "period doubling"),
                    "Neimark-Sacker": ("P", "Neimark-Sacker"), "branch point": ("X", "branch point (+1)"),
