@@ -12,6 +12,7 @@ pushed by +-``--push`` (scaled units, 0.1 = 1e-3 rad of pitch) along the eigenve
 multiplier and both sides are marched ``--t-end`` s; the pitch over the last 5 s says where each went.
 Writes ``uvlm-unstable-U.nc`` (orbit, multipliers, both sides' pitch histories) and prints JSON.
 ``--seed uvlm-unstable-U0.nc`` starts from the UVLM orbit at another speed instead (its whole state).
+``--dt-factor F`` shoots it on another time step, dt = F c / (n_chord U) (the model's default 0.5).
 ``branch``: pseudo-arclength continuation in U of a shot UVLM orbit (``--orbit uvlm-unstable-U.nc``, or the
 ``--out`` of an earlier ``branch``, to resume) towards ``--to``, through folds, with its multipliers
 (:func:`analysis.stability.continuation.continue_orbits`, Newton--Picard); the branch goes to ``--out``.nc and its
@@ -148,7 +149,7 @@ def _march(period_map, x: np.ndarray, period: float, t_end: float) -> tuple[np.n
 
 
 def cmd_uvlm(args: argparse.Namespace) -> int:
-    params, U, out = Parameters(), args.U, Path(args.out)
+    params, U, out = Parameters().updated({"numerics.dt_factor": args.dt_factor}), args.U, Path(args.out)
     source = xr.open_dataset(args.seed or out / f"strip-unstable-{U:g}.nc")
     t0 = time.process_time()
     dynamics = wing_dynamics(params, U, "uvlm")
@@ -374,6 +375,8 @@ def main() -> int:
     p.add_argument("--tol", type=float, default=1e-8, help="shooting tolerance, scaled residual")
     p.add_argument("--subspace", type=int, default=NEWTON_SUBSPACE["uvlm"],
                    help=f"Newton-Picard subspace (default the UVLM's, {NEWTON_SUBSPACE['uvlm']})")
+    p.add_argument("--dt-factor", type=float, default=Parameters().numerics.dt_factor,
+                   help="the time step's factor, dt = dt_factor c / (n_chord U) (default the model's)")
     p.add_argument("--push", type=float, default=0.5, help="scaled push along the unstable eigenvector")
     p.add_argument("--t-end", type=float, default=25.0, help="s marched after each push")
     p.add_argument("--out", required=True)
