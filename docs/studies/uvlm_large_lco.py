@@ -246,7 +246,10 @@ def cmd_branch(args: argparse.Namespace) -> int:
                "rows": [{"U": round(pt.parameter, 5), "T": round(whole * pt.period, 6),
                          "alpha": round(pt.amplitude.get("alpha", float("nan")), 4),
                          "h": round(pt.amplitude.get("h", float("nan")), 4), "unstable": pt.unstable,
-                         "mu": np.round(np.abs(pt.nontrivial[:3]) ** whole, 3).tolist(), "it": pt.orbit.iterations}
+                         "mu": np.round(np.abs(pt.nontrivial[:3]) ** whole, 3).tolist(), "it": pt.orbit.iterations,
+                         # on H, the signed lambda: > 0 along a symmetric direction, < 0 an antisymmetric one
+                         **({"lambda": [[round(v.real, 4), round(v.imag, 4)] for v in pt.nontrivial[:3]]}
+                            if args.symmetric else {})}
                         for pt in branch.points]}
     print(json.dumps(json_safe(summary), indent=1))
     return 0
